@@ -1,0 +1,108 @@
+cmake_minimum_required(VERSION 3.10)
+project(mscr_planner C CXX)
+
+# The C core, the `mscr` tool and the core's tests build with plain CMake and GSL. The ROS node, its messages and
+# its rostests are added when catkin is found, unless MSCR_WITH_ROS is OFF.
+option(MSCR_WITH_ROS "Build the ROS node, messages and rostests (needs catkin)" ON)
+option(MSCR_WITH_OPENMP "Evaluate designs in parallel with OpenMP" ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+set(CMAKE_CXX_STANDARD 14)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+set(MSCR_ROS OFF)
+if(MSCR_WITH_ROS)
+  find_package(catkin QUIET COMPONENTS
+    roscpp std_msgs geometry_msgs nav_msgs visualization_msgs message_generation message_runtime)
+  if(catkin_FOUND)
+    set(MSCR_ROS ON)
+  else()
+    message(STATUS "catkin not found: building the core, the mscr tool and the core tests without ROS")
+  endif()
+endif()
+
+find_package(GSL REQUIRED)
+find_package(Threads REQUIRED)
+set(MSCR_OPENMP_LIB "")
+if(MSCR_WITH_OPENMP)
+  find_package(OpenMP COMPONENTS C)
+  if(OpenMP_C_FOUND)
+    set(MSCR_OPENMP_LIB OpenMP::OpenMP_C)
+  endif()
+endif()
+
+if(MSCR_ROS)
+  add_message_files(DIRECTORY msg FILES FieldCommand.msg)
+  add_service_files(DIRECTORY srv FILES Reach.srv Contact.srv Predict.srv)
+  generate_messages(DEPENDENCIES std_msgs geometry_msgs nav_msgs)
+  catkin_package(
+    INCLUDE_DIRS include
+    LIBRARIES mscr_core
+    CATKIN_DEPENDS roscpp std_msgs geometry_msgs nav_msgs visualization_msgs message_runtime
+  )
+endif()
+
+# ---------------------------------------------------------------------------------------------------------------
+# Core library (no ROS)
+# ---------------------------------------------------------------------------------------------------------------
+file(GLOB MSCR_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/core/*.c)
+add_library(mscr_core ${MSCR_CORE_SOURCES})
+target_include_directories(mscr_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/core)
+target_link_libraries(mscr_core PUBLIC GSL::gsl m ${MSCR_OPENMP_LIB})
+set_target_properties(mscr_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# ---------------------------------------------------------------------------------------------------------------
+# The mscr command-line tool
+# ---------------------------------------------------------------------------------------------------------------
+file(GLOB MSCR_TOOL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/tool/*.c)
+add_executable(mscr ${MSCR_TOOL_SOURCES})
+target_link_libraries(mscr PRIVATE mscr_core)
+
+# ---------------------------------------------------------------------------------------------------------------
+# Benchmarks (run on demand: see README "Benchmarks")
+# ---------------------------------------------------------------------------------------------------------------
+file(GLOB MSCR_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.c)
+foreach(src ${MSCR_BENCH_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE mscr_core)
+endforeach()
+
+# ---------------------------------------------------------------------------------------------------------------
+# Core tests (plain ctest executables, no ROS)
+# ---------------------------------------------------------------------------------------------------------------
+enable_testing()
+if(NOT TARGET tests)
+  add_custom_target(tests)
+endif()
+file(GLOB MSCR_CORE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/core/test_*.c)
+foreach(src ${MSCR_CORE_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE mscr_core)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/test/core)
+  add_test(NAME core.${name} COMMAND ${name})
+  add_dependencies(tests ${name})
+endforeach()
+# Tests of the command-line tool: exit codes, JSON contract, error lines.
+file(GLOB MSCR_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/cli/test_*.sh)
+foreach(script ${MSCR_CLI_TESTS})
+  get_filename_component(name ${script} NAME_WE)
+  add_test(NAME cli.${name} COMMAND bash ${script} $<TARGET_FILE:mscr> ${CMAKE_CURRENT_SOURCE_DIR})
+endforeach()
+add_dependencies(tests mscr)
+
+# ---------------------------------------------------------------------------------------------------------------
+# ROS node and rostests
+# ---------------------------------------------------------------------------------------------------------------
+if(MSCR_ROS)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/src/node/ros.cmake)
+endif()

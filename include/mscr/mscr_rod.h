@@ -1,0 +1,44 @@
+/* The discretised rod: K equal elements, each with its bending stiffness and magnetic moment per length. */
+#ifndef MSCR_ROD_H
+#define MSCR_ROD_H
+
+#include <stddef.h>
+
+#include "mscr/mscr_material.h"
+#include "mscr/mscr_params.h"
+#include "mscr/mscr_status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct {
+  size_t n_elements;        /* K */
+  size_t n_voxels;          /* number of design voxels; each spans K / n_voxels elements */
+  double length;            /* [m] L */
+  double ds;                /* [m] element length L / K */
+  double *phi;              /* [1] volume fraction of each voxel, n_voxels values */
+  double *stiffness;        /* [N m^2] EI_i of element i (0-based, element i + 1 of the paper); it sets the joint
+                               between element i - 1 (the clamp for i = 0) and element i. INFINITY when rigid. */
+  double *moment;           /* [N/T] AM_i = A M_i of element i: magnetic moment per unit length */
+  unsigned char *rigid;     /* 1 where joint i is rigid: theta_i = theta_{i-1} exactly */
+} mscr_rod;
+
+/* Discretise a design of n_voxels volume fractions phi with K = p->elements elements.
+ * Fails with MSCR_EINVAL (and a sentence in why) for an invalid material, a phi that is not a valid volume fraction,
+ * no voxels, or K not a positive multiple of n_voxels. *rod is NULL on failure. */
+mscr_status mscr_rod_alloc(const mscr_material *material, const double *phi, size_t n_voxels,
+                           const mscr_params *p, mscr_rod **rod, char *why, size_t why_size);
+
+/* Free a rod; NULL is a no-op. */
+void mscr_rod_free(mscr_rod *rod);
+
+/* Nonzero when the rod cannot bend at all or carries no magnetic moment (every joint rigid, or every element
+ * unmagnetised): then every field leaves it straight. */
+int mscr_rod_is_inert(const mscr_rod *rod);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* MSCR_ROD_H */

@@ -1,0 +1,51 @@
+/* The design score of the paper: the largest step-1 tip angle whose step-2 contact force lies in the clinical band. */
+#ifndef MSCR_SCORE_H
+#define MSCR_SCORE_H
+
+#include <stddef.h>
+
+#include "mscr/mscr_params.h"
+#include "mscr/mscr_rod.h"
+#include "mscr/mscr_status.h"
+#include "mscr/mscr_workspace.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct {
+  double field2;      /* [T] step-2 field B2. Default 0.08. */
+  double field_angle; /* [rad] field direction psi of both steps. Default pi. */
+  double force_min;   /* [N] lower edge of the contact force band. Default 0.1. */
+  double force_max;   /* [N] upper edge of the contact force band. Default 0.4. */
+  double edge_tol;    /* [T] the feasible band's edges in B1 are located to this. Default 1e-6. */
+  double grid_step;   /* [T] spacing of the B1 sweep that brackets the band edges before they are refined.
+                         Default 2e-3. */
+} mscr_score_spec;
+
+typedef struct {
+  int feasible;       /* 1 when some B1 in [0, B2] gives force_min <= R <= force_max */
+  double score;       /* [rad] largest step-1 tip angle over the feasible B1; 0 when infeasible */
+  double field1;      /* [T] the B1 that attains it (0 when infeasible) */
+  double force;       /* [N] the contact force R at that B1 (0 when infeasible) */
+  unsigned shape_solves;   /* step-1 continuation steps spent */
+  unsigned contact_solves; /* step-2 continuation steps spent */
+} mscr_score_result;
+
+/* Fill s with the paper's values documented above. */
+void mscr_score_spec_default(mscr_score_spec *s);
+
+/* MSCR_OK when the spec is finite and consistent (0 < force_min <= force_max, 0 < field2 <= max_field, steps > 0);
+ * otherwise MSCR_EINVAL with a sentence in why. */
+mscr_status mscr_score_spec_check(const mscr_score_spec *s, const mscr_params *p, char *why, size_t why_size);
+
+/* Score a rod. An infeasible design is a result (feasible = 0, MSCR_OK), not an error. A B1 whose step-2 branch
+ * folds before B2 is infeasible. */
+mscr_status mscr_score(const mscr_rod *rod, const mscr_score_spec *s, const mscr_params *p, mscr_workspace *w,
+                       mscr_score_result *result);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* MSCR_SCORE_H */

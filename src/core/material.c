@@ -1,0 +1,51 @@
+#include <math.h>
+
+#include "mscr/mscr_material.h"
+#include "why.h"
+
+void mscr_material_default(mscr_material *m)
+{
+  m->length = 0.03;
+  m->diameter = 0.003;
+  m->matrix_shear_modulus = 400e3;
+  m->particle_magnetization = 640e3;
+}
+
+static int positive(double x) { return isfinite(x) && x > 0.0; }
+
+mscr_status mscr_material_check(const mscr_material *m, char *why, size_t why_size)
+{
+  if (!m) return mscr_why(MSCR_EINVAL, why, why_size, "no material given");
+  if (!positive(m->length))
+    return mscr_why(MSCR_EINVAL, why, why_size, "length must be positive and finite (got %g m)", m->length);
+  if (!positive(m->diameter))
+    return mscr_why(MSCR_EINVAL, why, why_size, "diameter must be positive and finite (got %g m)", m->diameter);
+  if (!positive(m->matrix_shear_modulus))
+    return mscr_why(MSCR_EINVAL, why, why_size, "matrix_shear_modulus must be positive and finite (got %g Pa)",
+                    m->matrix_shear_modulus);
+  if (!positive(m->particle_magnetization))
+    return mscr_why(MSCR_EINVAL, why, why_size, "particle_magnetization must be positive and finite (got %g A/m)",
+                    m->particle_magnetization);
+  return MSCR_OK;
+}
+
+int mscr_phi_is_valid(double phi)
+{
+  return isfinite(phi) && ((phi >= 0.0 && phi <= MSCR_PHI_PARTICLES_MAX) || phi == MSCR_PHI_RIGID);
+}
+
+double mscr_magnetization(const mscr_material *m, double phi) { return m->particle_magnetization * phi; }
+
+double mscr_shear_modulus(const mscr_material *m, double phi)
+{
+  if (phi == MSCR_PHI_RIGID) return INFINITY;
+  return m->matrix_shear_modulus * exp(2.5 * phi / (1.0 - 1.35 * phi));
+}
+
+double mscr_cross_section(const mscr_material *m) { return M_PI * m->diameter * m->diameter / 4.0; }
+
+double mscr_bending_stiffness(const mscr_material *m, double shear_modulus)
+{
+  const double d2 = m->diameter * m->diameter;
+  return 3.0 * shear_modulus * M_PI * d2 * d2 / 64.0;
+}

@@ -1,0 +1,30 @@
+/* Private: formatting the one-sentence reason that accompanies MSCR_EINVAL and friends. */
+#ifndef MSCR_CORE_WHY_H
+#define MSCR_CORE_WHY_H
+
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdio.h>
+
+#include "mscr/mscr_status.h"
+
+/* Write the reason into why (when not NULL) and return status, so that a check reads
+ * `return mscr_why(MSCR_EINVAL, why, n, "length must be positive (got %g m)", x);`. */
+static inline mscr_status mscr_why(mscr_status status, char *why, size_t why_size, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 4, 5)))
+#endif
+    ;
+
+static inline mscr_status mscr_why(mscr_status status, char *why, size_t why_size, const char *fmt, ...)
+{
+  if (why && why_size > 0) {
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(why, why_size, fmt, ap);
+    va_end(ap);
+  }
+  return status;
+}
+
+#endif /* MSCR_CORE_WHY_H */

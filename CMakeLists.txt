@@ -15,6 +15,8 @@ set(CMAKE_C_EXTENSIONS OFF)
 set(CMAKE_CXX_STANDARD 14)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra -Wpedantic)
+# M_PI and the POSIX calls (rename, fsync, clock_gettime) under strict C11.
+add_compile_definitions(_DEFAULT_SOURCE)
 
 set(MSCR_ROS OFF)
 if(MSCR_WITH_ROS)

@@ -1,0 +1,481 @@
+#include "cli.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "mscr/mscr_material.h"
+
+/* Longest error line; a longer message (a pasted file name, say) is cut, never split over lines. */
+#define MSCR_CLI_ERROR_MAX 1024
+/* Room for one reason sentence from the library. */
+#define MSCR_CLI_WHY_MAX 512
+
+/* ---------------------------------------------------------------------------------------------------------------- */
+
+int mscr_cli_error(const char *cmd, const char *fmt, ...)
+{
+  char line[MSCR_CLI_ERROR_MAX];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(line, sizeof line, fmt, ap);
+  va_end(ap);
+  for (char *p = line; *p; ++p)
+    if (*p == '\n' || *p == '\r') *p = ' ';
+  if (cmd && *cmd)
+    fprintf(stderr, "mscr %s: %s\n", cmd, line);
+  else
+    fprintf(stderr, "mscr: %s\n", line);
+  return MSCR_EXIT_BAD_INPUT;
+}
+
+/* ---------------------------------------------------------------------------------------------------------------- */
+
+static int is_digit(char c) { return c >= '0' && c <= '9'; }
+
+/* The length of the longest prefix of s that is a plain decimal number ([+-] digits [. digits] [e [+-] digits]),
+ * or 0 when s does not start with one. strtod alone would also take "nan", "inf" and hexadecimal. */
+static size_t decimal_prefix(const char *s)
+{
+  size_t i = 0, digits = 0;
+  if (s[i] == '+' || s[i] == '-') ++i;
+  while (is_digit(s[i])) ++i, ++digits;
+  if (s[i] == '.') {
+    ++i;
+    while (is_digit(s[i])) ++i, ++digits;
+  }
+  if (digits == 0) return 0;
+  if (s[i] == 'e' || s[i] == 'E') {
+    size_t j = i + 1, exp_digits = 0;
+    if (s[j] == '+' || s[j] == '-') ++j;
+    while (is_digit(s[j])) ++j, ++exp_digits;
+    if (exp_digits == 0) return 0;
+    i = j;
+  }
+  return i;
+}
+
+int mscr_cli_parse_double(const char *text, double *out)
+{
+  if (!text) return -1;
+  size_t n = decimal_prefix(text);
+  if (n == 0 || text[n] != '\0') return -1;
+  errno = 0;
+  char *end = NULL;
+  double x = strtod(text, &end);
+  if (end != text + n || !isfinite(x)) return -1;
+  *out = x;
+  return 0;
+}
+
+int mscr_cli_parse_size(const char *text, size_t *out)
+{
+  if (!text || !*text) return -1;
+  size_t x = 0;
+  for (const char *p = text; *p; ++p) {
+    if (!is_digit(*p)) return -1;
+    size_t d = (size_t)(*p - '0');
+    if (x > (SIZE_MAX - d) / 10) return -1;
+    x = 10 * x + d;
+  }
+  *out = x;
+  return 0;
+}
+
+int mscr_cli_parse_pair(const char *text, double out[2])
+{
+  if (!text) return -1;
+  const char *comma = strchr(text, ',');
+  if (!comma || strchr(comma + 1, ',')) return -1;
+  size_t n = (size_t)(comma - text);
+  char first[64];
+  if (n == 0 || n >= sizeof first) return -1;
+  memcpy(first, text, n);
+  first[n] = '\0';
+  double x, y;
+  if (mscr_cli_parse_double(first, &x) != 0 || mscr_cli_parse_double(comma + 1, &y) != 0) return -1;
+  out[0] = x;
+  out[1] = y;
+  return 0;
+}
+
+/* ---------------------------------------------------------------------------------------------------------------- */
+
+static mscr_cli_option *find_option(mscr_cli_command *c, const char *name, size_t name_len)
+{
+  for (size_t k = 0; k < c->n_options; ++k) {
+    const char *o = c->options[k].name;
+    if (strlen(o) == name_len && strncmp(o, name, name_len) == 0) return &c->options[k];
+  }
+  return NULL;
+}
+
+const mscr_cli_option *mscr_cli_option_find(const mscr_cli_command *c, const char *name)
+{
+  for (size_t k = 0; k < c->n_options; ++k)
+    if (strcmp(c->options[k].name, name) == 0) return &c->options[k];
+  return NULL;
+}
+
+static int set_value(mscr_cli_command *c, mscr_cli_option *o, const char *value)
+{
+  switch (o->kind) {
+  case MSCR_CLI_SWITCH:
+    *(int *)o->value = 1;
+    return 0;
+  case MSCR_CLI_NUMBER: {
+    double x;
+    if (mscr_cli_parse_double(value, &x) != 0)
+      return mscr_cli_error(c->name, "%s must be a finite decimal number (got '%s')", o->name, value);
+    if (x < o->min || x > o->max) {
+      if (x < 0.0 && o->min >= 0.0)
+        return mscr_cli_error(c->name, "%s must not be negative (got %s)", o->name, value);
+      return mscr_cli_error(c->name, "%s %s is out of range (allowed: %g to %g)", o->name, value, o->min, o->max);
+    }
+    *(double *)o->value = x;
+    return 0;
+  }
+  case MSCR_CLI_COUNT: {
+    size_t n;
+    if (mscr_cli_parse_size(value, &n) != 0)
+      return mscr_cli_error(c->name, "%s must be a positive whole number (got '%s')", o->name, value);
+    if ((double)n < o->min || (double)n > o->max)
+      return mscr_cli_error(c->name, "%s %s is out of range (allowed: %g to %g)", o->name, value, o->min, o->max);
+    *(size_t *)o->value = n;
+    return 0;
+  }
+  case MSCR_CLI_TEXT:
+    if (!*value) return mscr_cli_error(c->name, "%s needs a value, got an empty one", o->name);
+    *(const char **)o->value = value;
+    return 0;
+  }
+  return mscr_cli_error(c->name, "%s has an unknown kind", o->name);
+}
+
+int mscr_cli_parse(mscr_cli_command *c, int argc, char **argv, int *exit_code)
+{
+  int flags_done = 0;
+  c->n_positional = 0;
+  for (size_t k = 0; k < c->n_options; ++k) c->options[k].given = 0;
+
+  for (int i = 0; i < argc; ++i) {
+    const char *arg = argv[i];
+    if (!flags_done && strcmp(arg, "--") == 0) {
+      flags_done = 1;
+      continue;
+    }
+    if (!flags_done && (strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0)) {
+      fputs(c->help, stdout);
+      *exit_code = MSCR_EXIT_OK;
+      return 1;
+    }
+    /* A lone "-" and negative numbers are values, not flags. */
+    if (flags_done || arg[0] != '-' || arg[1] == '\0' || is_digit(arg[1]) || arg[1] == '.') {
+      if (c->n_positional >= c->max_positional) {
+        *exit_code = mscr_cli_error(c->name, "unexpected argument '%s' (see mscr %s --help)", arg, c->name);
+        return 1;
+      }
+      c->positional[c->n_positional++] = arg;
+      continue;
+    }
+    const char *eq = strchr(arg, '=');
+    size_t name_len = eq ? (size_t)(eq - arg) : strlen(arg);
+    mscr_cli_option *o = find_option(c, arg, name_len);
+    if (!o) {
+      *exit_code = mscr_cli_error(c->name, "unknown flag '%.*s' (see mscr %s --help)", (int)name_len, arg, c->name);
+      return 1;
+    }
+    if (o->given) {
+      *exit_code = mscr_cli_error(c->name, "%s is given twice", o->name);
+      return 1;
+    }
+    const char *value = NULL;
+    if (o->kind == MSCR_CLI_SWITCH) {
+      if (eq) {
+        *exit_code = mscr_cli_error(c->name, "%s takes no value (got '%s')", o->name, eq + 1);
+        return 1;
+      }
+    } else if (eq) {
+      value = eq + 1;
+    } else {
+      /* The next word is the value unless it is another flag: `--field-mT --json` lacks a value. */
+      if (i + 1 >= argc || (argv[i + 1][0] == '-' && argv[i + 1][1] == '-')) {
+        *exit_code = mscr_cli_error(c->name, "%s needs a value", o->name);
+        return 1;
+      }
+      value = argv[++i];
+    }
+    if (set_value(c, o, value) != 0) {
+      *exit_code = MSCR_EXIT_BAD_INPUT;
+      return 1;
+    }
+    o->given = 1;
+  }
+  return 0;
+}
+
+/* ---------------------------------------------------------------------------------------------------------------- */
+
+void mscr_cli_format_double(char *buf, size_t size, double x)
+{
+  if (!isfinite(x)) {
+    snprintf(buf, size, "null");
+    return;
+  }
+  /* The shortest of %.1g .. %.17g that reads back exactly; %.17g always does. */
+  for (int digits = 1; digits <= 17; ++digits) {
+    snprintf(buf, size, "%.*g", digits, x);
+    if (strtod(buf, NULL) == x) return;
+  }
+  snprintf(buf, size, "%.17g", x);
+}
+
+static void json_separator(mscr_json *j)
+{
+  if (j->count[j->depth] > 0) fputs(", ", j->out);
+  j->count[j->depth]++;
+}
+
+static void json_write_string(FILE *out, const char *s)
+{
+  fputc('"', out);
+  for (const unsigned char *p = (const unsigned char *)s; *p; ++p) {
+    switch (*p) {
+    case '"': fputs("\\\"", out); break;
+    case '\\': fputs("\\\\", out); break;
+    case '\n': fputs("\\n", out); break;
+    case '\r': fputs("\\r", out); break;
+    case '\t': fputs("\\t", out); break;
+    default:
+      if (*p < 0x20)
+        fprintf(out, "\\u%04x", *p);
+      else
+        fputc(*p, out);
+    }
+  }
+  fputc('"', out);
+}
+
+static void json_key(mscr_json *j, const char *key)
+{
+  json_separator(j);
+  if (key) {
+    json_write_string(j->out, key);
+    fputs(": ", j->out);
+  }
+}
+
+static void json_write_number(FILE *out, double x)
+{
+  char buf[32];
+  mscr_cli_format_double(buf, sizeof buf, x);
+  fputs(buf, out);
+}
+
+void mscr_json_begin(mscr_json *j, FILE *out)
+{
+  j->out = out;
+  j->depth = 0;
+  memset(j->count, 0, sizeof j->count);
+  fputc('{', out);
+}
+
+void mscr_json_end(mscr_json *j)
+{
+  while (j->depth > 0) mscr_json_close(j);
+  fputs("}\n", j->out);
+  fflush(j->out);
+}
+
+void mscr_json_number(mscr_json *j, const char *key, double x)
+{
+  json_key(j, key);
+  json_write_number(j->out, x);
+}
+
+void mscr_json_integer(mscr_json *j, const char *key, long long x)
+{
+  json_key(j, key);
+  fprintf(j->out, "%lld", x);
+}
+
+void mscr_json_bool(mscr_json *j, const char *key, int b)
+{
+  json_key(j, key);
+  fputs(b ? "true" : "false", j->out);
+}
+
+void mscr_json_string(mscr_json *j, const char *key, const char *s)
+{
+  json_key(j, key);
+  json_write_string(j->out, s);
+}
+
+/* Opening a level deeper than MSCR_JSON_MAX_DEPTH is a programming error of the tool; the extra levels are written
+ * without separators rather than overrunning count[]. */
+static void json_open(mscr_json *j, const char *key, char bracket)
+{
+  json_key(j, key);
+  fputc(bracket, j->out);
+  if (j->depth + 1 < MSCR_JSON_MAX_DEPTH) {
+    j->depth++;
+    j->count[j->depth] = 0;
+    j->closer[j->depth] = bracket == '[' ? ']' : '}';
+  }
+}
+
+void mscr_json_open_list(mscr_json *j, const char *key) { json_open(j, key, '['); }
+void mscr_json_open_object(mscr_json *j, const char *key) { json_open(j, key, '{'); }
+
+void mscr_json_close(mscr_json *j)
+{
+  if (j->depth == 0) return;
+  fputc(j->closer[j->depth], j->out);
+  j->depth--;
+}
+
+void mscr_json_value_number(mscr_json *j, double x)
+{
+  json_separator(j);
+  json_write_number(j->out, x);
+}
+
+void mscr_json_numbers(mscr_json *j, const char *key, const double *x, size_t n)
+{
+  json_key(j, key);
+  fputc('[', j->out);
+  for (size_t i = 0; i < n; ++i) {
+    if (i) fputs(", ", j->out);
+    json_write_number(j->out, x[i]);
+  }
+  fputc(']', j->out);
+}
+
+void mscr_json_points(mscr_json *j, const char *key, const double *xy, size_t n)
+{
+  json_key(j, key);
+  fputc('[', j->out);
+  for (size_t i = 0; i < n; ++i) {
+    if (i) fputs(", ", j->out);
+    fputc('[', j->out);
+    json_write_number(j->out, xy[2 * i]);
+    fputs(", ", j->out);
+    json_write_number(j->out, xy[2 * i + 1]);
+    fputc(']', j->out);
+  }
+  fputc(']', j->out);
+}
+
+/* ---------------------------------------------------------------------------------------------------------------- */
+
+double mscr_cli_rad(double deg) { return deg * (M_PI / 180.0); }
+double mscr_cli_deg(double rad) { return rad * (180.0 / M_PI); }
+
+void mscr_cli_model_close(mscr_cli_model *m)
+{
+  if (!m) return;
+  mscr_design_free(m->design);
+  mscr_rod_free(m->rod);
+  mscr_workspace_free(m->workspace);
+  mscr_state_free(m->state);
+  mscr_state_free(m->state2);
+  free(m->centerline);
+  memset(m, 0, sizeof *m);
+}
+
+static int given(const mscr_cli_command *c, const char *name)
+{
+  const mscr_cli_option *o = mscr_cli_option_find(c, name);
+  return o && o->given;
+}
+
+int mscr_cli_model_open(const char *cmd, const mscr_cli_command *c, const mscr_cli_model_args *args,
+                        mscr_cli_model *m)
+{
+  char why[MSCR_CLI_WHY_MAX];
+  memset(m, 0, sizeof *m);
+  const int have_design = given(c, "--design"), have_file = given(c, "--design-file");
+
+  if (have_design && have_file) return mscr_cli_error(cmd, "give either --design or --design-file, not both");
+  if (!have_design && !have_file)
+    return mscr_cli_error(cmd, "a design is required: --design PHI,PHI,... or --design-file FILE");
+
+  if (have_design) {
+    double *phi = NULL;
+    size_t n = 0;
+    if (mscr_design_parse_phi(args->design, &phi, &n, why, sizeof why) != MSCR_OK)
+      return mscr_cli_error(cmd, "--design: %s", why);
+    m->design = mscr_design_alloc(n);
+    if (!m->design) {
+      free(phi);
+      return mscr_cli_error(cmd, "out of memory for a design of %zu voxels", n);
+    }
+    memcpy(m->design->phi, phi, n * sizeof *phi);
+    free(phi);
+  } else {
+    if (mscr_design_load(args->design_file, &m->design, why, sizeof why) != MSCR_OK)
+      return mscr_cli_error(cmd, "--design-file: %s", why);
+  }
+
+  mscr_design *d = m->design;
+  if (given(c, "--elements")) {
+    if (args->elements % d->n_voxels != 0) {
+      int code = mscr_cli_error(cmd, "--elements %zu is not a multiple of the voxel count %zu", args->elements,
+                                d->n_voxels);
+      mscr_cli_model_close(m);
+      return code;
+    }
+    d->elements = args->elements;
+  } else if (d->elements > MSCR_CLI_ELEMENTS_MAX) {
+    int code = mscr_cli_error(cmd, "elements %zu of the design is above the tool's limit %d", d->elements,
+                              MSCR_CLI_ELEMENTS_MAX);
+    mscr_cli_model_close(m);
+    return code;
+  }
+  if (given(c, "--max-field-mT")) {
+    d->max_field = args->max_field_mT / MSCR_MT_PER_T;
+  } else if (!(d->max_field * MSCR_MT_PER_T <= MSCR_CLI_FIELD_LIMIT_MT)) {
+    int code = mscr_cli_error(cmd, "max_field %g T of the design is above the tool's limit %g mT", d->max_field,
+                              MSCR_CLI_FIELD_LIMIT_MT);
+    mscr_cli_model_close(m);
+    return code;
+  }
+  if (mscr_design_check(d, why, sizeof why) != MSCR_OK) {
+    int code = mscr_cli_error(cmd, "%s", why);
+    mscr_cli_model_close(m);
+    return code;
+  }
+
+  mscr_params_default(&m->params);
+  m->params.elements = d->elements;
+  m->params.max_field = d->max_field;
+  mscr_status s = mscr_params_check(&m->params, why, sizeof why);
+  if (s == MSCR_OK) s = mscr_rod_alloc(&d->material, d->phi, d->n_voxels, &m->params, &m->rod, why, sizeof why);
+  if (s != MSCR_OK) {
+    int code = mscr_cli_error(cmd, "%s", why);
+    mscr_cli_model_close(m);
+    return code;
+  }
+  const size_t k = d->elements;
+  m->workspace = mscr_workspace_alloc(k);
+  m->state = mscr_state_alloc(k);
+  m->state2 = mscr_state_alloc(k);
+  m->centerline = malloc(2 * (k + 1) * sizeof *m->centerline);
+  if (!m->workspace || !m->state || !m->state2 || !m->centerline) {
+    int code = mscr_cli_error(cmd, "out of memory for %zu elements", k);
+    mscr_cli_model_close(m);
+    return code;
+  }
+  return 0;
+}
+
+int mscr_cli_check_field(const char *cmd, const char *flag, double field_mT, const mscr_cli_model *m)
+{
+  if (field_mT / MSCR_MT_PER_T > m->params.max_field)
+    return mscr_cli_error(cmd, "%s %g mT is above the maximum field %g mT (see --max-field-mT)", flag, field_mT,
+                          m->params.max_field * MSCR_MT_PER_T);
+  return 0;
+}

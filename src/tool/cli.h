@@ -1,0 +1,187 @@
+/* Helpers shared by the subcommands of the mscr tool: option tables, strict number parsing, the one-line error,
+ * a small JSON writer, and loading a design into a rod with its solver parameters and workspace.
+ *
+ * Units: the command line speaks mT and degrees; everything handed to the library is SI. */
+#ifndef MSCR_TOOL_CLI_H
+#define MSCR_TOOL_CLI_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#include "mscr/mscr_design.h"
+#include "mscr/mscr_params.h"
+#include "mscr/mscr_rod.h"
+#include "mscr/mscr_state.h"
+#include "mscr/mscr_workspace.h"
+
+/* Exit codes of every subcommand. */
+#define MSCR_EXIT_OK 0          /* the answer was found and printed */
+#define MSCR_EXIT_NO_SOLUTION 1 /* the problem has no solution; the answer (with its message) is still printed */
+#define MSCR_EXIT_BAD_INPUT 2   /* a flag, value or file was wrong; one line on stderr says which */
+
+/* Limits of the tool on values that the library would accept but that no navigation system or sensible run asks for:
+ * a field of 1 T is far beyond a clinical magnetic navigation system (about 0.1 T), and K beyond 100000 elements
+ * costs memory and time without changing any answer. */
+#define MSCR_CLI_FIELD_LIMIT_MT 1000.0
+#define MSCR_CLI_ELEMENTS_MAX 100000
+/* Field angles are accepted in [-360, 360] degrees. */
+#define MSCR_CLI_ANGLE_LIMIT_DEG 360.0
+
+#define MSCR_MT_PER_T 1000.0
+
+/* ----------------------------------------------------------------------------------------------------------------
+ * Errors
+ * ---------------------------------------------------------------------------------------------------------------- */
+
+/* Print `mscr <cmd>: <message>` as one line on stderr and return MSCR_EXIT_BAD_INPUT, so that a check reads
+ * `return mscr_cli_error("shape", "--field-mT must be finite (got '%s')", text);`. Newlines in the message are
+ * printed as spaces so that the error stays on one line. */
+int mscr_cli_error(const char *cmd, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+
+/* ----------------------------------------------------------------------------------------------------------------
+ * Strict number parsing: the whole text must be a finite decimal number; no trailing garbage, no NaN, no inf,
+ * no hexadecimal, no empty text. Return 0 on success, -1 otherwise (with *out untouched).
+ * ---------------------------------------------------------------------------------------------------------------- */
+
+int mscr_cli_parse_double(const char *text, double *out);
+
+/* A non-negative decimal integer (digits only) that fits in size_t. */
+int mscr_cli_parse_size(const char *text, size_t *out);
+
+/* Parse "x,y" (two finite numbers separated by one comma) into out[0], out[1]. */
+int mscr_cli_parse_pair(const char *text, double out[2]);
+
+/* ----------------------------------------------------------------------------------------------------------------
+ * Option tables
+ * ---------------------------------------------------------------------------------------------------------------- */
+
+typedef enum {
+  MSCR_CLI_SWITCH, /* no value; *(int *)value = 1 when present */
+  MSCR_CLI_NUMBER, /* *(double *)value; finite, and within [min, max] */
+  MSCR_CLI_COUNT,  /* *(size_t *)value; a positive integer within [min, max] */
+  MSCR_CLI_TEXT    /* *(const char **)value; points into argv; must not be empty */
+} mscr_cli_kind;
+
+typedef struct {
+  const char *name;    /* with the dashes: "--field-mT" */
+  mscr_cli_kind kind;
+  void *value;         /* where the parsed value goes (see mscr_cli_kind) */
+  double min, max;     /* inclusive range of a NUMBER or COUNT; ignored for the others */
+  int given;           /* set to 1 by mscr_cli_parse when the flag was on the command line */
+} mscr_cli_option;
+
+typedef struct {
+  const char *name;          /* the subcommand, for errors: "shape" */
+  const char *help;          /* the whole text printed by --help (to stdout) */
+  mscr_cli_option *options;  /* the flags it accepts */
+  size_t n_options;
+  const char **positional;   /* room for positional arguments, or NULL when it takes none */
+  size_t max_positional;     /* capacity of positional */
+  size_t n_positional;       /* set by mscr_cli_parse */
+} mscr_cli_command;
+
+/* Parse argv[0..argc) (the arguments after the subcommand's name) against c's option table. Both `--flag value` and
+ * `--flag=value` are accepted; `--` ends the flags. `--help` or `-h` prints c->help and stops.
+ * Returns 0 when the command should go on, or nonzero when it should stop and return *exit_code (0 after --help,
+ * MSCR_EXIT_BAD_INPUT after an error already printed: unknown flag, missing value, flag given twice, a value that
+ * does not parse or is out of range, an unexpected positional argument). */
+int mscr_cli_parse(mscr_cli_command *c, int argc, char **argv, int *exit_code);
+
+/* The option named name in c's table (NULL when absent): use it to ask `->given`. */
+const mscr_cli_option *mscr_cli_option_find(const mscr_cli_command *c, const char *name);
+
+/* ----------------------------------------------------------------------------------------------------------------
+ * JSON output: one object per call sequence, printed on one line, numbers with round-trip precision (non-finite
+ * numbers become null).
+ * ---------------------------------------------------------------------------------------------------------------- */
+
+#define MSCR_JSON_MAX_DEPTH 8
+
+typedef struct {
+  FILE *out;
+  int depth;
+  int count[MSCR_JSON_MAX_DEPTH];   /* members written so far at each open level */
+  char closer[MSCR_JSON_MAX_DEPTH]; /* the bracket that closes each open level */
+} mscr_json;
+
+/* Start an object on out: prints `{`. */
+void mscr_json_begin(mscr_json *j, FILE *out);
+/* Close every open level and end the line: prints `}` and a newline. */
+void mscr_json_end(mscr_json *j);
+
+void mscr_json_number(mscr_json *j, const char *key, double x);
+void mscr_json_integer(mscr_json *j, const char *key, long long x);
+void mscr_json_bool(mscr_json *j, const char *key, int b);
+void mscr_json_string(mscr_json *j, const char *key, const char *s);
+/* A list of n numbers. */
+void mscr_json_numbers(mscr_json *j, const char *key, const double *x, size_t n);
+/* A list of n points [x, y] from xy (x then y for each point). */
+void mscr_json_points(mscr_json *j, const char *key, const double *xy, size_t n);
+
+/* Lower-level: open a nested list or object under key (key NULL inside a list), add bare values inside a list,
+ * and close the innermost level. */
+void mscr_json_open_list(mscr_json *j, const char *key);
+void mscr_json_open_object(mscr_json *j, const char *key);
+void mscr_json_value_number(mscr_json *j, double x);
+void mscr_json_close(mscr_json *j);
+
+/* Format x with the fewest significant digits (at most 17) that read back to exactly x. buf needs 32 bytes. */
+void mscr_cli_format_double(char *buf, size_t size, double x);
+
+/* ----------------------------------------------------------------------------------------------------------------
+ * The model: a design, its solver parameters, its rod and a workspace
+ * ---------------------------------------------------------------------------------------------------------------- */
+
+/* The flags every solver subcommand shares. Put MSCR_CLI_MODEL_OPTIONS(&args) into a command's option table and hand
+ * the same args to mscr_cli_model_open after parsing. */
+typedef struct {
+  const char *design;      /* --design 0.2,0,1,...  (volume fractions, clamp first) */
+  const char *design_file; /* --design-file FILE.yaml */
+  size_t elements;         /* --elements K (overrides the design's K) */
+  double max_field_mT;     /* --max-field-mT (overrides the design's max_field) */
+} mscr_cli_model_args;
+
+#define MSCR_CLI_MODEL_OPTIONS(args)                                                                   \
+  {"--design", MSCR_CLI_TEXT, &(args)->design, 0, 0, 0},                                              \
+  {"--design-file", MSCR_CLI_TEXT, &(args)->design_file, 0, 0, 0},                                    \
+  {"--elements", MSCR_CLI_COUNT, &(args)->elements, 1, MSCR_CLI_ELEMENTS_MAX, 0},                     \
+  {"--max-field-mT", MSCR_CLI_NUMBER, &(args)->max_field_mT, 1e-9, MSCR_CLI_FIELD_LIMIT_MT, 0}
+
+/* The help lines of those flags, to paste into a command's help text. */
+#define MSCR_CLI_MODEL_HELP                                                                             \
+  "  --design PHI,PHI,...   volume fraction of each voxel from the clamp: 0 to 0.4, or 1 for a rigid magnet\n" \
+  "  --design-file FILE     a design file (YAML, see config/default.yaml) instead of --design\n"             \
+  "  --elements K           finite-difference elements, a multiple of the voxel count (default: the design's, 100)\n" \
+  "  --max-field-mT B       largest field the navigation system may command [mT] (default: the design's, 80)\n"
+
+typedef struct {
+  mscr_design *design;
+  mscr_params params;         /* defaults, with elements and max_field from the design and the flags */
+  mscr_rod *rod;
+  mscr_workspace *workspace;
+  mscr_state *state;          /* a scratch state of K elements */
+  mscr_state *state2;         /* a second one (step 2) */
+  double *centerline;         /* 2 (K + 1) doubles for mscr_state_centerline */
+} mscr_cli_model;
+
+/* Build the model from the flags: exactly one of --design or --design-file is required. Returns 0, or prints the
+ * one-line error (naming the bad value) and returns MSCR_EXIT_BAD_INPUT, leaving m empty. */
+int mscr_cli_model_open(const char *cmd, const mscr_cli_command *c, const mscr_cli_model_args *args,
+                        mscr_cli_model *m);
+
+/* Free everything in m; an empty or zeroed model is a no-op. */
+void mscr_cli_model_close(mscr_cli_model *m);
+
+/* Refuse a requested field above the model's maximum: returns 0, or prints
+ * `mscr <cmd>: <flag> <value> mT is above the maximum field <max> mT` and returns MSCR_EXIT_BAD_INPUT. */
+int mscr_cli_check_field(const char *cmd, const char *flag, double field_mT, const mscr_cli_model *m);
+
+/* Degrees and radians. */
+double mscr_cli_rad(double deg);
+double mscr_cli_deg(double rad);
+
+#endif /* MSCR_TOOL_CLI_H */

@@ -1,0 +1,71 @@
+/* mscr: field planning of magnetic soft continuum robots from the command line. */
+#include <stdio.h>
+#include <string.h>
+
+#include <gsl/gsl_errno.h>
+
+#include "cli.h"
+#include "commands.h"
+
+/* Kept equal to <version> in package.xml. */
+#define MSCR_TOOL_VERSION "0.1.0"
+
+typedef struct {
+  const char *name;
+  int (*run)(int argc, char **argv);
+  const char *summary;
+} mscr_subcommand;
+
+static const mscr_subcommand subcommands[] = {
+    {"shape", mscr_cmd_shape, "free-tip equilibrium in a uniform field (step 1)"},
+    {"contact", mscr_cmd_contact, "tip pinned where step 1 left it, field raised: the contact force (step 2)"},
+    {"score", mscr_cmd_score, "the design score: largest tip angle with the contact force in the clinical band"},
+    {"reach", mscr_cmd_reach, "the field (B1, psi) that puts the tip on a target point"},
+    {"force", mscr_cmd_force, "the field B2 that presses on the wall with a given force"},
+    {"design", mscr_cmd_design, "check, show or write a design file"},
+    {"plot", mscr_cmd_plot, "draw shapes and forces"},
+};
+
+static const size_t n_subcommands = sizeof subcommands / sizeof subcommands[0];
+
+static void usage(FILE *out)
+{
+  fputs("usage: mscr <command> [flags]    (mscr <command> --help for its flags)\n"
+        "\n"
+        "Field planning of magnetic soft continuum robots (magnetic catheters): the rod's shape in a uniform field,\n"
+        "its contact force on a wall, the design score, and the fields that reach a target or press with a force.\n"
+        "Fields on the command line are in mT, angles in degrees, lengths in m, forces in N.\n"
+        "\n"
+        "commands:\n",
+        out);
+  for (size_t k = 0; k < n_subcommands; ++k) fprintf(out, "  %-8s %s\n", subcommands[k].name, subcommands[k].summary);
+  fputs("\n"
+        "  --help     this text\n"
+        "  --version  the version of mscr\n"
+        "\n"
+        "exit status: 0 success, 1 no solution (the answer is still printed), 2 bad input (one line on stderr)\n",
+        out);
+}
+
+int main(int argc, char **argv)
+{
+  /* GSL's default handler aborts the process; every status is checked instead. */
+  gsl_set_error_handler_off();
+
+  if (argc < 2) {
+    usage(stderr);
+    return MSCR_EXIT_BAD_INPUT;
+  }
+  const char *name = argv[1];
+  if (strcmp(name, "--help") == 0 || strcmp(name, "-h") == 0 || strcmp(name, "help") == 0) {
+    usage(stdout);
+    return MSCR_EXIT_OK;
+  }
+  if (strcmp(name, "--version") == 0) {
+    printf("mscr %s\n", MSCR_TOOL_VERSION);
+    return MSCR_EXIT_OK;
+  }
+  for (size_t k = 0; k < n_subcommands; ++k)
+    if (strcmp(name, subcommands[k].name) == 0) return subcommands[k].run(argc - 2, argv + 2);
+  return mscr_cli_error(NULL, "unknown command '%s' (see mscr --help)", name);
+}

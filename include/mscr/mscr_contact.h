@@ -16,7 +16,8 @@ extern "C" {
  * force) up to B2 = field2 [T] >= B1 at the same psi. out receives the pinned state, its contact force on the tip
  * (force_x, force_y) [N] and its stability.
  * MSCR_EINVAL for a non-finite field2, field2 < B1 or a start that is not a step-1 state; MSCR_EFIELD above
- * p->max_field; MSCR_EFOLD when the branch ends at a fold before field2: out then holds the last equilibrium before
+ * p->max_field; MSCR_ESINGULAR when start is the straight rod (psi = 0 or pi below buckling), whose axial contact
+ * force the inextensible model leaves undetermined; MSCR_EFOLD when the branch ends at a fold before field2: out then holds the last equilibrium before
  * the fold (out->field is the largest B2 reached); MSCR_EMAXITER when the continuation fails. */
 mscr_status mscr_contact_solve(const mscr_rod *rod, const mscr_state *start, double field2, const mscr_params *p,
                                mscr_workspace *w, mscr_state *out);

@@ -17,6 +17,8 @@ typedef enum {
   MSCR_EFIELD,        /* a field above the configured maximum was requested */
   MSCR_EUNREACHABLE,  /* no field within the limit puts the tip on the target */
   MSCR_EUNATTAINABLE, /* no field within the limit gives the requested contact force */
+  MSCR_ESINGULAR,     /* the pinned system is singular where it starts: a straight rod pressed along its axis
+                         carries an axial force that the inextensible model leaves undetermined */
   MSCR_EIO,           /* a file could not be read or written */
   MSCR_EFORMAT        /* a file is not in the expected format */
 } mscr_status;

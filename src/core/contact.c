@@ -1,0 +1,174 @@
+/* Step 2: the tip pinned at the step-1 tip while the field rises at the same direction.
+ *
+ * The unknowns are the tip angle and the two components of the contact force; a shot from the tip gives the clamp
+ * angle and the tip position, which must be 0 and the pin. The branch is followed from B2 = B1, where the force is
+ * zero, by natural-parameter continuation in B2 with a tangent predictor. The determinant of the 3x3 shooting
+ * Jacobian vanishes exactly where the pinned system folds, so a change of its sign, or steps that shrink to nothing
+ * while it tends to zero, mark the end of the branch. */
+#include <math.h>
+#include <string.h>
+
+#include "mscr/mscr_contact.h"
+#include "solver.h"
+
+/* A continuation that fails with the Jacobian determinant below this fraction of its value at B1 ends at a fold. */
+static const double FOLD_DETERMINANT_RATIO = 0.05;
+
+typedef struct {
+  double z[3];
+  double b;
+  double det;
+} pinned_point;
+
+/* Newton on (t, Fx, Fy) at field b from z; theta receives the angles of the last shot. */
+static int newton3(const mscr_rod *rod, double z[3], double b, const mscr_direction *dir, double px, double py,
+                   const mscr_params *p, double *theta, double *det, unsigned *iterations)
+{
+  double r[3], jac[9];
+  for (unsigned it = 0; it <= p->newton_max_iter; it++) {
+    mscr_shoot2(rod, z, b, dir, px, py, theta, r, jac, NULL);
+    if (iterations) (*iterations)++;
+    if (!isfinite(r[0]) || !isfinite(r[1]) || !isfinite(r[2])) return 0;
+    if (fabs(r[0]) <= p->newton_tol && fabs(r[1]) <= p->position_tol && fabs(r[2]) <= p->position_tol) {
+      *det = mscr_det3(jac);
+      return 1;
+    }
+    if (it == p->newton_max_iter) return 0;
+    double dz[3];
+    const double rhs[3] = {-r[0], -r[1], -r[2]};
+    if (!mscr_solve3(jac, rhs, dz)) return 0;
+    if (fabs(dz[0]) > 0.5) return 0; /* a step this large has left the branch */
+    for (int j = 0; j < 3; j++) z[j] += dz[j];
+  }
+  return 0;
+}
+
+static mscr_status finish(const mscr_rod *rod, const double z[3], double b, const mscr_direction *dir, double px,
+                          double py, mscr_workspace *w, mscr_state *out)
+{
+  double r[3], jac[9];
+  mscr_shoot2(rod, z, b, dir, px, py, out->theta, r, jac, NULL);
+  mscr_state_finish(rod, out, b, dir, z[1], z[2], 1, w);
+  /* The pin, not the rounding of the shot, is where the tip is. */
+  out->tip_x = px;
+  out->tip_y = py;
+  return MSCR_OK;
+}
+
+static int has_flexible_joint(const mscr_rod *rod)
+{
+  for (size_t i = 0; i < rod->n_elements; i++)
+    if (!rod->rigid[i]) return 1;
+  return 0;
+}
+
+/* A straight rod has no lateral stiffness against its pin at first order: the x-constraint is degenerate. */
+static int is_straight(const mscr_state *s)
+{
+  for (size_t i = 0; i < s->n_elements; i++)
+    if (s->theta[i] != 0.0) return 0;
+  return 1;
+}
+
+/* Follow the pinned branch from the converged point *pt to field b_end. */
+static mscr_status follow(const mscr_rod *rod, pinned_point *pt, double b_end, const mscr_direction *dir, double px,
+                          double py, double det0, const mscr_params *p, mscr_workspace *w, unsigned *iterations,
+                          unsigned *steps)
+{
+  double h = fmin(p->step_initial, b_end - pt->b);
+  unsigned attempts = 0;
+  while (pt->b < b_end) {
+    if (++attempts > p->continuation_max_steps) return MSCR_EMAXITER;
+    /* Tangent predictor dz/db = -J^-1 dr/db at the current point. */
+    double r[3], jac[9], rb[3], dz[3];
+    mscr_shoot2(rod, pt->z, pt->b, dir, px, py, NULL, r, jac, rb);
+    const double rhs[3] = {-rb[0], -rb[1], -rb[2]};
+    if (!mscr_solve3(jac, rhs, dz)) return MSCR_EFOLD;
+    double hmax = p->step_max;
+    if (fabs(dz[0]) * hmax > p->angle_step_max) hmax = p->angle_step_max / fabs(dz[0]);
+    if (h > hmax) h = hmax;
+    if (h > b_end - pt->b) h = b_end - pt->b;
+    for (;;) {
+      double z[3];
+      const double b = pt->b + h;
+      for (int j = 0; j < 3; j++) z[j] = pt->z[j] + h * dz[j];
+      unsigned it = 0;
+      double det;
+      const int ok = newton3(rod, z, b, dir, px, py, p, w->theta, &det, &it);
+      *iterations += it;
+      if (ok && (det > 0.0) == (det0 > 0.0)) {
+        memcpy(pt->z, z, sizeof z);
+        pt->b = (b_end - b <= 1e-15 * b_end) ? b_end : b;
+        pt->det = det;
+        (*steps)++;
+        if (it <= 3)
+          h *= 2.0;
+        else if (it > 6)
+          h *= 0.5;
+        break;
+      }
+      h *= 0.5;
+      if (h < p->step_min || ++attempts > p->continuation_max_steps)
+        return fabs(pt->det) < FOLD_DETERMINANT_RATIO * fabs(det0) ? MSCR_EFOLD : MSCR_EMAXITER;
+    }
+  }
+  return MSCR_OK;
+}
+
+mscr_status mscr_contact_solve(const mscr_rod *rod, const mscr_state *start, double field2, const mscr_params *p,
+                               mscr_workspace *w, mscr_state *out)
+{
+  if (!rod || !start || !p || !w || !out) return MSCR_EINVAL;
+  if (start->n_elements != rod->n_elements || out->n_elements != rod->n_elements || w->capacity < rod->n_elements)
+    return MSCR_EINVAL;
+  if (start->pinned || !isfinite(field2) || field2 < start->field) return MSCR_EINVAL;
+  if (field2 > p->max_field) return MSCR_EFIELD;
+  if (!has_flexible_joint(rod)) return MSCR_EINVAL;
+  mscr_direction dir;
+  mscr_direction_set(&dir, start->field_angle);
+  const double px = start->tip_x, py = start->tip_y;
+  pinned_point pt = {{start->tip_angle, 0.0, 0.0}, start->field, 0.0};
+  unsigned iterations = 0, steps = 0;
+  if (!newton3(rod, pt.z, pt.b, &dir, px, py, p, w->theta, &pt.det, &iterations))
+    return is_straight(start) ? MSCR_ESINGULAR : MSCR_EMAXITER;
+  const double det0 = pt.det;
+  if (det0 == 0.0) return MSCR_ESINGULAR;
+  mscr_status st = follow(rod, &pt, field2, &dir, px, py, det0, p, w, &iterations, &steps);
+  finish(rod, pt.z, pt.b, &dir, px, py, w, out);
+  out->iterations = start->iterations + iterations;
+  out->steps = steps;
+  return st;
+}
+
+mscr_status mscr_contact_continue(const mscr_rod *rod, const mscr_state *from, double field2, const mscr_params *p,
+                                  mscr_workspace *w, mscr_state *out)
+{
+  if (!rod || !from || !p || !w || !out) return MSCR_EINVAL;
+  if (from->n_elements != rod->n_elements || out->n_elements != rod->n_elements || w->capacity < rod->n_elements)
+    return MSCR_EINVAL;
+  if (!from->pinned || !isfinite(field2)) return MSCR_EINVAL;
+  if (field2 > p->max_field) return MSCR_EFIELD;
+  mscr_direction dir;
+  mscr_direction_set(&dir, from->field_angle);
+  const double px = from->tip_x, py = from->tip_y;
+  double r[3], jac[9], rb[3], dz[3];
+  pinned_point pt = {{from->tip_angle, from->force_x, from->force_y}, from->field, 0.0};
+  mscr_shoot2(rod, pt.z, pt.b, &dir, px, py, NULL, r, jac, rb);
+  const double det0 = mscr_det3(jac);
+  const double rhs[3] = {-rb[0], -rb[1], -rb[2]};
+  if (!mscr_solve3(jac, rhs, dz)) return MSCR_EFOLD;
+  const double h = field2 - from->field;
+  double z[3];
+  for (int j = 0; j < 3; j++) z[j] = pt.z[j] + h * dz[j];
+  unsigned it = 0;
+  double det;
+  if (!newton3(rod, z, field2, &dir, px, py, p, w->theta, &det, &it) || (det > 0.0) != (det0 > 0.0))
+    return MSCR_EFOLD;
+  const unsigned prev_iters = from->iterations, prev_steps = from->steps;
+  finish(rod, z, field2, &dir, px, py, w, out);
+  out->iterations = prev_iters + it;
+  out->steps = prev_steps + 1;
+  return MSCR_OK;
+}
+
+double mscr_contact_force(const mscr_state *state) { return hypot(state->force_x, state->force_y); }

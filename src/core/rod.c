@@ -1,0 +1,82 @@
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "mscr/mscr_rod.h"
+#include "why.h"
+
+mscr_status mscr_rod_alloc(const mscr_material *material, const double *phi, size_t n_voxels,
+                           const mscr_params *p, mscr_rod **rod, char *why, size_t why_size)
+{
+  mscr_status st;
+  if (!rod) return mscr_why(MSCR_EINVAL, why, why_size, "no rod pointer given");
+  *rod = NULL;
+  if ((st = mscr_material_check(material, why, why_size)) != MSCR_OK) return st;
+  if ((st = mscr_params_check(p, why, why_size)) != MSCR_OK) return st;
+  if (!phi || n_voxels == 0) return mscr_why(MSCR_EINVAL, why, why_size, "the design has no voxels");
+  for (size_t v = 0; v < n_voxels; v++) {
+    if (!mscr_phi_is_valid(phi[v]))
+      return mscr_why(MSCR_EINVAL, why, why_size,
+                      "voxel %zu has volume fraction %g; allowed are 0 to %g, or exactly %g (rigid magnet)", v + 1,
+                      phi[v], MSCR_PHI_PARTICLES_MAX, MSCR_PHI_RIGID);
+  }
+  const size_t k = p->elements;
+  if (k % n_voxels != 0)
+    return mscr_why(MSCR_EINVAL, why, why_size, "elements (%zu) must be a multiple of the voxel count (%zu)", k,
+                    n_voxels);
+
+  mscr_rod *r = calloc(1, sizeof *r);
+  if (!r) return mscr_why(MSCR_ENOMEM, why, why_size, "out of memory");
+  r->phi = malloc(n_voxels * sizeof *r->phi);
+  r->stiffness = malloc(k * sizeof *r->stiffness);
+  r->moment = malloc(k * sizeof *r->moment);
+  r->rigid = malloc(k * sizeof *r->rigid);
+  if (!r->phi || !r->stiffness || !r->moment || !r->rigid) {
+    mscr_rod_free(r);
+    return mscr_why(MSCR_ENOMEM, why, why_size, "out of memory");
+  }
+  memcpy(r->phi, phi, n_voxels * sizeof *phi);
+  r->n_elements = k;
+  r->n_voxels = n_voxels;
+  r->length = material->length;
+  r->ds = material->length / (double)k;
+
+  const double area = mscr_cross_section(material);
+  const size_t per_voxel = k / n_voxels;
+  for (size_t i = 0; i < k; i++) {
+    const double f = phi[i / per_voxel];
+    double g = mscr_shear_modulus(material, f);
+    int rigid = 0;
+    if (isinf(g)) {
+      if (p->rigid_modulus_ratio > 0.0)
+        g = p->rigid_modulus_ratio * material->matrix_shear_modulus;
+      else
+        rigid = 1;
+    }
+    r->rigid[i] = (unsigned char)rigid;
+    r->stiffness[i] = rigid ? INFINITY : mscr_bending_stiffness(material, g);
+    r->moment[i] = area * mscr_magnetization(material, f);
+  }
+  *rod = r;
+  return MSCR_OK;
+}
+
+void mscr_rod_free(mscr_rod *rod)
+{
+  if (!rod) return;
+  free(rod->phi);
+  free(rod->stiffness);
+  free(rod->moment);
+  free(rod->rigid);
+  free(rod);
+}
+
+int mscr_rod_is_inert(const mscr_rod *rod)
+{
+  int flexible = 0, magnetic = 0;
+  for (size_t i = 0; i < rod->n_elements; i++) {
+    if (!rod->rigid[i]) flexible = 1;
+    if (rod->moment[i] != 0.0) magnetic = 1;
+  }
+  return !(flexible && magnetic);
+}

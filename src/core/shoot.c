@@ -1,0 +1,284 @@
+/* The shooting kernels: the finite-difference scheme integrated from the tip to the clamp, with forward-mode
+ * derivatives, and the stability test of an equilibrium. */
+#include <math.h>
+#include <string.h>
+
+#include "solver.h"
+
+void mscr_direction_set(mscr_direction *d, double field_angle)
+{
+  const double s = sin(field_angle), c = cos(field_angle);
+  d->psi = atan2(s, c);
+  /* psi = pi to machine precision: keep the problem exactly symmetric so that the straight rod is a root. */
+  d->symmetric = (c == -1.0 || (c < 0.0 && fabs(s) < 1e-15));
+  if (d->symmetric) {
+    d->psi = M_PI;
+    d->s = 0.0;
+    d->c = -1.0;
+  } else {
+    d->s = s;
+    d->c = c;
+  }
+}
+
+/* Step 1: EI_i (theta_i - theta_{i-1}) / ds = b sum_{q>=i} AM_q sin(psi - theta_q) ds, integrated from the tip. */
+void mscr_shoot1(const mscr_rod *rod, double t, double b, const mscr_direction *dir, unsigned want, double *theta,
+                 mscr_shot1 *o)
+{
+  const size_t k = rod->n_elements;
+  const double ds = rod->ds, ds2 = ds * ds, sp = dir->s, cp = dir->c;
+  double th = t, u = 1.0, v = 0.0, w = 0.0;
+  double sum = 0.0, su = 0.0, sv = 0.0, sw = 0.0;
+  double x = 0.0, y = 0.0, xt = 0.0, yt = 0.0, xb = 0.0, yb = 0.0, xp = 0.0, yp = 0.0;
+  for (size_t n = k; n-- > 0;) {
+    const double c = cos(th), s = sin(th);
+    const double am = rod->moment[n];
+    const double sin_rel = sp * c - cp * s; /* sin(psi - theta) */
+    const double cos_rel = cp * c + sp * s; /* cos(psi - theta) */
+    if (theta) theta[n] = th;
+    x += c;
+    y += s;
+    sum += am * sin_rel;
+    if (want & MSCR_SHOT_T) {
+      su -= am * cos_rel * u;
+      xt -= s * u;
+      yt += c * u;
+    }
+    if (want & MSCR_SHOT_B) {
+      sv -= am * cos_rel * v;
+      xb -= s * v;
+      yb += c * v;
+    }
+    if (want & MSCR_SHOT_PSI) {
+      sw += am * cos_rel * (1.0 - w);
+      xp -= s * w;
+      yp += c * w;
+    }
+    if (!rod->rigid[n]) {
+      const double beta = ds2 / rod->stiffness[n];
+      th -= b * beta * sum;
+      if (want & MSCR_SHOT_T) u -= b * beta * su;
+      if (want & MSCR_SHOT_B) v -= beta * sum + b * beta * sv;
+      if (want & MSCR_SHOT_PSI) w -= b * beta * sw;
+    }
+  }
+  o->r = th;
+  o->r_t = u;
+  o->r_b = v;
+  o->r_psi = w;
+  o->x = x * ds;
+  o->y = y * ds;
+  o->x_t = xt * ds;
+  o->y_t = yt * ds;
+  o->x_b = xb * ds;
+  o->y_b = yb * ds;
+  o->x_psi = xp * ds;
+  o->y_psi = yp * ds;
+}
+
+/* Step 2: the same with the contact force F on the tip: its moment about element i is Fy X_i - Fx Y_i. */
+void mscr_shoot2(const mscr_rod *rod, const double z[3], double b, const mscr_direction *dir, double px, double py,
+                 double *theta, double r[3], double jac[9], double rb[3])
+{
+  const size_t k = rod->n_elements;
+  const double ds = rod->ds, sp = dir->s, cp = dir->c;
+  const double fx = z[1], fy = z[2];
+  double th = z[0];
+  double sum = 0.0, xs = 0.0, ys = 0.0;
+  /* Tangents with respect to t, Fx, Fy and b: angle, magnetic sum, tail x and y sums. */
+  double dth[4] = {1.0, 0.0, 0.0, 0.0}, dsum[4] = {0}, dx[4] = {0}, dy[4] = {0};
+  const int nt = rb ? 4 : 3;
+  for (size_t n = k; n-- > 0;) {
+    const double c = cos(th), s = sin(th);
+    const double am = rod->moment[n];
+    const double sin_rel = sp * c - cp * s;
+    const double cos_rel = cp * c + sp * s;
+    if (theta) theta[n] = th;
+    sum += am * sin_rel;
+    xs += c * ds;
+    ys += s * ds;
+    for (int j = 0; j < nt; j++) {
+      dsum[j] -= am * cos_rel * dth[j];
+      dx[j] -= s * ds * dth[j];
+      dy[j] += c * ds * dth[j];
+    }
+    if (!rod->rigid[n]) {
+      const double beta = ds * ds / rod->stiffness[n];
+      th -= beta * (b * sum + (fy * xs - fx * ys) / ds);
+      for (int j = 0; j < nt; j++) dth[j] -= beta * (b * dsum[j] + (fy * dx[j] - fx * dy[j]) / ds);
+      dth[1] -= beta * (-ys / ds);
+      dth[2] -= beta * (xs / ds);
+      if (rb) dth[3] -= beta * sum;
+    }
+  }
+  r[0] = th;
+  r[1] = xs - px;
+  r[2] = ys - py;
+  for (int j = 0; j < 3; j++) {
+    jac[0 * 3 + j] = dth[j];
+    jac[1 * 3 + j] = dx[j];
+    jac[2 * 3 + j] = dy[j];
+  }
+  if (rb) {
+    rb[0] = dth[3];
+    rb[1] = dx[3];
+    rb[2] = dy[3];
+  }
+}
+
+double mscr_det3(const double a[9])
+{
+  return a[0] * (a[4] * a[8] - a[5] * a[7]) - a[1] * (a[3] * a[8] - a[5] * a[6]) + a[2] * (a[3] * a[7] - a[4] * a[6]);
+}
+
+int mscr_solve3(const double a_in[9], const double rhs[3], double x[3])
+{
+  double a[3][4];
+  for (int i = 0; i < 3; i++) {
+    for (int j = 0; j < 3; j++) a[i][j] = a_in[3 * i + j];
+    a[i][3] = rhs[i];
+  }
+  for (int col = 0; col < 3; col++) {
+    int piv = col;
+    for (int i = col + 1; i < 3; i++)
+      if (fabs(a[i][col]) > fabs(a[piv][col])) piv = i;
+    if (!(fabs(a[piv][col]) > 0.0) || !isfinite(a[piv][col])) return 0;
+    if (piv != col)
+      for (int j = 0; j < 4; j++) {
+        const double tmp = a[col][j];
+        a[col][j] = a[piv][j];
+        a[piv][j] = tmp;
+      }
+    for (int i = col + 1; i < 3; i++) {
+      const double f = a[i][col] / a[col][col];
+      for (int j = col; j < 4; j++) a[i][j] -= f * a[col][j];
+    }
+  }
+  for (int i = 2; i >= 0; i--) {
+    double s = a[i][3];
+    for (int j = i + 1; j < 3; j++) s -= a[i][j] * x[j];
+    x[i] = s / a[i][i];
+  }
+  return isfinite(x[0]) && isfinite(x[1]) && isfinite(x[2]);
+}
+
+/* The energy is sum over flexible joints EI_i / (2 ds) (theta_i - theta_{i-1})^2 - sum AM_i b ds cos(psi - theta_i)
+ * - F . r_tip. Its Hessian in the angles of the flexible links (runs of elements joined rigidly) is tridiagonal.
+ * Assemble it with the pin's constraint gradients and factor it as LDL^T in place (pivots in diag, multipliers in
+ * off). Returns the number of links. */
+static size_t factor_hessian(const mscr_rod *rod, const double *theta, double b, const mscr_direction *dir, double fx,
+                             double fy, mscr_workspace *w, size_t *negative, int *singular, double *min_pivot)
+{
+  const size_t k = rod->n_elements;
+  const double ds = rod->ds;
+  double *diag = w->diag, *off = w->off, *c1 = w->c1, *c2 = w->c2;
+  long cur = -1; /* current link; -1 while the elements are rigidly attached to the clamp */
+  size_t n = 0;
+  for (size_t i = 0; i < k; i++) {
+    if (!rod->rigid[i]) {
+      /* A flexible joint starts a new link; it couples to the previous link, or only to the clamp. */
+      const double kj = rod->stiffness[i] / ds;
+      const int coupled = cur >= 0;
+      if (coupled) diag[cur] += kj;
+      cur = (long)n++;
+      diag[cur] = kj;
+      off[cur] = coupled ? -kj : 0.0;
+      c1[cur] = 0.0;
+      c2[cur] = 0.0;
+    }
+    if (cur < 0) continue;
+    const double c = theta ? cos(theta[i]) : 1.0, s = theta ? sin(theta[i]) : 0.0;
+    diag[cur] += rod->moment[i] * b * ds * (dir->c * c + dir->s * s) + (fx * c + fy * s) * ds;
+    c1[cur] -= s * ds;
+    c2[cur] += c * ds;
+  }
+  *negative = 0;
+  *singular = 0;
+  double dmin = INFINITY;
+  for (size_t j = 0; j < n; j++) {
+    if (j > 0) {
+      const double l = off[j] / diag[j - 1];
+      diag[j] -= l * off[j];
+      off[j] = l;
+    }
+    if (diag[j] < dmin) dmin = diag[j];
+    if (diag[j] < 0.0) (*negative)++;
+    if (diag[j] == 0.0 || !isfinite(diag[j])) *singular = 1;
+  }
+  *min_pivot = dmin;
+  return n;
+}
+
+size_t mscr_hessian_negative_pivots(const mscr_rod *rod, const double *theta, double b, const mscr_direction *dir,
+                                    mscr_workspace *w)
+{
+  size_t negative;
+  int singular;
+  double min_pivot;
+  factor_hessian(rod, theta, b, dir, 0.0, 0.0, w, &negative, &singular, &min_pivot);
+  return negative;
+}
+
+int mscr_stability(const mscr_rod *rod, const double *theta, double b, const mscr_direction *dir, double fx,
+                   double fy, int pinned, mscr_workspace *w, double *min_pivot)
+{
+  size_t negative;
+  int singular;
+  const size_t n = factor_hessian(rod, theta, b, dir, fx, fy, w, &negative, &singular, min_pivot);
+  double *diag = w->diag, *off = w->off, *c1 = w->c1, *c2 = w->c2;
+  if (n == 0) return 1;
+  /* Sylvester: a free state is stable iff every pivot is positive. */
+  if (singular) return 0;
+  if (!pinned) return negative == 0;
+  if (n < 2) return 1; /* one flexible link cannot move with the tip held: nothing to be unstable */
+  /* Bordered by the pin's constraints C (2 x n): inertia(M) = inertia(H) + inertia(-C H^-1 C^T) (Haynsworth), and
+   * the state is stable on the constraint's tangent space iff M has exactly two negative eigenvalues. */
+  double *z1 = w->z1, *z2 = w->z2;
+  for (size_t j = 0; j < n; j++) {
+    z1[j] = c1[j] - (j > 0 ? off[j] * z1[j - 1] : 0.0);
+    z2[j] = c2[j] - (j > 0 ? off[j] * z2[j - 1] : 0.0);
+  }
+  for (size_t j = 0; j < n; j++) {
+    z1[j] /= diag[j];
+    z2[j] /= diag[j];
+  }
+  for (size_t j = n - 1; j-- > 0;) {
+    z1[j] -= off[j + 1] * z1[j + 1];
+    z2[j] -= off[j + 1] * z2[j + 1];
+  }
+  double s11 = 0.0, s12 = 0.0, s22 = 0.0;
+  for (size_t j = 0; j < n; j++) {
+    s11 += c1[j] * z1[j];
+    s12 += c1[j] * z2[j];
+    s22 += c2[j] * z2[j];
+  }
+  /* -S = -C H^-1 C^T: its negative eigenvalues are the positive ones of S. */
+  const double det = s11 * s22 - s12 * s12, tr = s11 + s22;
+  size_t s_positive;
+  if (det > 0.0)
+    s_positive = tr > 0.0 ? 2 : 0;
+  else if (det < 0.0)
+    s_positive = 1;
+  else
+    return 0;
+  return negative + s_positive == 2;
+}
+
+void mscr_state_finish(const mscr_rod *rod, mscr_state *s, double b, const mscr_direction *dir, double fx, double fy,
+                       int pinned, mscr_workspace *w)
+{
+  double x = 0.0, y = 0.0;
+  for (size_t i = 0; i < rod->n_elements; i++) {
+    x += cos(s->theta[i]);
+    y += sin(s->theta[i]);
+  }
+  s->field = b;
+  s->field_angle = dir->psi;
+  s->tip_x = x * rod->ds;
+  s->tip_y = y * rod->ds;
+  s->tip_angle = s->theta[rod->n_elements - 1];
+  s->force_x = fx;
+  s->force_y = fy;
+  s->pinned = pinned;
+  s->stable = mscr_stability(rod, s->theta, b, dir, fx, fy, pinned, w, &s->min_pivot);
+}

@@ -1,0 +1,97 @@
+/* Private: the shooting kernels and the workspace layout shared by the step-1, step-2 and inverse solvers.
+ *
+ * Every equation of the finite-difference scheme involves only tail sums from the tip, so a state is determined by
+ * its tip unknowns: theta_K alone in step 1, (theta_K, Fx, Fy) in step 2. Integrating the scheme from the tip to the
+ * clamp ("shooting") costs O(K) and yields the clamp residual theta_0 (and, in step 2, the tip position), together with
+ * their derivatives by forward-mode differentiation. Newton then works on one or three unknowns instead of K. */
+#ifndef MSCR_CORE_SOLVER_H
+#define MSCR_CORE_SOLVER_H
+
+#include <stddef.h>
+
+#include "mscr/mscr_params.h"
+#include "mscr/mscr_rod.h"
+#include "mscr/mscr_state.h"
+#include "mscr/mscr_workspace.h"
+
+/* Field direction with its sine and cosine; `symmetric` marks psi = pi exactly, where the straight rod is an
+ * equilibrium at every field and sin(psi) is taken as exactly 0. */
+typedef struct {
+  double psi;
+  double s, c;
+  int symmetric;
+} mscr_direction;
+
+void mscr_direction_set(mscr_direction *d, double field_angle);
+
+/* Output of a step-1 shot at tip angle t and field b. Partial derivatives at fixed t: r_t, r_b, r_psi of the clamp
+ * residual; x_*, y_* of the tip position [m]. */
+typedef struct {
+  double r, r_t, r_b, r_psi;
+  double x, y;
+  double x_t, y_t, x_b, y_b, x_psi, y_psi;
+} mscr_shot1;
+
+enum { MSCR_SHOT_T = 1, MSCR_SHOT_B = 2, MSCR_SHOT_PSI = 4 };
+
+/* Shoot step 1 from theta_K = t; writes the K angles to theta (may be NULL) and the derivatives asked for in want. */
+void mscr_shoot1(const mscr_rod *rod, double t, double b, const mscr_direction *dir, unsigned want, double *theta,
+                 mscr_shot1 *out);
+
+/* Step-2 shot at z = (theta_K, Fx, Fy) and field b with the pin at (px, py): residual r = (theta_0, x - px, y - py),
+ * Jacobian jac (row-major 3x3, columns t, Fx, Fy) and, when rb is not NULL, the derivative in b. */
+void mscr_shoot2(const mscr_rod *rod, const double z[3], double b, const mscr_direction *dir, double px, double py,
+                 double *theta, double r[3], double jac[9], double rb[3]);
+
+/* Solve the 3x3 system a x = rhs by Gaussian elimination with partial pivoting; returns 0 when singular. */
+int mscr_solve3(const double a[9], const double rhs[3], double x[3]);
+double mscr_det3(const double a[9]);
+
+/* Stability of an equilibrium: LDL^T of the energy Hessian reduced to the angles of the rod's flexible links (rigid
+ * joints merged); for a pinned state also the inertia of the Hessian bordered by the pin's two constraints.
+ * Returns 1 when stable and writes the smallest pivot of the (unbordered) reduced Hessian to *min_pivot. */
+int mscr_stability(const mscr_rod *rod, const double *theta, double b, const mscr_direction *dir, double fx,
+                   double fy, int pinned, mscr_workspace *w, double *min_pivot);
+
+/* Number of negative pivots of the free-tip Hessian at the angles theta (NULL: the straight rod): by Sturm's theorem
+ * the number of its negative eigenvalues. */
+size_t mscr_hessian_negative_pivots(const mscr_rod *rod, const double *theta, double b, const mscr_direction *dir,
+                                    mscr_workspace *w);
+
+/* Fill the summary fields of a state (tip, angle, stability) from its angles. */
+void mscr_state_finish(const mscr_rod *rod, mscr_state *s, double b, const mscr_direction *dir, double fx, double fy,
+                       int pinned, mscr_workspace *w);
+
+/* A traced step-1 branch: points (t, b) along r(t, b) = 0 in arclength order from the unloaded rod. */
+typedef struct {
+  double t, b;
+} mscr_branch_point;
+
+struct mscr_workspace {
+  size_t capacity;          /* largest K served */
+  double *theta;            /* trial angles */
+  double *diag, *off, *c1, *c2, *z1, *z2; /* Hessian of the flexible links and the pin's constraint gradients */
+  mscr_branch_point *path;  /* step-1 branch */
+  size_t path_len, path_cap;
+  double path_psi;          /* direction of the traced branch */
+  double path_field;        /* field up to which it is traced */
+  double buckling_field;    /* [T] psi = pi only: the field where the straight rod becomes unstable (INFINITY if
+                               above the traced range) */
+  const mscr_rod *path_rod; /* rod of the traced branch */
+  int path_valid;
+};
+
+/* Trace the quasi-static step-1 branch at direction psi up to (at least) field b_max into w->path. */
+mscr_status mscr_branch_trace(const mscr_rod *rod, double field_angle, double b_max, const mscr_params *p,
+                              mscr_workspace *w);
+
+/* The quasi-static state at field b <= the traced range, from the traced branch: the first crossing of b along the
+ * branch (which is where a slowly rising field leaves the rod, snaps included), Newton-corrected. */
+mscr_status mscr_branch_state(const mscr_rod *rod, double b, const mscr_params *p, mscr_workspace *w,
+                              mscr_state *out);
+
+/* Newton on the tip angle at fixed field from guess t; on success *t is the root and theta its angles. */
+int mscr_newton1(const mscr_rod *rod, double *t, double b, const mscr_direction *dir, int deflate,
+                 const mscr_params *p, double *theta, unsigned *iterations);
+
+#endif /* MSCR_CORE_SOLVER_H */

@@ -371,8 +371,28 @@ void mscr_json_points(mscr_json *j, const char *key, const double *xy, size_t n)
 
 /* ---------------------------------------------------------------------------------------------------------------- */
 
-double mscr_cli_rad(double deg) { return deg * (M_PI / 180.0); }
-double mscr_cli_deg(double rad) { return rad * (180.0 / M_PI); }
+double mscr_cli_rad(double deg) { return deg / 180.0 * M_PI; }
+double mscr_cli_deg(double rad) { return rad / M_PI * 180.0; }
+
+void mscr_cli_json_shape(mscr_json *j, mscr_cli_model *m, const mscr_state *state)
+{
+  mscr_json_number(j, "tip_angle_deg", mscr_cli_deg(state->tip_angle));
+  mscr_json_number(j, "tip_x_m", state->tip_x);
+  mscr_json_number(j, "tip_y_m", state->tip_y);
+  mscr_json_bool(j, "stable", state->stable);
+  mscr_state_centerline(state, m->rod->ds, m->centerline);
+  mscr_json_points(j, "centerline", m->centerline, state->n_elements + 1);
+}
+
+int mscr_cli_exit_code(mscr_status status)
+{
+  switch (status) {
+  case MSCR_OK: return MSCR_EXIT_OK;
+  case MSCR_EINVAL:
+  case MSCR_EFIELD: return MSCR_EXIT_BAD_INPUT;
+  default: return MSCR_EXIT_NO_SOLUTION;
+  }
+}
 
 void mscr_cli_model_close(mscr_cli_model *m)
 {
@@ -386,18 +406,11 @@ void mscr_cli_model_close(mscr_cli_model *m)
   memset(m, 0, sizeof *m);
 }
 
-static int given(const mscr_cli_command *c, const char *name)
-{
-  const mscr_cli_option *o = mscr_cli_option_find(c, name);
-  return o && o->given;
-}
-
-int mscr_cli_model_open(const char *cmd, const mscr_cli_command *c, const mscr_cli_model_args *args,
-                        mscr_cli_model *m)
+int mscr_cli_model_open(const char *cmd, const mscr_cli_model_args *args, mscr_cli_model *m)
 {
   char why[MSCR_CLI_WHY_MAX];
   memset(m, 0, sizeof *m);
-  const int have_design = given(c, "--design"), have_file = given(c, "--design-file");
+  const int have_design = args->design != NULL, have_file = args->design_file != NULL;
 
   if (have_design && have_file) return mscr_cli_error(cmd, "give either --design or --design-file, not both");
   if (!have_design && !have_file)
@@ -421,7 +434,7 @@ int mscr_cli_model_open(const char *cmd, const mscr_cli_command *c, const mscr_c
   }
 
   mscr_design *d = m->design;
-  if (given(c, "--elements")) {
+  if (args->elements > 0) {
     if (args->elements % d->n_voxels != 0) {
       int code = mscr_cli_error(cmd, "--elements %zu is not a multiple of the voxel count %zu", args->elements,
                                 d->n_voxels);
@@ -435,7 +448,7 @@ int mscr_cli_model_open(const char *cmd, const mscr_cli_command *c, const mscr_c
     mscr_cli_model_close(m);
     return code;
   }
-  if (given(c, "--max-field-mT")) {
+  if (args->max_field_mT > 0.0) {
     d->max_field = args->max_field_mT / MSCR_MT_PER_T;
   } else if (!(d->max_field * MSCR_MT_PER_T <= MSCR_CLI_FIELD_LIMIT_MT)) {
     int code = mscr_cli_error(cmd, "max_field %g T of the design is above the tool's limit %g mT", d->max_field,

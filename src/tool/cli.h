@@ -12,6 +12,7 @@
 #include "mscr/mscr_params.h"
 #include "mscr/mscr_rod.h"
 #include "mscr/mscr_state.h"
+#include "mscr/mscr_status.h"
 #include "mscr/mscr_workspace.h"
 
 /* Exit codes of every subcommand. */
@@ -139,10 +140,10 @@ void mscr_cli_format_double(char *buf, size_t size, double x);
 /* The flags every solver subcommand shares. Put MSCR_CLI_MODEL_OPTIONS(&args) into a command's option table and hand
  * the same args to mscr_cli_model_open after parsing. */
 typedef struct {
-  const char *design;      /* --design 0.2,0,1,...  (volume fractions, clamp first) */
-  const char *design_file; /* --design-file FILE.yaml */
-  size_t elements;         /* --elements K (overrides the design's K) */
-  double max_field_mT;     /* --max-field-mT (overrides the design's max_field) */
+  const char *design;      /* --design 0.2,0,1,...  (volume fractions, clamp first); NULL when not given */
+  const char *design_file; /* --design-file FILE.yaml; NULL when not given */
+  size_t elements;         /* --elements K (overrides the design's K); 0 when not given */
+  double max_field_mT;     /* --max-field-mT (overrides the design's max_field); 0 when not given */
 } mscr_cli_model_args;
 
 #define MSCR_CLI_MODEL_OPTIONS(args)                                                                   \
@@ -168,10 +169,10 @@ typedef struct {
   double *centerline;         /* 2 (K + 1) doubles for mscr_state_centerline */
 } mscr_cli_model;
 
-/* Build the model from the flags: exactly one of --design or --design-file is required. Returns 0, or prints the
- * one-line error (naming the bad value) and returns MSCR_EXIT_BAD_INPUT, leaving m empty. */
-int mscr_cli_model_open(const char *cmd, const mscr_cli_command *c, const mscr_cli_model_args *args,
-                        mscr_cli_model *m);
+/* Build the model from the flags: exactly one of args->design or args->design_file is required (a flag that was
+ * not given leaves its member NULL or 0). Returns 0, or prints the one-line error (naming the bad value) and returns
+ * MSCR_EXIT_BAD_INPUT, leaving m empty. */
+int mscr_cli_model_open(const char *cmd, const mscr_cli_model_args *args, mscr_cli_model *m);
 
 /* Free everything in m; an empty or zeroed model is a no-op. */
 void mscr_cli_model_close(mscr_cli_model *m);
@@ -180,7 +181,15 @@ void mscr_cli_model_close(mscr_cli_model *m);
  * `mscr <cmd>: <flag> <value> mT is above the maximum field <max> mT` and returns MSCR_EXIT_BAD_INPUT. */
 int mscr_cli_check_field(const char *cmd, const char *flag, double field_mT, const mscr_cli_model *m);
 
-/* Degrees and radians. */
+/* Write the members shared by every answer that carries a shape: tip_angle_deg, tip_x_m, tip_y_m, stable and
+ * centerline (K + 1 points [x, y] in m from the clamp). */
+void mscr_cli_json_shape(mscr_json *j, mscr_cli_model *m, const mscr_state *state);
+
+/* The exit code for a solver status: 0 for MSCR_OK, MSCR_EXIT_BAD_INPUT for MSCR_EINVAL and MSCR_EFIELD, and
+ * MSCR_EXIT_NO_SOLUTION for the rest (no solution, or none found). */
+int mscr_cli_exit_code(mscr_status status);
+
+/* Degrees and radians; 180 degrees is exactly M_PI, so that the straight-rod case psi = pi is hit exactly. */
 double mscr_cli_rad(double deg);
 double mscr_cli_deg(double rad);
 

@@ -1,0 +1,106 @@
+/* mscr contact: step 2, the tip pinned where step 1 left it and the field raised, with the contact force. */
+#include <math.h>
+#include <stdio.h>
+
+#include "cli.h"
+#include "commands.h"
+#include "mscr/mscr_contact.h"
+#include "mscr/mscr_shape.h"
+
+static const char contact_help[] =
+    "usage: mscr contact --design PHI,... --b1-mT B1 --b2-mT B2 --angle-deg PSI [flags]\n"
+    "\n"
+    "Step 1 at B1 leaves the tip free at some point; the wall then holds the tip there while the field rises to\n"
+    "B2 >= B1 at the same direction PSI (step 2). Prints the force the wall applies to the tip and the pinned shape.\n"
+    "\n"
+    "  --b1-mT B1             step-1 field [mT]\n"
+    "  --b2-mT B2             step-2 field [mT], B1 to the maximum field\n"
+    "  --angle-deg PSI        field direction of both steps [deg] from +x, counter-clockwise\n" MSCR_CLI_MODEL_HELP
+    "  --json                 print one JSON object: force_N, force_x_N, force_y_N, tip_angle_deg, tip_x_m,\n"
+    "                         tip_y_m, stable, centerline (the step-2 shape), b1_mT, b2_mT, angle_deg\n"
+    "\n"
+    "exit status: 0 solved; 1 the pinned branch folds before B2 (the last equilibrium before the fold is printed,\n"
+    "with b2_reached_mT and a message) or the solver failed; 2 bad input\n";
+
+int mscr_cmd_contact(int argc, char **argv)
+{
+  const char *cmd = "contact";
+  mscr_cli_model_args margs = {0};
+  double b1_mT = 0.0, b2_mT = 0.0, angle_deg = 0.0;
+  int json = 0;
+  mscr_cli_option options[] = {
+      MSCR_CLI_MODEL_OPTIONS(&margs),
+      {"--b1-mT", MSCR_CLI_NUMBER, &b1_mT, 0.0, MSCR_CLI_FIELD_LIMIT_MT, 0},
+      {"--b2-mT", MSCR_CLI_NUMBER, &b2_mT, 0.0, MSCR_CLI_FIELD_LIMIT_MT, 0},
+      {"--angle-deg", MSCR_CLI_NUMBER, &angle_deg, -MSCR_CLI_ANGLE_LIMIT_DEG, MSCR_CLI_ANGLE_LIMIT_DEG, 0},
+      {"--json", MSCR_CLI_SWITCH, &json, 0, 0, 0},
+  };
+  mscr_cli_command c = {cmd, contact_help, options, sizeof options / sizeof options[0], NULL, 0, 0};
+  int code;
+  if (mscr_cli_parse(&c, argc, argv, &code)) return code;
+  static const char *const required[] = {"--b1-mT", "--b2-mT", "--angle-deg"};
+  for (size_t k = 0; k < sizeof required / sizeof required[0]; ++k)
+    if (!mscr_cli_option_find(&c, required[k])->given) return mscr_cli_error(cmd, "%s is required", required[k]);
+  if (b2_mT < b1_mT) return mscr_cli_error(cmd, "--b2-mT %g is below --b1-mT %g", b2_mT, b1_mT);
+
+  mscr_cli_model m;
+  if ((code = mscr_cli_model_open(cmd, &margs, &m)) != 0) return code;
+  if ((code = mscr_cli_check_field(cmd, "--b1-mT", b1_mT, &m)) != 0 ||
+      (code = mscr_cli_check_field(cmd, "--b2-mT", b2_mT, &m)) != 0) {
+    mscr_cli_model_close(&m);
+    return code;
+  }
+
+  const double psi = mscr_cli_rad(angle_deg);
+  mscr_status s = mscr_shape_solve(m.rod, b1_mT / MSCR_MT_PER_T, psi, &m.params, m.workspace, m.state);
+  const char *stage = "step 1";
+  int step2 = 0;
+  if (s == MSCR_OK) {
+    stage = "step 2";
+    step2 = 1;
+    s = mscr_contact_solve(m.rod, m.state, b2_mT / MSCR_MT_PER_T, &m.params, m.workspace, m.state2);
+  }
+  code = mscr_cli_exit_code(s);
+  if (code == MSCR_EXIT_BAD_INPUT) {
+    mscr_cli_model_close(&m);
+    return mscr_cli_error(cmd, "%s: %s (--b1-mT %g, --b2-mT %g, --angle-deg %g)", stage, mscr_strerror(s), b1_mT,
+                          b2_mT, angle_deg);
+  }
+  /* After a step-1 failure there is no pinned state: the answer shows the last step-1 state and no force. */
+  const int pinned = step2 && (s == MSCR_OK || s == MSCR_EFOLD);
+  const mscr_state *st = pinned ? m.state2 : m.state;
+  const double force = pinned ? mscr_contact_force(st) : NAN;
+
+  if (json) {
+    mscr_json j;
+    mscr_json_begin(&j, stdout);
+    mscr_json_number(&j, "force_N", force);
+    mscr_json_number(&j, "force_x_N", pinned ? st->force_x : NAN);
+    mscr_json_number(&j, "force_y_N", pinned ? st->force_y : NAN);
+    mscr_cli_json_shape(&j, &m, st);
+    mscr_json_number(&j, "b1_mT", b1_mT);
+    mscr_json_number(&j, "b2_mT", b2_mT);
+    mscr_json_number(&j, "angle_deg", angle_deg);
+    mscr_json_integer(&j, "elements", (long long)m.rod->n_elements);
+    if (s != MSCR_OK) {
+      mscr_json_number(&j, "b2_reached_mT", pinned ? st->field * MSCR_MT_PER_T : NAN);
+      mscr_json_string(&j, "message", mscr_strerror(s));
+    }
+    mscr_json_end(&j);
+  } else {
+    printf("contact at B1 = %g mT, B2 = %g mT, %g deg (K = %zu)\n", b1_mT, b2_mT, angle_deg, m.rod->n_elements);
+    if (s == MSCR_EFOLD)
+      printf("  no answer at B2: the pinned branch folds at %g mT; the last equilibrium before the fold follows\n",
+             st->field * MSCR_MT_PER_T);
+    else if (s != MSCR_OK)
+      printf("  no answer: %s failed: %s\n", stage, mscr_strerror(s));
+    if (pinned) {
+      printf("  force      %.6g N  (Fx = %.6g N, Fy = %.6g N)\n", force, st->force_x, st->force_y);
+      printf("  tip        x = %.6g m, y = %.6g m (pinned)\n", st->tip_x, st->tip_y);
+      printf("  tip angle  %.4f deg\n", mscr_cli_deg(st->tip_angle));
+      printf("  stable     %s\n", st->stable ? "yes" : "no");
+    }
+  }
+  mscr_cli_model_close(&m);
+  return code;
+}

@@ -1,0 +1,102 @@
+/* mscr force: the step-2 field B2 that presses the pinned tip on the wall with a requested force. */
+#include <math.h>
+#include <stdio.h>
+
+#include "cli.h"
+#include "commands.h"
+#include "mscr/mscr_inverse.h"
+#include "mscr/mscr_shape.h"
+
+static const char force_help[] =
+    "usage: mscr force --design PHI,... --b1-mT B1 --angle-deg PSI --force-N R [flags]\n"
+    "\n"
+    "Step 1 at (B1, PSI) puts the tip on the wall; find the step-2 field B2 in [B1, maximum field] at the same\n"
+    "direction whose contact force has magnitude R.\n"
+    "\n"
+    "  --b1-mT B1             step-1 field [mT]\n"
+    "  --angle-deg PSI        field direction of both steps [deg] from +x, counter-clockwise\n"
+    "  --force-N R            requested contact force magnitude [N], positive\n" MSCR_CLI_MODEL_HELP
+    "  --json                 print one JSON object: attainable, b2_mT, force_N, force_x_N, force_y_N,\n"
+    "                         b1_mT, angle_deg, requested_force_N (and message when unattainable)\n"
+    "\n"
+    "exit status: 0 attained; 1 unattainable within the maximum field or before the branch folds (the largest\n"
+    "force available and its B2 are printed); 2 bad input\n";
+
+int mscr_cmd_force(int argc, char **argv)
+{
+  const char *cmd = "force";
+  mscr_cli_model_args margs = {0};
+  double b1_mT = 0.0, angle_deg = 0.0, force = 0.0;
+  int json = 0;
+  mscr_cli_option options[] = {
+      MSCR_CLI_MODEL_OPTIONS(&margs),
+      {"--b1-mT", MSCR_CLI_NUMBER, &b1_mT, 0.0, MSCR_CLI_FIELD_LIMIT_MT, 0},
+      {"--angle-deg", MSCR_CLI_NUMBER, &angle_deg, -MSCR_CLI_ANGLE_LIMIT_DEG, MSCR_CLI_ANGLE_LIMIT_DEG, 0},
+      {"--force-N", MSCR_CLI_NUMBER, &force, 0.0, HUGE_VAL, 0},
+      {"--json", MSCR_CLI_SWITCH, &json, 0, 0, 0},
+  };
+  mscr_cli_command c = {cmd, force_help, options, sizeof options / sizeof options[0], NULL, 0, 0};
+  int code;
+  if (mscr_cli_parse(&c, argc, argv, &code)) return code;
+  static const char *const required[] = {"--b1-mT", "--angle-deg", "--force-N"};
+  for (size_t k = 0; k < sizeof required / sizeof required[0]; ++k)
+    if (!mscr_cli_option_find(&c, required[k])->given) return mscr_cli_error(cmd, "%s is required", required[k]);
+  if (!(force > 0.0)) return mscr_cli_error(cmd, "--force-N must be positive (got %g)", force);
+
+  mscr_cli_model m;
+  if ((code = mscr_cli_model_open(cmd, &margs, &m)) != 0) return code;
+  if ((code = mscr_cli_check_field(cmd, "--b1-mT", b1_mT, &m)) != 0) {
+    mscr_cli_model_close(&m);
+    return code;
+  }
+
+  const double psi = mscr_cli_rad(angle_deg);
+  mscr_force_result r = {0};
+  mscr_status s = mscr_shape_solve(m.rod, b1_mT / MSCR_MT_PER_T, psi, &m.params, m.workspace, m.state);
+  const int step1_ok = s == MSCR_OK;
+  if (step1_ok) s = mscr_force(m.rod, m.state, force, m.params.max_field, &m.params, m.workspace, &r, m.state2);
+  code = mscr_cli_exit_code(s);
+  if (code == MSCR_EXIT_BAD_INPUT) {
+    mscr_cli_model_close(&m);
+    return mscr_cli_error(cmd, "%s (--b1-mT %g, --angle-deg %g, --force-N %g)", mscr_strerror(s), b1_mT, angle_deg,
+                          force);
+  }
+  if (!step1_ok) {
+    r.field2 = r.force = r.force_x = r.force_y = NAN;
+  }
+
+  if (json) {
+    mscr_json j;
+    mscr_json_begin(&j, stdout);
+    mscr_json_bool(&j, "attainable", s == MSCR_OK && r.attainable);
+    mscr_json_number(&j, "b2_mT", r.field2 * MSCR_MT_PER_T);
+    mscr_json_number(&j, "force_N", r.force);
+    mscr_json_number(&j, "force_x_N", r.force_x);
+    mscr_json_number(&j, "force_y_N", r.force_y);
+    mscr_json_number(&j, "b1_mT", b1_mT);
+    mscr_json_number(&j, "angle_deg", angle_deg);
+    mscr_json_number(&j, "requested_force_N", force);
+    mscr_json_number(&j, "max_field_mT", m.params.max_field * MSCR_MT_PER_T);
+    mscr_json_number(&j, "tip_x_m", m.state->tip_x);
+    mscr_json_number(&j, "tip_y_m", m.state->tip_y);
+    mscr_json_integer(&j, "elements", (long long)m.rod->n_elements);
+    if (s != MSCR_OK) mscr_json_string(&j, "message", step1_ok ? mscr_strerror(s) : "step 1 failed: the solver did "
+                                                                                     "not converge");
+    mscr_json_end(&j);
+  } else {
+    printf("force %g N from B1 = %g mT at %g deg, B2 at most %g mT (K = %zu)\n", force, b1_mT, angle_deg,
+           m.params.max_field * MSCR_MT_PER_T, m.rod->n_elements);
+    if (!step1_ok) {
+      printf("  no answer: step 1 failed: %s\n", mscr_strerror(s));
+    } else {
+      if (s == MSCR_OK)
+        printf("  B2         %.6g mT\n", r.field2 * MSCR_MT_PER_T);
+      else
+        printf("  unattainable (%s); the largest force is at B2 = %.6g mT:\n", mscr_strerror(s),
+               r.field2 * MSCR_MT_PER_T);
+      printf("  force      %.6g N  (Fx = %.6g N, Fy = %.6g N)\n", r.force, r.force_x, r.force_y);
+    }
+  }
+  mscr_cli_model_close(&m);
+  return code;
+}

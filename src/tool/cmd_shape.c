@@ -1,0 +1,81 @@
+/* mscr shape: the free-tip equilibrium (step 1) in a uniform field. */
+#include <stdio.h>
+
+#include "cli.h"
+#include "commands.h"
+#include "mscr/mscr_shape.h"
+
+static const char shape_help[] =
+    "usage: mscr shape --design PHI,... --field-mT B --angle-deg PSI [flags]\n"
+    "\n"
+    "The equilibrium of the rod with a free tip in a uniform field of B mT at PSI degrees from +x, reached by\n"
+    "ramping the field from zero at that direction (step 1 of the model).\n"
+    "\n"
+    "  --field-mT B           field strength [mT], 0 to the maximum field\n"
+    "  --angle-deg PSI        field direction [deg] from +x, counter-clockwise\n" MSCR_CLI_MODEL_HELP
+    "  --json                 print one JSON object: tip_angle_deg, tip_x_m, tip_y_m, stable, centerline\n"
+    "                         (K + 1 points [x, y] in m from the clamp), field_mT, angle_deg, elements\n"
+    "\n"
+    "exit status: 0 solved, 1 the continuation failed (the last equilibrium is printed), 2 bad input\n";
+
+int mscr_cmd_shape(int argc, char **argv)
+{
+  const char *cmd = "shape";
+  mscr_cli_model_args margs = {0};
+  double field_mT = 0.0, angle_deg = 0.0;
+  int json = 0;
+  mscr_cli_option options[] = {
+      MSCR_CLI_MODEL_OPTIONS(&margs),
+      {"--field-mT", MSCR_CLI_NUMBER, &field_mT, 0.0, MSCR_CLI_FIELD_LIMIT_MT, 0},
+      {"--angle-deg", MSCR_CLI_NUMBER, &angle_deg, -MSCR_CLI_ANGLE_LIMIT_DEG, MSCR_CLI_ANGLE_LIMIT_DEG, 0},
+      {"--json", MSCR_CLI_SWITCH, &json, 0, 0, 0},
+  };
+  mscr_cli_command c = {cmd, shape_help, options, sizeof options / sizeof options[0], NULL, 0, 0};
+  int code;
+  if (mscr_cli_parse(&c, argc, argv, &code)) return code;
+  if (!mscr_cli_option_find(&c, "--field-mT")->given) return mscr_cli_error(cmd, "--field-mT is required");
+  if (!mscr_cli_option_find(&c, "--angle-deg")->given) return mscr_cli_error(cmd, "--angle-deg is required");
+
+  mscr_cli_model m;
+  if ((code = mscr_cli_model_open(cmd, &margs, &m)) != 0) return code;
+  if ((code = mscr_cli_check_field(cmd, "--field-mT", field_mT, &m)) != 0) {
+    mscr_cli_model_close(&m);
+    return code;
+  }
+
+  const double field = field_mT / MSCR_MT_PER_T, psi = mscr_cli_rad(angle_deg);
+  mscr_status s = mscr_shape_solve(m.rod, field, psi, &m.params, m.workspace, m.state);
+  code = mscr_cli_exit_code(s);
+  if (code == MSCR_EXIT_BAD_INPUT) {
+    mscr_cli_model_close(&m);
+    return mscr_cli_error(cmd, "%s (--field-mT %g, --angle-deg %g)", mscr_strerror(s), field_mT, angle_deg);
+  }
+
+  const mscr_state *st = m.state;
+  if (json) {
+    mscr_json j;
+    mscr_json_begin(&j, stdout);
+    mscr_cli_json_shape(&j, &m, st);
+    mscr_json_number(&j, "field_mT", field_mT);
+    mscr_json_number(&j, "angle_deg", angle_deg);
+    mscr_json_integer(&j, "elements", (long long)m.rod->n_elements);
+    mscr_json_number(&j, "min_pivot_Nm", st->min_pivot);
+    mscr_json_integer(&j, "steps", st->steps);
+    mscr_json_integer(&j, "iterations", st->iterations);
+    if (s != MSCR_OK) {
+      mscr_json_number(&j, "field_reached_mT", st->field * MSCR_MT_PER_T);
+      mscr_json_string(&j, "message", mscr_strerror(s));
+    }
+    mscr_json_end(&j);
+  } else {
+    printf("shape at %g mT, %g deg (K = %zu)\n", field_mT, angle_deg, m.rod->n_elements);
+    if (s != MSCR_OK)
+      printf("  no equilibrium: %s; the last one reached, at %g mT, follows\n", mscr_strerror(s),
+             st->field * MSCR_MT_PER_T);
+    printf("  tip angle  %.4f deg\n", mscr_cli_deg(st->tip_angle));
+    printf("  tip        x = %.6g m, y = %.6g m\n", st->tip_x, st->tip_y);
+    printf("  stable     %s\n", st->stable ? "yes" : "no");
+  }
+  mscr_cli_model_close(&m);
+  return code;
+}

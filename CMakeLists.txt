@@ -1,4 +1,4 @@
-cmake_minimum_required(VERSION 3.10)
+cmake_minimum_required(VERSION 3.12)
 project(mscr_planner C CXX)
 
 # The C core, the `mscr` tool and the core's tests build with plain CMake and GSL. The ROS node, its messages and
@@ -20,15 +20,20 @@ add_compile_definitions(_DEFAULT_SOURCE)
 
 set(MSCR_ROS OFF)
 if(MSCR_WITH_ROS)
-  find_package(catkin QUIET COMPONENTS
-    roscpp std_msgs geometry_msgs nav_msgs visualization_msgs message_generation message_runtime)
+  # Probe first, so that a machine without ROS still builds the core; then require the components.
+  #catkin_lint: ignore_once missing_required
+  find_package(catkin QUIET)
   if(catkin_FOUND)
+    find_package(catkin REQUIRED COMPONENTS
+      geometry_msgs message_generation nav_msgs roscpp std_msgs visualization_msgs)
     set(MSCR_ROS ON)
   else()
     message(STATUS "catkin not found: building the core, the mscr tool and the core tests without ROS")
   endif()
 endif()
 
+# CMake has shipped FindGSL since 3.2; the ROS cmake_modules package that catkin_lint asks for is not needed.
+#catkin_lint: ignore_once missing_cmake_modules
 find_package(GSL REQUIRED)
 find_package(Threads REQUIRED)
 set(MSCR_OPENMP_LIB "")
@@ -41,12 +46,12 @@ endif()
 
 if(MSCR_ROS)
   add_message_files(DIRECTORY msg FILES FieldCommand.msg)
-  add_service_files(DIRECTORY srv FILES Reach.srv Contact.srv Predict.srv)
-  generate_messages(DEPENDENCIES std_msgs geometry_msgs nav_msgs)
+  add_service_files(DIRECTORY srv FILES Contact.srv Predict.srv Reach.srv)
+  generate_messages(DEPENDENCIES geometry_msgs nav_msgs std_msgs)
   catkin_package(
     INCLUDE_DIRS include
     LIBRARIES mscr_core
-    CATKIN_DEPENDS roscpp std_msgs geometry_msgs nav_msgs visualization_msgs message_runtime
+    CATKIN_DEPENDS geometry_msgs message_runtime nav_msgs roscpp std_msgs visualization_msgs
   )
 endif()
 

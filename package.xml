@@ -22,6 +22,7 @@
   <depend>visualization_msgs</depend>
   <depend>gsl</depend>
 
+  <test_depend>roslaunch</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
 </package>

@@ -1,0 +1,399 @@
+#include "planner_node.h"
+
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <cstdlib>
+#include <new>
+
+#include "converter.h"
+#include "mscr/mscr_contact.h"
+#include "mscr/mscr_shape.h"
+#include "mscr/mscr_status.h"
+#include "mscr_planner/FieldCommand.h"
+
+namespace mscr_planner
+{
+
+namespace
+{
+
+// The keys of a design file (read by mscr_design_load as well), then the node's own.
+const char* const kDesignKeys[] = {"design",    "length",    "diameter",  "matrix_shear_modulus", "particle_magnetization",
+                                   "elements",  "max_field", "force_min", "force_max"};
+const char* const kNodeKeys[] = {"frame_id"};
+const char* const kDefaultFrameId = "mscr_base";
+
+// rviz only: the target sphere is this fraction of the rod length across, and the field arrow is this fraction of
+// the rod length long at max_field.
+const double kTargetMarkerScale = 0.05;
+const double kFieldArrowScale = 0.5;
+
+std::string format(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
+
+std::string format(const char* fmt, ...)
+{
+  char text[512];
+  va_list ap;
+  va_start(ap, fmt);
+  std::vsnprintf(text, sizeof text, fmt, ap);
+  va_end(ap);
+  return text;
+}
+
+const char* typeName(const XmlRpc::XmlRpcValue& v)
+{
+  switch (v.getType()) {
+    case XmlRpc::XmlRpcValue::TypeBoolean: return "a boolean";
+    case XmlRpc::XmlRpcValue::TypeInt: return "an integer";
+    case XmlRpc::XmlRpcValue::TypeDouble: return "a number";
+    case XmlRpc::XmlRpcValue::TypeString: return "a string";
+    case XmlRpc::XmlRpcValue::TypeArray: return "a list";
+    case XmlRpc::XmlRpcValue::TypeStruct: return "a mapping";
+    default: return "an unsupported value";
+  }
+}
+
+// A number from an integer, a double, or a string that is a number as a whole: YAML 1.1 (rosparam) reads an
+// exponent without a decimal point such as 3e-2 as a string, while the design file loader reads it as a number.
+bool toDouble(XmlRpc::XmlRpcValue v, double* out)
+{
+  switch (v.getType()) {
+    case XmlRpc::XmlRpcValue::TypeInt: *out = static_cast<int>(v); return true;
+    case XmlRpc::XmlRpcValue::TypeDouble: *out = static_cast<double>(v); return true;
+    case XmlRpc::XmlRpcValue::TypeString: {
+      const std::string& text = static_cast<std::string&>(v);
+      char* end = nullptr;
+      *out = std::strtod(text.c_str(), &end);
+      return !text.empty() && end == text.c_str() + text.size();
+    }
+    default: return false;
+  }
+}
+
+std::string badParameter(const std::string& key, const std::string& why)
+{
+  return "mscr_planner: bad parameter ~" + key + ": " + why;
+}
+
+void readNumber(const ros::NodeHandle& nh, const char* key, double* value)
+{
+  XmlRpc::XmlRpcValue v;
+  if (!nh.getParam(key, v)) return;  // keep the default
+  if (!toDouble(v, value)) throw ParameterError(badParameter(key, std::string("must be a number, not ") + typeName(v)));
+}
+
+void checkKnownKeys(const ros::NodeHandle& nh)
+{
+  std::vector<std::string> names;
+  if (!ros::param::getParamNames(names)) throw ParameterError("mscr_planner: cannot list the parameters of the master");
+  const std::string prefix = nh.getNamespace() + "/";
+  for (const std::string& name : names) {
+    if (name.compare(0, prefix.size(), prefix) != 0) continue;
+    const std::string key = name.substr(prefix.size(), name.find('/', prefix.size()) - prefix.size());
+    bool known = false;
+    for (const char* k : kDesignKeys) known = known || key == k;
+    for (const char* k : kNodeKeys) known = known || key == k;
+    if (!known)
+      throw ParameterError("mscr_planner: unknown parameter ~" + key +
+                           " (known: design, length, diameter, matrix_shear_modulus, particle_magnetization, "
+                           "elements, max_field, force_min, force_max, frame_id)");
+  }
+}
+
+bool finite(double x) { return std::isfinite(x); }
+
+}  // namespace
+
+DesignPtr readDesign(const ros::NodeHandle& nh)
+{
+  checkKnownKeys(nh);
+  DesignPtr design;
+  XmlRpc::XmlRpcValue phi;
+  if (nh.getParam("design", phi)) {
+    if (phi.getType() != XmlRpc::XmlRpcValue::TypeArray)
+      throw ParameterError(badParameter("design", std::string("must be a list of volume fractions, not ") +
+                                                      typeName(phi)));
+    if (phi.size() == 0) throw ParameterError(badParameter("design", "must list at least one volume fraction"));
+    design.reset(mscr_design_alloc(static_cast<size_t>(phi.size())));
+    if (!design) throw std::bad_alloc();
+    for (int i = 0; i < phi.size(); ++i) {
+      if (!toDouble(phi[i], &design->phi[i]))
+        throw ParameterError(badParameter("design", format("item %d must be a number, not %s", i, typeName(phi[i]))));
+    }
+  } else {
+    design.reset(mscr_design_alloc_default());
+    if (!design) throw std::bad_alloc();
+  }
+  readNumber(nh, "length", &design->material.length);
+  readNumber(nh, "diameter", &design->material.diameter);
+  readNumber(nh, "matrix_shear_modulus", &design->material.matrix_shear_modulus);
+  readNumber(nh, "particle_magnetization", &design->material.particle_magnetization);
+  readNumber(nh, "max_field", &design->max_field);
+  readNumber(nh, "force_min", &design->force_min);
+  readNumber(nh, "force_max", &design->force_max);
+  XmlRpc::XmlRpcValue elements;
+  if (nh.getParam("elements", elements)) {
+    if (elements.getType() != XmlRpc::XmlRpcValue::TypeInt)
+      throw ParameterError(badParameter("elements", std::string("must be an integer, not ") + typeName(elements)));
+    const int k = static_cast<int>(elements);
+    if (k <= 0) throw ParameterError(badParameter("elements", format("must be a positive integer (got %d)", k)));
+    design->elements = static_cast<size_t>(k);
+  }
+  char why[256];
+  if (mscr_design_check(design.get(), why, sizeof why) != MSCR_OK)
+    throw ParameterError(std::string("mscr_planner: bad design parameters: ") + why);
+  return design;
+}
+
+PlannerNode::PlannerNode(const ros::NodeHandle& private_nh) : nh_(private_nh), design_(readDesign(private_nh))
+{
+  XmlRpc::XmlRpcValue frame;
+  frame_id_ = kDefaultFrameId;
+  if (nh_.getParam("frame_id", frame)) {
+    if (frame.getType() != XmlRpc::XmlRpcValue::TypeString)
+      throw ParameterError(badParameter("frame_id", std::string("must be a string, not ") + typeName(frame)));
+    frame_id_ = static_cast<std::string&>(frame);
+    if (frame_id_.empty() || frame_id_[0] == '/')
+      throw ParameterError(badParameter("frame_id", "must be a non-empty frame name without a leading '/' (got '" +
+                                                        frame_id_ + "')"));
+  }
+
+  mscr_params_default(&params_);
+  params_.elements = design_->elements;
+  params_.max_field = design_->max_field;
+  char why[256];
+  if (mscr_params_check(&params_, why, sizeof why) != MSCR_OK)
+    throw ParameterError(std::string("mscr_planner: bad solver parameters: ") + why);
+  mscr_reach_spec_default(&reach_spec_);
+  reach_spec_.max_field = design_->max_field;
+
+  mscr_rod* rod = nullptr;
+  if (mscr_rod_alloc(&design_->material, design_->phi, design_->n_voxels, &params_, &rod, why, sizeof why) !=
+      MSCR_OK)
+    throw ParameterError(std::string("mscr_planner: bad design parameters: ") + why);
+  rod_.reset(rod);
+  const size_t k = rod_->n_elements;
+  workspace_.reset(mscr_workspace_alloc(k));
+  for (StatePtr* s : {&predict_state_, &reach_state_, &last_reach_, &step1_state_, &contact_state_})
+    s->reset(mscr_state_alloc(k));
+  if (!workspace_ || !predict_state_ || !reach_state_ || !last_reach_ || !step1_state_ || !contact_state_)
+    throw std::bad_alloc();
+  scratch_xy_.resize(2 * (k + 1));
+  markers_.markers.resize(kMarkerCount);
+  for (size_t i = 0; i < markers_.markers.size(); ++i) {
+    markers_.markers[i].header.frame_id = frame_id_;
+    markers_.markers[i].ns = i == kTargetMarker ? "target" : "field";
+    markers_.markers[i].action = visualization_msgs::Marker::DELETE;
+  }
+
+  centerline_pub_ = nh_.advertise<nav_msgs::Path>("centerline", 1, true);
+  field_command_pub_ = nh_.advertise<FieldCommand>("field_command", 1, true);
+  markers_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("markers", 1, true);
+  reach_server_ = nh_.advertiseService("reach", &PlannerNode::reach, this);
+  contact_server_ = nh_.advertiseService("contact", &PlannerNode::contact, this);
+  predict_server_ = nh_.advertiseService("predict", &PlannerNode::predict, this);
+  ROS_INFO("mscr_planner: %zu voxels, K = %zu, max_field %g T, force band [%g, %g] N, frame '%s'",
+           design_->n_voxels, k, design_->max_field, design_->force_min, design_->force_max, frame_id_.c_str());
+}
+
+std_msgs::Header PlannerNode::header() const
+{
+  std_msgs::Header h;
+  h.stamp = ros::Time::now();
+  h.frame_id = frame_id_;
+  return h;
+}
+
+void PlannerNode::publishCenterline(const mscr_state& state, const std_msgs::Header& header, nav_msgs::Path& path)
+{
+  centerlineToPath(state, rod_->ds, header, scratch_xy_, path);
+  centerline_pub_.publish(path);
+}
+
+void PlannerNode::publishFieldCommand(const std_msgs::Header& header, double strength, double angle)
+{
+  field_command_pub_.publish(fieldCommand(header, strength, angle));
+  markers_.markers[kFieldMarker] =
+      fieldMarker(header, strength, angle, kFieldArrowScale * rod_->length * strength / design_->max_field);
+  markers_pub_.publish(markers_);
+}
+
+bool PlannerNode::predict(Predict::Request& request, Predict::Response& response)
+{
+  std::lock_guard<std::mutex> lock(core_mutex_);
+  const double b = request.field_strength, psi = request.field_angle;
+  response.success = false;
+  response.field = fieldVector(b, psi);
+  if (!finite(b) || !finite(psi)) {
+    response.status = Predict::Response::INVALID_REQUEST;
+    response.message = format("field_strength and field_angle must be finite (got %g T, %g rad)", b, psi);
+    return true;
+  }
+  if (b < 0.0) {
+    response.status = Predict::Response::INVALID_REQUEST;
+    response.message = format("field_strength must not be negative (got %g T): turn field_angle by pi instead", b);
+    return true;
+  }
+  if (b > design_->max_field) {
+    response.status = Predict::Response::FIELD_LIMIT;
+    response.message = format("field_strength %g T is above max_field %g T", b, design_->max_field);
+    return true;
+  }
+  const mscr_status st = mscr_shape_solve(rod_.get(), b, psi, &params_, workspace_.get(), predict_state_.get());
+  if (st != MSCR_OK) {
+    response.status = st == MSCR_EINVAL ? Predict::Response::INVALID_REQUEST
+                                        : st == MSCR_EFIELD ? Predict::Response::FIELD_LIMIT
+                                                            : Predict::Response::SOLVER_FAILED;
+    response.message = format("no equilibrium at %g T, %g rad: %s", b, psi, mscr_strerror(st));
+    return true;
+  }
+  const mscr_state& s = *predict_state_;
+  response.status = Predict::Response::OK;
+  response.success = true;
+  response.tip_angle = s.tip_angle;
+  response.tip = tipPoint(s);
+  response.stable = s.stable != 0;
+  response.message = format("tip at (%.6g, %.6g) m, tip angle %.6g rad%s", s.tip_x, s.tip_y, s.tip_angle,
+                            s.stable ? "" : " (unstable equilibrium)");
+  publishCenterline(s, header(), response.centerline);
+  return true;
+}
+
+bool PlannerNode::reach(Reach::Request& request, Reach::Response& response)
+{
+  std::lock_guard<std::mutex> lock(core_mutex_);
+  const geometry_msgs::Point& target = request.target.point;
+  response.success = false;
+  if (!finite(target.x) || !finite(target.y) || !finite(target.z)) {
+    response.status = Reach::Response::INVALID_REQUEST;
+    response.message = format("target must be finite (got %g, %g, %g m)", target.x, target.y, target.z);
+    return true;
+  }
+  const std::string& frame = request.target.header.frame_id;
+  if (!frame.empty() && frame != frame_id_) {
+    response.status = Reach::Response::FRAME_MISMATCH;
+    response.message = "target is in frame '" + frame + "' but the planner works in '" + frame_id_ +
+                       "': transform it first (or leave frame_id empty)";
+    return true;
+  }
+  mscr_reach_result r;
+  const mscr_status st = mscr_reach(rod_.get(), target.x, target.y, &reach_spec_, &params_, workspace_.get(), &r,
+                                    reach_state_.get());
+  if (st != MSCR_OK && st != MSCR_EUNREACHABLE) {
+    response.status = st == MSCR_EINVAL ? Reach::Response::INVALID_REQUEST : Reach::Response::SOLVER_FAILED;
+    response.message = format("reach of (%g, %g) m failed: %s", target.x, target.y, mscr_strerror(st));
+    return true;
+  }
+  response.field_strength = r.field;
+  response.field_angle = r.field_angle;
+  response.field = fieldVector(r.field, r.field_angle);
+  response.tip_angle = r.tip_angle;
+  response.tip.x = r.tip_x;
+  response.tip.y = r.tip_y;
+  response.tip.z = 0.0;
+  response.distance = std::hypot(r.distance, target.z);
+  if (st == MSCR_EUNREACHABLE || std::fabs(target.z) > reach_spec_.tolerance) {
+    response.status = Reach::Response::UNREACHABLE;
+    response.message = format("target (%g, %g, %g) m is outside the workspace up to max_field %g T%s: the nearest "
+                              "reachable tip is (%.6g, %.6g) m, %.3g m away, at %.6g T, %.6g rad",
+                              target.x, target.y, target.z, reach_spec_.max_field,
+                              std::fabs(target.z) > reach_spec_.tolerance ? " (the rod bends in the plane z = 0)" : "",
+                              r.tip_x, r.tip_y, response.distance, r.field, r.field_angle);
+    return true;
+  }
+  mscr_state_copy(last_reach_.get(), reach_state_.get());
+  have_last_reach_ = true;
+  response.status = Reach::Response::OK;
+  response.success = true;
+  response.message = format("tip on (%.6g, %.6g) m within %.2g m at %.6g T, %.6g rad", r.tip_x, r.tip_y, r.distance,
+                            r.field, r.field_angle);
+  const std_msgs::Header h = header();
+  publishCenterline(*last_reach_, h, response.centerline);
+  markers_.markers[kTargetMarker] = targetMarker(h, target, kTargetMarkerScale * rod_->length);
+  publishFieldCommand(h, r.field, r.field_angle);
+  return true;
+}
+
+bool PlannerNode::contact(Contact::Request& request, Contact::Response& response)
+{
+  std::lock_guard<std::mutex> lock(core_mutex_);
+  const double force = request.force, b1 = request.field_strength, psi = request.field_angle;
+  response.success = false;
+  if (!finite(force) || !finite(b1) || !finite(psi)) {
+    response.status = Contact::Response::INVALID_REQUEST;
+    response.message = format("force, field_strength and field_angle must be finite (got %g N, %g T, %g rad)", force,
+                              b1, psi);
+    return true;
+  }
+  if (!(force >= design_->force_min && force <= design_->force_max)) {
+    response.status = Contact::Response::FORCE_OUT_OF_BAND;
+    response.message = format("force %g N is outside the safety band [%g, %g] N (perforation above, no lesion below)",
+                              force, design_->force_min, design_->force_max);
+    return true;
+  }
+  const mscr_state* start = nullptr;
+  if (b1 == 0.0 && psi == 0.0) {
+    if (!have_last_reach_) {
+      response.status = Contact::Response::NO_REACH_STATE;
+      response.message = "no successful reach yet: call ~reach first or give the step-1 field";
+      return true;
+    }
+    start = last_reach_.get();
+  } else {
+    if (b1 < 0.0) {
+      response.status = Contact::Response::INVALID_REQUEST;
+      response.message = format("field_strength must not be negative (got %g T): turn field_angle by pi instead", b1);
+      return true;
+    }
+    if (b1 > design_->max_field) {
+      response.status = Contact::Response::FIELD_LIMIT;
+      response.message = format("field_strength %g T is above max_field %g T", b1, design_->max_field);
+      return true;
+    }
+    const mscr_status st = mscr_shape_solve(rod_.get(), b1, psi, &params_, workspace_.get(), step1_state_.get());
+    if (st != MSCR_OK) {
+      response.status = st == MSCR_EFIELD ? Contact::Response::FIELD_LIMIT : Contact::Response::SOLVER_FAILED;
+      response.message = format("no step-1 equilibrium at %g T, %g rad: %s", b1, psi, mscr_strerror(st));
+      return true;
+    }
+    start = step1_state_.get();
+  }
+  response.step1_field_strength = start->field;
+  response.field_angle = start->field_angle;
+  mscr_force_result r;
+  const mscr_status st = mscr_force(rod_.get(), start, force, design_->max_field, &params_, workspace_.get(), &r,
+                                    contact_state_.get());
+  if (st != MSCR_OK && st != MSCR_EUNATTAINABLE) {
+    response.status = st == MSCR_EINVAL ? Contact::Response::INVALID_REQUEST : Contact::Response::SOLVER_FAILED;
+    response.message = format("contact from %g T, %g rad failed: %s", start->field, start->field_angle,
+                              mscr_strerror(st));
+    return true;
+  }
+  response.field_strength = r.field2;
+  response.field = fieldVector(r.field2, start->field_angle);
+  response.contact_force.x = r.force_x;
+  response.contact_force.y = r.force_y;
+  response.contact_force.z = 0.0;
+  response.force = r.force;
+  response.tip.x = start->tip_x;
+  response.tip.y = start->tip_y;
+  response.tip.z = 0.0;
+  if (st == MSCR_EUNATTAINABLE) {
+    response.status = Contact::Response::FORCE_UNATTAINABLE;
+    response.message = format("force %g N is not attainable from %g T up to max_field %g T: the largest available is "
+                              "%.6g N at %.6g T",
+                              force, start->field, design_->max_field, r.force, r.field2);
+    return true;
+  }
+  response.status = Contact::Response::OK;
+  response.success = true;
+  response.message = format("%.6g N on the tip at %.6g T, %.6g rad (from %.6g T)", r.force, r.field2,
+                            start->field_angle, start->field);
+  const std_msgs::Header h = header();
+  publishCenterline(*contact_state_, h, response.centerline);
+  publishFieldCommand(h, r.field2, start->field_angle);
+  return true;
+}
+
+}  // namespace mscr_planner

@@ -1,0 +1,108 @@
+// The mscr_planner node: reads and validates its private parameters, keeps the core objects, advertises the
+// services and topics, and converts between requests and core calls. The physics is in the core.
+#ifndef MSCR_PLANNER_NODE_PLANNER_NODE_H
+#define MSCR_PLANNER_NODE_PLANNER_NODE_H
+
+#include <memory>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <ros/ros.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include "mscr/mscr_design.h"
+#include "mscr/mscr_inverse.h"
+#include "mscr/mscr_params.h"
+#include "mscr/mscr_rod.h"
+#include "mscr/mscr_state.h"
+#include "mscr/mscr_workspace.h"
+#include "mscr_planner/Contact.h"
+#include "mscr_planner/Predict.h"
+#include "mscr_planner/Reach.h"
+
+namespace mscr_planner
+{
+
+// A private parameter that cannot be used; what() is the one line the node prints before it exits.
+class ParameterError : public std::runtime_error
+{
+public:
+  explicit ParameterError(const std::string& what) : std::runtime_error(what) {}
+};
+
+// Owners of the core objects, so that each is freed exactly once whatever path the constructor takes.
+struct CoreDeleter
+{
+  void operator()(mscr_design* d) const { mscr_design_free(d); }
+  void operator()(mscr_rod* r) const { mscr_rod_free(r); }
+  void operator()(mscr_workspace* w) const { mscr_workspace_free(w); }
+  void operator()(mscr_state* s) const { mscr_state_free(s); }
+};
+using DesignPtr = std::unique_ptr<mscr_design, CoreDeleter>;
+using RodPtr = std::unique_ptr<mscr_rod, CoreDeleter>;
+using WorkspacePtr = std::unique_ptr<mscr_workspace, CoreDeleter>;
+using StatePtr = std::unique_ptr<mscr_state, CoreDeleter>;
+
+// Read the design from the private parameters of private_nh (the keys of a design file, each defaulting as in
+// mscr_design_alloc, design defaulting to the paper's optimum) and validate it with mscr_design_check, so that the
+// node accepts exactly what `mscr --design-file` accepts. Throws ParameterError naming the bad parameter.
+DesignPtr readDesign(const ros::NodeHandle& private_nh);
+
+class PlannerNode
+{
+public:
+  // Reads and validates the parameters, allocates the core objects once, and advertises. Throws ParameterError.
+  explicit PlannerNode(const ros::NodeHandle& private_nh);
+
+  PlannerNode(const PlannerNode&) = delete;
+  PlannerNode& operator=(const PlannerNode&) = delete;
+
+private:
+  bool reach(Reach::Request& request, Reach::Response& response);
+  bool contact(Contact::Request& request, Contact::Response& response);
+  bool predict(Predict::Request& request, Predict::Response& response);
+
+  // Fill a Path with the shape of state and publish it on ~centerline; called with core_mutex_ held.
+  void publishCenterline(const mscr_state& state, const std_msgs::Header& header, nav_msgs::Path& path);
+  // Publish the commanded field on ~field_command and as an arrow on ~markers.
+  void publishFieldCommand(const std_msgs::Header& header, double strength, double angle);
+  std_msgs::Header header() const;
+
+  ros::NodeHandle nh_;
+  std::string frame_id_;
+
+  // The core objects, allocated once at startup. core_mutex_ guards all of them (and scratch_xy_), so that the
+  // services may be served from several threads. A computation run in another thread must take the mutex or own
+  // its workspace and states (a workspace serves one call at a time).
+  std::mutex core_mutex_;
+  DesignPtr design_;
+  mscr_params params_;
+  mscr_reach_spec reach_spec_;
+  RodPtr rod_;
+  WorkspacePtr workspace_;
+  StatePtr predict_state_;  // step-1 answer of ~predict
+  StatePtr reach_state_;    // step-1 answer of ~reach being computed
+  StatePtr last_reach_;     // step-1 state of the last successful ~reach, the default start of ~contact
+  bool have_last_reach_ = false;
+  StatePtr step1_state_;    // step-1 state of a ~contact given its own field
+  StatePtr contact_state_;  // step-2 answer of ~contact
+  std::vector<double> scratch_xy_;
+
+  // What rviz shows besides the centreline: the last reached target and the commanded field. The whole array is
+  // republished (latched) on every change, so a late subscriber gets both.
+  enum { kTargetMarker, kFieldMarker, kMarkerCount };
+  visualization_msgs::MarkerArray markers_;
+
+  ros::ServiceServer reach_server_;
+  ros::ServiceServer contact_server_;
+  ros::ServiceServer predict_server_;
+  ros::Publisher centerline_pub_;
+  ros::Publisher field_command_pub_;
+  ros::Publisher markers_pub_;
+};
+
+}  // namespace mscr_planner
+
+#endif  // MSCR_PLANNER_NODE_PLANNER_NODE_H

@@ -1,0 +1,47 @@
+# The ROS node, its rostests and the ecosystem checks (catkin_lint, roslaunch-check). Included by CMakeLists.txt
+# after catkin_package() when catkin is found; the messages and services are declared there.
+
+include_directories(SYSTEM ${catkin_INCLUDE_DIRS})
+
+add_executable(${PROJECT_NAME}_node
+  src/node/converter.cpp
+  src/node/main.cpp
+  src/node/planner_node.cpp)
+target_link_libraries(${PROJECT_NAME}_node mscr_core ${catkin_LIBRARIES})
+add_dependencies(${PROJECT_NAME}_node ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
+
+# The catkin install layout: the core library and its headers (exported by catkin_package), the node and the tool
+# in the package's libexec folder (rosrun finds both), and the launch, design and rviz files.
+install(TARGETS mscr_core
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
+install(DIRECTORY include/mscr/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION}/mscr)
+install(TARGETS mscr ${PROJECT_NAME}_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY config launch rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  find_package(roslaunch REQUIRED)
+
+  # Services, topics and refusals through ROS, against the core called in the test itself.
+  add_rostest_gtest(test_planner_services test/ros/services.test test/ros/test_services.cpp)
+  target_link_libraries(test_planner_services mscr_core ${catkin_LIBRARIES})
+  add_dependencies(test_planner_services ${PROJECT_NAME}_node ${${PROJECT_NAME}_EXPORTED_TARGETS})
+
+  # A bad parameter file stops the node at startup with one line and a non-zero exit.
+  add_rostest(test/ros/bad_parameters.test DEPENDENCIES ${PROJECT_NAME}_node)
+
+  # Every launch file resolves (packages, nodes, args).
+  roslaunch_add_file_check(launch DEPENDENCIES ${PROJECT_NAME}_node)
+  roslaunch_add_file_check(test/ros/services.test USE_TEST_DEPENDENCIES)
+  roslaunch_add_file_check(test/ros/bad_parameters.test USE_TEST_DEPENDENCIES)
+
+  # catkin_lint reports nothing on the package, notices included.
+  find_program(CATKIN_LINT catkin_lint)
+  if(CATKIN_LINT)
+    add_test(NAME catkin_lint COMMAND ${CATKIN_LINT} -W2 --strict --quiet ${PROJECT_SOURCE_DIR})
+  else()
+    add_test(NAME catkin_lint COMMAND sh -c "echo 'catkin_lint not found: apt-get install catkin-lint' >&2; exit 1")
+  endif()
+endif()

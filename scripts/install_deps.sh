@@ -1,0 +1,32 @@
+#!/bin/bash
+# Install the Debian packages the build, the tests and the demo need; installs only what is missing.
+set -euo pipefail
+export PATH=/usr/bin:/bin:/usr/sbin:/sbin:$PATH
+
+packages=(
+  cmake g++ make pkg-config
+  catkin libroscpp-dev ros-message-generation ros-message-runtime
+  ros-std-msgs ros-geometry-msgs ros-nav-msgs libstd-msgs-dev libgeometry-msgs-dev libnav-msgs-dev
+  python3-std-msgs python3-geometry-msgs python3-nav-msgs
+  ros-visualization-msgs libvisualization-msgs-dev python3-visualization-msgs
+  librostest-dev python3-rostest python3-roslaunch python3-rosservice python3-rostopic python3-rosnode
+  python3-rosparam python3-rospy python3-roslib
+  rosout rosbash rospack-tools libgsl-dev libgtest-dev catkin-lint
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q '^install ok installed$' || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install_deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+echo "install_deps: installing ${missing[*]}"
+if [ "$(id -u)" -ne 0 ]; then
+  echo "install_deps: missing packages and not root; run as root or install them: ${missing[*]}" >&2
+  exit 1
+fi
+apt-get update -qq
+DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+echo "install_deps: done"

@@ -1,0 +1,98 @@
+#!/usr/bin/python3
+"""A bad parameter file stops mscr_planner_node at startup with one clear line on stderr and a non-zero exit.
+
+Each file in test/ros/config/bad_*.yaml is loaded as the private parameters of a fresh node name (as planner.launch
+does with <rosparam command="load">), the node is started, and its exit status and stderr are checked. The default
+design file, loaded the same way, must start a node that serves, so that a refusal is due to the bad value.
+"""
+import os
+import subprocess
+import sys
+import time
+import unittest
+
+import roslib.packages
+import rosparam
+import rospy
+import rosservice
+import rostest
+
+PKG = 'mscr_planner'
+HERE = os.path.dirname(os.path.abspath(__file__))
+CONFIG = os.path.join(HERE, 'config')
+DEFAULT = os.path.join(os.path.dirname(os.path.dirname(HERE)), 'config', 'default.yaml')
+STARTUP_TIMEOUT = 60.0  # [s] a node must exit (bad file) or serve (good file) within this
+
+# File, and a word the error line must contain: the parameter or value at fault.
+CASES = [
+    ('bad_negative_length.yaml', 'length'),
+    ('bad_length_not_number.yaml', 'length'),
+    ('bad_nan_diameter.yaml', 'diameter'),
+    ('bad_phi_not_allowed.yaml', '0.5'),
+    ('bad_design_not_list.yaml', 'design'),
+    ('bad_empty_design.yaml', 'design'),
+    ('bad_elements_not_multiple.yaml', 'elements'),
+    ('bad_elements_not_integer.yaml', 'elements'),
+    ('bad_force_band_inverted.yaml', 'force_min'),
+    ('bad_max_field_zero.yaml', 'max_field'),
+    ('bad_unknown_key.yaml', 'lenght'),
+]
+
+
+def node_executable():
+    found = roslib.packages.find_node(PKG, 'mscr_planner_node')
+    if not found:
+        raise RuntimeError('mscr_planner_node not found: build the package first')
+    return found[0]
+
+
+def load_params(path, namespace):
+    for params, ns in rosparam.load_file(path, default_namespace=namespace):
+        rosparam.upload_params(ns, params)
+
+
+class BadParameters(unittest.TestCase):
+
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node('bad_parameters_test', anonymous=True)
+        cls.node = node_executable()
+
+    def start(self, path, name):
+        load_params(path, '/' + name)
+        return subprocess.Popen([self.node, '__name:=' + name], stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
+                                stderr=subprocess.PIPE, text=True)
+
+    def test_default_file_serves(self):
+        proc = self.start(DEFAULT, 'good_planner')
+        try:
+            deadline = time.time() + STARTUP_TIMEOUT
+            served = False
+            while time.time() < deadline and proc.poll() is None and not served:
+                served = '/good_planner/reach' in (rosservice.get_service_list() or [])
+                time.sleep(0.1)
+            self.assertIsNone(proc.poll(), 'the node exited on the default design file: %s' % proc.stderr.read())
+            self.assertTrue(served, 'the node did not advertise ~reach within %g s' % STARTUP_TIMEOUT)
+        finally:
+            proc.terminate()
+            proc.communicate(timeout=STARTUP_TIMEOUT)
+
+    def test_bad_files_stop_the_node(self):
+        for i, (filename, word) in enumerate(CASES):
+            with self.subTest(file=filename):
+                proc = self.start(os.path.join(CONFIG, filename), 'bad_planner_%d' % i)
+                try:
+                    _, err = proc.communicate(timeout=STARTUP_TIMEOUT)
+                except subprocess.TimeoutExpired:
+                    proc.kill()
+                    proc.communicate()
+                    self.fail('%s: the node kept running' % filename)
+                lines = [line for line in err.splitlines() if line.strip()]
+                self.assertNotEqual(proc.returncode, 0, '%s: exit status 0' % filename)
+                self.assertEqual(len(lines), 1, '%s: expected one line on stderr, got %r' % (filename, lines))
+                self.assertIn(word, lines[0], '%s: %r does not name %r' % (filename, lines[0], word))
+                self.assertIn('mscr_planner', lines[0])
+
+
+if __name__ == '__main__':
+    rostest.rosrun(PKG, 'bad_parameters', BadParameters, sys.argv)

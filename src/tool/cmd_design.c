@@ -1,0 +1,307 @@
+/* mscr design: the paper's genetic algorithm over voxel designs, with the design file, the history and the figures. */
+#include <limits.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "cli.h"
+#include "commands.h"
+#include "figures.h"
+#include "mscr/mscr_design.h"
+#include "mscr/mscr_optimizer.h"
+#include "mscr/mscr_rod.h"
+#include "mscr/mscr_score.h"
+#include "mscr/mscr_workspace.h"
+#include "svg.h"
+
+/* Limits of the tool on the GA's sizes: far above any useful run, they keep a typo from exhausting memory. */
+#define DESIGN_POPULATION_MAX 100000
+#define DESIGN_GENERATIONS_MAX 1000000
+#define DESIGN_THREADS_MAX 1024
+#define DESIGN_SEED_MAX 4294967295.0
+#define DESIGN_WHY_MAX 512
+
+static const char design_help[] =
+    "usage: mscr design [flags]\n"
+    "\n"
+    "Optimise a design with the paper's genetic algorithm: a population of designs whose voxels take values from\n"
+    "the allowed set, fitness = the design score (see mscr score), stochastic universal sampling, elites copied,\n"
+    "children by crossover (pairs swap a random subset of voxels) and by mutation (random voxels redrawn). The run\n"
+    "stops when best - mean < tolerance, when the best has not improved for --stall-generations, or at\n"
+    "--generations-max. The same --seed gives the same run, bit for bit, with any --threads.\n"
+    "\n"
+    "  --population N         designs per generation (default 100)\n"
+    "  --elites N             best designs copied unchanged (default 5)\n"
+    "  --crossover N          children by crossover (default 85); elites + crossover + mutants = population\n"
+    "  --mutants N            children by mutation (default 10)\n"
+    "  --crossover-swap P     probability that a pair swaps a given voxel (default 0.5)\n"
+    "  --mutation-rate P      probability that a mutant's voxel is redrawn; at least one always is (default 0.1)\n"
+    "  --scaling S            fitness scaling of the sampling: proportional (default) or rank\n"
+    "  --tolerance-rad T      stop when best - mean of a generation < T [rad] (default 0.001; 0 disables)\n"
+    "  --stall-generations N  stop when the best has not improved for N generations (default 50; 0 disables)\n"
+    "  --generations-max N    cap on the generations, the initial one included (default 500)\n"
+    "  --seed N               seed of the random numbers (default 1)\n"
+    "  --threads N            threads evaluating a generation (default 0: all cores)\n"
+    "  --voxels N             voxels per design (default 10)\n"
+    "  --phi-set PHI,...      allowed volume fractions of a voxel (default 0,0.1,0.2,0.3,0.4,1; 1 = rigid magnet)\n"
+    "  --b2-mT B2             step-2 field of the score [mT] (default 80)\n"
+    "  --angle-deg PSI        field direction of the score [deg] (default 180)\n"
+    "  --force-min-N F        lower edge of the contact force band [N] (default 0.1)\n"
+    "  --force-max-N F        upper edge of the contact force band [N] (default 0.4)\n"
+    "  --elements K           finite-difference elements, a multiple of --voxels (default 100)\n"
+    "  --max-field-mT B       largest field the navigation system may command [mT] (default 80)\n"
+    "  --out FILE.yaml        write the best design as a design file (read by the node and --design-file)\n"
+    "  --history FILE.csv     write generation, best and mean tip angle [deg] of each generation\n"
+    "  --plot DIR             write SVG figures: convergence, voxels, centerlines, force\n"
+    "  --json                 print one JSON object: design, score_deg, b1_mT, force_N, generations, stop_rule,\n"
+    "                         unique_designs, best_generation, cache_hits, failed_designs, seed\n"
+    "  --quiet                no progress on stderr (progress is shown only when stderr is a terminal)\n"
+    "\n"
+    "Output files are checked before the run and written complete after it, or not at all.\n"
+    "exit status: 0 a feasible design was found, 1 no design of the run is feasible or a solve failed, 2 bad input\n";
+
+typedef struct {
+  struct timespec start;
+  int show;
+} progress_state;
+
+static double seconds_since(const struct timespec *start)
+{
+  struct timespec now;
+  clock_gettime(CLOCK_MONOTONIC, &now);
+  return (double)(now.tv_sec - start->tv_sec) + 1e-9 * (double)(now.tv_nsec - start->tv_nsec);
+}
+
+static int show_progress(const mscr_ga_progress *g, void *user)
+{
+  progress_state *ps = user;
+  if (ps->show)
+    fprintf(stderr, "\rgeneration %4zu  best %8.3f deg  mean %8.3f deg  designs %6zu  %6.1f s ", g->generation,
+            mscr_cli_deg(g->best), mscr_cli_deg(g->mean), g->unique_designs, seconds_since(&ps->start));
+  return 0;
+}
+
+static int write_history(const char *path, const mscr_ga_result *r, char *why, size_t why_size)
+{
+  mscr_atomic_file f;
+  if (mscr_atomic_open(&f, path, why, why_size) != 0) return -1;
+  char best[32], mean[32];
+  fputs("generation,best_deg,mean_deg\n", f.out);
+  for (size_t g = 0; g < r->generations; ++g) {
+    mscr_cli_format_double(best, sizeof best, mscr_cli_deg(r->best_history[g]));
+    mscr_cli_format_double(mean, sizeof mean, mscr_cli_deg(r->mean_history[g]));
+    fprintf(f.out, "%zu,%s,%s\n", g + 1, best, mean);
+  }
+  return mscr_atomic_commit(&f, why, why_size);
+}
+
+static int parse_scaling(const char *text, mscr_ga_scaling *out)
+{
+  if (strcmp(text, "proportional") == 0)
+    *out = MSCR_GA_SCALING_PROPORTIONAL;
+  else if (strcmp(text, "rank") == 0)
+    *out = MSCR_GA_SCALING_RANK;
+  else
+    return -1;
+  return 0;
+}
+
+int mscr_cmd_design(int argc, char **argv)
+{
+  const char *cmd = "design";
+  mscr_ga_params ga;
+  mscr_ga_params_default(&ga);
+  mscr_params params;
+  mscr_params_default(&params);
+  mscr_score_spec spec;
+  mscr_score_spec_default(&spec);
+  mscr_material material;
+  mscr_material_default(&material);
+
+  size_t population = ga.population, elites = ga.elites, crossover = ga.crossover, mutants = ga.mutants;
+  size_t stall = ga.stall_generations, generations_max = ga.generations_max, voxels = ga.n_voxels;
+  size_t seed = (size_t)ga.seed, threads = 0, elements = params.elements;
+  double swap = ga.crossover_swap, mutation = ga.mutation_rate, tolerance = ga.tolerance;
+  double b2_mT = spec.field2 * MSCR_MT_PER_T, angle_deg = mscr_cli_deg(spec.field_angle);
+  double force_min = spec.force_min, force_max = spec.force_max, max_field_mT = params.max_field * MSCR_MT_PER_T;
+  const char *phi_set = NULL, *scaling = NULL, *out_path = NULL, *history_path = NULL, *plot_dir = NULL;
+  int json = 0, quiet = 0;
+  mscr_cli_option options[] = {
+      {"--population", MSCR_CLI_COUNT, &population, 0, DESIGN_POPULATION_MAX, 0},
+      {"--elites", MSCR_CLI_COUNT, &elites, 0, DESIGN_POPULATION_MAX, 0},
+      {"--crossover", MSCR_CLI_COUNT, &crossover, 0, DESIGN_POPULATION_MAX, 0},
+      {"--mutants", MSCR_CLI_COUNT, &mutants, 0, DESIGN_POPULATION_MAX, 0},
+      {"--crossover-swap", MSCR_CLI_NUMBER, &swap, 0.0, 1.0, 0},
+      {"--mutation-rate", MSCR_CLI_NUMBER, &mutation, 0.0, 1.0, 0},
+      {"--scaling", MSCR_CLI_TEXT, &scaling, 0, 0, 0},
+      {"--tolerance-rad", MSCR_CLI_NUMBER, &tolerance, 0.0, 2.0 * M_PI, 0},
+      {"--stall-generations", MSCR_CLI_COUNT, &stall, 0, DESIGN_GENERATIONS_MAX, 0},
+      {"--generations-max", MSCR_CLI_COUNT, &generations_max, 1, DESIGN_GENERATIONS_MAX, 0},
+      {"--seed", MSCR_CLI_COUNT, &seed, 0, DESIGN_SEED_MAX, 0},
+      {"--threads", MSCR_CLI_COUNT, &threads, 0, DESIGN_THREADS_MAX, 0},
+      {"--voxels", MSCR_CLI_COUNT, &voxels, 1, MSCR_CLI_ELEMENTS_MAX, 0},
+      {"--phi-set", MSCR_CLI_TEXT, &phi_set, 0, 0, 0},
+      {"--b2-mT", MSCR_CLI_NUMBER, &b2_mT, 1e-9, MSCR_CLI_FIELD_LIMIT_MT, 0},
+      {"--angle-deg", MSCR_CLI_NUMBER, &angle_deg, -MSCR_CLI_ANGLE_LIMIT_DEG, MSCR_CLI_ANGLE_LIMIT_DEG, 0},
+      {"--force-min-N", MSCR_CLI_NUMBER, &force_min, 1e-12, 1e6, 0},
+      {"--force-max-N", MSCR_CLI_NUMBER, &force_max, 1e-12, 1e6, 0},
+      {"--elements", MSCR_CLI_COUNT, &elements, 1, MSCR_CLI_ELEMENTS_MAX, 0},
+      {"--max-field-mT", MSCR_CLI_NUMBER, &max_field_mT, 1e-9, MSCR_CLI_FIELD_LIMIT_MT, 0},
+      {"--out", MSCR_CLI_TEXT, &out_path, 0, 0, 0},
+      {"--history", MSCR_CLI_TEXT, &history_path, 0, 0, 0},
+      {"--plot", MSCR_CLI_TEXT, &plot_dir, 0, 0, 0},
+      {"--json", MSCR_CLI_SWITCH, &json, 0, 0, 0},
+      {"--quiet", MSCR_CLI_SWITCH, &quiet, 0, 0, 0},
+  };
+  mscr_cli_command c = {cmd, design_help, options, sizeof options / sizeof options[0], NULL, 0, 0};
+  int code;
+  if (mscr_cli_parse(&c, argc, argv, &code)) return code;
+
+  /* Everything is checked before the run, so that a long run never ends in a bad-input error. */
+  char why[DESIGN_WHY_MAX];
+  ga.population = population;
+  ga.elites = elites;
+  ga.crossover = crossover;
+  ga.mutants = mutants;
+  ga.crossover_swap = swap;
+  ga.mutation_rate = mutation;
+  ga.tolerance = tolerance;
+  ga.stall_generations = stall;
+  ga.generations_max = generations_max;
+  ga.seed = (unsigned long)seed;
+  ga.threads = (int)threads;
+  ga.n_voxels = voxels;
+  if (scaling && parse_scaling(scaling, &ga.scaling) != 0)
+    return mscr_cli_error(cmd, "--scaling must be proportional or rank (got '%s')", scaling);
+  if (phi_set) {
+    double *values = NULL;
+    size_t n = 0;
+    if (mscr_design_parse_phi(phi_set, &values, &n, why, sizeof why) != MSCR_OK)
+      return mscr_cli_error(cmd, "--phi-set: %s", why);
+    if (n > MSCR_GA_ALLOWED_MAX) {
+      free(values);
+      return mscr_cli_error(cmd, "--phi-set has %zu values, more than the %d supported", n, MSCR_GA_ALLOWED_MAX);
+    }
+    ga.n_allowed = n;
+    memcpy(ga.allowed, values, n * sizeof *values);
+    free(values);
+  }
+  if (mscr_ga_params_check(&ga, why, sizeof why) != MSCR_OK) return mscr_cli_error(cmd, "%s", why);
+  if (elements % voxels != 0)
+    return mscr_cli_error(cmd, "--elements %zu is not a multiple of --voxels %zu", elements, voxels);
+  params.elements = elements;
+  params.max_field = max_field_mT / MSCR_MT_PER_T;
+  if (mscr_params_check(&params, why, sizeof why) != MSCR_OK) return mscr_cli_error(cmd, "%s", why);
+  spec.field2 = b2_mT / MSCR_MT_PER_T;
+  spec.field_angle = mscr_cli_rad(angle_deg);
+  spec.force_min = force_min;
+  spec.force_max = force_max;
+  if (mscr_score_spec_check(&spec, &params, why, sizeof why) != MSCR_OK) return mscr_cli_error(cmd, "%s", why);
+  if (out_path && mscr_check_writable(out_path, why, sizeof why) != 0) return mscr_cli_error(cmd, "--out: %s", why);
+  if (history_path && mscr_check_writable(history_path, why, sizeof why) != 0)
+    return mscr_cli_error(cmd, "--history: %s", why);
+  if (plot_dir && mscr_fig_check_dir(plot_dir, why, sizeof why) != 0) return mscr_cli_error(cmd, "--plot: %s", why);
+
+  mscr_ga_result *result = mscr_ga_result_alloc(ga.n_voxels, ga.generations_max);
+  if (!result) return mscr_cli_error(cmd, "out of memory for a run of %zu generations", ga.generations_max);
+  progress_state ps;
+  clock_gettime(CLOCK_MONOTONIC, &ps.start);
+  ps.show = !quiet && isatty(STDERR_FILENO);
+  mscr_score_result best;
+  memset(&best, 0, sizeof best);
+  mscr_status st = mscr_optimize_design(&ga, &material, &params, &spec, ps.show ? show_progress : NULL, &ps, result,
+                                        &best, why, sizeof why);
+  const double elapsed = seconds_since(&ps.start);
+  if (ps.show) fputc('\n', stderr);
+  if (st == MSCR_EINVAL) {
+    mscr_ga_result_free(result);
+    return mscr_cli_error(cmd, "%s", why);
+  }
+  if (st != MSCR_OK) {
+    mscr_ga_result_free(result);
+    fprintf(stderr, "mscr %s: the run failed: %s\n", cmd, why);
+    return MSCR_EXIT_NO_SOLUTION;
+  }
+
+  /* The files, each complete or absent. */
+  int files_failed = 0;
+  if (out_path) {
+    mscr_design *d = mscr_design_alloc(ga.n_voxels);
+    if (!d) {
+      snprintf(why, sizeof why, "out of memory");
+      files_failed = 1;
+    } else {
+      memcpy(d->phi, result->best_phi, ga.n_voxels * sizeof *d->phi);
+      d->material = material;
+      d->elements = params.elements;
+      d->max_field = params.max_field;
+      d->force_min = spec.force_min;
+      d->force_max = spec.force_max;
+      if (mscr_design_save(out_path, d, why, sizeof why) != MSCR_OK) files_failed = 1;
+      mscr_design_free(d);
+    }
+    if (files_failed) fprintf(stderr, "mscr %s: --out: %s\n", cmd, why);
+  }
+  if (history_path && write_history(history_path, result, why, sizeof why) != 0) {
+    fprintf(stderr, "mscr %s: --history: %s\n", cmd, why);
+    files_failed = 1;
+  }
+  if (plot_dir) {
+    mscr_rod *rod = NULL;
+    mscr_workspace *w = mscr_workspace_alloc(params.elements);
+    int failed = !w || mscr_rod_alloc(&material, result->best_phi, ga.n_voxels, &params, &rod, why, sizeof why) !=
+                           MSCR_OK;
+    if (!failed) {
+      const mscr_fig_input in = {rod,  &params, w, &spec, &best, result->best_history, result->mean_history,
+                                 result->generations};
+      failed = mscr_fig_write(plot_dir, &in, why, sizeof why) != 0;
+    } else if (!w) {
+      snprintf(why, sizeof why, "out of memory");
+    }
+    if (failed) {
+      fprintf(stderr, "mscr %s: --plot: %s\n", cmd, why);
+      files_failed = 1;
+    }
+    mscr_rod_free(rod);
+    mscr_workspace_free(w);
+  }
+
+  if (json) {
+    mscr_json j;
+    mscr_json_begin(&j, stdout);
+    mscr_json_numbers(&j, "design", result->best_phi, ga.n_voxels);
+    mscr_json_number(&j, "score_deg", mscr_cli_deg(best.score));
+    mscr_json_number(&j, "b1_mT", best.field1 * MSCR_MT_PER_T);
+    mscr_json_number(&j, "force_N", best.force);
+    mscr_json_integer(&j, "generations", (long long)result->generations);
+    mscr_json_string(&j, "stop_rule", mscr_ga_stop_name(result->stop_rule));
+    mscr_json_integer(&j, "unique_designs", (long long)result->unique_designs);
+    mscr_json_bool(&j, "feasible", best.feasible);
+    mscr_json_integer(&j, "best_generation", (long long)result->best_generation);
+    mscr_json_integer(&j, "cache_hits", (long long)result->cache_hits);
+    mscr_json_integer(&j, "failed_designs", (long long)result->failed_designs);
+    mscr_json_integer(&j, "seed", (long long)ga.seed);
+    mscr_json_end(&j);
+  } else {
+    printf("design      [");
+    for (size_t v = 0; v < ga.n_voxels; ++v) printf("%s%g", v ? ", " : "", result->best_phi[v]);
+    printf("]\n");
+    if (best.feasible)
+      printf("score       %.4f deg at B1 = %.6g mT, contact force %.6g N (B2 = %g mT, %g deg)\n",
+             mscr_cli_deg(best.score), best.field1 * MSCR_MT_PER_T, best.force, b2_mT, angle_deg);
+    else
+      printf("score       0 deg: no design of the run gives a contact force in the band\n");
+    printf("generations %zu (stopped by the %s rule; best found in generation %zu)\n", result->generations,
+           mscr_ga_stop_name(result->stop_rule), result->best_generation);
+    printf("designs     %zu solved, %zu answered from the cache", result->unique_designs, result->cache_hits);
+    if (result->failed_designs)
+      printf(", %zu failed to solve (%s) and scored 0", result->failed_designs, mscr_strerror(result->first_failure));
+    printf("\ntime        %.2f s\n", elapsed);
+  }
+  code = files_failed || !best.feasible ? MSCR_EXIT_NO_SOLUTION : MSCR_EXIT_OK;
+  mscr_ga_result_free(result);
+  return code;
+}

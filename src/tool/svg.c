@@ -1,0 +1,331 @@
+#include "svg.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+/* Typography and spacing of the figures [px]. */
+#define SVG_FONT "DejaVu Sans, Helvetica, Arial, sans-serif"
+#define SVG_TICK_LENGTH 5.0
+#define SVG_TICK_FONT 12.0
+#define SVG_LABEL_FONT 14.0
+#define SVG_TITLE_FONT 15.0
+#define SVG_LEGEND_FONT 12.0
+#define SVG_LEGEND_ROW 18.0
+#define SVG_LEGEND_PAD 8.0
+#define SVG_LEGEND_SAMPLE 24.0
+
+/* ---------------------------------------------------------------------------------------------------------------- */
+/* Output files                                                                                                      */
+/* ---------------------------------------------------------------------------------------------------------------- */
+
+static int directory_of(const char *path, char *dir, size_t size)
+{
+  const char *slash = strrchr(path, '/');
+  if (!slash) return snprintf(dir, size, ".") >= (int)size ? -1 : 0;
+  size_t n = (size_t)(slash - path);
+  if (n == 0) n = 1; /* "/file" lives in "/" */
+  if (n + 1 > size) return -1;
+  memcpy(dir, path, n);
+  dir[n] = '\0';
+  return 0;
+}
+
+int mscr_check_writable(const char *path, char *why, size_t why_size)
+{
+  char dir[4096];
+  struct stat st;
+  if (!path || !*path) {
+    snprintf(why, why_size, "an empty output path");
+    return -1;
+  }
+  if (strlen(path) + 16 >= sizeof dir || directory_of(path, dir, sizeof dir) != 0) {
+    snprintf(why, why_size, "output path '%s' is too long", path);
+    return -1;
+  }
+  if (path[strlen(path) - 1] == '/' || (stat(path, &st) == 0 && S_ISDIR(st.st_mode))) {
+    snprintf(why, why_size, "'%s' is a directory, not a file", path);
+    return -1;
+  }
+  if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode)) {
+    snprintf(why, why_size, "cannot write '%s': directory '%s' does not exist", path, dir);
+    return -1;
+  }
+  if (access(dir, W_OK | X_OK) != 0) {
+    snprintf(why, why_size, "cannot write '%s': directory '%s' is not writable", path, dir);
+    return -1;
+  }
+  if (access(path, F_OK) == 0 && access(path, W_OK) != 0) {
+    snprintf(why, why_size, "cannot write '%s': the file is not writable", path);
+    return -1;
+  }
+  return 0;
+}
+
+int mscr_atomic_open(mscr_atomic_file *f, const char *path, char *why, size_t why_size)
+{
+  memset(f, 0, sizeof *f);
+  if (mscr_check_writable(path, why, why_size) != 0) return -1;
+  snprintf(f->path, sizeof f->path, "%s", path);
+  snprintf(f->temp, sizeof f->temp, "%s.tmp%ld", path, (long)getpid());
+  f->out = fopen(f->temp, "w");
+  if (!f->out) {
+    snprintf(why, why_size, "cannot write '%s': %s", path, strerror(errno));
+    return -1;
+  }
+  return 0;
+}
+
+int mscr_atomic_commit(mscr_atomic_file *f, char *why, size_t why_size)
+{
+  int failed = ferror(f->out) != 0;
+  failed |= fflush(f->out) != 0;
+  failed |= fsync(fileno(f->out)) != 0;
+  failed |= fclose(f->out) != 0;
+  f->out = NULL;
+  if (failed || rename(f->temp, f->path) != 0) {
+    snprintf(why, why_size, "cannot write '%s': %s", f->path, strerror(errno));
+    remove(f->temp);
+    return -1;
+  }
+  return 0;
+}
+
+void mscr_atomic_abort(mscr_atomic_file *f)
+{
+  if (f->out) fclose(f->out);
+  f->out = NULL;
+  if (f->temp[0]) remove(f->temp);
+}
+
+/* ---------------------------------------------------------------------------------------------------------------- */
+/* Drawing                                                                                                           */
+/* ---------------------------------------------------------------------------------------------------------------- */
+
+static void write_escaped(FILE *out, const char *text)
+{
+  for (const char *c = text; *c; ++c) {
+    switch (*c) {
+    case '&': fputs("&amp;", out); break;
+    case '<': fputs("&lt;", out); break;
+    case '>': fputs("&gt;", out); break;
+    case '"': fputs("&quot;", out); break;
+    default: fputc(*c, out);
+    }
+  }
+}
+
+void mscr_svg_begin(mscr_svg *s, FILE *out, double width, double height)
+{
+  s->out = out;
+  s->width = width;
+  s->height = height;
+  fprintf(out,
+          "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+          "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%g\" height=\"%g\" viewBox=\"0 0 %g %g\" "
+          "font-family=\"%s\">\n"
+          "<rect x=\"0\" y=\"0\" width=\"%g\" height=\"%g\" fill=\"white\"/>\n",
+          width, height, width, height, SVG_FONT, width, height);
+}
+
+void mscr_svg_end(mscr_svg *s) { fputs("</svg>\n", s->out); }
+
+void mscr_svg_rect(mscr_svg *s, double x, double y, double w, double h, const char *fill, const char *stroke)
+{
+  fprintf(s->out, "<rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" height=\"%.2f\" fill=\"%s\" stroke=\"%s\"/>\n", x, y, w,
+          h, fill ? fill : "none", stroke ? stroke : "none");
+}
+
+void mscr_svg_line(mscr_svg *s, double x0, double y0, double x1, double y1, const char *color, double stroke_width)
+{
+  fprintf(s->out, "<line x1=\"%.2f\" y1=\"%.2f\" x2=\"%.2f\" y2=\"%.2f\" stroke=\"%s\" stroke-width=\"%g\"/>\n", x0,
+          y0, x1, y1, color, stroke_width);
+}
+
+void mscr_svg_text(mscr_svg *s, double x, double y, double size, const char *anchor, const char *text)
+{
+  fprintf(s->out, "<text x=\"%.2f\" y=\"%.2f\" font-size=\"%g\" text-anchor=\"%s\">", x, y, size, anchor);
+  write_escaped(s->out, text);
+  fputs("</text>\n", s->out);
+}
+
+static void text_rotated(mscr_svg *s, double x, double y, double size, const char *text)
+{
+  fprintf(s->out, "<text x=\"%.2f\" y=\"%.2f\" font-size=\"%g\" text-anchor=\"middle\" transform=\"rotate(-90 %.2f %.2f)\">",
+          x, y, size, x, y);
+  write_escaped(s->out, text);
+  fputs("</text>\n", s->out);
+}
+
+double mscr_svg_nice_step(double lo, double hi, int target)
+{
+  double span = hi - lo;
+  if (!(span > 0.0) || !isfinite(span)) return 1.0;
+  double raw = span / (target > 0 ? target : 1);
+  double power = pow(10.0, floor(log10(raw)));
+  double m = raw / power;
+  double step = m < 1.5 ? 1.0 : m < 3.5 ? 2.0 : m < 7.5 ? 5.0 : 10.0;
+  return step * power;
+}
+
+double mscr_svg_px(const mscr_svg_axes *a, double x)
+{
+  return a->left + (x - a->x_min) / (a->x_max - a->x_min) * a->width;
+}
+
+double mscr_svg_py(const mscr_svg_axes *a, double y)
+{
+  return a->top + (a->y_max - y) / (a->y_max - a->y_min) * a->height;
+}
+
+/* A tick label without trailing noise: the tick is a multiple of step, so print it with the step's decimals. */
+static void format_tick(char *buf, size_t size, double value, double step)
+{
+  int decimals = step >= 1.0 ? 0 : (int)ceil(-log10(step) - 1e-9);
+  if (fabs(value) < step * 1e-9) value = 0.0;
+  snprintf(buf, size, "%.*f", decimals, value);
+}
+
+static void widen(double *lo, double *hi)
+{
+  if (!(*hi > *lo)) {
+    double pad = fabs(*lo) > 0.0 ? fabs(*lo) * 0.1 : 1.0;
+    *lo -= pad;
+    *hi += pad;
+  }
+}
+
+void mscr_svg_axes_draw(mscr_svg_axes *a, mscr_svg *s, double left, double top, double width, double height,
+                        double x_min, double x_max, double y_min, double y_max, int equal_aspect, const char *x_label,
+                        const char *y_label, const char *title)
+{
+  a->svg = s;
+  a->left = left;
+  a->top = top;
+  a->width = width;
+  a->height = height;
+  widen(&x_min, &x_max);
+  widen(&y_min, &y_max);
+  if (equal_aspect) {
+    /* Grow the shorter range about its centre until both map at the same scale. */
+    double sx = (x_max - x_min) / width, sy = (y_max - y_min) / height;
+    if (sx > sy) {
+      double c = 0.5 * (y_min + y_max), half = 0.5 * sx * height;
+      y_min = c - half;
+      y_max = c + half;
+    } else {
+      double c = 0.5 * (x_min + x_max), half = 0.5 * sy * width;
+      x_min = c - half;
+      x_max = c + half;
+    }
+    a->x_tick = mscr_svg_nice_step(x_min, x_max, 6);
+    a->y_tick = a->x_tick;
+  } else {
+    a->x_tick = mscr_svg_nice_step(x_min, x_max, 6);
+    a->y_tick = mscr_svg_nice_step(y_min, y_max, 5);
+    x_min = floor(x_min / a->x_tick + 1e-9) * a->x_tick;
+    x_max = ceil(x_max / a->x_tick - 1e-9) * a->x_tick;
+    y_min = floor(y_min / a->y_tick + 1e-9) * a->y_tick;
+    y_max = ceil(y_max / a->y_tick - 1e-9) * a->y_tick;
+  }
+  a->x_min = x_min;
+  a->x_max = x_max;
+  a->y_min = y_min;
+  a->y_max = y_max;
+
+  char buf[64];
+  mscr_svg_rect(s, left, top, width, height, "white", "none");
+  for (double t = ceil(x_min / a->x_tick - 1e-9) * a->x_tick; t <= x_max + 1e-9 * a->x_tick; t += a->x_tick) {
+    double px = mscr_svg_px(a, t);
+    mscr_svg_line(s, px, top, px, top + height, "#e6e6e6", 1.0);
+    mscr_svg_line(s, px, top + height, px, top + height + SVG_TICK_LENGTH, "black", 1.0);
+    format_tick(buf, sizeof buf, t, a->x_tick);
+    mscr_svg_text(s, px, top + height + SVG_TICK_LENGTH + SVG_TICK_FONT + 2.0, SVG_TICK_FONT, "middle", buf);
+  }
+  for (double t = ceil(y_min / a->y_tick - 1e-9) * a->y_tick; t <= y_max + 1e-9 * a->y_tick; t += a->y_tick) {
+    double py = mscr_svg_py(a, t);
+    mscr_svg_line(s, left, py, left + width, py, "#e6e6e6", 1.0);
+    mscr_svg_line(s, left - SVG_TICK_LENGTH, py, left, py, "black", 1.0);
+    format_tick(buf, sizeof buf, t, a->y_tick);
+    mscr_svg_text(s, left - SVG_TICK_LENGTH - 3.0, py + SVG_TICK_FONT * 0.35, SVG_TICK_FONT, "end", buf);
+  }
+  mscr_svg_rect(s, left, top, width, height, NULL, "black");
+  if (x_label)
+    mscr_svg_text(s, left + 0.5 * width, top + height + SVG_TICK_LENGTH + SVG_TICK_FONT + SVG_LABEL_FONT + 10.0,
+                  SVG_LABEL_FONT, "middle", x_label);
+  if (y_label) text_rotated(s, left - 52.0, top + 0.5 * height, SVG_LABEL_FONT, y_label);
+  if (title) mscr_svg_text(s, left + 0.5 * width, top - 12.0, SVG_TITLE_FONT, "middle", title);
+}
+
+void mscr_svg_polyline(const mscr_svg_axes *a, const double *x, const double *y, size_t n, const char *color,
+                       double stroke_width, const char *dash)
+{
+  FILE *out = a->svg->out;
+  size_t i = 0;
+  while (i < n) {
+    while (i < n && !(isfinite(x[i]) && isfinite(y[i]))) ++i;
+    size_t start = i;
+    while (i < n && isfinite(x[i]) && isfinite(y[i])) ++i;
+    if (i == start) break;
+    fprintf(out, "<polyline fill=\"none\" stroke=\"%s\" stroke-width=\"%g\" stroke-linejoin=\"round\"", color,
+            stroke_width);
+    if (dash) fprintf(out, " stroke-dasharray=\"%s\"", dash);
+    fputs(" points=\"", out);
+    for (size_t k = start; k < i; ++k)
+      fprintf(out, "%s%.2f,%.2f", k > start ? " " : "", mscr_svg_px(a, x[k]), mscr_svg_py(a, y[k]));
+    fputs("\"/>\n", out);
+  }
+}
+
+void mscr_svg_marker(const mscr_svg_axes *a, double x, double y, double r, const char *color)
+{
+  if (!isfinite(x) || !isfinite(y)) return;
+  fprintf(a->svg->out, "<circle cx=\"%.2f\" cy=\"%.2f\" r=\"%g\" fill=\"%s\"/>\n", mscr_svg_px(a, x),
+          mscr_svg_py(a, y), r, color);
+}
+
+void mscr_svg_data_rect(const mscr_svg_axes *a, double x0, double y0, double x1, double y1, const char *fill,
+                        double opacity)
+{
+  x0 = fmax(fmin(x0, x1), a->x_min);
+  x1 = fmin(fmax(x0, x1), a->x_max);
+  double lo = fmax(fmin(y0, y1), a->y_min), hi = fmin(fmax(y0, y1), a->y_max);
+  if (!(x1 > x0) || !(hi > lo)) return;
+  double px0 = mscr_svg_px(a, x0), px1 = mscr_svg_px(a, x1), py0 = mscr_svg_py(a, hi), py1 = mscr_svg_py(a, lo);
+  fprintf(a->svg->out, "<rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" height=\"%.2f\" fill=\"%s\" fill-opacity=\"%g\"/>\n",
+          px0, py0, px1 - px0, py1 - py0, fill, opacity);
+}
+
+void mscr_svg_legend(const mscr_svg_axes *a, const mscr_svg_legend_entry *entries, size_t n, int corner)
+{
+  if (n == 0) return;
+  size_t longest = 0;
+  for (size_t k = 0; k < n; ++k)
+    if (strlen(entries[k].label) > longest) longest = strlen(entries[k].label);
+  /* An average glyph is about 0.6 em wide. */
+  double w = SVG_LEGEND_PAD * 3.0 + SVG_LEGEND_SAMPLE + 0.6 * SVG_LEGEND_FONT * (double)longest;
+  double h = SVG_LEGEND_PAD * 2.0 + SVG_LEGEND_ROW * (double)n - 4.0;
+  double x = corner ? a->left + a->width - w - 10.0 : a->left + 10.0, y = a->top + 10.0;
+  mscr_svg *s = a->svg;
+  fprintf(s->out, "<rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" height=\"%.2f\" fill=\"white\" fill-opacity=\"0.9\" "
+                  "stroke=\"#999999\"/>\n",
+          x, y, w, h);
+  for (size_t k = 0; k < n; ++k) {
+    double row = y + SVG_LEGEND_PAD + SVG_LEGEND_ROW * (double)k + 0.5 * SVG_LEGEND_ROW - 2.0;
+    double sx = x + SVG_LEGEND_PAD;
+    if (entries[k].filled) {
+      fprintf(s->out, "<rect x=\"%.2f\" y=\"%.2f\" width=\"%g\" height=\"10\" fill=\"%s\" stroke=\"#555555\"/>\n",
+              sx + 0.5 * SVG_LEGEND_SAMPLE - 5.0, row - 5.0, 10.0, entries[k].color);
+    } else {
+      fprintf(s->out, "<line x1=\"%.2f\" y1=\"%.2f\" x2=\"%.2f\" y2=\"%.2f\" stroke=\"%s\" stroke-width=\"2.5\"", sx,
+              row, sx + SVG_LEGEND_SAMPLE, row, entries[k].color);
+      if (entries[k].dash) fprintf(s->out, " stroke-dasharray=\"%s\"", entries[k].dash);
+      fputs("/>\n", s->out);
+    }
+    mscr_svg_text(s, sx + SVG_LEGEND_SAMPLE + SVG_LEGEND_PAD, row + 0.35 * SVG_LEGEND_FONT, SVG_LEGEND_FONT, "start",
+                  entries[k].label);
+  }
+}

@@ -1,0 +1,83 @@
+/* A tiny SVG writer for the figures of the mscr tool: a canvas, plot axes with ticks and labels, polylines,
+ * rectangles, text and a legend. Files are written beside their final path and renamed when complete, so a failed
+ * run leaves nothing half-written. Coordinates given to the axes calls are data units; the others are pixels. */
+#ifndef MSCR_TOOL_SVG_H
+#define MSCR_TOOL_SVG_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+/* An output file written atomically: opened as a temporary file in the same directory, renamed on commit. */
+typedef struct {
+  FILE *out;
+  char path[4096];
+  char temp[4096];
+} mscr_atomic_file;
+
+/* Open a temporary file beside path. Returns 0, or -1 with a sentence in why (directory missing, not writable,
+ * path too long, path is a directory). */
+int mscr_atomic_open(mscr_atomic_file *f, const char *path, char *why, size_t why_size);
+/* Flush, close and rename onto the final path. Returns 0, or -1 with a sentence in why (the temporary is removed). */
+int mscr_atomic_commit(mscr_atomic_file *f, char *why, size_t why_size);
+/* Close and remove the temporary file; the final path is left as it was. */
+void mscr_atomic_abort(mscr_atomic_file *f);
+
+/* Whether path could be written by mscr_atomic_open, without creating anything: 0, or -1 with why. */
+int mscr_check_writable(const char *path, char *why, size_t why_size);
+
+typedef struct {
+  FILE *out;
+  double width, height; /* [px] */
+} mscr_svg;
+
+/* Start a document of width x height pixels on out (white background). */
+void mscr_svg_begin(mscr_svg *s, FILE *out, double width, double height);
+void mscr_svg_end(mscr_svg *s);
+
+/* Plot axes: the frame box in pixels and the data ranges it maps to. */
+typedef struct {
+  mscr_svg *svg;
+  double left, top, width, height; /* [px] the plotting frame */
+  double x_min, x_max, y_min, y_max;
+  double x_tick, y_tick;           /* tick spacing in data units */
+} mscr_svg_axes;
+
+/* A tick spacing of 1, 2 or 5 times a power of ten giving about `target` intervals over [lo, hi]. */
+double mscr_svg_nice_step(double lo, double hi, int target);
+
+/* Set up axes over the data ranges, widened to whole ticks, and draw the frame, ticks, grid, tick labels, axis labels
+ * and the title (any label may be NULL). With equal_aspect nonzero, one data unit has the same length on both axes
+ * (the ranges are widened to fill the frame). */
+void mscr_svg_axes_draw(mscr_svg_axes *a, mscr_svg *s, double left, double top, double width, double height,
+                        double x_min, double x_max, double y_min, double y_max, int equal_aspect, const char *x_label,
+                        const char *y_label, const char *title);
+
+/* Data to pixels. */
+double mscr_svg_px(const mscr_svg_axes *a, double x);
+double mscr_svg_py(const mscr_svg_axes *a, double y);
+
+/* A polyline through n data points (x[i], y[i]); non-finite points break the line. dash is an SVG dash array
+ * ("6,4") or NULL for solid. */
+void mscr_svg_polyline(const mscr_svg_axes *a, const double *x, const double *y, size_t n, const char *color,
+                       double stroke_width, const char *dash);
+/* A dot of radius r [px] at a data point. */
+void mscr_svg_marker(const mscr_svg_axes *a, double x, double y, double r, const char *color);
+/* A rectangle in data units, clipped to the axes' ranges. */
+void mscr_svg_data_rect(const mscr_svg_axes *a, double x0, double y0, double x1, double y1, const char *fill,
+                        double opacity);
+
+/* Pixel-space primitives. anchor is "start", "middle" or "end". */
+void mscr_svg_rect(mscr_svg *s, double x, double y, double w, double h, const char *fill, const char *stroke);
+void mscr_svg_line(mscr_svg *s, double x0, double y0, double x1, double y1, const char *color, double stroke_width);
+void mscr_svg_text(mscr_svg *s, double x, double y, double size, const char *anchor, const char *text);
+
+/* A legend box in the axes' top-left (corner 0) or top-right (corner 1): a line sample and a label per entry. */
+typedef struct {
+  const char *label;
+  const char *color;
+  const char *dash; /* NULL for solid */
+  int filled;       /* 1 to draw a filled square instead of a line sample */
+} mscr_svg_legend_entry;
+void mscr_svg_legend(const mscr_svg_axes *a, const mscr_svg_legend_entry *entries, size_t n, int corner);
+
+#endif /* MSCR_TOOL_SVG_H */

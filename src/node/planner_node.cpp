@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <new>
+#include <regex>
 
 #include "converter.h"
 #include "mscr/mscr_contact.h"
@@ -54,18 +55,21 @@ const char* typeName(const XmlRpc::XmlRpcValue& v)
   }
 }
 
-// A number from an integer, a double, or a string that is a number as a whole: YAML 1.1 (rosparam) reads an
+// A number from an integer, a double, or a string that is a plain decimal number: YAML 1.1 (rosparam) reads an
 // exponent without a decimal point such as 3e-2 as a string, while the design file loader reads it as a number.
+// The grammar is the loader's ([+-] digits [. digits] [e [+-] digits]), so that text such as "nan" or "0x1p-5"
+// that strtod alone would take is refused here as it is there.
 bool toDouble(XmlRpc::XmlRpcValue v, double* out)
 {
+  static const std::regex decimal("[+-]?([0-9]+\\.?[0-9]*|\\.[0-9]+)([eE][+-]?[0-9]+)?");
   switch (v.getType()) {
     case XmlRpc::XmlRpcValue::TypeInt: *out = static_cast<int>(v); return true;
     case XmlRpc::XmlRpcValue::TypeDouble: *out = static_cast<double>(v); return true;
     case XmlRpc::XmlRpcValue::TypeString: {
       const std::string& text = static_cast<std::string&>(v);
-      char* end = nullptr;
-      *out = std::strtod(text.c_str(), &end);
-      return !text.empty() && end == text.c_str() + text.size();
+      if (!std::regex_match(text, decimal)) return false;
+      *out = std::strtod(text.c_str(), nullptr);
+      return std::isfinite(*out);
     }
     default: return false;
   }
@@ -122,8 +126,8 @@ DesignPtr readDesign(const ros::NodeHandle& nh)
         throw ParameterError(badParameter("design", format("item %d must be a number, not %s", i, typeName(phi[i]))));
     }
   } else {
-    design.reset(mscr_design_alloc_default());
-    if (!design) throw std::bad_alloc();
+    // Required, as in a design file: a node started without its design file must not run on a default.
+    throw ParameterError("mscr_planner: missing parameter ~design: load a design file (planner.launch design:=FILE)");
   }
   readNumber(nh, "length", &design->material.length);
   readNumber(nh, "diameter", &design->material.diameter);

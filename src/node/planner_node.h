@@ -45,9 +45,9 @@ using RodPtr = std::unique_ptr<mscr_rod, CoreDeleter>;
 using WorkspacePtr = std::unique_ptr<mscr_workspace, CoreDeleter>;
 using StatePtr = std::unique_ptr<mscr_state, CoreDeleter>;
 
-// Read the design from the private parameters of private_nh (the keys of a design file, each defaulting as in
-// mscr_design_alloc, design defaulting to the paper's optimum) and validate it with mscr_design_check, so that the
-// node accepts exactly what `mscr --design-file` accepts. Throws ParameterError naming the bad parameter.
+// Read the design from the private parameters of private_nh (the keys of a design file: design is required, the
+// others default as in mscr_design_alloc; unknown keys are refused) and validate it with mscr_design_check, so that
+// the node accepts what `mscr --design-file` accepts. Throws ParameterError naming the bad parameter.
 DesignPtr readDesign(const ros::NodeHandle& private_nh);
 
 class PlannerNode

@@ -36,7 +36,10 @@ CASES = [
     ('bad_force_band_inverted.yaml', 'force_min'),
     ('bad_max_field_zero.yaml', 'max_field'),
     ('bad_unknown_key.yaml', 'lenght'),
+    ('bad_missing_design.yaml', 'design'),
 ]
+# Good files: the default, and the same values written with exponents and integers.
+GOOD = [DEFAULT, os.path.join(CONFIG, 'exponent_numbers.yaml')]
 
 
 def node_executable():
@@ -63,19 +66,22 @@ class BadParameters(unittest.TestCase):
         return subprocess.Popen([self.node, '__name:=' + name], stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
                                 stderr=subprocess.PIPE, text=True)
 
-    def test_default_file_serves(self):
-        proc = self.start(DEFAULT, 'good_planner')
-        try:
-            deadline = time.time() + STARTUP_TIMEOUT
-            served = False
-            while time.time() < deadline and proc.poll() is None and not served:
-                served = '/good_planner/reach' in (rosservice.get_service_list() or [])
-                time.sleep(0.1)
-            self.assertIsNone(proc.poll(), 'the node exited on the default design file: %s' % proc.stderr.read())
-            self.assertTrue(served, 'the node did not advertise ~reach within %g s' % STARTUP_TIMEOUT)
-        finally:
-            proc.terminate()
-            proc.communicate(timeout=STARTUP_TIMEOUT)
+    def test_good_files_serve(self):
+        for i, path in enumerate(GOOD):
+            with self.subTest(file=os.path.basename(path)):
+                name = 'good_planner_%d' % i
+                proc = self.start(path, name)
+                try:
+                    deadline = time.time() + STARTUP_TIMEOUT
+                    served = False
+                    while time.time() < deadline and proc.poll() is None and not served:
+                        served = '/%s/reach' % name in (rosservice.get_service_list() or [])
+                        time.sleep(0.1)
+                    self.assertIsNone(proc.poll(), '%s: the node exited: %s' % (path, proc.stderr.read()))
+                    self.assertTrue(served, '%s: no ~reach within %g s' % (path, STARTUP_TIMEOUT))
+                finally:
+                    proc.terminate()
+                    proc.communicate(timeout=STARTUP_TIMEOUT)
 
     def test_bad_files_stop_the_node(self):
         for i, (filename, word) in enumerate(CASES):

@@ -1,0 +1,87 @@
+# THE DEMO: install what is missing, build, start a ROS master and the planner with the default design, call its
+# services (a prediction, a reach, a contact at 0.2 N from that reach, two refused requests), print the answers and
+# shut everything down. Exits non-zero when anything did not answer as expected.
+set -euo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/env.sh"
+cd "$MSCR_ROOT"
+bash scripts/install_deps.sh
+bash scripts/build.sh
+mscr_source_devel
+mkdir -p "$ROS_LOG_DIR"
+
+# A free port for a master of our own, so that a roscore already running here is left alone.
+port=$(python3 -c 'import socket; s = socket.socket(); s.bind(("localhost", 0)); print(s.getsockname()[1])')
+export ROS_MASTER_URI=http://localhost:$port
+core_pid="" launch_pid=""
+stop() {
+  # roslaunch and roscore shut their children down on SIGINT; SIGKILL would leave rosmaster and rosout behind.
+  if [ -n "$launch_pid" ]; then kill -INT "$launch_pid" 2>/dev/null || true; wait "$launch_pid" 2>/dev/null || true; fi
+  if [ -n "$core_pid" ]; then kill -INT "$core_pid" 2>/dev/null || true; wait "$core_pid" 2>/dev/null || true; fi
+  launch_pid="" core_pid=""
+}
+trap stop EXIT
+
+wait_for() {  # seconds, description, command...
+  local seconds=$1 what=$2; shift 2
+  for _ in $(seq $((seconds * 10))); do "$@" >/dev/null 2>&1 && return 0; sleep 0.1; done
+  echo "demo: $what did not come up within $seconds s" >&2
+  return 1
+}
+
+roscore -p "$port" </dev/null >"$ROS_LOG_DIR/demo_roscore.log" 2>&1 &
+core_pid=$!
+wait_for 30 "the ROS master on port $port" rosparam get /rosdistro || { cat "$ROS_LOG_DIR/demo_roscore.log" >&2; exit 1; }
+roslaunch mscr_planner planner.launch </dev/null >"$ROS_LOG_DIR/demo_roslaunch.log" 2>&1 &
+launch_pid=$!
+wait_for 60 "the planner's services" rosservice info /mscr_planner/contact \
+  || { cat "$ROS_LOG_DIR/demo_roslaunch.log" >&2; exit 1; }
+
+# Print a service answer with the K + 1 centreline poses summarised, and check success and status.
+brief='
+import sys, yaml
+answer = yaml.safe_load(sys.stdin.read())
+path = answer.get("centerline")
+if path is not None:
+    poses = path["poses"]
+    if poses:
+        first, last = poses[0]["pose"]["position"], poses[-1]["pose"]["position"]
+        path["poses"] = "%d poses, (%.6g, %.6g) -> (%.6g, %.6g) m" % (len(poses), first["x"], first["y"], last["x"], last["y"])
+    else:
+        path["poses"] = "[]"
+    path["header"] = "frame_id %r" % path["header"]["frame_id"]
+print(yaml.safe_dump(answer, sort_keys=False, width=120).rstrip())
+expected_success, expected_status = sys.argv[1] == "true", int(sys.argv[2])
+if answer["success"] != expected_success or answer["status"] != expected_status:
+    sys.exit("demo: expected success %s and status %d" % (sys.argv[1], expected_status))
+'
+failures=0
+call() {  # service, request, expected success, expected status
+  echo
+  echo "\$ rosservice call $1 \"$2\""
+  local out
+  if ! out=$(timeout 60 rosservice call "$1" "$2"); then
+    echo "demo: $1 did not answer" >&2
+    failures=$((failures + 1))
+    return 0
+  fi
+  printf '%s\n' "$out" | python3 -c "$brief" "$3" "$4" || failures=$((failures + 1))
+}
+
+call /mscr_planner/predict "{field_strength: 0.045, field_angle: 3.141592653589793}" true 0
+call /mscr_planner/reach "{target: {header: {frame_id: mscr_base}, point: {x: 0.012, y: 0.021, z: 0.0}}}" true 0
+call /mscr_planner/contact "{force: 0.2, field_strength: 0.0, field_angle: 0.0}" true 0
+echo
+echo "\$ rostopic echo -n 1 /mscr_planner/field_command"
+timeout 30 rostopic echo -n 1 /mscr_planner/field_command || failures=$((failures + 1))
+# Refused: a force above the clinical band, and a target in another frame.
+call /mscr_planner/contact "{force: 0.5, field_strength: 0.0, field_angle: 0.0}" false 4
+call /mscr_planner/reach "{target: {header: {frame_id: world}, point: {x: 0.012, y: 0.021, z: 0.0}}}" false 2
+
+stop
+trap - EXIT
+echo
+if [ "$failures" -ne 0 ]; then
+  echo "demo: $failures call(s) did not answer as expected" >&2
+  exit 1
+fi
+echo "demo: all calls answered as expected"

@@ -1,0 +1,47 @@
+# Shared by the test_*.sh scripts of the mscr tool: `source cli_lib.sh` after setting MSCR and SRC.
+# Each check prints one line on failure and counts it; finish prints the summary and sets the exit status.
+
+PY=/usr/bin/python3
+[ -x "$PY" ] || PY=python3
+PASSED=0
+FAILED=0
+WORK=$(mktemp -d "${TMPDIR:-/tmp}/mscr-cli-test-XXXXXX")
+trap 'rm -rf "$WORK"' EXIT
+# The paper's optimum design, the built-in default.
+OPT=0.2,0,1,1,1,0,1,0,1,1
+# No single command of these tests needs more than a few seconds; a hang fails instead of blocking ctest.
+TIMEOUT=60
+
+pass() { PASSED=$((PASSED + 1)); }
+fail() { FAILED=$((FAILED + 1)); echo "FAIL: $*"; }
+
+# run ARGS...: run mscr, leaving stdout in $WORK/out, stderr in $WORK/err and the exit status in RC.
+run() {
+  timeout "$TIMEOUT" "$MSCR" "$@" >"$WORK/out" 2>"$WORK/err" </dev/null
+  RC=$?
+}
+
+# expect_rc CODE DESCRIPTION
+expect_rc() {
+  if [ "$RC" -eq "$1" ]; then pass; else fail "$2: exit $RC, expected $1; stderr: $(head -c 300 "$WORK/err")"; fi
+}
+
+# py EXPRESSION: evaluate a python expression with j = the JSON of $WORK/out (one object) and math imported;
+# prints the value.
+py() {
+  "$PY" -c 'import json, math, sys
+j = json.load(open(sys.argv[1]))
+print(eval(sys.argv[2]))' "$WORK/out" "$1"
+}
+
+# check_py EXPRESSION DESCRIPTION: the python expression must be true on the JSON of $WORK/out.
+check_py() {
+  local v
+  v=$(py "$1" 2>&1)
+  if [ "$v" = "True" ]; then pass; else fail "$2: '$1' is '$v'"; fi
+}
+
+finish() {
+  echo "$PASSED passed, $FAILED failed"
+  [ "$FAILED" -eq 0 ]
+}

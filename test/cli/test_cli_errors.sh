@@ -1,0 +1,157 @@
+# Every bad input of the mscr tool: exit 2, exactly one line on stderr that starts with `mscr <cmd>: ` and names the
+# bad value, nothing on stdout, and never a crash or a hang.
+# Usage: bash test_cli_errors.sh <path-to-mscr> <source-dir>
+MSCR=$1
+SRC=$2
+source "$(dirname "$0")/cli_lib.sh"
+
+# bad CMD NAMED ARGS...: `mscr CMD ARGS...` must be refused and its error line must contain NAMED.
+bad() {
+  local cmd=$1 named=$2
+  shift 2
+  run "$cmd" "$@"
+  local lines
+  lines=$(wc -l <"$WORK/err")
+  local what="mscr $cmd $*"
+  if [ "$RC" -ne 2 ]; then
+    fail "$what: exit $RC, expected 2; stderr: $(head -c 300 "$WORK/err")"
+  elif [ "$lines" -ne 1 ]; then
+    fail "$what: $lines lines on stderr, expected 1: $(head -c 300 "$WORK/err")"
+  elif ! head -c 7 "$WORK/err" | grep -q "^mscr " || ! grep -q "^mscr $cmd: " "$WORK/err"; then
+    fail "$what: error line does not start with 'mscr $cmd: ': $(cat "$WORK/err")"
+  elif ! grep -qF -- "$named" "$WORK/err"; then
+    fail "$what: error line does not name '$named': $(cat "$WORK/err")"
+  elif [ -s "$WORK/out" ]; then
+    fail "$what: printed on stdout: $(head -c 200 "$WORK/out")"
+  else
+    pass
+  fi
+}
+
+S=(--design "$OPT" --angle-deg 180)
+
+# Flags and values.
+bad shape --bogus "${S[@]}" --field-mT 45 --bogus 1
+bad shape --bogus "${S[@]}" --field-mT 45 --bogus=1
+bad shape --field-mT "${S[@]}" --field-mT
+bad shape --field-mT "${S[@]}" --field-mT --json
+bad shape --field-mT "${S[@]}" --field-mT 45 --field-mT 46
+bad shape "'extra'" "${S[@]}" --field-mT 45 extra
+bad shape --json "${S[@]}" --field-mT 45 --json=1
+bad shape nan "${S[@]}" --field-mT nan
+bad shape NaN "${S[@]}" --field-mT=NaN
+bad shape inf "${S[@]}" --field-mT inf
+bad shape -inf "${S[@]}" --field-mT -inf
+bad shape infinity "${S[@]}" --field-mT infinity
+bad shape 1e999 "${S[@]}" --field-mT 1e999
+bad shape -5 "${S[@]}" --field-mT -5
+bad shape 1e300 "${S[@]}" --field-mT 1e300
+bad shape 45mT "${S[@]}" --field-mT 45mT
+bad shape "'45 '" "${S[@]}" --field-mT "45 "
+bad shape 0x2d "${S[@]}" --field-mT 0x2d
+bad shape "''" "${S[@]}" --field-mT ""
+bad shape abc "${S[@]}" --field-mT=abc
+bad shape 81 "${S[@]}" --field-mT 81
+bad shape 50 "${S[@]}" --field-mT 50 --max-field-mT 40
+bad shape 1e6 "${S[@]}" --field-mT 50 --max-field-mT 1e6
+bad shape -80 "${S[@]}" --field-mT 50 --max-field-mT -80
+bad shape 1e9 --design "$OPT" --field-mT 45 --angle-deg 1e9
+bad shape --field-mT --design "$OPT" --angle-deg 180
+bad shape --angle-deg --design "$OPT" --field-mT 45
+
+# Designs on the command line.
+bad shape 0.5 --design 0.2,0.5,1 --field-mT 45 --angle-deg 180 --elements 30
+bad shape 1.5 --design 0.2,1.5,1 --field-mT 45 --angle-deg 180 --elements 30
+bad shape -0.1 --design 0.2,-0.1,1 --field-mT 45 --angle-deg 180 --elements 30
+bad shape nan --design 0.2,nan,1 --field-mT 45 --angle-deg 180 --elements 30
+bad shape inf --design 0.2,inf,1 --field-mT 45 --angle-deg 180 --elements 30
+bad shape "item 2" --design 0.2,,1 --field-mT 45 --angle-deg 180 --elements 30
+bad shape "item 4" --design 0.2,0,1, --field-mT 45 --angle-deg 180 --elements 30
+bad shape 0.2x --design 0.2x,0,1 --field-mT 45 --angle-deg 180 --elements 30
+bad shape --design --design "" --field-mT 45 --angle-deg 180
+bad shape 7 --design 0,0,0,0,0,0,0 --field-mT 45 --angle-deg 180
+bad shape 105 "${S[@]}" --field-mT 45 --elements 105
+bad shape 0 "${S[@]}" --field-mT 45 --elements 0
+bad shape -5 "${S[@]}" --field-mT 45 --elements -5
+bad shape 1.5 "${S[@]}" --field-mT 45 --elements 1.5
+bad shape 1000000000000 "${S[@]}" --field-mT 45 --elements 1000000000000
+bad shape "--design" --field-mT 45 --angle-deg 180
+bad shape "--design-file" "${S[@]}" --field-mT 45 --design-file "$SRC/config/default.yaml"
+
+# Design files.
+missing="$WORK/missing.yaml"
+bad shape "$missing" --design-file "$missing" --field-mT 45 --angle-deg 180
+bad shape "$WORK" --design-file "$WORK" --field-mT 45 --angle-deg 180
+printf 'design: [0.2, 0, 1, 1, 1, 0, 1, 0, 1, 1]\nlenght: 0.03\n' >"$WORK/typo.yaml"
+bad shape "typo.yaml:2: unknown key 'lenght'" --design-file "$WORK/typo.yaml" --field-mT 45 --angle-deg 180
+printf 'design: [0.2, 0, 1, 1, 1, 0, 1, 0, 1, 1]\nlength: .nan\n' >"$WORK/nan.yaml"
+bad shape "nan.yaml:2" --design-file "$WORK/nan.yaml" --field-mT 45 --angle-deg 180
+printf 'design: [0.2, 0, 1, 1, 1, 0, 1, 0, 1, 1]\nelements: 100\nelements: 200\n' >"$WORK/dup.yaml"
+bad shape "dup.yaml:3: duplicate key 'elements'" --design-file "$WORK/dup.yaml" --field-mT 45 --angle-deg 180
+printf 'length: 0.03\n' >"$WORK/nodesign.yaml"
+bad shape "missing required key 'design'" --design-file "$WORK/nodesign.yaml" --field-mT 45 --angle-deg 180
+printf 'design: [0.2, 0.5, 1]\nelements: 30\n' >"$WORK/phi.yaml"
+bad shape "phi.yaml:1" --design-file "$WORK/phi.yaml" --field-mT 45 --angle-deg 180
+printf 'design: [0.2, 0, 1]\n' >"$WORK/count.yaml"
+bad shape "voxel count 3" --design-file "$WORK/count.yaml" --field-mT 45 --angle-deg 180
+printf 'design: [0.2, 0, 1, 1, 1, 0, 1, 0, 1, 1]\nmax_field: 0.05\n' >"$WORK/max.yaml"
+bad shape 60 --design-file "$WORK/max.yaml" --field-mT 60 --angle-deg 180
+printf 'design: [0.2, 0, 1, 1, 1, 0, 1, 0, 1, 1]\ndiameter: -0.003\n' >"$WORK/neg.yaml"
+bad shape "neg.yaml:2: diameter must be positive" --design-file "$WORK/neg.yaml" --field-mT 45 --angle-deg 180
+printf 'design: [0.2, 0, 1, 1, 1, 0, 1, 0, 1, 1]\nlength: 0.03\0\n' >"$WORK/nul.yaml"
+bad shape "NUL" --design-file "$WORK/nul.yaml" --field-mT 45 --angle-deg 180
+bad shape "/dev/zero" --design-file /dev/zero --field-mT 45 --angle-deg 180
+
+# contact
+C=(--design "$OPT" --angle-deg 180)
+bad contact "--b2-mT 30 is below --b1-mT 45" "${C[@]}" --b1-mT 45 --b2-mT 30
+bad contact 90 "${C[@]}" --b1-mT 45 --b2-mT 90
+bad contact nan "${C[@]}" --b1-mT nan --b2-mT 80
+bad contact -1 "${C[@]}" --b1-mT -1 --b2-mT 80
+bad contact --b2-mT "${C[@]}" --b1-mT 45
+bad contact --b1-mT "${C[@]}" --b2-mT 80
+bad contact --force-N "${C[@]}" --b1-mT 45 --b2-mT 80 --force-N 0.2
+
+# score
+bad score 90 --design "$OPT" --b2-mT 90
+bad score -0.1 --design "$OPT" --force-min-N -0.1
+bad score "force min 0.5 N is above force max 0.2 N" --design "$OPT" --force-min-N 0.5 --force-max-N 0.2
+bad score --force-max-N --design "$OPT" --force-max-N 0
+bad score inf --design "$OPT" --force-max-N inf
+bad score "$missing" --designs "$missing"
+printf '%s\n# a comment\n\n0.2,0.5,1,1,1,0,1,0,1,1\n' "$OPT" >"$WORK/designs_bad.txt"
+bad score "designs_bad.txt:4" --designs "$WORK/designs_bad.txt"
+printf '%s\n0,0,0\n' "$OPT" >"$WORK/designs_count.txt"
+bad score "designs_count.txt:2" --designs "$WORK/designs_count.txt"
+printf '# nothing\n\n' >"$WORK/designs_empty.txt"
+bad score "holds no design" --designs "$WORK/designs_empty.txt"
+bad score "--designs" --designs "$WORK/designs_empty.txt" --design "$OPT"
+bad score /dev/zero --designs /dev/zero
+bad score --design
+
+# reach
+bad reach 0.012 --design "$OPT" --target-m 0.012
+bad reach nan,0.02 --design "$OPT" --target-m nan,0.02
+bad reach 0.01,abc --design "$OPT" --target-m 0.01,abc
+bad reach 0.01,0.02,0.03 --design "$OPT" --target-m 0.01,0.02,0.03
+bad reach 0.01,inf --design "$OPT" --target-m 0.01,inf
+bad reach --target-m --design "$OPT"
+bad reach 1e4 --design "$OPT" --target-m 0.012,0.021 --max-field-mT 1e4
+
+# force
+F=(--design "$OPT" --angle-deg 120 --b1-mT 30)
+bad force 0 "${F[@]}" --force-N 0
+bad force -0.2 "${F[@]}" --force-N -0.2
+bad force nan "${F[@]}" --force-N nan
+bad force 100 --design "$OPT" --angle-deg 120 --b1-mT 100 --force-N 0.2
+bad force 30 "${F[@]}" --force-N 0.2 --max-field-mT 20
+bad force --force-N "${F[@]}"
+
+# The tool itself.
+run bogus
+if [ "$RC" -eq 2 ] && [ "$(wc -l <"$WORK/err")" -eq 1 ] && grep -q "^mscr: .*'bogus'" "$WORK/err"; then pass
+else fail "mscr bogus: exit $RC, stderr: $(cat "$WORK/err")"; fi
+run
+expect_rc 2 "mscr without a command"
+
+finish

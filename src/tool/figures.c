@@ -26,6 +26,9 @@
 #define FIG_RIGHT 24.0
 #define FIG_BOTTOM 64.0
 
+/* Room to the right of the centerline frame for its legend [px]. */
+#define FIG_LEGEND_BESIDE 170.0
+
 #define FIG_PATH_MAX 4096
 
 static const char *palette[MSCR_FIG_CENTERLINES_MAX] = {"#1b9e77", "#7570b3", "#e7298a", "#66a61e",
@@ -110,7 +113,7 @@ static void draw_convergence(FILE *out, const mscr_fig_input *in)
     char label[64];
     snprintf(label, sizeof label, "best (%.1f deg)", best[n - 1]);
     const mscr_svg_legend_entry legend[] = {{label, "#d95f02", NULL, 0}, {"mean", "#7570b3", "6,4", 0}};
-    mscr_svg_legend(&a, legend, 2, 1);
+    mscr_svg_legend(&a, legend, 2, 3);
   }
   mscr_svg_end(&s);
   free(g);
@@ -140,6 +143,7 @@ static void draw_voxels(FILE *out, const mscr_fig_input *in)
   const double left = FIG_LEFT, width = frame_width(), top = 90.0, height = 60.0;
   mscr_svg_text(&s, left + 0.5 * width, 40.0, 15.0, "middle", "Design: particle volume fraction of each voxel");
   mscr_svg_text(&s, left - 10.0, top + 0.5 * height + 5.0, 12.0, "end", "clamp");
+  mscr_svg_text(&s, left + width + 6.0, top + 0.5 * height + 5.0, 12.0, "start", "tip");
   char buf[32], fill[16];
   for (size_t v = 0; v < n; ++v) {
     double x = left + width * (double)v / (double)n, w = width / (double)n;
@@ -233,7 +237,8 @@ static int draw_centerlines(FILE *out, const mscr_fig_input *in, char *why, size
     const double pad = 0.05 * rod->length * M_TO_MM;
     char title[128];
     snprintf(title, sizeof title, "Step-1 shapes at field angle %.0f deg", in->spec->field_angle * RAD_TO_DEG);
-    mscr_svg_axes_draw(&a, &s, FIG_LEFT, FIG_TOP, frame_width(), frame_height(), lo_x - pad, hi_x + pad, lo_y - pad,
+    const double frame = frame_width() - FIG_LEGEND_BESIDE;
+    mscr_svg_axes_draw(&a, &s, FIG_LEFT, FIG_TOP, frame, frame_height(), lo_x - pad, hi_x + pad, lo_y - pad,
                        hi_y + pad, 1, "x [mm]", "y [mm]", title);
     mscr_svg_legend_entry legend[2 * MSCR_FIG_CENTERLINES_MAX + 64];
     char labels[2 * MSCR_FIG_CENTERLINES_MAX + 64][48];
@@ -248,8 +253,8 @@ static int draw_centerlines(FILE *out, const mscr_fig_input *in, char *why, size
       legend[c].filled = 0;
     }
     mscr_svg_marker(&a, 0.0, 0.0, 4.0, "black");
-    /* The rod bends towards +y at psi = 180 deg; the legend goes where the shapes are not. */
-    mscr_svg_legend(&a, legend, n, hi_x > 0.5 * (a.x_min + a.x_max) ? 0 : 1);
+    /* The shapes fill the frame in any direction, so the legend goes beside it. */
+    mscr_svg_legend_at(&s, FIG_LEFT + frame + 12.0, FIG_TOP, legend, n);
     mscr_svg_end(&s);
   }
   mscr_state_free(state);

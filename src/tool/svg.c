@@ -299,17 +299,21 @@ void mscr_svg_data_rect(const mscr_svg_axes *a, double x0, double y0, double x1,
           px0, py0, px1 - px0, py1 - py0, fill, opacity);
 }
 
-void mscr_svg_legend(const mscr_svg_axes *a, const mscr_svg_legend_entry *entries, size_t n, int corner)
+static double legend_width(const mscr_svg_legend_entry *entries, size_t n)
 {
-  if (n == 0) return;
   size_t longest = 0;
   for (size_t k = 0; k < n; ++k)
     if (strlen(entries[k].label) > longest) longest = strlen(entries[k].label);
   /* An average glyph is about 0.6 em wide. */
-  double w = SVG_LEGEND_PAD * 3.0 + SVG_LEGEND_SAMPLE + 0.6 * SVG_LEGEND_FONT * (double)longest;
-  double h = SVG_LEGEND_PAD * 2.0 + SVG_LEGEND_ROW * (double)n - 4.0;
-  double x = corner ? a->left + a->width - w - 10.0 : a->left + 10.0, y = a->top + 10.0;
-  mscr_svg *s = a->svg;
+  return SVG_LEGEND_PAD * 3.0 + SVG_LEGEND_SAMPLE + 0.6 * SVG_LEGEND_FONT * (double)longest;
+}
+
+static double legend_height(size_t n) { return SVG_LEGEND_PAD * 2.0 + SVG_LEGEND_ROW * (double)n - 4.0; }
+
+void mscr_svg_legend_at(mscr_svg *s, double x, double y, const mscr_svg_legend_entry *entries, size_t n)
+{
+  if (n == 0) return;
+  const double w = legend_width(entries, n), h = legend_height(n);
   fprintf(s->out, "<rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" height=\"%.2f\" fill=\"white\" fill-opacity=\"0.9\" "
                   "stroke=\"#999999\"/>\n",
           x, y, w, h);
@@ -328,4 +332,13 @@ void mscr_svg_legend(const mscr_svg_axes *a, const mscr_svg_legend_entry *entrie
     mscr_svg_text(s, sx + SVG_LEGEND_SAMPLE + SVG_LEGEND_PAD, row + 0.35 * SVG_LEGEND_FONT, SVG_LEGEND_FONT, "start",
                   entries[k].label);
   }
+}
+
+void mscr_svg_legend(const mscr_svg_axes *a, const mscr_svg_legend_entry *entries, size_t n, int corner)
+{
+  if (n == 0) return;
+  const double margin = 10.0, w = legend_width(entries, n), h = legend_height(n);
+  const double x = (corner & 1) ? a->left + a->width - w - margin : a->left + margin;
+  const double y = (corner & 2) ? a->top + a->height - h - margin : a->top + margin;
+  mscr_svg_legend_at(a->svg, x, y, entries, n);
 }

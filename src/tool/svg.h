@@ -71,7 +71,8 @@ void mscr_svg_rect(mscr_svg *s, double x, double y, double w, double h, const ch
 void mscr_svg_line(mscr_svg *s, double x0, double y0, double x1, double y1, const char *color, double stroke_width);
 void mscr_svg_text(mscr_svg *s, double x, double y, double size, const char *anchor, const char *text);
 
-/* A legend box in the axes' top-left (corner 0) or top-right (corner 1): a line sample and a label per entry. */
+/* A legend box inside the axes' frame, in its top-left (corner 0), top-right (1), bottom-left (2) or bottom-right (3)
+ * corner: a line sample and a label per entry. */
 typedef struct {
   const char *label;
   const char *color;
@@ -79,5 +80,7 @@ typedef struct {
   int filled;       /* 1 to draw a filled square instead of a line sample */
 } mscr_svg_legend_entry;
 void mscr_svg_legend(const mscr_svg_axes *a, const mscr_svg_legend_entry *entries, size_t n, int corner);
+/* The same box with its top-left corner at (x, y) [px], e.g. beside the frame. */
+void mscr_svg_legend_at(mscr_svg *s, double x, double y, const mscr_svg_legend_entry *entries, size_t n);
 
 #endif /* MSCR_TOOL_SVG_H */

@@ -28,8 +28,9 @@ typedef struct {
   double score;       /* [rad] largest step-1 tip angle over the feasible B1; 0 when infeasible */
   double field1;      /* [T] the B1 that attains it (0 when infeasible) */
   double force;       /* [N] the contact force R at that B1 (0 when infeasible) */
-  unsigned shape_solves;   /* step-1 continuation steps spent */
-  unsigned contact_solves; /* step-2 continuation steps spent */
+  unsigned contact_solves; /* step-2 solves (one per B1 evaluated) */
+  unsigned contact_folds;  /* of these, branches that ended at a fold before B2 (infeasible B1) */
+  unsigned contact_failures; /* of these, solves that did not converge (counted infeasible) */
 } mscr_score_result;
 
 /* Fill s with the paper's values documented above. */
@@ -40,7 +41,10 @@ void mscr_score_spec_default(mscr_score_spec *s);
 mscr_status mscr_score_spec_check(const mscr_score_spec *s, const mscr_params *p, char *why, size_t why_size);
 
 /* Score a rod. An infeasible design is a result (feasible = 0, MSCR_OK), not an error. A B1 whose step-2 branch
- * folds before B2 is infeasible. */
+ * folds before B2 is infeasible, as is B1 = 0 at psi = pi (a straight rod has no tip angle to offer).
+ * B1 is swept downward from B2 on a grid of spacing grid_step; every change of feasibility between grid points is
+ * refined to edge_tol. When the step-1 tip angle rises monotonically with B1 (checked on the traced branch), nothing
+ * below the highest feasible B1 can score more and the sweep stops there; otherwise every grid point is visited. */
 mscr_status mscr_score(const mscr_rod *rod, const mscr_score_spec *s, const mscr_params *p, mscr_workspace *w,
                        mscr_score_result *result);
 

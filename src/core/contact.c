@@ -20,19 +20,17 @@ typedef struct {
   double det;
 } pinned_point;
 
-/* Newton on (t, Fx, Fy) at field b from z; theta receives the angles of the last shot. */
+/* Newton on (t, Fx, Fy) at field b from z; theta receives the angles of the last shot, and jac and rb the Jacobian
+ * and the field derivative at the converged point (for the next predictor). */
 static int newton3(const mscr_rod *rod, double z[3], double b, const mscr_direction *dir, double px, double py,
-                   const mscr_params *p, double *theta, double *det, unsigned *iterations)
+                   const mscr_params *p, double *theta, double jac[9], double rb[3], unsigned *iterations)
 {
-  double r[3], jac[9];
+  double r[3];
   for (unsigned it = 0; it <= p->newton_max_iter; it++) {
-    mscr_shoot2(rod, z, b, dir, px, py, theta, r, jac, NULL);
+    mscr_shoot2(rod, z, b, dir, px, py, theta, r, jac, rb);
     if (iterations) (*iterations)++;
     if (!isfinite(r[0]) || !isfinite(r[1]) || !isfinite(r[2])) return 0;
-    if (fabs(r[0]) <= p->newton_tol && fabs(r[1]) <= p->position_tol && fabs(r[2]) <= p->position_tol) {
-      *det = mscr_det3(jac);
-      return 1;
-    }
+    if (fabs(r[0]) <= p->newton_tol && fabs(r[1]) <= p->position_tol && fabs(r[2]) <= p->position_tol) return 1;
     if (it == p->newton_max_iter) return 0;
     double dz[3];
     const double rhs[3] = {-r[0], -r[1], -r[2]};
@@ -70,18 +68,18 @@ static int is_straight(const mscr_state *s)
   return 1;
 }
 
-/* Follow the pinned branch from the converged point *pt to field b_end. */
-static mscr_status follow(const mscr_rod *rod, pinned_point *pt, double b_end, const mscr_direction *dir, double px,
-                          double py, double det0, const mscr_params *p, mscr_workspace *w, unsigned *iterations,
-                          unsigned *steps)
+/* Follow the pinned branch from the converged point *pt (whose Jacobian and field derivative are jac and rb) to
+ * field b_end. */
+static mscr_status follow(const mscr_rod *rod, pinned_point *pt, double jac[9], double rb[3], double b_end,
+                          const mscr_direction *dir, double px, double py, double det0, const mscr_params *p,
+                          mscr_workspace *w, unsigned *iterations, unsigned *steps)
 {
-  double h = fmin(p->step_initial, b_end - pt->b);
+  double h = b_end - pt->b;
   unsigned attempts = 0;
   while (pt->b < b_end) {
     if (++attempts > p->continuation_max_steps) return MSCR_EMAXITER;
     /* Tangent predictor dz/db = -J^-1 dr/db at the current point. */
-    double r[3], jac[9], rb[3], dz[3];
-    mscr_shoot2(rod, pt->z, pt->b, dir, px, py, NULL, r, jac, rb);
+    double dz[3];
     const double rhs[3] = {-rb[0], -rb[1], -rb[2]};
     if (!mscr_solve3(jac, rhs, dz)) return MSCR_EFOLD;
     double hmax = p->step_max;
@@ -89,15 +87,17 @@ static mscr_status follow(const mscr_rod *rod, pinned_point *pt, double b_end, c
     if (h > hmax) h = hmax;
     if (h > b_end - pt->b) h = b_end - pt->b;
     for (;;) {
-      double z[3];
+      double z[3], jac1[9], rb1[3];
       const double b = pt->b + h;
       for (int j = 0; j < 3; j++) z[j] = pt->z[j] + h * dz[j];
       unsigned it = 0;
-      double det;
-      const int ok = newton3(rod, z, b, dir, px, py, p, w->theta, &det, &it);
+      const int ok = newton3(rod, z, b, dir, px, py, p, w->theta, jac1, rb1, &it);
       *iterations += it;
+      const double det = ok ? mscr_det3(jac1) : 0.0;
       if (ok && (det > 0.0) == (det0 > 0.0)) {
         memcpy(pt->z, z, sizeof z);
+        memcpy(jac, jac1, sizeof jac1);
+        memcpy(rb, rb1, sizeof rb1);
         pt->b = (b_end - b <= 1e-15 * b_end) ? b_end : b;
         pt->det = det;
         (*steps)++;
@@ -129,11 +129,12 @@ mscr_status mscr_contact_solve(const mscr_rod *rod, const mscr_state *start, dou
   const double px = start->tip_x, py = start->tip_y;
   pinned_point pt = {{start->tip_angle, 0.0, 0.0}, start->field, 0.0};
   unsigned iterations = 0, steps = 0;
-  if (!newton3(rod, pt.z, pt.b, &dir, px, py, p, w->theta, &pt.det, &iterations))
+  double jac[9], rb[3];
+  if (!newton3(rod, pt.z, pt.b, &dir, px, py, p, w->theta, jac, rb, &iterations))
     return is_straight(start) ? MSCR_ESINGULAR : MSCR_EMAXITER;
-  const double det0 = pt.det;
+  const double det0 = pt.det = mscr_det3(jac);
   if (det0 == 0.0) return MSCR_ESINGULAR;
-  mscr_status st = follow(rod, &pt, field2, &dir, px, py, det0, p, w, &iterations, &steps);
+  mscr_status st = follow(rod, &pt, jac, rb, field2, &dir, px, py, det0, p, w, &iterations, &steps);
   finish(rod, pt.z, pt.b, &dir, px, py, w, out);
   out->iterations = start->iterations + iterations;
   out->steps = steps;
@@ -161,14 +162,29 @@ mscr_status mscr_contact_continue(const mscr_rod *rod, const mscr_state *from, d
   double z[3];
   for (int j = 0; j < 3; j++) z[j] = pt.z[j] + h * dz[j];
   unsigned it = 0;
-  double det;
-  if (!newton3(rod, z, field2, &dir, px, py, p, w->theta, &det, &it) || (det > 0.0) != (det0 > 0.0))
+  double jac1[9], rb1[3];
+  if (!newton3(rod, z, field2, &dir, px, py, p, w->theta, jac1, rb1, &it) || (mscr_det3(jac1) > 0.0) != (det0 > 0.0))
     return MSCR_EFOLD;
   const unsigned prev_iters = from->iterations, prev_steps = from->steps;
   finish(rod, z, field2, &dir, px, py, w, out);
   out->iterations = prev_iters + it;
   out->steps = prev_steps + 1;
   return MSCR_OK;
+}
+
+mscr_status mscr_contact_repin(const mscr_rod *rod, const mscr_state *near, const mscr_state *start, double field2,
+                               const mscr_params *p, mscr_workspace *w, mscr_state *out)
+{
+  mscr_direction dir;
+  mscr_direction_set(&dir, start->field_angle);
+  const double px = start->tip_x, py = start->tip_y;
+  double z[3] = {near->tip_angle, near->force_x, near->force_y}, jac[9], rb[3];
+  unsigned it = 0;
+  if (!newton3(rod, z, field2, &dir, px, py, p, w->theta, jac, rb, &it)) return MSCR_EMAXITER;
+  finish(rod, z, field2, &dir, px, py, w, out);
+  out->iterations = start->iterations + it;
+  out->steps = 1;
+  return out->stable ? MSCR_OK : MSCR_EFOLD;
 }
 
 double mscr_contact_force(const mscr_state *state) { return hypot(state->force_x, state->force_y); }

@@ -301,8 +301,14 @@ mscr_status mscr_branch_state(const mscr_rod *rod, double b, const mscr_params *
     unsigned iters = 0;
     double lo = pt[j].t, hi = pt[j + 1].t;
     if (deflate && lo <= 0.0) lo = fmin(1e-7, 0.5 * hi);
-    int ok = bracketed_root(rod, lo, hi, b, &dir, deflate, p, &t, &iters);
-    if (!ok) ok = mscr_newton1(rod, &t, b, &dir, deflate, p, NULL, &iters);
+    /* Newton from the interpolated angle lands on this segment's root unless the segment hugs a fold; a root outside
+     * the segment's range of angles belongs elsewhere on the branch, and the bracketed search takes over. */
+    const double span = fabs(hi - lo), t_guess = t;
+    int ok = mscr_newton1(rod, &t, b, &dir, deflate, p, NULL, &iters);
+    if (!ok || t < fmin(lo, hi) - 0.5 * span - 1e-9 || t > fmax(lo, hi) + 0.5 * span + 1e-9) {
+      t = t_guess;
+      ok = bracketed_root(rod, lo, hi, b, &dir, deflate, p, &t, &iters);
+    }
     out->iterations += iters;
     if (!ok) continue;
     mscr_shot1 s;

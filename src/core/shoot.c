@@ -30,8 +30,9 @@ void mscr_shoot1(const mscr_rod *rod, double t, double b, const mscr_direction *
   double th = t, u = 1.0, v = 0.0, w = 0.0;
   double sum = 0.0, su = 0.0, sv = 0.0, sw = 0.0;
   double x = 0.0, y = 0.0, xt = 0.0, yt = 0.0, xb = 0.0, yb = 0.0, xp = 0.0, yp = 0.0;
+  /* A rigid joint leaves the angle unchanged, so the element behind it reuses the sine and cosine. */
+  double c = cos(th), s = sin(th);
   for (size_t n = k; n-- > 0;) {
-    const double c = cos(th), s = sin(th);
     const double am = rod->moment[n];
     const double sin_rel = sp * c - cp * s; /* sin(psi - theta) */
     const double cos_rel = cp * c + sp * s; /* cos(psi - theta) */
@@ -56,10 +57,15 @@ void mscr_shoot1(const mscr_rod *rod, double t, double b, const mscr_direction *
     }
     if (!rod->rigid[n]) {
       const double beta = ds2 / rod->stiffness[n];
-      th -= b * beta * sum;
+      const double delta = b * beta * sum;
+      th -= delta;
       if (want & MSCR_SHOT_T) u -= b * beta * su;
       if (want & MSCR_SHOT_B) v -= beta * sum + b * beta * sv;
       if (want & MSCR_SHOT_PSI) w -= b * beta * sw;
+      if (n > 0) {
+        c = cos(th);
+        s = sin(th);
+      }
     }
   }
   o->r = th;
@@ -88,8 +94,8 @@ void mscr_shoot2(const mscr_rod *rod, const double z[3], double b, const mscr_di
   /* Tangents with respect to t, Fx, Fy and b: angle, magnetic sum, tail x and y sums. */
   double dth[4] = {1.0, 0.0, 0.0, 0.0}, dsum[4] = {0}, dx[4] = {0}, dy[4] = {0};
   const int nt = rb ? 4 : 3;
+  double c = cos(th), s = sin(th);
   for (size_t n = k; n-- > 0;) {
-    const double c = cos(th), s = sin(th);
     const double am = rod->moment[n];
     const double sin_rel = sp * c - cp * s;
     const double cos_rel = cp * c + sp * s;
@@ -104,11 +110,16 @@ void mscr_shoot2(const mscr_rod *rod, const double z[3], double b, const mscr_di
     }
     if (!rod->rigid[n]) {
       const double beta = ds * ds / rod->stiffness[n];
-      th -= beta * (b * sum + (fy * xs - fx * ys) / ds);
+      const double delta = beta * (b * sum + (fy * xs - fx * ys) / ds);
+      th -= delta;
       for (int j = 0; j < nt; j++) dth[j] -= beta * (b * dsum[j] + (fy * dx[j] - fx * dy[j]) / ds);
       dth[1] -= beta * (-ys / ds);
       dth[2] -= beta * (xs / ds);
       if (rb) dth[3] -= beta * sum;
+      if (n > 0) {
+        c = cos(th);
+        s = sin(th);
+      }
     }
   }
   r[0] = th;

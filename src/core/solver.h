@@ -94,4 +94,10 @@ mscr_status mscr_branch_state(const mscr_rod *rod, double b, const mscr_params *
 int mscr_newton1(const mscr_rod *rod, double *t, double b, const mscr_direction *dir, int deflate,
                  const mscr_params *p, double *theta, unsigned *iterations);
 
+/* Step 2 at field2 with the pin at start's tip, by Newton from the pinned state `near` of a neighbouring pin at the
+ * same field and direction. MSCR_OK only when Newton converges to a stable state; the caller decides whether that
+ * state is the one the field ramp from start would reach. */
+mscr_status mscr_contact_repin(const mscr_rod *rod, const mscr_state *near, const mscr_state *start, double field2,
+                               const mscr_params *p, mscr_workspace *w, mscr_state *out);
+
 #endif /* MSCR_CORE_SOLVER_H */

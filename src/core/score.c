@@ -1,0 +1,226 @@
+/* The design score: the largest step-1 tip angle over the B1 whose step-2 contact force at B2 lies in the band. */
+#include <math.h>
+
+#include "mscr/mscr_contact.h"
+#include "mscr/mscr_score.h"
+#include "mscr/mscr_shape.h"
+#include "solver.h"
+#include "why.h"
+
+void mscr_score_spec_default(mscr_score_spec *s)
+{
+  s->field2 = 0.08;
+  s->field_angle = M_PI;
+  s->force_min = 0.1;
+  s->force_max = 0.4;
+  s->edge_tol = 1e-6;
+  s->grid_step = 2e-3;
+}
+
+mscr_status mscr_score_spec_check(const mscr_score_spec *s, const mscr_params *p, char *why, size_t why_size)
+{
+  if (!s || !p) return mscr_why(MSCR_EINVAL, why, why_size, "no score specification given");
+  if (!isfinite(s->field2) || !(s->field2 > 0.0))
+    return mscr_why(MSCR_EINVAL, why, why_size, "B2 must be positive and finite (got %g T)", s->field2);
+  if (s->field2 > p->max_field)
+    return mscr_why(MSCR_EFIELD, why, why_size, "B2 = %g mT exceeds the field limit of %g mT", s->field2 * 1e3,
+                    p->max_field * 1e3);
+  if (!isfinite(s->field_angle))
+    return mscr_why(MSCR_EINVAL, why, why_size, "the field angle must be finite");
+  if (!isfinite(s->force_min) || !(s->force_min > 0.0))
+    return mscr_why(MSCR_EINVAL, why, why_size, "force_min must be positive and finite (got %g N)", s->force_min);
+  if (!isfinite(s->force_max) || s->force_max < s->force_min)
+    return mscr_why(MSCR_EINVAL, why, why_size, "force_max (%g N) must be finite and at least force_min (%g N)",
+                    s->force_max, s->force_min);
+  if (!isfinite(s->edge_tol) || !(s->edge_tol > 0.0))
+    return mscr_why(MSCR_EINVAL, why, why_size, "edge_tol must be positive (got %g T)", s->edge_tol);
+  if (!isfinite(s->grid_step) || !(s->grid_step > 0.0) || s->grid_step < s->edge_tol)
+    return mscr_why(MSCR_EINVAL, why, why_size, "grid_step must be positive and at least edge_tol (got %g T)",
+                    s->grid_step);
+  if (s->field2 / s->grid_step > 1e6)
+    return mscr_why(MSCR_EINVAL, why, why_size, "grid_step %g T is too fine for B2 = %g T (over 1e6 points)",
+                    s->grid_step, s->field2);
+  return MSCR_OK;
+}
+
+/* One B1 of the sweep: its step-1 tip angle and step-2 force, and whether it is in the band. */
+typedef struct {
+  double b1, tip_angle, force;
+  int solved; /* step 2 reached B2 */
+  int feasible;
+} sample;
+
+typedef struct {
+  const mscr_rod *rod;
+  const mscr_score_spec *spec;
+  const mscr_params *p;
+  mscr_workspace *w;
+  mscr_state *s1, *s2;
+  mscr_state *warm; /* pinned state at B2 of the last B1 solved, the starting guess for the next one */
+  int have_warm, use_warm;
+  mscr_score_result *result;
+} scorer;
+
+/* Step 2 at B2 for the step-1 state sc->s1. The pinned state at B2 moves smoothly with B1, so Newton from the
+ * neighbouring B1's solution (with the pin moved) usually converges in a few iterations where the ramp from B1 takes
+ * several continuation steps; only a stable converged state is accepted, else the ramp decides. */
+static mscr_status contact_at_b2(scorer *sc)
+{
+  if (sc->use_warm && sc->have_warm &&
+      mscr_contact_repin(sc->rod, sc->warm, sc->s1, sc->spec->field2, sc->p, sc->w, sc->s2) == MSCR_OK)
+    return MSCR_OK;
+  return mscr_contact_solve(sc->rod, sc->s1, sc->spec->field2, sc->p, sc->w, sc->s2);
+}
+
+static mscr_status evaluate(scorer *sc, double b1, sample *out)
+{
+  out->b1 = b1;
+  out->tip_angle = 0.0;
+  out->force = 0.0;
+  out->solved = 0;
+  out->feasible = 0;
+  mscr_status st = mscr_branch_state(sc->rod, b1, sc->p, sc->w, sc->s1);
+  if (st != MSCR_OK) return st;
+  out->tip_angle = sc->s1->tip_angle;
+  sc->result->contact_solves++;
+  st = contact_at_b2(sc);
+  if (st == MSCR_EFOLD) {
+    sc->result->contact_folds++;
+    return MSCR_OK;
+  }
+  if (st == MSCR_ESINGULAR) return MSCR_OK;
+  if (st != MSCR_OK) {
+    sc->result->contact_failures++;
+    return MSCR_OK;
+  }
+  mscr_state_copy(sc->warm, sc->s2);
+  sc->have_warm = 1;
+  out->solved = 1;
+  out->force = mscr_contact_force(sc->s2);
+  out->feasible = out->force >= sc->spec->force_min && out->force <= sc->spec->force_max;
+  return MSCR_OK;
+}
+
+/* Locate the feasibility edge between samples a and b (one feasible, one not) to edge_tol: regula falsi (Illinois)
+ * on R - level when the infeasible side is a solved force outside the band, bisection otherwise. A new point closer
+ * than edge_tol / 2 to an end of the bracket is moved to that distance, so that the bracket closes on the root
+ * instead of creeping. Returns the feasible end of the final bracket. */
+static mscr_status refine_edge(scorer *sc, sample a, sample b, sample *edge)
+{
+  sample in = a.feasible ? a : b, out = a.feasible ? b : a;
+  int use_force = out.solved && in.solved;
+  const double level = (out.force < sc->spec->force_min) ? sc->spec->force_min : sc->spec->force_max;
+  const double tol = sc->spec->edge_tol;
+  double f_in = in.force - level, f_out = out.force - level;
+  int side = 0;
+  while (fabs(in.b1 - out.b1) > tol) {
+    const double dir = out.b1 > in.b1 ? 1.0 : -1.0;
+    double b1 = 0.5 * (in.b1 + out.b1);
+    if (use_force && f_in != f_out) b1 = in.b1 - f_in * (out.b1 - in.b1) / (f_out - f_in);
+    if (!(dir * (b1 - in.b1) >= 0.5 * tol)) b1 = in.b1 + dir * 0.5 * tol;
+    if (!(dir * (out.b1 - b1) >= 0.5 * tol)) b1 = out.b1 - dir * 0.5 * tol;
+    sample m;
+    mscr_status st = evaluate(sc, b1, &m);
+    if (st != MSCR_OK) return st;
+    if (m.feasible) {
+      in = m;
+      f_in = m.force - level;
+      if (side == 1) f_out *= 0.5;
+      side = 1;
+    } else {
+      out = m;
+      if (!m.solved) use_force = 0;
+      f_out = m.force - level;
+      if (side == -1) f_in *= 0.5;
+      side = -1;
+    }
+  }
+  *edge = in;
+  return MSCR_OK;
+}
+
+/* Nonzero when the quasi-static tip angle never decreases as the field rises along the traced branch. */
+static int tip_angle_monotone(const mscr_workspace *w)
+{
+  double record_b = -INFINITY, record_t = -INFINITY;
+  for (size_t j = 0; j < w->path_len; j++) {
+    if (w->path[j].b <= record_b) continue;
+    if (w->path[j].t < record_t) return 0;
+    record_b = w->path[j].b;
+    record_t = w->path[j].t;
+  }
+  return 1;
+}
+
+static void take(mscr_score_result *r, const sample *s)
+{
+  if (!r->feasible || s->tip_angle > r->score) {
+    r->feasible = 1;
+    r->score = s->tip_angle;
+    r->field1 = s->b1;
+    r->force = s->force;
+  }
+}
+
+/* The B1 sweep over the traced branch, downward from B2. */
+static mscr_status sweep(scorer *sc)
+{
+  const mscr_score_spec *spec = sc->spec;
+  const int monotone = tip_angle_monotone(sc->w);
+  const size_t n = (size_t)ceil(spec->field2 / spec->grid_step - 1e-9);
+  sample prev = {0};
+  for (size_t k = 0; k <= n; k++) {
+    const double b1 = k == n ? 0.0 : spec->field2 - (double)k * spec->grid_step;
+    sample cur;
+    mscr_status st = evaluate(sc, b1, &cur);
+    if (st != MSCR_OK) return st;
+    if (cur.feasible) take(sc->result, &cur);
+    if (k > 0 && cur.feasible != prev.feasible) {
+      sample edge;
+      if ((st = refine_edge(sc, prev, cur, &edge)) != MSCR_OK) return st;
+      take(sc->result, &edge);
+      /* With a monotone tip angle the upper edge of the highest band is the answer: lower B1 score less. */
+      if (monotone && cur.feasible) break;
+      /* The edge search moved the warm start away from this grid point. */
+      sc->have_warm = 0;
+    }
+    prev = cur;
+  }
+  return MSCR_OK;
+}
+
+mscr_status mscr_score(const mscr_rod *rod, const mscr_score_spec *spec, const mscr_params *p, mscr_workspace *w,
+                       mscr_score_result *result)
+{
+  if (!rod || !spec || !p || !w || !result || w->capacity < rod->n_elements) return MSCR_EINVAL;
+  mscr_status st = mscr_score_spec_check(spec, p, NULL, 0);
+  if (st != MSCR_OK) return st;
+  *result = (mscr_score_result){0};
+  if (mscr_rod_is_inert(rod)) return MSCR_OK;
+  const size_t k = rod->n_elements;
+  mscr_state *s1 = mscr_state_alloc(k), *s2 = mscr_state_alloc(k), *warm = mscr_state_alloc(k);
+  if (!s1 || !s2 || !warm) {
+    st = MSCR_ENOMEM;
+    goto done;
+  }
+  scorer sc = {rod, spec, p, w, s1, s2, warm, 0, 1, result};
+  if ((st = mscr_branch_trace(rod, spec->field_angle, spec->field2, p, w)) != MSCR_OK) goto done;
+  if ((st = sweep(&sc)) != MSCR_OK || !result->feasible) goto done;
+  /* The answer must be what the ramp from its own B1 gives. Where the warm-started solution disagrees there, the
+   * sweep is repeated with the ramp alone. */
+  if ((st = mscr_branch_state(rod, result->field1, p, w, s1)) != MSCR_OK) goto done;
+  st = mscr_contact_solve(rod, s1, spec->field2, p, w, s2);
+  if (st != MSCR_OK || fabs(mscr_contact_force(s2) - result->force) > 1e-9 * fmax(1.0, result->force)) {
+    const unsigned spent = result->contact_solves;
+    *result = (mscr_score_result){0};
+    result->contact_solves = spent;
+    sc.use_warm = 0;
+    sc.have_warm = 0;
+    st = sweep(&sc);
+  }
+done:
+  mscr_state_free(s1);
+  mscr_state_free(s2);
+  mscr_state_free(warm);
+  return st;
+}

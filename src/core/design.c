@@ -524,6 +524,13 @@ static void format_yaml_float(char *buf, size_t size, double x)
     if (strtod(tmp, NULL) == x) break;
   }
   snprintf(tmp, sizeof tmp, "%.*g", digits, x);
+  /* %g writes 400000 as 4e+05; below 1e17 the plain decimal with the same digits reads better and back as well. */
+  if (strchr(tmp, 'e') && fabs(x) >= 1e-5 && fabs(x) < 1e17) {
+    char plain[NUMBER_TEXT_MAX - 8];
+    int decimals = digits - 1 - (int)floor(log10(fabs(x)));
+    snprintf(plain, sizeof plain, "%.*f", decimals > 0 ? decimals : 0, x);
+    if (strtod(plain, NULL) == x) memcpy(tmp, plain, sizeof tmp);
+  }
   if (strchr(tmp, '.')) {
     snprintf(buf, size, "%s", tmp);
     return;

@@ -226,11 +226,19 @@ void mscr_cli_format_double(char *buf, size_t size, double x)
     return;
   }
   /* The shortest of %.1g .. %.17g that reads back exactly; %.17g always does. */
-  for (int digits = 1; digits <= 17; ++digits) {
+  int digits;
+  for (digits = 1; digits < 17; ++digits) {
     snprintf(buf, size, "%.*g", digits, x);
-    if (strtod(buf, NULL) == x) return;
+    if (strtod(buf, NULL) == x) break;
   }
-  snprintf(buf, size, "%.17g", x);
+  snprintf(buf, size, "%.*g", digits, x);
+  /* %g writes 80 as 8e+01; below 1e17 the plain decimal with the same digits reads better and back as well. */
+  if (strchr(buf, 'e') && fabs(x) >= 1e-5 && fabs(x) < 1e17) {
+    char plain[64];
+    int decimals = digits - 1 - (int)floor(log10(fabs(x)));
+    snprintf(plain, sizeof plain, "%.*f", decimals > 0 ? decimals : 0, x);
+    if (strtod(plain, NULL) == x && strlen(plain) < size) snprintf(buf, size, "%s", plain);
+  }
 }
 
 static void json_separator(mscr_json *j)

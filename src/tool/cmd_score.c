@@ -48,7 +48,6 @@ static void print_json(const mscr_design *d, const mscr_score_spec *spec, mscr_s
   mscr_json_number(&j, "force_max_N", spec->force_max);
   mscr_json_integer(&j, "elements", (long long)d->elements);
   if (s == MSCR_OK) {
-    mscr_json_integer(&j, "shape_solves", r->shape_solves);
     mscr_json_integer(&j, "contact_solves", r->contact_solves);
   } else {
     mscr_json_string(&j, "message", mscr_strerror(s));

@@ -1,0 +1,98 @@
+# The command-line contract of mscr: every subcommand has --help (exit 0), the JSON keys that other programs parse
+# exist with the right types, `--flag=value` equals `--flag value`, and the default output is for people (not JSON).
+# Usage: bash test_cli_contract.sh <path-to-mscr> <source-dir>
+MSCR=$1
+SRC=$2
+source "$(dirname "$0")/cli_lib.sh"
+
+for args in "--help" "--version" "shape --help" "contact --help" "score --help" "reach --help" "force --help" \
+            "design --help" "plot --help" "shape -h"; do
+  run $args
+  expect_rc 0 "mscr $args"
+  if [ -s "$WORK/out" ] && [ ! -s "$WORK/err" ]; then pass; else fail "mscr $args: no text on stdout, or text on stderr"; fi
+done
+run --help
+for cmd in shape contact score reach force design plot; do
+  if grep -q "^  $cmd " "$WORK/out"; then pass; else fail "mscr --help does not list $cmd"; fi
+done
+
+# number KEY: the JSON member KEY exists and is a finite number.
+num() { echo "isinstance(j.get('$1'), (int, float)) and not isinstance(j.get('$1'), bool) and math.isfinite(j['$1'])"; }
+boolean() { echo "isinstance(j.get('$1'), bool)"; }
+points() { echo "isinstance(j.get('$1'), list) and len(j['$1']) == $2 and all(len(p) == 2 and all(isinstance(c, (int, float)) for c in p) for p in j['$1'])"; }
+
+# shape
+run shape --design "$OPT" --field-mT 45 --angle-deg 180 --json
+expect_rc 0 "shape --json"
+for k in tip_angle_deg tip_x_m tip_y_m; do check_py "$(num $k)" "shape: $k"; done
+check_py "$(boolean stable)" "shape: stable"
+check_py "$(points centerline 101)" "shape: centerline of K + 1 = 101 points"
+check_py "'message' not in j" "shape: no message on success"
+cp "$WORK/out" "$WORK/shape_spaced.json"
+run shape --design="$OPT" --field-mT=45 --angle-deg=180 --json
+if cmp -s "$WORK/out" "$WORK/shape_spaced.json"; then pass; else fail "shape: --flag=value differs from --flag value"; fi
+run shape --design-file "$SRC/config/default.yaml" --field-mT 45 --angle-deg 180 --json
+if cmp -s "$WORK/out" "$WORK/shape_spaced.json"; then pass; else fail "shape: config/default.yaml differs from --design $OPT"; fi
+run shape --design "$OPT" --field-mT 45 --angle-deg 180 --elements 50 --json
+check_py "$(points centerline 51)" "shape --elements 50: centerline of 51 points"
+run shape --design "$OPT" --field-mT 45 --angle-deg 180
+expect_rc 0 "shape (human)"
+if [ -s "$WORK/out" ] && ! "$PY" -c 'import json,sys; json.load(open(sys.argv[1]))' "$WORK/out" 2>/dev/null; then pass
+else fail "shape without --json should print text for people"; fi
+
+# contact
+run contact --design "$OPT" --b1-mT 45 --b2-mT 80 --angle-deg 180 --json
+expect_rc 0 "contact --json"
+for k in force_N force_x_N force_y_N tip_angle_deg tip_x_m tip_y_m; do check_py "$(num $k)" "contact: $k"; done
+check_py "$(points centerline 101)" "contact: centerline"
+check_py "abs(math.hypot(j['force_x_N'], j['force_y_N']) - j['force_N']) <= 1e-12" "contact: force_N = |(force_x_N, force_y_N)|"
+
+# score
+run score --design "$OPT" --json
+expect_rc 0 "score --json"
+for k in score_deg b1_mT force_N; do check_py "$(num $k)" "score: $k"; done
+run score --design "$OPT" --b2-mT 80 --angle-deg 180 --force-min-N 0.1 --force-max-N 0.4 --json
+expect_rc 0 "score with every flag of the contract"
+printf '# designs, one per line\n%s\n\n0,0,0,0,1,1,0,0,1,1\n0.2,0.2,0.2,0.2,0.2,0.2,0.2,0.2,0.2,0.2\n' "$OPT" >"$WORK/designs.txt"
+run score --designs "$WORK/designs.txt"
+expect_rc 0 "score --designs"
+n=$(wc -l <"$WORK/out")
+if [ "$n" -eq 3 ]; then pass; else fail "score --designs: $n lines for 3 designs"; fi
+if "$PY" -c '
+import json, math, sys
+lines = open(sys.argv[1]).read().splitlines()
+objs = [json.loads(l) for l in lines]
+assert all(all(isinstance(o[k], (int, float)) for k in ("score_deg", "b1_mT", "force_N")) for o in objs)
+assert objs[0]["design"] == [0.2, 0, 1, 1, 1, 0, 1, 0, 1, 1], objs[0]["design"]
+assert objs[2]["design"] == [0.2] * 10
+' "$WORK/out"; then pass; else fail "score --designs: lines are not the contract's JSON objects"; fi
+head -n 1 "$WORK/out" >"$WORK/first.json"
+run score --design "$OPT" --json
+if cmp -s "$WORK/out" "$WORK/first.json"; then pass; else fail "score --designs line 1 differs from score --design"; fi
+timeout "$TIMEOUT" "$MSCR" score --designs - <"$WORK/designs.txt" >"$WORK/out" 2>"$WORK/err"
+n=$(wc -l <"$WORK/out")
+if [ "$n" -eq 3 ]; then pass; else fail "score --designs - (standard input): $n lines"; fi
+
+# reach
+run reach --design "$OPT" --target-m 0.012,0.021 --json
+if [ "$RC" -eq 0 ] || [ "$RC" -eq 1 ]; then pass; else fail "reach: exit $RC"; fi
+check_py "$(boolean reachable)" "reach: reachable"
+for k in field_mT angle_deg tip_x_m tip_y_m; do check_py "$(num $k)" "reach: $k"; done
+check_py "(j['reachable'] and 'message' not in j) or (not j['reachable'] and isinstance(j.get('message'), str))" \
+  "reach: a message exactly when unreachable"
+run reach --design "$OPT" --target-m 1,1 --json
+expect_rc 1 "reach of a point beyond the rod's length"
+check_py "j['reachable'] is False and isinstance(j.get('message'), str) and len(j['message']) > 0" "reach unreachable: message"
+for k in field_mT angle_deg tip_x_m tip_y_m; do check_py "$(num $k)" "reach unreachable: $k (the nearest tip)"; done
+
+# force
+run force --design "$OPT" --b1-mT 30 --angle-deg 120 --force-N 0.2 --json
+if [ "$RC" -eq 0 ] || [ "$RC" -eq 1 ]; then pass; else fail "force: exit $RC"; fi
+check_py "$(boolean attainable)" "force: attainable"
+for k in b2_mT force_N force_x_N force_y_N; do check_py "$(num $k)" "force: $k"; done
+run force --design "$OPT" --b1-mT 30 --angle-deg 120 --force-N 50 --json
+expect_rc 1 "force of 50 N"
+check_py "j['attainable'] is False and isinstance(j.get('message'), str)" "force unattainable: message"
+for k in b2_mT force_N; do check_py "$(num $k)" "force unattainable: $k (the largest force)"; done
+
+finish

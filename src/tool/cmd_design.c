@@ -191,7 +191,8 @@ int mscr_cmd_design(int argc, char **argv)
   }
   if (mscr_ga_params_check(&ga, why, sizeof why) != MSCR_OK) return mscr_cli_error(cmd, "%s", why);
   if (elements % voxels != 0)
-    return mscr_cli_error(cmd, "--elements %zu is not a multiple of --voxels %zu", elements, voxels);
+    return mscr_cli_error(cmd, "--voxels %zu does not divide the %zu elements (--elements must be a multiple of it)",
+                          voxels, elements);
   params.elements = elements;
   params.max_field = max_field_mT / MSCR_MT_PER_T;
   if (mscr_params_check(&params, why, sizeof why) != MSCR_OK) return mscr_cli_error(cmd, "%s", why);

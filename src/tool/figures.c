@@ -50,17 +50,11 @@ int mscr_fig_check_dir(const char *dir, char *why, size_t why_size)
       snprintf(why, why_size, "'%s' exists and is not a directory", dir);
       return -1;
     }
-    if (access(dir, W_OK | X_OK) != 0) {
-      snprintf(why, why_size, "directory '%s' is not writable", dir);
-      return -1;
-    }
-    return 0;
+    char probe[FIG_PATH_MAX];
+    snprintf(probe, sizeof probe, "%s/" MSCR_FIG_FORCE, dir);
+    return mscr_check_writable(probe, why, why_size);
   }
-  /* A missing directory is made after the run: its parent must be writable. */
-  char probe[FIG_PATH_MAX];
-  snprintf(probe, sizeof probe, "%s/" MSCR_FIG_FORCE, dir);
-  char inner[512];
-  if (mscr_check_writable(probe, inner, sizeof inner) == 0) return 0;
+  /* A missing directory is made after the run: its parent must exist and take a new directory. */
   char parent[FIG_PATH_MAX];
   snprintf(parent, sizeof parent, "%s", dir);
   size_t n = strlen(parent);
@@ -76,10 +70,15 @@ int mscr_fig_check_dir(const char *dir, char *why, size_t why_size)
     snprintf(why, why_size, "cannot create figure directory '%s': '%s' does not exist", dir, parent);
     return -1;
   }
-  if (access(parent, W_OK | X_OK) != 0) {
-    snprintf(why, why_size, "cannot create figure directory '%s': '%s' is not writable", dir, parent);
+  /* Permission bits do not tell the whole story: make and remove a directory beside where the figures will go. */
+  char probe_dir[FIG_PATH_MAX + 32];
+  snprintf(probe_dir, sizeof probe_dir, "%s.probe%ld", dir, (long)getpid());
+  while (strlen(probe_dir) > 0 && probe_dir[strlen(probe_dir) - 1] == '/') probe_dir[strlen(probe_dir) - 1] = '\0';
+  if (mkdir(probe_dir, 0777) != 0) {
+    snprintf(why, why_size, "cannot create figure directory '%s': %s", dir, strerror(errno));
     return -1;
   }
+  rmdir(probe_dir);
   return 0;
 }
 

@@ -54,14 +54,21 @@ int mscr_check_writable(const char *path, char *why, size_t why_size)
     snprintf(why, why_size, "cannot write '%s': directory '%s' does not exist", path, dir);
     return -1;
   }
-  if (access(dir, W_OK | X_OK) != 0) {
-    snprintf(why, why_size, "cannot write '%s': directory '%s' is not writable", path, dir);
-    return -1;
-  }
   if (access(path, F_OK) == 0 && access(path, W_OK) != 0) {
     snprintf(why, why_size, "cannot write '%s': the file is not writable", path);
     return -1;
   }
+  /* Permission bits do not tell the whole story (read-only mounts, pseudo file systems, root): create the temporary
+   * file that mscr_atomic_open would create, and remove it again. */
+  char probe[4096 + 32];
+  snprintf(probe, sizeof probe, "%s.tmp%ld", path, (long)getpid());
+  FILE *f = fopen(probe, "w");
+  if (!f) {
+    snprintf(why, why_size, "cannot write '%s': %s", path, strerror(errno));
+    return -1;
+  }
+  fclose(f);
+  remove(probe);
   return 0;
 }
 

@@ -322,8 +322,8 @@ void mscr_json_string(mscr_json *j, const char *key, const char *s)
   json_write_string(j->out, s);
 }
 
-/* Opening a level deeper than MSCR_JSON_MAX_DEPTH is a programming error of the tool; the extra levels are written
- * without separators rather than overrunning count[]. */
+/* Opening a level deeper than MSCR_JSON_MAX_DEPTH is a programming error of the tool: that level is then not
+ * tracked (its brackets come out unbalanced) rather than overrunning count[]. */
 static void json_open(mscr_json *j, const char *key, char bracket)
 {
   json_key(j, key);

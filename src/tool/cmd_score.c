@@ -232,6 +232,7 @@ int mscr_cmd_score(int argc, char **argv)
   mscr_cli_command c = {cmd, score_help, options, sizeof options / sizeof options[0], NULL, 0, 0};
   int code;
   if (mscr_cli_parse(&c, argc, argv, &code)) return code;
+  if (!(b2_mT > 0.0)) return mscr_cli_error(cmd, "--b2-mT must be positive (got %g)", b2_mT);
   const int have_designs = mscr_cli_option_find(&c, "--designs")->given;
   const int have_force_min = mscr_cli_option_find(&c, "--force-min-N")->given;
   const int have_force_max = mscr_cli_option_find(&c, "--force-max-N")->given;

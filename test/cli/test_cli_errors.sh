@@ -114,6 +114,7 @@ bad contact --force-N "${C[@]}" --b1-mT 45 --b2-mT 80 --force-N 0.2
 
 # score
 bad score 90 --design "$OPT" --b2-mT 90
+bad score "--b2-mT must be positive (got 0)" --design "$OPT" --b2-mT 0
 bad score -0.1 --design "$OPT" --force-min-N -0.1
 bad score "force min 0.5 N is above force max 0.2 N" --design "$OPT" --force-min-N 0.5 --force-max-N 0.2
 bad score --force-max-N --design "$OPT" --force-max-N 0

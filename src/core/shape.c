@@ -159,6 +159,7 @@ mscr_status mscr_branch_trace(const mscr_rod *rod, double field_angle, double b_
   const double beta_max = b_max / FIELD_SCALE;
   double h = p->step_initial / FIELD_SCALE;
   double prev_tt = deflate ? 1.0 : 0.0, prev_tb = deflate ? 0.0 : 1.0;
+  int orient = 0;
   unsigned steps = 0;
   while (beta < beta_max) {
     if (++steps > p->continuation_max_steps) return MSCR_EMAXITER;
@@ -184,17 +185,18 @@ mscr_status mscr_branch_trace(const mscr_rod *rod, double field_angle, double b_
       double ct = pt, cb = pb;
       unsigned iters = 0;
       int converged = 0;
+      double det = 0.0;
       for (; iters < p->newton_max_iter; iters++) {
         if (deflate && !(ct > 1e-9)) break;
         branch_eval c;
         branch_residual(rod, ct, cb, &dir, deflate, NULL, &c);
         if (!isfinite(c.r)) break;
         const double g = tt * (ct - pt) + tb * (cb - pb);
+        det = c.f_t * tb - c.f_beta * tt;
         if (fabs(c.r) <= p->newton_tol && fabs(g) <= 1e-12) {
           converged = 1;
           break;
         }
-        const double det = c.f_t * tb - c.f_beta * tt;
         if (det == 0.0) break;
         const double dt = (-c.f * tb + c.f_beta * g) / det;
         const double db = (-g * c.f_t + c.f * tt) / det;
@@ -205,7 +207,12 @@ mscr_status mscr_branch_trace(const mscr_rod *rod, double field_angle, double b_
         /* Reject a step whose end has turned too far from the tangent it was predicted with: it may have jumped
          * to another part of the curve. */
         const double dt = ct - t, db = cb - beta, len = hypot(dt, db);
-        if (len > 0.0 && (dt * tt + db * tb) / len >= TANGENT_TURN_MIN_COS) {
+        /* The sign of the augmented Jacobian [F_t F_beta; tangent] is constant along a regular branch; a change
+         * means the step crossed a bifurcation or jumped onto a neighbouring branch (near psi = pi the primary
+         * branch turns sharply past the other one). */
+        const int side = det > 0.0 ? 1 : -1;
+        if (len > 0.0 && (dt * tt + db * tb) / len >= TANGENT_TURN_MIN_COS && (orient == 0 || side == orient)) {
+          orient = side;
           t = ct;
           beta = cb;
           accepted = 1;

@@ -11,7 +11,7 @@ const char *mscr_strerror(mscr_status status)
   case MSCR_EFIELD: return "the field exceeds the configured maximum";
   case MSCR_EUNREACHABLE: return "the target cannot be reached within the field limit";
   case MSCR_EUNATTAINABLE: return "the contact force cannot be attained within the field limit";
-  case MSCR_ESINGULAR: return "the pinned rod is straight along the field: its axial contact force is undetermined";
+  case MSCR_ESINGULAR: return "the pinned rod is straight: its axial contact force is undetermined";
   case MSCR_EIO: return "input/output error";
   case MSCR_EFORMAT: return "malformed file";
   }

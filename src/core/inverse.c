@@ -1,0 +1,400 @@
+/* The inverse problems: the field that puts the tip on a target (reach), and the field rise that gives a contact
+ * force (force).
+ *
+ * Reach works in the upper half plane (a target below the x-axis is the mirror image of one above, with the field
+ * angle negated). A coarse picture of the workspace comes first: the quasi-static branch of a rod discretised with
+ * one element per voxel, traced at field angles 0..pi, with the tip along each branch. Its points nearest the target
+ * seed a Levenberg-Marquardt search on (B1, psi) for the full rod, whose step-1 state is carried along by Newton on
+ * the tip angle and whose Jacobian comes from the shooting derivatives. Every answer is finally checked against a
+ * fresh ramp from B = 0 at its own field angle, so that a state of another branch is never returned. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "mscr/mscr_contact.h"
+#include "mscr/mscr_inverse.h"
+#include "mscr/mscr_shape.h"
+#include "solver.h"
+
+void mscr_reach_spec_default(mscr_reach_spec *s)
+{
+  s->tolerance = 1e-6;
+  s->max_field = 0.08;
+}
+
+/* Field angles of the coarse workspace picture over [0, pi]. */
+enum { COARSE_ANGLES = 19, CANDIDATES_MAX = 4 };
+/* Iterations of one Levenberg-Marquardt search. */
+static const unsigned LM_MAX_ITER = 60;
+/* Scale of the field in the search: 10 mT weigh as much as 1 rad of field angle. */
+static const double LM_FIELD_SCALE = 0.01;
+/* Largest change of the field angle [rad] and of the scaled field in one search step. */
+static const double LM_STEP_MAX = 0.3;
+/* Upper bound of the field angle in the mirrored problem for a target below the axis: psi = pi exactly buckles
+ * upward by convention, so the mirror image must stay short of it. */
+static const double PSI_BELOW_AXIS_MAX = M_PI - 1e-12;
+
+typedef struct {
+  double b, psi, t;        /* field, field angle, tip angle of the tracked step-1 state */
+  double x, y;             /* tip */
+  double xb, xp, yb, yp;   /* d(tip)/d(b, psi) along the equilibrium */
+  double dtb, dtp;         /* d(t)/d(b, psi) */
+} reach_point;
+
+/* Solve step 1 at (b, psi) by Newton on the tip angle from *guess and fill the tip and its derivatives. */
+static int reach_eval(const mscr_rod *rod, double b, double psi, double guess, const mscr_params *p,
+                      reach_point *o)
+{
+  mscr_direction dir;
+  mscr_direction_set(&dir, psi);
+  double t = guess;
+  if (b == 0.0) t = 0.0;
+  const int deflate = dir.symmetric && t > 0.0;
+  if (b > 0.0 && !mscr_newton1(rod, &t, b, &dir, deflate, p, NULL, NULL)) return 0;
+  mscr_shot1 s;
+  mscr_shoot1(rod, t, b, &dir, MSCR_SHOT_T | MSCR_SHOT_B | MSCR_SHOT_PSI, NULL, &s);
+  if (!(fabs(s.r_t) > 0.0) || !isfinite(s.r_t)) return 0;
+  o->b = b;
+  o->psi = psi;
+  o->t = t;
+  o->x = s.x;
+  o->y = s.y;
+  o->dtb = -s.r_b / s.r_t;
+  o->dtp = -s.r_psi / s.r_t;
+  o->xb = s.x_b + s.x_t * o->dtb;
+  o->yb = s.y_b + s.y_t * o->dtb;
+  o->xp = s.x_psi + s.x_t * o->dtp;
+  o->yp = s.y_psi + s.y_t * o->dtp;
+  return 1;
+}
+
+/* Levenberg-Marquardt on the tip residual over b in [0, b_max], psi in [0, psi_max], from a start whose tip angle
+ * guess is t0. Ends at the target or at the nearest point it can find. */
+static int reach_search(const mscr_rod *rod, double tx, double ty, double b0, double psi0, double t0, double b_max,
+                        double psi_max, double tol, const mscr_params *p, reach_point *best)
+{
+  reach_point cur;
+  if (!reach_eval(rod, b0, psi0, t0, p, &cur)) return 0;
+  double lambda = 1e-3;
+  for (unsigned it = 0; it < LM_MAX_ITER; it++) {
+    const double ex = cur.x - tx, ey = cur.y - ty, err = hypot(ex, ey);
+    if (err <= 0.25 * tol) break;
+    /* Normal equations in the scaled variables (beta = b / LM_FIELD_SCALE, psi). */
+    const double j11 = cur.xb * LM_FIELD_SCALE, j12 = cur.xp, j21 = cur.yb * LM_FIELD_SCALE, j22 = cur.yp;
+    const double a11 = j11 * j11 + j21 * j21, a12 = j11 * j12 + j21 * j22, a22 = j12 * j12 + j22 * j22;
+    const double g1 = j11 * ex + j21 * ey, g2 = j12 * ex + j22 * ey;
+    int improved = 0;
+    for (int tries = 0; tries < 12 && !improved; tries++) {
+      const double m11 = a11 * (1.0 + lambda) + 1e-30, m22 = a22 * (1.0 + lambda) + 1e-30;
+      const double det = m11 * m22 - a12 * a12;
+      if (!(fabs(det) > 0.0)) {
+        lambda *= 10.0;
+        continue;
+      }
+      double d1 = -(m22 * g1 - a12 * g2) / det, d2 = -(m11 * g2 - a12 * g1) / det;
+      const double len = hypot(d1, d2);
+      if (len > LM_STEP_MAX) {
+        d1 *= LM_STEP_MAX / len;
+        d2 *= LM_STEP_MAX / len;
+      }
+      double b = fmin(fmax(cur.b + d1 * LM_FIELD_SCALE, 0.0), b_max);
+      double psi = fmin(fmax(cur.psi + d2, 0.0), psi_max);
+      const double t_guess = cur.t + cur.dtb * (b - cur.b) + cur.dtp * (psi - cur.psi);
+      reach_point trial;
+      if (reach_eval(rod, b, psi, t_guess, p, &trial) && hypot(trial.x - tx, trial.y - ty) < err) {
+        cur = trial;
+        lambda = fmax(lambda / 3.0, 1e-9);
+        improved = 1;
+      } else {
+        lambda *= 4.0;
+      }
+    }
+    if (!improved) break; /* stationary: the nearest point this search can reach */
+  }
+  *best = cur;
+  return 1;
+}
+
+/* Newton on the tip residual toward targets moved step by step from the seed's own tip to the target (a homotopy in
+ * the target). Near the straight rod the map (B1, psi) -> tip is nearly degenerate, a curved valley in which a
+ * damped search creeps; following the solution as the target moves keeps every Newton step short and accurate.
+ * Returns 1 at the target, 0 when the path leaves the allowed fields (the caller then looks for the nearest tip). */
+static int reach_track(const mscr_rod *rod, double tx, double ty, reach_point *cur, double b_max, double psi_max,
+                       double tol, const mscr_params *p)
+{
+  const double x0 = cur->x, y0 = cur->y;
+  double lambda = 0.0, dl = 1.0;
+  unsigned evaluations = 0;
+  while (lambda < 1.0) {
+    if (dl < 1e-6 || ++evaluations > 400) return 0;
+    const double ln = fmin(1.0, lambda + dl);
+    const double gx = x0 + ln * (tx - x0), gy = y0 + ln * (ty - y0);
+    const double goal_tol = ln == 1.0 ? 0.25 * tol : fmax(0.25 * tol, 1e-3 * dl * hypot(tx - x0, ty - y0));
+    reach_point pt = *cur;
+    int converged = 0;
+    for (unsigned it = 0; it < 8; it++) {
+      const double ex = pt.x - gx, ey = pt.y - gy;
+      if (hypot(ex, ey) <= goal_tol) {
+        converged = 1;
+        break;
+      }
+      const double det = pt.xb * pt.yp - pt.xp * pt.yb;
+      if (!(fabs(det) > 0.0)) break;
+      double db = -(pt.yp * ex - pt.xp * ey) / det, dp = -(-pt.yb * ex + pt.xb * ey) / det;
+      const double len = hypot(db / LM_FIELD_SCALE, dp);
+      if (len > LM_STEP_MAX) {
+        db *= LM_STEP_MAX / len;
+        dp *= LM_STEP_MAX / len;
+      }
+      const double b = pt.b + db, psi = pt.psi + dp;
+      if (b < 0.0 || b > b_max || psi < 0.0 || psi > psi_max) break;
+      reach_point next;
+      if (!reach_eval(rod, b, psi, pt.t + pt.dtb * db + pt.dtp * dp, p, &next)) break;
+      pt = next;
+    }
+    if (converged) {
+      *cur = pt;
+      lambda = ln;
+      dl = fmin(1.0, 2.0 * dl);
+    } else {
+      dl *= 0.5;
+    }
+  }
+  return 1;
+}
+
+typedef struct {
+  double b, psi, t, distance;
+} seed;
+
+static int seed_by_field(const void *a, const void *b)
+{
+  const seed *x = a, *y = b;
+  return (x->b > y->b) - (x->b < y->b);
+}
+
+/* Seeds from the coarse rod's branches: for each field angle, the point of its tip curve nearest the target. */
+static size_t coarse_seeds(const mscr_rod *rod, double tx, double ty, double b_max, double psi_max,
+                           const mscr_params *p, seed *out, mscr_status *status)
+{
+  mscr_params pc = *p;
+  pc.elements = rod->n_voxels;
+  const size_t nv = rod->n_voxels, per = rod->n_elements / nv;
+  seed per_angle[COARSE_ANGLES];
+  size_t n = 0;
+  *status = MSCR_OK;
+  /* The coarse rod shares the voxels' stiffness and moment; only the element count differs. */
+  mscr_rod coarse = *rod;
+  coarse.n_elements = nv;
+  coarse.ds = rod->length / (double)nv;
+  coarse.stiffness = malloc(nv * sizeof *coarse.stiffness);
+  coarse.moment = malloc(nv * sizeof *coarse.moment);
+  coarse.rigid = malloc(nv * sizeof *coarse.rigid);
+  mscr_workspace *w = mscr_workspace_alloc(nv);
+  if (!coarse.stiffness || !coarse.moment || !coarse.rigid || !w) {
+    *status = MSCR_ENOMEM;
+    goto done;
+  }
+  for (size_t v = 0; v < nv; v++) {
+    coarse.stiffness[v] = rod->stiffness[v * per];
+    coarse.moment[v] = rod->moment[v * per];
+    coarse.rigid[v] = rod->rigid[v * per];
+  }
+  for (size_t j = 0; j < COARSE_ANGLES; j++) {
+    const double psi = psi_max * (double)j / (double)(COARSE_ANGLES - 1);
+    seed s = {0.0, psi, 0.0, hypot(rod->length - tx, ty)};
+    if (mscr_branch_trace(&coarse, psi, b_max, &pc, w) == MSCR_OK) {
+      mscr_direction dir;
+      mscr_direction_set(&dir, psi);
+      double px = rod->length, py = 0.0, pt = 0.0, pb = 0.0;
+      for (size_t i = 0; i < w->path_len; i++) {
+        const mscr_branch_point q = w->path[i];
+        mscr_shot1 sh;
+        mscr_shoot1(&coarse, q.t, q.b, &dir, 0, NULL, &sh);
+        if (q.b < 0.0 || q.b > b_max * (1.0 + 1e-12)) break;
+        /* Nearest point of the segment from the previous tip to this one. */
+        const double sx = sh.x - px, sy = sh.y - py, len2 = sx * sx + sy * sy;
+        double u = len2 > 0.0 ? ((tx - px) * sx + (ty - py) * sy) / len2 : 0.0;
+        u = fmin(fmax(u, 0.0), 1.0);
+        const double d = hypot(px + u * sx - tx, py + u * sy - ty);
+        if (d < s.distance) {
+          s.distance = d;
+          s.b = pb + u * (q.b - pb);
+          s.t = pt + u * (q.t - pt);
+        }
+        px = sh.x;
+        py = sh.y;
+        pt = q.t;
+        pb = q.b;
+      }
+    }
+    per_angle[j] = s;
+  }
+  /* Local minima of the distance over the field angle are the separate candidates; the search from each finds its
+   * own solution. */
+  for (size_t j = 0; j < COARSE_ANGLES && n < CANDIDATES_MAX; j++) {
+    const double d = per_angle[j].distance;
+    const int left = j == 0 || per_angle[j - 1].distance >= d;
+    const int right = j + 1 == COARSE_ANGLES || per_angle[j + 1].distance > d;
+    if (left && right) out[n++] = per_angle[j];
+  }
+  qsort(out, n, sizeof *out, seed_by_field);
+done:
+  free(coarse.stiffness);
+  free(coarse.moment);
+  free(coarse.rigid);
+  mscr_workspace_free(w);
+  return n;
+}
+
+mscr_status mscr_reach(const mscr_rod *rod, double target_x, double target_y, const mscr_reach_spec *s,
+                       const mscr_params *p, mscr_workspace *w, mscr_reach_result *result, mscr_state *state)
+{
+  if (!rod || !s || !p || !w || !result || w->capacity < rod->n_elements) return MSCR_EINVAL;
+  if (state && state->n_elements != rod->n_elements) return MSCR_EINVAL;
+  if (!isfinite(target_x) || !isfinite(target_y) || !isfinite(s->tolerance) || !(s->tolerance > 0.0) ||
+      !isfinite(s->max_field) || !(s->max_field > 0.0))
+    return MSCR_EINVAL;
+  if (s->max_field > p->max_field) return MSCR_EFIELD;
+  const int below = target_y < 0.0;
+  const double ty = fabs(target_y), tx = target_x;
+  const double psi_max = below ? PSI_BELOW_AXIS_MAX : M_PI;
+  mscr_state *check = mscr_state_alloc(rod->n_elements);
+  if (!check) return MSCR_ENOMEM;
+
+  memset(result, 0, sizeof *result);
+  result->distance = INFINITY;
+  seed seeds[CANDIDATES_MAX];
+  mscr_status st = MSCR_OK;
+  const size_t n = mscr_rod_is_inert(rod) ? 0 : coarse_seeds(rod, tx, ty, s->max_field, psi_max, p, seeds, &st);
+  if (mscr_rod_is_inert(rod)) st = MSCR_OK;
+  if (st != MSCR_OK) {
+    mscr_state_free(check);
+    return st;
+  }
+  int found = 0;
+  /* The unloaded tip is always reachable; it is the answer for an inert rod and the fallback nearest point. */
+  result->field = 0.0;
+  result->field_angle = 0.0;
+  result->tip_x = rod->length;
+  result->tip_y = 0.0;
+  result->tip_angle = 0.0;
+  result->distance = hypot(rod->length - tx, ty);
+  for (size_t c = 0; c < n && !found; c++) {
+    reach_point rp;
+    if (!reach_eval(rod, seeds[c].b, seeds[c].psi, seeds[c].t, p, &rp)) continue;
+    if (!reach_track(rod, tx, ty, &rp, s->max_field, psi_max, s->tolerance, p) &&
+        !reach_search(rod, tx, ty, rp.b, rp.psi, rp.t, s->max_field, psi_max, s->tolerance, p, &rp))
+      continue;
+    /* The answer in the caller's half plane, checked against a fresh ramp from B = 0. */
+    const double psi = below ? -rp.psi : rp.psi;
+    if (mscr_shape_solve(rod, rp.b, psi, p, w, check) != MSCR_OK) continue;
+    const double cy = check->tip_y * (below ? -1.0 : 1.0);
+    if (hypot(check->tip_x - rp.x, cy - rp.y) > fmax(s->tolerance, 1e-9) * 0.5) continue;
+    const double d = hypot(check->tip_x - target_x, check->tip_y - target_y);
+    if (d <= s->tolerance) found = 1;
+    if (found || d < result->distance) {
+      result->field = rp.b;
+      result->field_angle = rp.b == 0.0 ? 0.0 : psi;
+      result->tip_x = check->tip_x;
+      result->tip_y = check->tip_y;
+      result->tip_angle = check->tip_angle;
+      result->distance = d;
+      if (state) mscr_state_copy(state, check);
+    }
+  }
+  if (!found && result->distance <= s->tolerance) found = 1;
+  if (state && result->field == 0.0) {
+    memset(state->theta, 0, rod->n_elements * sizeof *state->theta);
+    mscr_shape_solve(rod, 0.0, 0.0, p, w, state);
+  }
+  result->reachable = found;
+  mscr_state_free(check);
+  return found ? MSCR_OK : MSCR_EUNREACHABLE;
+}
+
+/* ---------------------------------------------------------------------------------------------------------------- */
+
+mscr_status mscr_force(const mscr_rod *rod, const mscr_state *start, double force, double max_field,
+                       const mscr_params *p, mscr_workspace *w, mscr_force_result *result, mscr_state *state)
+{
+  if (!rod || !start || !p || !w || !result || start->pinned || start->n_elements != rod->n_elements)
+    return MSCR_EINVAL;
+  if (state && state->n_elements != rod->n_elements) return MSCR_EINVAL;
+  if (!isfinite(force) || !(force > 0.0) || !isfinite(max_field) || max_field < start->field) return MSCR_EINVAL;
+  if (max_field > p->max_field) return MSCR_EFIELD;
+  const size_t k = rod->n_elements;
+  mscr_state *lo = mscr_state_alloc(k), *hi = mscr_state_alloc(k), *mid = mscr_state_alloc(k),
+             *best = mscr_state_alloc(k);
+  mscr_status st = MSCR_OK;
+  if (!lo || !hi || !mid || !best) {
+    st = MSCR_ENOMEM;
+    goto done;
+  }
+  memset(result, 0, sizeof *result);
+  /* The pinned state at B2 = B1, zero force. */
+  if ((st = mscr_contact_solve(rod, start, start->field, p, w, lo)) != MSCR_OK) goto done;
+  mscr_state_copy(best, lo);
+  /* Walk up the branch until R passes the request, then close in on it by regula falsi from the lower state. */
+  double h = fmin(p->step_initial, max_field - lo->field);
+  int bracketed = 0;
+  while (lo->field < max_field && h > 0.0) {
+    const double b = fmin(lo->field + h, max_field);
+    st = mscr_contact_continue(rod, lo, b, p, w, hi);
+    if (st == MSCR_EFOLD) {
+      h *= 0.5;
+      if (h < p->step_min) break; /* the branch ends at a fold: the largest force is the last one reached */
+      continue;
+    }
+    if (st != MSCR_OK) goto done;
+    if (mscr_contact_force(hi) > mscr_contact_force(best)) mscr_state_copy(best, hi);
+    if (mscr_contact_force(hi) >= force) {
+      bracketed = 1;
+      break;
+    }
+    mscr_state_copy(lo, hi);
+    h = fmin(2.0 * h, p->step_max);
+  }
+  st = MSCR_OK;
+  if (bracketed) {
+    double flo = mscr_contact_force(lo) - force, fhi = mscr_contact_force(hi) - force;
+    int side = 0;
+    for (unsigned it = 0; it < 200; it++) {
+      if (fabs(fhi) <= 1e-9 || hi->field - lo->field <= 1e-15) break;
+      double b = lo->field - flo * (hi->field - lo->field) / (fhi - flo);
+      if (!(b > lo->field && b < hi->field)) b = 0.5 * (lo->field + hi->field);
+      if ((st = mscr_contact_continue(rod, lo, b, p, w, mid)) != MSCR_OK) goto done;
+      const double fm = mscr_contact_force(mid) - force;
+      if (fm >= 0.0) {
+        mscr_state_copy(hi, mid);
+        fhi = fm;
+        if (side == 1) flo *= 0.5;
+        side = 1;
+      } else {
+        mscr_state_copy(lo, mid);
+        flo = fm;
+        if (side == -1) fhi *= 0.5;
+        side = -1;
+      }
+      if (fabs(fm) <= 1e-9) {
+        mscr_state_copy(hi, mid);
+        fhi = fm;
+        break;
+      }
+    }
+    mscr_state_copy(best, hi);
+  }
+  result->attainable = bracketed;
+  result->field2 = best->field;
+  result->force = mscr_contact_force(best);
+  result->force_x = best->force_x;
+  result->force_y = best->force_y;
+  if (state) mscr_state_copy(state, best);
+  st = bracketed ? MSCR_OK : MSCR_EUNATTAINABLE;
+done:
+  mscr_state_free(lo);
+  mscr_state_free(hi);
+  mscr_state_free(mid);
+  mscr_state_free(best);
+  return st;
+}

@@ -280,7 +280,9 @@ mscr_status mscr_reach(const mscr_rod *rod, double target_x, double target_y, co
   result->tip_y = 0.0;
   result->tip_angle = 0.0;
   result->distance = hypot(rod->length - tx, ty);
-  for (size_t c = 0; c < n && !found; c++) {
+  /* Seeds are in increasing field; each may lead to its own solution, and the smallest field wins. */
+  for (size_t c = 0; c < n; c++) {
+    if (found && seeds[c].b >= result->field) break;
     reach_point rp;
     if (!reach_eval(rod, seeds[c].b, seeds[c].psi, seeds[c].t, p, &rp)) continue;
     if (!reach_track(rod, tx, ty, &rp, s->max_field, psi_max, s->tolerance, p) &&
@@ -292,8 +294,9 @@ mscr_status mscr_reach(const mscr_rod *rod, double target_x, double target_y, co
     const double cy = check->tip_y * (below ? -1.0 : 1.0);
     if (hypot(check->tip_x - rp.x, cy - rp.y) > fmax(s->tolerance, 1e-9) * 0.5) continue;
     const double d = hypot(check->tip_x - target_x, check->tip_y - target_y);
-    if (d <= s->tolerance) found = 1;
-    if (found || d < result->distance) {
+    const int hit = d <= s->tolerance;
+    if ((hit && (!found || rp.b < result->field)) || (!found && !hit && d < result->distance)) {
+      found = found || hit;
       result->field = rp.b;
       result->field_angle = rp.b == 0.0 ? 0.0 : psi;
       result->tip_x = check->tip_x;

@@ -11,7 +11,7 @@ packages=(
   ros-visualization-msgs libvisualization-msgs-dev python3-visualization-msgs
   librostest-dev python3-rostest python3-roslaunch python3-rosservice python3-rostopic python3-rosnode
   python3-rosparam python3-rospy python3-roslib
-  rosout rosbash rospack-tools libgsl-dev libgtest-dev catkin-lint
+  rosout rosbash rospack-tools libgsl-dev libgtest-dev catkin-lint libopenmpi-dev openmpi-bin
 )
 
 missing=()

@@ -228,7 +228,6 @@ bool PlannerNode::predict(Predict::Request& request, Predict::Response& response
   std::lock_guard<std::mutex> lock(core_mutex_);
   const double b = request.field_strength, psi = request.field_angle;
   response.success = false;
-  response.field = fieldVector(b, psi);
   if (!finite(b) || !finite(psi)) {
     response.status = Predict::Response::INVALID_REQUEST;
     response.message = format("field_strength and field_angle must be finite (got %g T, %g rad)", b, psi);
@@ -253,6 +252,7 @@ bool PlannerNode::predict(Predict::Request& request, Predict::Response& response
     return true;
   }
   const mscr_state& s = *predict_state_;
+  response.field = fieldVector(b, psi);
   response.status = Predict::Response::OK;
   response.success = true;
   response.tip_angle = s.tip_angle;

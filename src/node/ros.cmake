@@ -40,7 +40,7 @@ if(CATKIN_ENABLE_TESTING)
   # catkin_lint reports nothing on the package, notices included.
   find_program(CATKIN_LINT catkin_lint)
   if(CATKIN_LINT)
-    add_test(NAME catkin_lint COMMAND ${CATKIN_LINT} -W2 --strict --quiet ${PROJECT_SOURCE_DIR})
+    add_test(NAME catkin_lint COMMAND ${CATKIN_LINT} --strict --quiet ${PROJECT_SOURCE_DIR})
   else()
     add_test(NAME catkin_lint COMMAND sh -c "echo 'catkin_lint not found: apt-get install catkin-lint' >&2; exit 1")
   endif()

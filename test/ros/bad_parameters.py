@@ -12,6 +12,7 @@ import time
 import unittest
 
 import roslib.packages
+import rosgraph
 import rosparam
 import rospy
 import rosservice
@@ -63,41 +64,47 @@ class BadParameters(unittest.TestCase):
 
     def start(self, path, name):
         load_params(path, '/' + name)
+        # rostest gives this test its master on the command line; the node started here must use the same one.
+        env = dict(os.environ, ROS_MASTER_URI=rosgraph.get_master_uri())
         return subprocess.Popen([self.node, '__name:=' + name], stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
-                                stderr=subprocess.PIPE, text=True)
+                                stderr=subprocess.PIPE, text=True, env=env)
 
     def test_good_files_serve(self):
+        failures = []
         for i, path in enumerate(GOOD):
-            with self.subTest(file=os.path.basename(path)):
-                name = 'good_planner_%d' % i
-                proc = self.start(path, name)
-                try:
-                    deadline = time.time() + STARTUP_TIMEOUT
-                    served = False
-                    while time.time() < deadline and proc.poll() is None and not served:
-                        served = '/%s/reach' % name in (rosservice.get_service_list() or [])
-                        time.sleep(0.1)
-                    self.assertIsNone(proc.poll(), '%s: the node exited: %s' % (path, proc.stderr.read()))
-                    self.assertTrue(served, '%s: no ~reach within %g s' % (path, STARTUP_TIMEOUT))
-                finally:
-                    proc.terminate()
-                    proc.communicate(timeout=STARTUP_TIMEOUT)
+            name = 'good_planner_%d' % i
+            proc = self.start(path, name)
+            deadline = time.time() + STARTUP_TIMEOUT
+            served = False
+            while time.time() < deadline and proc.poll() is None and not served:
+                served = '/%s/reach' % name in (rosservice.get_service_list() or [])
+                time.sleep(0.1)
+            if proc.poll() is None:
+                proc.terminate()
+            _, err = proc.communicate(timeout=STARTUP_TIMEOUT)
+            if not served:
+                failures.append('%s: the node did not serve ~reach (exit %s): %s' % (path, proc.returncode, err))
+        self.assertEqual(failures, [], '\n'.join(failures))
 
     def test_bad_files_stop_the_node(self):
+        failures = []
         for i, (filename, word) in enumerate(CASES):
-            with self.subTest(file=filename):
-                proc = self.start(os.path.join(CONFIG, filename), 'bad_planner_%d' % i)
-                try:
-                    _, err = proc.communicate(timeout=STARTUP_TIMEOUT)
-                except subprocess.TimeoutExpired:
-                    proc.kill()
-                    proc.communicate()
-                    self.fail('%s: the node kept running' % filename)
-                lines = [line for line in err.splitlines() if line.strip()]
-                self.assertNotEqual(proc.returncode, 0, '%s: exit status 0' % filename)
-                self.assertEqual(len(lines), 1, '%s: expected one line on stderr, got %r' % (filename, lines))
-                self.assertIn(word, lines[0], '%s: %r does not name %r' % (filename, lines[0], word))
-                self.assertIn('mscr_planner', lines[0])
+            proc = self.start(os.path.join(CONFIG, filename), 'bad_planner_%d' % i)
+            try:
+                _, err = proc.communicate(timeout=STARTUP_TIMEOUT)
+            except subprocess.TimeoutExpired:
+                proc.kill()
+                proc.communicate()
+                failures.append('%s: the node kept running' % filename)
+                continue
+            lines = [line for line in err.splitlines() if line.strip()]
+            if proc.returncode == 0:
+                failures.append('%s: exit status 0' % filename)
+            elif len(lines) != 1:
+                failures.append('%s: expected one line on stderr, got %r' % (filename, lines))
+            elif word not in lines[0] or 'mscr_planner' not in lines[0]:
+                failures.append('%s: %r does not name %r' % (filename, lines[0], word))
+        self.assertEqual(failures, [], '\n'.join(failures))
 
 
 if __name__ == '__main__':

@@ -216,7 +216,8 @@ TEST_F(PlannerServices, PredictPathAndLatchedTopic)
 
 TEST_F(PlannerServices, ContactForceMatchesTheCore)
 {
-  const Predict::Response p = predict(0.03, 2.5);
+  // A weak field bends the rod little, leaving field to press with: 0.2 N is within reach of max_field from here.
+  const Predict::Response p = predict(0.01, 150.0 * M_PI / 180.0);
   ASSERT_TRUE(p.success) << p.message;
   const Reach::Response r = reach(p.tip.x, p.tip.y);
   ASSERT_TRUE(r.success) << r.message;
@@ -283,7 +284,7 @@ TEST_F(PlannerServices, BadReachRequestsAreRefused)
   r = reach(far, 0.0);
   EXPECT_FALSE(r.success);
   EXPECT_EQ(r.status, Reach::Response::UNREACHABLE) << r.message;
-  EXPECT_GT(r.distance, 0.5 * far);
+  EXPECT_GE(r.distance, far - design_->material.length - kTipTolerance);
   EXPECT_LE(std::hypot(r.tip.x, r.tip.y), design_->material.length + kTipTolerance);
   EXPECT_TRUE(r.centerline.poses.empty());
   expectStillServing();

@@ -74,6 +74,28 @@ add_executable(mscr ${MSCR_TOOL_SOURCES})
 target_link_libraries(mscr PRIVATE mscr_core)
 
 # ---------------------------------------------------------------------------------------------------------------
+# MPI (optional): `mscr certify` under mpirun shares the design space between ranks. Without MPI the package builds
+# and `mscr certify` runs in one process.
+# ---------------------------------------------------------------------------------------------------------------
+find_package(MPI COMPONENTS C QUIET)
+if(MPI_C_FOUND)
+  set(MSCR_MPI_DEFAULT ON)
+else()
+  set(MSCR_MPI_DEFAULT OFF)
+endif()
+option(MSCR_WITH_MPI "Build mscr certify with MPI (default: ON when MPI is found)" ${MSCR_MPI_DEFAULT})
+if(MSCR_WITH_MPI)
+  if(NOT MPI_C_FOUND)
+    message(FATAL_ERROR "MSCR_WITH_MPI is ON but no MPI for C was found (install libopenmpi-dev)")
+  endif()
+  target_link_libraries(mscr PRIVATE MPI::MPI_C)
+  target_compile_definitions(mscr PRIVATE MSCR_HAVE_MPI=1)
+  message(STATUS "mscr certify: MPI ${MPI_C_VERSION} (${MPIEXEC_EXECUTABLE})")
+else()
+  message(STATUS "mscr certify: built without MPI")
+endif()
+
+# ---------------------------------------------------------------------------------------------------------------
 # Benchmarks (run on demand: see README "Benchmarks")
 # ---------------------------------------------------------------------------------------------------------------
 file(GLOB MSCR_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.c)

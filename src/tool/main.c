@@ -24,6 +24,7 @@ static const mscr_subcommand subcommands[] = {
     {"force", mscr_cmd_force, "the field B2 that presses on the wall with a given force"},
     {"design", mscr_cmd_design, "check, show or write a design file"},
     {"plot", mscr_cmd_plot, "draw shapes and forces"},
+    {"certify", mscr_cmd_certify, "the best design of a discrete space, certified by scoring every design"},
 };
 
 static const size_t n_subcommands = sizeof subcommands / sizeof subcommands[0];

@@ -1,0 +1,556 @@
+/* mscr certify: the best design of a discrete design space, certified by scoring every design; OpenMP threads in a
+ * process and, when built with MPI and started by mpirun, the index range shared by the ranks.
+ *
+ * The range is walked in rounds. A round is cut into small blocks that the ranks claim one at a time (dynamically,
+ * from a counter on rank 0 that each rank increments with an MPI atomic; or statically, block j to rank j mod P).
+ * At the end of a round the ranks' tallies are gathered and merged on rank 0, which prints progress and writes the
+ * checkpoint; every index below the round's end is then in the tally, so a checkpoint is one number and a tally. */
+#include <inttypes.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#ifdef MSCR_HAVE_MPI
+#include <mpi.h>
+#endif
+
+#include "cli.h"
+#include "commands.h"
+#include "mscr/mscr_certify.h"
+#include "mscr/mscr_design.h"
+
+#define CERTIFY_THREADS_MAX 1024
+/* Designs per claimed block: small enough that the ranks finish a round within a block of each other (a design
+ * costs about 1-2 ms), large enough that claiming costs nothing in comparison. */
+#define CERTIFY_BLOCK_DEFAULT 16
+/* Blocks per rank in a round: a round of about 1-2 s per rank between merges, progress lines and checkpoints. */
+#define CERTIFY_ROUND_BLOCKS 64
+/* Seconds between progress lines. */
+#define CERTIFY_PROGRESS_S 1.0
+
+static const char certify_help[] =
+    "usage: mscr certify [--phi-set 0,0.1,0.2,0.3,0.4,1] [--voxels 10] [flags]\n"
+    "\n"
+    "Score every design whose voxels take values from the phi set (values^voxels designs) with the design score of\n"
+    "mscr score, and report the best design, the top N, the number of feasible designs and a histogram of the scores\n"
+    "(1 degree bins). No design is skipped. The answer does not depend on --threads or on the number of MPI ranks\n"
+    "(run the same binary under mpirun -np N to share the space between processes or machines).\n"
+    "\n"
+    "  --phi-set PHI,...      allowed volume fractions of a voxel (default 0,0.1,0.2,0.3,0.4,1; 1 = rigid magnet)\n"
+    "  --voxels N             voxels per design (default 10)\n"
+    "  --elements K           finite-difference elements, a multiple of --voxels (default 100)\n"
+    "  --b2-mT B2             step-2 field [mT] (default 80)\n"
+    "  --angle-deg PSI        field direction of both steps [deg] (default 180)\n"
+    "  --force-min-N F        lower edge of the force band [N] (default 0.1)\n"
+    "  --force-max-N F        upper edge of the force band [N] (default 0.4)\n"
+    "  --top N                designs in the top list (default 10)\n"
+    "  --threads N            OpenMP threads per process (default 0: OMP_NUM_THREADS or all cores)\n"
+    "  --checkpoint FILE      write progress to FILE (atomically: temporary file, fsync, rename)\n"
+    "  --checkpoint-s S       seconds between checkpoints (default 60)\n"
+    "  --resume FILE          continue from a checkpoint written with the same settings (and keep checkpointing to\n"
+    "                         it unless --checkpoint names another file); other settings are refused\n"
+    "  --block N              designs per work block shared between ranks (default 16)\n"
+    "  --schedule S           how MPI ranks share a round: dynamic (default) or static\n"
+    "  --progress             print progress (designs/s, ETA) on stderr even when it is not a terminal\n"
+    "  --json                 print one JSON object: best {design, score_deg, b1_mT, force_N, index}, top (list of\n"
+    "                         the same), designs_total, designs_evaluated, designs_feasible, designs_failed,\n"
+    "                         histogram {bin_deg, counts, below, above}, and the settings\n"
+    "\n"
+    "exit status: 0 done, 1 no design is feasible (the answer is still printed), 2 bad input\n";
+
+static double now_s(void)
+{
+  struct timespec t;
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+/* ----------------------------------------------------------------------------------------------------------------
+ * Ranks: without MPI (or when not started by mpirun) there is one, and the collective steps are local.
+ * ---------------------------------------------------------------------------------------------------------------- */
+
+typedef struct {
+  int rank, size;
+  int mpi;        /* MPI was initialised by this command */
+  int dynamic;    /* blocks are claimed from the shared counter */
+  uint64_t local_claim; /* the next block of a one-rank or static round */
+#ifdef MSCR_HAVE_MPI
+  MPI_Win win;
+  uint64_t *counter; /* rank 0's window: the next unclaimed block of the round */
+#endif
+} ranks;
+
+/* Nonzero when the process was started by an MPI launcher (Open MPI, or a PMI/PMIx one such as MPICH's or Slurm's).
+ * Only then is MPI initialised, so that a plain run never starts an MPI runtime. */
+static int launched_by_mpi(void)
+{
+  return getenv("OMPI_COMM_WORLD_SIZE") || getenv("PMI_SIZE") || getenv("PMIX_RANK");
+}
+
+static void ranks_init(ranks *r, int *argc, char ***argv)
+{
+  memset(r, 0, sizeof *r);
+  r->size = 1;
+#ifdef MSCR_HAVE_MPI
+  if (launched_by_mpi()) {
+    MPI_Init(argc, argv);
+    r->mpi = 1;
+    MPI_Comm_rank(MPI_COMM_WORLD, &r->rank);
+    MPI_Comm_size(MPI_COMM_WORLD, &r->size);
+  }
+#else
+  (void)argc;
+  (void)argv;
+#endif
+}
+
+static int ranks_open_counter(ranks *r)
+{
+#ifdef MSCR_HAVE_MPI
+  if (r->mpi && r->size > 1 && r->dynamic) {
+    if (MPI_Win_allocate(r->rank == 0 ? (MPI_Aint)sizeof(uint64_t) : 0, sizeof(uint64_t), MPI_INFO_NULL,
+                         MPI_COMM_WORLD, &r->counter, &r->win) != MPI_SUCCESS)
+      return -1;
+    if (r->rank == 0) *r->counter = 0;
+    MPI_Barrier(MPI_COMM_WORLD);
+  }
+#else
+  (void)r;
+#endif
+  return 0;
+}
+
+static void ranks_finish(ranks *r)
+{
+#ifdef MSCR_HAVE_MPI
+  if (r->mpi) {
+    if (r->size > 1 && r->dynamic) MPI_Win_free(&r->win);
+    MPI_Finalize();
+  }
+#else
+  (void)r;
+#endif
+}
+
+/* A failure on one rank while the others wait in a collective step: stop them all. */
+static void ranks_abort(ranks *r, int code)
+{
+#ifdef MSCR_HAVE_MPI
+  if (r->mpi && r->size > 1) MPI_Abort(MPI_COMM_WORLD, code);
+#else
+  (void)r;
+  (void)code;
+#endif
+}
+
+/* Every rank learns rank 0's value of x. */
+static void ranks_bcast(ranks *r, uint64_t *x, int n)
+{
+#ifdef MSCR_HAVE_MPI
+  if (r->mpi && r->size > 1) MPI_Bcast(x, n, MPI_UINT64_T, 0, MPI_COMM_WORLD);
+#else
+  (void)r;
+  (void)x;
+  (void)n;
+#endif
+}
+
+/* The next block of the round for this rank. */
+static uint64_t ranks_claim(ranks *r)
+{
+#ifdef MSCR_HAVE_MPI
+  if (r->mpi && r->size > 1 && r->dynamic) {
+    const uint64_t one = 1;
+    uint64_t got = 0;
+    MPI_Win_lock(MPI_LOCK_SHARED, 0, 0, r->win);
+    MPI_Fetch_and_op(&one, &got, MPI_UINT64_T, 0, 0, MPI_SUM, r->win);
+    MPI_Win_unlock(0, r->win);
+    return got;
+  }
+#endif
+  const uint64_t b = r->local_claim;
+  r->local_claim += (uint64_t)r->size;
+  return b;
+}
+
+/* Start a round: every rank's claims begin at block 0 again. Collective. */
+static void ranks_new_round(ranks *r)
+{
+  r->local_claim = (uint64_t)r->rank;
+#ifdef MSCR_HAVE_MPI
+  if (r->mpi && r->size > 1 && r->dynamic) {
+    MPI_Barrier(MPI_COMM_WORLD); /* nobody claims from the old round any more */
+    if (r->rank == 0) {
+      MPI_Win_lock(MPI_LOCK_EXCLUSIVE, 0, 0, r->win);
+      *r->counter = 0;
+      MPI_Win_unlock(0, r->win);
+    }
+    MPI_Barrier(MPI_COMM_WORLD); /* nobody claims before the reset */
+  }
+#endif
+}
+
+/* A tally as a flat array of 64-bit words (doubles by their bits), for the gather. */
+static size_t packed_words(size_t top_n) { return 8 + MSCR_CERTIFY_BINS + 4 * top_n; }
+
+static void pack(const mscr_certify_tally *t, uint64_t *w)
+{
+  size_t k = 0;
+  w[k++] = t->evaluated;
+  w[k++] = t->feasible;
+  w[k++] = t->failed;
+  w[k++] = t->first_failed;
+  w[k++] = t->histogram_below;
+  w[k++] = t->histogram_above;
+  w[k++] = t->top_len;
+  w[k++] = 0;
+  for (size_t b = 0; b < MSCR_CERTIFY_BINS; ++b) w[k++] = t->histogram[b];
+  for (size_t e = 0; e < t->top_capacity; ++e) {
+    const mscr_certify_entry z = {0, 0, 0, 0}, *x = e < t->top_len ? &t->top[e] : &z;
+    w[k++] = x->index;
+    memcpy(&w[k++], &x->score, sizeof(double));
+    memcpy(&w[k++], &x->field1, sizeof(double));
+    memcpy(&w[k++], &x->force, sizeof(double));
+  }
+}
+
+static void unpack(const uint64_t *w, mscr_certify_tally *t)
+{
+  size_t k = 0;
+  mscr_certify_tally_clear(t);
+  t->evaluated = w[k++];
+  t->feasible = w[k++];
+  t->failed = w[k++];
+  t->first_failed = w[k++];
+  t->histogram_below = w[k++];
+  t->histogram_above = w[k++];
+  t->top_len = (size_t)w[k++];
+  k++;
+  for (size_t b = 0; b < MSCR_CERTIFY_BINS; ++b) t->histogram[b] = w[k++];
+  for (size_t e = 0; e < t->top_capacity; ++e) {
+    mscr_certify_entry *x = &t->top[e];
+    x->index = w[k++];
+    memcpy(&x->score, &w[k++], sizeof(double));
+    memcpy(&x->field1, &w[k++], sizeof(double));
+    memcpy(&x->force, &w[k++], sizeof(double));
+  }
+}
+
+/* Merge every rank's round tally into total on rank 0. Collective. Returns 0, or -1 when out of memory. */
+static int ranks_merge(ranks *r, const mscr_certify_tally *round, mscr_certify_tally *total, mscr_certify_tally *tmp)
+{
+#ifdef MSCR_HAVE_MPI
+  if (r->mpi && r->size > 1) {
+    const size_t n = packed_words(round->top_capacity);
+    uint64_t *mine = malloc(n * sizeof *mine);
+    uint64_t *all = r->rank == 0 ? malloc((size_t)r->size * n * sizeof *all) : NULL;
+    int ok = mine && (r->rank != 0 || all);
+    if (ok) {
+      pack(round, mine);
+      MPI_Gather(mine, (int)n, MPI_UINT64_T, all, (int)n, MPI_UINT64_T, 0, MPI_COMM_WORLD);
+      if (r->rank == 0)
+        for (int k = 0; k < r->size; ++k) {
+          unpack(all + (size_t)k * n, tmp);
+          mscr_certify_tally_merge(total, tmp);
+        }
+    }
+    free(mine);
+    free(all);
+    return ok ? 0 : -1;
+  }
+#endif
+  (void)r;
+  (void)tmp;
+  mscr_certify_tally_merge(total, round);
+  return 0;
+}
+
+/* ----------------------------------------------------------------------------------------------------------------
+ * Output
+ * ---------------------------------------------------------------------------------------------------------------- */
+
+static void json_entry(mscr_json *j, const mscr_certify_space *s, const mscr_certify_entry *e)
+{
+  double phi[MSCR_CERTIFY_VOXELS_MAX];
+  mscr_certify_design(s, e->index, phi, NULL);
+  mscr_json_numbers(j, "design", phi, s->n_voxels);
+  mscr_json_number(j, "score_deg", mscr_cli_deg(e->score));
+  mscr_json_number(j, "b1_mT", e->field1 * MSCR_MT_PER_T);
+  mscr_json_number(j, "force_N", e->force);
+  mscr_json_integer(j, "index", (long long)e->index);
+}
+
+static void print_json(const mscr_certify_space *s, const mscr_certify_tally *t)
+{
+  mscr_json j;
+  mscr_json_begin(&j, stdout);
+  if (t->top_len > 0) {
+    mscr_json_open_object(&j, "best");
+    json_entry(&j, s, &t->top[0]);
+    mscr_json_close(&j);
+  } else {
+    mscr_json_number(&j, "best", NAN);
+  }
+  mscr_json_open_list(&j, "top");
+  for (size_t k = 0; k < t->top_len; ++k) {
+    mscr_json_open_object(&j, NULL);
+    json_entry(&j, s, &t->top[k]);
+    mscr_json_close(&j);
+  }
+  mscr_json_close(&j);
+  mscr_json_integer(&j, "designs_total", (long long)mscr_certify_total(s));
+  mscr_json_integer(&j, "designs_evaluated", (long long)t->evaluated);
+  mscr_json_integer(&j, "designs_feasible", (long long)t->feasible);
+  mscr_json_integer(&j, "designs_failed", (long long)t->failed);
+  mscr_json_open_object(&j, "histogram");
+  mscr_json_number(&j, "bin_deg", MSCR_CERTIFY_BIN_DEG);
+  double counts[MSCR_CERTIFY_BINS];
+  for (size_t b = 0; b < MSCR_CERTIFY_BINS; ++b) counts[b] = (double)t->histogram[b];
+  mscr_json_numbers(&j, "counts", counts, MSCR_CERTIFY_BINS);
+  mscr_json_integer(&j, "below", (long long)t->histogram_below);
+  mscr_json_integer(&j, "above", (long long)t->histogram_above);
+  mscr_json_close(&j);
+  mscr_json_numbers(&j, "phi_set", s->values, s->n_values);
+  mscr_json_integer(&j, "voxels", (long long)s->n_voxels);
+  mscr_json_integer(&j, "elements", (long long)s->params.elements);
+  mscr_json_number(&j, "b2_mT", s->spec.field2 * MSCR_MT_PER_T);
+  mscr_json_number(&j, "angle_deg", mscr_cli_deg(s->spec.field_angle));
+  mscr_json_number(&j, "force_min_N", s->spec.force_min);
+  mscr_json_number(&j, "force_max_N", s->spec.force_max);
+  mscr_json_end(&j);
+}
+
+static void print_phi(const mscr_certify_space *s, uint64_t index)
+{
+  double phi[MSCR_CERTIFY_VOXELS_MAX];
+  mscr_certify_design(s, index, phi, NULL);
+  putchar('[');
+  for (size_t v = 0; v < s->n_voxels; ++v) printf("%s%g", v ? ", " : "", phi[v]);
+  putchar(']');
+}
+
+static void print_human(const mscr_certify_space *s, const mscr_certify_tally *t)
+{
+  printf("certified over %" PRIu64 " designs (%zu values over %zu voxels, K = %zu, B2 = %g mT, %g deg, force %g to "
+         "%g N)\n",
+         mscr_certify_total(s), s->n_values, s->n_voxels, s->params.elements, s->spec.field2 * MSCR_MT_PER_T,
+         mscr_cli_deg(s->spec.field_angle), s->spec.force_min, s->spec.force_max);
+  printf("  evaluated %" PRIu64 ", feasible %" PRIu64 ", failed %" PRIu64 "\n", t->evaluated, t->feasible,
+         t->failed);
+  if (t->top_len == 0) {
+    printf("  no design is feasible\n");
+    return;
+  }
+  for (size_t k = 0; k < t->top_len; ++k) {
+    const mscr_certify_entry *e = &t->top[k];
+    printf("  %3zu. %9.4f deg  B1 %8.4f mT  force %.4f N  ", k + 1, mscr_cli_deg(e->score),
+           e->field1 * MSCR_MT_PER_T, e->force);
+    print_phi(s, e->index);
+    putchar('\n');
+  }
+}
+
+/* ----------------------------------------------------------------------------------------------------------------
+ * The command
+ * ---------------------------------------------------------------------------------------------------------------- */
+
+typedef struct {
+  const char *phi_set, *checkpoint, *resume, *schedule;
+  size_t voxels, elements, top, threads, block;
+  double b2_mT, angle_deg, force_min, force_max, checkpoint_s;
+  int json, progress;
+} certify_args;
+
+/* Parse and check the flags into a space. Returns 0 or the exit code of an error already printed. */
+static int parse(int argc, char **argv, certify_args *a, mscr_certify_space *s)
+{
+  const char *cmd = "certify";
+  mscr_score_spec spec;
+  mscr_score_spec_default(&spec);
+  memset(a, 0, sizeof *a);
+  a->phi_set = "0,0.1,0.2,0.3,0.4,1";
+  a->schedule = "dynamic";
+  a->voxels = 10;
+  a->elements = 100;
+  a->top = 10;
+  a->block = CERTIFY_BLOCK_DEFAULT;
+  a->b2_mT = spec.field2 * MSCR_MT_PER_T;
+  a->angle_deg = mscr_cli_deg(spec.field_angle);
+  a->force_min = spec.force_min;
+  a->force_max = spec.force_max;
+  a->checkpoint_s = 60.0;
+  mscr_cli_option options[] = {
+      {"--phi-set", MSCR_CLI_TEXT, &a->phi_set, 0, 0, 0},
+      {"--voxels", MSCR_CLI_COUNT, &a->voxels, 1, MSCR_CERTIFY_VOXELS_MAX, 0},
+      {"--elements", MSCR_CLI_COUNT, &a->elements, 1, MSCR_CLI_ELEMENTS_MAX, 0},
+      {"--b2-mT", MSCR_CLI_NUMBER, &a->b2_mT, 0.0, MSCR_CLI_FIELD_LIMIT_MT, 0},
+      {"--angle-deg", MSCR_CLI_NUMBER, &a->angle_deg, -MSCR_CLI_ANGLE_LIMIT_DEG, MSCR_CLI_ANGLE_LIMIT_DEG, 0},
+      {"--force-min-N", MSCR_CLI_NUMBER, &a->force_min, 0.0, HUGE_VAL, 0},
+      {"--force-max-N", MSCR_CLI_NUMBER, &a->force_max, 0.0, HUGE_VAL, 0},
+      {"--top", MSCR_CLI_COUNT, &a->top, 1, MSCR_CERTIFY_TOP_MAX, 0},
+      {"--threads", MSCR_CLI_COUNT, &a->threads, 0, CERTIFY_THREADS_MAX, 0},
+      {"--checkpoint", MSCR_CLI_TEXT, &a->checkpoint, 0, 0, 0},
+      {"--checkpoint-s", MSCR_CLI_NUMBER, &a->checkpoint_s, 0.0, 1e9, 0},
+      {"--resume", MSCR_CLI_TEXT, &a->resume, 0, 0, 0},
+      {"--block", MSCR_CLI_COUNT, &a->block, 1, 1u << 20, 0},
+      {"--schedule", MSCR_CLI_TEXT, &a->schedule, 0, 0, 0},
+      {"--progress", MSCR_CLI_SWITCH, &a->progress, 0, 0, 0},
+      {"--json", MSCR_CLI_SWITCH, &a->json, 0, 0, 0},
+  };
+  mscr_cli_command c = {cmd, certify_help, options, sizeof options / sizeof options[0], NULL, 0, 0};
+  int code;
+  if (mscr_cli_parse(&c, argc, argv, &code)) return code;
+  if (!(a->b2_mT > 0.0)) return mscr_cli_error(cmd, "--b2-mT must be positive (got %g)", a->b2_mT);
+  if (!(a->force_min > 0.0)) return mscr_cli_error(cmd, "--force-min-N must be positive (got %g)", a->force_min);
+  if (!(a->force_max > 0.0)) return mscr_cli_error(cmd, "--force-max-N must be positive (got %g)", a->force_max);
+  if (a->force_min > a->force_max)
+    return mscr_cli_error(cmd, "the force band is empty: force min %g N is above force max %g N", a->force_min,
+                          a->force_max);
+  if (!(a->checkpoint_s > 0.0)) return mscr_cli_error(cmd, "--checkpoint-s must be positive (got %g)", a->checkpoint_s);
+  if (mscr_cli_option_find(&c, "--checkpoint-s")->given && !a->checkpoint && !a->resume)
+    return mscr_cli_error(cmd, "--checkpoint-s needs --checkpoint FILE or --resume FILE");
+  if (strcmp(a->schedule, "dynamic") != 0 && strcmp(a->schedule, "static") != 0)
+    return mscr_cli_error(cmd, "--schedule must be dynamic or static (got '%s')", a->schedule);
+
+  double *phi = NULL;
+  size_t n = 0;
+  char why[256];
+  if (mscr_design_parse_phi(a->phi_set, &phi, &n, why, sizeof why) != MSCR_OK)
+    return mscr_cli_error(cmd, "--phi-set: %s", why);
+  if (n > MSCR_CERTIFY_VALUES_MAX) {
+    free(phi);
+    return mscr_cli_error(cmd, "--phi-set has %zu values, more than the %d supported", n, MSCR_CERTIFY_VALUES_MAX);
+  }
+  mscr_status st = mscr_certify_space_init(s, phi, n, a->voxels, why, sizeof why);
+  free(phi);
+  if (st != MSCR_OK) return mscr_cli_error(cmd, "%s", why);
+  s->params.elements = a->elements;
+  s->spec.field2 = a->b2_mT / MSCR_MT_PER_T;
+  s->spec.field_angle = mscr_cli_rad(a->angle_deg);
+  s->spec.force_min = a->force_min;
+  s->spec.force_max = a->force_max;
+  s->top_n = a->top;
+  if (s->spec.field2 > s->params.max_field)
+    return mscr_cli_error(cmd, "--b2-mT %g mT is above the maximum field %g mT", a->b2_mT,
+                          s->params.max_field * MSCR_MT_PER_T);
+  if (mscr_certify_space_check(s, why, sizeof why) != MSCR_OK) return mscr_cli_error(cmd, "%s", why);
+  return 0;
+}
+
+static void progress_line(uint64_t done, uint64_t total, uint64_t start, double t0, int final)
+{
+  const double dt = now_s() - t0;
+  const double rate = dt > 0.0 ? (double)(done - start) / dt : 0.0;
+  const double eta = rate > 0.0 ? (double)(total - done) / rate : 0.0;
+  fprintf(stderr, "\rcertify: %" PRIu64 " / %" PRIu64 " designs (%.1f%%), %.0f designs/s, ETA %.0f s   %s", done,
+          total, 100.0 * (double)done / (double)total, rate, eta, final ? "\n" : "");
+  fflush(stderr);
+}
+
+int mscr_cmd_certify(int argc, char **argv)
+{
+  const char *cmd = "certify";
+  ranks r;
+  ranks_init(&r, &argc, &argv);
+  /* Every rank parses the same flags and would print the same error: rank 0 speaks for all. */
+  if (r.rank != 0 && !freopen("/dev/null", "w", stderr)) return MSCR_EXIT_BAD_INPUT;
+
+  certify_args a;
+  mscr_certify_space s;
+  int code = parse(argc, argv, &a, &s);
+  mscr_certify_tally *total = NULL, *round = NULL, *tmp = NULL;
+  mscr_certify_workers *w = NULL;
+  if (code) goto finish;
+  r.dynamic = strcmp(a.schedule, "dynamic") == 0;
+  const char *ckpt = a.checkpoint ? a.checkpoint : a.resume;
+  const uint64_t n_total = mscr_certify_total(&s);
+
+  total = mscr_certify_tally_alloc(s.top_n);
+  round = mscr_certify_tally_alloc(s.top_n);
+  tmp = mscr_certify_tally_alloc(s.top_n);
+  w = mscr_certify_workers_alloc(&s, (int)a.threads);
+  if (!total || !round || !tmp || !w || ranks_open_counter(&r)) {
+    code = mscr_cli_error(cmd, "out of memory");
+    goto finish;
+  }
+
+  /* Rank 0 reads the checkpoint and tells the others where to start, or that it was refused. */
+  uint64_t start[2] = {0, 0}; /* next index, refused */
+  char why[512];
+  if (a.resume && r.rank == 0) {
+    mscr_status st = mscr_certify_checkpoint_load(a.resume, &s, &start[0], total, why, sizeof why);
+    if (st != MSCR_OK) {
+      mscr_cli_error(cmd, "--resume: %s", why);
+      start[1] = 1;
+    }
+  }
+  ranks_bcast(&r, start, 2);
+  if (start[1]) {
+    code = MSCR_EXIT_BAD_INPUT;
+    goto finish;
+  }
+
+  const int show = r.rank == 0 && (a.progress || isatty(STDERR_FILENO));
+  uint64_t next = start[0];
+  const uint64_t round_len = (uint64_t)a.block * CERTIFY_ROUND_BLOCKS * (uint64_t)r.size;
+  const double t0 = now_s();
+  double last_ckpt = t0, last_progress = t0;
+  while (next < n_total) {
+    const uint64_t hi = n_total - next > round_len ? next + round_len : n_total;
+    ranks_new_round(&r);
+    mscr_certify_tally_clear(round);
+    for (;;) {
+      const uint64_t b = ranks_claim(&r);
+      if (b >= (hi - next + a.block - 1) / a.block) break;
+      const uint64_t lo = next + b * a.block;
+      const uint64_t bhi = hi - lo > a.block ? lo + a.block : hi;
+      if (mscr_certify_run(&s, w, lo, bhi, round) != MSCR_OK) {
+        code = mscr_cli_error(cmd, "internal error: the block [%" PRIu64 ", %" PRIu64 ") was refused", lo, bhi);
+        ranks_abort(&r, code);
+        goto finish;
+      }
+    }
+    if (ranks_merge(&r, round, total, tmp)) {
+      code = mscr_cli_error(cmd, "out of memory merging the tallies");
+      ranks_abort(&r, code);
+      goto finish;
+    }
+    next = hi;
+    if (r.rank != 0) continue;
+    const double t = now_s();
+    if (show && (t - last_progress >= CERTIFY_PROGRESS_S || next == n_total)) {
+      progress_line(next, n_total, start[0], t0, next == n_total);
+      last_progress = t;
+    }
+    if (ckpt && (t - last_ckpt >= a.checkpoint_s || next == n_total)) {
+      if (mscr_certify_checkpoint_save(ckpt, &s, next, total, why, sizeof why) != MSCR_OK)
+        fprintf(stderr, "mscr certify: warning: %s\n", why);
+      last_ckpt = t;
+    }
+  }
+
+  if (r.rank == 0) {
+    if (total->failed > 0)
+      fprintf(stderr,
+              "mscr certify: warning: the score failed for %" PRIu64 " designs (the first: index %" PRIu64
+              "); they are counted neither feasible nor ranked\n",
+              total->failed, total->first_failed);
+    if (a.json)
+      print_json(&s, total);
+    else
+      print_human(&s, total);
+    fflush(stdout);
+  }
+  code = total->top_len > 0 || r.rank != 0 ? MSCR_EXIT_OK : MSCR_EXIT_NO_SOLUTION;
+
+finish:
+  mscr_certify_workers_free(w);
+  mscr_certify_tally_free(total);
+  mscr_certify_tally_free(round);
+  mscr_certify_tally_free(tmp);
+  ranks_finish(&r);
+  return code;
+}

@@ -24,6 +24,12 @@ void mscr_reach_spec_default(mscr_reach_spec *s)
 
 /* Field angles of the coarse workspace picture over [0, pi]. */
 enum { COARSE_ANGLES = 19, CANDIDATES_MAX = 4 };
+/* A solution whose field can drop by this much with the tip still within tolerance lies in a valley of near-equal tips
+ * [T], and the smallest field of that valley is located to VALLEY_FIELD_TOL. */
+static const double VALLEY_FIELD = 1e-4;
+static const double VALLEY_FIELD_TOL = 1e-6;
+/* Step-1 solves one target homotopy may spend before it gives up on its seed. */
+static const unsigned TRACK_MAX_EVALUATIONS = 200;
 /* Iterations of one Levenberg-Marquardt search. */
 static const unsigned LM_MAX_ITER = 60;
 /* Scale of the field in the search: 10 mT weigh as much as 1 rad of field angle. */
@@ -126,7 +132,7 @@ static int reach_track(const mscr_rod *rod, double tx, double ty, reach_point *c
   double lambda = 0.0, dl = 1.0;
   unsigned evaluations = 0;
   while (lambda < 1.0) {
-    if (dl < 1e-6 || ++evaluations > 400) return 0;
+    if (dl < 1e-4 || evaluations > TRACK_MAX_EVALUATIONS) return 0;
     const double ln = fmin(1.0, lambda + dl);
     const double gx = x0 + ln * (tx - x0), gy = y0 + ln * (ty - y0);
     const double goal_tol = ln == 1.0 ? 0.25 * tol : fmax(0.25 * tol, 1e-3 * dl * hypot(tx - x0, ty - y0));
@@ -149,6 +155,7 @@ static int reach_track(const mscr_rod *rod, double tx, double ty, reach_point *c
       const double b = pt.b + db, psi = pt.psi + dp;
       if (b < 0.0 || b > b_max || psi < 0.0 || psi > psi_max) break;
       reach_point next;
+      evaluations++;
       if (!reach_eval(rod, b, psi, pt.t + pt.dtb * db + pt.dtp * dp, p, &next)) break;
       pt = next;
     }
@@ -160,6 +167,106 @@ static int reach_track(const mscr_rod *rod, double tx, double ty, reach_point *c
       dl *= 0.5;
     }
   }
+  return 1;
+}
+
+/* The nearest tip to the target at a fixed field: Gauss-Newton on the field angle from pt (updated in place). */
+static double nearest_at_field(const mscr_rod *rod, double tx, double ty, double b, double psi_max,
+                               const mscr_params *p, reach_point *pt)
+{
+  reach_point cur;
+  if (!reach_eval(rod, b, pt->psi, pt->t + pt->dtb * (b - pt->b), p, &cur)) return INFINITY;
+  double err = hypot(cur.x - tx, cur.y - ty);
+  for (int it = 0; it < 12; it++) {
+    const double g = (cur.x - tx) * cur.xp + (cur.y - ty) * cur.yp, h = cur.xp * cur.xp + cur.yp * cur.yp;
+    if (!(h > 0.0)) break;
+    double dp = -g / h;
+    if (fabs(dp) > LM_STEP_MAX) dp = copysign(LM_STEP_MAX, dp);
+    int moved = 0;
+    for (int half = 0; half < 6 && !moved; half++, dp *= 0.5) {
+      const double psi = fmin(fmax(cur.psi + dp, 0.0), psi_max);
+      reach_point next;
+      if (psi != cur.psi && reach_eval(rod, b, psi, cur.t + cur.dtp * (psi - cur.psi), p, &next) &&
+          hypot(next.x - tx, next.y - ty) < err) {
+        cur = next;
+        err = hypot(cur.x - tx, cur.y - ty);
+        moved = 1;
+      }
+    }
+    if (!moved || fabs(dp) < 1e-12) break;
+  }
+  *pt = cur;
+  return err;
+}
+
+/* From a point of the search, the smallest field at which some field angle puts the tip within tol of the target.
+ * Near the straight rod the tips of a long valley of (B1, psi) lie within a micrometre of each other, so the search
+ * may stop anywhere along it: walk along the valley (the nearest tip at each field) toward the target first, then
+ * down to the smallest field that still lands within tol. Returns 1 with *pt at that field when one is found. */
+static int smallest_field(const mscr_rod *rod, double tx, double ty, double b_max, double psi_max, double tol,
+                          const mscr_params *p, reach_point *pt)
+{
+  reach_point cur = *pt;
+  double err = hypot(cur.x - tx, cur.y - ty);
+  if (err > tol) {
+    /* Walk in the field direction that brings the valley floor closer, with growing steps. */
+    double step = 1e-5;
+    int dir = 0;
+    for (int it = 0; it < 40 && err > 0.5 * tol; it++) {
+      int moved = 0;
+      for (int d = (dir ? dir : 1); !moved && d >= -1; d -= 2) {
+        if (dir && d != dir) break;
+        const double b = fmin(fmax(cur.b + d * step, 0.0), b_max);
+        reach_point next = cur;
+        const double e = nearest_at_field(rod, tx, ty, b, psi_max, p, &next);
+        if (e < err) {
+          cur = next;
+          err = e;
+          dir = d;
+          moved = 1;
+        }
+      }
+      if (moved)
+        step *= 2.0;
+      else if (dir) {
+        step *= 0.25;
+        if (step < 1e-9) break;
+      } else
+        break;
+    }
+    if (err > tol) return 0;
+  }
+  /* An isolated solution stays: the tolerance only blurs its field by micro-teslas. In a valley, where a field
+   * VALLEY_FIELD lower still lands, slide down by doubling steps and then bisect to VALLEY_FIELD_TOL. */
+  reach_point probe = cur;
+  if (cur.b < VALLEY_FIELD || nearest_at_field(rod, tx, ty, cur.b - VALLEY_FIELD, psi_max, p, &probe) > tol) {
+    *pt = cur;
+    return 1;
+  }
+  reach_point best = probe;
+  double step = 2.0 * VALLEY_FIELD, lo = 0.0;
+  while (best.b > 0.0) {
+    const double b = fmax(best.b - step, 0.0);
+    probe = best;
+    if (nearest_at_field(rod, tx, ty, b, psi_max, p, &probe) > tol) {
+      lo = b;
+      break;
+    }
+    best = probe;
+    step *= 2.0;
+  }
+  double hi = best.b;
+  while (hi - lo > VALLEY_FIELD_TOL) {
+    const double mid = 0.5 * (lo + hi);
+    probe = best;
+    if (nearest_at_field(rod, tx, ty, mid, psi_max, p, &probe) <= tol) {
+      best = probe;
+      hi = mid;
+    } else {
+      lo = mid;
+    }
+  }
+  *pt = best;
   return 1;
 }
 
@@ -288,6 +395,8 @@ mscr_status mscr_reach(const mscr_rod *rod, double target_x, double target_y, co
     if (!reach_track(rod, tx, ty, &rp, s->max_field, psi_max, s->tolerance, p) &&
         !reach_search(rod, tx, ty, rp.b, rp.psi, rp.t, s->max_field, psi_max, s->tolerance, p, &rp))
       continue;
+    /* A margin below the tolerance keeps the fresh ramp's rounding from pushing the answer over it. */
+    smallest_field(rod, tx, ty, s->max_field, psi_max, 0.9 * s->tolerance, p, &rp);
     /* The answer in the caller's half plane, checked against a fresh ramp from B = 0. */
     const double psi = below ? -rp.psi : rp.psi;
     if (mscr_shape_solve(rod, rp.b, psi, p, w, check) != MSCR_OK) continue;

@@ -286,7 +286,7 @@ mscr_status mscr_branch_state(const mscr_rod *rod, double b, const mscr_params *
   out->iterations = 0;
   out->steps = (unsigned)w->path_len;
   const int deflate = dir.symmetric;
-  if (mscr_rod_is_inert(rod) || (deflate && b <= w->buckling_field)) {
+  if (mscr_rod_is_inert(rod) || b == 0.0 || (deflate && b <= w->buckling_field)) {
     memset(out->theta, 0, k * sizeof *out->theta);
     mscr_state_finish(rod, out, b, &dir, 0.0, 0.0, 0, w);
     return MSCR_OK;

@@ -1,0 +1,53 @@
+/* A minimal test harness for the core's C tests: checks count, print what failed with file and line, and the program
+ * exits non-zero when any check failed. */
+#ifndef MSCR_TEST_H
+#define MSCR_TEST_H
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+static int mscr_test_checks, mscr_test_failures;
+
+#define CHECK(cond)                                                                                                   \
+  do {                                                                                                                \
+    mscr_test_checks++;                                                                                               \
+    if (!(cond)) {                                                                                                    \
+      mscr_test_failures++;                                                                                           \
+      fprintf(stderr, "%s:%d: check failed: %s\n", __FILE__, __LINE__, #cond);                                        \
+    }                                                                                                                 \
+  } while (0)
+
+/* |a - b| <= tol, with both values printed on failure. */
+#define CHECK_NEAR(a, b, tol)                                                                                         \
+  do {                                                                                                                \
+    const double mscr_a_ = (a), mscr_b_ = (b), mscr_t_ = (tol);                                                       \
+    mscr_test_checks++;                                                                                               \
+    if (!(fabs(mscr_a_ - mscr_b_) <= mscr_t_)) {                                                                      \
+      mscr_test_failures++;                                                                                           \
+      fprintf(stderr, "%s:%d: %s = %.15g, %s = %.15g, differ by %.3g > %.3g\n", __FILE__, __LINE__, #a, mscr_a_, #b,  \
+              mscr_b_, fabs(mscr_a_ - mscr_b_), mscr_t_);                                                             \
+    }                                                                                                                 \
+  } while (0)
+
+/* The status of a call, with its name printed on failure. */
+#define CHECK_STATUS(call, expected)                                                                                  \
+  do {                                                                                                                \
+    const int mscr_s_ = (int)(call), mscr_e_ = (int)(expected);                                                       \
+    mscr_test_checks++;                                                                                               \
+    if (mscr_s_ != mscr_e_) {                                                                                         \
+      mscr_test_failures++;                                                                                           \
+      fprintf(stderr, "%s:%d: %s returned %d (%s), expected %d (%s)\n", __FILE__, __LINE__, #call, mscr_s_,           \
+              mscr_strerror((mscr_status)mscr_s_), mscr_e_, mscr_strerror((mscr_status)mscr_e_));                     \
+    }                                                                                                                 \
+  } while (0)
+
+static int mscr_test_report(const char *name)
+{
+  printf("%s: %d checks, %d failed\n", name, mscr_test_checks, mscr_test_failures);
+  return mscr_test_failures == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
+}
+
+#define DEG (M_PI / 180.0)
+
+#endif /* MSCR_TEST_H */

@@ -1,0 +1,188 @@
+/* The design score against the paper's published values (Fig. 5-6), its band edge, and the rigid-magnet limit. */
+#include <gsl/gsl_errno.h>
+
+#include "mscr/mscr_contact.h"
+#include "mscr/mscr_material.h"
+#include "mscr/mscr_rod.h"
+#include "mscr/mscr_score.h"
+#include "mscr/mscr_shape.h"
+#include "mscr_test.h"
+
+static mscr_rod *rod_of(const double *phi, size_t n, const mscr_params *p)
+{
+  mscr_material m;
+  mscr_material_default(&m);
+  mscr_rod *rod = NULL;
+  char why[256];
+  if (mscr_rod_alloc(&m, phi, n, p, &rod, why, sizeof why) != MSCR_OK) {
+    fprintf(stderr, "rod: %s\n", why);
+    exit(EXIT_FAILURE);
+  }
+  return rod;
+}
+
+static mscr_score_result score_of(const double *phi, const mscr_params *p)
+{
+  mscr_rod *rod = rod_of(phi, 10, p);
+  mscr_workspace *w = mscr_workspace_alloc(p->elements);
+  mscr_score_spec spec;
+  mscr_score_spec_default(&spec);
+  mscr_score_result r;
+  CHECK_STATUS(mscr_score(rod, &spec, p, w, &r), MSCR_OK);
+  mscr_workspace_free(w);
+  mscr_rod_free(rod);
+  return r;
+}
+
+/* Fig. 6 of the paper at B2 = 80 mT, psi = 180 deg, K = 100. The paper swept B1 on a grid and rounded to whole
+ * degrees; we locate the band edge to 1e-6 T, where the angle is still climbing, so we may score up to a few degrees
+ * more (SPEC: "a degree or two") and, with the rounding, half a degree less. The window is [paper - 1, paper + 3].
+ * The linear and parabolic profiles are described in words only ("from 0 to 0.4"); we take phi_v = 0.4 v / 9 and
+ * 0.4 (v / 9)^2 on the ten voxels, and allow +-2.5 deg for that reading. */
+static void test_paper_values(void)
+{
+  mscr_params p;
+  mscr_params_default(&p);
+  struct {
+    double phi[10];
+    double paper_deg, below, above;
+  } cases[] = {
+      {{0.2, 0, 1, 1, 1, 0, 1, 0, 1, 1}, 161.0, 1.0, 3.0},       /* the GA optimum */
+      {{0, 0, 0, 0, 1, 1, 0, 0, 1, 1}, 145.0, 1.0, 3.0},         /* two magnets */
+      {{0, 0, 0, 0, 0, 0, 0, 0, 0, 1}, 96.0, 1.0, 3.0},          /* one tip magnet */
+      {{0, 0, 1, 1, 1, 0, 1, 0, 1, 1}, 160.0, 1.0, 3.0},         /* the optimum with its 0.2 voxel emptied */
+      {{0}, 93.0, 2.5, 2.5},                                      /* linearly increasing, filled below */
+      {{0}, 77.0, 2.5, 2.5},                                      /* parabolically increasing */
+  };
+  for (int v = 0; v < 10; v++) {
+    cases[4].phi[v] = 0.4 * v / 9.0;
+    cases[5].phi[v] = 0.4 * (v / 9.0) * (v / 9.0);
+  }
+  for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+    const mscr_score_result r = score_of(cases[c].phi, &p);
+    CHECK(r.feasible);
+    CHECK(r.score / DEG >= cases[c].paper_deg - cases[c].below);
+    CHECK(r.score / DEG <= cases[c].paper_deg + cases[c].above);
+    if (!(r.score / DEG >= cases[c].paper_deg - cases[c].below && r.score / DEG <= cases[c].paper_deg + cases[c].above))
+      fprintf(stderr, "  case %zu scores %.3f deg, paper %.0f deg\n", c, r.score / DEG, cases[c].paper_deg);
+  }
+  /* The optimum reaches its score at B1 = 45 mT in the paper (Fig. 5e: R >= 0.1 N for B1 <= 45 mT). */
+  const mscr_score_result opt = score_of(cases[0].phi, &p);
+  CHECK(fabs(opt.field1 - 0.045) < 1e-3);
+  /* Uniform rods and decreasing profiles never reach 0.1 N (Fig. 6). */
+  double uniform2[10], uniform4[10], decreasing[10];
+  for (int v = 0; v < 10; v++) {
+    uniform2[v] = 0.2;
+    uniform4[v] = 0.4;
+    decreasing[v] = 0.4 * (9 - v) / 9.0;
+  }
+  CHECK(!score_of(uniform2, &p).feasible);
+  CHECK(!score_of(uniform4, &p).feasible);
+  CHECK(!score_of(decreasing, &p).feasible);
+}
+
+/* The score's B1 is the edge of the band to 1e-6 T: independent ramps (step 1 from B = 0, step 2 from B1) give a force
+ * in the band at B1 and out of it 2e-6 T further, and reproduce the reported angle and force. */
+static void test_band_edge(void)
+{
+  mscr_params p;
+  mscr_params_default(&p);
+  const double designs[][10] = {{0.2, 0, 1, 1, 1, 0, 1, 0, 1, 1}, {0, 0, 0, 0, 1, 1, 0, 0, 1, 1}};
+  for (size_t d = 0; d < 2; d++) {
+    const mscr_score_result r = score_of(designs[d], &p);
+    mscr_rod *rod = rod_of(designs[d], 10, &p);
+    mscr_workspace *w = mscr_workspace_alloc(100);
+    mscr_state *s1 = mscr_state_alloc(100), *s2 = mscr_state_alloc(100);
+    CHECK_STATUS(mscr_shape_solve(rod, r.field1, M_PI, &p, w, s1), MSCR_OK);
+    CHECK_NEAR(s1->tip_angle, r.score, 1e-9);
+    CHECK_STATUS(mscr_contact_solve(rod, s1, 0.08, &p, w, s2), MSCR_OK);
+    CHECK_NEAR(mscr_contact_force(s2), r.force, 1e-9);
+    CHECK(r.force >= 0.1 && r.force <= 0.4);
+    CHECK_STATUS(mscr_shape_solve(rod, r.field1 + 2e-6, M_PI, &p, w, s1), MSCR_OK);
+    CHECK_STATUS(mscr_contact_solve(rod, s1, 0.08, &p, w, s2), MSCR_OK);
+    CHECK(mscr_contact_force(s2) < 0.1);
+    mscr_state_free(s1);
+    mscr_state_free(s2);
+    mscr_workspace_free(w);
+    mscr_rod_free(rod);
+  }
+}
+
+/* The score converges as the rod is refined (first order, like the elastica): the change from K to 2K halves. */
+static void test_score_convergence(void)
+{
+  mscr_params p;
+  mscr_params_default(&p);
+  const double phi[10] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 1};
+  double s[3];
+  for (int j = 0; j < 3; j++) {
+    p.elements = (size_t)100 << j;
+    s[j] = score_of(phi, &p).score;
+  }
+  const double ratio = (s[1] - s[0]) / (s[2] - s[1]);
+  CHECK(ratio > 1.7 && ratio < 2.3);
+  CHECK(fabs(s[2] - s[0]) < 1.0 * DEG);
+}
+
+/* A rigid magnet as a very stiff voxel: for G in [1e3, 1e6] G0 the states and the score agree with the exact rigid
+ * constraint to 0.1 deg (SPEC). Just past the buckling field at psi = pi (the optimum buckles a little below 10 mT)
+ * the tip angle grows like sqrt(B - B_c), which magnifies the small shift of B_c that a finite stiffness causes: there
+ * the agreement is checked as convergence instead, the gap shrinking tenfold with each tenfold stiffer magnet. */
+static void test_rigid_limit(void)
+{
+  const double phi[10] = {0.2, 0, 1, 1, 1, 0, 1, 0, 1, 1};
+  mscr_params exact;
+  mscr_params_default(&exact);
+  mscr_rod *rigid = rod_of(phi, 10, &exact);
+  mscr_workspace *w = mscr_workspace_alloc(100);
+  mscr_state *a = mscr_state_alloc(100), *b = mscr_state_alloc(100);
+  const mscr_score_result ref = score_of(phi, &exact);
+  double previous_gap = 0.0;
+  for (double ratio = 1e3; ratio <= 1e6; ratio *= 10.0) {
+    mscr_params stiff = exact;
+    stiff.rigid_modulus_ratio = ratio;
+    mscr_rod *soft = rod_of(phi, 10, &stiff);
+    const double fields[] = {0.02, 0.03, 0.045, 0.08};
+    const double angles[] = {M_PI, 2.0, -1.0};
+    for (size_t i = 0; i < 4; i++)
+      for (size_t j = 0; j < 3; j++) {
+        CHECK_STATUS(mscr_shape_solve(rigid, fields[i], angles[j], &exact, w, a), MSCR_OK);
+        CHECK_STATUS(mscr_shape_solve(soft, fields[i], angles[j], &stiff, w, b), MSCR_OK);
+        CHECK_NEAR(a->tip_angle, b->tip_angle, 0.1 * DEG);
+      }
+    const mscr_score_result r = score_of(phi, &stiff);
+    CHECK(r.feasible);
+    CHECK_NEAR(r.score, ref.score, 0.1 * DEG);
+    CHECK_STATUS(mscr_shape_solve(rigid, 0.01, M_PI, &exact, w, a), MSCR_OK);
+    CHECK_STATUS(mscr_shape_solve(soft, 0.01, M_PI, &stiff, w, b), MSCR_OK);
+    const double gap = fabs(a->tip_angle - b->tip_angle);
+    if (ratio > 1e3) CHECK(gap < 0.2 * previous_gap && gap > 0.05 * previous_gap);
+    previous_gap = gap;
+    mscr_rod_free(soft);
+  }
+  mscr_state_free(a);
+  mscr_state_free(b);
+  mscr_workspace_free(w);
+  mscr_rod_free(rigid);
+}
+
+/* A design that cannot bend, or carries no magnet, scores zero: an answer, not an error. */
+static void test_inert_designs(void)
+{
+  mscr_params p;
+  mscr_params_default(&p);
+  const double all_rigid[10] = {1, 1, 1, 1, 1, 1, 1, 1, 1, 1}, no_magnet[10] = {0};
+  CHECK(!score_of(all_rigid, &p).feasible);
+  CHECK(!score_of(no_magnet, &p).feasible);
+}
+
+int main(void)
+{
+  gsl_set_error_handler_off();
+  test_paper_values();
+  test_band_edge();
+  test_score_convergence();
+  test_rigid_limit();
+  test_inert_designs();
+  return mscr_test_report("test_score");
+}

@@ -1,0 +1,139 @@
+/* Benchmarks of the solver core on one thread: a step-1 continuation step, a whole step-1 ramp, a step-2 ramp, a
+ * design score and a reach, for K = 100, 400 and 1600. Prints the median (and the 90th percentile) of repeated runs.
+ * Usage: bench_core [repeats] */
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_rng.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <time.h>
+
+#include "mscr/mscr_contact.h"
+#include "mscr/mscr_inverse.h"
+#include "mscr/mscr_material.h"
+#include "mscr/mscr_rod.h"
+#include "mscr/mscr_score.h"
+#include "mscr/mscr_shape.h"
+
+static double now(void)
+{
+  struct timespec t;
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+static int by_value(const void *a, const void *b)
+{
+  const double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
+static void report(const char *what, size_t k, double *t, int n)
+{
+  qsort(t, (size_t)n, sizeof *t, by_value);
+  printf("  %-44s K=%-5zu median %9.2f us   p90 %9.2f us\n", what, k, 1e6 * t[n / 2], 1e6 * t[(9 * n) / 10]);
+}
+
+int main(int argc, char **argv)
+{
+  gsl_set_error_handler_off();
+  const int repeats = argc > 1 ? atoi(argv[1]) : 200;
+  if (repeats < 10) {
+    fprintf(stderr, "bench_core: repeats must be at least 10\n");
+    return 2;
+  }
+  const double optimum[10] = {0.2, 0, 1, 1, 1, 0, 1, 0, 1, 1};
+  const double tip_magnet[10] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 1};
+  double *t = malloc((size_t)repeats * sizeof *t);
+  mscr_material m;
+  mscr_material_default(&m);
+  printf("mscr core benchmarks, one thread, %d repeats each (default design [0.2,0,1,1,1,0,1,0,1,1])\n", repeats);
+  for (size_t k = 100; k <= 1600; k *= 4) {
+    mscr_params p;
+    mscr_params_default(&p);
+    p.elements = k;
+    mscr_rod *rod, *soft;
+    if (mscr_rod_alloc(&m, optimum, 10, &p, &rod, NULL, 0) != MSCR_OK ||
+        mscr_rod_alloc(&m, tip_magnet, 10, &p, &soft, NULL, 0) != MSCR_OK)
+      return 1;
+    mscr_workspace *w = mscr_workspace_alloc(k);
+    mscr_state *s = mscr_state_alloc(k), *s2 = mscr_state_alloc(k);
+    volatile double sink = 0.0;
+
+    /* One continuation step: from the equilibrium at 45 mT to 45.5 mT, psi = 120 deg. */
+    mscr_shape_solve(rod, 0.045, 120.0 * M_PI / 180.0, &p, w, s);
+    for (int i = 0; i < repeats; i++) {
+      const double t0 = now();
+      for (int j = 0; j < 20; j++) mscr_shape_continue(rod, s, 0.0455, 120.0 * M_PI / 180.0, &p, w, s2);
+      t[i] = (now() - t0) / 20.0;
+      sink += s2->tip_angle;
+    }
+    report("step 1, one continuation step (0.5 mT)", k, t, repeats);
+
+    const double angles[2] = {M_PI, 120.0 * M_PI / 180.0};
+    const char *names[2] = {"step 1, ramp 0 -> 80 mT, psi = 180 deg", "step 1, ramp 0 -> 80 mT, psi = 120 deg"};
+    for (int a = 0; a < 2; a++) {
+      for (int i = 0; i < repeats; i++) {
+        const double t0 = now();
+        mscr_shape_solve(rod, 0.08, angles[a], &p, w, s);
+        t[i] = now() - t0;
+        sink += s->tip_angle;
+      }
+      report(names[a], k, t, repeats);
+    }
+
+    mscr_shape_solve(rod, 0.045, M_PI, &p, w, s);
+    for (int i = 0; i < repeats; i++) {
+      const double t0 = now();
+      mscr_contact_solve(rod, s, 0.08, &p, w, s2);
+      t[i] = now() - t0;
+      sink += s2->force_x;
+    }
+    report("step 2, ramp 45 -> 80 mT, psi = 180 deg", k, t, repeats);
+
+    mscr_score_spec spec;
+    mscr_score_spec_default(&spec);
+    mscr_score_result r;
+    const int score_repeats = k > 100 ? repeats / 10 + 1 : repeats;
+    for (int i = 0; i < score_repeats; i++) {
+      const double t0 = now();
+      mscr_score(rod, &spec, &p, w, &r);
+      t[i] = now() - t0;
+      sink += r.score;
+    }
+    report("design score, default design", k, t, score_repeats);
+    for (int i = 0; i < score_repeats; i++) {
+      const double t0 = now();
+      mscr_score(soft, &spec, &p, w, &r);
+      t[i] = now() - t0;
+      sink += r.score;
+    }
+    report("design score, tip magnet [0,...,0,1]", k, t, score_repeats);
+
+    /* Reach: targets from forward solves at random fields 5..80 mT, all directions (fixed seed). */
+    gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(rng, 7);
+    mscr_reach_spec rs;
+    mscr_reach_spec_default(&rs);
+    int reached = 0;
+    for (int i = 0; i < score_repeats; i++) {
+      const double b = 0.005 + 0.075 * gsl_rng_uniform(rng), psi = M_PI * (2.0 * gsl_rng_uniform(rng) - 1.0);
+      mscr_shape_solve(rod, b, psi, &p, w, s);
+      mscr_reach_result rr;
+      const double t0 = now();
+      reached += mscr_reach(rod, s->tip_x, s->tip_y, &rs, &p, w, &rr, s2) == MSCR_OK;
+      t[i] = now() - t0;
+    }
+    report("reach, random reachable targets", k, t, score_repeats);
+    if (reached != score_repeats) printf("  (%d of %d targets reached)\n", reached, score_repeats);
+    gsl_rng_free(rng);
+    (void)sink;
+    mscr_state_free(s);
+    mscr_state_free(s2);
+    mscr_workspace_free(w);
+    mscr_rod_free(rod);
+    mscr_rod_free(soft);
+  }
+  free(t);
+  return 0;
+}

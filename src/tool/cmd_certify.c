@@ -57,7 +57,7 @@ static const char certify_help[] =
     "  --progress             print progress (designs/s, ETA) on stderr even when it is not a terminal\n"
     "  --json                 print one JSON object: best {design, score_deg, b1_mT, force_N, index}, top (list of\n"
     "                         the same), designs_total, designs_evaluated, designs_feasible, designs_failed,\n"
-    "                         histogram {bin_deg, counts, below, above}, and the settings\n"
+    "                         histogram {bin_deg, counts, below, above}, the settings, and ranks\n"
     "\n"
     "exit status: 0 done, 1 no design is feasible (the answer is still printed), 2 bad input\n";
 
@@ -283,7 +283,7 @@ static void json_entry(mscr_json *j, const mscr_certify_space *s, const mscr_cer
   mscr_json_integer(j, "index", (long long)e->index);
 }
 
-static void print_json(const mscr_certify_space *s, const mscr_certify_tally *t)
+static void print_json(const mscr_certify_space *s, const mscr_certify_tally *t, int n_ranks)
 {
   mscr_json j;
   mscr_json_begin(&j, stdout);
@@ -320,6 +320,7 @@ static void print_json(const mscr_certify_space *s, const mscr_certify_tally *t)
   mscr_json_number(&j, "angle_deg", mscr_cli_deg(s->spec.field_angle));
   mscr_json_number(&j, "force_min_N", s->spec.force_min);
   mscr_json_number(&j, "force_max_N", s->spec.force_max);
+  mscr_json_integer(&j, "ranks", n_ranks);
   mscr_json_end(&j);
 }
 
@@ -364,9 +365,11 @@ typedef struct {
   int json, progress;
 } certify_args;
 
-/* Parse and check the flags into a space. Returns 0 or the exit code of an error already printed. */
-static int parse(int argc, char **argv, certify_args *a, mscr_certify_space *s)
+/* Parse and check the flags into a space. Returns 0 to go on, or nonzero to stop with *exit_code (0 after --help,
+ * or MSCR_EXIT_BAD_INPUT after an error already printed). */
+static int parse(int argc, char **argv, certify_args *a, mscr_certify_space *s, int *exit_code)
 {
+  *exit_code = MSCR_EXIT_BAD_INPUT;
   const char *cmd = "certify";
   mscr_score_spec spec;
   mscr_score_spec_default(&spec);
@@ -401,8 +404,7 @@ static int parse(int argc, char **argv, certify_args *a, mscr_certify_space *s)
       {"--json", MSCR_CLI_SWITCH, &a->json, 0, 0, 0},
   };
   mscr_cli_command c = {cmd, certify_help, options, sizeof options / sizeof options[0], NULL, 0, 0};
-  int code;
-  if (mscr_cli_parse(&c, argc, argv, &code)) return code;
+  if (mscr_cli_parse(&c, argc, argv, exit_code)) return 1;
   if (!(a->b2_mT > 0.0)) return mscr_cli_error(cmd, "--b2-mT must be positive (got %g)", a->b2_mT);
   if (!(a->force_min > 0.0)) return mscr_cli_error(cmd, "--force-min-N must be positive (got %g)", a->force_min);
   if (!(a->force_max > 0.0)) return mscr_cli_error(cmd, "--force-max-N must be positive (got %g)", a->force_max);
@@ -460,10 +462,11 @@ int mscr_cmd_certify(int argc, char **argv)
 
   certify_args a;
   mscr_certify_space s;
-  int code = parse(argc, argv, &a, &s);
+  int code;
+  const int stop = parse(argc, argv, &a, &s, &code);
   mscr_certify_tally *total = NULL, *round = NULL, *tmp = NULL;
   mscr_certify_workers *w = NULL;
-  if (code) goto finish;
+  if (stop) goto finish;
   r.dynamic = strcmp(a.schedule, "dynamic") == 0;
   const char *ckpt = a.checkpoint ? a.checkpoint : a.resume;
   const uint64_t n_total = mscr_certify_total(&s);
@@ -486,6 +489,12 @@ int mscr_cmd_certify(int argc, char **argv)
       mscr_cli_error(cmd, "--resume: %s", why);
       start[1] = 1;
     }
+  }
+  /* A checkpoint that cannot be written is refused before any work: the first one is written now. */
+  if (ckpt && r.rank == 0 && !start[1] &&
+      mscr_certify_checkpoint_save(ckpt, &s, start[0], total, why, sizeof why) != MSCR_OK) {
+    mscr_cli_error(cmd, "--checkpoint: %s", why);
+    start[1] = 1;
   }
   ranks_bcast(&r, start, 2);
   if (start[1]) {
@@ -539,7 +548,7 @@ int mscr_cmd_certify(int argc, char **argv)
               "); they are counted neither feasible nor ranked\n",
               total->failed, total->first_failed);
     if (a.json)
-      print_json(&s, total);
+      print_json(&s, total, r.size);
     else
       print_human(&s, total);
     fflush(stdout);

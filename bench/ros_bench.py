@@ -2,13 +2,14 @@
 """Round trips of the planner's services through ROS on loopback, and the node's memory over many calls.
 
 Starts its own master (on a free port) and `roslaunch mscr_planner planner.launch`, then:
-  1. 1000 varied reachable targets (tips of ~predict at seeded random fields), each reached with ~reach, each reach
-     followed by a ~contact from it at a seeded random force in the band: median and 99th percentile round trip;
+  1. ~reach to 1000 varied reachable targets (tips of ~predict at seeded random fields), and 1000 ~contact calls from
+     such reaches at seeded random forces that each can attain: median and 99th percentile round trip;
   2. the node's resident memory (VmRSS) before and after 10,000 further calls (reach, contact, predict in turn).
 Run it after scripts/build.sh, with the devel space sourced:
     source build/devel/setup.bash && python3 bench/ros_bench.py [--calls 1000] [--memory-calls 10000]
 """
 import argparse
+import math
 import os
 import random
 import signal
@@ -75,36 +76,57 @@ def run(args):
     pid = xmlrpc.client.ServerProxy(uri).getPid('/ros_bench')[2]
 
     rng = random.Random(args.seed)
-    targets = []
-    while len(targets) < args.calls:
-        p = predict(PredictRequest(field_strength=rng.uniform(0.0, 0.95 * MAX_FIELD),
-                                   field_angle=rng.uniform(-3.14159, 3.14159)))
-        if p.success:
-            targets.append((p.tip.x, p.tip.y))
 
-    reach_s, contact_s, reach_ok, contact_ok = [], [], 0, 0
-    for x, y in targets:
+    def random_target():
+        while True:
+            p = predict(PredictRequest(field_strength=rng.uniform(0.0, 0.95 * MAX_FIELD),
+                                       field_angle=rng.uniform(-math.pi, math.pi)))
+            if p.success:
+                return p.tip.x, p.tip.y
+
+    def reach_request(x, y):
         request = ReachRequest()
         request.target.point.x, request.target.point.y = x, y
+        return request
+
+    # Reaches to varied targets; after each, a contact at a random force that this reach can attain (an untimed
+    # probe at force_max tells the largest), so that the contact timings are of answers, not of refusals.
+    targets, reach_s, contact_s, reach_ok, contact_ok, failed = [], [], [], 0, 0, []
+    while len(reach_s) < args.calls or len(contact_s) < args.calls:
+        x, y = random_target()
         t0 = time.perf_counter()
-        r = reach(request)
-        reach_s.append(time.perf_counter() - t0)
-        reach_ok += r.success
+        r = reach(reach_request(x, y))
+        elapsed = time.perf_counter() - t0
+        if len(reach_s) < args.calls:
+            reach_s.append(elapsed)
+            reach_ok += r.success
+        if not r.success:
+            continue
+        targets.append((x, y))
+        if len(contact_s) >= args.calls:
+            continue
+        probe = contact(ContactRequest(force=FORCE_MAX))
+        largest = FORCE_MAX if probe.success else probe.force
+        if probe.status not in (probe.OK, probe.FORCE_UNATTAINABLE) or largest < FORCE_MIN:
+            continue
         t0 = time.perf_counter()
-        c = contact(ContactRequest(force=rng.uniform(FORCE_MIN, FORCE_MAX)))
+        wanted = rng.uniform(FORCE_MIN, largest)
+        c = contact(ContactRequest(force=wanted))
         contact_s.append(time.perf_counter() - t0)
         contact_ok += c.success
+        if not c.success:
+            failed.append('contact of %.9g N from (%.6g, %.6g) m: %s' % (wanted, x, y, c.message))
     summary('~reach', reach_s, reach_ok)
     summary('~contact', contact_s, contact_ok)
+    for line in failed:
+        print('  not served: ' + line)
 
     rss0 = node_rss_kib(pid)
     for i in range(args.memory_calls):
         x, y = targets[i % len(targets)]
         kind = i % 3
         if kind == 0:
-            request = ReachRequest()
-            request.target.point.x, request.target.point.y = x, y
-            reach(request)
+            reach(reach_request(x, y))
         elif kind == 1:
             contact(ContactRequest(force=0.2))
         else:

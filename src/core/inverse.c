@@ -170,6 +170,8 @@ static int reach_track(const mscr_rod *rod, double tx, double ty, reach_point *c
   return 1;
 }
 
+static double best_distance(const reach_point *pt, double tx, double ty) { return hypot(pt->x - tx, pt->y - ty); }
+
 /* The nearest tip to the target at a fixed field: Gauss-Newton on the field angle from pt (updated in place). */
 static double nearest_at_field(const mscr_rod *rod, double tx, double ty, double b, double psi_max,
                                const mscr_params *p, reach_point *pt)
@@ -255,15 +257,27 @@ static int smallest_field(const mscr_rod *rod, double tx, double ty, double b_ma
     best = probe;
     step *= 2.0;
   }
-  double hi = best.b;
-  while (hi - lo > VALLEY_FIELD_TOL) {
-    const double mid = 0.5 * (lo + hi);
+  /* Regula falsi (Illinois) on d(B) - tol, the nearest tip's distance along the valley floor. */
+  double hi = best.b, f_hi = best_distance(&best, tx, ty) - tol;
+  reach_point at_lo = best;
+  double f_lo = nearest_at_field(rod, tx, ty, lo, psi_max, p, &at_lo) - tol;
+  int side = 0;
+  while (hi - lo > VALLEY_FIELD_TOL && isfinite(f_lo)) {
+    double mid = f_lo != f_hi ? hi - f_hi * (hi - lo) / (f_hi - f_lo) : 0.5 * (lo + hi);
+    if (!(mid > lo && mid < hi)) mid = 0.5 * (lo + hi);
     probe = best;
-    if (nearest_at_field(rod, tx, ty, mid, psi_max, p, &probe) <= tol) {
+    const double f = nearest_at_field(rod, tx, ty, mid, psi_max, p, &probe) - tol;
+    if (f <= 0.0) {
       best = probe;
       hi = mid;
+      f_hi = f;
+      if (side == 1) f_lo *= 0.5;
+      side = 1;
     } else {
       lo = mid;
+      f_lo = f;
+      if (side == -1) f_hi *= 0.5;
+      side = -1;
     }
   }
   *pt = best;

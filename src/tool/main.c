@@ -22,8 +22,8 @@ static const mscr_subcommand subcommands[] = {
     {"score", mscr_cmd_score, "the design score: largest tip angle with the contact force in the clinical band"},
     {"reach", mscr_cmd_reach, "the field (B1, psi) that puts the tip on a target point"},
     {"force", mscr_cmd_force, "the field B2 that presses on the wall with a given force"},
-    {"design", mscr_cmd_design, "check, show or write a design file"},
-    {"plot", mscr_cmd_plot, "draw shapes and forces"},
+    {"design", mscr_cmd_design, "optimise a design with the paper's genetic algorithm"},
+    {"plot", mscr_cmd_plot, "SVG figures of a design: voxels, centerlines, contact force"},
     {"certify", mscr_cmd_certify, "the best design of a discrete space, certified by scoring every design"},
 };
 

@@ -1,0 +1,1021 @@
+/* Workspace and force maps: the step-1 tip over a (B1, psi) grid, the force available from each tip, and the outlines
+ * of the swept region by rasterisation and marching squares (see mscr_workspace_map.h for the method and its error). */
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include "mscr/mscr_contact.h"
+#include "mscr/mscr_shape.h"
+#include "mscr/mscr_state.h"
+#include "mscr/mscr_workspace.h"
+#include "mscr/mscr_workspace_map.h"
+#include "why.h"
+
+/* A column's continuation must end within this of a fresh ramp to max_field [m]; both solve the same equations to
+ * newton_tol, so on the same branch they agree to about 1e-12 m. */
+static const double COLUMN_CHECK_TOL = 1e-8;
+/* Nodes of empty border around the tips' bounding box, so that every traced outline closes inside the raster. */
+static const size_t RASTER_PAD = 2;
+/* Barycentric coordinates down to this (relative to 1) still count as inside a triangle, so that nodes on a shared
+ * edge are not lost to rounding. */
+static const double BARYCENTRIC_SLACK = 1e-12;
+
+void mscr_workspace_map_spec_default(mscr_workspace_map_spec *s)
+{
+  s->max_field = 0.08;
+  s->field_step = 1e-3;
+  s->angle_step = M_PI / 180.0;
+  s->force_min = 0.1;
+  s->raster_size = 1024;
+  s->tip_spacing = 0.5e-3;
+  s->subdivisions_max = 32;
+  s->contact_max_steps = 64;
+  s->continuity_angle = 0.5;
+  s->outline_tolerance = 0.25;
+  s->threads = 0;
+}
+
+/* Grid counts of a checked spec. */
+static size_t field_intervals(const mscr_workspace_map_spec *s) { return (size_t)ceil(s->max_field / s->field_step - 1e-9); }
+static size_t half_turn_steps(const mscr_workspace_map_spec *s) { return (size_t)ceil(M_PI / s->angle_step - 1e-9); }
+
+mscr_status mscr_workspace_map_spec_check(const mscr_workspace_map_spec *s, const mscr_params *p, char *why,
+                                          size_t why_size)
+{
+  if (!s || !p) return mscr_why(MSCR_EINVAL, why, why_size, "no spec or no parameters given");
+  if (!isfinite(s->max_field) || !(s->max_field > 0.0))
+    return mscr_why(MSCR_EINVAL, why, why_size, "max_field must be a positive field (got %g T)", s->max_field);
+  if (s->max_field > p->max_field)
+    return mscr_why(MSCR_EINVAL, why, why_size, "max_field %g T is above the solver's maximum field %g T",
+                    s->max_field, p->max_field);
+  if (!isfinite(s->field_step) || !(s->field_step > 0.0))
+    return mscr_why(MSCR_EINVAL, why, why_size, "field_step must be positive (got %g T)", s->field_step);
+  if (s->field_step > s->max_field)
+    return mscr_why(MSCR_EINVAL, why, why_size, "field_step %g T is larger than max_field %g T", s->field_step,
+                    s->max_field);
+  if (!isfinite(s->angle_step) || !(s->angle_step > 0.0))
+    return mscr_why(MSCR_EINVAL, why, why_size, "angle_step must be positive (got %g rad)", s->angle_step);
+  if (s->angle_step > M_PI / 2.0)
+    return mscr_why(MSCR_EINVAL, why, why_size, "angle_step %g rad is above pi / 2 (two steps per half turn)",
+                    s->angle_step);
+  /* Compare in floating point first so that an absurdly fine step cannot overflow the counts. */
+  const double n_fields = floor(s->max_field / s->field_step) + 2.0;
+  const double n_angles = 2.0 * floor(M_PI / s->angle_step) + 3.0;
+  if (n_fields * n_angles > 2.0 * MSCR_WORKSPACE_MAP_SAMPLES_MAX ||
+      (double)(field_intervals(s) + 1) * (double)(2 * half_turn_steps(s) + 1) > MSCR_WORKSPACE_MAP_SAMPLES_MAX)
+    return mscr_why(MSCR_EINVAL, why, why_size,
+                    "a field step of %g T and an angle step of %g rad give about %.0f x %.0f samples, above the limit "
+                    "of %d samples",
+                    s->field_step, s->angle_step, n_fields - 1.0, n_angles - 2.0, MSCR_WORKSPACE_MAP_SAMPLES_MAX);
+  if (!isfinite(s->force_min) || !(s->force_min > 0.0))
+    return mscr_why(MSCR_EINVAL, why, why_size, "force_min must be a positive force (got %g N)", s->force_min);
+  if (s->raster_size < MSCR_WORKSPACE_MAP_RASTER_MIN || s->raster_size > MSCR_WORKSPACE_MAP_RASTER_MAX)
+    return mscr_why(MSCR_EINVAL, why, why_size, "raster_size must be in [%d, %d] (got %zu)",
+                    MSCR_WORKSPACE_MAP_RASTER_MIN, MSCR_WORKSPACE_MAP_RASTER_MAX, s->raster_size);
+  if (!isfinite(s->tip_spacing) || !(s->tip_spacing > 0.0))
+    return mscr_why(MSCR_EINVAL, why, why_size, "tip_spacing must be a positive length (got %g m)", s->tip_spacing);
+  if (s->subdivisions_max < 1 || s->subdivisions_max > 1024)
+    return mscr_why(MSCR_EINVAL, why, why_size, "subdivisions_max must be in [1, 1024] (got %u)", s->subdivisions_max);
+  if (s->contact_max_steps < 1)
+    return mscr_why(MSCR_EINVAL, why, why_size, "contact_max_steps must be at least 1 (got %u)", s->contact_max_steps);
+  if (!isfinite(s->continuity_angle) || !(s->continuity_angle > 0.0))
+    return mscr_why(MSCR_EINVAL, why, why_size, "continuity_angle must be positive (got %g rad)", s->continuity_angle);
+  if (!isfinite(s->outline_tolerance) || s->outline_tolerance < 0.0 || s->outline_tolerance > 1.0)
+    return mscr_why(MSCR_EINVAL, why, why_size, "outline_tolerance must be in [0, 1] (got %g)", s->outline_tolerance);
+  return MSCR_OK;
+}
+
+/* ---------------------------------------------------------------------------------------------------------------- */
+/* Columns: the step-1 states of one psi over the field grid, and the points of its tip curve for the outline.      */
+
+/* A point of a column's tip curve: the grid samples and, on steep stretches, states between them. */
+typedef struct {
+  double field, x, y, angle, force;
+  int joined; /* 1 when the curve is continuous from the previous point (no snap, both solved) */
+} curve_point;
+
+typedef struct {
+  curve_point *p;
+  size_t n, cap;
+} curve;
+
+static int curve_push(curve *c, double field, const mscr_state *s, double force, int joined)
+{
+  if (c->n == c->cap) {
+    const size_t cap = c->cap ? 2 * c->cap : 128;
+    curve_point *grown = realloc(c->p, cap * sizeof *grown);
+    if (!grown) return 0;
+    c->p = grown;
+    c->cap = cap;
+  }
+  curve_point *q = &c->p[c->n++];
+  q->field = field;
+  q->x = s ? s->tip_x : NAN;
+  q->y = s ? s->tip_y : NAN;
+  q->angle = s ? s->tip_angle : NAN;
+  q->force = force;
+  q->joined = joined;
+  return 1;
+}
+
+/* Per-thread solver objects: a workspace, scratch states and the step-1 states of the column being computed. */
+typedef struct {
+  mscr_workspace *w;
+  mscr_state *cur, *next, *sub, *pinned, *check;
+  mscr_state **column; /* n_fields states */
+  size_t n_column;
+} worker;
+
+static void worker_free(worker *k)
+{
+  mscr_workspace_free(k->w);
+  mscr_state_free(k->cur);
+  mscr_state_free(k->next);
+  mscr_state_free(k->sub);
+  mscr_state_free(k->pinned);
+  mscr_state_free(k->check);
+  if (k->column)
+    for (size_t f = 0; f < k->n_column; f++) mscr_state_free(k->column[f]);
+  free(k->column);
+  memset(k, 0, sizeof *k);
+}
+
+static int worker_alloc(worker *k, size_t n_elements, size_t n_fields)
+{
+  memset(k, 0, sizeof *k);
+  k->w = mscr_workspace_alloc(n_elements);
+  k->cur = mscr_state_alloc(n_elements);
+  k->next = mscr_state_alloc(n_elements);
+  k->sub = mscr_state_alloc(n_elements);
+  k->pinned = mscr_state_alloc(n_elements);
+  k->check = mscr_state_alloc(n_elements);
+  k->column = calloc(n_fields, sizeof *k->column);
+  if (!k->w || !k->cur || !k->next || !k->sub || !k->pinned || !k->check || !k->column) return 0;
+  k->n_column = n_fields;
+  for (size_t f = 0; f < n_fields; f++)
+    if (!(k->column[f] = mscr_state_alloc(n_elements))) return 0;
+  return 1;
+}
+
+/* What one column produced, besides its samples. */
+typedef struct {
+  size_t snaps, retraced, folds, singular, force_failures, step1_failures, refinement;
+  int nomem;
+} column_counts;
+
+static double field_at(size_t f, size_t n_intervals, double max_field)
+{
+  return f == n_intervals ? max_field : max_field * (double)f / (double)n_intervals;
+}
+
+static int is_straight(const mscr_state *s)
+{
+  for (size_t i = 0; i < s->n_elements; i++)
+    if (s->theta[i] != 0.0) return 0;
+  return 1;
+}
+
+static void sample_step1(mscr_workspace_map_sample *o, double field, double psi, const mscr_state *s, mscr_status st)
+{
+  o->field = field;
+  o->field_angle = psi;
+  o->mirrored = 0;
+  o->status = st;
+  o->snapped = 0;
+  o->tip_x = st == MSCR_OK ? s->tip_x : NAN;
+  o->tip_y = st == MSCR_OK ? s->tip_y : NAN;
+  o->tip_angle = st == MSCR_OK ? s->tip_angle : NAN;
+  o->force = NAN;
+  o->force_field = NAN;
+  o->force_status = MSCR_EINVAL;
+}
+
+/* Sample the tip curve between b0 (tip x0, y0) and b1 by fresh ramps at the midpoints, recursively where the tips
+ * are farther apart than tip_spacing and the depth allows, pushing the points in field order. The state at b1 is
+ * solved first so that its distance from b0's tip decides. 0 on failure (status in *st, MSCR_ENOMEM included). */
+static int refine_fresh(const mscr_rod *rod, double psi, double b0, double x0, double y0, double b1, unsigned depth,
+                        unsigned depth_max, const mscr_workspace_map_spec *s, const mscr_params *p, worker *k,
+                        curve *c, column_counts *cc, mscr_status *st)
+{
+  if ((*st = mscr_shape_solve(rod, b1, psi, p, k->w, k->sub)) != MSCR_OK) return 0;
+  if (depth >= depth_max || hypot(k->sub->tip_x - x0, k->sub->tip_y - y0) <= s->tip_spacing) return 1;
+  const double bm = 0.5 * (b0 + b1);
+  if (!refine_fresh(rod, psi, b0, x0, y0, bm, depth + 1, depth_max, s, p, k, c, cc, st)) return 0;
+  /* k->sub now holds the state at bm. */
+  const double xm = k->sub->tip_x, ym = k->sub->tip_y;
+  if (!curve_push(c, bm, k->sub, NAN, 1)) {
+    *st = MSCR_ENOMEM;
+    return 0;
+  }
+  cc->refinement++;
+  return refine_fresh(rod, psi, bm, xm, ym, b1, depth + 1, depth_max, s, p, k, c, cc, st);
+}
+
+/* Advance k->cur from field b0 to b1 along its branch. Steep stretches (tip moving more than tip_spacing) are walked
+ * in pieces whose tips go to the curve; a piece that cannot be continued means the branch folds: the rod snaps, and
+ * the state is a fresh ramp to b1. Returns 1 when the rod snapped, 0 when it followed the branch, -1 when the fresh
+ * ramp failed (status in *st) and -2 when out of memory. */
+static int column_advance(const mscr_rod *rod, double psi, double b0, double b1, const mscr_workspace_map_spec *s,
+                          const mscr_params *p, worker *k, curve *c, column_counts *cc, mscr_status *st)
+{
+  mscr_status r = mscr_shape_continue(rod, k->cur, b1, psi, p, k->w, k->next);
+  const int direct = r == MSCR_OK && k->next->stable;
+  const double dist = direct ? hypot(k->next->tip_x - k->cur->tip_x, k->next->tip_y - k->cur->tip_y) : INFINITY;
+  if (direct && dist <= s->tip_spacing) {
+    mscr_state_copy(k->cur, k->next);
+    return 0;
+  }
+  unsigned pieces = s->subdivisions_max;
+  if (direct) {
+    const double want = ceil(dist / s->tip_spacing);
+    if (want < pieces) pieces = (unsigned)want;
+  }
+  mscr_state_copy(k->sub, k->cur);
+  const size_t mark = c->n;
+  int followed = 1;
+  for (unsigned q = 1; q <= pieces; q++) {
+    const double b = q == pieces ? b1 : b0 + (b1 - b0) * (double)q / (double)pieces;
+    r = mscr_shape_continue(rod, k->sub, b, psi, p, k->w, k->sub);
+    if (r != MSCR_OK || !k->sub->stable) {
+      followed = 0;
+      break;
+    }
+    if (q < pieces && !curve_push(c, b, k->sub, NAN, 1)) return -2;
+  }
+  if (followed) {
+    cc->refinement += c->n - mark;
+    mscr_state_copy(k->cur, k->sub);
+    return 0;
+  }
+  if (psi == M_PI && is_straight(k->cur)) {
+    /* The pieces that stayed straight (tip at (L, 0)) before the buckling field are redone below. */
+    c->n = mark;
+  } else {
+    /* The pieces before the fold are on the branch the rod leaves; keep them, they are reachable tips. */
+    cc->refinement += c->n - mark;
+  }
+  /* At psi = pi the straight rod loses stability at the buckling field and the bent branch grows from it
+   * continuously (a pitchfork, not a snap), its tip angle like sqrt(B - B_c): the stretch is sampled by bisection. */
+  if (psi == M_PI && is_straight(k->cur)) {
+    const double depth = 2.0 * ceil(log2((double)s->subdivisions_max));
+    if (!refine_fresh(rod, psi, b0, k->cur->tip_x, k->cur->tip_y, b1, 0, (unsigned)depth, s, p, k, c, cc, st))
+      return *st == MSCR_ENOMEM ? -2 : -1;
+    *st = mscr_shape_solve(rod, b1, psi, p, k->w, k->cur);
+    return *st == MSCR_OK ? 0 : -1;
+  }
+  *st = mscr_shape_solve(rod, b1, psi, p, k->w, k->cur);
+  return *st == MSCR_OK ? 1 : -1;
+}
+
+/* Step 1 of the column psi by continuation along the field grid; 1 when it ends where a fresh ramp to max_field does,
+ * 0 when it must be recomputed the slow way, -2 when out of memory. */
+static int column_fast(const mscr_rod *rod, double psi, size_t n_intervals, const mscr_workspace_map_spec *s,
+                       const mscr_params *p, worker *k, mscr_workspace_map_sample *col, curve *c, column_counts *cc)
+{
+  const double bmax = s->max_field;
+  const mscr_status check_st = mscr_shape_solve(rod, bmax, psi, p, k->w, k->check);
+  mscr_status st = mscr_shape_solve(rod, 0.0, psi, p, k->w, k->cur);
+  if (check_st != MSCR_OK || st != MSCR_OK) return 0;
+  sample_step1(&col[0], 0.0, psi, k->cur, st);
+  mscr_state_copy(k->column[0], k->cur);
+  if (!curve_push(c, 0.0, k->cur, NAN, 0)) return -2;
+  for (size_t f = 1; f <= n_intervals; f++) {
+    const double b0 = field_at(f - 1, n_intervals, bmax), b1 = field_at(f, n_intervals, bmax);
+    const int r = column_advance(rod, psi, b0, b1, s, p, k, c, cc, &st);
+    if (r == -2) return -2;
+    if (r == -1) return 0;
+    sample_step1(&col[f], b1, psi, k->cur, MSCR_OK);
+    col[f].snapped = r == 1;
+    mscr_state_copy(k->column[f], k->cur);
+    if (!curve_push(c, b1, k->cur, NAN, r == 0)) return -2;
+  }
+  return hypot(k->cur->tip_x - k->check->tip_x, k->cur->tip_y - k->check->tip_y) <= COLUMN_CHECK_TOL;
+}
+
+/* Step 1 of the column psi by a fresh ramp at every field: the reference the fast path is checked against. Neighbours
+ * are joined where their tip angles stay within continuity_angle. */
+static int column_slow(const mscr_rod *rod, double psi, size_t n_intervals, const mscr_workspace_map_spec *s,
+                       const mscr_params *p, worker *k, mscr_workspace_map_sample *col, curve *c)
+{
+  c->n = 0;
+  double prev_angle = NAN;
+  for (size_t f = 0; f <= n_intervals; f++) {
+    const double b = field_at(f, n_intervals, s->max_field);
+    const mscr_status st = mscr_shape_solve(rod, b, psi, p, k->w, k->column[f]);
+    const int solved = st == MSCR_OK && k->column[f]->stable;
+    sample_step1(&col[f], b, psi, k->column[f], solved ? MSCR_OK : (st == MSCR_OK ? MSCR_EMAXITER : st));
+    const int joined = solved && isfinite(prev_angle) && fabs(k->column[f]->tip_angle - prev_angle) <= s->continuity_angle;
+    col[f].snapped = solved && isfinite(prev_angle) && !joined;
+    if (!curve_push(c, b, solved ? k->column[f] : NULL, NAN, joined)) return -2;
+    prev_angle = solved ? k->column[f]->tip_angle : NAN;
+  }
+  return 1;
+}
+
+/* The whole column psi: step 1 (fast, checked, else slow), then step 2 at every sample, then the forces on the curve
+ * points (linear in the field between the samples that bracket them). */
+static void column_compute(const mscr_rod *rod, double psi, size_t n_intervals, const mscr_workspace_map_spec *s,
+                           const mscr_params *p, worker *k, mscr_workspace_map_sample *col, curve *c,
+                           column_counts *cc)
+{
+  c->n = 0;
+  column_counts fast = *cc;
+  int r = column_fast(rod, psi, n_intervals, s, p, k, col, c, &fast);
+  if (r == -2) {
+    cc->nomem = 1;
+    return;
+  }
+  if (r == 1) {
+    *cc = fast;
+  } else {
+    cc->retraced++;
+    if (column_slow(rod, psi, n_intervals, s, p, k, col, c) == -2) {
+      cc->nomem = 1;
+      return;
+    }
+  }
+  mscr_params pc = *p;
+  pc.continuation_max_steps = s->contact_max_steps;
+  for (size_t f = 0; f <= n_intervals; f++) {
+    mscr_workspace_map_sample *o = &col[f];
+    if (o->status != MSCR_OK) {
+      cc->step1_failures++;
+      continue;
+    }
+    if (o->snapped) cc->snaps++;
+    const mscr_status st = mscr_contact_solve(rod, k->column[f], s->max_field, &pc, k->w, k->pinned);
+    o->force_status = st;
+    if ((st == MSCR_OK || st == MSCR_EFOLD) && k->pinned->stable) {
+      o->force = mscr_contact_force(k->pinned);
+      o->force_field = k->pinned->field;
+      if (st == MSCR_EFOLD) cc->folds++;
+    } else if (st == MSCR_ESINGULAR) {
+      cc->singular++;
+    } else {
+      cc->force_failures++;
+    }
+  }
+  /* The curve holds the samples in field order with refinement points between them. */
+  size_t f = 0;
+  for (size_t i = 0; i < c->n; i++) {
+    curve_point *q = &c->p[i];
+    while (f < n_intervals && col[f + 1].field <= q->field) f++;
+    if (q->field == col[f].field) {
+      q->force = col[f].force;
+    } else if (f < n_intervals && col[f + 1].snapped) {
+      /* A point before the fold inside a snapping step: the sample after it is on another branch. */
+      q->force = NAN;
+    } else if (f < n_intervals) {
+      const double u = (q->field - col[f].field) / (col[f + 1].field - col[f].field);
+      q->force = (1.0 - u) * col[f].force + u * col[f + 1].force;
+    }
+  }
+}
+
+/* ---------------------------------------------------------------------------------------------------------------- */
+/* The raster: nodes inside the swept triangles, with the largest force interpolated onto them.                     */
+
+typedef struct {
+  size_t nx, ny;
+  double x0, y0, h;     /* node (i, j) is at (x0 + i h, y0 + j h) */
+  unsigned char *in;    /* reachable */
+  double *force;        /* largest interpolated force; -INFINITY where no triangle with known forces covers it */
+} raster;
+
+/* Mark the node nearest to a triangle's vertex: a triangle thinner than the node spacing may hold no node, and the
+ * thin parts of the set (the wedges at the unloaded tip, the cusps) would be lost. */
+static void raster_vertex(raster *g, const curve_point *a)
+{
+  const long i = lround((a->x - g->x0) / g->h), j = lround((a->y - g->y0) / g->h);
+  if (i < 0 || j < 0 || i >= (long)g->nx || j >= (long)g->ny) return;
+  const size_t n = (size_t)j * g->nx + (size_t)i;
+  g->in[n] = 1;
+  if (isfinite(a->force) && a->force > g->force[n]) g->force[n] = a->force;
+}
+
+static void raster_triangle(raster *g, const curve_point *a, const curve_point *b, const curve_point *c)
+{
+  raster_vertex(g, a);
+  raster_vertex(g, b);
+  raster_vertex(g, c);
+  const double det = (b->x - a->x) * (c->y - a->y) - (c->x - a->x) * (b->y - a->y);
+  if (!(fabs(det) > 0.0) || !isfinite(det)) return;
+  const double xmin = fmin(a->x, fmin(b->x, c->x)), xmax = fmax(a->x, fmax(b->x, c->x));
+  const double ymin = fmin(a->y, fmin(b->y, c->y)), ymax = fmax(a->y, fmax(b->y, c->y));
+  const long i0 = (long)ceil((xmin - g->x0) / g->h), i1 = (long)floor((xmax - g->x0) / g->h);
+  const long j0 = (long)ceil((ymin - g->y0) / g->h), j1 = (long)floor((ymax - g->y0) / g->h);
+  const int with_force = isfinite(a->force) && isfinite(b->force) && isfinite(c->force);
+  for (long j = j0 < 0 ? 0 : j0; j <= j1 && j < (long)g->ny; j++) {
+    const double y = g->y0 + (double)j * g->h;
+    for (long i = i0 < 0 ? 0 : i0; i <= i1 && i < (long)g->nx; i++) {
+      const double x = g->x0 + (double)i * g->h;
+      const double l1 = ((x - a->x) * (c->y - a->y) - (c->x - a->x) * (y - a->y)) / det;
+      const double l2 = ((b->x - a->x) * (y - a->y) - (x - a->x) * (b->y - a->y)) / det;
+      const double l0 = 1.0 - l1 - l2;
+      if (l0 < -BARYCENTRIC_SLACK || l1 < -BARYCENTRIC_SLACK || l2 < -BARYCENTRIC_SLACK) continue;
+      const size_t n = (size_t)j * g->nx + (size_t)i;
+      g->in[n] = 1;
+      if (with_force) {
+        const double r = l0 * a->force + l1 * b->force + l2 * c->force;
+        if (r > g->force[n]) g->force[n] = r;
+      }
+    }
+  }
+}
+
+/* Two points of neighbouring columns are on the same branch when their tip angles are close. */
+static int same_branch(const curve_point *a, const curve_point *b, double continuity_angle)
+{
+  return fabs(a->angle - b->angle) <= continuity_angle;
+}
+
+static int point_solved(const curve_point *a) { return isfinite(a->x) && isfinite(a->y); }
+
+/* Triangulate the strip between the tip curves of two neighbouring columns by walking both in field order (each
+ * triangle advances one of them by one point) and rasterise every triangle whose edges stay on one branch. */
+static void raster_strip(raster *g, const curve *u, const curve *v, double continuity_angle)
+{
+  size_t i = 0, k = 0;
+  while (i + 1 < u->n || k + 1 < v->n) {
+    const int advance_u = k + 1 >= v->n || (i + 1 < u->n && u->p[i + 1].field <= v->p[k + 1].field);
+    const curve_point *a = &u->p[i], *b = &v->p[k], *c;
+    int along;
+    if (advance_u) {
+      c = &u->p[i + 1];
+      along = c->joined;
+      i++;
+    } else {
+      c = &v->p[k + 1];
+      along = c->joined;
+      k++;
+    }
+    if (!along || !point_solved(a) || !point_solved(b) || !point_solved(c)) continue;
+    if (!same_branch(a, b, continuity_angle) || !same_branch(b, c, continuity_angle) ||
+        !same_branch(a, c, continuity_angle))
+      continue;
+    raster_triangle(g, a, b, c);
+  }
+}
+
+/* ---------------------------------------------------------------------------------------------------------------- */
+/* Marching squares on the raster, with the inside to the left of every traced edge, so that outlines come out
+ * counter-clockwise and holes clockwise.                                                                           */
+
+typedef struct {
+  mscr_polygon *p;
+  size_t n, cap;
+} polygon_list;
+
+static void polygon_list_free(polygon_list *l)
+{
+  for (size_t i = 0; i < l->n; i++) free(l->p[i].xy);
+  free(l->p);
+  memset(l, 0, sizeof *l);
+}
+
+/* Whether node n is inside the contoured set; value is the interpolated quantity (NULL: crossings at midpoints). */
+typedef struct {
+  const raster *g;
+  int force_set;        /* 0: the reachable set; 1: reachable with force >= level */
+  double level;
+} contour_field;
+
+static int node_inside(const contour_field *cf, size_t n)
+{
+  if (!cf->g->in[n]) return 0;
+  return !cf->force_set || cf->g->force[n] >= cf->level;
+}
+
+/* Edge ids: horizontal edge (i, j)-(i+1, j) is j (nx - 1) + i; vertical edge (i, j)-(i, j+1) is
+ * H + j nx + i with H = (nx - 1) ny. */
+static void edge_point(const contour_field *cf, size_t e, double *x, double *y)
+{
+  const raster *g = cf->g;
+  const size_t H = (g->nx - 1) * g->ny;
+  size_t n0, n1;
+  double x0, y0, dx = 0.0, dy = 0.0;
+  if (e < H) {
+    const size_t j = e / (g->nx - 1), i = e % (g->nx - 1);
+    n0 = j * g->nx + i;
+    n1 = n0 + 1;
+    x0 = g->x0 + (double)i * g->h;
+    y0 = g->y0 + (double)j * g->h;
+    dx = g->h;
+  } else {
+    const size_t j = (e - H) / g->nx, i = (e - H) % g->nx;
+    n0 = j * g->nx + i;
+    n1 = n0 + g->nx;
+    x0 = g->x0 + (double)i * g->h;
+    y0 = g->y0 + (double)j * g->h;
+    dy = g->h;
+  }
+  double u = 0.5;
+  /* On the force set, a crossing between two reachable nodes with known forces is where the interpolated force
+   * equals the level; against an unreachable node it is the midpoint, as for the reachable set. */
+  if (cf->force_set && g->in[n0] && g->in[n1] && isfinite(g->force[n0]) && isfinite(g->force[n1]) &&
+      g->force[n0] != g->force[n1]) {
+    u = (cf->level - g->force[n0]) / (g->force[n1] - g->force[n0]);
+    if (u < 0.0) u = 0.0;
+    if (u > 1.0) u = 1.0;
+  }
+  *x = x0 + u * dx;
+  *y = y0 + u * dy;
+}
+
+static double polygon_area(const double *xy, size_t n)
+{
+  double a = 0.0;
+  for (size_t i = 0; i + 1 < n; i++) a += xy[2 * i] * xy[2 * i + 3] - xy[2 * i + 2] * xy[2 * i + 1];
+  return 0.5 * a;
+}
+
+static double segment_distance(double px, double py, double ax, double ay, double bx, double by)
+{
+  const double dx = bx - ax, dy = by - ay, l2 = dx * dx + dy * dy;
+  double u = l2 > 0.0 ? ((px - ax) * dx + (py - ay) * dy) / l2 : 0.0;
+  if (u < 0.0) u = 0.0;
+  if (u > 1.0) u = 1.0;
+  return hypot(px - (ax + u * dx), py - (ay + u * dy));
+}
+
+/* Douglas-Peucker on the open chain xy[first..last] (inclusive), marking the vertices to keep. */
+static void simplify(const double *xy, size_t first, size_t last, double tol, unsigned char *keep)
+{
+  while (last > first + 1) {
+    double worst = -1.0;
+    size_t at = first;
+    for (size_t i = first + 1; i < last; i++) {
+      const double d = segment_distance(xy[2 * i], xy[2 * i + 1], xy[2 * first], xy[2 * first + 1], xy[2 * last],
+                                        xy[2 * last + 1]);
+      if (d > worst) {
+        worst = d;
+        at = i;
+      }
+    }
+    if (worst <= tol) return;
+    keep[at] = 1;
+    simplify(xy, first, at, tol, keep);
+    first = at;
+  }
+}
+
+/* Close the loop in xy (n vertices, the first not repeated), simplify it and append it to out. 0 when out of memory. */
+static int emit_loop(polygon_list *out, double *xy, size_t n, double tol, unsigned char *keep)
+{
+  if (n < 3) return 1;
+  /* Split the loop at its first vertex and at the vertex farthest from it, and simplify both chains. */
+  size_t far = 0;
+  double worst = -1.0;
+  for (size_t i = 1; i < n; i++) {
+    const double d = hypot(xy[2 * i] - xy[0], xy[2 * i + 1] - xy[1]);
+    if (d > worst) {
+      worst = d;
+      far = i;
+    }
+  }
+  xy[2 * n] = xy[0];
+  xy[2 * n + 1] = xy[1];
+  memset(keep, 0, n + 1);
+  keep[0] = keep[far] = keep[n] = 1;
+  simplify(xy, 0, far, tol, keep);
+  simplify(xy, far, n, tol, keep);
+  size_t m = 0;
+  for (size_t i = 0; i <= n; i++) m += keep[i];
+  if (m < 4) return 1;
+  if (out->n == out->cap) {
+    const size_t cap = out->cap ? 2 * out->cap : 8;
+    mscr_polygon *grown = realloc(out->p, cap * sizeof *grown);
+    if (!grown) return 0;
+    out->p = grown;
+    out->cap = cap;
+  }
+  double *poly = malloc(2 * m * sizeof *poly);
+  if (!poly) return 0;
+  for (size_t i = 0, k = 0; i <= n; i++)
+    if (keep[i]) {
+      poly[2 * k] = xy[2 * i];
+      poly[2 * k + 1] = xy[2 * i + 1];
+      k++;
+    }
+  mscr_polygon *p = &out->p[out->n++];
+  p->n_points = m;
+  p->xy = poly;
+  p->area = polygon_area(poly, m);
+  return 1;
+}
+
+/* Trace every boundary of the set of cf into out. 0 when out of memory. */
+static int contour(const contour_field *cf, double tol, polygon_list *out)
+{
+  const raster *g = cf->g;
+  const size_t nx = g->nx, ny = g->ny, H = (nx - 1) * ny, n_edges = H + nx * (ny - 1);
+  int32_t *succ = malloc(n_edges * sizeof *succ);
+  if (!succ) return 0;
+  for (size_t e = 0; e < n_edges; e++) succ[e] = -1;
+  size_t n_crossings = 0;
+  for (size_t j = 0; j + 1 < ny; j++)
+    for (size_t i = 0; i + 1 < nx; i++) {
+      const size_t v[4] = {j * nx + i, j * nx + i + 1, (j + 1) * nx + i + 1, (j + 1) * nx + i};
+      int in[4];
+      for (int q = 0; q < 4; q++) in[q] = node_inside(cf, v[q]);
+      if (in[0] == in[1] && in[1] == in[2] && in[2] == in[3]) continue;
+      /* The cell's edges counter-clockwise: bottom (v0 v1), right (v1 v2), top (v2 v3), left (v3 v0). */
+      const size_t edge[4] = {j * (nx - 1) + i, H + j * nx + i + 1, (j + 1) * (nx - 1) + i, H + j * nx + i};
+      /* A contour enters where the walk goes from inside to outside and leaves where it comes back in. */
+      int out_edges[2] = {0, 0}, in_edges[2] = {0, 0}, n_out = 0, n_in = 0;
+      for (int q = 0; q < 4; q++) {
+        if (in[q] && !in[(q + 1) % 4]) out_edges[n_out++] = q;
+        if (!in[q] && in[(q + 1) % 4]) in_edges[n_in++] = q;
+      }
+      if (n_out == 1) {
+        succ[edge[out_edges[0]]] = (int32_t)edge[in_edges[0]];
+      } else {
+        /* A saddle: the two inside corners are taken as joined through the cell's centre, so each contour turns
+         * to the next in-edge counter-clockwise (inside on the left). */
+        for (int a = 0; a < 2; a++) {
+          const int q = out_edges[a];
+          const int nq = (in_edges[0] - q + 4) % 4 < (in_edges[1] - q + 4) % 4 ? in_edges[0] : in_edges[1];
+          succ[edge[q]] = (int32_t)edge[nq];
+        }
+      }
+      n_crossings += (size_t)n_out;
+    }
+  double *xy = malloc(2 * (n_crossings + 1) * sizeof *xy);
+  unsigned char *keep = malloc(n_crossings + 1);
+  int ok = xy && keep;
+  for (size_t e = 0; ok && e < n_edges; e++) {
+    if (succ[e] < 0) continue;
+    size_t n = 0, cur = e;
+    while (succ[cur] >= 0) {
+      edge_point(cf, cur, &xy[2 * n], &xy[2 * n + 1]);
+      n++;
+      const size_t nxt = (size_t)succ[cur];
+      succ[cur] = -1;
+      cur = nxt;
+    }
+    ok = emit_loop(out, xy, n, tol, keep);
+  }
+  free(xy);
+  free(keep);
+  free(succ);
+  return ok;
+}
+
+/* ---------------------------------------------------------------------------------------------------------------- */
+/* The map.                                                                                                         */
+
+static void sample_mirror(mscr_workspace_map_sample *dst, const mscr_workspace_map_sample *src)
+{
+  *dst = *src;
+  dst->field_angle = -src->field_angle;
+  dst->mirrored = 1;
+  dst->tip_y = -src->tip_y;
+  dst->tip_angle = -src->tip_angle;
+}
+
+static int curve_mirror(curve *dst, const curve *src)
+{
+  if (dst->cap < src->n) {
+    curve_point *grown = realloc(dst->p, src->n * sizeof *grown);
+    if (!grown) return 0;
+    dst->p = grown;
+    dst->cap = src->n;
+  }
+  for (size_t i = 0; i < src->n; i++) {
+    dst->p[i] = src->p[i];
+    dst->p[i].y = -src->p[i].y;
+    dst->p[i].angle = -src->p[i].angle;
+  }
+  dst->n = src->n;
+  return 1;
+}
+
+void mscr_workspace_map_free(mscr_workspace_map *map)
+{
+  if (!map) return;
+  free(map->samples);
+  free(map->boundary.xy);
+  for (size_t i = 0; i < map->n_reachable; i++) free(map->reachable[i].xy);
+  free(map->reachable);
+  for (size_t i = 0; i < map->n_force_capable; i++) free(map->force_capable[i].xy);
+  free(map->force_capable);
+  free(map);
+}
+
+/* Compute every column psi >= 0 (in parallel) and mirror them. 0 when out of memory. */
+static int compute_columns(const mscr_rod *rod, const mscr_workspace_map_spec *spec, const mscr_params *p,
+                           mscr_workspace_map *map, curve *curves)
+{
+  const size_t n_intervals = map->n_fields - 1, half = (map->n_angles - 1) / 2;
+  int n_threads = 1;
+#ifdef _OPENMP
+  n_threads = spec->threads > 0 ? (int)spec->threads : omp_get_max_threads();
+  if ((size_t)n_threads > half + 1) n_threads = (int)(half + 1);
+#endif
+  worker *workers = calloc((size_t)n_threads, sizeof *workers);
+  column_counts *counts = calloc(half + 1, sizeof *counts);
+  int ok = workers && counts;
+  for (int t = 0; ok && t < n_threads; t++) ok = worker_alloc(&workers[t], rod->n_elements, map->n_fields);
+  if (ok) {
+    /* Columns are handed out one at a time: their costs differ a lot (folds, refinement), and each column is
+     * computed by one thread alone, so the result does not depend on the schedule. */
+#ifdef _OPENMP
+#pragma omp parallel for schedule(dynamic, 1) num_threads(n_threads) if (n_threads > 1)
+#endif
+    for (size_t j = 0; j <= half; j++) {
+      int t = 0;
+#ifdef _OPENMP
+      t = omp_get_thread_num();
+#endif
+      const size_t a = half + j;
+      const double psi = j == half ? M_PI : M_PI * (double)j / (double)half;
+      column_compute(rod, psi, n_intervals, spec, p, &workers[t], &map->samples[a * map->n_fields], &curves[a],
+                     &counts[j]);
+    }
+    for (size_t j = 0; j <= half; j++) {
+      const column_counts *c = &counts[j];
+      if (c->nomem) ok = 0;
+      /* The mirrored columns count again: they are samples of the map like the others. */
+      const size_t times = j == 0 ? 1 : 2;
+      map->snaps += times * c->snaps;
+      map->force_folds += times * c->folds;
+      map->force_singular += times * c->singular;
+      map->force_failures += times * c->force_failures;
+      map->step1_failures += times * c->step1_failures;
+      map->refinement_points += c->refinement;
+      map->columns_retraced += c->retraced;
+    }
+  }
+  for (int t = 0; workers && t < n_threads; t++) worker_free(&workers[t]);
+  free(workers);
+  free(counts);
+  for (size_t j = 1; ok && j <= half; j++) {
+    const size_t a = half + j, b = half - j;
+    for (size_t f = 0; f < map->n_fields; f++)
+      sample_mirror(&map->samples[b * map->n_fields + f], &map->samples[a * map->n_fields + f]);
+    ok = curve_mirror(&curves[b], &curves[a]);
+  }
+  return ok;
+}
+
+typedef struct {
+  size_t outline, vertex;
+  double angle;
+} outline_join;
+
+static int compare_joins(const void *a, const void *b)
+{
+  const double x = ((const outline_join *)a)->angle, y = ((const outline_join *)b)->angle;
+  return (x > y) - (x < y);
+}
+
+/* The outer boundary: the one outline, or the outlines (counter-clockwise ones only) joined through (L, 0) in the
+ * order of the direction of their nearest vertex from it. 0 when out of memory. */
+static int join_outlines(mscr_workspace_map *map, double length)
+{
+  size_t n_outer = 0, n_points = 1;
+  for (size_t i = 0; i < map->n_reachable; i++)
+    if (map->reachable[i].area > 0.0) {
+      n_outer++;
+      n_points += map->reachable[i].n_points + 1;
+    }
+  if (n_outer == 0) return 1;
+  mscr_polygon *b = &map->boundary;
+  if (n_outer == 1) {
+    for (size_t i = 0; i < map->n_reachable; i++)
+      if (map->reachable[i].area > 0.0) {
+        b->n_points = map->reachable[i].n_points;
+        if (!(b->xy = malloc(2 * b->n_points * sizeof *b->xy))) return 0;
+        memcpy(b->xy, map->reachable[i].xy, 2 * b->n_points * sizeof *b->xy);
+        b->area = map->reachable[i].area;
+      }
+    return 1;
+  }
+  outline_join *joins = malloc(n_outer * sizeof *joins);
+  b->xy = malloc(2 * n_points * sizeof *b->xy);
+  if (!joins || !b->xy) {
+    free(joins);
+    return 0;
+  }
+  size_t k = 0;
+  for (size_t i = 0; i < map->n_reachable; i++) {
+    const mscr_polygon *p = &map->reachable[i];
+    if (!(p->area > 0.0)) continue;
+    double best = INFINITY;
+    for (size_t v = 0; v + 1 < p->n_points; v++) {
+      const double d = hypot(p->xy[2 * v] - length, p->xy[2 * v + 1]);
+      if (d < best) {
+        best = d;
+        joins[k].vertex = v;
+      }
+    }
+    joins[k].outline = i;
+    joins[k].angle = atan2(p->xy[2 * joins[k].vertex + 1], p->xy[2 * joins[k].vertex] - length);
+    k++;
+  }
+  qsort(joins, n_outer, sizeof *joins, compare_joins);
+  size_t n = 0;
+  b->xy[2 * n] = length;
+  b->xy[2 * n++ + 1] = 0.0;
+  for (k = 0; k < n_outer; k++) {
+    const mscr_polygon *p = &map->reachable[joins[k].outline];
+    const size_t m = p->n_points - 1; /* distinct vertices */
+    for (size_t q = 0; q <= m; q++) {
+      const size_t v = (joins[k].vertex + q) % m;
+      b->xy[2 * n] = p->xy[2 * v];
+      b->xy[2 * n++ + 1] = p->xy[2 * v + 1];
+    }
+    b->xy[2 * n] = length;
+    b->xy[2 * n++ + 1] = 0.0;
+  }
+  b->n_points = n;
+  b->area = polygon_area(b->xy, n);
+  free(joins);
+  return 1;
+}
+
+/* Rasterise the swept strips and trace both sets. 0 when out of memory. */
+static int trace_sets(const mscr_workspace_map_spec *spec, mscr_workspace_map *map, const curve *curves,
+                      double rod_length)
+{
+  double xmin = INFINITY, xmax = -INFINITY, ymin = INFINITY, ymax = -INFINITY;
+  for (size_t a = 0; a < map->n_angles; a++)
+    for (size_t i = 0; i < curves[a].n; i++) {
+      const curve_point *q = &curves[a].p[i];
+      if (!point_solved(q)) continue;
+      xmin = fmin(xmin, q->x);
+      xmax = fmax(xmax, q->x);
+      ymin = fmin(ymin, q->y);
+      ymax = fmax(ymax, q->y);
+    }
+  const double extent = fmax(xmax - xmin, ymax - ymin);
+  if (!(extent > 0.0)) return 1; /* every tip at one point: no area */
+  raster g;
+  g.h = extent / (double)(spec->raster_size - 1);
+  g.nx = (size_t)ceil((xmax - xmin) / g.h) + 1 + 2 * RASTER_PAD;
+  g.ny = (size_t)ceil((ymax - ymin) / g.h) + 1 + 2 * RASTER_PAD;
+  g.x0 = xmin - (double)RASTER_PAD * g.h;
+  g.y0 = ymin - (double)RASTER_PAD * g.h;
+  map->cell = g.h;
+  map->raster_nx = g.nx;
+  map->raster_ny = g.ny;
+  g.in = calloc(g.nx * g.ny, 1);
+  g.force = malloc(g.nx * g.ny * sizeof *g.force);
+  if (!g.in || !g.force) {
+    free(g.in);
+    free(g.force);
+    return 0;
+  }
+  for (size_t n = 0; n < g.nx * g.ny; n++) g.force[n] = -INFINITY;
+  for (size_t a = 0; a + 1 < map->n_angles; a++) raster_strip(&g, &curves[a], &curves[a + 1], spec->continuity_angle);
+  /* Every solved tip is reachable, also one that no triangle joins (beside a snap). */
+  for (size_t a = 0; a < map->n_angles; a++)
+    for (size_t i = 0; i < curves[a].n; i++)
+      if (point_solved(&curves[a].p[i])) raster_vertex(&g, &curves[a].p[i]);
+
+  polygon_list reach = {0}, force = {0};
+  const contour_field cr = {&g, 0, 0.0}, cfc = {&g, 1, spec->force_min};
+  const double tol = spec->outline_tolerance * g.h;
+  int ok = contour(&cr, tol, &reach) && contour(&cfc, tol, &force);
+  free(g.in);
+  free(g.force);
+  if (!ok) {
+    polygon_list_free(&reach);
+    polygon_list_free(&force);
+    return 0;
+  }
+  map->reachable = reach.p;
+  map->n_reachable = reach.n;
+  map->force_capable = force.p;
+  map->n_force_capable = force.n;
+  for (size_t i = 0; i < reach.n; i++) map->reachable_area += reach.p[i].area;
+  if (!join_outlines(map, rod_length)) return 0;
+  for (size_t i = 0; i < force.n; i++) map->force_capable_area += force.p[i].area;
+  return 1;
+}
+
+mscr_status mscr_workspace_map_compute(const mscr_rod *rod, const mscr_workspace_map_spec *spec, const mscr_params *p,
+                                       mscr_workspace_map **out, char *why, size_t why_size)
+{
+  if (out) *out = NULL;
+  if (!rod || !spec || !p || !out) return mscr_why(MSCR_EINVAL, why, why_size, "a NULL argument");
+  mscr_status st = mscr_params_check(p, why, why_size);
+  if (st != MSCR_OK) return st;
+  if ((st = mscr_workspace_map_spec_check(spec, p, why, why_size)) != MSCR_OK) return st;
+  if (rod->n_elements != p->elements)
+    return mscr_why(MSCR_EINVAL, why, why_size, "the rod has %zu elements but the parameters ask for %zu",
+                    rod->n_elements, p->elements);
+
+  mscr_workspace_map *map = calloc(1, sizeof *map);
+  if (!map) return mscr_why(MSCR_ENOMEM, why, why_size, "out of memory for the map");
+  const size_t n_intervals = field_intervals(spec), half = half_turn_steps(spec);
+  map->spec = *spec;
+  map->n_fields = n_intervals + 1;
+  map->n_angles = 2 * half + 1;
+  map->field_step = spec->max_field / (double)n_intervals;
+  map->angle_step = M_PI / (double)half;
+  map->inert = mscr_rod_is_inert(rod);
+  map->samples = calloc(map->n_fields * map->n_angles, sizeof *map->samples);
+  curve *curves = calloc(map->n_angles, sizeof *curves);
+  int ok = map->samples && curves;
+  if (ok && map->inert) {
+    /* Every field leaves the rod straight: the set is the point (L, 0), and a straight rod has no step-2 answer. */
+    for (size_t a = 0; a < map->n_angles; a++)
+      for (size_t f = 0; f < map->n_fields; f++) {
+        mscr_workspace_map_sample *o = &map->samples[a * map->n_fields + f];
+        const double psi = a == 0 ? -M_PI : (a + 1 == map->n_angles ? M_PI : M_PI * ((double)a - (double)half) / (double)half);
+        o->field = f == n_intervals ? spec->max_field : spec->max_field * (double)f / (double)n_intervals;
+        o->field_angle = psi;
+        o->mirrored = psi < 0.0;
+        o->tip_x = rod->length;
+        o->tip_y = 0.0;
+        o->tip_angle = 0.0;
+        o->status = MSCR_OK;
+        o->force = NAN;
+        o->force_field = NAN;
+        o->force_status = MSCR_ESINGULAR;
+      }
+    map->force_singular = map->n_fields * map->n_angles;
+  } else if (ok) {
+    ok = compute_columns(rod, spec, p, map, curves) && trace_sets(spec, map, curves, rod->length);
+  }
+  for (size_t a = 0; curves && a < map->n_angles; a++) free(curves[a].p);
+  free(curves);
+  if (!ok) {
+    mscr_workspace_map_free(map);
+    return mscr_why(MSCR_ENOMEM, why, why_size, "out of memory while computing the map");
+  }
+  *out = map;
+  return MSCR_OK;
+}
+
+/* ---------------------------------------------------------------------------------------------------------------- */
+/* Queries.                                                                                                         */
+
+const mscr_workspace_map_sample *mscr_workspace_map_sample_at(const mscr_workspace_map *map, size_t a, size_t f)
+{
+  if (!map || a >= map->n_angles || f >= map->n_fields) return NULL;
+  return &map->samples[a * map->n_fields + f];
+}
+
+/* Even-odd rule over a list of closed polygons. */
+static int polygons_contain(const mscr_polygon *p, size_t n, double x, double y)
+{
+  int inside = 0;
+  for (size_t k = 0; k < n; k++) {
+    const double *v = p[k].xy;
+    for (size_t i = 0; i + 1 < p[k].n_points; i++) {
+      const double x0 = v[2 * i], y0 = v[2 * i + 1], x1 = v[2 * i + 2], y1 = v[2 * i + 3];
+      if ((y0 > y) != (y1 > y) && x < x0 + (y - y0) * (x1 - x0) / (y1 - y0)) inside = !inside;
+    }
+  }
+  return inside;
+}
+
+int mscr_workspace_map_contains(const mscr_workspace_map *map, double x, double y)
+{
+  if (!map || !isfinite(x) || !isfinite(y)) return 0;
+  return polygons_contain(map->reachable, map->n_reachable, x, y);
+}
+
+int mscr_workspace_map_force_capable_at(const mscr_workspace_map *map, double x, double y)
+{
+  if (!map || !isfinite(x) || !isfinite(y)) return 0;
+  return polygons_contain(map->force_capable, map->n_force_capable, x, y);
+}
+
+double mscr_workspace_map_boundary_distance(const mscr_workspace_map *map, double x, double y)
+{
+  double best = INFINITY;
+  if (!map) return best;
+  for (size_t k = 0; k < map->n_reachable; k++) {
+    const double *v = map->reachable[k].xy;
+    for (size_t i = 0; i + 1 < map->reachable[k].n_points; i++) {
+      const double d = segment_distance(x, y, v[2 * i], v[2 * i + 1], v[2 * i + 2], v[2 * i + 3]);
+      if (d < best) best = d;
+    }
+  }
+  return best;
+}
+
+const mscr_workspace_map_sample *mscr_workspace_map_nearest(const mscr_workspace_map *map, double x, double y)
+{
+  if (!map || !map->samples || !isfinite(x) || !isfinite(y)) return NULL;
+  const mscr_workspace_map_sample *best = NULL;
+  double best_d = INFINITY;
+  for (size_t i = 0; i < map->n_angles * map->n_fields; i++) {
+    const mscr_workspace_map_sample *s = &map->samples[i];
+    if (s->status != MSCR_OK) continue;
+    const double d = hypot(s->tip_x - x, s->tip_y - y);
+    if (d < best_d || (d == best_d && best && s->field < best->field)) {
+      best_d = d;
+      best = s;
+    }
+  }
+  return best;
+}

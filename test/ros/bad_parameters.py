@@ -1,5 +1,6 @@
 #!/usr/bin/python3
-"""A bad parameter file stops mscr_planner_node at startup with one clear line on stderr and a non-zero exit.
+"""A bad parameter file stops mscr_planner_node at startup with one clear line on stderr and a non-zero exit,
+and `mscr --design-file` refuses the same files.
 
 Each file in test/ros/config/bad_*.yaml is loaded as the private parameters of a fresh node name (as planner.launch
 does with <rosparam command="load">), the node is started, and its exit status and stderr are checked. The default
@@ -43,10 +44,10 @@ CASES = [
 GOOD = [DEFAULT, os.path.join(CONFIG, 'exponent_numbers.yaml')]
 
 
-def node_executable():
-    found = roslib.packages.find_node(PKG, 'mscr_planner_node')
+def executable(name):
+    found = roslib.packages.find_node(PKG, name)
     if not found:
-        raise RuntimeError('mscr_planner_node not found: build the package first')
+        raise RuntimeError('%s not found: build the package first' % name)
     return found[0]
 
 
@@ -60,7 +61,8 @@ class BadParameters(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         rospy.init_node('bad_parameters_test', anonymous=True)
-        cls.node = node_executable()
+        cls.node = executable('mscr_planner_node')
+        cls.tool = executable('mscr')
 
     def start(self, path, name):
         load_params(path, '/' + name)
@@ -84,6 +86,16 @@ class BadParameters(unittest.TestCase):
             _, err = proc.communicate(timeout=STARTUP_TIMEOUT)
             if not served:
                 failures.append('%s: the node did not serve ~reach (exit %s): %s' % (path, proc.returncode, err))
+        self.assertEqual(failures, [], '\n'.join(failures))
+
+    def test_the_file_loader_agrees(self):
+        """`mscr --design-file` refuses the same files (exit 2) and accepts the good ones."""
+        failures = []
+        for path, expected in [(os.path.join(CONFIG, f), 2) for f, _ in CASES] + [(g, 0) for g in GOOD]:
+            run = subprocess.run([self.tool, 'shape', '--design-file', path, '--field-mT', '10', '--angle-deg', '90'],
+                                 stdin=subprocess.DEVNULL, capture_output=True, text=True, timeout=STARTUP_TIMEOUT)
+            if run.returncode != expected:
+                failures.append('%s: mscr exit %d, expected %d: %s' % (path, run.returncode, expected, run.stderr))
         self.assertEqual(failures, [], '\n'.join(failures))
 
     def test_bad_files_stop_the_node(self):

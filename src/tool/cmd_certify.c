@@ -59,6 +59,12 @@ static const char certify_help[] =
     "                         the same), designs_total, designs_evaluated, designs_feasible, designs_failed,\n"
     "                         histogram {bin_deg, counts, below, above}, the settings, and ranks\n"
     "\n"
+    "\n"
+#ifdef MSCR_HAVE_MPI
+    "This mscr was built with MPI.\n"
+#else
+    "This mscr was built without MPI: under mpirun every rank would run the whole space on its own.\n"
+#endif
     "exit status: 0 done, 1 no design is feasible (the answer is still printed), 2 bad input\n";
 
 static double now_s(void)
@@ -83,12 +89,14 @@ typedef struct {
 #endif
 } ranks;
 
+#ifdef MSCR_HAVE_MPI
 /* Nonzero when the process was started by an MPI launcher (Open MPI, or a PMI/PMIx one such as MPICH's or Slurm's).
  * Only then is MPI initialised, so that a plain run never starts an MPI runtime. */
 static int launched_by_mpi(void)
 {
   return getenv("OMPI_COMM_WORLD_SIZE") || getenv("PMI_SIZE") || getenv("PMIX_RANK");
 }
+#endif
 
 static void ranks_init(ranks *r, int *argc, char ***argv)
 {
@@ -193,6 +201,7 @@ static void ranks_new_round(ranks *r)
 #endif
 }
 
+#ifdef MSCR_HAVE_MPI
 /* A tally as a flat array of 64-bit words (doubles by their bits), for the gather. */
 static size_t packed_words(size_t top_n) { return 8 + MSCR_CERTIFY_BINS + 4 * top_n; }
 
@@ -238,6 +247,8 @@ static void unpack(const uint64_t *w, mscr_certify_tally *t)
     memcpy(&x->force, &w[k++], sizeof(double));
   }
 }
+
+#endif
 
 /* Merge every rank's round tally into total on rank 0. Collective. Returns 0, or -1 when out of memory. */
 static int ranks_merge(ranks *r, const mscr_certify_tally *round, mscr_certify_tally *total, mscr_certify_tally *tmp)

@@ -122,28 +122,28 @@ one_error "resume from a missing file"
 MPIRUN=$(command -v mpirun || true)
 if [ -z "$MPIRUN" ]; then
   echo "skipped: the MPI checks (no mpirun)"
+elif ! "$MSCR" certify --help | grep -q "built with MPI"; then
+  echo "skipped: the MPI checks (mscr was built without MPI)"
 else
   export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
   mpi() { timeout "$TIMEOUT" "$MPIRUN" --oversubscribe -np "$1" "$MSCR" "${@:2}" >"$WORK/out" 2>"$WORK/err" </dev/null; RC=$?; }
   mpi 1 certify $SPACE --threads 1
-  if [ "$RC" -eq 0 ] && [ "$(py "j['ranks']")" = 1 ]; then
-    same "$WORK/t1.json" "$WORK/out" "mpirun -np 1"
-    mpi 2 certify $SPACE --threads 1
-    expect_rc 0 "mpirun -np 2"
-    check_py "j['ranks'] == 2" "mpirun -np 2 runs 2 ranks"
-    same "$WORK/t1.json" "$WORK/out" "mpirun -np 2 (dynamic)"
-    mpi 2 certify $SPACE --threads 1 --schedule static --block 3
-    same "$WORK/t1.json" "$WORK/out" "mpirun -np 2 (static)"
-    cp "$WORK/partial.ckpt" "$WORK/mpi.ckpt"
-    mpi 2 certify $SPACE --threads 1 --resume "$WORK/mpi.ckpt"
-    same "$WORK/t1.json" "$WORK/out" "mpirun -np 2 resuming a one-process checkpoint"
-    mpi 2 certify $SPACE --resume "$WORK/garbage.ckpt"
-    # mpirun adds its own note about the exit status; mscr's ranks print one line between them.
-    if [ "$RC" -eq 2 ] && [ "$(grep -c '^mscr' "$WORK/err")" -eq 1 ] && [ ! -s "$WORK/out" ]; then pass
-    else fail "mpirun -np 2 with a bad checkpoint: exit $RC, stderr: $(head -c 300 "$WORK/err")"; fi
-  else
-    echo "skipped: the MPI checks (mscr was built without MPI, or mpirun does not run here: $(head -c 200 "$WORK/err"))"
-  fi
+  expect_rc 0 "mpirun -np 1"
+  check_py "j['ranks'] == 1" "mpirun -np 1 runs 1 rank"
+  same "$WORK/t1.json" "$WORK/out" "mpirun -np 1"
+  mpi 2 certify $SPACE --threads 1
+  expect_rc 0 "mpirun -np 2"
+  check_py "j['ranks'] == 2" "mpirun -np 2 runs 2 ranks"
+  same "$WORK/t1.json" "$WORK/out" "mpirun -np 2 (dynamic)"
+  mpi 2 certify $SPACE --threads 1 --schedule static --block 3
+  same "$WORK/t1.json" "$WORK/out" "mpirun -np 2 (static)"
+  cp "$WORK/partial.ckpt" "$WORK/mpi.ckpt"
+  mpi 2 certify $SPACE --threads 1 --resume "$WORK/mpi.ckpt"
+  same "$WORK/t1.json" "$WORK/out" "mpirun -np 2 resuming a one-process checkpoint"
+  mpi 2 certify $SPACE --resume "$WORK/garbage.ckpt"
+  # mpirun adds its own note about the exit status; mscr's ranks print one line between them.
+  if [ "$RC" -eq 2 ] && [ "$(grep -c '^mscr' "$WORK/err")" -eq 1 ] && [ ! -s "$WORK/out" ]; then pass
+  else fail "mpirun -np 2 with a bad checkpoint: exit $RC, stderr: $(head -c 300 "$WORK/err")"; fi
 fi
 
 # ---------------------------------------------------------------------------------------------------------------

@@ -13,8 +13,9 @@
  * triangles is therefore exact up to the node spacing `cell`: each outline vertex lies on a grid edge within cell / 2
  * of the true crossing, and the simplification of the outline moves it by at most outline_tolerance * cell more.
  * A fold of the tip curve (snap-through) makes no quadrilateral: the tips before and after the snap are not joined.
- * Where the field step moves the tip by more than tip_spacing, the curve of fixed psi is sampled finer (step 1 only)
- * so that the straight edges of the triangles follow it.
+ * Where the field step moves the tip by more than tip_spacing, the curve of fixed psi is sampled finer, and where
+ * neighbouring columns of psi lie farther apart than that, columns are added between them (step 1 only, forces
+ * interpolated), so that the straight edges of the triangles follow the curved image of each grid cell.
  *
  * The mirror symmetry theta -> -theta, psi -> -psi of the model halves the work: the columns psi < 0 are the mirror
  * images of psi > 0. The column psi = -pi is the mirror of psi = pi, the downward-buckled rod (mscr_shape_solve at
@@ -64,6 +65,11 @@ typedef struct {
                                creeps with tiny steps, at up to a thousand times the cost of the others; past this cap
                                the sample's force is left unknown (force NAN, counted in force_failures). Nearly all
                                other solves need fewer than 16 steps. */
+  unsigned angle_bisections_max; /* where two neighbouring columns of psi have tips farther apart than tip_spacing at
+                               some field, the column halfway between them is added to the outline (step 1 only, its
+                               forces interpolated in psi), recursively up to this many halvings, 0 to 30. Default 12
+                               (1 deg / 4096): near psi = pi around the buckling field the tip moves fast with psi
+                               (an imperfect pitchfork, like (pi - psi)^(1/3)). */
   double continuity_angle;  /* [rad] two neighbouring samples whose tip angles differ by more than this are taken to
                                lie on different branches (a snap between them) and are not joined. Default 0.5. */
   double outline_tolerance; /* [1] the traced outlines are simplified (Douglas-Peucker) to within this fraction of the

@@ -35,6 +35,7 @@ void mscr_workspace_map_spec_default(mscr_workspace_map_spec *s)
   s->tip_spacing = 0.5e-3;
   s->subdivisions_max = 32;
   s->contact_max_steps = 64;
+  s->angle_bisections_max = 12;
   s->continuity_angle = 0.5;
   s->outline_tolerance = 0.25;
   s->threads = 0;
@@ -69,7 +70,7 @@ mscr_status mscr_workspace_map_spec_check(const mscr_workspace_map_spec *s, cons
   if (n_fields * n_angles > 2.0 * MSCR_WORKSPACE_MAP_SAMPLES_MAX ||
       (double)(field_intervals(s) + 1) * (double)(2 * half_turn_steps(s) + 1) > MSCR_WORKSPACE_MAP_SAMPLES_MAX)
     return mscr_why(MSCR_EINVAL, why, why_size,
-                    "a field step of %g T and an angle step of %g rad give about %.0f x %.0f samples, above the limit "
+                    "a field step of %g T and an angle step of %g rad give about %.3g x %.3g samples, above the limit "
                     "of %d samples",
                     s->field_step, s->angle_step, n_fields - 1.0, n_angles - 2.0, MSCR_WORKSPACE_MAP_SAMPLES_MAX);
   if (!isfinite(s->force_min) || !(s->force_min > 0.0))
@@ -83,6 +84,9 @@ mscr_status mscr_workspace_map_spec_check(const mscr_workspace_map_spec *s, cons
     return mscr_why(MSCR_EINVAL, why, why_size, "subdivisions_max must be in [1, 1024] (got %u)", s->subdivisions_max);
   if (s->contact_max_steps < 1)
     return mscr_why(MSCR_EINVAL, why, why_size, "contact_max_steps must be at least 1 (got %u)", s->contact_max_steps);
+  if (s->angle_bisections_max > 30)
+    return mscr_why(MSCR_EINVAL, why, why_size, "angle_bisections_max must be at most 30 (got %u)",
+                    s->angle_bisections_max);
   if (!isfinite(s->continuity_angle) || !(s->continuity_angle > 0.0))
     return mscr_why(MSCR_EINVAL, why, why_size, "continuity_angle must be positive (got %g rad)", s->continuity_angle);
   if (!isfinite(s->outline_tolerance) || s->outline_tolerance < 0.0 || s->outline_tolerance > 1.0)
@@ -317,27 +321,49 @@ static int column_slow(const mscr_rod *rod, double psi, size_t n_intervals, cons
   return 1;
 }
 
-/* The whole column psi: step 1 (fast, checked, else slow), then step 2 at every sample, then the forces on the curve
- * points (linear in the field between the samples that bracket them). */
+/* Step 1 of the column psi: fast, checked against a fresh ramp, else slow. 0, or -2 when out of memory. */
+static int column_step1(const mscr_rod *rod, double psi, size_t n_intervals, const mscr_workspace_map_spec *s,
+                        const mscr_params *p, worker *k, mscr_workspace_map_sample *col, curve *c, column_counts *cc)
+{
+  c->n = 0;
+  column_counts fast = *cc;
+  const int r = column_fast(rod, psi, n_intervals, s, p, k, col, c, &fast);
+  if (r == -2) return -2;
+  if (r == 1) {
+    *cc = fast;
+    return 0;
+  }
+  cc->retraced++;
+  return column_slow(rod, psi, n_intervals, s, p, k, col, c);
+}
+
+/* [N] the force of a column at field b, linear between the samples that bracket it; NAN inside a step where the rod
+ * snaps (the samples at its ends are on different branches). */
+static double column_force_at(const mscr_workspace_map_sample *col, size_t n_intervals, double b)
+{
+  size_t lo = 0, hi = n_intervals;
+  while (hi - lo > 1) {
+    const size_t mid = (lo + hi) / 2;
+    if (col[mid].field <= b)
+      lo = mid;
+    else
+      hi = mid;
+  }
+  if (b <= col[lo].field) return col[lo].force;
+  if (b >= col[hi].field) return col[hi].force;
+  if (col[hi].snapped) return NAN;
+  const double u = (b - col[lo].field) / (col[hi].field - col[lo].field);
+  return (1.0 - u) * col[lo].force + u * col[hi].force;
+}
+
+/* The whole column psi: step 1, then step 2 at every sample, then the forces on the curve points. */
 static void column_compute(const mscr_rod *rod, double psi, size_t n_intervals, const mscr_workspace_map_spec *s,
                            const mscr_params *p, worker *k, mscr_workspace_map_sample *col, curve *c,
                            column_counts *cc)
 {
-  c->n = 0;
-  column_counts fast = *cc;
-  int r = column_fast(rod, psi, n_intervals, s, p, k, col, c, &fast);
-  if (r == -2) {
+  if (column_step1(rod, psi, n_intervals, s, p, k, col, c, cc) == -2) {
     cc->nomem = 1;
     return;
-  }
-  if (r == 1) {
-    *cc = fast;
-  } else {
-    cc->retraced++;
-    if (column_slow(rod, psi, n_intervals, s, p, k, col, c) == -2) {
-      cc->nomem = 1;
-      return;
-    }
   }
   mscr_params pc = *p;
   pc.continuation_max_steps = s->contact_max_steps;
@@ -360,21 +386,84 @@ static void column_compute(const mscr_rod *rod, double psi, size_t n_intervals, 
       cc->force_failures++;
     }
   }
-  /* The curve holds the samples in field order with refinement points between them. */
-  size_t f = 0;
-  for (size_t i = 0; i < c->n; i++) {
-    curve_point *q = &c->p[i];
-    while (f < n_intervals && col[f + 1].field <= q->field) f++;
-    if (q->field == col[f].field) {
-      q->force = col[f].force;
-    } else if (f < n_intervals && col[f + 1].snapped) {
-      /* A point before the fold inside a snapping step: the sample after it is on another branch. */
-      q->force = NAN;
-    } else if (f < n_intervals) {
-      const double u = (q->field - col[f].field) / (col[f + 1].field - col[f].field);
-      q->force = (1.0 - u) * col[f].force + u * col[f + 1].force;
-    }
+  for (size_t i = 0; i < c->n; i++) c->p[i].force = column_force_at(col, n_intervals, c->p[i].field);
+}
+
+/* Columns between two neighbouring grid columns, in increasing psi, for the outline only. */
+typedef struct {
+  curve *c;
+  size_t n, cap;
+} curve_set;
+
+static curve *curve_set_add(curve_set *cs)
+{
+  if (cs->n == cs->cap) {
+    const size_t cap = cs->cap ? 2 * cs->cap : 4;
+    curve *grown = realloc(cs->c, cap * sizeof *grown);
+    if (!grown) return NULL;
+    cs->c = grown;
+    cs->cap = cap;
   }
+  curve *c = &cs->c[cs->n++];
+  memset(c, 0, sizeof *c);
+  return c;
+}
+
+static void curve_set_free(curve_set *cs)
+{
+  for (size_t i = 0; i < cs->n; i++) free(cs->c[i].p);
+  free(cs->c);
+  memset(cs, 0, sizeof *cs);
+}
+
+/* [m] the largest distance between the tips of two columns at the same field. */
+static double column_gap(const mscr_workspace_map_sample *u, const mscr_workspace_map_sample *v, size_t n_fields)
+{
+  double gap = 0.0;
+  for (size_t f = 0; f < n_fields; f++)
+    if (u[f].status == MSCR_OK && v[f].status == MSCR_OK) gap = fmax(gap, hypot(u[f].tip_x - v[f].tip_x, u[f].tip_y - v[f].tip_y));
+  return gap;
+}
+
+/* The ends of a grid interval of psi, for the forces of the columns inside it (linear in psi between the grid
+ * columns' forces at the same field). */
+typedef struct {
+  double psi0, psi1;
+  const mscr_workspace_map_sample *col0, *col1;
+} grid_interval;
+
+/* Where two neighbouring columns (psi_l, psi_r) have tips farther apart than tip_spacing at some field, add the
+ * column halfway and recurse on both halves, up to angle_bisections_max levels. 0 when out of memory. */
+static int refine_interval(const mscr_rod *rod, const mscr_workspace_map_spec *s, const mscr_params *p, worker *k,
+                           size_t n_intervals, double psi_l, const mscr_workspace_map_sample *col_l, double psi_r,
+                           const mscr_workspace_map_sample *col_r, const grid_interval *gi, unsigned depth,
+                           curve_set *out, column_counts *cc)
+{
+  if (depth >= s->angle_bisections_max || column_gap(col_l, col_r, n_intervals + 1) <= s->tip_spacing) return 1;
+  const double psi = 0.5 * (psi_l + psi_r);
+  mscr_workspace_map_sample *col = malloc((n_intervals + 1) * sizeof *col);
+  if (!col) return 0;
+  curve mid = {0};
+  int ok = column_step1(rod, psi, n_intervals, s, p, k, col, &mid, cc) == 0;
+  if (ok) {
+    const double u = (psi - gi->psi0) / (gi->psi1 - gi->psi0);
+    for (size_t i = 0; i < mid.n; i++)
+      mid.p[i].force = (1.0 - u) * column_force_at(gi->col0, n_intervals, mid.p[i].field) +
+                       u * column_force_at(gi->col1, n_intervals, mid.p[i].field);
+    cc->refinement += mid.n;
+    ok = refine_interval(rod, s, p, k, n_intervals, psi_l, col_l, psi, col, gi, depth + 1, out, cc);
+  }
+  curve *slot = ok ? curve_set_add(out) : NULL;
+  if (slot) {
+    *slot = mid;
+    mid.p = NULL;
+    ok = refine_interval(rod, s, p, k, n_intervals, psi, col, psi_r, col_r, gi, depth + 1, out, cc);
+  } else {
+    ok = 0;
+  }
+  free(mid.p);
+  free(col);
+  return ok;
 }
 
 /* ---------------------------------------------------------------------------------------------------------------- */
@@ -709,7 +798,7 @@ void mscr_workspace_map_free(mscr_workspace_map *map)
 
 /* Compute every column psi >= 0 (in parallel) and mirror them. 0 when out of memory. */
 static int compute_columns(const mscr_rod *rod, const mscr_workspace_map_spec *spec, const mscr_params *p,
-                           mscr_workspace_map *map, curve *curves)
+                           mscr_workspace_map *map, curve *curves, curve_set *subs)
 {
   const size_t n_intervals = map->n_fields - 1, half = (map->n_angles - 1) / 2;
   int n_threads = 1;
@@ -718,7 +807,7 @@ static int compute_columns(const mscr_rod *rod, const mscr_workspace_map_spec *s
   if ((size_t)n_threads > half + 1) n_threads = (int)(half + 1);
 #endif
   worker *workers = calloc((size_t)n_threads, sizeof *workers);
-  column_counts *counts = calloc(half + 1, sizeof *counts);
+  column_counts *counts = calloc(2 * half + 1, sizeof *counts);
   int ok = workers && counts;
   for (int t = 0; ok && t < n_threads; t++) ok = worker_alloc(&workers[t], rod->n_elements, map->n_fields);
   if (ok) {
@@ -737,7 +826,31 @@ static int compute_columns(const mscr_rod *rod, const mscr_workspace_map_spec *s
       column_compute(rod, psi, n_intervals, spec, p, &workers[t], &map->samples[a * map->n_fields], &curves[a],
                      &counts[j]);
     }
-    for (size_t j = 0; j <= half; j++) {
+    /* Then the columns between grid columns where their tips lie far apart (near psi = pi around the buckling
+     * field, where the tip moves fast with psi), each interval by one thread. */
+#ifdef _OPENMP
+#pragma omp parallel for schedule(dynamic, 1) num_threads(n_threads) if (n_threads > 1)
+#endif
+    for (size_t j = 0; j < half; j++) {
+      int t = 0;
+#ifdef _OPENMP
+      t = omp_get_thread_num();
+#endif
+      const size_t a = half + j;
+      const grid_interval gi = {M_PI * (double)j / (double)half, j + 1 == half ? M_PI : M_PI * (double)(j + 1) / (double)half,
+                                &map->samples[a * map->n_fields], &map->samples[(a + 1) * map->n_fields]};
+      if (!refine_interval(rod, spec, p, &workers[t], n_intervals, gi.psi0, gi.col0, gi.psi1, gi.col1, &gi, 0,
+                           &subs[a], &counts[half + 1 + j]))
+        counts[half + 1 + j].nomem = 1;
+    }
+    for (size_t j = 0; j <= 2 * half; j++) {
+      if (j > half) {
+        /* An interval's own refinement: its samples are not part of the map. */
+        if (counts[j].nomem) ok = 0;
+        map->refinement_points += 2 * counts[j].refinement;
+        map->columns_retraced += counts[j].retraced;
+        continue;
+      }
       const column_counts *c = &counts[j];
       if (c->nomem) ok = 0;
       /* The mirrored columns count again: they are samples of the map like the others. */
@@ -759,6 +872,15 @@ static int compute_columns(const mscr_rod *rod, const mscr_workspace_map_spec *s
     for (size_t f = 0; f < map->n_fields; f++)
       sample_mirror(&map->samples[b * map->n_fields + f], &map->samples[a * map->n_fields + f]);
     ok = curve_mirror(&curves[b], &curves[a]);
+  }
+  /* The interval (a, a + 1) for a >= half mirrors to (half - 1 - j, half - j), its columns in reverse order. */
+  for (size_t j = 0; ok && j < half; j++) {
+    const curve_set *src = &subs[half + j];
+    curve_set *dst = &subs[half - 1 - j];
+    for (size_t i = src->n; ok && i-- > 0;) {
+      curve *m = curve_set_add(dst);
+      ok = m && curve_mirror(m, &src->c[i]);
+    }
   }
   return ok;
 }
@@ -841,12 +963,23 @@ static int join_outlines(mscr_workspace_map *map, double length)
 
 /* Rasterise the swept strips and trace both sets. 0 when out of memory. */
 static int trace_sets(const mscr_workspace_map_spec *spec, mscr_workspace_map *map, const curve *curves,
-                      double rod_length)
+                      const curve_set *subs, double rod_length)
 {
+  /* Every tip curve in increasing psi: the grid columns with the refinement columns between them. */
+  size_t n_curves = map->n_angles;
+  for (size_t a = 0; a + 1 < map->n_angles; a++) n_curves += subs[a].n;
+  const curve **order = malloc(n_curves * sizeof *order);
+  if (!order) return 0;
+  size_t n_order = 0;
+  for (size_t a = 0; a < map->n_angles; a++) {
+    order[n_order++] = &curves[a];
+    if (a + 1 < map->n_angles)
+      for (size_t i = 0; i < subs[a].n; i++) order[n_order++] = &subs[a].c[i];
+  }
   double xmin = INFINITY, xmax = -INFINITY, ymin = INFINITY, ymax = -INFINITY;
-  for (size_t a = 0; a < map->n_angles; a++)
-    for (size_t i = 0; i < curves[a].n; i++) {
-      const curve_point *q = &curves[a].p[i];
+  for (size_t a = 0; a < n_order; a++)
+    for (size_t i = 0; i < order[a]->n; i++) {
+      const curve_point *q = &order[a]->p[i];
       if (!point_solved(q)) continue;
       xmin = fmin(xmin, q->x);
       xmax = fmax(xmax, q->x);
@@ -854,7 +987,10 @@ static int trace_sets(const mscr_workspace_map_spec *spec, mscr_workspace_map *m
       ymax = fmax(ymax, q->y);
     }
   const double extent = fmax(xmax - xmin, ymax - ymin);
-  if (!(extent > 0.0)) return 1; /* every tip at one point: no area */
+  if (!(extent > 0.0)) {
+    free(order);
+    return 1; /* every tip at one point: no area */
+  }
   raster g;
   g.h = extent / (double)(spec->raster_size - 1);
   g.nx = (size_t)ceil((xmax - xmin) / g.h) + 1 + 2 * RASTER_PAD;
@@ -867,16 +1003,18 @@ static int trace_sets(const mscr_workspace_map_spec *spec, mscr_workspace_map *m
   g.in = calloc(g.nx * g.ny, 1);
   g.force = malloc(g.nx * g.ny * sizeof *g.force);
   if (!g.in || !g.force) {
+    free(order);
     free(g.in);
     free(g.force);
     return 0;
   }
   for (size_t n = 0; n < g.nx * g.ny; n++) g.force[n] = -INFINITY;
-  for (size_t a = 0; a + 1 < map->n_angles; a++) raster_strip(&g, &curves[a], &curves[a + 1], spec->continuity_angle);
+  for (size_t a = 0; a + 1 < n_order; a++) raster_strip(&g, order[a], order[a + 1], spec->continuity_angle);
   /* Every solved tip is reachable, also one that no triangle joins (beside a snap). */
-  for (size_t a = 0; a < map->n_angles; a++)
-    for (size_t i = 0; i < curves[a].n; i++)
-      if (point_solved(&curves[a].p[i])) raster_vertex(&g, &curves[a].p[i]);
+  for (size_t a = 0; a < n_order; a++)
+    for (size_t i = 0; i < order[a]->n; i++)
+      if (point_solved(&order[a]->p[i])) raster_vertex(&g, &order[a]->p[i]);
+  free(order);
 
   polygon_list reach = {0}, force = {0};
   const contour_field cr = {&g, 0, 0.0}, cfc = {&g, 1, spec->force_min};
@@ -922,7 +1060,8 @@ mscr_status mscr_workspace_map_compute(const mscr_rod *rod, const mscr_workspace
   map->inert = mscr_rod_is_inert(rod);
   map->samples = calloc(map->n_fields * map->n_angles, sizeof *map->samples);
   curve *curves = calloc(map->n_angles, sizeof *curves);
-  int ok = map->samples && curves;
+  curve_set *subs = calloc(map->n_angles, sizeof *subs);
+  int ok = map->samples && curves && subs;
   if (ok && map->inert) {
     /* Every field leaves the rod straight: the set is the point (L, 0), and a straight rod has no step-2 answer. */
     for (size_t a = 0; a < map->n_angles; a++)
@@ -942,10 +1081,12 @@ mscr_status mscr_workspace_map_compute(const mscr_rod *rod, const mscr_workspace
       }
     map->force_singular = map->n_fields * map->n_angles;
   } else if (ok) {
-    ok = compute_columns(rod, spec, p, map, curves) && trace_sets(spec, map, curves, rod->length);
+    ok = compute_columns(rod, spec, p, map, curves, subs) && trace_sets(spec, map, curves, subs, rod->length);
   }
   for (size_t a = 0; curves && a < map->n_angles; a++) free(curves[a].p);
   free(curves);
+  for (size_t a = 0; subs && a < map->n_angles; a++) curve_set_free(&subs[a]);
+  free(subs);
   if (!ok) {
     mscr_workspace_map_free(map);
     return mscr_why(MSCR_ENOMEM, why, why_size, "out of memory while computing the map");

@@ -10,6 +10,7 @@ int mscr_cmd_reach(int argc, char **argv);
 int mscr_cmd_force(int argc, char **argv);
 int mscr_cmd_design(int argc, char **argv);
 int mscr_cmd_plot(int argc, char **argv);
+int mscr_cmd_workspace(int argc, char **argv);
 int mscr_cmd_certify(int argc, char **argv);
 
 #endif /* MSCR_TOOL_COMMANDS_H */

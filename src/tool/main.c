@@ -25,6 +25,7 @@ static const mscr_subcommand subcommands[] = {
     {"design", mscr_cmd_design, "optimise a design with the paper's genetic algorithm"},
     {"plot", mscr_cmd_plot, "SVG figures of a design: voxels, centerlines, contact force"},
     {"certify", mscr_cmd_certify, "the best design of a discrete space, certified by scoring every design"},
+    {"workspace", mscr_cmd_workspace, "where the tip can reach, and where it can still press with the minimum force"},
 };
 
 static const size_t n_subcommands = sizeof subcommands / sizeof subcommands[0];

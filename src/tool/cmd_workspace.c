@@ -1,0 +1,324 @@
+/* mscr workspace: where the step-1 tip can go under the field limit, and where it can still press with force_min. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <time.h>
+
+#include "cli.h"
+#include "commands.h"
+#include "mscr/mscr_shape.h"
+#include "mscr/mscr_workspace_map.h"
+#include "svg.h"
+
+#define M_TO_MM 1e3
+#define M2_TO_MM2 1e6
+/* The figure: its size [px], the most tip points drawn (a finer grid is thinned evenly), the rod's shapes shown for
+ * scale (at psi = pi, at these fractions of the maximum field) and the force colour bins. */
+#define WS_FIG_WIDTH 760.0
+#define WS_FIG_HEIGHT 640.0
+#define WS_FIG_LEFT 80.0
+#define WS_FIG_TOP 40.0
+#define WS_FIG_LEGEND 190.0
+#define WS_FIG_POINTS_MAX 12000
+#define WS_FIG_SHAPES 5
+#define WS_FIG_BINS 5
+
+static const char workspace_help[] =
+    "usage: mscr workspace --design PHI,... [flags]\n"
+    "\n"
+    "The workspace and force map of a design: the set of step-1 tip points reachable with 0 <= B1 <= the maximum\n"
+    "field over all field directions (both bending directions), its outer boundary, and the subset where the tip,\n"
+    "pinned there, can press with at least the minimum force by raising the field to the maximum (step 2).\n"
+    "\n" MSCR_CLI_MODEL_HELP
+    "  --force-min-N F        the force the force-capable set must offer [N] (default: the design's, 0.1)\n"
+    "  --field-step-mT DB     spacing of the B1 grid [mT] (default 1)\n"
+    "  --angle-step-deg DPSI  spacing of the field-angle grid [deg] (default 1)\n"
+    "  --threads N            threads (default: all cores; the map does not depend on it)\n"
+    "  --plot FILE.svg        draw the map: tip points coloured by the force available, the outlines, the rod\n"
+    "  --json                 print one JSON object: reachable_boundary (closed polygon, [x, y] in m),\n"
+    "                         reachable_area_mm2, force_capable_boundaries (list of closed polygons; clockwise\n"
+    "                         ones are holes), force_capable_area_mm2, and the grid, accuracy and solver counts\n"
+    "\n"
+    "A design that cannot bend gives an empty map (exit 0, with a message).\n"
+    "exit status: 0 the map was computed; 1 it could not be (out of memory); 2 bad input\n";
+
+/* A few-stop colour ramp (dark blue to yellow) for the force bins. */
+static const char *bin_colors[WS_FIG_BINS] = {"#440154", "#3b528b", "#21918c", "#5ec962", "#fde725"};
+
+/* Bin edges as multiples of force_min: below half, below it, up to twice, up to four times, above. */
+static const double bin_edges[WS_FIG_BINS - 1] = {0.5, 1.0, 2.0, 4.0};
+
+static int force_bin(double force, double force_min)
+{
+  int b = 0;
+  while (b < WS_FIG_BINS - 1 && force >= bin_edges[b] * force_min) b++;
+  return b;
+}
+
+/* A filled closed polygon in data units, written straight into the document (svg.h draws open polylines only). */
+static void fill_polygon(const mscr_svg_axes *a, const mscr_polygon *p, const char *fill, double opacity)
+{
+  if (p->n_points < 3) return;
+  fputs("<path d=\"", a->svg->out);
+  for (size_t i = 0; i < p->n_points; i++)
+    fprintf(a->svg->out, "%c%.2f %.2f", i ? 'L' : 'M', mscr_svg_px(a, p->xy[2 * i] * M_TO_MM),
+            mscr_svg_py(a, p->xy[2 * i + 1] * M_TO_MM));
+  fprintf(a->svg->out, "Z\" fill=\"%s\" fill-opacity=\"%g\" fill-rule=\"evenodd\" stroke=\"none\"/>\n", fill, opacity);
+}
+
+static void outline(const mscr_svg_axes *a, const mscr_polygon *p, const char *color, double width)
+{
+  double *x = malloc(p->n_points * sizeof *x), *y = malloc(p->n_points * sizeof *y);
+  if (x && y) {
+    for (size_t i = 0; i < p->n_points; i++) {
+      x[i] = p->xy[2 * i] * M_TO_MM;
+      y[i] = p->xy[2 * i + 1] * M_TO_MM;
+    }
+    mscr_svg_polyline(a, x, y, p->n_points, color, width, NULL);
+  }
+  free(x);
+  free(y);
+}
+
+/* Draw the map into f. Returns 0, or -1 with why. */
+static int draw_map(FILE *f, const mscr_workspace_map *map, mscr_cli_model *m, double max_force, char *why,
+                    size_t why_size)
+{
+  const size_t K = m->rod->n_elements;
+  const double L = m->rod->length * M_TO_MM;
+  double lo_x = 0.0, hi_x = L, lo_y = -0.1 * L, hi_y = 0.1 * L;
+  for (size_t i = 0; i < map->n_fields * map->n_angles; i++) {
+    const mscr_workspace_map_sample *q = &map->samples[i];
+    if (q->status != MSCR_OK) continue;
+    lo_x = fmin(lo_x, q->tip_x * M_TO_MM);
+    hi_x = fmax(hi_x, q->tip_x * M_TO_MM);
+    lo_y = fmin(lo_y, q->tip_y * M_TO_MM);
+    hi_y = fmax(hi_y, q->tip_y * M_TO_MM);
+  }
+  mscr_svg s;
+  mscr_svg_begin(&s, f, WS_FIG_WIDTH, WS_FIG_HEIGHT);
+  mscr_svg_axes a;
+  const double pad = 0.05 * L, frame_w = WS_FIG_WIDTH - WS_FIG_LEFT - WS_FIG_LEGEND - 24.0,
+               frame_h = WS_FIG_HEIGHT - WS_FIG_TOP - 64.0;
+  char title[160];
+  snprintf(title, sizeof title, "Workspace up to %g mT: reachable %.1f mm2, force >= %g N %.1f mm2",
+           map->spec.max_field * MSCR_MT_PER_T, map->reachable_area * M2_TO_MM2, map->spec.force_min,
+           map->force_capable_area * M2_TO_MM2);
+  mscr_svg_axes_draw(&a, &s, WS_FIG_LEFT, WS_FIG_TOP, frame_w, frame_h, lo_x - pad, hi_x + pad, lo_y - pad, hi_y + pad,
+                     1, "x [mm]", "y [mm]", title);
+
+  for (size_t k = 0; k < map->n_force_capable; k++) fill_polygon(&a, &map->force_capable[k], "#e8590c", 0.18);
+  /* Tip points, thinned evenly to at most WS_FIG_POINTS_MAX. */
+  size_t stride = 1;
+  while ((map->n_fields / stride + 1) * (map->n_angles / stride + 1) > WS_FIG_POINTS_MAX) stride++;
+  for (size_t ai = 0; ai < map->n_angles; ai += stride)
+    for (size_t fi = 0; fi < map->n_fields; fi += stride) {
+      const mscr_workspace_map_sample *q = mscr_workspace_map_sample_at(map, ai, fi);
+      if (q->status != MSCR_OK) continue;
+      const char *c = isfinite(q->force) ? bin_colors[force_bin(q->force, map->spec.force_min)] : "#bbbbbb";
+      mscr_svg_marker(&a, q->tip_x * M_TO_MM, q->tip_y * M_TO_MM, 1.3, c);
+    }
+  /* The rod at a few fields at psi = pi, for scale. */
+  mscr_state *st = m->state;
+  double *xy = m->centerline;
+  double *x = malloc((K + 1) * sizeof *x), *y = malloc((K + 1) * sizeof *y);
+  if (!x || !y) {
+    free(x);
+    free(y);
+    snprintf(why, why_size, "out of memory drawing the map");
+    return -1;
+  }
+  for (int k = 0; k < WS_FIG_SHAPES; k++) {
+    const double b = map->spec.max_field * (double)k / (WS_FIG_SHAPES - 1);
+    if (mscr_shape_solve(m->rod, b, M_PI, &m->params, m->workspace, st) != MSCR_OK) continue;
+    mscr_state_centerline(st, m->rod->ds, xy);
+    for (size_t i = 0; i <= K; i++) {
+      x[i] = xy[2 * i] * M_TO_MM;
+      y[i] = xy[2 * i + 1] * M_TO_MM;
+    }
+    mscr_svg_polyline(&a, x, y, K + 1, "#555555", 1.2, k == 0 ? NULL : "5,3");
+  }
+  free(x);
+  free(y);
+  if (map->boundary.n_points > 0) outline(&a, &map->boundary, "#000000", 1.4);
+  for (size_t k = 0; k < map->n_force_capable; k++) outline(&a, &map->force_capable[k], "#e8590c", 1.4);
+  mscr_svg_marker(&a, 0.0, 0.0, 4.0, "black");
+
+  mscr_svg_legend_entry legend[WS_FIG_BINS + 4];
+  char labels[WS_FIG_BINS][48];
+  size_t n = 0;
+  legend[n++] = (mscr_svg_legend_entry){"reachable boundary", "#000000", NULL, 0};
+  static char fc_label[48];
+  snprintf(fc_label, sizeof fc_label, "force >= %g N", map->spec.force_min);
+  legend[n++] = (mscr_svg_legend_entry){fc_label, "#e8590c", NULL, 0};
+  legend[n++] = (mscr_svg_legend_entry){"rod at psi = 180 deg", "#555555", "5,3", 0};
+  (void)max_force;
+  for (int b = 0; b < WS_FIG_BINS; b++) {
+    const double f = map->spec.force_min;
+    if (b == 0)
+      snprintf(labels[b], sizeof labels[b], "tip, R < %g N", bin_edges[0] * f);
+    else if (b == WS_FIG_BINS - 1)
+      snprintf(labels[b], sizeof labels[b], "tip, R >= %g N", bin_edges[b - 1] * f);
+    else
+      snprintf(labels[b], sizeof labels[b], "tip, R %g-%g N", bin_edges[b - 1] * f, bin_edges[b] * f);
+    legend[n++] = (mscr_svg_legend_entry){labels[b], bin_colors[b], NULL, 1};
+  }
+  legend[n++] = (mscr_svg_legend_entry){"tip, no step-2 answer", "#bbbbbb", NULL, 1};
+  mscr_svg_legend_at(&s, WS_FIG_LEFT + frame_w + 16.0, WS_FIG_TOP, legend, n);
+  mscr_svg_end(&s);
+  return 0;
+}
+
+static double now_seconds(void)
+{
+  struct timespec t;
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+int mscr_cmd_workspace(int argc, char **argv)
+{
+  const char *cmd = "workspace";
+  mscr_cli_model_args margs = {0};
+  mscr_workspace_map_spec spec;
+  mscr_workspace_map_spec_default(&spec);
+  double force_min = 0.0, field_step_mT = spec.field_step * MSCR_MT_PER_T, angle_step_deg = 1.0;
+  size_t threads = 0;
+  const char *plot = NULL;
+  int json = 0;
+  mscr_cli_option options[] = {
+      MSCR_CLI_MODEL_OPTIONS(&margs),
+      {"--force-min-N", MSCR_CLI_NUMBER, &force_min, 1e-12, 1e6, 0},
+      {"--field-step-mT", MSCR_CLI_NUMBER, &field_step_mT, 1e-9, MSCR_CLI_FIELD_LIMIT_MT, 0},
+      {"--angle-step-deg", MSCR_CLI_NUMBER, &angle_step_deg, 1e-9, 90.0, 0},
+      {"--threads", MSCR_CLI_COUNT, &threads, 1, 1024, 0},
+      {"--plot", MSCR_CLI_TEXT, &plot, 0, 0, 0},
+      {"--json", MSCR_CLI_SWITCH, &json, 0, 0, 0},
+  };
+  mscr_cli_command c = {cmd, workspace_help, options, sizeof options / sizeof options[0], NULL, 0, 0};
+  int code;
+  if (mscr_cli_parse(&c, argc, argv, &code)) return code;
+  char why[512];
+  if (plot && mscr_check_writable(plot, why, sizeof why) != 0) return mscr_cli_error(cmd, "--plot: %s", why);
+
+  mscr_cli_model m;
+  if ((code = mscr_cli_model_open(cmd, &margs, &m)) != 0) return code;
+  spec.max_field = m.params.max_field;
+  spec.force_min = mscr_cli_option_find(&c, "--force-min-N")->given ? force_min : m.design->force_min;
+  spec.field_step = field_step_mT / MSCR_MT_PER_T;
+  spec.angle_step = mscr_cli_rad(angle_step_deg);
+  spec.threads = (unsigned)threads;
+  /* The grid limits, in the flags' own words. */
+  if (spec.field_step > spec.max_field) {
+    mscr_cli_model_close(&m);
+    return mscr_cli_error(cmd, "--field-step-mT %g is larger than the maximum field %g mT", field_step_mT,
+                          spec.max_field * MSCR_MT_PER_T);
+  }
+  const double n_fields = ceil(spec.max_field / spec.field_step - 1e-9) + 1.0;
+  const double n_angles = 2.0 * ceil(180.0 / angle_step_deg - 1e-9) + 1.0;
+  if (n_fields * n_angles > MSCR_WORKSPACE_MAP_SAMPLES_MAX) {
+    mscr_cli_model_close(&m);
+    return mscr_cli_error(cmd,
+                          "--field-step-mT %g and --angle-step-deg %g give %.0f x %.0f samples, above the limit of %d "
+                          "(e.g. 0.1 mT x 0.5 deg over 80 mT is 801 x 721)",
+                          field_step_mT, angle_step_deg, n_fields, n_angles, MSCR_WORKSPACE_MAP_SAMPLES_MAX);
+  }
+  if (mscr_workspace_map_spec_check(&spec, &m.params, why, sizeof why) != MSCR_OK) {
+    mscr_cli_model_close(&m);
+    return mscr_cli_error(cmd, "%s", why);
+  }
+
+  mscr_workspace_map *map = NULL;
+  const double t0 = now_seconds();
+  mscr_status s = mscr_workspace_map_compute(m.rod, &spec, &m.params, &map, why, sizeof why);
+  const double elapsed = now_seconds() - t0;
+  if (s != MSCR_OK) {
+    mscr_cli_model_close(&m);
+    if (s == MSCR_EINVAL) return mscr_cli_error(cmd, "%s", why);
+    fprintf(stderr, "mscr %s: the map could not be computed: %s\n", cmd, why);
+    return MSCR_EXIT_NO_SOLUTION;
+  }
+
+  /* The largest force of the map and where it is. */
+  const mscr_workspace_map_sample *strongest = NULL;
+  for (size_t i = 0; i < map->n_fields * map->n_angles; i++)
+    if (isfinite(map->samples[i].force) && (!strongest || map->samples[i].force > strongest->force))
+      strongest = &map->samples[i];
+  const double max_force = strongest ? strongest->force : 0.0;
+  const char *message = map->inert ? "the design cannot bend (no flexible magnetic element): every field leaves the "
+                                     "rod straight, so the reachable set is the single point (L, 0) and has no area"
+                                   : NULL;
+
+  if (plot) {
+    mscr_atomic_file af;
+    int rc = mscr_atomic_open(&af, plot, why, sizeof why);
+    if (rc == 0 && draw_map(af.out, map, &m, max_force, why, sizeof why) != 0) {
+      mscr_atomic_abort(&af);
+      rc = -1;
+    } else if (rc == 0) {
+      rc = mscr_atomic_commit(&af, why, sizeof why);
+    }
+    if (rc != 0) {
+      mscr_workspace_map_free(map);
+      mscr_cli_model_close(&m);
+      fprintf(stderr, "mscr %s: --plot: %s\n", cmd, why);
+      return MSCR_EXIT_NO_SOLUTION;
+    }
+  }
+
+  if (json) {
+    mscr_json j;
+    mscr_json_begin(&j, stdout);
+    mscr_json_numbers(&j, "design", m.design->phi, m.design->n_voxels);
+    mscr_json_number(&j, "max_field_mT", spec.max_field * MSCR_MT_PER_T);
+    mscr_json_number(&j, "force_min_N", spec.force_min);
+    mscr_json_number(&j, "field_step_mT", map->field_step * MSCR_MT_PER_T);
+    mscr_json_number(&j, "angle_step_deg", mscr_cli_deg(map->angle_step));
+    mscr_json_integer(&j, "fields", (long long)map->n_fields);
+    mscr_json_integer(&j, "angles", (long long)map->n_angles);
+    mscr_json_integer(&j, "elements", (long long)m.rod->n_elements);
+    mscr_json_bool(&j, "inert", map->inert);
+    mscr_json_points(&j, "reachable_boundary", map->boundary.xy, map->boundary.n_points);
+    mscr_json_number(&j, "reachable_area_mm2", map->reachable_area * M2_TO_MM2);
+    mscr_json_open_list(&j, "force_capable_boundaries");
+    for (size_t k = 0; k < map->n_force_capable; k++)
+      mscr_json_points(&j, NULL, map->force_capable[k].xy, map->force_capable[k].n_points);
+    mscr_json_close(&j);
+    mscr_json_number(&j, "force_capable_area_mm2", map->force_capable_area * M2_TO_MM2);
+    mscr_json_integer(&j, "reachable_outlines", (long long)map->n_reachable);
+    mscr_json_number(&j, "outline_accuracy_m", map->cell);
+    mscr_json_number(&j, "max_force_N", max_force);
+    mscr_json_number(&j, "max_force_field_mT", strongest ? strongest->field * MSCR_MT_PER_T : 0.0);
+    mscr_json_number(&j, "max_force_angle_deg", strongest ? mscr_cli_deg(strongest->field_angle) : 0.0);
+    mscr_json_integer(&j, "snaps", (long long)map->snaps);
+    mscr_json_integer(&j, "force_folds", (long long)map->force_folds);
+    mscr_json_integer(&j, "force_undetermined", (long long)map->force_singular);
+    mscr_json_integer(&j, "failures", (long long)(map->force_failures + map->step1_failures));
+    mscr_json_number(&j, "compute_s", elapsed);
+    if (plot) mscr_json_string(&j, "plot", plot);
+    if (message) mscr_json_string(&j, "message", message);
+    mscr_json_end(&j);
+  } else {
+    printf("workspace of [");
+    for (size_t v = 0; v < m.design->n_voxels; ++v) printf("%s%g", v ? ", " : "", m.design->phi[v]);
+    printf("] up to %g mT (K = %zu), grid %g mT x %g deg (%zu x %zu samples)\n", spec.max_field * MSCR_MT_PER_T,
+           m.rod->n_elements, map->field_step * MSCR_MT_PER_T, mscr_cli_deg(map->angle_step), map->n_fields,
+           map->n_angles);
+    if (message) printf("  %s\n", message);
+    printf("  reachable        %.2f mm^2 (%zu outline%s, boundary of %zu points)\n", map->reachable_area * M2_TO_MM2,
+           map->n_reachable, map->n_reachable == 1 ? "" : "s", map->boundary.n_points);
+    printf("  force >= %g N   %.2f mm^2 (%zu outline%s)\n", spec.force_min, map->force_capable_area * M2_TO_MM2,
+           map->n_force_capable, map->n_force_capable == 1 ? "" : "s");
+    if (strongest)
+      printf("  largest force    %.4g N at B1 = %g mT, psi = %.0f deg\n", max_force,
+             strongest->field * MSCR_MT_PER_T, mscr_cli_deg(strongest->field_angle));
+    printf("  outlines         accurate to %.3g mm (raster node spacing)\n", map->cell * M_TO_MM);
+    printf("  solver           %zu snaps, %zu step-2 folds, %zu samples without a step-2 answer, %zu failures\n",
+           map->snaps, map->force_folds, map->force_singular, map->force_failures + map->step1_failures);
+    printf("  time             %.2f s\n", elapsed);
+    if (plot) printf("wrote %s\n", plot);
+  }
+  mscr_workspace_map_free(map);
+  mscr_cli_model_close(&m);
+  return MSCR_EXIT_OK;
+}

@@ -11,5 +11,7 @@
     <param name="frame_id" value="$(arg frame_id)"/>
   </node>
 
+  <!-- rviz is optional (rviz:=true): it is not a dependency of the package, which runs without Qt and OGRE. -->
+  <!-- catkin_lint: ignore_once launch_depend -->
   <node if="$(arg rviz)" name="rviz" pkg="rviz" type="rviz" args="-d $(find mscr_planner)/rviz/mscr.rviz"/>
 </launch>

@@ -14,6 +14,13 @@
 /* A continuation that fails with the Jacobian determinant below this fraction of its value at B1 ends at a fold. */
 static const double FOLD_DETERMINANT_RATIO = 0.05;
 
+/* Newton steps below these (the tip angle in radians, the force relative to its size) are rounding; with the residual
+ * below STALL_RESIDUAL (radians, and lengths relative to L) the iteration has converged as far as the arithmetic
+ * allows. */
+static const double STALL_ANGLE_STEP = 1e-12;
+static const double STALL_FORCE_STEP = 1e-10;
+static const double STALL_RESIDUAL = 1e-7;
+
 typedef struct {
   double z[3];
   double b;
@@ -37,6 +44,17 @@ static int newton3(const mscr_rod *rod, double z[3], double b, const mscr_direct
     if (!mscr_solve3(jac, rhs, dz)) return 0;
     if (fabs(dz[0]) > 0.5) return 0; /* a step this large has left the branch */
     for (int j = 0; j < 3; j++) z[j] += dz[j];
+    /* Under a large tension the shot from the tip amplifies rounding by exp(L sqrt(F / EI)) (1e9 at 2.6 N on the
+     * soft matrix), and the clamp residual stalls above newton_tol while Newton's steps shrink to rounding: the
+     * solution is then as accurate as the arithmetic allows, and accepted if the residual is still small. */
+    const double f_scale = 1.0 + fabs(z[1]) + fabs(z[2]);
+    if (fabs(dz[0]) <= STALL_ANGLE_STEP && fabs(dz[1]) + fabs(dz[2]) <= STALL_FORCE_STEP * f_scale &&
+        fabs(r[0]) <= STALL_RESIDUAL && fabs(r[1]) <= STALL_RESIDUAL * rod->length &&
+        fabs(r[2]) <= STALL_RESIDUAL * rod->length) {
+      mscr_shoot2(rod, z, b, dir, px, py, theta, r, jac, rb);
+      if (iterations) (*iterations)++;
+      return 1;
+    }
   }
   return 0;
 }

@@ -23,9 +23,20 @@ typedef struct {
   double distance;    /* [m] from the tip to the target */
 } mscr_reach_result;
 
+/* A first guess for reach: a step-1 state near the answer, e.g. a sample of a workspace map. */
+typedef struct {
+  double field;       /* [T] */
+  double field_angle; /* [rad] */
+  double tip_angle;   /* [rad] of the step-1 state at that field */
+} mscr_reach_seed;
+
 typedef struct {
   double tolerance;   /* [m] the tip must land within this of the target. Default 1e-6. */
   double max_field;   /* [T] largest B1 allowed. Default 0.08. */
+  const mscr_reach_seed *seeds; /* first guesses to search from instead of the built-in coarse picture of the
+                                   workspace (for instance the samples of a workspace map nearest the target, one
+                                   per separate region); NULL (default) for the built-in one. Not copied. */
+  size_t n_seeds;     /* number of seeds; 0 (default) for the built-in ones */
 } mscr_reach_spec;
 
 void mscr_reach_spec_default(mscr_reach_spec *s);

@@ -20,6 +20,8 @@ void mscr_reach_spec_default(mscr_reach_spec *s)
 {
   s->tolerance = 1e-6;
   s->max_field = 0.08;
+  s->seeds = NULL;
+  s->n_seeds = 0;
 }
 
 /* Field angles of the coarse workspace picture over [0, pi]. */
@@ -387,8 +389,28 @@ mscr_status mscr_reach(const mscr_rod *rod, double target_x, double target_y, co
   result->distance = INFINITY;
   seed seeds[CANDIDATES_MAX];
   mscr_status st = MSCR_OK;
-  const size_t n = mscr_rod_is_inert(rod) ? 0 : coarse_seeds(rod, tx, ty, s->max_field, psi_max, p, seeds, &st);
-  if (mscr_rod_is_inert(rod)) st = MSCR_OK;
+  size_t n = 0;
+  if (mscr_rod_is_inert(rod)) {
+    st = MSCR_OK;
+  } else if (s->n_seeds > 0) {
+    /* The caller's seeds, in the upper half plane of the mirrored problem. */
+    for (size_t i = 0; i < s->n_seeds && n < CANDIDATES_MAX; i++) {
+      const mscr_reach_seed *g = &s->seeds[i];
+      if (!isfinite(g->field) || !isfinite(g->field_angle) || !isfinite(g->tip_angle) || g->field < 0.0) {
+        mscr_state_free(check);
+        return MSCR_EINVAL;
+      }
+      const double psi = remainder(g->field_angle, 2.0 * M_PI);
+      seeds[n].b = fmin(g->field, s->max_field);
+      seeds[n].psi = fmin(fabs(psi), psi_max);
+      seeds[n].t = (psi < 0.0) ? -g->tip_angle : g->tip_angle;
+      seeds[n].distance = 0.0;
+      n++;
+    }
+    qsort(seeds, n, sizeof *seeds, seed_by_field);
+  } else {
+    n = coarse_seeds(rod, tx, ty, s->max_field, psi_max, p, seeds, &st);
+  }
   if (st != MSCR_OK) {
     mscr_state_free(check);
     return st;

@@ -71,6 +71,37 @@ static void test_reach_round_trip(const double *phi, unsigned seed)
   close_fixture(&f);
 }
 
+/* A caller's first guess (a workspace map's nearest sample, say) replaces the built-in seeds: near the answer it
+ * finds the same field; a NaN seed is refused. */
+static void test_reach_seeded(void)
+{
+  fixture f;
+  open_fixture(&f, OPTIMUM);
+  mscr_reach_spec spec;
+  mscr_reach_spec_default(&spec);
+  const double cases[][2] = {{0.03, 150.0}, {0.05, -100.0}, {0.012, 60.0}};
+  for (size_t c = 0; c < 3; c++) {
+    CHECK_STATUS(mscr_shape_solve(f.rod, cases[c][0], cases[c][1] * DEG, &f.p, f.w, f.s1), MSCR_OK);
+    mscr_reach_result plain, seeded;
+    CHECK_STATUS(mscr_reach(f.rod, f.s1->tip_x, f.s1->tip_y, &spec, &f.p, f.w, &plain, NULL), MSCR_OK);
+    /* The guess: 1 mT and 1 deg off, the sample spacing of a default map. */
+    CHECK_STATUS(mscr_shape_solve(f.rod, cases[c][0] + 0.001, (cases[c][1] + 1.0) * DEG, &f.p, f.w, f.s2), MSCR_OK);
+    const mscr_reach_seed guess = {f.s2->field, f.s2->field_angle, f.s2->tip_angle};
+    mscr_reach_spec with_seed = spec;
+    with_seed.seeds = &guess;
+    with_seed.n_seeds = 1;
+    CHECK_STATUS(mscr_reach(f.rod, f.s1->tip_x, f.s1->tip_y, &with_seed, &f.p, f.w, &seeded, NULL), MSCR_OK);
+    CHECK(seeded.distance <= spec.tolerance);
+    CHECK_NEAR(seeded.field, plain.field, 1e-5);
+  }
+  const mscr_reach_seed bad = {NAN, 1.0, 0.5};
+  spec.seeds = &bad;
+  spec.n_seeds = 1;
+  mscr_reach_result r;
+  CHECK_STATUS(mscr_reach(f.rod, 0.02, 0.01, &spec, &f.p, f.w, &r, NULL), MSCR_EINVAL);
+  close_fixture(&f);
+}
+
 /* Targets no state can reach: beyond the rod's length, and at the clamp. The answer is the nearest tip found, which
  * is itself reachable, and no closer to the target than the rod's geometry allows. */
 static void test_reach_unreachable(void)
@@ -155,6 +186,7 @@ int main(void)
   double uniform[10];
   for (int v = 0; v < 10; v++) uniform[v] = 0.2;
   test_reach_round_trip(uniform, 3);
+  test_reach_seeded();
   test_reach_unreachable();
   test_force_round_trip();
   return mscr_test_report("test_inverse");

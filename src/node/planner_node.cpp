@@ -96,12 +96,14 @@ void checkKnownKeys(const ros::NodeHandle& nh)
     if (name.compare(0, prefix.size(), prefix) != 0) continue;
     const std::string key = name.substr(prefix.size(), name.find('/', prefix.size()) - prefix.size());
     bool known = false;
-    for (const char* k : kDesignKeys) known = known || key == k;
-    for (const char* k : kNodeKeys) known = known || key == k;
-    if (!known)
-      throw ParameterError("mscr_planner: unknown parameter ~" + key +
-                           " (known: design, length, diameter, matrix_shear_modulus, particle_magnetization, "
-                           "elements, max_field, force_min, force_max, frame_id)");
+    std::string list;
+    auto consider = [&](const char* k) {
+      known = known || key == k;
+      list += (list.empty() ? "" : ", ") + std::string(k);
+    };
+    for (const char* k : kDesignKeys) consider(k);
+    for (const char* k : kNodeKeys) consider(k);
+    if (!known) throw ParameterError("mscr_planner: unknown parameter ~" + key + " (known: " + list + ")");
   }
 }
 
@@ -123,7 +125,7 @@ DesignPtr readDesign(const ros::NodeHandle& nh)
     if (!design) throw std::bad_alloc();
     for (int i = 0; i < phi.size(); ++i) {
       if (!toDouble(phi[i], &design->phi[i]))
-        throw ParameterError(badParameter("design", format("item %d must be a number, not %s", i, typeName(phi[i]))));
+        throw ParameterError(badParameter("design", format("item %d must be a number, not %s", i + 1, typeName(phi[i]))));
     }
   } else {
     // Required, as in a design file: a node started without its design file must not run on a default.

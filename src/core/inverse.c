@@ -463,6 +463,31 @@ mscr_status mscr_reach(const mscr_rod *rod, double target_x, double target_y, co
 
 /* ---------------------------------------------------------------------------------------------------------------- */
 
+/* Carry the pinned state `from` to field b by continuation steps that halve where a step does not converge.
+ * MSCR_EFOLD when the steps shrink below step_min: the branch ends before b. */
+static mscr_status pinned_advance(const mscr_rod *rod, const mscr_state *from, double b, const mscr_params *p,
+                                  mscr_workspace *w, mscr_state *out, mscr_state *tmp)
+{
+  mscr_status st = mscr_state_copy(out, from);
+  if (st != MSCR_OK) return st;
+  double h = b - out->field;
+  unsigned attempts = 0;
+  while (out->field < b) {
+    if (++attempts > p->continuation_max_steps) return MSCR_EMAXITER;
+    const double next = fmin(out->field + h, b);
+    st = mscr_contact_continue(rod, out, next, p, w, tmp);
+    if (st == MSCR_EFOLD) {
+      h *= 0.5;
+      if (h < p->step_min) return MSCR_EFOLD;
+      continue;
+    }
+    if (st != MSCR_OK) return st;
+    mscr_state_copy(out, tmp);
+    h *= 2.0;
+  }
+  return MSCR_OK;
+}
+
 mscr_status mscr_force(const mscr_rod *rod, const mscr_state *start, double force, double max_field,
                        const mscr_params *p, mscr_workspace *w, mscr_force_result *result, mscr_state *state)
 {
@@ -473,9 +498,9 @@ mscr_status mscr_force(const mscr_rod *rod, const mscr_state *start, double forc
   if (max_field > p->max_field) return MSCR_EFIELD;
   const size_t k = rod->n_elements;
   mscr_state *lo = mscr_state_alloc(k), *hi = mscr_state_alloc(k), *mid = mscr_state_alloc(k),
-             *best = mscr_state_alloc(k);
+             *best = mscr_state_alloc(k), *tmp = mscr_state_alloc(k);
   mscr_status st = MSCR_OK;
-  if (!lo || !hi || !mid || !best) {
+  if (!lo || !hi || !mid || !best || !tmp) {
     st = MSCR_ENOMEM;
     goto done;
   }
@@ -511,7 +536,8 @@ mscr_status mscr_force(const mscr_rod *rod, const mscr_state *start, double forc
       if (fabs(fhi) <= 1e-9 || hi->field - lo->field <= 1e-15) break;
       double b = lo->field - flo * (hi->field - lo->field) / (fhi - flo);
       if (!(b > lo->field && b < hi->field)) b = 0.5 * (lo->field + hi->field);
-      if ((st = mscr_contact_continue(rod, lo, b, p, w, mid)) != MSCR_OK) goto done;
+      /* The bracket was reached by steps of the branch, so the branch runs through it: no fold inside. */
+      if ((st = pinned_advance(rod, lo, b, p, w, mid, tmp)) != MSCR_OK) goto done;
       const double fm = mscr_contact_force(mid) - force;
       if (fm >= 0.0) {
         mscr_state_copy(hi, mid);
@@ -544,5 +570,6 @@ done:
   mscr_state_free(hi);
   mscr_state_free(mid);
   mscr_state_free(best);
+  mscr_state_free(tmp);
   return st;
 }

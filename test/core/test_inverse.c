@@ -136,8 +136,10 @@ static void test_force_round_trip(void)
 {
   fixture f;
   open_fixture(&f, OPTIMUM);
-  const double cases[][3] = {{0.03, 120.0, 0.2}, {0.045, 180.0, 0.1}, {0.02, 60.0, 0.15}, {0.04, -150.0, 0.3}};
-  for (size_t c = 0; c < 4; c++) {
+  /* The last case starts nearly straight, where the force climbs steeply: its bracket is wide. */
+  const double cases[][3] = {{0.03, 120.0, 0.2}, {0.045, 180.0, 0.1}, {0.02, 60.0, 0.15}, {0.04, -150.0, 0.3},
+                             {0.000440075, 95.05312525440844, 0.3197}};
+  for (size_t c = 0; c < 5; c++) {
     CHECK_STATUS(mscr_shape_solve(f.rod, cases[c][0], cases[c][1] * DEG, &f.p, f.w, f.s1), MSCR_OK);
     mscr_force_result r;
     const mscr_status st = mscr_force(f.rod, f.s1, cases[c][2], 0.08, &f.p, f.w, &r, f.s2);

@@ -491,15 +491,14 @@ mscr_status mscr_certify_checkpoint_save(const char *path, const mscr_certify_sp
   return st;
 }
 
-/* Read one line of at most CHECKPOINT_LINE_MAX - 1 characters (without its newline) into buf; -1 at the end of the
- * file or on a line too long. */
-static int read_line(FILE *f, char *buf, size_t size, uint64_t *hash_data_len, text *all)
+/* Read one line of at most size - 1 characters into buf, append it to all (the text the checksum covers) and strip
+ * its newline; -1 at the end of the file or on a line too long. */
+static int read_line(FILE *f, char *buf, size_t size, text *all)
 {
   if (!fgets(buf, (int)size, f)) return -1;
   const size_t n = strlen(buf);
   if (n == 0 || buf[n - 1] != '\n') return -1;
   text_printf(all, "%s", buf);
-  *hash_data_len = all->len;
   buf[n - 1] = '\0';
   return 0;
 }
@@ -532,7 +531,6 @@ mscr_status mscr_certify_checkpoint_load(const char *path, const mscr_certify_sp
   if (!f) return mscr_why(MSCR_EIO, why, why_size, "cannot read checkpoint '%s': %s", path, strerror(errno));
   char *line = malloc(CHECKPOINT_LINE_MAX), want[CHECKPOINT_LINE_MAX];
   text all = {0};
-  uint64_t hashed = 0;
   mscr_status st = MSCR_OK;
   char *end;
   if (!line) {
@@ -544,10 +542,10 @@ mscr_status mscr_certify_checkpoint_load(const char *path, const mscr_certify_sp
     st = mscr_why(MSCR_EFORMAT, why, why_size, __VA_ARGS__);                                                     \
     goto done;                                                                                                   \
   } while (0)
-  if (read_line(f, line, CHECKPOINT_LINE_MAX, &hashed, &all) || strcmp(line, CHECKPOINT_MAGIC) != 0)
+  if (read_line(f, line, CHECKPOINT_LINE_MAX, &all) || strcmp(line, CHECKPOINT_MAGIC) != 0)
     BAD("'%s' is not a certify checkpoint", path);
   for (int k = 0; k < SET_COUNT; ++k) {
-    if (read_line(f, line, CHECKPOINT_LINE_MAX, &hashed, &all)) BAD("checkpoint '%s' is truncated", path);
+    if (read_line(f, line, CHECKPOINT_LINE_MAX, &all)) BAD("checkpoint '%s' is truncated", path);
     settings_line(s, k, want, sizeof want);
     if (strcmp(line, want) != 0) {
       st = mscr_why(MSCR_EINVAL, why, why_size, "checkpoint '%s' was written for other settings (%s)", path,
@@ -557,10 +555,10 @@ mscr_status mscr_certify_checkpoint_load(const char *path, const mscr_certify_sp
   }
   mscr_certify_tally_clear(tally);
   uint64_t v[6], top_len;
-  if (read_line(f, line, CHECKPOINT_LINE_MAX, &hashed, &all) || strncmp(line, "next ", 5) != 0 ||
+  if (read_line(f, line, CHECKPOINT_LINE_MAX, &all) || strncmp(line, "next ", 5) != 0 ||
       parse_u64(line + 5, &end, next) || *end)
     BAD("checkpoint '%s': bad 'next' line", path);
-  if (read_line(f, line, CHECKPOINT_LINE_MAX, &hashed, &all) || strncmp(line, "counts", 6) != 0)
+  if (read_line(f, line, CHECKPOINT_LINE_MAX, &all) || strncmp(line, "counts", 6) != 0)
     BAD("checkpoint '%s': bad 'counts' line", path);
   end = line + 6;
   for (int k = 0; k < 6; ++k)
@@ -572,19 +570,19 @@ mscr_status mscr_certify_checkpoint_load(const char *path, const mscr_certify_sp
   tally->first_failed = v[3];
   tally->histogram_below = v[4];
   tally->histogram_above = v[5];
-  if (read_line(f, line, CHECKPOINT_LINE_MAX, &hashed, &all) || strncmp(line, "histogram", 9) != 0)
+  if (read_line(f, line, CHECKPOINT_LINE_MAX, &all) || strncmp(line, "histogram", 9) != 0)
     BAD("checkpoint '%s': bad 'histogram' line", path);
   end = line + 9;
   for (size_t b = 0; b < MSCR_CERTIFY_BINS; ++b)
     if (*end != ' ' || parse_u64(end + 1, &end, &tally->histogram[b]))
       BAD("checkpoint '%s': bad 'histogram' line", path);
   if (*end) BAD("checkpoint '%s': bad 'histogram' line", path);
-  if (read_line(f, line, CHECKPOINT_LINE_MAX, &hashed, &all) || strncmp(line, "top ", 4) != 0 ||
+  if (read_line(f, line, CHECKPOINT_LINE_MAX, &all) || strncmp(line, "top ", 4) != 0 ||
       parse_u64(line + 4, &end, &top_len) || *end || top_len > s->top_n)
     BAD("checkpoint '%s': bad 'top' line", path);
   for (uint64_t k = 0; k < top_len; ++k) {
     mscr_certify_entry e;
-    if (read_line(f, line, CHECKPOINT_LINE_MAX, &hashed, &all) || parse_u64(line, &end, &e.index) ||
+    if (read_line(f, line, CHECKPOINT_LINE_MAX, &all) || parse_u64(line, &end, &e.index) ||
         parse_dbl(end, &end, &e.score) || parse_dbl(end, &end, &e.field1) || parse_dbl(end, &end, &e.force) ||
         *end)
       BAD("checkpoint '%s': bad top entry %" PRIu64, path, k + 1);
@@ -599,7 +597,7 @@ mscr_status mscr_certify_checkpoint_load(const char *path, const mscr_certify_sp
       goto done;
     }
     const uint64_t h = fnv1a(all.data, (size_t)covered);
-    if (read_line(f, line, CHECKPOINT_LINE_MAX, &hashed, &all) || strncmp(line, "checksum ", 9) != 0)
+    if (read_line(f, line, CHECKPOINT_LINE_MAX, &all) || strncmp(line, "checksum ", 9) != 0)
       BAD("checkpoint '%s' is truncated (no checksum)", path);
     errno = 0;
     sum = strtoull(line + 9, &end, 16);

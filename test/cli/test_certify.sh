@@ -60,6 +60,12 @@ for r in feas: hist[int(r["score_deg"] // 1)] += 1
 assert c["histogram"]["counts"] == hist
 ' "$WORK/brute.jsonl" "$WORK/c32.json"; then pass; else fail "certify {0,1}^5 differs from mscr score on every design"; fi
 
+# A band no design reaches (5 to 6 N is far above what 80 mT presses with): exit 1, best null, all counted.
+run certify --phi-set 0,1 --voxels 5 --force-min-N 5 --force-max-N 6 --json
+expect_rc 1 "certify with an unreachable force band"
+check_py "j['best'] is None and j['top'] == [] and j['designs_feasible'] == 0 and j['designs_evaluated'] == 32" \
+  "unreachable band: best null, nothing feasible, every design evaluated"
+
 # ---------------------------------------------------------------------------------------------------------------
 # Threads, ranks, and kill-and-resume on {0, 0.1, 0.4, 1}^5 (1024 designs).
 # ---------------------------------------------------------------------------------------------------------------

@@ -4,7 +4,7 @@
 # are repeated while a competing busy loop holds one core, as on a machine shared with other work: the case that
 # decides between the static and the dynamic schedule.
 #
-# usage: bench/bench_certify_scaling.sh MSCR [PHI_SET [VOXELS]] [--busy]
+# usage: bash bench/bench_certify_scaling.sh MSCR [PHI_SET [VOXELS]] [--busy]
 #        (default space 0,0.1,0.2,0.3,0.4,1 over 5 voxels: 7776 designs; K = 100 needs a voxel count dividing 100)
 set -u
 MSCR=$1

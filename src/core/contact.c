@@ -59,11 +59,17 @@ static int newton3(const mscr_rod *rod, double z[3], double b, const mscr_direct
   return 0;
 }
 
+/* Fill out from the converged z. theta_current says that w->theta already holds the angles of a shot at z (the last
+ * shot of a successful Newton), which saves shooting again. */
 static mscr_status finish(const mscr_rod *rod, const double z[3], double b, const mscr_direction *dir, double px,
-                          double py, mscr_workspace *w, mscr_state *out)
+                          double py, int theta_current, mscr_workspace *w, mscr_state *out)
 {
-  double r[3], jac[9];
-  mscr_shoot2(rod, z, b, dir, px, py, out->theta, r, jac, NULL);
+  if (theta_current) {
+    memcpy(out->theta, w->theta, rod->n_elements * sizeof *out->theta);
+  } else {
+    double r[3], jac[9];
+    mscr_shoot2(rod, z, b, dir, px, py, out->theta, r, jac, NULL);
+  }
   mscr_state_finish(rod, out, b, dir, z[1], z[2], 1, w);
   /* The pin, not the rounding of the shot, is where the tip is. */
   out->tip_x = px;
@@ -153,7 +159,7 @@ mscr_status mscr_contact_solve(const mscr_rod *rod, const mscr_state *start, dou
   const double det0 = pt.det = mscr_det3(jac);
   if (det0 == 0.0) return MSCR_ESINGULAR;
   mscr_status st = follow(rod, &pt, jac, rb, field2, &dir, px, py, det0, p, w, &iterations, &steps);
-  finish(rod, pt.z, pt.b, &dir, px, py, w, out);
+  finish(rod, pt.z, pt.b, &dir, px, py, 0, w, out);
   out->iterations = start->iterations + iterations;
   out->steps = steps;
   return st;
@@ -184,22 +190,22 @@ mscr_status mscr_contact_continue(const mscr_rod *rod, const mscr_state *from, d
   if (!newton3(rod, z, field2, &dir, px, py, p, w->theta, jac1, rb1, &it) || (mscr_det3(jac1) > 0.0) != (det0 > 0.0))
     return MSCR_EFOLD;
   const unsigned prev_iters = from->iterations, prev_steps = from->steps;
-  finish(rod, z, field2, &dir, px, py, w, out);
+  finish(rod, z, field2, &dir, px, py, 1, w, out);
   out->iterations = prev_iters + it;
   out->steps = prev_steps + 1;
   return MSCR_OK;
 }
 
-mscr_status mscr_contact_repin(const mscr_rod *rod, const mscr_state *near, const mscr_state *start, double field2,
+mscr_status mscr_contact_repin(const mscr_rod *rod, const double guess[3], const mscr_state *start, double field2,
                                const mscr_params *p, mscr_workspace *w, mscr_state *out)
 {
   mscr_direction dir;
   mscr_direction_set(&dir, start->field_angle);
   const double px = start->tip_x, py = start->tip_y;
-  double z[3] = {near->tip_angle, near->force_x, near->force_y}, jac[9], rb[3];
+  double z[3] = {guess[0], guess[1], guess[2]}, jac[9], rb[3];
   unsigned it = 0;
   if (!newton3(rod, z, field2, &dir, px, py, p, w->theta, jac, rb, &it)) return MSCR_EMAXITER;
-  finish(rod, z, field2, &dir, px, py, w, out);
+  finish(rod, z, field2, &dir, px, py, 1, w, out);
   out->iterations = start->iterations + it;
   out->steps = 1;
   return out->stable ? MSCR_OK : MSCR_EFOLD;

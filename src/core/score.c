@@ -1,5 +1,6 @@
 /* The design score: the largest step-1 tip angle over the B1 whose step-2 contact force at B2 lies in the band. */
 #include <math.h>
+#include <string.h>
 
 #include "mscr/mscr_contact.h"
 #include "mscr/mscr_score.h"
@@ -56,7 +57,9 @@ typedef struct {
   const mscr_params *p;
   mscr_workspace *w;
   mscr_state *s1, *s2;
-  mscr_state *warm; /* pinned state at B2 of the last B1 solved, the starting guess for the next one */
+  /* Pinned solutions z = (tip angle, Fx, Fy) at B2 of the last two B1 solved: the next B1 starts Newton from their
+   * linear extrapolation. */
+  double warm_b1[2], warm_z[2][3];
   int have_warm, use_warm;
   mscr_score_result *result;
 } scorer;
@@ -66,9 +69,13 @@ typedef struct {
  * several continuation steps; only a stable converged state is accepted, else the ramp decides. */
 static mscr_status contact_at_b2(scorer *sc)
 {
-  if (sc->use_warm && sc->have_warm &&
-      mscr_contact_repin(sc->rod, sc->warm, sc->s1, sc->spec->field2, sc->p, sc->w, sc->s2) == MSCR_OK)
-    return MSCR_OK;
+  if (sc->use_warm && sc->have_warm) {
+    double z[3];
+    const double b1 = sc->s1->field, db = sc->warm_b1[1] - sc->warm_b1[0];
+    const double u = (sc->have_warm > 1 && db != 0.0) ? (b1 - sc->warm_b1[1]) / db : 0.0;
+    for (int j = 0; j < 3; j++) z[j] = sc->warm_z[1][j] + u * (sc->warm_z[1][j] - sc->warm_z[0][j]);
+    if (mscr_contact_repin(sc->rod, z, sc->s1, sc->spec->field2, sc->p, sc->w, sc->s2) == MSCR_OK) return MSCR_OK;
+  }
   return mscr_contact_solve(sc->rod, sc->s1, sc->spec->field2, sc->p, sc->w, sc->s2);
 }
 
@@ -93,8 +100,13 @@ static mscr_status evaluate(scorer *sc, double b1, sample *out)
     sc->result->contact_failures++;
     return MSCR_OK;
   }
-  mscr_state_copy(sc->warm, sc->s2);
-  sc->have_warm = 1;
+  sc->warm_b1[0] = sc->warm_b1[1];
+  memcpy(sc->warm_z[0], sc->warm_z[1], sizeof sc->warm_z[0]);
+  sc->warm_b1[1] = b1;
+  sc->warm_z[1][0] = sc->s2->tip_angle;
+  sc->warm_z[1][1] = sc->s2->force_x;
+  sc->warm_z[1][2] = sc->s2->force_y;
+  sc->have_warm = sc->have_warm < 2 ? sc->have_warm + 1 : 2;
   out->solved = 1;
   out->force = mscr_contact_force(sc->s2);
   out->feasible = out->force >= sc->spec->force_min && out->force <= sc->spec->force_max;
@@ -198,12 +210,12 @@ mscr_status mscr_score(const mscr_rod *rod, const mscr_score_spec *spec, const m
   *result = (mscr_score_result){0};
   if (mscr_rod_is_inert(rod)) return MSCR_OK;
   const size_t k = rod->n_elements;
-  mscr_state *s1 = mscr_state_alloc(k), *s2 = mscr_state_alloc(k), *warm = mscr_state_alloc(k);
-  if (!s1 || !s2 || !warm) {
+  mscr_state *s1 = mscr_state_alloc(k), *s2 = mscr_state_alloc(k);
+  if (!s1 || !s2) {
     st = MSCR_ENOMEM;
     goto done;
   }
-  scorer sc = {rod, spec, p, w, s1, s2, warm, 0, 1, result};
+  scorer sc = {rod, spec, p, w, s1, s2, {0.0, 0.0}, {{0.0}}, 0, 1, result};
   if ((st = mscr_branch_trace(rod, spec->field_angle, spec->field2, p, w)) != MSCR_OK) goto done;
   if ((st = sweep(&sc)) != MSCR_OK || !result->feasible) goto done;
   /* The answer must be what the ramp from its own B1 gives. Where the warm-started solution disagrees there, the
@@ -221,6 +233,5 @@ mscr_status mscr_score(const mscr_rod *rod, const mscr_score_spec *spec, const m
 done:
   mscr_state_free(s1);
   mscr_state_free(s2);
-  mscr_state_free(warm);
   return st;
 }

@@ -278,15 +278,18 @@ int mscr_stability(const mscr_rod *rod, const double *theta, double b, const msc
 void mscr_state_finish(const mscr_rod *rod, mscr_state *s, double b, const mscr_direction *dir, double fx, double fy,
                        int pinned, mscr_workspace *w)
 {
-  double x = 0.0, y = 0.0;
-  for (size_t i = 0; i < rod->n_elements; i++) {
-    x += cos(s->theta[i]);
-    y += sin(s->theta[i]);
+  /* A pinned tip is where the pin is; the caller sets it. */
+  if (!pinned) {
+    double x = 0.0, y = 0.0;
+    for (size_t i = 0; i < rod->n_elements; i++) {
+      x += cos(s->theta[i]);
+      y += sin(s->theta[i]);
+    }
+    s->tip_x = x * rod->ds;
+    s->tip_y = y * rod->ds;
   }
   s->field = b;
   s->field_angle = dir->psi;
-  s->tip_x = x * rod->ds;
-  s->tip_y = y * rod->ds;
   s->tip_angle = s->theta[rod->n_elements - 1];
   s->force_x = fx;
   s->force_y = fy;

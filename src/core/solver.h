@@ -58,7 +58,8 @@ int mscr_stability(const mscr_rod *rod, const double *theta, double b, const msc
 size_t mscr_hessian_negative_pivots(const mscr_rod *rod, const double *theta, double b, const mscr_direction *dir,
                                     mscr_workspace *w);
 
-/* Fill the summary fields of a state (tip, angle, stability) from its angles. */
+/* Fill the summary fields of a state (tip, angle, stability) from its angles; a pinned state's tip is left to the
+ * caller (it is the pin). */
 void mscr_state_finish(const mscr_rod *rod, mscr_state *s, double b, const mscr_direction *dir, double fx, double fy,
                        int pinned, mscr_workspace *w);
 
@@ -94,10 +95,10 @@ mscr_status mscr_branch_state(const mscr_rod *rod, double b, const mscr_params *
 int mscr_newton1(const mscr_rod *rod, double *t, double b, const mscr_direction *dir, int deflate,
                  const mscr_params *p, double *theta, unsigned *iterations);
 
-/* Step 2 at field2 with the pin at start's tip, by Newton from the pinned state `near` of a neighbouring pin at the
- * same field and direction. MSCR_OK only when Newton converges to a stable state; the caller decides whether that
- * state is the one the field ramp from start would reach. */
-mscr_status mscr_contact_repin(const mscr_rod *rod, const mscr_state *near, const mscr_state *start, double field2,
+/* Step 2 at field2 with the pin at start's tip, by Newton from the guess z = (tip angle, Fx, Fy), e.g. the pinned
+ * state of a neighbouring pin at the same field and direction. MSCR_OK only when Newton converges to a stable state;
+ * the caller decides whether that state is the one the field ramp from start would reach. */
+mscr_status mscr_contact_repin(const mscr_rod *rod, const double z[3], const mscr_state *start, double field2,
                                const mscr_params *p, mscr_workspace *w, mscr_state *out);
 
 #endif /* MSCR_CORE_SOLVER_H */

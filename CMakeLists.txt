@@ -46,7 +46,7 @@ endif()
 
 if(MSCR_ROS)
   add_message_files(DIRECTORY msg FILES FieldCommand.msg)
-  add_service_files(DIRECTORY srv FILES Contact.srv Predict.srv Reach.srv)
+  add_service_files(DIRECTORY srv FILES Contact.srv Predict.srv Reach.srv Workspace.srv)
   generate_messages(DEPENDENCIES geometry_msgs nav_msgs std_msgs)
   catkin_package(
     INCLUDE_DIRS include

@@ -109,4 +109,44 @@ visualization_msgs::Marker fieldMarker(const std_msgs::Header& header, double st
   return m;
 }
 
+geometry_msgs::Polygon polygonMsg(const mscr_polygon& polygon)
+{
+  geometry_msgs::Polygon msg;
+  if (polygon.n_points == 0) return msg;
+  size_t n = polygon.n_points;
+  const double* xy = polygon.xy;
+  if (n > 1 && xy[0] == xy[2 * (n - 1)] && xy[1] == xy[2 * (n - 1) + 1]) --n;
+  msg.points.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    msg.points[i].x = static_cast<float>(xy[2 * i]);
+    msg.points[i].y = static_cast<float>(xy[2 * i + 1]);
+    msg.points[i].z = 0.0f;
+  }
+  return msg;
+}
+
+visualization_msgs::Marker outlineMarker(const std_msgs::Header& header, const mscr_polygon& polygon,
+                                         const std::string& ns, int id, double width, float r, float g, float b)
+{
+  visualization_msgs::Marker m;
+  m.header = header;
+  m.ns = ns;
+  m.id = id;
+  m.type = visualization_msgs::Marker::LINE_STRIP;
+  m.action = visualization_msgs::Marker::ADD;
+  m.pose.orientation.w = 1.0;
+  m.scale.x = width;
+  m.color.r = r;
+  m.color.g = g;
+  m.color.b = b;
+  m.color.a = 1.0f;
+  m.points.resize(polygon.n_points);
+  for (size_t i = 0; i < polygon.n_points; ++i) {
+    m.points[i].x = polygon.xy[2 * i];
+    m.points[i].y = polygon.xy[2 * i + 1];
+    m.points[i].z = 0.0;
+  }
+  return m;
+}
+
 }  // namespace mscr_planner

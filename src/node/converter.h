@@ -6,6 +6,7 @@
 #include <vector>
 
 #include <geometry_msgs/Point.h>
+#include <geometry_msgs/Polygon.h>
 #include <geometry_msgs/Quaternion.h>
 #include <geometry_msgs/Vector3.h>
 #include <nav_msgs/Path.h>
@@ -13,6 +14,7 @@
 #include <visualization_msgs/Marker.h>
 
 #include "mscr/mscr_state.h"
+#include "mscr/mscr_workspace_map.h"
 #include "mscr_planner/FieldCommand.h"
 
 namespace mscr_planner
@@ -44,6 +46,15 @@ visualization_msgs::Marker targetMarker(const std_msgs::Header& header, const ge
 
 // An arrow from the clamp along the field, length [m] proportional to the field strength, for rviz.
 visualization_msgs::Marker fieldMarker(const std_msgs::Header& header, double strength, double angle, double length);
+
+// [m] a closed polygon of the core (first vertex repeated as the last) as a geometry_msgs Polygon, whose last point
+// connects to the first: the repeated vertex is left out. No points for an empty polygon.
+geometry_msgs::Polygon polygonMsg(const mscr_polygon& polygon);
+
+// A closed outline as a LINE_STRIP in header's frame (the first point repeated at the end, so that the strip closes),
+// line width [m], colour r, g, b in [0, 1], for rviz.
+visualization_msgs::Marker outlineMarker(const std_msgs::Header& header, const mscr_polygon& polygon,
+                                         const std::string& ns, int id, double width, float r, float g, float b);
 
 }  // namespace mscr_planner
 

@@ -22,19 +22,31 @@ namespace
 // The keys of a design file (read by mscr_design_load as well), then the node's own.
 const char* const kDesignKeys[] = {"design",    "length",    "diameter",  "matrix_shear_modulus", "particle_magnetization",
                                    "elements",  "max_field", "force_min", "force_max"};
-const char* const kNodeKeys[] = {"frame_id"};
+const char* const kNodeKeys[] = {"frame_id", "workspace_map", "workspace_field_step", "workspace_angle_step"};
 const char* const kDefaultFrameId = "mscr_base";
 
 // rviz only: the target sphere is this fraction of the rod length across, and the field arrow is this fraction of
 // the rod length long at max_field.
 const double kTargetMarkerScale = 0.05;
 const double kFieldArrowScale = 0.5;
+// rviz only: the outlines of the workspace map are drawn this fraction of the rod length wide (0.09 mm for 30 mm),
+// thin beside the crescent of about 1 mm that the default design reaches.
+const double kOutlineWidthScale = 0.003;
+
+// The workspace map runs on one thread (one core), so that the services keep the other core of a two-core machine
+// while it is computed.
+const unsigned kMapThreads = 1;
+// A target that the map-seeded reach misses is tried again with the core's built-in first guesses when the map puts
+// it inside the reachable set or within this many outline accuracies (raster node spacings) of its boundary: there
+// the map's nearest sample may sit on the wrong side of an edge. Farther out, the map-seeded answer (the nearest
+// reachable tip found from the nearest sample) stands.
+const double kMapRetryMargin = 2.0;
 
 std::string format(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
 
 std::string format(const char* fmt, ...)
 {
-  char text[512];
+  char text[1024];
   va_list ap;
   va_start(ap, fmt);
   std::vsnprintf(text, sizeof text, fmt, ap);
@@ -109,6 +121,14 @@ void checkKnownKeys(const ros::NodeHandle& nh)
 
 bool finite(double x) { return std::isfinite(x); }
 
+// Replace each occurrence of from in text by to.
+std::string replaceAll(std::string text, const std::string& from, const std::string& to)
+{
+  for (size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size()))
+    text.replace(at, from.size(), to);
+  return text;
+}
+
 }  // namespace
 
 DesignPtr readDesign(const ros::NodeHandle& nh)
@@ -174,11 +194,41 @@ PlannerNode::PlannerNode(const ros::NodeHandle& private_nh) : nh_(private_nh), d
   mscr_reach_spec_default(&reach_spec_);
   reach_spec_.max_field = design_->max_field;
 
+  bool map_enabled = true;
+  XmlRpc::XmlRpcValue enabled;
+  if (nh_.getParam("workspace_map", enabled)) {
+    if (enabled.getType() != XmlRpc::XmlRpcValue::TypeBoolean)
+      throw ParameterError(badParameter("workspace_map", std::string("must be true or false, not ") + typeName(enabled)));
+    map_enabled = static_cast<bool>(enabled);
+  }
+  mscr_workspace_map_spec_default(&map_spec_);
+  map_spec_.max_field = design_->max_field;
+  map_spec_.force_min = design_->force_min;
+  map_spec_.threads = kMapThreads;
+  readNumber(nh_, "workspace_field_step", &map_spec_.field_step);
+  readNumber(nh_, "workspace_angle_step", &map_spec_.angle_step);
+  // Checked even when the map is off, so that a bad value is found when it is written, not when the map is turned on.
+  if (mscr_workspace_map_spec_check(&map_spec_, &params_, why, sizeof why) != MSCR_OK) {
+    std::string text = replaceAll(replaceAll(why, "field_step", "~workspace_field_step"), "angle_step",
+                                  "~workspace_angle_step");
+    if (text.find("~workspace_") == std::string::npos)
+      text += format(" (~workspace_field_step %g T, ~workspace_angle_step %g rad)", map_spec_.field_step,
+                     map_spec_.angle_step);
+    throw ParameterError("mscr_planner: bad workspace map parameters: " + text);
+  }
+
   mscr_rod* rod = nullptr;
   if (mscr_rod_alloc(&design_->material, design_->phi, design_->n_voxels, &params_, &rod, why, sizeof why) !=
       MSCR_OK)
     throw ParameterError(std::string("mscr_planner: bad design parameters: ") + why);
   rod_.reset(rod);
+  if (map_enabled) {
+    // The map's thread gets a rod of its own, so that it shares no core object with the services.
+    if (mscr_rod_alloc(&design_->material, design_->phi, design_->n_voxels, &params_, &rod, why, sizeof why) !=
+        MSCR_OK)
+      throw ParameterError(std::string("mscr_planner: bad design parameters: ") + why);
+    map_rod_.reset(rod);
+  }
   const size_t k = rod_->n_elements;
   workspace_.reset(mscr_workspace_alloc(k));
   for (StatePtr* s : {&predict_state_, &reach_state_, &last_reach_, &step1_state_, &contact_state_})
@@ -199,8 +249,129 @@ PlannerNode::PlannerNode(const ros::NodeHandle& private_nh) : nh_(private_nh), d
   reach_server_ = nh_.advertiseService("reach", &PlannerNode::reach, this);
   contact_server_ = nh_.advertiseService("contact", &PlannerNode::contact, this);
   predict_server_ = nh_.advertiseService("predict", &PlannerNode::predict, this);
+  workspace_markers_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("workspace_markers", 1, true);
+  workspace_server_ = nh_.advertiseService("workspace", &PlannerNode::workspace, this);
   ROS_INFO("mscr_planner: %zu voxels, K = %zu, max_field %g T, force band [%g, %g] N, frame '%s'",
            design_->n_voxels, k, design_->max_field, design_->force_min, design_->force_max, frame_id_.c_str());
+  // Last, so that nothing can throw once the thread runs (a joinable thread must not be destroyed).
+  if (map_enabled) {
+    map_state_ = MapState::kComputing;
+    map_started_ = ros::WallTime::now();
+    map_thread_ = std::thread(&PlannerNode::computeWorkspaceMap, this);
+  }
+}
+
+PlannerNode::~PlannerNode()
+{
+  if (!map_thread_.joinable()) return;
+  bool computing;
+  {
+    std::lock_guard<std::mutex> lock(map_mutex_);
+    computing = map_state_ == MapState::kComputing;
+  }
+  if (computing)
+    ROS_INFO("mscr_planner: waiting for the workspace map (running for %.1f s; it cannot be interrupted)",
+             (ros::WallTime::now() - map_started_).toSec());
+  map_thread_.join();
+}
+
+void PlannerNode::computeWorkspaceMap()
+{
+  Workspace::Response response;
+  std::shared_ptr<const mscr_workspace_map> owned;
+  visualization_msgs::MarkerArray markers;
+  try {
+    const ros::WallTime start = ros::WallTime::now();
+    mscr_workspace_map* map = nullptr;
+    char why[256] = "";
+    const mscr_status st = mscr_workspace_map_compute(map_rod_.get(), &map_spec_, &params_, &map, why, sizeof why);
+    owned.reset(map, CoreDeleter());
+    response.compute_time = (ros::WallTime::now() - start).toSec();
+    response.max_field = map_spec_.max_field;
+    response.force_min = map_spec_.force_min;
+    if (st != MSCR_OK) {
+      response.status = Workspace::Response::SOLVER_FAILED;
+      response.message = std::string("the workspace map failed: ") + (why[0] ? why : mscr_strerror(st));
+    } else {
+      const std_msgs::Header h = header();
+      response.status = Workspace::Response::OK;
+      response.success = true;
+      response.reachable_boundary.header = h;
+      response.reachable_boundary.polygon = polygonMsg(map->boundary);
+      for (size_t i = 0; i < map->n_force_capable; ++i)
+        response.force_capable_boundaries.push_back(polygonMsg(map->force_capable[i]));
+      response.reachable_area = map->reachable_area;
+      response.force_capable_area = map->force_capable_area;
+      response.field_step = map->field_step;
+      response.angle_step = map->angle_step;
+      response.outline_accuracy = map->cell;
+      response.inert = map->inert != 0;
+      if (map->inert) {
+        response.message = "the design cannot bend: the tip stays at the unloaded tip, a set of no area";
+      } else {
+        response.message = format("reachable set %.6g mm^2 (boundary of %zu points), force >= %g N on %.6g mm^2 "
+                                  "(%zu outlines), grid %g mT x %g deg up to %g T, computed in %.2f s",
+                                  1e6 * map->reachable_area, response.reachable_boundary.polygon.points.size(),
+                                  map->spec.force_min, 1e6 * map->force_capable_area, map->n_force_capable,
+                                  1e3 * map->field_step, map->angle_step * 180.0 / M_PI, map->spec.max_field,
+                                  response.compute_time);
+        const double width = kOutlineWidthScale * map_rod_->length;
+        if (map->boundary.n_points > 0)
+          markers.markers.push_back(outlineMarker(h, map->boundary, "reachable", 0, width, 0.9f, 0.9f, 0.9f));
+        for (size_t i = 0; i < map->n_force_capable; ++i)
+          markers.markers.push_back(
+              outlineMarker(h, map->force_capable[i], "force_capable", static_cast<int>(i), width, 1.0f, 0.6f, 0.0f));
+      }
+    }
+  } catch (const std::exception& e) {  // no memory for the messages: the map is reported as failed, not lost silently
+    response = Workspace::Response();
+    response.status = Workspace::Response::SOLVER_FAILED;
+    response.message = std::string("the workspace map failed: ") + e.what();
+    owned.reset();
+  }
+  const bool ok = response.status == Workspace::Response::OK;
+  {
+    std::lock_guard<std::mutex> lock(map_mutex_);
+    map_ = ok ? owned : nullptr;
+    map_response_ = response;
+    map_state_ = ok ? MapState::kReady : MapState::kFailed;
+  }
+  if (!ros::ok()) return;  // shutting down: nobody to tell
+  if (ok) {
+    workspace_markers_pub_.publish(markers);
+    ROS_INFO("mscr_planner: workspace map: %s", response.message.c_str());
+  } else {
+    ROS_ERROR("mscr_planner: %s; ~reach keeps its built-in first guesses", response.message.c_str());
+  }
+}
+
+std::shared_ptr<const mscr_workspace_map> PlannerNode::readyMap()
+{
+  std::lock_guard<std::mutex> lock(map_mutex_);
+  return map_state_ == MapState::kReady ? map_ : nullptr;
+}
+
+bool PlannerNode::workspace(Workspace::Request&, Workspace::Response& response)
+{
+  std::lock_guard<std::mutex> lock(map_mutex_);
+  switch (map_state_) {
+    case MapState::kReady:
+    case MapState::kFailed:
+      response = map_response_;
+      return true;
+    case MapState::kComputing:
+      response.message = format("the workspace map is being computed (for %.2f s so far): ask again shortly",
+                                (ros::WallTime::now() - map_started_).toSec());
+      break;
+    case MapState::kOff:
+      response.message = "the workspace map is off (~workspace_map is false)";
+      break;
+  }
+  response.status = Workspace::Response::NOT_READY;
+  response.success = false;
+  response.max_field = map_spec_.max_field;
+  response.force_min = map_spec_.force_min;
+  return true;
 }
 
 std_msgs::Header PlannerNode::header() const
@@ -283,9 +454,40 @@ bool PlannerNode::reach(Reach::Request& request, Reach::Response& response)
                        "': transform it first (or leave frame_id empty)";
     return true;
   }
+  // With the map: its sample nearest the target is the first guess. Without it (still computing, off, failed, or a
+  // rod that cannot bend), or when that guess misses a target the map may contain, the core's built-in guesses.
+  const std::shared_ptr<const mscr_workspace_map> map = readyMap();
+  const bool have_map = map && !map->inert;
+  const int inside = have_map ? mscr_workspace_map_contains(map.get(), target.x, target.y) : 0;
+  const double outside_by = have_map ? mscr_workspace_map_boundary_distance(map.get(), target.x, target.y) : NAN;
   mscr_reach_result r;
-  const mscr_status st = mscr_reach(rod_.get(), target.x, target.y, &reach_spec_, &params_, workspace_.get(), &r,
-                                    reach_state_.get());
+  mscr_status st = MSCR_EUNREACHABLE;
+  const char* guess = map ? "built-in first guesses" : "built-in first guesses, no workspace map yet";
+  bool seeded = false;
+  if (have_map) {
+    const mscr_workspace_map_sample* nearest = mscr_workspace_map_nearest(map.get(), target.x, target.y);
+    if (nearest) {
+      const mscr_reach_seed seed = {nearest->field, nearest->field_angle, nearest->tip_angle};
+      mscr_reach_spec spec = reach_spec_;
+      spec.seeds = &seed;
+      spec.n_seeds = 1;
+      st = mscr_reach(rod_.get(), target.x, target.y, &spec, &params_, workspace_.get(), &r, reach_state_.get());
+      seeded = true;
+      guess = "first guess from the workspace map";
+    }
+  }
+  if (!seeded || (st != MSCR_OK && (inside || outside_by <= kMapRetryMargin * map->cell))) {
+    // reach_state_ is only used on success, so the retry may overwrite it even when the first answer stays.
+    mscr_reach_result retry;
+    const mscr_status rst = mscr_reach(rod_.get(), target.x, target.y, &reach_spec_, &params_, workspace_.get(),
+                                       &retry, reach_state_.get());
+    if (!seeded || rst == MSCR_OK || (st != MSCR_EUNREACHABLE && st != MSCR_OK) ||
+        (rst == MSCR_EUNREACHABLE && retry.distance < r.distance)) {
+      r = retry;
+      st = rst;
+      if (seeded) guess = "built-in first guesses after the map's nearest sample missed";
+    }
+  }
   if (st != MSCR_OK && st != MSCR_EUNREACHABLE) {
     response.status = st == MSCR_EINVAL ? Reach::Response::INVALID_REQUEST : Reach::Response::SOLVER_FAILED;
     response.message = format("reach of (%g, %g) m failed: %s", target.x, target.y, mscr_strerror(st));
@@ -301,19 +503,27 @@ bool PlannerNode::reach(Reach::Request& request, Reach::Response& response)
   response.distance = std::hypot(r.distance, target.z);
   if (st == MSCR_EUNREACHABLE || std::fabs(target.z) > reach_spec_.tolerance) {
     response.status = Reach::Response::UNREACHABLE;
+    std::string map_says;
+    if (have_map && !inside)
+      map_says = format("; the workspace map puts (%g, %g) m %.3g m outside its boundary", target.x, target.y,
+                        outside_by);
+    else if (have_map)
+      map_says = format("; the workspace map puts (%g, %g) m inside, %.3g m from its boundary (outlines accurate to "
+                        "%.3g m)",
+                        target.x, target.y, outside_by, map->cell);
     response.message = format("target (%g, %g, %g) m is outside the workspace up to max_field %g T%s: the nearest "
-                              "reachable tip is (%.6g, %.6g) m, %.3g m away, at %.6g T, %.6g rad",
+                              "reachable tip is (%.6g, %.6g) m, %.3g m away, at %.6g T, %.6g rad (%s)%s",
                               target.x, target.y, target.z, reach_spec_.max_field,
                               std::fabs(target.z) > reach_spec_.tolerance ? " (the rod bends in the plane z = 0)" : "",
-                              r.tip_x, r.tip_y, response.distance, r.field, r.field_angle);
+                              r.tip_x, r.tip_y, response.distance, r.field, r.field_angle, guess, map_says.c_str());
     return true;
   }
   mscr_state_copy(last_reach_.get(), reach_state_.get());
   have_last_reach_ = true;
   response.status = Reach::Response::OK;
   response.success = true;
-  response.message = format("tip on (%.6g, %.6g) m within %.2g m at %.6g T, %.6g rad", r.tip_x, r.tip_y, r.distance,
-                            r.field, r.field_angle);
+  response.message = format("tip on (%.6g, %.6g) m within %.2g m at %.6g T, %.6g rad (%s)", r.tip_x, r.tip_y,
+                            r.distance, r.field, r.field_angle, guess);
   const std_msgs::Header h = header();
   publishCenterline(*last_reach_, h, response.centerline);
   markers_.markers[kTargetMarker] = targetMarker(h, target, kTargetMarkerScale * rod_->length);

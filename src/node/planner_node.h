@@ -7,6 +7,7 @@
 #include <mutex>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <ros/ros.h>
@@ -18,9 +19,11 @@
 #include "mscr/mscr_rod.h"
 #include "mscr/mscr_state.h"
 #include "mscr/mscr_workspace.h"
+#include "mscr/mscr_workspace_map.h"
 #include "mscr_planner/Contact.h"
 #include "mscr_planner/Predict.h"
 #include "mscr_planner/Reach.h"
+#include "mscr_planner/Workspace.h"
 
 namespace mscr_planner
 {
@@ -39,6 +42,7 @@ struct CoreDeleter
   void operator()(mscr_rod* r) const { mscr_rod_free(r); }
   void operator()(mscr_workspace* w) const { mscr_workspace_free(w); }
   void operator()(mscr_state* s) const { mscr_state_free(s); }
+  void operator()(mscr_workspace_map* m) const { mscr_workspace_map_free(m); }
 };
 using DesignPtr = std::unique_ptr<mscr_design, CoreDeleter>;
 using RodPtr = std::unique_ptr<mscr_rod, CoreDeleter>;
@@ -53,8 +57,11 @@ DesignPtr readDesign(const ros::NodeHandle& private_nh);
 class PlannerNode
 {
 public:
-  // Reads and validates the parameters, allocates the core objects once, and advertises. Throws ParameterError.
+  // Reads and validates the parameters, allocates the core objects once, advertises, and starts the workspace map in
+  // a background thread. Throws ParameterError.
   explicit PlannerNode(const ros::NodeHandle& private_nh);
+  // Waits for the workspace map when it is still being computed: the core's computation cannot be interrupted.
+  ~PlannerNode();
 
   PlannerNode(const PlannerNode&) = delete;
   PlannerNode& operator=(const PlannerNode&) = delete;
@@ -63,6 +70,13 @@ private:
   bool reach(Reach::Request& request, Reach::Response& response);
   bool contact(Contact::Request& request, Contact::Response& response);
   bool predict(Predict::Request& request, Predict::Response& response);
+  bool workspace(Workspace::Request& request, Workspace::Response& response);
+
+  // The body of the background thread: computes the map with map_rod_ and its own solver objects, then makes it
+  // available to ~reach and ~workspace and publishes it on ~workspace_markers. Touches no other core object.
+  void computeWorkspaceMap();
+  // The finished map, or null while it is computed, when it failed or when it is off.
+  std::shared_ptr<const mscr_workspace_map> readyMap();
 
   // Fill a Path with the shape of state and publish it on ~centerline; called with core_mutex_ held.
   void publishCenterline(const mscr_state& state, const std_msgs::Header& header, nav_msgs::Path& path);
@@ -95,12 +109,26 @@ private:
   enum { kTargetMarker, kFieldMarker, kMarkerCount };
   visualization_msgs::MarkerArray markers_;
 
+  // The workspace map. Its thread reads only map_rod_ (a rod of its own) and map_spec_, and hands its results over
+  // under map_mutex_; ~reach and ~workspace take a shared reference to the finished map, which never changes.
+  enum class MapState { kOff, kComputing, kReady, kFailed };
+  mscr_workspace_map_spec map_spec_;
+  RodPtr map_rod_;
+  std::mutex map_mutex_;
+  MapState map_state_ = MapState::kOff;
+  std::shared_ptr<const mscr_workspace_map> map_;
+  Workspace::Response map_response_;  // the answer of ~workspace once the map is finished (or failed)
+  ros::WallTime map_started_;
+  std::thread map_thread_;
+
   ros::ServiceServer reach_server_;
   ros::ServiceServer contact_server_;
   ros::ServiceServer predict_server_;
+  ros::ServiceServer workspace_server_;
   ros::Publisher centerline_pub_;
   ros::Publisher field_command_pub_;
   ros::Publisher markers_pub_;
+  ros::Publisher workspace_markers_pub_;
 };
 
 }  // namespace mscr_planner

@@ -7,7 +7,7 @@ add_executable(${PROJECT_NAME}_node
   src/node/converter.cpp
   src/node/main.cpp
   src/node/planner_node.cpp)
-target_link_libraries(${PROJECT_NAME}_node mscr_core ${catkin_LIBRARIES})
+target_link_libraries(${PROJECT_NAME}_node mscr_core Threads::Threads ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_node ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
 
 # The catkin install layout: the core library and its headers (exported by catkin_package), the node and the tool

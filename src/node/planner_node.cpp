@@ -263,16 +263,9 @@ PlannerNode::PlannerNode(const ros::NodeHandle& private_nh) : nh_(private_nh), d
 
 PlannerNode::~PlannerNode()
 {
-  if (!map_thread_.joinable()) return;
-  bool computing;
-  {
-    std::lock_guard<std::mutex> lock(map_mutex_);
-    computing = map_state_ == MapState::kComputing;
-  }
-  if (computing)
-    ROS_INFO("mscr_planner: waiting for the workspace map (running for %.1f s; it cannot be interrupted)",
-             (ros::WallTime::now() - map_started_).toSec());
-  map_thread_.join();
+  // By now ros::shutdown has run (and silenced the console), so the wait cannot be announced; it lasts at most the
+  // rest of the map's computation, about 1 s for the default grid.
+  if (map_thread_.joinable()) map_thread_.join();
 }
 
 void PlannerNode::computeWorkspaceMap()

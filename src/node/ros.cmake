@@ -29,6 +29,11 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_planner_services mscr_core ${catkin_LIBRARIES})
   add_dependencies(test_planner_services ${PROJECT_NAME}_node ${${PROJECT_NAME}_EXPORTED_TARGETS})
 
+  # The workspace map through ROS: served while it is computed, then the core's map, its markers and ~reach from it.
+  add_rostest_gtest(test_planner_workspace test/ros/workspace.test test/ros/test_workspace.cpp)
+  target_link_libraries(test_planner_workspace mscr_core ${catkin_LIBRARIES})
+  add_dependencies(test_planner_workspace ${PROJECT_NAME}_node ${${PROJECT_NAME}_EXPORTED_TARGETS})
+
   # A bad parameter file stops the node at startup with one line and a non-zero exit.
   add_rostest(test/ros/bad_parameters.test DEPENDENCIES ${PROJECT_NAME}_node)
 
@@ -36,6 +41,7 @@ if(CATKIN_ENABLE_TESTING)
   roslaunch_add_file_check(launch DEPENDENCIES ${PROJECT_NAME}_node)
   roslaunch_add_file_check(test/ros/services.test USE_TEST_DEPENDENCIES)
   roslaunch_add_file_check(test/ros/bad_parameters.test USE_TEST_DEPENDENCIES)
+  roslaunch_add_file_check(test/ros/workspace.test USE_TEST_DEPENDENCIES)
 
   # catkin_lint reports nothing on the package, notices included.
   find_program(CATKIN_LINT catkin_lint)

@@ -1,12 +1,15 @@
 #!/usr/bin/python3
 """A bad parameter file stops mscr_planner_node at startup with one clear line on stderr and a non-zero exit,
-and `mscr --design-file` refuses the same files.
+and `mscr --design-file` refuses the same files. A node stopped by SIGINT while its workspace map is still being
+computed exits cleanly.
 
 Each file in test/ros/config/bad_*.yaml is loaded as the private parameters of a fresh node name (as planner.launch
 does with <rosparam command="load">), the node is started, and its exit status and stderr are checked. The default
 design file, loaded the same way, must start a node that serves, so that a refusal is due to the bad value.
 """
+import math
 import os
+import signal
 import subprocess
 import sys
 import time
@@ -18,6 +21,7 @@ import rosparam
 import rospy
 import rosservice
 import rostest
+from mscr_planner.srv import Workspace
 
 PKG = 'mscr_planner'
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -39,6 +43,14 @@ CASES = [
     ('bad_max_field_zero.yaml', 'max_field'),
     ('bad_unknown_key.yaml', 'lenght'),
     ('bad_missing_design.yaml', 'design'),
+]
+# The node's own keys, which a design file for `mscr` does not have (the file loader refuses them as unknown keys, so
+# they are not part of the loader's agreement below).
+NODE_CASES = [
+    ('bad_workspace_field_step_negative.yaml', 'workspace_field_step'),
+    ('bad_workspace_angle_step_too_large.yaml', 'workspace_angle_step'),
+    ('bad_workspace_grid_too_fine.yaml', '1000000'),
+    ('bad_workspace_map_not_bool.yaml', 'workspace_map'),
 ]
 # Good files: the default, and the same values written with exponents and integers.
 GOOD = [DEFAULT, os.path.join(CONFIG, 'exponent_numbers.yaml')]
@@ -64,8 +76,10 @@ class BadParameters(unittest.TestCase):
         cls.node = executable('mscr_planner_node')
         cls.tool = executable('mscr')
 
-    def start(self, path, name):
+    def start(self, path, name, extra=None):
         load_params(path, '/' + name)
+        for key, value in (extra or {}).items():
+            rospy.set_param('/%s/%s' % (name, key), value)
         # rostest gives this test its master on the command line; the node started here must use the same one.
         env = dict(os.environ, ROS_MASTER_URI=rosgraph.get_master_uri())
         return subprocess.Popen([self.node, '__name:=' + name], stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
@@ -100,7 +114,7 @@ class BadParameters(unittest.TestCase):
 
     def test_bad_files_stop_the_node(self):
         failures = []
-        for i, (filename, word) in enumerate(CASES):
+        for i, (filename, word) in enumerate(CASES + NODE_CASES):
             proc = self.start(os.path.join(CONFIG, filename), 'bad_planner_%d' % i)
             try:
                 _, err = proc.communicate(timeout=STARTUP_TIMEOUT)
@@ -117,6 +131,35 @@ class BadParameters(unittest.TestCase):
             elif word not in lines[0] or 'mscr_planner' not in lines[0]:
                 failures.append('%s: %r does not name %r' % (filename, lines[0], word))
         self.assertEqual(failures, [], '\n'.join(failures))
+
+    def test_shutdown_while_the_map_is_computed(self):
+        """SIGINT while the workspace map is still being computed: the node waits for the map (the core's computation
+        cannot be interrupted) and exits with status 0. A grid of 0.5 mT x 0.5 deg (a few seconds) leaves the time to
+        send the signal while it runs."""
+        name = 'shutdown_planner'
+        proc = self.start(DEFAULT, name, {'workspace_field_step': 0.0005, 'workspace_angle_step': math.pi / 360})
+        try:
+            rospy.wait_for_service('/%s/workspace' % name, timeout=STARTUP_TIMEOUT)
+            answer = rospy.ServiceProxy('/%s/workspace' % name, Workspace)()
+        except Exception:
+            proc.kill()
+            proc.communicate()
+            raise
+        if answer.status != answer.NOT_READY:
+            proc.kill()
+            proc.communicate()
+            self.fail('the map was finished before the signal could be sent: %s' % answer.message)
+        start = time.time()
+        proc.send_signal(signal.SIGINT)
+        try:
+            _, err = proc.communicate(timeout=STARTUP_TIMEOUT)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.communicate()
+            self.fail('the node did not exit within %g s of SIGINT' % STARTUP_TIMEOUT)
+        print('exit %d %.2f s after SIGINT' % (proc.returncode, time.time() - start))
+        self.assertEqual(proc.returncode, 0, err)
+        self.assertNotIn('terminate', err)
 
 
 if __name__ == '__main__':

@@ -4,7 +4,8 @@
 Starts its own master (on a free port) and `roslaunch mscr_planner planner.launch`, then:
   1. startup, repeated --startups times with a fresh node: the round trip of the first ~reach made as soon as the
      services appear, while the workspace map is still being computed in the background (checked with ~workspace
-     before and after the reach), and the map's computing time;
+     before and after the reach), and the map's computing time; then the same with fresh nodes started with
+     workspace_map:=false, whose first reach pays the same connection set-up with no map computed beside it;
   2. with the map finished: ~reach to 1000 varied reachable targets (tips of ~predict at seeded random fields), and
      1000 ~contact calls from such reaches at seeded random forces that each can attain: median and 99th percentile;
   3. the node's resident memory (VmRSS) before and after 10,000 further calls (reach, contact, predict in turn);
@@ -126,11 +127,11 @@ class Planner:
             return False
 
 
-def startup(env, count):
-    """The first ~reach of fresh nodes, while their maps are computed."""
+def startup(env, count, launch_args=()):
+    """The first ~reach of fresh nodes, while their maps are computed (or without a map)."""
     first_s, overlapped, compute_s = [], 0, []
     for _ in range(count):
-        planner = Planner(env)
+        planner = Planner(env, launch_args)
         before = planner.workspace(WorkspaceRequest())
         t0 = time.perf_counter()
         r = planner.reach(reach_request(*STARTUP_TARGET))
@@ -140,11 +141,17 @@ def startup(env, count):
             sys.exit('ros_bench: the first reach failed: %s' % r.message)
         first_s.append(elapsed)
         overlapped += before.status == before.NOT_READY and after.status == after.NOT_READY
+        if launch_args:
+            planner.stop()
+            continue
         compute_s.append(planner.wait_for_map().compute_time)
         planner.stop()
     ms = ', '.join('%.2f' % (1e3 * s) for s in first_s)
-    print('first ~reach after startup: %s ms (%d of %d made while the map was computed; map %s s)'
-          % (ms, overlapped, count, ', '.join('%.2f' % s for s in compute_s)))
+    if launch_args:
+        print('first ~reach after startup, no map: %s ms' % ms)
+    else:
+        print('first ~reach after startup: %s ms (%d of %d made while the map was computed; map %s s)'
+              % (ms, overlapped, count, ', '.join('%.2f' % s for s in compute_s)))
 
 
 def timed_reaches(planner, targets):
@@ -238,6 +245,7 @@ def main():
         wait_for('the ROS master', lambda: rosgraph.Master('/ros_bench').is_online(), 30)
         rospy.init_node('ros_bench', anonymous=True, disable_signals=True)
         startup(env, args.startups)
+        startup(env, args.startups, ['workspace_map:=false'])
         planner = Planner(env)
         targets = with_map(planner, args)
         planner.stop()

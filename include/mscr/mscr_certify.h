@@ -66,12 +66,6 @@ mscr_status mscr_certify_design(const mscr_certify_space *s, uint64_t index, dou
 /* The index of the design whose voxel v takes values[digits[v]]; MSCR_EINVAL when a digit is out of range. */
 mscr_status mscr_certify_index(const mscr_certify_space *s, const unsigned char *digits, uint64_t *index);
 
-/* Refill an existing rod (from mscr_rod_alloc with the same material, n_voxels and params) with the design phi,
- * exactly as mscr_rod_alloc would build it, without allocating. MSCR_EINVAL when the rod's size does not match or a
- * phi is invalid. */
-mscr_status mscr_rod_set_design(mscr_rod *rod, const mscr_material *material, const double *phi,
-                                const mscr_params *p);
-
 /* One design of a top list. */
 typedef struct {
   uint64_t index;

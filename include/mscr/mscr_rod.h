@@ -30,6 +30,12 @@ typedef struct {
 mscr_status mscr_rod_alloc(const mscr_material *material, const double *phi, size_t n_voxels,
                            const mscr_params *p, mscr_rod **rod, char *why, size_t why_size);
 
+/* Refill an existing rod (from mscr_rod_alloc with the same n_voxels and p->elements) with the design phi and the
+ * given material, exactly as mscr_rod_alloc builds it, without allocating: the way to score many designs on one rod.
+ * MSCR_EINVAL when the sizes do not match or a phi is not a valid volume fraction (the rod is then unchanged). */
+mscr_status mscr_rod_set_design(mscr_rod *rod, const mscr_material *material, const double *phi,
+                                const mscr_params *p);
+
 /* Free a rod; NULL is a no-op. */
 void mscr_rod_free(mscr_rod *rod);
 

@@ -115,35 +115,6 @@ mscr_status mscr_certify_index(const mscr_certify_space *s, const unsigned char 
   return MSCR_OK;
 }
 
-mscr_status mscr_rod_set_design(mscr_rod *rod, const mscr_material *material, const double *phi,
-                                const mscr_params *p)
-{
-  if (!rod || !material || !phi || !p || rod->n_elements != p->elements || rod->n_voxels == 0 ||
-      rod->n_elements % rod->n_voxels != 0)
-    return MSCR_EINVAL;
-  for (size_t v = 0; v < rod->n_voxels; ++v)
-    if (!mscr_phi_is_valid(phi[v])) return MSCR_EINVAL;
-  /* The same arithmetic as mscr_rod_alloc, so that the rod is identical bit for bit. */
-  const double area = mscr_cross_section(material);
-  const size_t per_voxel = rod->n_elements / rod->n_voxels;
-  for (size_t v = 0; v < rod->n_voxels; ++v) rod->phi[v] = phi[v];
-  for (size_t i = 0; i < rod->n_elements; ++i) {
-    const double f = phi[i / per_voxel];
-    double g = mscr_shear_modulus(material, f);
-    int rigid = 0;
-    if (isinf(g)) {
-      if (p->rigid_modulus_ratio > 0.0)
-        g = p->rigid_modulus_ratio * material->matrix_shear_modulus;
-      else
-        rigid = 1;
-    }
-    rod->rigid[i] = (unsigned char)rigid;
-    rod->stiffness[i] = rigid ? INFINITY : mscr_bending_stiffness(material, g);
-    rod->moment[i] = area * mscr_magnetization(material, f);
-  }
-  return MSCR_OK;
-}
-
 /* ----------------------------------------------------------------------------------------------------------------
  * Tallies
  * ---------------------------------------------------------------------------------------------------------------- */

@@ -544,7 +544,6 @@ typedef struct {
   const mscr_material *material;
   const mscr_params *params;
   const mscr_score_spec *spec;
-  mscr_rod *templates[MSCR_GA_ALLOWED_MAX]; /* a uniform rod of each allowed value */
 } design_problem;
 
 typedef struct {
@@ -567,7 +566,7 @@ static void *design_thread_alloc(void *user)
   const design_problem *d = user;
   design_thread *t = calloc(1, sizeof *t);
   if (!t) return NULL;
-  /* The thread's rod starts as a copy of the first template; each design then overwrites it voxel by voxel. */
+  /* The thread's rod is allocated once with the first allowed value; each design refills it. */
   double *phi = malloc(d->ga->n_voxels * sizeof *phi);
   if (phi) {
     for (size_t i = 0; i < d->ga->n_voxels; ++i) phi[i] = d->ga->allowed[0];
@@ -582,31 +581,17 @@ static void *design_thread_alloc(void *user)
   return t;
 }
 
-/* A rod's elements depend only on their own voxel's volume fraction, so a design is assembled by copying each voxel's
- * elements from the uniform rod of its value: the same numbers mscr_rod_alloc computes, without allocating. */
-static void assemble_rod(const design_problem *d, const unsigned char *index, mscr_rod *rod)
-{
-  const size_t per_voxel = rod->n_elements / rod->n_voxels;
-  for (size_t v = 0; v < rod->n_voxels; ++v) {
-    const mscr_rod *t = d->templates[index[v]];
-    const size_t first = v * per_voxel;
-    rod->phi[v] = t->phi[v];
-    memcpy(rod->stiffness + first, t->stiffness + first, per_voxel * sizeof *rod->stiffness);
-    memcpy(rod->moment + first, t->moment + first, per_voxel * sizeof *rod->moment);
-    memcpy(rod->rigid + first, t->rigid + first, per_voxel * sizeof *rod->rigid);
-  }
-}
-
 static mscr_status design_fitness(const double *phi, const unsigned char *index, size_t n_voxels, void *thread_state,
                                   void *user, double *fitness)
 {
-  (void)phi;
+  (void)index;
   (void)n_voxels;
   const design_problem *d = user;
   design_thread *t = thread_state;
-  assemble_rod(d, index, t->rod);
+  mscr_status st = mscr_rod_set_design(t->rod, d->material, phi, d->params);
+  if (st != MSCR_OK) return st;
   mscr_score_result s;
-  mscr_status st = mscr_score(t->rod, d->spec, d->params, t->workspace, &s);
+  st = mscr_score(t->rod, d->spec, d->params, t->workspace, &s);
   if (st != MSCR_OK) return st;
   *fitness = s.feasible ? s.score : 0.0;
   return MSCR_OK;
@@ -636,17 +621,8 @@ mscr_status mscr_optimize_design(const mscr_ga_params *ga, const mscr_material *
   d.material = m;
   d.params = p;
   d.spec = s;
-  double *phi = malloc(ga->n_voxels * sizeof *phi);
-  if (!phi) return mscr_why(MSCR_ENOMEM, why, why_size, "out of memory allocating the optimizer");
-  for (size_t k = 0; k < ga->n_allowed && st == MSCR_OK; ++k) {
-    for (size_t i = 0; i < ga->n_voxels; ++i) phi[i] = ga->allowed[k];
-    st = mscr_rod_alloc(m, phi, ga->n_voxels, p, &d.templates[k], why, why_size);
-  }
-
-  if (st == MSCR_OK) {
-    const mscr_ga_problem problem = {design_fitness, design_thread_alloc, design_thread_free, &d};
-    st = mscr_ga_run(ga, &problem, progress, progress_user, result, why, why_size);
-  }
+  const mscr_ga_problem problem = {design_fitness, design_thread_alloc, design_thread_free, &d};
+  st = mscr_ga_run(ga, &problem, progress, progress_user, result, why, why_size);
 
   if (st == MSCR_OK && best_score) {
     /* Score the winner once more on a rod built from scratch: the figures reported come from the plain solver. */
@@ -663,7 +639,5 @@ mscr_status mscr_optimize_design(const mscr_ga_params *ga, const mscr_material *
     mscr_workspace_free(w);
   }
 
-  for (size_t k = 0; k < ga->n_allowed; ++k) mscr_rod_free(d.templates[k]);
-  free(phi);
   return st;
 }

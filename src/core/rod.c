@@ -35,15 +35,29 @@ mscr_status mscr_rod_alloc(const mscr_material *material, const double *phi, siz
     mscr_rod_free(r);
     return mscr_why(MSCR_ENOMEM, why, why_size, "out of memory");
   }
-  memcpy(r->phi, phi, n_voxels * sizeof *phi);
   r->n_elements = k;
   r->n_voxels = n_voxels;
   r->length = material->length;
   r->ds = material->length / (double)k;
+  mscr_rod_set_design(r, material, phi, p);
+  *rod = r;
+  return MSCR_OK;
+}
 
+mscr_status mscr_rod_set_design(mscr_rod *rod, const mscr_material *material, const double *phi,
+                                const mscr_params *p)
+{
+  if (!rod || !material || !phi || !p || rod->n_elements != p->elements || rod->n_voxels == 0 ||
+      rod->n_elements % rod->n_voxels != 0)
+    return MSCR_EINVAL;
+  for (size_t v = 0; v < rod->n_voxels; v++)
+    if (!mscr_phi_is_valid(phi[v])) return MSCR_EINVAL;
   const double area = mscr_cross_section(material);
-  const size_t per_voxel = k / n_voxels;
-  for (size_t i = 0; i < k; i++) {
+  const size_t per_voxel = rod->n_elements / rod->n_voxels;
+  memcpy(rod->phi, phi, rod->n_voxels * sizeof *phi);
+  rod->length = material->length;
+  rod->ds = material->length / (double)rod->n_elements;
+  for (size_t i = 0; i < rod->n_elements; i++) {
     const double f = phi[i / per_voxel];
     double g = mscr_shear_modulus(material, f);
     int rigid = 0;
@@ -53,11 +67,10 @@ mscr_status mscr_rod_alloc(const mscr_material *material, const double *phi, siz
       else
         rigid = 1;
     }
-    r->rigid[i] = (unsigned char)rigid;
-    r->stiffness[i] = rigid ? INFINITY : mscr_bending_stiffness(material, g);
-    r->moment[i] = area * mscr_magnetization(material, f);
+    rod->rigid[i] = (unsigned char)rigid;
+    rod->stiffness[i] = rigid ? INFINITY : mscr_bending_stiffness(material, g);
+    rod->moment[i] = area * mscr_magnetization(material, f);
   }
-  *rod = r;
   return MSCR_OK;
 }
 

@@ -71,9 +71,13 @@ int mscr_fig_check_dir(const char *dir, char *why, size_t why_size)
     return -1;
   }
   /* Permission bits do not tell the whole story: make and remove a directory beside where the figures will go. */
+  /* The probe is named after dir without its trailing slashes: "figs/" gives "figs.probe<pid>" beside it. */
+  char trimmed[FIG_PATH_MAX];
+  snprintf(trimmed, sizeof trimmed, "%s", dir);
+  n = strlen(trimmed);
+  while (n > 1 && trimmed[n - 1] == '/') trimmed[--n] = '\0';
   char probe_dir[FIG_PATH_MAX + 32];
-  snprintf(probe_dir, sizeof probe_dir, "%s.probe%ld", dir, (long)getpid());
-  while (strlen(probe_dir) > 0 && probe_dir[strlen(probe_dir) - 1] == '/') probe_dir[strlen(probe_dir) - 1] = '\0';
+  snprintf(probe_dir, sizeof probe_dir, "%s.probe%ld", trimmed, (long)getpid());
   if (mkdir(probe_dir, 0777) != 0) {
     snprintf(why, why_size, "cannot create figure directory '%s': %s", dir, strerror(errno));
     return -1;

@@ -98,6 +98,37 @@ static int write_history(const char *path, const mscr_ga_result *r, char *why, s
   return mscr_atomic_commit(&f, why, why_size);
 }
 
+/* Whether two of the outputs would land on one file (one would silently replace the other after the run): 1 with a
+ * sentence in why, or 0. plot_dir stands for itself and for each figure written into it. */
+static int outputs_collide(const char *out_path, const char *history_path, const char *plot_dir, char *why,
+                           size_t why_size)
+{
+  if (out_path && history_path && mscr_same_output(out_path, history_path)) {
+    snprintf(why, why_size, "--out and --history name the same file '%s'", history_path);
+    return 1;
+  }
+  if (!plot_dir) return 0;
+  static const char *figures[] = {MSCR_FIG_CONVERGENCE, MSCR_FIG_VOXELS, MSCR_FIG_CENTERLINES, MSCR_FIG_FORCE};
+  const char *flags[] = {"--out", "--history"};
+  const char *paths[] = {out_path, history_path};
+  for (size_t k = 0; k < 2; ++k) {
+    if (!paths[k]) continue;
+    if (mscr_same_output(paths[k], plot_dir)) {
+      snprintf(why, why_size, "%s '%s' is the --plot directory", flags[k], paths[k]);
+      return 1;
+    }
+    for (size_t f = 0; f < sizeof figures / sizeof figures[0]; ++f) {
+      char figure[4096];
+      if (snprintf(figure, sizeof figure, "%s/%s", plot_dir, figures[f]) >= (int)sizeof figure) continue;
+      if (mscr_same_output(paths[k], figure)) {
+        snprintf(why, why_size, "%s '%s' is the %s figure of --plot %s", flags[k], paths[k], figures[f], plot_dir);
+        return 1;
+      }
+    }
+  }
+  return 0;
+}
+
 static int parse_scaling(const char *text, mscr_ga_scaling *out)
 {
   if (strcmp(text, "proportional") == 0)
@@ -205,6 +236,7 @@ int mscr_cmd_design(int argc, char **argv)
   if (history_path && mscr_check_writable(history_path, why, sizeof why) != 0)
     return mscr_cli_error(cmd, "--history: %s", why);
   if (plot_dir && mscr_fig_check_dir(plot_dir, why, sizeof why) != 0) return mscr_cli_error(cmd, "--plot: %s", why);
+  if (outputs_collide(out_path, history_path, plot_dir, why, sizeof why)) return mscr_cli_error(cmd, "%s", why);
 
   mscr_ga_result *result = mscr_ga_result_alloc(ga.n_voxels, ga.generations_max);
   if (!result) return mscr_cli_error(cmd, "out of memory for a run of %zu generations", ga.generations_max);

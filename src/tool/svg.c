@@ -3,6 +3,7 @@
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -106,6 +107,34 @@ void mscr_atomic_abort(mscr_atomic_file *f)
   if (f->out) fclose(f->out);
   f->out = NULL;
   if (f->temp[0]) remove(f->temp);
+}
+
+/* path with its directory resolved (links, "." and ".."), so that two spellings of one output compare equal. A
+ * directory that does not exist yet (a figure directory made after the run) is resolved through its own parent. */
+static int resolved_name(const char *path, char *out, size_t size, int depth)
+{
+  char trimmed[4096], dir[4096], real[4096];
+  if (snprintf(trimmed, sizeof trimmed, "%s", path) >= (int)sizeof trimmed || depth > 64) return -1;
+  size_t n = strlen(trimmed);
+  while (n > 1 && trimmed[n - 1] == '/') trimmed[--n] = '\0';
+  if (directory_of(trimmed, dir, sizeof dir) != 0) return -1;
+  const char *slash = strrchr(trimmed, '/');
+  const char *base = slash ? slash + 1 : trimmed;
+  if (!*base) return snprintf(out, size, "/") >= (int)size ? -1 : 0;
+  if (!realpath(dir, real) && resolved_name(dir, real, sizeof real, depth + 1) != 0) return -1;
+  const char *sep = strcmp(real, "/") == 0 ? "" : "/";
+  return snprintf(out, size, "%s%s%s", real, sep, base) >= (int)size ? -1 : 0;
+}
+
+int mscr_same_output(const char *a, const char *b)
+{
+  if (strcmp(a, b) == 0) return 1;
+  struct stat sa, sb;
+  const int a_exists = stat(a, &sa) == 0, b_exists = stat(b, &sb) == 0;
+  if (a_exists && b_exists) return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+  if (a_exists || b_exists) return 0;
+  char ra[4096], rb[4096];
+  return resolved_name(a, ra, sizeof ra, 0) == 0 && resolved_name(b, rb, sizeof rb, 0) == 0 && strcmp(ra, rb) == 0;
 }
 
 /* ---------------------------------------------------------------------------------------------------------------- */

@@ -25,6 +25,10 @@ void mscr_atomic_abort(mscr_atomic_file *f);
 /* Whether path could be written by mscr_atomic_open, without creating anything: 0, or -1 with why. */
 int mscr_check_writable(const char *path, char *why, size_t why_size);
 
+/* 1 when the output paths a and b name the same file (the same text, the same file when both exist, or the same
+ * name in the same directory once links, "." and ".." are resolved), 0 otherwise. */
+int mscr_same_output(const char *a, const char *b);
+
 typedef struct {
   FILE *out;
   double width, height; /* [px] */

@@ -111,6 +111,13 @@ done
 if [ ! -e "$WORK/plot/figs/convergence.svg" ]; then pass; else fail "plot wrote a convergence figure"; fi
 run score --design "$OPT" --json
 check_py "abs(j['score_deg'] - $PLOT_SCORE) <= 1e-9" "plot: its score is mscr score's"
+# A new figure directory may be given with a trailing slash.
+run plot --design "$OPT" --out "$WORK/plot/slash/"
+expect_rc 0 "plot into a new directory given as DIR/"
+if svg_ok "$WORK/plot/slash/force.svg"; then pass; else fail "plot into DIR/: force.svg"; fi
+run design "${SMALL[@]}" --seed 3 --plot "$WORK/run/slash//"
+expect_rc 0 "design --plot into a new directory given as DIR//"
+if svg_ok "$WORK/run/slash/convergence.svg"; then pass; else fail "design --plot DIR//: convergence.svg"; fi
 # Drawing again into the same directory replaces the files.
 run plot --design-file "$WORK/run/best.yaml" --out "$WORK/plot/figs"
 expect_rc 0 "plot again into the same directory, from the design file"
@@ -142,10 +149,11 @@ bad() {
     fail "$what: printed on stdout: $(head -c 200 "$WORK/out")"
   elif [ -n "$(ls -A "$WORK/sink")" ]; then
     fail "$what: wrote $(ls -A "$WORK/sink")"
-    rm -rf "${WORK:?}/sink/"* "${WORK:?}/sink/".[!.]*
   else
     pass
   fi
+  # Whatever a failed case wrote must not fail the next one.
+  rm -rf "$WORK/sink" && mkdir "$WORK/sink"
 }
 
 # Flags.
@@ -217,6 +225,14 @@ bad design "--history" --out "$WORK/sink/best.yaml" --plot "$WORK/sink/figs" --h
 bad design "--plot" --out "$WORK/sink/best.yaml" --history "$WORK/sink/h.csv" --plot /nonexistent-dir/figs
 bad design "--plot" --out "$WORK/sink/best.yaml" --history "$WORK/sink/h.csv" --plot /proc/figs
 bad design "--plot" --out "$WORK/sink/best.yaml" --history "$WORK/sink/h.csv" --plot "$WORK/afile"
+# Two outputs on one file: the second would replace the first after the run.
+bad design "same file" --out "$WORK/sink/x" --history "$WORK/sink/x"
+bad design "same file" --out "$WORK/sink/x" --history "$WORK/sink/../sink/./x"
+bad design "is the --plot directory" --out "$WORK/sink/figs" --plot "$WORK/sink/figs/"
+mkdir -p "$WORK/figs2"
+bad design "voxels.svg figure" --out "$WORK/figs2/voxels.svg" --plot "$WORK/figs2"
+bad design "convergence.svg figure" --history "$WORK/sink/../figs2/convergence.svg" --plot "$WORK/figs2/"
+if [ -z "$(ls -A "$WORK/figs2")" ]; then pass; else fail "colliding outputs wrote $(ls -A "$WORK/figs2")"; fi
 
 P=(--out "$WORK/sink/figs")
 bad plot "--out" --design "$OPT"

@@ -1,6 +1,6 @@
 # THE DEMO: install what is missing, build, start a ROS master and the planner with the default design, call its
-# services (a prediction, a reach, a contact at 0.2 N from that reach, two refused requests), print the answers and
-# shut everything down. Exits non-zero when anything did not answer as expected.
+# services (a prediction, a reach, a contact at 0.2 N from that reach, two refused requests, the workspace map once it
+# is finished, a reach outside it), print the answers and shut everything down. Exits non-zero when anything did not answer as expected.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/env.sh"
 cd "$MSCR_ROOT"
@@ -49,6 +49,12 @@ if path is not None:
     else:
         path["poses"] = "[]"
     path["header"] = "frame_id %r" % path["header"]["frame_id"]
+boundary = answer.get("reachable_boundary")
+if boundary is not None:
+    points = boundary["polygon"]["points"]
+    boundary["polygon"]["points"] = "%d points%s" % (len(points), ", first (%.6g, %.6g) m" % (points[0]["x"], points[0]["y"]) if points else "")
+    boundary["header"] = "frame_id %r, stamp %d.%09d" % (boundary["header"]["frame_id"], boundary["header"]["stamp"]["secs"], boundary["header"]["stamp"]["nsecs"])
+    answer["force_capable_boundaries"] = ["%d points" % len(p["points"]) for p in answer["force_capable_boundaries"]]
 print(yaml.safe_dump(answer, sort_keys=False, width=120).rstrip())
 expected_success, expected_status = sys.argv[1] == "true", int(sys.argv[2])
 if answer["success"] != expected_success or answer["status"] != expected_status:
@@ -76,6 +82,11 @@ timeout 30 rostopic echo -n 1 /mscr_planner/field_command || failures=$((failure
 # Refused: a force above the clinical band, and a target in another frame.
 call /mscr_planner/contact "{force: 0.5, field_strength: 0.0, field_angle: 0.0}" false 4
 call /mscr_planner/reach "{target: {header: {frame_id: world}, point: {x: 0.0192, y: 0.0212, z: 0.0}}}" false 2
+# The workspace map, computed in the background since startup (about a second), and a reach outside it.
+wait_for 120 "the workspace map" sh -c 'rosservice call /mscr_planner/workspace | grep -q "^status: 0"' \
+  || failures=$((failures + 1))
+call /mscr_planner/workspace "{}" true 0
+call /mscr_planner/reach "{target: {header: {frame_id: mscr_base}, point: {x: 0.0, y: 0.025, z: 0.0}}}" false 3
 
 stop
 trap - EXIT

@@ -1,4 +1,5 @@
 /* mscr: field planning of magnetic soft continuum robots from the command line. */
+#include <errno.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -49,6 +50,18 @@ static void usage(FILE *out)
         out);
 }
 
+/* A full disk or a closed pipe shows only when stdout is flushed: an answer that did not reach its reader is a
+ * failure, not a success. */
+static int finish(const char *cmd, int code)
+{
+  if (fflush(stdout) != 0 || ferror(stdout)) {
+    fprintf(stderr, "mscr%s%s: cannot write to standard output: %s\n", cmd ? " " : "", cmd ? cmd : "",
+            strerror(errno));
+    return code == MSCR_EXIT_OK ? MSCR_EXIT_NO_SOLUTION : code;
+  }
+  return code;
+}
+
 int main(int argc, char **argv)
 {
   /* GSL's default handler aborts the process; every status is checked instead. */
@@ -61,13 +74,14 @@ int main(int argc, char **argv)
   const char *name = argv[1];
   if (strcmp(name, "--help") == 0 || strcmp(name, "-h") == 0 || strcmp(name, "help") == 0) {
     usage(stdout);
-    return MSCR_EXIT_OK;
+    return finish(NULL, MSCR_EXIT_OK);
   }
   if (strcmp(name, "--version") == 0) {
     printf("mscr %s\n", MSCR_TOOL_VERSION);
-    return MSCR_EXIT_OK;
+    return finish(NULL, MSCR_EXIT_OK);
   }
   for (size_t k = 0; k < n_subcommands; ++k)
-    if (strcmp(name, subcommands[k].name) == 0) return subcommands[k].run(argc - 2, argv + 2);
+    if (strcmp(name, subcommands[k].name) == 0)
+      return finish(subcommands[k].name, subcommands[k].run(argc - 2, argv + 2));
   return mscr_cli_error(NULL, "unknown command '%s' (see mscr --help)", name);
 }

@@ -88,6 +88,18 @@ expect_rc 0 "design (text)"
 if grep -q "^design      \[" "$WORK/out" && grep -q "^generations 5 " "$WORK/out"; then pass
 else fail "design text output: $(head -c 300 "$WORK/out")"; fi
 
+# An answer that cannot be written (a full disk) is a failure with one line, not a success.
+if [ -w /dev/full ]; then
+  timeout "$TIMEOUT" "$MSCR" design "${SMALL[@]}" --seed 3 --json >/dev/full 2>"$WORK/err" </dev/null
+  RC=$?
+  expect_rc 1 "design --json on a full disk"
+  if [ "$(wc -l <"$WORK/err")" -eq 1 ] && grep -q "^mscr design: cannot write to standard output" "$WORK/err"; then pass
+  else fail "design on a full disk: $(head -c 300 "$WORK/err")"; fi
+  timeout "$TIMEOUT" "$MSCR" plot --design "$OPT" --out "$WORK/full" --json >/dev/full 2>"$WORK/err" </dev/null
+  RC=$?
+  expect_rc 1 "plot --json on a full disk"
+fi
+
 # A set of one inert value cannot give a feasible design: exit 1, feasible false, score 0.
 run design "${SMALL[@]}" --seed 3 --phi-set 0 --json
 expect_rc 1 "design with phi set {0}"

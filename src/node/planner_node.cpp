@@ -338,9 +338,10 @@ void PlannerNode::computeWorkspaceMap()
   }
 }
 
-std::shared_ptr<const mscr_workspace_map> PlannerNode::readyMap()
+std::shared_ptr<const mscr_workspace_map> PlannerNode::readyMap(MapState* state)
 {
   std::lock_guard<std::mutex> lock(map_mutex_);
+  *state = map_state_;
   return map_state_ == MapState::kReady ? map_ : nullptr;
 }
 
@@ -449,13 +450,17 @@ bool PlannerNode::reach(Reach::Request& request, Reach::Response& response)
   }
   // With the map: its sample nearest the target is the first guess. Without it (still computing, off, failed, or a
   // rod that cannot bend), or when that guess misses a target the map may contain, the core's built-in guesses.
-  const std::shared_ptr<const mscr_workspace_map> map = readyMap();
+  MapState map_state;
+  const std::shared_ptr<const mscr_workspace_map> map = readyMap(&map_state);
   const bool have_map = map && !map->inert;
   const int inside = have_map ? mscr_workspace_map_contains(map.get(), target.x, target.y) : 0;
   const double outside_by = have_map ? mscr_workspace_map_boundary_distance(map.get(), target.x, target.y) : NAN;
   mscr_reach_result r;
   mscr_status st = MSCR_EUNREACHABLE;
-  const char* guess = map ? "built-in first guesses" : "built-in first guesses, no workspace map yet";
+  const char* guess = map_state == MapState::kComputing ? "built-in first guesses, no workspace map yet"
+                      : map_state == MapState::kOff     ? "built-in first guesses, the workspace map is off"
+                      : map_state == MapState::kFailed  ? "built-in first guesses, the workspace map failed"
+                                                        : "built-in first guesses";
   bool seeded = false;
   if (have_map) {
     const mscr_workspace_map_sample* nearest = mscr_workspace_map_nearest(map.get(), target.x, target.y);

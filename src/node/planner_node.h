@@ -75,8 +75,6 @@ private:
   // The body of the background thread: computes the map with map_rod_ and its own solver objects, then makes it
   // available to ~reach and ~workspace and publishes it on ~workspace_markers. Touches no other core object.
   void computeWorkspaceMap();
-  // The finished map, or null while it is computed, when it failed or when it is off.
-  std::shared_ptr<const mscr_workspace_map> readyMap();
 
   // Fill a Path with the shape of state and publish it on ~centerline; called with core_mutex_ held.
   void publishCenterline(const mscr_state& state, const std_msgs::Header& header, nav_msgs::Path& path);
@@ -112,6 +110,8 @@ private:
   // The workspace map. Its thread reads only map_rod_ (a rod of its own) and map_spec_, and hands its results over
   // under map_mutex_; ~reach and ~workspace take a shared reference to the finished map, which never changes.
   enum class MapState { kOff, kComputing, kReady, kFailed };
+  // The finished map, or null while it is computed, when it failed or when it is off; *state says which.
+  std::shared_ptr<const mscr_workspace_map> readyMap(MapState* state);
   mscr_workspace_map_spec map_spec_;
   RodPtr map_rod_;
   std::mutex map_mutex_;

@@ -34,6 +34,7 @@ double g_first_reach_s = NAN;  // [s] round trip of the first ~reach, made while
 
 const char* const kNode = "/mscr_planner";
 const char* const kNodeWithoutMap = "/mscr_planner_nomap";
+const char* const kInertNode = "/mscr_planner_inert";
 // The reach tolerance of the core (mscr_reach_spec_default).
 const double kTipTolerance = 1e-6;  // [m]
 // geometry_msgs/Polygon holds float32: a vertex of at most a few cm is rounded by less than this.
@@ -100,7 +101,7 @@ class PlannerWorkspace : public ::testing::Test
 protected:
   static void SetUpTestCase()
   {
-    for (const std::string node : {kNode, kNodeWithoutMap})
+    for (const std::string node : {kNode, kNodeWithoutMap, kInertNode})
       for (const char* service : {"/reach", "/predict", "/workspace"})
         ASSERT_TRUE(ros::service::waitForService(node + service, ros::Duration(60.0))) << node << service;
   }
@@ -432,6 +433,39 @@ TEST_F(PlannerWorkspace, WithoutTheMap)
   ASSERT_EQ(mscr_reach(rod_, 0.0192, 0.0212, &spec, &params_, solver_, &own, nullptr), MSCR_OK);
   EXPECT_NEAR(r.field_strength, own.field, 1e-12);
   EXPECT_NEAR(r.field_angle, own.field_angle, 1e-12);
+}
+
+TEST_F(PlannerWorkspace, InertDesignGivesAnEmptyMap)
+{
+  ros::ServiceClient reach_inert = nh_.serviceClient<Reach>(std::string(kInertNode) + "/reach");
+  ros::ServiceClient workspace_inert = nh_.serviceClient<Workspace>(std::string(kInertNode) + "/workspace");
+  Workspace w;
+  ASSERT_TRUE(workspace_inert.call(w));
+  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(kMapTimeout);
+  while (w.response.status == Workspace::Response::NOT_READY && ros::WallTime::now() < deadline) {
+    ros::WallDuration(0.1).sleep();
+    ASSERT_TRUE(workspace_inert.call(w));
+  }
+  ASSERT_EQ(w.response.status, Workspace::Response::OK) << w.response.message;
+  EXPECT_TRUE(w.response.success);
+  EXPECT_TRUE(w.response.inert);
+  EXPECT_NE(w.response.message.find("cannot bend"), std::string::npos) << w.response.message;
+  EXPECT_EQ(w.response.reachable_area, 0.0);
+  EXPECT_EQ(w.response.force_capable_area, 0.0);
+  EXPECT_TRUE(w.response.reachable_boundary.polygon.points.empty());
+  EXPECT_TRUE(w.response.force_capable_boundaries.empty());
+  EXPECT_EQ(w.response.reachable_boundary.header.frame_id, "mscr_base");
+  visualization_msgs::MarkerArrayConstPtr markers = ros::topic::waitForMessage<visualization_msgs::MarkerArray>(
+      std::string(kInertNode) + "/workspace_markers", nh_, ros::Duration(10.0));
+  ASSERT_TRUE(markers != nullptr);
+  EXPECT_TRUE(markers->markers.empty());
+  // The straight rod's tip is its only reachable point; anything else is unreachable, and no map is quoted.
+  Reach::Response r = reach(reach_inert, design_->material.length, 0.0);
+  EXPECT_TRUE(r.success) << r.message;
+  r = reach(reach_inert, 0.02, 0.01);
+  EXPECT_EQ(r.status, Reach::Response::UNREACHABLE) << r.message;
+  EXPECT_NEAR(r.distance, std::hypot(design_->material.length - 0.02, 0.01), kTipTolerance);
+  EXPECT_EQ(r.message.find("workspace map puts"), std::string::npos) << r.message;
 }
 
 }  // namespace

@@ -1,0 +1,11 @@
+# Test design file: a rod without magnetic particles, which no field bends. The node must serve it, with an empty
+# workspace map.
+design: [0, 0, 0, 0, 0, 0, 0, 0, 0, 0]   # no particles anywhere: the rod cannot bend
+length: 0.03                 # [m] length of the magnetic distal portion
+diameter: 0.003              # [m] rod diameter
+matrix_shear_modulus: 400000.0   # [Pa] shear modulus G0 of the polymer matrix
+particle_magnetization: 640000.0 # [A/m] remanent magnetisation M0 of the particles
+elements: 100                # finite-difference elements K (a multiple of the voxel count)
+max_field: 0.08              # [T] largest field the navigation system may command
+force_min: 0.1               # [N] lower edge of the clinical contact force band
+force_max: 0.4               # [N] upper edge of the clinical contact force band

@@ -40,7 +40,7 @@ static const double LM_FIELD_SCALE = 0.01;
 static const double LM_STEP_MAX = 0.3;
 /* Upper bound of the field angle in the mirrored problem for a target below the axis: psi = pi exactly buckles
  * upward by convention, so the mirror image must stay short of it. */
-static const double PSI_BELOW_AXIS_MAX = M_PI - 1e-12;
+static const double PSI_BELOW_AXIS_MAX = M_PI - 1e-7;
 
 typedef struct {
   double b, psi, t;        /* field, field angle, tip angle of the tracked step-1 state */

@@ -118,6 +118,18 @@ static void test_reach_unreachable(void)
   CHECK(r.distance > 0.005); /* rigid magnets keep the tip far from the clamp */
   CHECK_STATUS(mscr_shape_solve(f.rod, r.field, r.field_angle, &f.p, f.w, f.s3), MSCR_OK);
   CHECK_NEAR(hypot(f.s3->tip_x, f.s3->tip_y), r.distance, 1e-9);
+  /* The mirror image of a target gets the mirror image of the answer, also when the nearest tip is the rod buckled
+   * at psi = 180 deg (below the axis it is approached from psi = -180 deg + 0). */
+  const double outside[][2] = {{-0.01, 0.01}, {0.02, 0.005}, {0.0, 0.02}};
+  for (size_t i = 0; i < 3; i++) {
+    mscr_reach_result up, down;
+    CHECK_STATUS(mscr_reach(f.rod, outside[i][0], outside[i][1], &spec, &f.p, f.w, &up, NULL), MSCR_EUNREACHABLE);
+    CHECK_STATUS(mscr_reach(f.rod, outside[i][0], -outside[i][1], &spec, &f.p, f.w, &down, NULL), MSCR_EUNREACHABLE);
+    CHECK_NEAR(up.distance, down.distance, 1e-6);
+    CHECK_NEAR(up.tip_x, down.tip_x, 1e-5);
+    CHECK_NEAR(up.tip_y, -down.tip_y, 1e-5);
+    CHECK(up.field > 0.0 && down.field > 0.0);
+  }
   /* A lower field limit shrinks what can be reached. */
   CHECK_STATUS(mscr_shape_solve(f.rod, 0.06, 2.0, &f.p, f.w, f.s1), MSCR_OK);
   spec.max_field = 0.03;

@@ -1,4 +1,4 @@
-# THE DEMO: install what is missing, build, start a ROS master and the planner with the default design, call its
+# The main job: install what is missing, build, start a ROS master and the planner with the default design, call its
 # services (a prediction, a reach, a contact at 0.2 N from that reach, two refused requests, the workspace map once it
 # is finished, a reach outside it), print the answers and shut everything down. Exits non-zero when anything did not answer as expected.
 set -euo pipefail

@@ -1,5 +1,5 @@
 #!/bin/bash
-# THE TEST COMMAND: install what is missing, build, then run every test (core, mscr tool, rostests, catkin_lint,
+# Every test: install what is missing, build, then run every test (core, mscr tool, rostests, catkin_lint,
 # roslaunch-check) with ctest. Exits non-zero when anything fails.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/env.sh"

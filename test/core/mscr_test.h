@@ -7,6 +7,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 
+#include "mscr/mscr_status.h"
+
 static int mscr_test_checks, mscr_test_failures;
 
 #define CHECK(cond)                                                                                                   \
@@ -15,6 +17,18 @@ static int mscr_test_checks, mscr_test_failures;
     if (!(cond)) {                                                                                                    \
       mscr_test_failures++;                                                                                           \
       fprintf(stderr, "%s:%d: check failed: %s\n", __FILE__, __LINE__, #cond);                                        \
+    }                                                                                                                 \
+  } while (0)
+
+/* A check with a printf-style explanation printed on failure. */
+#define CHECK_MSG(cond, ...)                                                                                          \
+  do {                                                                                                                \
+    mscr_test_checks++;                                                                                               \
+    if (!(cond)) {                                                                                                    \
+      mscr_test_failures++;                                                                                           \
+      fprintf(stderr, "%s:%d: check failed: %s: ", __FILE__, __LINE__, #cond);                                        \
+      fprintf(stderr, __VA_ARGS__);                                                                                   \
+      fputc('\n', stderr);                                                                                            \
     }                                                                                                                 \
   } while (0)
 
@@ -48,6 +62,7 @@ static int mscr_test_report(const char *name)
   return mscr_test_failures == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
 }
 
+/* One degree in radians: 30.0 * DEG is 30 degrees. */
 #define DEG (M_PI / 180.0)
 
 #endif /* MSCR_TEST_H */

@@ -12,18 +12,7 @@
 
 #include "mscr/mscr_certify.h"
 #include "mscr/mscr_workspace.h"
-
-static int failures = 0;
-
-#define CHECK(cond, ...)                                                                                   \
-  do {                                                                                                     \
-    if (!(cond)) {                                                                                         \
-      ++failures;                                                                                          \
-      fprintf(stderr, "%s:%d: check failed: %s: ", __FILE__, __LINE__, #cond);                             \
-      fprintf(stderr, __VA_ARGS__);                                                                        \
-      fputc('\n', stderr);                                                                                 \
-    }                                                                                                      \
-  } while (0)
+#include "mscr_test.h"
 
 static int tallies_equal(const mscr_certify_tally *a, const mscr_certify_tally *b)
 {
@@ -37,55 +26,57 @@ static void test_space(void)
 {
   mscr_certify_space s;
   const double six[] = {0, 0.1, 0.2, 0.3, 0.4, 1};
-  CHECK(mscr_certify_space_init(&s, six, 6, 10, NULL, 0) == MSCR_OK, "the paper's space");
-  CHECK(mscr_certify_total(&s) == UINT64_C(60466176), "6^10 = 60466176, got %llu",
-        (unsigned long long)mscr_certify_total(&s));
+  CHECK_MSG(mscr_certify_space_init(&s, six, 6, 10, NULL, 0) == MSCR_OK, "the paper's space");
+  CHECK_MSG(mscr_certify_total(&s) == UINT64_C(60466176), "6^10 = 60466176, got %llu",
+            (unsigned long long)mscr_certify_total(&s));
   /* Index <-> design: the clamp voxel is the most significant digit; every index maps back to itself. */
   double phi[10];
   unsigned char d[10];
-  CHECK(mscr_certify_design(&s, 0, phi, d) == MSCR_OK && phi[0] == 0 && phi[9] == 0, "index 0 is all zero");
-  CHECK(mscr_certify_design(&s, 5, phi, d) == MSCR_OK && phi[9] == 1 && phi[8] == 0, "index 5: tip voxel = 1");
-  CHECK(mscr_certify_design(&s, 6 * 6 * 6 * 6 * 6 * 6 * 6 * 6 * 6 * 2, phi, d) == MSCR_OK && phi[0] == 0.2 &&
-            phi[1] == 0,
-        "2 * 6^9: clamp voxel 0.2");
-  CHECK(mscr_certify_design(&s, mscr_certify_total(&s), phi, d) == MSCR_EINVAL, "index past the end refused");
+  CHECK_MSG(mscr_certify_design(&s, 0, phi, d) == MSCR_OK && phi[0] == 0 && phi[9] == 0, "index 0 is all zero");
+  CHECK_MSG(mscr_certify_design(&s, 5, phi, d) == MSCR_OK && phi[9] == 1 && phi[8] == 0, "index 5: tip voxel = 1");
+  CHECK_MSG(mscr_certify_design(&s, 6 * 6 * 6 * 6 * 6 * 6 * 6 * 6 * 6 * 2, phi, d) == MSCR_OK && phi[0] == 0.2 &&
+                phi[1] == 0,
+            "2 * 6^9: clamp voxel 0.2");
+  CHECK_MSG(mscr_certify_design(&s, mscr_certify_total(&s), phi, d) == MSCR_EINVAL, "index past the end refused");
   const uint64_t probes[] = {1, 7, 1234567, 60466175, 31415926};
   for (size_t k = 0; k < sizeof probes / sizeof probes[0]; ++k) {
     uint64_t back = 0;
     mscr_certify_design(&s, probes[k], phi, d);
-    CHECK(mscr_certify_index(&s, d, &back) == MSCR_OK && back == probes[k], "round trip of %llu gave %llu",
-          (unsigned long long)probes[k], (unsigned long long)back);
+    CHECK_MSG(mscr_certify_index(&s, d, &back) == MSCR_OK && back == probes[k], "round trip of %llu gave %llu",
+              (unsigned long long)probes[k], (unsigned long long)back);
   }
   /* The paper's design [0.2, 0, 1, 1, 1, 0, 1, 0, 1, 1] has digits 2 0 5 5 5 0 5 0 5 5. */
   const unsigned char paper[10] = {2, 0, 5, 5, 5, 0, 5, 0, 5, 5};
   uint64_t ip = 0, expect = 0;
-  for (int v = 0; v < 10; ++v) expect = expect * 6 + paper[v];
-  CHECK(mscr_certify_index(&s, paper, &ip) == MSCR_OK && ip == expect, "paper's index");
+  for (int v = 0; v < 10; ++v)
+    expect = expect * 6 + paper[v];
+  CHECK_MSG(mscr_certify_index(&s, paper, &ip) == MSCR_OK && ip == expect, "paper's index");
   d[3] = 6;
-  CHECK(mscr_certify_index(&s, d, &ip) == MSCR_EINVAL, "digit out of range refused");
+  CHECK_MSG(mscr_certify_index(&s, d, &ip) == MSCR_EINVAL, "digit out of range refused");
 
   /* Sizes: 2^62 designs are indexed, 2^63 (above INT64_MAX) are not; 32^13 = 2^65 is not. */
   const double two[] = {0, 1};
   double many[32];
-  for (int k = 0; k < 32; ++k) many[k] = k < 31 ? 0.4 * k / 30.0 : 1.0;
+  for (int k = 0; k < 32; ++k)
+    many[k] = k < 31 ? 0.4 * k / 30.0 : 1.0;
   char why[256] = "";
-  CHECK(mscr_certify_space_init(&s, two, 2, 62, why, sizeof why) == MSCR_EINVAL && strstr(why, "elements"),
-        "2^62 is indexable (refused only for K = 100 not dividing 62): %s", why);
+  CHECK_MSG(mscr_certify_space_init(&s, two, 2, 62, why, sizeof why) == MSCR_EINVAL && strstr(why, "elements"),
+            "2^62 is indexable (refused only for K = 100 not dividing 62): %s", why);
   s.params.elements = 62 * 2;
-  CHECK(mscr_certify_space_check(&s, NULL, 0) == MSCR_OK && mscr_certify_total(&s) == (UINT64_C(1) << 62),
-        "2^62 designs with K = 124");
-  CHECK(mscr_certify_space_init(&s, two, 2, 63, why, sizeof why) == MSCR_EINVAL && strstr(why, "too large"),
-        "2^63 refused: %s", why);
-  CHECK(mscr_certify_space_init(&s, many, 32, 13, why, sizeof why) == MSCR_EINVAL && strstr(why, "too large"),
-        "32^13 refused: %s", why);
-  CHECK(mscr_certify_space_init(&s, two, 0, 10, why, sizeof why) == MSCR_EINVAL && strstr(why, "empty"),
-        "empty set refused: %s", why);
+  CHECK_MSG(mscr_certify_space_check(&s, NULL, 0) == MSCR_OK && mscr_certify_total(&s) == (UINT64_C(1) << 62),
+            "2^62 designs with K = 124");
+  CHECK_MSG(mscr_certify_space_init(&s, two, 2, 63, why, sizeof why) == MSCR_EINVAL && strstr(why, "too large"),
+            "2^63 refused: %s", why);
+  CHECK_MSG(mscr_certify_space_init(&s, many, 32, 13, why, sizeof why) == MSCR_EINVAL && strstr(why, "too large"),
+            "32^13 refused: %s", why);
+  CHECK_MSG(mscr_certify_space_init(&s, two, 0, 10, why, sizeof why) == MSCR_EINVAL && strstr(why, "empty"),
+            "empty set refused: %s", why);
   const double dup[] = {0, 0.1, 0};
-  CHECK(mscr_certify_space_init(&s, dup, 3, 10, why, sizeof why) == MSCR_EINVAL && strstr(why, "twice"),
-        "repeated value refused: %s", why);
+  CHECK_MSG(mscr_certify_space_init(&s, dup, 3, 10, why, sizeof why) == MSCR_EINVAL && strstr(why, "twice"),
+            "repeated value refused: %s", why);
   const double bad[] = {0, 0.5};
-  CHECK(mscr_certify_space_init(&s, bad, 2, 10, why, sizeof why) == MSCR_EINVAL, "phi 0.5 refused");
-  CHECK(mscr_certify_space_init(&s, two, 2, 0, why, sizeof why) == MSCR_EINVAL, "no voxels refused");
+  CHECK_MSG(mscr_certify_space_init(&s, bad, 2, 10, why, sizeof why) == MSCR_EINVAL, "phi 0.5 refused");
+  CHECK_MSG(mscr_certify_space_init(&s, two, 2, 0, why, sizeof why) == MSCR_EINVAL, "no voxels refused");
 }
 
 static void test_rod_refill(void)
@@ -96,19 +87,20 @@ static void test_rod_refill(void)
   mscr_params_default(&p);
   const double a[5] = {0.2, 0, 1, 0.4, 0.1}, b[5] = {1, 1, 0.3, 0, 0};
   mscr_rod *ra = NULL, *rb = NULL;
-  CHECK(mscr_rod_alloc(&m, a, 5, &p, &ra, NULL, 0) == MSCR_OK && mscr_rod_alloc(&m, b, 5, &p, &rb, NULL, 0) == MSCR_OK,
-        "rods");
+  CHECK_MSG(mscr_rod_alloc(&m, a, 5, &p, &ra, NULL, 0) == MSCR_OK &&
+                mscr_rod_alloc(&m, b, 5, &p, &rb, NULL, 0) == MSCR_OK,
+            "rods");
   if (!ra || !rb) return;
-  CHECK(mscr_rod_set_design(ra, &m, b, &p) == MSCR_OK, "refill");
-  CHECK(memcmp(ra->phi, rb->phi, 5 * sizeof(double)) == 0 &&
-            memcmp(ra->stiffness, rb->stiffness, p.elements * sizeof(double)) == 0 &&
-            memcmp(ra->moment, rb->moment, p.elements * sizeof(double)) == 0 &&
-            memcmp(ra->rigid, rb->rigid, p.elements) == 0,
-        "a refilled rod is the freshly allocated one bit for bit");
+  CHECK_MSG(mscr_rod_set_design(ra, &m, b, &p) == MSCR_OK, "refill");
+  CHECK_MSG(memcmp(ra->phi, rb->phi, 5 * sizeof(double)) == 0 &&
+                memcmp(ra->stiffness, rb->stiffness, p.elements * sizeof(double)) == 0 &&
+                memcmp(ra->moment, rb->moment, p.elements * sizeof(double)) == 0 &&
+                memcmp(ra->rigid, rb->rigid, p.elements) == 0,
+            "a refilled rod is the freshly allocated one bit for bit");
   const double invalid[5] = {0, 0, 0.7, 0, 0};
-  CHECK(mscr_rod_set_design(ra, &m, invalid, &p) == MSCR_EINVAL, "invalid phi refused");
+  CHECK_MSG(mscr_rod_set_design(ra, &m, invalid, &p) == MSCR_EINVAL, "invalid phi refused");
   p.elements = 50;
-  CHECK(mscr_rod_set_design(ra, &m, b, &p) == MSCR_EINVAL, "other K refused");
+  CHECK_MSG(mscr_rod_set_design(ra, &m, b, &p) == MSCR_EINVAL, "other K refused");
   mscr_rod_free(ra);
   mscr_rod_free(rb);
 }
@@ -116,9 +108,10 @@ static void test_rod_refill(void)
 /* Ties are broken by index, so any order of insertion and merging gives the same list. */
 static void test_tally(void)
 {
-  mscr_certify_tally *x = mscr_certify_tally_alloc(3), *y = mscr_certify_tally_alloc(3), *z = mscr_certify_tally_alloc(3);
+  mscr_certify_tally *x = mscr_certify_tally_alloc(3), *y = mscr_certify_tally_alloc(3),
+                     *z = mscr_certify_tally_alloc(3);
   mscr_certify_tally *u = mscr_certify_tally_alloc(4);
-  CHECK(mscr_certify_tally_alloc(0) == NULL, "top 0 refused");
+  CHECK_MSG(mscr_certify_tally_alloc(0) == NULL, "top 0 refused");
   mscr_score_result r = {0};
   r.feasible = 1;
   const double scores[] = {2.0, 2.5, 2.0, 1.0, 2.5, 2.0};
@@ -132,14 +125,14 @@ static void test_tally(void)
   r.feasible = 0;
   mscr_certify_tally_add(x, 7, MSCR_OK, &r);
   mscr_certify_tally_add(z, 7, MSCR_OK, &r);
-  CHECK(mscr_certify_tally_merge(y, x) == MSCR_OK, "merge");
-  CHECK(mscr_certify_tally_merge(u, x) == MSCR_EINVAL, "merge of other sizes refused");
-  CHECK(tallies_equal(y, z), "merged = added in reverse order");
-  CHECK(z->top_len == 3 && z->top[0].index == 1 && z->top[1].index == 4 && z->top[2].index == 0,
-        "top: 2.5 (1), 2.5 (4), 2.0 (0)");
-  CHECK(z->evaluated == 8 && z->feasible == 6 && z->failed == 1 && z->first_failed == 6, "counts");
+  CHECK_MSG(mscr_certify_tally_merge(y, x) == MSCR_OK, "merge");
+  CHECK_MSG(mscr_certify_tally_merge(u, x) == MSCR_EINVAL, "merge of other sizes refused");
+  CHECK_MSG(tallies_equal(y, z), "merged = added in reverse order");
+  CHECK_MSG(z->top_len == 3 && z->top[0].index == 1 && z->top[1].index == 4 && z->top[2].index == 0,
+            "top: 2.5 (1), 2.5 (4), 2.0 (0)");
+  CHECK_MSG(z->evaluated == 8 && z->feasible == 6 && z->failed == 1 && z->first_failed == 6, "counts");
   const double deg = 2.0 * 180.0 / M_PI;
-  CHECK(z->histogram[(size_t)deg] == 3, "three designs in the %g deg bin", floor(deg));
+  CHECK_MSG(z->histogram[(size_t)deg] == 3, "three designs in the %g deg bin", floor(deg));
   mscr_certify_tally_free(x);
   mscr_certify_tally_free(y);
   mscr_certify_tally_free(z);
@@ -172,7 +165,7 @@ static void test_against_brute_force(void)
   const double values[BF_VALUES] = {0, 0.2, 1};
   mscr_certify_space s;
   char why[256];
-  CHECK(mscr_certify_space_init(&s, values, BF_VALUES, BF_VOXELS, why, sizeof why) == MSCR_OK, "space: %s", why);
+  CHECK_MSG(mscr_certify_space_init(&s, values, BF_VALUES, BF_VOXELS, why, sizeof why) == MSCR_OK, "space: %s", why);
   s.top_n = BF_TOP;
 
   bf_row rows[BF_TOTAL];
@@ -186,10 +179,10 @@ static void test_against_brute_force(void)
           mscr_rod *rod = NULL;
           mscr_workspace *w = mscr_workspace_alloc(s.params.elements);
           mscr_score_result r;
-          CHECK(mscr_rod_alloc(&s.material, phi, BF_VOXELS, &s.params, &rod, NULL, 0) == MSCR_OK && w, "rod");
+          CHECK_MSG(mscr_rod_alloc(&s.material, phi, BF_VOXELS, &s.params, &rod, NULL, 0) == MSCR_OK && w, "rod");
           const mscr_status st = mscr_score(rod, &s.spec, &s.params, w, &r);
-          CHECK(st == MSCR_OK, "brute-force score of %g,%g,%g,%g: %s", phi[0], phi[1], phi[2], phi[3],
-                mscr_strerror(st));
+          CHECK_MSG(st == MSCR_OK, "brute-force score of %g,%g,%g,%g: %s", phi[0], phi[1], phi[2], phi[3],
+                    mscr_strerror(st));
           rows[n] = (bf_row){((a * BF_VALUES + b) * BF_VALUES + c) * BF_VALUES + d, r.score, r.field1, r.force,
                              st == MSCR_OK && r.feasible};
           if (rows[n].feasible) hist[(size_t)floor(r.score * 180.0 / M_PI)]++;
@@ -199,76 +192,80 @@ static void test_against_brute_force(void)
         }
   qsort(rows, n, sizeof *rows, bf_compare);
   size_t feasible = 0;
-  for (size_t k = 0; k < n; ++k) feasible += (size_t)rows[k].feasible;
-  CHECK(feasible > BF_TOP && feasible < BF_TOTAL, "a meaningful test space: %zu of %d feasible", feasible, BF_TOTAL);
+  for (size_t k = 0; k < n; ++k)
+    feasible += (size_t)rows[k].feasible;
+  CHECK_MSG(feasible > BF_TOP && feasible < BF_TOTAL, "a meaningful test space: %zu of %d feasible", feasible,
+            BF_TOTAL);
 
   mscr_certify_tally *t1 = mscr_certify_tally_alloc(BF_TOP), *t2 = mscr_certify_tally_alloc(BF_TOP);
   mscr_certify_tally *ts = mscr_certify_tally_alloc(BF_TOP), *part = mscr_certify_tally_alloc(BF_TOP);
   mscr_certify_workers *w1 = mscr_certify_workers_alloc(&s, 1), *w2 = mscr_certify_workers_alloc(&s, 2);
   if (!t1 || !t2 || !ts || !part || !w1 || !w2) {
-    CHECK(0, "out of memory");
+    CHECK_MSG(0, "out of memory");
     return;
   }
-  CHECK(mscr_certify_run(&s, w1, 0, BF_TOTAL, t1) == MSCR_OK, "1 thread");
-  CHECK(mscr_certify_run(&s, w2, 0, BF_TOTAL, t2) == MSCR_OK, "2 threads");
+  CHECK_MSG(mscr_certify_run(&s, w1, 0, BF_TOTAL, t1) == MSCR_OK, "1 thread");
+  CHECK_MSG(mscr_certify_run(&s, w2, 0, BF_TOTAL, t2) == MSCR_OK, "2 threads");
   /* Every design is scored: nothing is pruned. */
-  CHECK(t1->evaluated == BF_TOTAL && t1->failed == 0, "evaluated %llu of %d",
-        (unsigned long long)t1->evaluated, BF_TOTAL);
-  CHECK(t1->feasible == feasible, "feasible: %llu, brute force %zu", (unsigned long long)t1->feasible, feasible);
-  CHECK(t1->top_len == BF_TOP, "top length %zu", t1->top_len);
+  CHECK_MSG(t1->evaluated == BF_TOTAL && t1->failed == 0, "evaluated %llu of %d", (unsigned long long)t1->evaluated,
+            BF_TOTAL);
+  CHECK_MSG(t1->feasible == feasible, "feasible: %llu, brute force %zu", (unsigned long long)t1->feasible, feasible);
+  CHECK_MSG(t1->top_len == BF_TOP, "top length %zu", t1->top_len);
   for (size_t k = 0; k < t1->top_len && k < n; ++k) {
     const mscr_certify_entry *e = &t1->top[k];
-    CHECK((long)e->index == rows[k].number && e->score == rows[k].score && e->field1 == rows[k].b1 &&
-              e->force == rows[k].force,
-          "rank %zu: index %llu score %.17g vs brute force %ld score %.17g", k + 1, (unsigned long long)e->index,
-          e->score, rows[k].number, rows[k].score);
+    CHECK_MSG((long)e->index == rows[k].number && e->score == rows[k].score && e->field1 == rows[k].b1 &&
+                  e->force == rows[k].force,
+              "rank %zu: index %llu score %.17g vs brute force %ld score %.17g", k + 1, (unsigned long long)e->index,
+              e->score, rows[k].number, rows[k].score);
   }
   int hist_ok = 1;
-  for (size_t b = 0; b < MSCR_CERTIFY_BINS; ++b) hist_ok &= (long)t1->histogram[b] == hist[b];
-  CHECK(hist_ok, "histogram equals the brute force's");
-  CHECK(tallies_equal(t1, t2), "1 and 2 threads agree bit for bit");
+  for (size_t b = 0; b < MSCR_CERTIFY_BINS; ++b)
+    hist_ok &= (long)t1->histogram[b] == hist[b];
+  CHECK_MSG(hist_ok, "histogram equals the brute force's");
+  CHECK_MSG(tallies_equal(t1, t2), "1 and 2 threads agree bit for bit");
 
   /* Uneven pieces, run and merged in another order, give the same tally. */
   const uint64_t cut[] = {0, 7, 40, 41, BF_TOTAL};
   for (int k = 3; k >= 0; --k) {
     mscr_certify_tally_clear(part);
-    CHECK(mscr_certify_run(&s, w2, cut[k], cut[k + 1], part) == MSCR_OK, "piece");
+    CHECK_MSG(mscr_certify_run(&s, w2, cut[k], cut[k + 1], part) == MSCR_OK, "piece");
     mscr_certify_tally_merge(ts, part);
   }
-  CHECK(tallies_equal(t1, ts), "pieces merged in reverse agree bit for bit");
-  CHECK(mscr_certify_run(&s, w1, 5, BF_TOTAL + 1, part) == MSCR_EINVAL, "a range past the end is refused");
-  CHECK(mscr_certify_run(&s, w1, 6, 5, part) == MSCR_EINVAL, "an inverted range is refused");
+  CHECK_MSG(tallies_equal(t1, ts), "pieces merged in reverse agree bit for bit");
+  CHECK_MSG(mscr_certify_run(&s, w1, 5, BF_TOTAL + 1, part) == MSCR_EINVAL, "a range past the end is refused");
+  CHECK_MSG(mscr_certify_run(&s, w1, 6, 5, part) == MSCR_EINVAL, "an inverted range is refused");
 
   /* Checkpoints: a tally of the first 40 designs saved and read back equals itself, and resuming from it gives the
    * uninterrupted tally. */
   char path[] = "/tmp/test_certify_XXXXXX";
   int fd = mkstemp(path);
-  CHECK(fd >= 0, "temporary file");
+  CHECK_MSG(fd >= 0, "temporary file");
   if (fd >= 0) close(fd);
   mscr_certify_tally_clear(part);
   mscr_certify_run(&s, w1, 0, 40, part);
-  CHECK(mscr_certify_checkpoint_save(path, &s, 40, part, why, sizeof why) == MSCR_OK, "save: %s", why);
+  CHECK_MSG(mscr_certify_checkpoint_save(path, &s, 40, part, why, sizeof why) == MSCR_OK, "save: %s", why);
   uint64_t next = 0;
-  CHECK(mscr_certify_checkpoint_load(path, &s, &next, ts, why, sizeof why) == MSCR_OK && next == 40, "load: %s",
-        why);
-  CHECK(tallies_equal(part, ts), "checkpoint round trip");
+  CHECK_MSG(mscr_certify_checkpoint_load(path, &s, &next, ts, why, sizeof why) == MSCR_OK && next == 40, "load: %s",
+            why);
+  CHECK_MSG(tallies_equal(part, ts), "checkpoint round trip");
   mscr_certify_run(&s, w2, next, BF_TOTAL, ts);
-  CHECK(tallies_equal(t1, ts), "resumed = uninterrupted");
+  CHECK_MSG(tallies_equal(t1, ts), "resumed = uninterrupted");
 
   mscr_certify_space other = s;
   other.spec.force_max = 0.5;
-  CHECK(mscr_certify_checkpoint_load(path, &other, &next, ts, why, sizeof why) == MSCR_EINVAL && strstr(why, "score"),
-        "other force band refused: %s", why);
+  CHECK_MSG(mscr_certify_checkpoint_load(path, &other, &next, ts, why, sizeof why) == MSCR_EINVAL &&
+                strstr(why, "score"),
+            "other force band refused: %s", why);
   other = s;
   other.values[1] = 0.3;
-  CHECK(mscr_certify_checkpoint_load(path, &other, &next, ts, why, sizeof why) == MSCR_EINVAL && strstr(why, "phi"),
-        "other phi set refused: %s", why);
+  CHECK_MSG(mscr_certify_checkpoint_load(path, &other, &next, ts, why, sizeof why) == MSCR_EINVAL && strstr(why, "phi"),
+            "other phi set refused: %s", why);
   other = s;
   other.params.elements = 200;
-  CHECK(mscr_certify_checkpoint_load(path, &other, &next, ts, why, sizeof why) == MSCR_EINVAL, "other K refused");
+  CHECK_MSG(mscr_certify_checkpoint_load(path, &other, &next, ts, why, sizeof why) == MSCR_EINVAL, "other K refused");
   other = s;
   other.material.diameter *= 2.0;
-  CHECK(mscr_certify_checkpoint_load(path, &other, &next, ts, why, sizeof why) == MSCR_EINVAL, "other material");
+  CHECK_MSG(mscr_certify_checkpoint_load(path, &other, &next, ts, why, sizeof why) == MSCR_EINVAL, "other material");
 
   /* A damaged count (one digit changed) fails the checksum. */
   FILE *f = fopen(path, "r+");
@@ -282,11 +279,11 @@ static void test_against_brute_force(void)
     fwrite(buf, 1, len, f);
   }
   if (f) fclose(f);
-  CHECK(counts && mscr_certify_checkpoint_load(path, &s, &next, ts, why, sizeof why) == MSCR_EFORMAT &&
-            strstr(why, "checksum"),
-        "a damaged checkpoint is refused: %s", why);
+  CHECK_MSG(counts && mscr_certify_checkpoint_load(path, &s, &next, ts, why, sizeof why) == MSCR_EFORMAT &&
+                strstr(why, "checksum"),
+            "a damaged checkpoint is refused: %s", why);
   remove(path);
-  CHECK(mscr_certify_checkpoint_load(path, &s, &next, ts, why, sizeof why) == MSCR_EIO, "a missing file: EIO");
+  CHECK_MSG(mscr_certify_checkpoint_load(path, &s, &next, ts, why, sizeof why) == MSCR_EIO, "a missing file: EIO");
 
   mscr_certify_tally_free(t1);
   mscr_certify_tally_free(t2);
@@ -303,6 +300,5 @@ int main(void)
   test_rod_refill();
   test_tally();
   test_against_brute_force();
-  if (failures) fprintf(stderr, "%d checks failed\n", failures);
-  return failures ? 1 : 0;
+  return mscr_test_report("test_certify");
 }

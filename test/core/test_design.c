@@ -10,19 +10,7 @@
 
 #include "mscr/mscr_design.h"
 #include "mscr/mscr_material.h"
-
-static int failures = 0, checks = 0;
-
-#define CHECK(cond, ...)                                                                                    \
-  do {                                                                                                      \
-    ++checks;                                                                                               \
-    if (!(cond)) {                                                                                          \
-      ++failures;                                                                                           \
-      fprintf(stderr, "%s:%d: check failed: %s: ", __FILE__, __LINE__, #cond);                            \
-      fprintf(stderr, __VA_ARGS__);                                                                         \
-      fputc('\n', stderr);                                                                                  \
-    }                                                                                                       \
-  } while (0)
+#include "mscr_test.h"
 
 static char tmpdir[256];
 
@@ -57,47 +45,49 @@ static void test_default(void)
 {
   static const double paper[10] = {0.2, 0, 1, 1, 1, 0, 1, 0, 1, 1};
   mscr_design *d = mscr_design_alloc_default();
-  CHECK(d != NULL, "alloc_default");
-  CHECK(d->n_voxels == 10, "%zu voxels", d->n_voxels);
-  for (int v = 0; v < 10; ++v) CHECK(d->phi[v] == paper[v], "voxel %d: %g", v, d->phi[v]);
-  CHECK(d->elements == 100, "K = %zu", d->elements);
-  CHECK(d->max_field == 0.08 && d->force_min == 0.1 && d->force_max == 0.4, "limits %g %g %g", d->max_field,
-        d->force_min, d->force_max);
-  CHECK(d->material.length == 0.03 && d->material.diameter == 0.003 && d->material.matrix_shear_modulus == 400e3 &&
-            d->material.particle_magnetization == 640e3,
-        "material");
+  CHECK_MSG(d != NULL, "alloc_default");
+  CHECK_MSG(d->n_voxels == 10, "%zu voxels", d->n_voxels);
+  for (int v = 0; v < 10; ++v)
+    CHECK_MSG(d->phi[v] == paper[v], "voxel %d: %g", v, d->phi[v]);
+  CHECK_MSG(d->elements == 100, "K = %zu", d->elements);
+  CHECK_MSG(d->max_field == 0.08 && d->force_min == 0.1 && d->force_max == 0.4, "limits %g %g %g", d->max_field,
+            d->force_min, d->force_max);
+  CHECK_MSG(d->material.length == 0.03 && d->material.diameter == 0.003 && d->material.matrix_shear_modulus == 400e3 &&
+                d->material.particle_magnetization == 640e3,
+            "material");
   char why[256] = "";
-  CHECK(mscr_design_check(d, why, sizeof why) == MSCR_OK, "%s", why);
+  CHECK_MSG(mscr_design_check(d, why, sizeof why) == MSCR_OK, "%s", why);
 
   /* Each rule of the check, broken one at a time. */
   d->phi[3] = 0.5;
-  CHECK(mscr_design_check(d, why, sizeof why) == MSCR_EINVAL && strstr(why, "voxel 4"), "%s", why);
+  CHECK_MSG(mscr_design_check(d, why, sizeof why) == MSCR_EINVAL && strstr(why, "voxel 4"), "%s", why);
   d->phi[3] = 1.0;
   d->elements = 105;
-  CHECK(mscr_design_check(d, why, sizeof why) == MSCR_EINVAL && strstr(why, "105"), "%s", why);
+  CHECK_MSG(mscr_design_check(d, why, sizeof why) == MSCR_EINVAL && strstr(why, "105"), "%s", why);
   d->elements = 0;
-  CHECK(mscr_design_check(d, why, sizeof why) == MSCR_EINVAL, "%s", why);
+  CHECK_MSG(mscr_design_check(d, why, sizeof why) == MSCR_EINVAL, "%s", why);
   d->elements = 100;
   d->material.length = -0.03;
-  CHECK(mscr_design_check(d, why, sizeof why) == MSCR_EINVAL && strstr(why, "length"), "%s", why);
+  CHECK_MSG(mscr_design_check(d, why, sizeof why) == MSCR_EINVAL && strstr(why, "length"), "%s", why);
   d->material.length = 0.03;
   d->max_field = NAN;
-  CHECK(mscr_design_check(d, why, sizeof why) == MSCR_EINVAL && strstr(why, "max_field"), "%s", why);
+  CHECK_MSG(mscr_design_check(d, why, sizeof why) == MSCR_EINVAL && strstr(why, "max_field"), "%s", why);
   d->max_field = 0.08;
   d->force_min = 0.5;
-  CHECK(mscr_design_check(d, why, sizeof why) == MSCR_EINVAL && strstr(why, "force_max"), "%s", why);
+  CHECK_MSG(mscr_design_check(d, why, sizeof why) == MSCR_EINVAL && strstr(why, "force_max"), "%s", why);
   d->force_min = 0.1;
-  CHECK(mscr_design_check(d, why, sizeof why) == MSCR_OK, "%s", why);
-  CHECK(mscr_design_check(NULL, why, sizeof why) == MSCR_EINVAL, "NULL design");
+  CHECK_MSG(mscr_design_check(d, why, sizeof why) == MSCR_OK, "%s", why);
+  CHECK_MSG(mscr_design_check(NULL, why, sizeof why) == MSCR_EINVAL, "NULL design");
   mscr_design_free(d);
   mscr_design_free(NULL);
 
-  CHECK(mscr_design_alloc(0) == NULL, "zero voxels");
+  CHECK_MSG(mscr_design_alloc(0) == NULL, "zero voxels");
   d = mscr_design_alloc(7);
-  CHECK(d && d->n_voxels == 7, "alloc(7)");
-  for (int v = 0; d && v < 7; ++v) CHECK(d->phi[v] == 0.0, "voxel %d", v);
+  CHECK_MSG(d && d->n_voxels == 7, "alloc(7)");
+  for (int v = 0; d && v < 7; ++v)
+    CHECK_MSG(d->phi[v] == 0.0, "voxel %d", v);
   /* K = 100 is not a multiple of 7 voxels. */
-  CHECK(mscr_design_check(d, why, sizeof why) == MSCR_EINVAL, "7 voxels, K = 100");
+  CHECK_MSG(mscr_design_check(d, why, sizeof why) == MSCR_EINVAL, "7 voxels, K = 100");
   mscr_design_free(d);
 }
 
@@ -106,31 +96,33 @@ static void test_parse_phi(void)
   char why[256];
   double *phi = NULL;
   size_t n = 0;
-  CHECK(mscr_design_parse_phi("0.2,0,1,1,1,0,1,0,1,1", &phi, &n, why, sizeof why) == MSCR_OK, "%s", why);
-  CHECK(n == 10 && phi[0] == 0.2 && phi[2] == 1.0 && phi[9] == 1.0, "n = %zu", n);
+  CHECK_MSG(mscr_design_parse_phi("0.2,0,1,1,1,0,1,0,1,1", &phi, &n, why, sizeof why) == MSCR_OK, "%s", why);
+  CHECK_MSG(n == 10 && phi[0] == 0.2 && phi[2] == 1.0 && phi[9] == 1.0, "n = %zu", n);
   free(phi);
   phi = NULL;
-  CHECK(mscr_design_parse_phi(" 0.4 , 1.0,0.0e0 ", &phi, &n, why, sizeof why) == MSCR_OK, "%s", why);
-  CHECK(n == 3 && phi[0] == 0.4 && phi[1] == 1.0 && phi[2] == 0.0, "n = %zu", n);
+  CHECK_MSG(mscr_design_parse_phi(" 0.4 , 1.0,0.0e0 ", &phi, &n, why, sizeof why) == MSCR_OK, "%s", why);
+  CHECK_MSG(n == 3 && phi[0] == 0.4 && phi[1] == 1.0 && phi[2] == 0.0, "n = %zu", n);
   free(phi);
 
   static const struct {
     const char *text;
     const char *named; /* what the reason must mention */
   } bad[] = {
-      {"", "empty"},          {"0.2,,1", "item 2"},  {"0.2,", "item 2"},   {",0.2", "item 1"},
-      {"abc", "abc"},         {"nan", "nan"},        {"inf", "inf"},       {"-inf", "-inf"},
-      {"0x1p-2", "0x1p-2"},   {"0.5", "0.5"},        {"-0.1", "-0.1"},     {"1.5", "1.5"},
-      {"0.2x", "0.2x"},       {"0.2 0.3", "0.2 0.3"}, {"1e999", "1e999"},   {"0.2;0.3", "0.2;0.3"},
-      {"0.41", "0.41"},       {"0.2,0,1,1,0.7", "voxel 5"},
+      {"", "empty"},          {"0.2,,1", "item 2"},   {"0.2,", "item 2"},
+      {",0.2", "item 1"},     {"abc", "abc"},         {"nan", "nan"},
+      {"inf", "inf"},         {"-inf", "-inf"},       {"0x1p-2", "0x1p-2"},
+      {"0.5", "0.5"},         {"-0.1", "-0.1"},       {"1.5", "1.5"},
+      {"0.2x", "0.2x"},       {"0.2 0.3", "0.2 0.3"}, {"1e999", "1e999"},
+      {"0.2;0.3", "0.2;0.3"}, {"0.41", "0.41"},       {"0.2,0,1,1,0.7", "voxel 5"},
   };
   for (size_t k = 0; k < sizeof bad / sizeof bad[0]; ++k) {
     phi = NULL;
     why[0] = '\0';
     mscr_status s = mscr_design_parse_phi(bad[k].text, &phi, &n, why, sizeof why);
-    CHECK(s == MSCR_EINVAL, "'%s' gave status %d", bad[k].text, (int)s);
-    CHECK(strstr(why, bad[k].named) != NULL, "'%s': reason '%s' does not name '%s'", bad[k].text, why, bad[k].named);
-    CHECK(phi == NULL, "'%s' left an array", bad[k].text);
+    CHECK_MSG(s == MSCR_EINVAL, "'%s' gave status %d", bad[k].text, (int)s);
+    CHECK_MSG(strstr(why, bad[k].named) != NULL, "'%s': reason '%s' does not name '%s'", bad[k].text, why,
+              bad[k].named);
+    CHECK_MSG(phi == NULL, "'%s' left an array", bad[k].text);
   }
 }
 
@@ -152,16 +144,16 @@ static void test_load_default_file(void)
   char path[1200], why[512] = "";
   snprintf(path, sizeof path, "%s/config/default.yaml", source_dir());
   mscr_design *d = NULL;
-  CHECK(mscr_design_load(path, &d, why, sizeof why) == MSCR_OK, "%s", why);
+  CHECK_MSG(mscr_design_load(path, &d, why, sizeof why) == MSCR_OK, "%s", why);
   mscr_design *ref = mscr_design_alloc_default();
   if (d && ref) {
-    CHECK(d->n_voxels == ref->n_voxels, "%zu voxels", d->n_voxels);
+    CHECK_MSG(d->n_voxels == ref->n_voxels, "%zu voxels", d->n_voxels);
     for (size_t v = 0; v < ref->n_voxels && v < d->n_voxels; ++v)
-      CHECK(d->phi[v] == ref->phi[v], "voxel %zu: %g", v + 1, d->phi[v]);
-    CHECK(memcmp(&d->material, &ref->material, sizeof d->material) == 0, "material differs from the default");
-    CHECK(d->elements == ref->elements && d->max_field == ref->max_field && d->force_min == ref->force_min &&
-              d->force_max == ref->force_max,
-          "limits differ from the default");
+      CHECK_MSG(d->phi[v] == ref->phi[v], "voxel %zu: %g", v + 1, d->phi[v]);
+    CHECK_MSG(memcmp(&d->material, &ref->material, sizeof d->material) == 0, "material differs from the default");
+    CHECK_MSG(d->elements == ref->elements && d->max_field == ref->max_field && d->force_min == ref->force_min &&
+                  d->force_max == ref->force_max,
+              "limits differ from the default");
   }
   mscr_design_free(d);
   mscr_design_free(ref);
@@ -184,26 +176,26 @@ static void test_load_accepted(void)
                                               "  - 0.4 # last\r\n"
                                               "length: 2.5e-2\r\n"
                                               "max_field: .05\r\n");
-  CHECK(mscr_design_load(path, &d, why, sizeof why) == MSCR_OK, "%s", why);
+  CHECK_MSG(mscr_design_load(path, &d, why, sizeof why) == MSCR_OK, "%s", why);
   if (d) {
-    CHECK(d->n_voxels == 3 && d->phi[0] == 0.1 && d->phi[1] == 1.0 && d->phi[2] == 0.4, "%zu voxels", d->n_voxels);
-    CHECK(d->elements == 30 && d->material.length == 0.025 && d->max_field == 0.05, "values");
-    CHECK(d->material.diameter == 0.003 && d->force_min == 0.1 && d->force_max == 0.4, "defaults");
+    CHECK_MSG(d->n_voxels == 3 && d->phi[0] == 0.1 && d->phi[1] == 1.0 && d->phi[2] == 0.4, "%zu voxels", d->n_voxels);
+    CHECK_MSG(d->elements == 30 && d->material.length == 0.025 && d->max_field == 0.05, "values");
+    CHECK_MSG(d->material.diameter == 0.003 && d->force_min == 0.1 && d->force_max == 0.4, "defaults");
   }
   mscr_design_free(d);
 
   /* A block list at the key's own indentation is valid YAML too. */
   d = NULL;
   path = write_text("block0.yaml", "design:\n- 0.2\n- 0\nforce_max: 0.3\n");
-  CHECK(mscr_design_load(path, &d, why, sizeof why) == MSCR_OK, "%s", why);
-  CHECK(d && d->n_voxels == 2 && d->force_max == 0.3, "block list at column 0");
+  CHECK_MSG(mscr_design_load(path, &d, why, sizeof why) == MSCR_OK, "%s", why);
+  CHECK_MSG(d && d->n_voxels == 2 && d->force_max == 0.3, "block list at column 0");
   mscr_design_free(d);
 
   /* Flow list without spaces, no newline at the end of the file. */
   d = NULL;
   path = write_text("flow.yaml", "design: [0,0.2,1,0.3,0.4]\nelements: 5");
-  CHECK(mscr_design_load(path, &d, why, sizeof why) == MSCR_OK, "%s", why);
-  CHECK(d && d->n_voxels == 5 && d->phi[3] == 0.3 && d->elements == 5, "flow list");
+  CHECK_MSG(mscr_design_load(path, &d, why, sizeof why) == MSCR_OK, "%s", why);
+  CHECK_MSG(d && d->n_voxels == 5 && d->phi[3] == 0.3 && d->elements == 5, "flow list");
   mscr_design_free(d);
 }
 
@@ -265,28 +257,28 @@ static void test_load_refused(void)
     mscr_design *d = (mscr_design *)&why; /* must be reset to NULL on failure */
     why[0] = '\0';
     mscr_status s = mscr_design_load(path, &d, why, sizeof why);
-    CHECK(s == bad[k].status, "case %zu: status %d, expected %d (%s)", k, (int)s, (int)bad[k].status, why);
-    CHECK(strstr(why, bad[k].named) != NULL, "case %zu: reason '%s' does not contain '%s'", k, why, bad[k].named);
-    CHECK(strstr(why, "bad.yaml") != NULL, "case %zu: reason '%s' does not name the file", k, why);
-    CHECK(d == NULL, "case %zu: design not NULL after failure", k);
+    CHECK_MSG(s == bad[k].status, "case %zu: status %d, expected %d (%s)", k, (int)s, (int)bad[k].status, why);
+    CHECK_MSG(strstr(why, bad[k].named) != NULL, "case %zu: reason '%s' does not contain '%s'", k, why, bad[k].named);
+    CHECK_MSG(strstr(why, "bad.yaml") != NULL, "case %zu: reason '%s' does not name the file", k, why);
+    CHECK_MSG(d == NULL, "case %zu: design not NULL after failure", k);
   }
 
   mscr_design *d = NULL;
   char path[512];
   snprintf(path, sizeof path, "%s/does-not-exist.yaml", tmpdir);
-  CHECK(mscr_design_load(path, &d, why, sizeof why) == MSCR_EIO && strstr(why, "does-not-exist.yaml"), "%s", why);
-  CHECK(mscr_design_load(tmpdir, &d, why, sizeof why) == MSCR_EIO, "a directory: %s", why);
-  CHECK(mscr_design_load("", &d, why, sizeof why) == MSCR_EINVAL, "empty name: %s", why);
-  CHECK(mscr_design_load(NULL, &d, why, sizeof why) == MSCR_EINVAL, "NULL name: %s", why);
+  CHECK_MSG(mscr_design_load(path, &d, why, sizeof why) == MSCR_EIO && strstr(why, "does-not-exist.yaml"), "%s", why);
+  CHECK_MSG(mscr_design_load(tmpdir, &d, why, sizeof why) == MSCR_EIO, "a directory: %s", why);
+  CHECK_MSG(mscr_design_load("", &d, why, sizeof why) == MSCR_EINVAL, "empty name: %s", why);
+  CHECK_MSG(mscr_design_load(NULL, &d, why, sizeof why) == MSCR_EINVAL, "NULL name: %s", why);
 
   static const char with_nul[] = "design: [0.2, 0]\nlength: 0.03\0\n";
   const char *p = write_file("nul.yaml", with_nul, sizeof with_nul - 1);
-  CHECK(mscr_design_load(p, &d, why, sizeof why) == MSCR_EFORMAT && strstr(why, "NUL"), "%s", why);
+  CHECK_MSG(mscr_design_load(p, &d, why, sizeof why) == MSCR_EFORMAT && strstr(why, "NUL"), "%s", why);
 
   /* Reading must end on endless input. */
   if (access("/dev/zero", R_OK) == 0)
-    CHECK(mscr_design_load("/dev/zero", &d, why, sizeof why) == MSCR_EFORMAT, "/dev/zero: %s", why);
-  CHECK(d == NULL, "design not NULL after failure");
+    CHECK_MSG(mscr_design_load("/dev/zero", &d, why, sizeof why) == MSCR_EFORMAT, "/dev/zero: %s", why);
+  CHECK_MSG(d == NULL, "design not NULL after failure");
 }
 
 static void test_save(void)
@@ -307,18 +299,18 @@ static void test_save(void)
   d->force_max = 1.0;
   snprintf(path, sizeof path, "%s/saved.yaml", tmpdir);
   const int files_before = count_files();
-  CHECK(mscr_design_save(path, d, why, sizeof why) == MSCR_OK, "%s", why);
-  CHECK(count_files() == files_before + 1, "save left %d files, expected %d", count_files(), files_before + 1);
+  CHECK_MSG(mscr_design_save(path, d, why, sizeof why) == MSCR_OK, "%s", why);
+  CHECK_MSG(count_files() == files_before + 1, "save left %d files, expected %d", count_files(), files_before + 1);
   mscr_design *e = NULL;
-  CHECK(mscr_design_load(path, &e, why, sizeof why) == MSCR_OK, "%s", why);
+  CHECK_MSG(mscr_design_load(path, &e, why, sizeof why) == MSCR_OK, "%s", why);
   if (e) {
-    CHECK(e->n_voxels == 4, "%zu voxels", e->n_voxels);
+    CHECK_MSG(e->n_voxels == 4, "%zu voxels", e->n_voxels);
     for (size_t v = 0; v < 4 && v < e->n_voxels; ++v)
-      CHECK(e->phi[v] == d->phi[v], "voxel %zu: %.17g != %.17g", v + 1, e->phi[v], d->phi[v]);
-    CHECK(memcmp(&e->material, &d->material, sizeof d->material) == 0, "material changed in the round trip");
-    CHECK(e->elements == 40 && e->max_field == d->max_field && e->force_min == d->force_min &&
-              e->force_max == d->force_max,
-          "limits changed in the round trip");
+      CHECK_MSG(e->phi[v] == d->phi[v], "voxel %zu: %.17g != %.17g", v + 1, e->phi[v], d->phi[v]);
+    CHECK_MSG(memcmp(&e->material, &d->material, sizeof d->material) == 0, "material changed in the round trip");
+    CHECK_MSG(e->elements == 40 && e->max_field == d->max_field && e->force_min == d->force_min &&
+                  e->force_max == d->force_max,
+              "limits changed in the round trip");
   }
   mscr_design_free(e);
 
@@ -328,47 +320,47 @@ static void test_save(void)
   while (f && fgets(line, sizeof line, f)) {
     if (line[0] == '#' || strncmp(line, "elements:", 9) == 0) continue;
     char *value = strchr(line, ':');
-    CHECK(value != NULL, "line '%s'", line);
+    CHECK_MSG(value != NULL, "line '%s'", line);
     if (!value) continue;
     char *comment = strchr(value, '#');
     if (comment) *comment = '\0';
     for (char *tok = strtok(value + 1, " [],\n"); tok; tok = strtok(NULL, " [],\n"))
-      CHECK(strchr(tok, '.') != NULL, "number '%s' has no point", tok);
+      CHECK_MSG(strchr(tok, '.') != NULL, "number '%s' has no point", tok);
   }
   if (f) fclose(f);
 
   /* Saving over an existing file replaces it and keeps its mode. */
   chmod(path, 0640);
   d->phi[0] = 0.2;
-  CHECK(mscr_design_save(path, d, why, sizeof why) == MSCR_OK, "%s", why);
+  CHECK_MSG(mscr_design_save(path, d, why, sizeof why) == MSCR_OK, "%s", why);
   struct stat st;
-  CHECK(stat(path, &st) == 0 && (st.st_mode & 0777) == 0640, "mode %o", (unsigned)(st.st_mode & 0777));
+  CHECK_MSG(stat(path, &st) == 0 && (st.st_mode & 0777) == 0640, "mode %o", (unsigned)(st.st_mode & 0777));
   e = NULL;
-  CHECK(mscr_design_load(path, &e, why, sizeof why) == MSCR_OK && e && e->phi[0] == 0.2, "%s", why);
+  CHECK_MSG(mscr_design_load(path, &e, why, sizeof why) == MSCR_OK && e && e->phi[0] == 0.2, "%s", why);
   mscr_design_free(e);
-  CHECK(count_files() == files_before + 1, "overwrite left %d files", count_files());
+  CHECK_MSG(count_files() == files_before + 1, "overwrite left %d files", count_files());
 
   /* Failures leave nothing behind: a missing folder, an invalid design, a folder in the file's place. */
   char missing[600];
   snprintf(missing, sizeof missing, "%s/no-such-dir/design.yaml", tmpdir);
-  CHECK(mscr_design_save(missing, d, why, sizeof why) == MSCR_EIO && strstr(why, "no-such-dir"), "%s", why);
-  CHECK(count_files() == files_before + 1, "failed save left %d files", count_files());
+  CHECK_MSG(mscr_design_save(missing, d, why, sizeof why) == MSCR_EIO && strstr(why, "no-such-dir"), "%s", why);
+  CHECK_MSG(count_files() == files_before + 1, "failed save left %d files", count_files());
 
   char invalid_path[600];
   snprintf(invalid_path, sizeof invalid_path, "%s/invalid.yaml", tmpdir);
   d->phi[1] = 0.7;
-  CHECK(mscr_design_save(invalid_path, d, why, sizeof why) == MSCR_EINVAL && strstr(why, "voxel 2"), "%s", why);
-  CHECK(access(invalid_path, F_OK) != 0, "an invalid design was written");
+  CHECK_MSG(mscr_design_save(invalid_path, d, why, sizeof why) == MSCR_EINVAL && strstr(why, "voxel 2"), "%s", why);
+  CHECK_MSG(access(invalid_path, F_OK) != 0, "an invalid design was written");
   d->phi[1] = 1.0;
 
   char dir_path[600];
   snprintf(dir_path, sizeof dir_path, "%s/a-folder", tmpdir);
   mkdir(dir_path, 0755);
   const int files_with_dir = count_files();
-  CHECK(mscr_design_save(dir_path, d, why, sizeof why) == MSCR_EIO, "saving onto a folder: %s", why);
-  CHECK(count_files() == files_with_dir, "failed save onto a folder left %d files", count_files());
+  CHECK_MSG(mscr_design_save(dir_path, d, why, sizeof why) == MSCR_EIO, "saving onto a folder: %s", why);
+  CHECK_MSG(count_files() == files_with_dir, "failed save onto a folder left %d files", count_files());
   rmdir(dir_path);
-  CHECK(mscr_design_save("", d, why, sizeof why) == MSCR_EINVAL, "empty name");
+  CHECK_MSG(mscr_design_save("", d, why, sizeof why) == MSCR_EINVAL, "empty name");
   mscr_design_free(d);
 }
 
@@ -400,6 +392,5 @@ int main(void)
   test_load_refused();
   test_save();
   remove_tmpdir();
-  printf("%d passed, %d failed\n", checks - failures, failures);
-  return failures ? 1 : 0;
+  return mscr_test_report("test_design");
 }

@@ -16,19 +16,7 @@
 #include "mscr/mscr_score.h"
 #include "mscr/mscr_shape.h"
 #include "mscr/mscr_workspace_map.h"
-
-static int failures = 0, checks = 0;
-
-#define CHECK(cond, ...)                                                                                    \
-  do {                                                                                                      \
-    ++checks;                                                                                               \
-    if (!(cond)) {                                                                                          \
-      ++failures;                                                                                           \
-      fprintf(stderr, "%s:%d: check failed: %s: ", __FILE__, __LINE__, #cond);                            \
-      fprintf(stderr, __VA_ARGS__);                                                                         \
-      fputc('\n', stderr);                                                                                  \
-    }                                                                                                       \
-  } while (0)
+#include "mscr_test.h"
 
 static mscr_material material;
 static mscr_params params;
@@ -36,7 +24,8 @@ static mscr_params params;
 static mscr_rod *rod_uniform(double phi)
 {
   double v[10];
-  for (int i = 0; i < 10; i++) v[i] = phi;
+  for (int i = 0; i < 10; i++)
+    v[i] = phi;
   mscr_rod *rod = NULL;
   char why[256];
   if (mscr_rod_alloc(&material, v, 10, &params, &rod, why, sizeof why) != MSCR_OK) {
@@ -69,7 +58,7 @@ static mscr_workspace_map *compute(const mscr_rod *rod, const mscr_workspace_map
   mscr_workspace_map *map = NULL;
   char why[256] = "";
   const mscr_status st = mscr_workspace_map_compute(rod, s, &params, &map, why, sizeof why);
-  CHECK(st == MSCR_OK && map != NULL, "compute: %s", why);
+  CHECK_MSG(st == MSCR_OK && map != NULL, "compute: %s", why);
   if (!map) exit(1);
   return map;
 }
@@ -86,7 +75,8 @@ static double segment_distance(double px, double py, const double *a, const doub
 static double polygon_distance(const mscr_polygon *p, double x, double y)
 {
   double d = INFINITY;
-  for (size_t i = 0; i + 1 < p->n_points; i++) d = fmin(d, segment_distance(x, y, &p->xy[2 * i], &p->xy[2 * i + 2]));
+  for (size_t i = 0; i + 1 < p->n_points; i++)
+    d = fmin(d, segment_distance(x, y, &p->xy[2 * i], &p->xy[2 * i + 2]));
   return d;
 }
 
@@ -112,14 +102,11 @@ static double polygon_area(const mscr_polygon *p)
  * and the simplification moves the outline by at most outline_tolerance * cell more. A point of the set is therefore
  * inside the outline or within (1/2 + outline_tolerance) cell of it; the diagonal of a cell (sqrt 2 cell) bounds that
  * with margin for where the crossing edge is diagonal to the boundary. */
-static double outline_tolerance(const mscr_workspace_map *map)
-{
-  return M_SQRT2 * map->cell;
-}
+static double outline_tolerance(const mscr_workspace_map *map) { return M_SQRT2 * map->cell; }
 
 /* The step-1 tip at (B, psi) from a fresh ramp, mirrored for psi < 0 as the map defines it. */
-static int tip_point_by_point(const mscr_rod *rod, double b, double psi, int mirrored, mscr_workspace *w,
-                              mscr_state *s, double *x, double *y)
+static int tip_point_by_point(const mscr_rod *rod, double b, double psi, int mirrored, mscr_workspace *w, mscr_state *s,
+                              double *x, double *y)
 {
   if (mscr_shape_solve(rod, b, mirrored ? -psi : psi, &params, w, s) != MSCR_OK) return 0;
   *x = s->tip_x;
@@ -136,16 +123,16 @@ static void test_uniform(void)
   mscr_workspace *w = mscr_workspace_alloc(rod->n_elements);
   mscr_state *st = mscr_state_alloc(rod->n_elements);
   const double tol = outline_tolerance(map);
-  CHECK(map->inert == 0, "a uniform rod bends");
-  CHECK(map->n_fields == 41 && map->n_angles == 181, "grid %zu x %zu", map->n_fields, map->n_angles);
-  CHECK(map->boundary.n_points > 10, "boundary has %zu points", map->boundary.n_points);
-  CHECK(map->step1_failures == 0, "%zu step-1 failures", map->step1_failures);
-  CHECK(map->cell > 0.0 && map->cell < 1e-4, "cell %g m", map->cell);
+  CHECK_MSG(map->inert == 0, "a uniform rod bends");
+  CHECK_MSG(map->n_fields == 41 && map->n_angles == 181, "grid %zu x %zu", map->n_fields, map->n_angles);
+  CHECK_MSG(map->boundary.n_points > 10, "boundary has %zu points", map->boundary.n_points);
+  CHECK_MSG(map->step1_failures == 0, "%zu step-1 failures", map->step1_failures);
+  CHECK_MSG(map->cell > 0.0 && map->cell < 1e-4, "cell %g m", map->cell);
   const mscr_polygon *b = &map->boundary;
-  CHECK(b->n_points > 3 && b->xy[0] == b->xy[2 * b->n_points - 2] && b->xy[1] == b->xy[2 * b->n_points - 1],
-        "the boundary is closed");
-  CHECK(fabs(polygon_area(b) - map->reachable_area) <= 1e-9 * map->reachable_area + 1e-15,
-        "boundary area %g against the set's %g m^2 (no holes expected)", polygon_area(b), map->reachable_area);
+  CHECK_MSG(b->n_points > 3 && b->xy[0] == b->xy[2 * b->n_points - 2] && b->xy[1] == b->xy[2 * b->n_points - 1],
+            "the boundary is closed");
+  CHECK_MSG(fabs(polygon_area(b) - map->reachable_area) <= 1e-9 * map->reachable_area + 1e-15,
+            "boundary area %g against the set's %g m^2 (no holes expected)", polygon_area(b), map->reachable_area);
 
   /* Every sample's tip, solved again point by point, is inside the boundary or within the tolerance of it. */
   size_t outside = 0, solved = 0;
@@ -156,16 +143,18 @@ static void test_uniform(void)
       double x, y;
       if (!tip_point_by_point(rod, q->field, q->field_angle, q->mirrored, w, st, &x, &y)) continue;
       solved++;
-      CHECK(hypot(x - q->tip_x, y - q->tip_y) <= 1e-9, "sample (%g T, %g rad) tip differs from a fresh ramp by %g m",
-            q->field, q->field_angle, hypot(x - q->tip_x, y - q->tip_y));
+      CHECK_MSG(hypot(x - q->tip_x, y - q->tip_y) <= 1e-9,
+                "sample (%g T, %g rad) tip differs from a fresh ramp by %g m", q->field, q->field_angle,
+                hypot(x - q->tip_x, y - q->tip_y));
       if (!polygon_inside(b, x, y)) {
         const double d = polygon_distance(b, x, y);
         worst = fmax(worst, d);
         if (d > tol) outside++;
       }
     }
-  CHECK(solved == map->n_fields * map->n_angles, "%zu of %zu samples solved", solved, map->n_fields * map->n_angles);
-  CHECK(outside == 0, "%zu tips outside the boundary by more than %g m (worst %g m)", outside, tol, worst);
+  CHECK_MSG(solved == map->n_fields * map->n_angles, "%zu of %zu samples solved", solved,
+            map->n_fields * map->n_angles);
+  CHECK_MSG(outside == 0, "%zu tips outside the boundary by more than %g m (worst %g m)", outside, tol, worst);
 
   /* The boundary is made of the parameter boundary's tips: B1 = B_max at every psi and psi = +-pi at every B1.
    * Solve them point by point on finer grids than the map's and check that every boundary vertex lies on them. */
@@ -187,7 +176,8 @@ static void test_uniform(void)
   for (size_t i = 0; i + 1 < b->n_points; i++) {
     const double x = b->xy[2 * i], y = b->xy[2 * i + 1];
     double d = INFINITY;
-    for (int k = 0; k + 1 < N_PSI; k++) d = fmin(d, segment_distance(x, y, &curve_bmax[2 * k], &curve_bmax[2 * k + 2]));
+    for (int k = 0; k + 1 < N_PSI; k++)
+      d = fmin(d, segment_distance(x, y, &curve_bmax[2 * k], &curve_bmax[2 * k + 2]));
     for (int k = 0; k + 1 < N_B; k++) {
       d = fmin(d, segment_distance(x, y, &curve_up[2 * k], &curve_up[2 * k + 2]));
       d = fmin(d, segment_distance(x, y, &curve_down[2 * k], &curve_down[2 * k + 2]));
@@ -196,8 +186,8 @@ static void test_uniform(void)
     if (d > tol) off++;
     if (getenv("WS_DEBUG") && d > tol) fprintf(stderr, "off %g %g %g\n", x, y, d);
   }
-  CHECK(off == 0, "%zu of %zu boundary vertices farther than %g m from the point-by-point boundary (worst %g m)", off,
-        b->n_points - 1, tol, worst_vertex);
+  CHECK_MSG(off == 0, "%zu of %zu boundary vertices farther than %g m from the point-by-point boundary (worst %g m)",
+            off, b->n_points - 1, tol, worst_vertex);
 
   /* Step 2 of a uniform rod has the closed form F = -AM (B2 - B1) (cos psi, sin psi) for any K. */
   const double am = mscr_cross_section(&material) * mscr_magnetization(&material, 0.2);
@@ -209,33 +199,33 @@ static void test_uniform(void)
     with_force++;
     worst_force = fmax(worst_force, fabs(q->force - am * (s.max_field - q->field)));
   }
-  CHECK(with_force > map->n_fields * map->n_angles / 2, "only %zu samples have a force", with_force);
-  CHECK(worst_force <= 1e-9, "step-2 force differs from AM (B2 - B1) by %g N", worst_force);
+  CHECK_MSG(with_force > map->n_fields * map->n_angles / 2, "only %zu samples have a force", with_force);
+  CHECK_MSG(worst_force <= 1e-9, "step-2 force differs from AM (B2 - B1) by %g N", worst_force);
   /* Its largest force AM B_max = 0.072 N is below 0.1 N: no force-capable set (the paper: uniform 0.2 never reaches
    * 0.1 N). */
-  CHECK(am * s.max_field < s.force_min, "closed form premise");
-  CHECK(map->n_force_capable == 0 && map->force_capable_area == 0.0, "uniform 0.2 force-capable area %g m^2",
-        map->force_capable_area);
+  CHECK_MSG(am * s.max_field < s.force_min, "closed form premise");
+  CHECK_MSG(map->n_force_capable == 0 && map->force_capable_area == 0.0, "uniform 0.2 force-capable area %g m^2",
+            map->force_capable_area);
 
   /* Mirror symmetry. */
   const size_t half = (map->n_angles - 1) / 2;
   for (size_t j = 0; j <= half; j++) {
     const mscr_workspace_map_sample *u = mscr_workspace_map_sample_at(map, half + j, map->n_fields - 1);
     const mscr_workspace_map_sample *v = mscr_workspace_map_sample_at(map, half - j, map->n_fields - 1);
-    CHECK(u->tip_x == v->tip_x && u->tip_y == -v->tip_y && u->field_angle == -v->field_angle &&
-              v->mirrored == (j > 0),
-          "mirror at column %zu", j);
+    CHECK_MSG(u->tip_x == v->tip_x && u->tip_y == -v->tip_y && u->field_angle == -v->field_angle &&
+                  v->mirrored == (j > 0),
+              "mirror at column %zu", j);
   }
 
   /* Queries. */
   const mscr_workspace_map_sample *far = mscr_workspace_map_sample_at(map, map->n_angles - 1, map->n_fields - 1);
   const mscr_workspace_map_sample *n = mscr_workspace_map_nearest(map, far->tip_x, far->tip_y);
-  CHECK(n == far, "nearest to a sample's own tip is that sample");
-  CHECK(mscr_workspace_map_contains(map, 0.0, 0.0) == 0, "the clamp is not reachable");
-  CHECK(mscr_workspace_map_contains(map, 0.1, 0.1) == 0, "a far point is not reachable");
-  CHECK(mscr_workspace_map_boundary_distance(map, 0.1, 0.0) > 0.06, "distance from a far point");
-  CHECK(mscr_workspace_map_nearest(map, NAN, 0.0) == NULL, "NaN query");
-  CHECK(mscr_workspace_map_sample_at(map, map->n_angles, 0) == NULL, "out of range");
+  CHECK_MSG(n == far, "nearest to a sample's own tip is that sample");
+  CHECK_MSG(mscr_workspace_map_contains(map, 0.0, 0.0) == 0, "the clamp is not reachable");
+  CHECK_MSG(mscr_workspace_map_contains(map, 0.1, 0.1) == 0, "a far point is not reachable");
+  CHECK_MSG(mscr_workspace_map_boundary_distance(map, 0.1, 0.0) > 0.06, "distance from a far point");
+  CHECK_MSG(mscr_workspace_map_nearest(map, NAN, 0.0) == NULL, "NaN query");
+  CHECK_MSG(mscr_workspace_map_sample_at(map, map->n_angles, 0) == NULL, "out of range");
   /* A point in the middle of a column's tip curve, well away from the outline, is inside. */
   size_t inside_checked = 0;
   for (size_t a = 1; a + 1 < map->n_angles; a += 10)
@@ -243,9 +233,9 @@ static void test_uniform(void)
       const mscr_workspace_map_sample *q = mscr_workspace_map_sample_at(map, a, f);
       if (polygon_distance(b, q->tip_x, q->tip_y) <= 2.0 * tol) continue;
       inside_checked++;
-      CHECK(mscr_workspace_map_contains(map, q->tip_x, q->tip_y), "sample (%zu, %zu) is inside", a, f);
+      CHECK_MSG(mscr_workspace_map_contains(map, q->tip_x, q->tip_y), "sample (%zu, %zu) is inside", a, f);
     }
-  CHECK(inside_checked > 10, "only %zu interior samples checked", inside_checked);
+  CHECK_MSG(inside_checked > 10, "only %zu interior samples checked", inside_checked);
 
   mscr_state_free(st);
   mscr_workspace_free(w);
@@ -263,28 +253,29 @@ static void test_optimum(void)
   mscr_workspace_map *one = compute(rod, &s);
   s.threads = 2;
   mscr_workspace_map *two = compute(rod, &s);
-  CHECK(one->reachable_area > 0.0, "reachable area %g", one->reachable_area);
-  CHECK(one->force_capable_area > 0.0, "the optimum has a force-capable set (area %g m^2)", one->force_capable_area);
-  CHECK(one->force_capable_area < one->reachable_area, "force-capable %g < reachable %g m^2", one->force_capable_area,
-        one->reachable_area);
+  CHECK_MSG(one->reachable_area > 0.0, "reachable area %g", one->reachable_area);
+  CHECK_MSG(one->force_capable_area > 0.0, "the optimum has a force-capable set (area %g m^2)",
+            one->force_capable_area);
+  CHECK_MSG(one->force_capable_area < one->reachable_area, "force-capable %g < reachable %g m^2",
+            one->force_capable_area, one->reachable_area);
   /* The paper's operating point: the score's B1 at psi = pi has R in [0.1, 0.4] N, and R falls as B1 rises, so the
    * grid sample just below it offers at least 0.1 N and lies in the force-capable set. */
   mscr_score_spec ss;
   mscr_score_result sr;
   mscr_score_spec_default(&ss);
   mscr_workspace *w = mscr_workspace_alloc(rod->n_elements);
-  CHECK(mscr_score(rod, &ss, &params, w, &sr) == MSCR_OK && sr.feasible, "score");
+  CHECK_MSG(mscr_score(rod, &ss, &params, w, &sr) == MSCR_OK && sr.feasible, "score");
   const size_t f_op = (size_t)floor(sr.field1 / one->field_step);
   const mscr_workspace_map_sample *op = mscr_workspace_map_sample_at(one, one->n_angles - 1, f_op);
-  CHECK(op->field <= sr.field1 && op->field_angle == M_PI, "operating point sample at %g T", op->field);
-  CHECK(op->force >= sr.force && op->force >= 0.1, "force %g N at psi = pi, B1 = %g T (score's %g N at %g T)",
-        op->force, op->field, sr.force, sr.field1);
+  CHECK_MSG(op->field <= sr.field1 && op->field_angle == M_PI, "operating point sample at %g T", op->field);
+  CHECK_MSG(op->force >= sr.force && op->force >= 0.1, "force %g N at psi = pi, B1 = %g T (score's %g N at %g T)",
+            op->force, op->field, sr.force, sr.field1);
   /* psi = pi is the edge of the set: the sample lies on the outline, so inside or within its tolerance. */
   double d_op = INFINITY;
   for (size_t k = 0; k < one->n_force_capable; k++)
     d_op = fmin(d_op, polygon_distance(&one->force_capable[k], op->tip_x, op->tip_y));
-  CHECK(mscr_workspace_map_force_capable_at(one, op->tip_x, op->tip_y) || d_op <= outline_tolerance(one),
-        "the operating point is force-capable (%g m from the outline)", d_op);
+  CHECK_MSG(mscr_workspace_map_force_capable_at(one, op->tip_x, op->tip_y) || d_op <= outline_tolerance(one),
+            "the operating point is force-capable (%g m from the outline)", d_op);
   mscr_workspace_free(w);
   /* Every force-capable outline lies in the reachable set. */
   const double tol = outline_tolerance(one);
@@ -294,7 +285,7 @@ static void test_optimum(void)
       const double x = one->force_capable[k].xy[2 * i], y = one->force_capable[k].xy[2 * i + 1];
       if (!polygon_inside(&one->boundary, x, y) && polygon_distance(&one->boundary, x, y) > tol) stray++;
     }
-  CHECK(stray == 0, "%zu force-capable vertices outside the reachable set", stray);
+  CHECK_MSG(stray == 0, "%zu force-capable vertices outside the reachable set", stray);
   /* Every sample with force >= force_min (plus a margin for the interpolation between samples) is in the
    * force-capable set or within the tolerance of it. */
   size_t missed = 0;
@@ -303,18 +294,19 @@ static void test_optimum(void)
     if (!(q->force >= s.force_min)) continue;
     if (mscr_workspace_map_force_capable_at(one, q->tip_x, q->tip_y)) continue;
     double d = INFINITY;
-    for (size_t k = 0; k < one->n_force_capable; k++) d = fmin(d, polygon_distance(&one->force_capable[k], q->tip_x, q->tip_y));
+    for (size_t k = 0; k < one->n_force_capable; k++)
+      d = fmin(d, polygon_distance(&one->force_capable[k], q->tip_x, q->tip_y));
     if (d > tol) missed++;
   }
-  CHECK(missed == 0, "%zu force-capable samples outside the force-capable outlines", missed);
+  CHECK_MSG(missed == 0, "%zu force-capable samples outside the force-capable outlines", missed);
 
   /* One and two threads give the same map, bit for bit. */
-  CHECK(one->n_fields == two->n_fields && one->n_angles == two->n_angles, "grids");
+  CHECK_MSG(one->n_fields == two->n_fields && one->n_angles == two->n_angles, "grids");
   int same = memcmp(one->samples, two->samples, one->n_fields * one->n_angles * sizeof *one->samples) == 0;
   same = same && one->boundary.n_points == two->boundary.n_points &&
          memcmp(one->boundary.xy, two->boundary.xy, 2 * one->boundary.n_points * sizeof(double)) == 0;
   same = same && one->reachable_area == two->reachable_area && one->force_capable_area == two->force_capable_area;
-  CHECK(same, "1 and 2 threads differ");
+  CHECK_MSG(same, "1 and 2 threads differ");
   mscr_workspace_map_free(one);
   mscr_workspace_map_free(two);
   mscr_rod_free(rod);
@@ -328,12 +320,13 @@ static void test_inert(void)
     mscr_workspace_map_spec s;
     coarse_spec(&s);
     mscr_workspace_map *map = compute(rods[r], &s);
-    CHECK(map->inert == 1, "inert design %d", r);
-    CHECK(map->reachable_area == 0.0 && map->force_capable_area == 0.0, "no area");
-    CHECK(map->n_reachable == 0 && map->n_force_capable == 0 && map->boundary.n_points == 0, "no outlines");
-    CHECK(mscr_workspace_map_contains(map, 0.03, 0.0) == 0, "an empty set contains nothing");
+    CHECK_MSG(map->inert == 1, "inert design %d", r);
+    CHECK_MSG(map->reachable_area == 0.0 && map->force_capable_area == 0.0, "no area");
+    CHECK_MSG(map->n_reachable == 0 && map->n_force_capable == 0 && map->boundary.n_points == 0, "no outlines");
+    CHECK_MSG(mscr_workspace_map_contains(map, 0.03, 0.0) == 0, "an empty set contains nothing");
     const mscr_workspace_map_sample *n = mscr_workspace_map_nearest(map, 0.0, 0.01);
-    CHECK(n && n->tip_x == rods[r]->length && n->tip_y == 0.0 && n->field == 0.0, "the straight tip, with no field");
+    CHECK_MSG(n && n->tip_x == rods[r]->length && n->tip_y == 0.0 && n->field == 0.0,
+              "the straight tip, with no field");
     mscr_workspace_map_free(map);
     mscr_rod_free(rods[r]);
   }
@@ -342,14 +335,14 @@ static void test_inert(void)
 static void expect_refused(const mscr_workspace_map_spec *s, const char *needle)
 {
   char why[256] = "";
-  CHECK(mscr_workspace_map_spec_check(s, &params, why, sizeof why) == MSCR_EINVAL, "refused (%s)", needle);
-  CHECK(strstr(why, needle) != NULL, "message '%s' names '%s'", why, needle);
+  CHECK_MSG(mscr_workspace_map_spec_check(s, &params, why, sizeof why) == MSCR_EINVAL, "refused (%s)", needle);
+  CHECK_MSG(strstr(why, needle) != NULL, "message '%s' names '%s'", why, needle);
   mscr_rod *rod = rod_uniform(0.2);
   mscr_workspace_map *map = (mscr_workspace_map *)1;
   why[0] = '\0';
-  CHECK(mscr_workspace_map_compute(rod, s, &params, &map, why, sizeof why) == MSCR_EINVAL && map == NULL,
-        "compute refuses (%s)", needle);
-  CHECK(strstr(why, needle) != NULL, "compute message '%s' names '%s'", why, needle);
+  CHECK_MSG(mscr_workspace_map_compute(rod, s, &params, &map, why, sizeof why) == MSCR_EINVAL && map == NULL,
+            "compute refuses (%s)", needle);
+  CHECK_MSG(strstr(why, needle) != NULL, "compute message '%s' names '%s'", why, needle);
   mscr_rod_free(rod);
 }
 
@@ -357,10 +350,10 @@ static void test_refusals(void)
 {
   mscr_workspace_map_spec d, s;
   mscr_workspace_map_spec_default(&d);
-  CHECK(d.max_field == 0.08 && d.field_step == 1e-3 && fabs(d.angle_step - M_PI / 180.0) < 1e-15 &&
-            d.force_min == 0.1 && d.raster_size == 1024 && d.threads == 0,
-        "defaults");
-  CHECK(mscr_workspace_map_spec_check(&d, &params, NULL, 0) == MSCR_OK, "the defaults are valid");
+  CHECK_MSG(d.max_field == 0.08 && d.field_step == 1e-3 && fabs(d.angle_step - M_PI / 180.0) < 1e-15 &&
+                d.force_min == 0.1 && d.raster_size == 1024 && d.threads == 0,
+            "defaults");
+  CHECK_MSG(mscr_workspace_map_spec_check(&d, &params, NULL, 0) == MSCR_OK, "the defaults are valid");
   s = d, s.max_field = 0.0, expect_refused(&s, "max_field");
   s = d, s.max_field = -0.01, expect_refused(&s, "max_field");
   s = d, s.max_field = NAN, expect_refused(&s, "max_field");
@@ -383,16 +376,16 @@ static void test_refusals(void)
   s = d, s.outline_tolerance = 2.0, expect_refused(&s, "outline_tolerance");
   /* Inside the sample limit: 0.08 mT steps over 80 mT (1001 fields) and 0.4 deg (901 directions). */
   s = d, s.field_step = 0.08e-3, s.angle_step = 0.4 * M_PI / 180.0;
-  CHECK(mscr_workspace_map_spec_check(&s, &params, NULL, 0) == MSCR_OK, "1001 x 901 samples are allowed");
+  CHECK_MSG(mscr_workspace_map_spec_check(&s, &params, NULL, 0) == MSCR_OK, "1001 x 901 samples are allowed");
   s = d, s.field_step = 0.08e-3, s.angle_step = 0.3 * M_PI / 180.0, expect_refused(&s, "limit of 1000000 samples");
   s = d, s.angle_bisections_max = 31, expect_refused(&s, "angle_bisections_max");
 
   mscr_rod *rod = rod_uniform(0.2);
   mscr_workspace_map *map = NULL;
-  CHECK(mscr_workspace_map_compute(NULL, &d, &params, &map, NULL, 0) == MSCR_EINVAL && map == NULL, "NULL rod");
-  CHECK(mscr_workspace_map_compute(rod, NULL, &params, &map, NULL, 0) == MSCR_EINVAL, "NULL spec");
-  CHECK(mscr_workspace_map_compute(rod, &d, NULL, &map, NULL, 0) == MSCR_EINVAL, "NULL params");
-  CHECK(mscr_workspace_map_compute(rod, &d, &params, NULL, NULL, 0) == MSCR_EINVAL, "NULL map");
+  CHECK_MSG(mscr_workspace_map_compute(NULL, &d, &params, &map, NULL, 0) == MSCR_EINVAL && map == NULL, "NULL rod");
+  CHECK_MSG(mscr_workspace_map_compute(rod, NULL, &params, &map, NULL, 0) == MSCR_EINVAL, "NULL spec");
+  CHECK_MSG(mscr_workspace_map_compute(rod, &d, NULL, &map, NULL, 0) == MSCR_EINVAL, "NULL params");
+  CHECK_MSG(mscr_workspace_map_compute(rod, &d, &params, NULL, NULL, 0) == MSCR_EINVAL, "NULL map");
   mscr_rod_free(rod);
   mscr_workspace_map_free(NULL);
 }
@@ -406,6 +399,5 @@ int main(void)
   test_inert();
   test_uniform();
   test_optimum();
-  printf("%d checks, %d failures\n", checks, failures);
-  return failures ? 1 : 0;
+  return mscr_test_report("test_workspace_map");
 }

@@ -1,17 +1,19 @@
 #!/usr/bin/python3
 """A bad parameter file stops mscr_planner_node at startup with one clear line on stderr and a non-zero exit,
-and `mscr --design-file` refuses the same files. A node stopped by SIGINT while its workspace map is still being
-computed exits cleanly.
+and `mscr --design-file` refuses the same files. A design file written by `mscr design --out` loads into the node
+unchanged. A node stopped by SIGINT while its workspace map is still being computed exits cleanly.
 
 Each file in test/ros/config/bad_*.yaml is loaded as the private parameters of a fresh node name (as planner.launch
 does with <rosparam command="load">), the node is started, and its exit status and stderr are checked. The default
 design file, loaded the same way, must start a node that serves, so that a refusal is due to the bad value.
 """
+import json
 import math
 import os
 import signal
 import subprocess
 import sys
+import tempfile
 import time
 import unittest
 
@@ -21,7 +23,7 @@ import rosparam
 import rospy
 import rosservice
 import rostest
-from mscr_planner.srv import Workspace
+from mscr_planner.srv import Predict, Workspace
 
 PKG = 'mscr_planner'
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -101,6 +103,35 @@ class BadParameters(unittest.TestCase):
             if not served:
                 failures.append('%s: the node did not serve ~reach (exit %s): %s' % (path, proc.returncode, err))
         self.assertEqual(failures, [], '\n'.join(failures))
+
+    def test_design_tool_output_loads_unchanged(self):
+        """A design file written by `mscr design --out` starts a node whose ~predict is the tool's own shape of it."""
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, 'designed.yaml')
+            run = subprocess.run([self.tool, 'design', '--population', '20', '--elites', '2', '--crossover', '16',
+                                  '--mutants', '2', '--generations-max', '3', '--seed', '5', '--quiet',
+                                  '--out', path], stdin=subprocess.DEVNULL, capture_output=True, text=True,
+                                 timeout=STARTUP_TIMEOUT)
+            self.assertIn(run.returncode, (0, 1), run.stderr)
+            self.assertTrue(os.path.exists(path), run.stderr)
+            shape = subprocess.run([self.tool, 'shape', '--design-file', path, '--field-mT', '40', '--angle-deg',
+                                    '150', '--json'], stdin=subprocess.DEVNULL, capture_output=True, text=True,
+                                   timeout=STARTUP_TIMEOUT)
+            self.assertEqual(shape.returncode, 0, shape.stderr)
+            expected = json.loads(shape.stdout)
+            name = 'designed_planner'
+            proc = self.start(path, name, {'workspace_map': False})
+            try:
+                rospy.wait_for_service('/%s/predict' % name, timeout=STARTUP_TIMEOUT)
+                answer = rospy.ServiceProxy('/%s/predict' % name, Predict)(field_strength=0.040,
+                                                                           field_angle=math.radians(150.0))
+            finally:
+                proc.send_signal(signal.SIGINT)
+                proc.communicate(timeout=STARTUP_TIMEOUT)
+            self.assertTrue(answer.success, answer.message)
+            self.assertAlmostEqual(answer.tip.x, expected['tip_x_m'], delta=1e-12)
+            self.assertAlmostEqual(answer.tip.y, expected['tip_y_m'], delta=1e-12)
+            self.assertAlmostEqual(answer.tip_angle, math.radians(expected['tip_angle_deg']), delta=1e-12)
 
     def test_the_file_loader_agrees(self):
         """`mscr --design-file` refuses the same files (exit 2) and accepts the good ones."""

@@ -28,7 +28,7 @@ typedef struct {
 } pinned_point;
 
 /* Newton on (t, Fx, Fy) at field b from z; theta receives the angles of the last shot, and jac and rb the Jacobian
- * and the field derivative at the converged point (for the next predictor). */
+ * and the field derivative at the converged point (for the next predictor; rb may be NULL). */
 static int newton3(const mscr_rod *rod, double z[3], double b, const mscr_direction *dir, double px, double py,
                    const mscr_params *p, double *theta, double jac[9], double rb[3], unsigned *iterations)
 {
@@ -202,9 +202,10 @@ mscr_status mscr_contact_repin(const mscr_rod *rod, const double guess[3], const
   mscr_direction dir;
   mscr_direction_set(&dir, start->field_angle);
   const double px = start->tip_x, py = start->tip_y;
-  double z[3] = {guess[0], guess[1], guess[2]}, jac[9], rb[3];
+  double z[3] = {guess[0], guess[1], guess[2]}, jac[9];
   unsigned it = 0;
-  if (!newton3(rod, z, field2, &dir, px, py, p, w->theta, jac, rb, &it)) return MSCR_EMAXITER;
+  /* No predictor follows, so the field derivative is not needed. */
+  if (!newton3(rod, z, field2, &dir, px, py, p, w->theta, jac, NULL, &it)) return MSCR_EMAXITER;
   finish(rod, z, field2, &dir, px, py, 1, w, out);
   out->iterations = start->iterations + it;
   out->steps = 1;

@@ -19,6 +19,9 @@
 static const double FIELD_SCALE = 0.01;
 /* First tip angle of the bent branch at psi = pi. */
 static const double BUCKLED_START_ANGLE = 1e-3;
+/* [rad] A root found by Newton within this (plus half the segment's own span) of a traced segment's angles belongs to
+ * that segment; the other roots at the same field lie a whole bend away. */
+static const double SEGMENT_SLACK = 0.02;
 /* Largest turn of the branch's tangent accepted in one step (cosine). */
 static const double TANGENT_TURN_MIN_COS = 0.8;
 
@@ -27,11 +30,11 @@ typedef struct {
   double f, f_t, f_beta, r;
 } branch_eval;
 
-static void branch_residual(const mscr_rod *rod, double t, double beta, const mscr_direction *dir, int deflate,
-                            double *theta, branch_eval *e)
+static void branch_residual_want(const mscr_rod *rod, double t, double beta, const mscr_direction *dir, int deflate,
+                                 unsigned want, double *theta, branch_eval *e)
 {
   mscr_shot1 s;
-  mscr_shoot1(rod, t, beta * FIELD_SCALE, dir, MSCR_SHOT_T | MSCR_SHOT_B, theta, &s);
+  mscr_shoot1(rod, t, beta * FIELD_SCALE, dir, want, theta, &s);
   e->r = s.r;
   if (deflate) {
     e->f = s.r / t;
@@ -44,6 +47,19 @@ static void branch_residual(const mscr_rod *rod, double t, double beta, const ms
   }
 }
 
+static void branch_residual(const mscr_rod *rod, double t, double beta, const mscr_direction *dir, int deflate,
+                            double *theta, branch_eval *e)
+{
+  branch_residual_want(rod, t, beta, dir, deflate, MSCR_SHOT_T | MSCR_SHOT_B, theta, e);
+}
+
+/* The same at fixed field, where only the derivative in t is needed. */
+static void fixed_field_residual(const mscr_rod *rod, double t, double b, const mscr_direction *dir, int deflate,
+                                 double *theta, branch_eval *e)
+{
+  branch_residual_want(rod, t, b / FIELD_SCALE, dir, deflate, MSCR_SHOT_T, theta, e);
+}
+
 int mscr_newton1(const mscr_rod *rod, double *t, double b, const mscr_direction *dir, int deflate,
                  const mscr_params *p, double *theta, unsigned *iterations)
 {
@@ -51,7 +67,7 @@ int mscr_newton1(const mscr_rod *rod, double *t, double b, const mscr_direction 
   for (unsigned it = 0; it <= p->newton_max_iter; it++) {
     if (deflate && !(fabs(x) > 1e-9)) return 0;
     branch_eval e;
-    branch_residual(rod, x, b / FIELD_SCALE, dir, deflate, theta, &e);
+    fixed_field_residual(rod, x, b, dir, deflate, theta, &e);
     if (iterations) (*iterations)++;
     if (!isfinite(e.r)) return 0;
     if (fabs(e.r) <= p->newton_tol) {
@@ -63,7 +79,7 @@ int mscr_newton1(const mscr_rod *rod, double *t, double b, const mscr_direction 
     if (fabs(dx) > 0.5) dx = copysign(0.5, dx);
     x += dx;
     if (fabs(dx) <= 4.0 * 2.2e-16 * (1.0 + fabs(x))) {
-      branch_residual(rod, x, b / FIELD_SCALE, dir, deflate, theta, &e);
+      fixed_field_residual(rod, x, b, dir, deflate, theta, &e);
       if (fabs(e.r) <= 1e3 * p->newton_tol) {
         *t = x;
         return 1;
@@ -240,8 +256,8 @@ static int bracketed_root(const mscr_rod *rod, double lo, double hi, double b, c
                           const mscr_params *p, double *t, unsigned *iterations)
 {
   branch_eval elo, ehi;
-  branch_residual(rod, lo, b / FIELD_SCALE, dir, deflate, NULL, &elo);
-  branch_residual(rod, hi, b / FIELD_SCALE, dir, deflate, NULL, &ehi);
+  fixed_field_residual(rod, lo, b, dir, deflate, NULL, &elo);
+  fixed_field_residual(rod, hi, b, dir, deflate, NULL, &ehi);
   if (fabs(elo.r) <= p->newton_tol) {
     *t = lo;
     return 1;
@@ -256,7 +272,7 @@ static int bracketed_root(const mscr_rod *rod, double lo, double hi, double b, c
   const double flo_sign = elo.f > 0.0 ? 1.0 : -1.0;
   for (unsigned it = 0; it < 200; it++) {
     branch_eval e;
-    branch_residual(rod, x, b / FIELD_SCALE, dir, deflate, NULL, &e);
+    fixed_field_residual(rod, x, b, dir, deflate, NULL, &e);
     if (iterations) (*iterations)++;
     if (fabs(e.r) <= p->newton_tol) {
       *t = x;
@@ -312,7 +328,7 @@ mscr_status mscr_branch_state(const mscr_rod *rod, double b, const mscr_params *
      * the segment's range of angles belongs elsewhere on the branch, and the bracketed search takes over. */
     const double span = fabs(hi - lo), t_guess = t;
     int ok = mscr_newton1(rod, &t, b, &dir, deflate, p, NULL, &iters);
-    if (!ok || t < fmin(lo, hi) - 0.5 * span - 1e-9 || t > fmax(lo, hi) + 0.5 * span + 1e-9) {
+    if (!ok || t < fmin(lo, hi) - 0.5 * span - SEGMENT_SLACK || t > fmax(lo, hi) + 0.5 * span + SEGMENT_SLACK) {
       t = t_guess;
       ok = bracketed_root(rod, lo, hi, b, &dir, deflate, p, &t, &iters);
     }

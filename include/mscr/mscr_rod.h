@@ -20,6 +20,8 @@ typedef struct {
   double *phi;              /* [1] volume fraction of each voxel, n_voxels values */
   double *stiffness;        /* [N m^2] EI_i of element i (0-based, element i + 1 of the paper); it sets the joint
                                between element i - 1 (the clamp for i = 0) and element i. INFINITY when rigid. */
+  double *compliance;       /* [1/N] ds^2 / EI_i: the change of angle at joint i per newton of shear load carried
+                               there (0 at a rigid joint). Derived from stiffness and ds by mscr_rod_set_design. */
   double *moment;           /* [N/T] AM_i = A M_i of element i: magnetic moment per unit length */
   unsigned char *rigid;     /* 1 where joint i is rigid: theta_i = theta_{i-1} exactly */
 } mscr_rod;

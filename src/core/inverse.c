@@ -311,15 +311,17 @@ static size_t coarse_seeds(const mscr_rod *rod, double tx, double ty, double b_m
   coarse.n_elements = nv;
   coarse.ds = rod->length / (double)nv;
   coarse.stiffness = malloc(nv * sizeof *coarse.stiffness);
+  coarse.compliance = malloc(nv * sizeof *coarse.compliance);
   coarse.moment = malloc(nv * sizeof *coarse.moment);
   coarse.rigid = malloc(nv * sizeof *coarse.rigid);
   mscr_workspace *w = mscr_workspace_alloc(nv);
-  if (!coarse.stiffness || !coarse.moment || !coarse.rigid || !w) {
+  if (!coarse.stiffness || !coarse.compliance || !coarse.moment || !coarse.rigid || !w) {
     *status = MSCR_ENOMEM;
     goto done;
   }
   for (size_t v = 0; v < nv; v++) {
     coarse.stiffness[v] = rod->stiffness[v * per];
+    coarse.compliance[v] = rod->rigid[v * per] ? 0.0 : coarse.ds * coarse.ds / coarse.stiffness[v];
     coarse.moment[v] = rod->moment[v * per];
     coarse.rigid[v] = rod->rigid[v * per];
   }
@@ -364,6 +366,7 @@ static size_t coarse_seeds(const mscr_rod *rod, double tx, double ty, double b_m
   qsort(out, n, sizeof *out, seed_by_field);
 done:
   free(coarse.stiffness);
+  free(coarse.compliance);
   free(coarse.moment);
   free(coarse.rigid);
   mscr_workspace_free(w);

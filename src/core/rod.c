@@ -29,9 +29,10 @@ mscr_status mscr_rod_alloc(const mscr_material *material, const double *phi, siz
   if (!r) return mscr_why(MSCR_ENOMEM, why, why_size, "out of memory");
   r->phi = malloc(n_voxels * sizeof *r->phi);
   r->stiffness = malloc(k * sizeof *r->stiffness);
+  r->compliance = malloc(k * sizeof *r->compliance);
   r->moment = malloc(k * sizeof *r->moment);
   r->rigid = malloc(k * sizeof *r->rigid);
-  if (!r->phi || !r->stiffness || !r->moment || !r->rigid) {
+  if (!r->phi || !r->stiffness || !r->compliance || !r->moment || !r->rigid) {
     mscr_rod_free(r);
     return mscr_why(MSCR_ENOMEM, why, why_size, "out of memory");
   }
@@ -69,6 +70,7 @@ mscr_status mscr_rod_set_design(mscr_rod *rod, const mscr_material *material, co
     }
     rod->rigid[i] = (unsigned char)rigid;
     rod->stiffness[i] = rigid ? INFINITY : mscr_bending_stiffness(material, g);
+    rod->compliance[i] = rigid ? 0.0 : rod->ds * rod->ds / rod->stiffness[i];
     rod->moment[i] = area * mscr_magnetization(material, f);
   }
   return MSCR_OK;
@@ -79,6 +81,7 @@ void mscr_rod_free(mscr_rod *rod)
   if (!rod) return;
   free(rod->phi);
   free(rod->stiffness);
+  free(rod->compliance);
   free(rod->moment);
   free(rod->rigid);
   free(rod);

@@ -105,21 +105,46 @@ static mscr_status path_push(mscr_workspace *w, double t, double b)
   return MSCR_OK;
 }
 
-static size_t straight_negative_pivots(const mscr_rod *rod, double b, mscr_workspace *w)
+static size_t straight_negative_pivots(const mscr_rod *rod, double b, mscr_workspace *w, double *dlogdet)
 {
   mscr_direction dir;
   mscr_direction_set(&dir, M_PI);
-  return mscr_hessian_negative_pivots(rod, NULL, b, &dir, w);
+  return mscr_straight_hessian(rod, b, &dir, w, dlogdet);
 }
 
+/* The lowest field at which the straight rod's Hessian K - b M (M >= 0 diagonal) becomes singular: the smallest
+ * eigenvalue b_c of the pencil (K, M), or INFINITY when it is above b_max. All the pencil's eigenvalues are real, so
+ * det(b) is a polynomial with real roots only, and Newton's step from b < b_c, 1 / sum 1 / (b_i - b), never passes
+ * b_c: it climbs to it monotonically, quadratically at the end. The Sturm count then closes a bracket around the
+ * Newton limit, which bisection narrows to 1e-15 relative; should Newton stall, the bisection starts from
+ * [0, b_max]. */
 static double buckling_field(const mscr_rod *rod, double b_max, mscr_workspace *w)
 {
-  if (straight_negative_pivots(rod, b_max, w) == 0) return INFINITY;
-  double lo = 0.0, hi = b_max;
+  if (straight_negative_pivots(rod, b_max, w, NULL) == 0) return INFINITY;
+  double lo = 0.0, hi = b_max, b = 0.0;
+  for (int it = 0; it < 60; it++) {
+    double slope;
+    if (straight_negative_pivots(rod, b, w, &slope) != 0 || !(slope < 0.0)) break;
+    lo = b;
+    const double step = -1.0 / slope;
+    b += step;
+    /* Near b_c the rounding of the pivots leaves Newton creeping by about 1e-13 relative per step. */
+    if (!(step > 1e-12 * b) || b >= hi) break;
+  }
+  /* lo has no negative pivot; a bracket a little above it holds b_c when Newton converged. */
+  for (double gap = 1e-11; gap < 1e-6 && lo > 0.0; gap *= 10.0) {
+    const double guess = lo * (1.0 + gap);
+    if (guess >= hi) break;
+    if (straight_negative_pivots(rod, guess, w, NULL) != 0) {
+      hi = guess;
+      break;
+    }
+    lo = guess;
+  }
   while (hi - lo > 1e-15 * hi) {
     const double mid = 0.5 * (lo + hi);
     if (mid <= lo || mid >= hi) break;
-    if (straight_negative_pivots(rod, mid, w) == 0)
+    if (straight_negative_pivots(rod, mid, w, NULL) == 0)
       lo = mid;
     else
       hi = mid;
@@ -177,10 +202,12 @@ mscr_status mscr_branch_trace(const mscr_rod *rod, double field_angle, double b_
   double prev_tt = deflate ? 1.0 : 0.0, prev_tb = deflate ? 0.0 : 1.0;
   int orient = 0;
   unsigned steps = 0;
+  /* The residual and its derivatives at (t, beta): the tangent of the next step. After the first step they come from
+   * the corrector's last evaluation, which is at the accepted point. */
+  branch_eval e;
+  branch_residual(rod, t, beta, &dir, deflate, NULL, &e);
   while (beta < beta_max) {
     if (++steps > p->continuation_max_steps) return MSCR_EMAXITER;
-    branch_eval e;
-    branch_residual(rod, t, beta, &dir, deflate, NULL, &e);
     double tt = -e.f_beta, tb = e.f_t;
     const double norm = hypot(tt, tb);
     if (!(norm > 0.0) || !isfinite(norm)) return MSCR_EMAXITER;
@@ -202,9 +229,9 @@ mscr_status mscr_branch_trace(const mscr_rod *rod, double field_angle, double b_
       unsigned iters = 0;
       int converged = 0;
       double det = 0.0;
+      branch_eval c;
       for (; iters < p->newton_max_iter; iters++) {
         if (deflate && !(ct > 1e-9)) break;
-        branch_eval c;
         branch_residual(rod, ct, cb, &dir, deflate, NULL, &c);
         if (!isfinite(c.r)) break;
         const double g = tt * (ct - pt) + tb * (cb - pb);
@@ -231,6 +258,7 @@ mscr_status mscr_branch_trace(const mscr_rod *rod, double field_angle, double b_
           orient = side;
           t = ct;
           beta = cb;
+          e = c;
           accepted = 1;
           if ((st = path_push(w, t, beta * FIELD_SCALE)) != MSCR_OK) return st;
           if (iters <= 3)

@@ -26,16 +26,18 @@ void mscr_shoot1(const mscr_rod *rod, double t, double b, const mscr_direction *
                  mscr_shot1 *o)
 {
   const size_t k = rod->n_elements;
-  const double ds = rod->ds, ds2 = ds * ds, sp = dir->s, cp = dir->c;
+  const double ds = rod->ds, sp = dir->s, cp = dir->c;
   double th = t, u = 1.0, v = 0.0, w = 0.0;
   double sum = 0.0, su = 0.0, sv = 0.0, sw = 0.0;
   double x = 0.0, y = 0.0, xt = 0.0, yt = 0.0, xb = 0.0, yb = 0.0, xp = 0.0, yp = 0.0;
-  /* A rigid joint leaves the angle unchanged, so the element behind it reuses the sine and cosine. */
+  /* The shot carries the cosine and sine of psi - theta, which the magnetic sum needs first; a step of the angle
+   * turns them (mscr_turn), and those of theta follow from them off that chain. A rigid joint leaves the angle
+   * unchanged, so the element behind it reuses them. */
   double c = cos(th), s = sin(th);
+  double cos_rel = cp * c + sp * s, sin_rel = sp * c - cp * s;
+  unsigned run = 0;
   for (size_t n = k; n-- > 0;) {
     const double am = rod->moment[n];
-    const double sin_rel = sp * c - cp * s; /* sin(psi - theta) */
-    const double cos_rel = cp * c + sp * s; /* cos(psi - theta) */
     if (theta) theta[n] = th;
     x += c;
     y += s;
@@ -56,15 +58,26 @@ void mscr_shoot1(const mscr_rod *rod, double t, double b, const mscr_direction *
       yp += c * w;
     }
     if (!rod->rigid[n]) {
-      const double beta = ds2 / rod->stiffness[n];
+      const double beta = rod->compliance[n];
       const double delta = b * beta * sum;
       th -= delta;
       if (want & MSCR_SHOT_T) u -= b * beta * su;
       if (want & MSCR_SHOT_B) v -= beta * sum + b * beta * sv;
       if (want & MSCR_SHOT_PSI) w -= b * beta * sw;
       if (n > 0) {
-        c = cos(th);
-        s = sin(th);
+        if (run < MSCR_TURN_RUN && delta <= MSCR_TURN_MAX && delta >= -MSCR_TURN_MAX) {
+          /* psi - (theta - delta) = (psi - theta) + delta */
+          mscr_turn(-delta, &cos_rel, &sin_rel);
+          c = cp * cos_rel + sp * sin_rel;
+          s = sp * cos_rel - cp * sin_rel;
+          run++;
+        } else {
+          c = cos(th);
+          s = sin(th);
+          cos_rel = cp * c + sp * s;
+          sin_rel = sp * c - cp * s;
+          run = 0;
+        }
       }
     }
   }
@@ -88,7 +101,7 @@ void mscr_shoot2(const mscr_rod *rod, const double z[3], double b, const mscr_di
 {
   const size_t k = rod->n_elements;
   const double ds = rod->ds, sp = dir->s, cp = dir->c;
-  const double fx = z[1], fy = z[2];
+  const double fx = z[1], fy = z[2], inv_ds = 1.0 / ds;
   double th = z[0];
   double sum = 0.0, xs = 0.0, ys = 0.0;
   /* Tangents with respect to t, Fx, Fy and b: angle, magnetic sum, tail x and y sums. */
@@ -109,12 +122,12 @@ void mscr_shoot2(const mscr_rod *rod, const double z[3], double b, const mscr_di
       dy[j] += c * ds * dth[j];
     }
     if (!rod->rigid[n]) {
-      const double beta = ds * ds / rod->stiffness[n];
-      const double delta = beta * (b * sum + (fy * xs - fx * ys) / ds);
+      const double beta = rod->compliance[n];
+      const double delta = beta * (b * sum + (fy * xs - fx * ys) * inv_ds);
       th -= delta;
-      for (int j = 0; j < nt; j++) dth[j] -= beta * (b * dsum[j] + (fy * dx[j] - fx * dy[j]) / ds);
-      dth[1] -= beta * (-ys / ds);
-      dth[2] -= beta * (xs / ds);
+      for (int j = 0; j < nt; j++) dth[j] -= beta * (b * dsum[j] + (fy * dx[j] - fx * dy[j]) * inv_ds);
+      dth[1] -= beta * (-ys * inv_ds);
+      dth[2] -= beta * (xs * inv_ds);
       if (rb) dth[3] -= beta * sum;
       if (n > 0) {
         c = cos(th);
@@ -185,7 +198,10 @@ static size_t factor_hessian(const mscr_rod *rod, const double *theta, double b,
   double *diag = w->diag, *off = w->off, *c1 = w->c1, *c2 = w->c2;
   long cur = -1; /* current link; -1 while the elements are rigidly attached to the clamp */
   size_t n = 0;
+  double c = 1.0, s = 0.0;
+  unsigned run = MSCR_TURN_RUN;
   for (size_t i = 0; i < k; i++) {
+    if (theta) mscr_turn_to(theta[i], i > 0 ? theta[i - 1] - theta[i] : 2.0 * MSCR_TURN_MAX, &c, &s, &run);
     if (!rod->rigid[i]) {
       /* A flexible joint starts a new link; it couples to the previous link, or only to the clamp. */
       const double kj = rod->stiffness[i] / ds;
@@ -198,7 +214,6 @@ static size_t factor_hessian(const mscr_rod *rod, const double *theta, double b,
       c2[cur] = 0.0;
     }
     if (cur < 0) continue;
-    const double c = theta ? cos(theta[i]) : 1.0, s = theta ? sin(theta[i]) : 0.0;
     diag[cur] += rod->moment[i] * b * ds * (dir->c * c + dir->s * s) + (fx * c + fy * s) * ds;
     c1[cur] -= s * ds;
     c2[cur] += c * ds;
@@ -227,6 +242,49 @@ size_t mscr_hessian_negative_pivots(const mscr_rod *rod, const double *theta, do
   int singular;
   double min_pivot;
   factor_hessian(rod, theta, b, dir, 0.0, 0.0, w, &negative, &singular, &min_pivot);
+  return negative;
+}
+
+size_t mscr_straight_hessian(const mscr_rod *rod, double b, const mscr_direction *dir, mscr_workspace *w,
+                             double *dlogdet)
+{
+  /* The straight rod's Hessian is K + b D over the links: K the joints' stiffness (tridiagonal), D diagonal with
+   * the links' magnetic terms. Its pivots d_j = a_j + b m_j - e_j^2 / d_{j-1} have d_j' = m_j + e_j^2 d_{j-1}' /
+   * d_{j-1}^2, and (log |det|)' = sum d_j' / d_j. */
+  const size_t k = rod->n_elements;
+  const double ds = rod->ds;
+  double *diag = w->diag, *off = w->off, *slope = w->c1;
+  long cur = -1;
+  size_t n = 0;
+  for (size_t i = 0; i < k; i++) {
+    if (!rod->rigid[i]) {
+      const double kj = rod->stiffness[i] / ds;
+      const int coupled = cur >= 0;
+      if (coupled) diag[cur] += kj;
+      cur = (long)n++;
+      diag[cur] = kj;
+      off[cur] = coupled ? -kj : 0.0;
+      slope[cur] = 0.0;
+    }
+    if (cur < 0) continue;
+    diag[cur] += rod->moment[i] * b * ds * dir->c;
+    slope[cur] += rod->moment[i] * ds * dir->c;
+  }
+  size_t negative = 0;
+  double d_prev = 1.0, s_prev = 0.0, sum = 0.0;
+  for (size_t j = 0; j < n; j++) {
+    double d = diag[j], sl = slope[j];
+    if (j > 0) {
+      const double e2 = off[j] * off[j];
+      d -= e2 / d_prev;
+      sl += e2 * s_prev / (d_prev * d_prev);
+    }
+    if (d < 0.0) negative++;
+    sum += sl / d;
+    d_prev = d;
+    s_prev = sl;
+  }
+  if (dlogdet) *dlogdet = sum;
   return negative;
 }
 
@@ -280,10 +338,12 @@ void mscr_state_finish(const mscr_rod *rod, mscr_state *s, double b, const mscr_
 {
   /* A pinned tip is where the pin is; the caller sets it. */
   if (!pinned) {
-    double x = 0.0, y = 0.0;
+    double x = 0.0, y = 0.0, c = 1.0, sn = 0.0;
+    unsigned run = MSCR_TURN_RUN;
     for (size_t i = 0; i < rod->n_elements; i++) {
-      x += cos(s->theta[i]);
-      y += sin(s->theta[i]);
+      mscr_turn_to(s->theta[i], i > 0 ? s->theta[i - 1] - s->theta[i] : 2.0 * MSCR_TURN_MAX, &c, &sn, &run);
+      x += c;
+      y += sn;
     }
     s->tip_x = x * rod->ds;
     s->tip_y = y * rod->ds;

@@ -7,6 +7,7 @@
 #ifndef MSCR_CORE_SOLVER_H
 #define MSCR_CORE_SOLVER_H
 
+#include <math.h>
 #include <stddef.h>
 
 #include "mscr/mscr_params.h"
@@ -23,6 +24,53 @@ typedef struct {
 } mscr_direction;
 
 void mscr_direction_set(mscr_direction *d, double field_angle);
+
+/* Largest angle step taken by mscr_turn, and how many turns in a row: every MSCR_TURN_RUN-th element, and after a
+ * larger step, the sine and cosine come from libm again, so that the rounding of the turns cannot accumulate. */
+#define MSCR_TURN_MAX 0.25
+#define MSCR_TURN_RUN 16
+
+/* The cosine and sine of theta - d from those of theta (*c, *s), for |d| <= MSCR_TURN_MAX: a rotation by -d with
+ * sin d and cos d - 1 from their Taylor series, to d^7 and d^8 for |d| <= 1/32 and to d^11 and d^12 above; the
+ * remainders are below 1e-17 relative. The shots step the angle by small amounts from element to element, so this
+ * replaces a call of sin and cos by a few multiply-adds. The polynomials are evaluated by Estrin's scheme: the
+ * turn lies on the chain that carries the shot from one element to the next, so its latency, not its operation
+ * count, is what costs. */
+static inline void mscr_turn(double d, double *c, double *s)
+{
+  /* 1 / n! */
+  static const double f3 = 1.0 / 6.0, f5 = 1.0 / 120.0, f7 = 1.0 / 5040.0, f9 = 1.0 / 362880.0,
+                      f11 = 1.0 / 39916800.0, f4 = 1.0 / 24.0, f6 = 1.0 / 720.0, f8 = 1.0 / 40320.0,
+                      f10 = 1.0 / 3628800.0, f12 = 1.0 / 479001600.0;
+  const double x = d * d, x2 = x * x;
+  double sp, cm1;
+  if (x <= 1.0 / 1024.0) {
+    sp = (1.0 - x * f3) + x2 * (f5 - x * f7);
+    cm1 = x * ((-0.5 + x * f4) + x2 * (x * f8 - f6));
+  } else {
+    const double x4 = x2 * x2;
+    sp = ((1.0 - x * f3) + x2 * (f5 - x * f7)) + x4 * (f9 - x * f11);
+    cm1 = x * (((-0.5 + x * f4) + x2 * (x * f8 - f6)) + x4 * (x * f12 - f10));
+  }
+  const double sd = d * sp;
+  const double c0 = *c, s0 = *s;
+  *c = c0 + (c0 * cm1 + s0 * sd);
+  *s = s0 + (s0 * cm1 - c0 * sd);
+}
+
+/* The cosine and sine of the angle th = theta - d that follows an angle whose values are *c, *s; *run counts the
+ * turns since libm was last called. */
+static inline void mscr_turn_to(double th, double d, double *c, double *s, unsigned *run)
+{
+  if (*run < MSCR_TURN_RUN && d <= MSCR_TURN_MAX && d >= -MSCR_TURN_MAX) {
+    mscr_turn(d, c, s);
+    (*run)++;
+  } else {
+    *c = cos(th);
+    *s = sin(th);
+    *run = 0;
+  }
+}
 
 /* Output of a step-1 shot at tip angle t and field b. Partial derivatives at fixed t: r_t, r_b, r_psi of the clamp
  * residual; x_*, y_* of the tip position [m]. */
@@ -57,6 +105,11 @@ int mscr_stability(const mscr_rod *rod, const double *theta, double b, const msc
  * the number of its negative eigenvalues. */
 size_t mscr_hessian_negative_pivots(const mscr_rod *rod, const double *theta, double b, const mscr_direction *dir,
                                     mscr_workspace *w);
+
+/* The straight rod (every angle 0, free tip) at field b: the number of negative pivots of its Hessian, and in
+ * *dlogdet (may be NULL) the derivative of log |det H| in b. */
+size_t mscr_straight_hessian(const mscr_rod *rod, double b, const mscr_direction *dir, mscr_workspace *w,
+                             double *dlogdet);
 
 /* Fill the summary fields of a state (tip, angle, stability) from its angles; a pinned state's tip is left to the
  * caller (it is the pin). */

@@ -13,6 +13,11 @@
 extern "C" {
 #endif
 
+/* The revision of the solver arithmetic behind mscr_score: raised whenever a change of the solvers alters the
+ * score of some design, if only in its last digits. A certify checkpoint records it, so that a run is never resumed
+ * with scores of another revision. */
+#define MSCR_SCORE_REVISION 2
+
 typedef struct {
   double field2;      /* [T] step-2 field B2. Default 0.08. */
   double field_angle; /* [rad] field direction psi of both steps. Default pi. */
@@ -31,6 +36,10 @@ typedef struct {
   unsigned contact_solves; /* step-2 solves (one per B1 evaluated) */
   unsigned contact_folds;  /* of these, branches that ended at a fold before B2 (infeasible B1) */
   unsigned contact_failures; /* of these, solves that did not converge (counted infeasible) */
+  int reswept;        /* 1 when the warm-started sweep's answer failed the check from its own B1's ramp and the sweep
+                         was repeated with the ramp alone */
+  int below_floor;    /* mscr_score_above only: 1 when the score was proven to be below the floor and not computed
+                         (feasible, score, field1 and force are then 0) */
 } mscr_score_result;
 
 /* Fill s with the paper's values documented above. */
@@ -47,6 +56,15 @@ mscr_status mscr_score_spec_check(const mscr_score_spec *s, const mscr_params *p
  * below the highest feasible B1 can score more and the sweep stops there; otherwise every grid point is visited. */
 mscr_status mscr_score(const mscr_rod *rod, const mscr_score_spec *s, const mscr_params *p, mscr_workspace *w,
                        mscr_score_result *result);
+
+/* As mscr_score, but stop as soon as the score is proven to be below floor [rad]. The bound is the monotone sweep's
+ * own: when the traced tip angle never decreases as B1 rises, no B1 below a sampled one scores more than its tip
+ * angle, so the sweep stops at the first grid point whose angle is below the floor (after the edge search between it
+ * and the grid point above, which may still hold a feasible edge above the floor). Then below_floor = 1 and nothing
+ * else is reported. Otherwise the result is mscr_score's, bit for bit: the same samples in the same order. On a
+ * branch whose tip angle is not monotone nothing is stopped early. floor = -INFINITY is mscr_score. */
+mscr_status mscr_score_above(const mscr_rod *rod, const mscr_score_spec *s, double floor, const mscr_params *p,
+                             mscr_workspace *w, mscr_score_result *result);
 
 #ifdef __cplusplus
 }

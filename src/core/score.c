@@ -61,6 +61,9 @@ typedef struct {
    * linear extrapolation. */
   double warm_b1[2], warm_z[2][3];
   int have_warm, use_warm;
+  double floor;      /* [rad] the sweep may stop once every B1 left is proven to score below this */
+  int stopped_below; /* the sweep stopped there */
+  int warm_used;     /* some B1 took the warm-started solution */
   mscr_score_result *result;
 } scorer;
 
@@ -74,7 +77,10 @@ static mscr_status contact_at_b2(scorer *sc)
     const double b1 = sc->s1->field, db = sc->warm_b1[1] - sc->warm_b1[0];
     const double u = (sc->have_warm > 1 && db != 0.0) ? (b1 - sc->warm_b1[1]) / db : 0.0;
     for (int j = 0; j < 3; j++) z[j] = sc->warm_z[1][j] + u * (sc->warm_z[1][j] - sc->warm_z[0][j]);
-    if (mscr_contact_repin(sc->rod, z, sc->s1, sc->spec->field2, sc->p, sc->w, sc->s2) == MSCR_OK) return MSCR_OK;
+    if (mscr_contact_repin(sc->rod, z, sc->s1, sc->spec->field2, sc->p, sc->w, sc->s2) == MSCR_OK) {
+      sc->warm_used = 1;
+      return MSCR_OK;
+    }
   }
   return mscr_contact_solve(sc->rod, sc->s1, sc->spec->field2, sc->p, sc->w, sc->s2);
 }
@@ -184,8 +190,18 @@ static mscr_status sweep(scorer *sc)
   for (size_t k = 0; k <= n; k++) {
     const double b1 = k == n ? 0.0 : spec->field2 - (double)k * spec->grid_step;
     sample cur;
-    mscr_status st = evaluate(sc, b1, &cur);
-    if (st != MSCR_OK) return st;
+    mscr_status st;
+    /* With a monotone tip angle, a B1 whose angle is below the floor bounds every lower B1 by it. Above the first
+     * grid point there is nothing left to search; below a later one, the edge search between it and the previous
+     * grid point still needs its force. */
+    if (monotone && k == 0 && sc->floor > -INFINITY) {
+      if ((st = mscr_branch_state(sc->rod, b1, sc->p, sc->w, sc->s1)) != MSCR_OK) return st;
+      if (sc->s1->tip_angle < sc->floor) {
+        sc->stopped_below = 1;
+        return MSCR_OK;
+      }
+    }
+    if ((st = evaluate(sc, b1, &cur)) != MSCR_OK) return st;
     if (cur.feasible) take(sc->result, &cur);
     if (k > 0 && cur.feasible != prev.feasible) {
       sample edge;
@@ -196,15 +212,43 @@ static mscr_status sweep(scorer *sc)
       /* The edge search moved the warm start away from this grid point. */
       sc->have_warm = 0;
     }
+    if (monotone && cur.tip_angle < sc->floor) {
+      sc->stopped_below = 1;
+      return MSCR_OK;
+    }
     prev = cur;
   }
   return MSCR_OK;
 }
 
-mscr_status mscr_score(const mscr_rod *rod, const mscr_score_spec *spec, const mscr_params *p, mscr_workspace *w,
-                       mscr_score_result *result)
+/* The sweep from B2 down and its check at the answer. A sweep that stopped below the floor has no answer to check;
+ * the floor is then only trusted when the ramp alone agrees (below). */
+static mscr_status sweep_checked(scorer *sc)
 {
-  if (!rod || !spec || !p || !w || !result || w->capacity < rod->n_elements) return MSCR_EINVAL;
+  const mscr_score_spec *spec = sc->spec;
+  mscr_score_result *result = sc->result;
+  mscr_status st = sweep(sc);
+  if (st != MSCR_OK || sc->stopped_below || !result->feasible) return st;
+  /* The answer must be what the ramp from its own B1 gives. Where the warm-started solution disagrees there, the
+   * sweep is repeated with the ramp alone. */
+  if ((st = mscr_branch_state(sc->rod, result->field1, sc->p, sc->w, sc->s1)) != MSCR_OK) return st;
+  st = mscr_contact_solve(sc->rod, sc->s1, spec->field2, sc->p, sc->w, sc->s2);
+  if (st != MSCR_OK || fabs(mscr_contact_force(sc->s2) - result->force) > 1e-9 * fmax(1.0, result->force)) {
+    const unsigned spent = result->contact_solves;
+    *result = (mscr_score_result){0};
+    result->contact_solves = spent;
+    result->reswept = 1;
+    sc->use_warm = 0;
+    sc->have_warm = 0;
+    st = sweep(sc);
+  }
+  return st;
+}
+
+static mscr_status score(const mscr_rod *rod, const mscr_score_spec *spec, double floor, const mscr_params *p,
+                         mscr_workspace *w, mscr_score_result *result)
+{
+  if (!rod || !spec || !p || !w || !result || w->capacity < rod->n_elements || isnan(floor)) return MSCR_EINVAL;
   mscr_status st = mscr_score_spec_check(spec, p, NULL, 0);
   if (st != MSCR_OK) return st;
   *result = (mscr_score_result){0};
@@ -215,23 +259,44 @@ mscr_status mscr_score(const mscr_rod *rod, const mscr_score_spec *spec, const m
     st = MSCR_ENOMEM;
     goto done;
   }
-  scorer sc = {rod, spec, p, w, s1, s2, {0.0, 0.0}, {{0.0}}, 0, 1, result};
+  scorer sc = {rod, spec, p, w, s1, s2, {0.0, 0.0}, {{0.0}}, 0, 1, floor, 0, 0, result};
   if ((st = mscr_branch_trace(rod, spec->field_angle, spec->field2, p, w)) != MSCR_OK) goto done;
-  if ((st = sweep(&sc)) != MSCR_OK || !result->feasible) goto done;
-  /* The answer must be what the ramp from its own B1 gives. Where the warm-started solution disagrees there, the
-   * sweep is repeated with the ramp alone. */
-  if ((st = mscr_branch_state(rod, result->field1, p, w, s1)) != MSCR_OK) goto done;
-  st = mscr_contact_solve(rod, s1, spec->field2, p, w, s2);
-  if (st != MSCR_OK || fabs(mscr_contact_force(s2) - result->force) > 1e-9 * fmax(1.0, result->force)) {
+  if ((st = sweep_checked(&sc)) != MSCR_OK || !sc.stopped_below) goto done;
+  /* mscr_score's answer is a B1 of its warm-started sweep, checked by the ramp, or one of the sweep with the ramp
+   * alone. The warm-started sweep has found no feasible B1 at or above the floor; when the ramp-alone sweep agrees,
+   * neither answer can reach the floor. When it does not, the full score decides. */
+  if (sc.warm_used) {
     const unsigned spent = result->contact_solves;
     *result = (mscr_score_result){0};
     result->contact_solves = spent;
     sc.use_warm = 0;
     sc.have_warm = 0;
-    st = sweep(&sc);
+    sc.stopped_below = 0;
+    if ((st = sweep(&sc)) != MSCR_OK) goto done;
+    if (!sc.stopped_below) {
+      const unsigned spent2 = result->contact_solves;
+      mscr_state_free(s1);
+      mscr_state_free(s2);
+      st = score(rod, spec, -INFINITY, p, w, result);
+      result->contact_solves += spent2;
+      return st;
+    }
   }
+  *result = (mscr_score_result){.contact_solves = result->contact_solves, .below_floor = 1};
 done:
   mscr_state_free(s1);
   mscr_state_free(s2);
   return st;
+}
+
+mscr_status mscr_score(const mscr_rod *rod, const mscr_score_spec *spec, const mscr_params *p, mscr_workspace *w,
+                       mscr_score_result *result)
+{
+  return score(rod, spec, -INFINITY, p, w, result);
+}
+
+mscr_status mscr_score_above(const mscr_rod *rod, const mscr_score_spec *spec, double floor, const mscr_params *p,
+                             mscr_workspace *w, mscr_score_result *result)
+{
+  return score(rod, spec, floor, p, w, result);
 }

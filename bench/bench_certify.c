@@ -1,11 +1,13 @@
 /* bench_certify: designs per second of the exhaustive search on a random sample of the paper's space 6^10
  * (0, 0.1, 0.2, 0.3, 0.4, 1 over 10 voxels, K = 100), with 1 and with 2 threads, and the projected wall time of the
- * whole space on this machine.
+ * whole space on this machine: every design scored in full, then with the floor of mscr certify --prune (the 10th
+ * best score of a GA run with seed 1 on the same space).
  *
  * usage: bench_certify [BLOCKS [BLOCK_LEN [SEED]]]   (default 40 blocks of 16 consecutive designs, seed 1)
  *
  * The sample is BLOCKS runs of BLOCK_LEN consecutive indices starting at uniformly drawn indices, scored through
- * mscr_certify_run exactly as mscr certify scores them; both thread counts score the same designs and must agree. */
+ * mscr_certify_run exactly as mscr certify scores them; both thread counts score the same designs and must agree,
+ * and the pruned run must keep every design of the full run's top list that scores at or above the floor. */
 #include <inttypes.h>
 #include <math.h>
 #include <stdio.h>
@@ -72,6 +74,7 @@ int main(int argc, char **argv)
   uint64_t *start = malloc(n_blocks * sizeof *start);
   gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
   mscr_certify_tally *t1 = mscr_certify_tally_alloc(s.top_n), *t2 = mscr_certify_tally_alloc(s.top_n);
+  mscr_certify_tally *full_top = NULL;
   if (!start || !rng || !t1 || !t2) return 1;
   gsl_rng_set(rng, seed);
   for (size_t b = 0; b < n_blocks; ++b) {
@@ -81,29 +84,70 @@ int main(int argc, char **argv)
     start[b] = r % (total - len);
   }
   const size_t n = n_blocks * len;
-  double wall1, cpu1, wall2, cpu2;
-  if (run(&s, 1, start, n_blocks, len, t1, &wall1, &cpu1) || run(&s, 2, start, n_blocks, len, t2, &wall2, &cpu2)) {
-    fprintf(stderr, "bench_certify: the run failed\n");
-    return 1;
+  printf("sample: %zu designs (%zu blocks of %zu) of %" PRIu64 ", seed %lu\n", n, n_blocks, len, total, seed);
+  int ok = 1;
+  for (int pruned = 0; pruned < 2; ++pruned) {
+    if (pruned) {
+      mscr_ga_params ga;
+      mscr_ga_params_default(&ga);
+      size_t scored = 0;
+      const double g0 = now_s();
+      if (mscr_certify_floor_from_ga(&s, &ga, &s.floor, &scored, why, sizeof why) != MSCR_OK) {
+        fprintf(stderr, "bench_certify: %s\n", why);
+        return 1;
+      }
+      printf("\nwith the floor %.4f deg (GA run: %zu designs, %.2f s wall on all cores, not in the rates below)\n",
+             s.floor * 180.0 / M_PI, scored, now_s() - g0);
+    } else {
+      printf("\nevery design scored in full\n");
+    }
+    double wall1, cpu1, wall2, cpu2;
+    if (run(&s, 1, start, n_blocks, len, t1, &wall1, &cpu1) ||
+        run(&s, 2, start, n_blocks, len, t2, &wall2, &cpu2)) {
+      fprintf(stderr, "bench_certify: the run failed\n");
+      return 1;
+    }
+    const int same = t1->feasible == t2->feasible && t1->failed == t2->failed && t1->top_len == t2->top_len &&
+                     t1->below_floor == t2->below_floor &&
+                     memcmp(t1->top, t2->top, t1->top_len * sizeof *t1->top) == 0 &&
+                     memcmp(t1->histogram, t2->histogram, sizeof t1->histogram) == 0;
+    ok = ok && same;
+    const double rate1 = (double)n / wall1, rate2 = (double)n / wall2;
+    printf("  scored in full %" PRIu64 ", below the floor %" PRIu64 ", feasible %" PRIu64 ", failed %" PRIu64 "\n",
+           t1->evaluated, t1->below_floor, t1->feasible, t1->failed);
+    printf("  1 thread : %.3f s wall, %.3f s CPU, %.1f designs/s, %.3f ms CPU per design\n", wall1, cpu1, rate1,
+           1e3 * cpu1 / (double)n);
+    printf("  2 threads: %.3f s wall, %.3f s CPU, %.1f designs/s, speed-up %.2f\n", wall2, cpu2, rate2,
+           rate2 / rate1);
+    printf("  1 and 2 threads agree: %s\n", same ? "yes" : "NO");
+    printf("  projected wall time of %" PRIu64 " designs: %.2f h on 1 core, %.2f h on 2 threads\n", total,
+           (double)total / rate1 / 3600.0, (double)total / rate2 / 3600.0);
+    if (!pruned) {
+      /* Keep the full run's top list to compare with the pruned one. */
+      memcpy(t2->top, t1->top, t1->top_len * sizeof *t1->top);
+      t2->top_len = t1->top_len;
+      if (t1->top_len > 0)
+        printf("  best of the sample: index %" PRIu64 ", %.4f deg\n", t1->top[0].index,
+               t1->top[0].score * 180.0 / M_PI);
+      mscr_certify_tally *keep = t2;
+      t2 = mscr_certify_tally_alloc(s.top_n);
+      full_top = keep;
+      if (!t2) return 1;
+    } else {
+      /* Every entry of the full top list at or above the floor must be in the pruned one, at the same place. */
+      size_t k = 0;
+      while (k < full_top->top_len && full_top->top[k].score >= s.floor) {
+        if (k >= t1->top_len || memcmp(&full_top->top[k], &t1->top[k], sizeof t1->top[k]) != 0) ok = 0;
+        k++;
+      }
+      printf("  the %zu designs of the full run's top list at or above the floor are kept: %s\n", k,
+             ok ? "yes" : "NO");
+    }
   }
-  const int same = t1->feasible == t2->feasible && t1->failed == t2->failed && t1->top_len == t2->top_len &&
-                   memcmp(t1->top, t2->top, t1->top_len * sizeof *t1->top) == 0 &&
-                   memcmp(t1->histogram, t2->histogram, sizeof t1->histogram) == 0;
-  const double rate1 = (double)n / wall1, rate2 = (double)n / wall2;
-  printf("sample: %zu designs (%zu blocks of %zu) of %" PRIu64 ", seed %lu; feasible %" PRIu64 ", failed %" PRIu64
-         "\n",
-         n, n_blocks, len, total, seed, t1->feasible, t1->failed);
-  printf("1 thread : %.3f s wall, %.3f s CPU, %.1f designs/s, %.3f ms CPU per design\n", wall1, cpu1, rate1,
-         1e3 * cpu1 / (double)n);
-  printf("2 threads: %.3f s wall, %.3f s CPU, %.1f designs/s, speed-up %.2f\n", wall2, cpu2, rate2, rate2 / rate1);
-  printf("1 and 2 threads agree: %s\n", same ? "yes" : "NO");
-  printf("projected wall time of %" PRIu64 " designs: %.1f h on 1 core, %.1f h on 2 threads\n", total,
-         (double)total / rate1 / 3600.0, (double)total / rate2 / 3600.0);
-  if (t1->top_len > 0)
-    printf("best of the sample: index %" PRIu64 ", %.4f deg\n", t1->top[0].index, t1->top[0].score * 180.0 / M_PI);
   free(start);
   gsl_rng_free(rng);
   mscr_certify_tally_free(t1);
   mscr_certify_tally_free(t2);
-  return same ? 0 : 1;
+  mscr_certify_tally_free(full_top);
+  return ok ? 0 : 1;
 }

@@ -15,6 +15,7 @@
 #include <stdint.h>
 
 #include "mscr/mscr_material.h"
+#include "mscr/mscr_optimizer.h"
 #include "mscr/mscr_params.h"
 #include "mscr/mscr_rod.h"
 #include "mscr/mscr_score.h"
@@ -44,6 +45,11 @@ typedef struct {
   mscr_params params;                     /* params.elements must be a multiple of n_voxels */
   mscr_score_spec spec;
   size_t top_n;                           /* designs kept in the top list, 1 to MSCR_CERTIFY_TOP_MAX */
+  double floor;                           /* [rad] a design proven to score below this is not scored in full but
+                                             counted in below_floor (mscr_score_above's bound). -INFINITY (the
+                                             default): every design is scored. A floor at or below the N-th best
+                                             score of the space (mscr_certify_floor_from_ga) leaves the top N
+                                             unchanged. */
 } mscr_certify_space;
 
 /* Set up a space with the default material, parameters and score spec, and top_n = 10. MSCR_EINVAL with a sentence in
@@ -79,7 +85,9 @@ typedef struct {
   size_t top_capacity;            /* top_n of the space */
   size_t top_len;                 /* entries in top, <= top_capacity */
   mscr_certify_entry *top;        /* the best feasible designs: higher score first, ties by lower index */
-  uint64_t evaluated;             /* designs scored */
+  uint64_t evaluated;             /* designs scored in full */
+  uint64_t below_floor;           /* designs proven to score below the space's floor, not scored in full: neither
+                                     feasible nor failed, not in the histogram */
   uint64_t feasible;              /* of these, feasible */
   uint64_t failed;                /* of these, designs whose score failed (solver status other than MSCR_OK); they
                                      count as neither feasible nor in the histogram */
@@ -111,11 +119,20 @@ void mscr_certify_workers_free(mscr_certify_workers *w);
 /* The number of threads the workers use. */
 int mscr_certify_workers_threads(const mscr_certify_workers *w);
 
-/* Score every design with index in [lo, hi) and add it to tally (which is not cleared first). Every design is
- * scored: no bound is known that would skip a design rigorously and still count the feasible designs and the
- * histogram (see docs/certify.md). MSCR_EINVAL when hi exceeds the total, lo > hi or the tally does not fit. */
+/* Score every design with index in [lo, hi) and add it to tally (which is not cleared first). With a floor, a design
+ * that mscr_score_above proves to score below it is counted in below_floor instead (see docs/certify.md).
+ * MSCR_EINVAL when hi exceeds the total, lo > hi or the tally does not fit. */
 mscr_status mscr_certify_run(const mscr_certify_space *s, mscr_certify_workers *w, uint64_t lo, uint64_t hi,
                              mscr_certify_tally *tally);
+
+/* A floor for the space: the top_n-th best score among the distinct designs that the genetic algorithm of
+ * mscr_optimizer.h (run with ga, whose allowed set and voxel count are replaced by the space's) scores on its way.
+ * Those are top_n designs of the space scoring at least the floor, so the space's top_n-th best score is at least
+ * the floor, and a design below it cannot enter the top list. *floor is -INFINITY when the run scored fewer than
+ * top_n feasible designs; *scored (may be NULL) receives the number of distinct designs it scored. The result is a
+ * function of the space and ga alone (bit-identical for any ga->threads). Statuses as mscr_ga_run. */
+mscr_status mscr_certify_floor_from_ga(const mscr_certify_space *s, const mscr_ga_params *ga, double *floor,
+                                       size_t *scored, char *why, size_t why_size);
 
 /* A checkpoint: the space, the first index not yet evaluated (every index below it is in the tally), and the tally.
  * Written to a temporary file beside path, flushed to disk and renamed, so that a crash leaves either the old or the

@@ -16,7 +16,7 @@
 #include "mscr/mscr_workspace.h"
 #include "why.h"
 
-#define CHECKPOINT_MAGIC "mscr-certify-checkpoint 1"
+#define CHECKPOINT_MAGIC "mscr-certify-checkpoint 2"
 /* A checkpoint line holds at most the histogram: MSCR_CERTIFY_BINS counts of up to 20 digits. */
 #define CHECKPOINT_LINE_MAX (32 * (MSCR_CERTIFY_BINS + 8))
 
@@ -59,6 +59,8 @@ mscr_status mscr_certify_space_check(const mscr_certify_space *s, char *why, siz
     return mscr_why(MSCR_EINVAL, why, why_size,
                     "%zu values over %zu voxels give more than %" PRIu64 " designs: too large to index", s->n_values,
                     s->n_voxels, MSCR_CERTIFY_TOTAL_MAX);
+  if (isnan(s->floor) || s->floor == INFINITY)
+    return mscr_why(MSCR_EINVAL, why, why_size, "the floor must be a number or -infinity (no floor)");
   if (s->top_n == 0 || s->top_n > MSCR_CERTIFY_TOP_MAX)
     return mscr_why(MSCR_EINVAL, why, why_size, "the top list must keep 1 to %d designs (got %zu)",
                     MSCR_CERTIFY_TOP_MAX, s->top_n);
@@ -87,6 +89,7 @@ mscr_status mscr_certify_space_init(mscr_certify_space *s, const double *values,
   mscr_params_default(&s->params);
   mscr_score_spec_default(&s->spec);
   s->top_n = 10;
+  s->floor = -INFINITY;
   return mscr_certify_space_check(s, why, why_size);
 }
 
@@ -175,6 +178,10 @@ static void note_failure(mscr_certify_tally *t, uint64_t index)
 
 void mscr_certify_tally_add(mscr_certify_tally *t, uint64_t index, mscr_status status, const mscr_score_result *r)
 {
+  if (status == MSCR_OK && r->below_floor) {
+    t->below_floor++;
+    return;
+  }
   t->evaluated++;
   if (status != MSCR_OK) {
     note_failure(t, index);
@@ -197,6 +204,7 @@ mscr_status mscr_certify_tally_merge(mscr_certify_tally *dst, const mscr_certify
 {
   if (!dst || !src || dst->top_capacity != src->top_capacity) return MSCR_EINVAL;
   dst->evaluated += src->evaluated;
+  dst->below_floor += src->below_floor;
   dst->feasible += src->feasible;
   if (src->failed > 0) {
     if (dst->failed == 0 || src->first_failed < dst->first_failed) dst->first_failed = src->first_failed;
@@ -279,7 +287,7 @@ static void score_one(const mscr_certify_space *s, worker *w, uint64_t index)
   memset(&r, 0, sizeof r);
   mscr_status st = mscr_certify_design(s, index, w->phi, NULL);
   if (st == MSCR_OK) st = mscr_rod_set_design(w->rod, &s->material, w->phi, &s->params);
-  if (st == MSCR_OK) st = mscr_score(w->rod, &s->spec, &s->params, w->workspace, &r);
+  if (st == MSCR_OK) st = mscr_score_above(w->rod, &s->spec, s->floor, &s->params, w->workspace, &r);
   mscr_certify_tally_add(w->tally, index, st, &r);
 }
 
@@ -310,15 +318,120 @@ mscr_status mscr_certify_run(const mscr_certify_space *s, mscr_certify_workers *
 }
 
 /* ----------------------------------------------------------------------------------------------------------------
+ * A floor from the genetic algorithm: every distinct design it scores goes into a tally per thread; the tallies are
+ * merged as the threads' scratch is freed, which happens in the calling thread after the run.
+ * ---------------------------------------------------------------------------------------------------------------- */
+
+typedef struct {
+  const mscr_certify_space *space;
+  mscr_certify_tally *merged;
+} pilot;
+
+typedef struct {
+  worker w;
+  pilot *owner;
+} pilot_thread;
+
+static void pilot_thread_free(void *state, void *user)
+{
+  (void)user;
+  pilot_thread *t = state;
+  if (!t) return;
+  if (t->w.tally) mscr_certify_tally_merge(t->owner->merged, t->w.tally);
+  mscr_rod_free(t->w.rod);
+  mscr_workspace_free(t->w.workspace);
+  mscr_certify_tally_free(t->w.tally);
+  free(t->w.phi);
+  free(t);
+}
+
+static void *pilot_thread_alloc(void *user)
+{
+  pilot *pl = user;
+  const mscr_certify_space *s = pl->space;
+  pilot_thread *t = calloc(1, sizeof *t);
+  if (!t) return NULL;
+  t->owner = pl;
+  t->w.phi = malloc(s->n_voxels * sizeof *t->w.phi);
+  t->w.workspace = mscr_workspace_alloc(s->params.elements);
+  t->w.tally = mscr_certify_tally_alloc(s->top_n);
+  if (t->w.phi) {
+    mscr_certify_design(s, 0, t->w.phi, NULL);
+    mscr_rod_alloc(&s->material, t->w.phi, s->n_voxels, &s->params, &t->w.rod, NULL, 0);
+  }
+  if (!t->w.phi || !t->w.workspace || !t->w.tally || !t->w.rod) {
+    mscr_certify_tally_free(t->w.tally);
+    t->w.tally = NULL;
+    pilot_thread_free(t, user);
+    return NULL;
+  }
+  return t;
+}
+
+static mscr_status pilot_fitness(const double *phi, const unsigned char *digits, size_t n_voxels, void *thread_state,
+                                 void *user, double *fitness)
+{
+  (void)phi;
+  (void)n_voxels;
+  const pilot *pl = user;
+  pilot_thread *t = thread_state;
+  uint64_t index;
+  mscr_status st = mscr_certify_index(pl->space, digits, &index);
+  if (st != MSCR_OK) return MSCR_EINVAL;
+  mscr_score_result r;
+  memset(&r, 0, sizeof r);
+  st = mscr_certify_design(pl->space, index, t->w.phi, NULL);
+  if (st == MSCR_OK) st = mscr_rod_set_design(t->w.rod, &pl->space->material, t->w.phi, &pl->space->params);
+  if (st == MSCR_OK) st = mscr_score(t->w.rod, &pl->space->spec, &pl->space->params, t->w.workspace, &r);
+  mscr_certify_tally_add(t->w.tally, index, st, &r);
+  if (st != MSCR_OK) return st;
+  *fitness = r.feasible ? r.score : 0.0;
+  return MSCR_OK;
+}
+
+mscr_status mscr_certify_floor_from_ga(const mscr_certify_space *s, const mscr_ga_params *ga, double *floor,
+                                       size_t *scored, char *why, size_t why_size)
+{
+  mscr_status st = mscr_certify_space_check(s, why, why_size);
+  if (st != MSCR_OK) return st;
+  if (!ga || !floor) return mscr_why(MSCR_EINVAL, why, why_size, "no GA parameters or floor given");
+  if (s->n_values > MSCR_GA_ALLOWED_MAX)
+    return mscr_why(MSCR_EINVAL, why, why_size, "the GA takes at most %d values", MSCR_GA_ALLOWED_MAX);
+  mscr_ga_params g = *ga;
+  g.n_voxels = s->n_voxels;
+  g.n_allowed = s->n_values;
+  memcpy(g.allowed, s->values, s->n_values * sizeof *s->values);
+  if ((st = mscr_ga_params_check(&g, why, why_size)) != MSCR_OK) return st;
+  pilot pl = {s, mscr_certify_tally_alloc(s->top_n)};
+  mscr_ga_result *res = mscr_ga_result_alloc(g.n_voxels, g.generations_max);
+  if (!pl.merged || !res) {
+    mscr_certify_tally_free(pl.merged);
+    mscr_ga_result_free(res);
+    return mscr_why(MSCR_ENOMEM, why, why_size, "out of memory for the GA's floor");
+  }
+  const mscr_ga_problem problem = {pilot_fitness, pilot_thread_alloc, pilot_thread_free, &pl};
+  st = mscr_ga_run(&g, &problem, NULL, NULL, res, why, why_size);
+  /* mscr_ga_run frees the threads' scratch, and with it merges their tallies, before it returns. */
+  if (st == MSCR_OK) {
+    *floor = pl.merged->top_len == s->top_n ? pl.merged->top[s->top_n - 1].score : -INFINITY;
+    if (scored) *scored = res->unique_designs;
+  }
+  mscr_certify_tally_free(pl.merged);
+  mscr_ga_result_free(res);
+  return st;
+}
+
+/* ----------------------------------------------------------------------------------------------------------------
  * Checkpoints: a text file of settings lines, progress and tally lines, and an FNV-1a checksum of everything above
  * the checksum line. Numbers are written with 17 significant digits, which read back to the same double.
  * ---------------------------------------------------------------------------------------------------------------- */
 
 /* Each settings line, in file order; a checkpoint is for the same settings when every line is equal as text. */
-enum { SET_VALUES, SET_VOXELS, SET_MATERIAL, SET_PARAMS, SET_SPEC, SET_TOP, SET_COUNT };
+enum { SET_VALUES, SET_VOXELS, SET_MATERIAL, SET_PARAMS, SET_SPEC, SET_TOP, SET_FLOOR, SET_REVISION, SET_COUNT };
 static const char *const setting_names[SET_COUNT] = {
     "the phi set", "the voxel count", "the material", "the solver parameters (K, tolerances, max field)",
-    "the score settings (B2, field angle, force band)", "the top list length"};
+    "the score settings (B2, field angle, force band)", "the top list length", "the floor",
+    "the solver revision (the scores of another build of mscr)"};
 
 static void settings_line(const mscr_certify_space *s, int which, char *buf, size_t size)
 {
@@ -347,8 +460,17 @@ static void settings_line(const mscr_certify_space *s, int which, char *buf, siz
     snprintf(buf, size, "spec %.17g %.17g %.17g %.17g %.17g %.17g", q->field2, q->field_angle, q->force_min,
              q->force_max, q->edge_tol, q->grid_step);
     break;
-  default:
+  case SET_TOP:
     snprintf(buf, size, "top_n %zu", s->top_n);
+    break;
+  case SET_FLOOR:
+    if (s->floor == -INFINITY)
+      snprintf(buf, size, "floor none");
+    else
+      snprintf(buf, size, "floor %.17g", s->floor);
+    break;
+  default:
+    snprintf(buf, size, "score_revision %d", MSCR_SCORE_REVISION);
     break;
   }
 }
@@ -416,9 +538,9 @@ mscr_status mscr_certify_checkpoint_save(const char *path, const mscr_certify_sp
     text_printf(&t, "%s\n", line);
   }
   text_printf(&t, "next %" PRIu64 "\n", next);
-  text_printf(&t, "counts %" PRIu64 " %" PRIu64 " %" PRIu64 " %" PRIu64 " %" PRIu64 " %" PRIu64 "\n",
+  text_printf(&t, "counts %" PRIu64 " %" PRIu64 " %" PRIu64 " %" PRIu64 " %" PRIu64 " %" PRIu64 " %" PRIu64 "\n",
               tally->evaluated, tally->feasible, tally->failed, tally->first_failed, tally->histogram_below,
-              tally->histogram_above);
+              tally->histogram_above, tally->below_floor);
   text_printf(&t, "histogram");
   for (size_t b = 0; b < MSCR_CERTIFY_BINS; ++b) text_printf(&t, " %" PRIu64, tally->histogram[b]);
   text_printf(&t, "\ntop %zu\n", tally->top_len);
@@ -525,14 +647,14 @@ mscr_status mscr_certify_checkpoint_load(const char *path, const mscr_certify_sp
     }
   }
   mscr_certify_tally_clear(tally);
-  uint64_t v[6], top_len;
+  uint64_t v[7], top_len;
   if (read_line(f, line, CHECKPOINT_LINE_MAX, &all) || strncmp(line, "next ", 5) != 0 ||
       parse_u64(line + 5, &end, next) || *end)
     BAD("checkpoint '%s': bad 'next' line", path);
   if (read_line(f, line, CHECKPOINT_LINE_MAX, &all) || strncmp(line, "counts", 6) != 0)
     BAD("checkpoint '%s': bad 'counts' line", path);
   end = line + 6;
-  for (int k = 0; k < 6; ++k)
+  for (int k = 0; k < 7; ++k)
     if (*end != ' ' || parse_u64(end + 1, &end, &v[k])) BAD("checkpoint '%s': bad 'counts' line", path);
   if (*end) BAD("checkpoint '%s': bad 'counts' line", path);
   tally->evaluated = v[0];
@@ -541,6 +663,7 @@ mscr_status mscr_certify_checkpoint_load(const char *path, const mscr_certify_sp
   tally->first_failed = v[3];
   tally->histogram_below = v[4];
   tally->histogram_above = v[5];
+  tally->below_floor = v[6];
   if (read_line(f, line, CHECKPOINT_LINE_MAX, &all) || strncmp(line, "histogram", 9) != 0)
     BAD("checkpoint '%s': bad 'histogram' line", path);
   end = line + 9;
@@ -576,7 +699,8 @@ mscr_status mscr_certify_checkpoint_load(const char *path, const mscr_certify_sp
     if (fgetc(f) != EOF) BAD("checkpoint '%s' has data after its checksum", path);
   }
   /* The counts must be those of exactly the indices below next. */
-  if (*next > mscr_certify_total(s) || tally->evaluated != *next || tally->feasible + tally->failed > *next)
+  if (*next > mscr_certify_total(s) || tally->evaluated > *next || tally->below_floor != *next - tally->evaluated ||
+      tally->feasible + tally->failed > tally->evaluated)
     BAD("checkpoint '%s' is inconsistent (counts do not match its progress)", path);
   for (size_t k = 1; k < tally->top_len; ++k)
     if (!mscr_certify_entry_before(&tally->top[k - 1], &tally->top[k]) || tally->top[k].index >= *next)

@@ -36,8 +36,15 @@ static const char certify_help[] =
     "\n"
     "Score every design whose voxels take values from the phi set (values^voxels designs) with the design score of\n"
     "mscr score, and report the best design, the top N, the number of feasible designs and a histogram of the scores\n"
-    "(1 degree bins). No design is skipped. The answer does not depend on --threads or on the number of MPI ranks\n"
-    "(run the same binary under mpirun -np N to share the space between processes or machines).\n"
+    "(1 degree bins). The answer does not depend on --threads or on the number of MPI ranks (run the same binary\n"
+    "under mpirun -np N to share the space between processes or machines).\n"
+    "\n"
+    "By default every design is scored. With --prune (or --floor-deg) a design that is proven to score below a floor\n"
+    "is skipped: its score is at most its step-1 tip angle at some B1 of the sweep, and on a branch whose tip angle\n"
+    "rises with the field no lower B1 can score more. --prune takes the floor from a genetic-algorithm run on the\n"
+    "same space: the N-th best of the designs it scored, so N designs reach it and the top N is unchanged. Skipped\n"
+    "designs are counted (designs_below_floor), not binned: feasible count and histogram then cover the designs\n"
+    "scored in full.\n"
     "\n"
     "  --phi-set PHI,...      allowed volume fractions of a voxel (default 0,0.1,0.2,0.3,0.4,1; 1 = rigid magnet)\n"
     "  --voxels N             voxels per design (default 10)\n"
@@ -47,6 +54,9 @@ static const char certify_help[] =
     "  --force-min-N F        lower edge of the force band [N] (default 0.1)\n"
     "  --force-max-N F        upper edge of the force band [N] (default 0.4)\n"
     "  --top N                designs in the top list (default 10)\n"
+    "  --prune                skip designs proven to score below the N-th best score that a GA run finds\n"
+    "  --prune-seed S         seed of that GA run (default 1)\n"
+    "  --floor-deg X          skip designs proven to score below X deg (top entries below X are not certified)\n"
     "  --threads N            OpenMP threads per process (default 0: OMP_NUM_THREADS or all cores)\n"
     "  --checkpoint FILE      write progress to FILE (atomically: temporary file, fsync, rename)\n"
     "  --checkpoint-s S       seconds between checkpoints (default 60)\n"
@@ -56,8 +66,9 @@ static const char certify_help[] =
     "  --schedule S           how MPI ranks share a round: dynamic (default) or static\n"
     "  --progress             print progress (designs/s, ETA) on stderr even when it is not a terminal\n"
     "  --json                 print one JSON object: best {design, score_deg, b1_mT, force_N, index}, top (list of\n"
-    "                         the same), designs_total, designs_evaluated, designs_feasible, designs_failed,\n"
-    "                         histogram {bin_deg, counts, below, above}, the settings, and ranks\n"
+    "                         the same), designs_total, designs_evaluated, designs_below_floor, designs_feasible,\n"
+    "                         designs_failed, floor_deg (null: none), top_certified (top entries at or above the\n"
+    "                         floor), histogram {bin_deg, counts, below, above}, the settings, and ranks\n"
     "\n"
     "\n"
 #ifdef MSCR_HAVE_MPI
@@ -215,7 +226,7 @@ static void pack(const mscr_certify_tally *t, uint64_t *w)
   w[k++] = t->histogram_below;
   w[k++] = t->histogram_above;
   w[k++] = t->top_len;
-  w[k++] = 0;
+  w[k++] = t->below_floor;
   for (size_t b = 0; b < MSCR_CERTIFY_BINS; ++b) w[k++] = t->histogram[b];
   for (size_t e = 0; e < t->top_capacity; ++e) {
     const mscr_certify_entry z = {0, 0, 0, 0}, *x = e < t->top_len ? &t->top[e] : &z;
@@ -237,7 +248,7 @@ static void unpack(const uint64_t *w, mscr_certify_tally *t)
   t->histogram_below = w[k++];
   t->histogram_above = w[k++];
   t->top_len = (size_t)w[k++];
-  k++;
+  t->below_floor = w[k++];
   for (size_t b = 0; b < MSCR_CERTIFY_BINS; ++b) t->histogram[b] = w[k++];
   for (size_t e = 0; e < t->top_capacity; ++e) {
     mscr_certify_entry *x = &t->top[e];
@@ -283,6 +294,14 @@ static int ranks_merge(ranks *r, const mscr_certify_tally *round, mscr_certify_t
  * Output
  * ---------------------------------------------------------------------------------------------------------------- */
 
+/* Top entries at or above the floor: a design below it may have been skipped in favour of one listed after it. */
+static size_t top_certified(const mscr_certify_space *s, const mscr_certify_tally *t)
+{
+  size_t n = 0;
+  while (n < t->top_len && t->top[n].score >= s->floor) n++;
+  return n;
+}
+
 static void json_entry(mscr_json *j, const mscr_certify_space *s, const mscr_certify_entry *e)
 {
   double phi[MSCR_CERTIFY_VOXELS_MAX];
@@ -314,6 +333,9 @@ static void print_json(const mscr_certify_space *s, const mscr_certify_tally *t,
   mscr_json_close(&j);
   mscr_json_integer(&j, "designs_total", (long long)mscr_certify_total(s));
   mscr_json_integer(&j, "designs_evaluated", (long long)t->evaluated);
+  mscr_json_integer(&j, "designs_below_floor", (long long)t->below_floor);
+  mscr_json_number(&j, "floor_deg", s->floor == -INFINITY ? NAN : mscr_cli_deg(s->floor));
+  mscr_json_integer(&j, "top_certified", (long long)top_certified(s, t));
   mscr_json_integer(&j, "designs_feasible", (long long)t->feasible);
   mscr_json_integer(&j, "designs_failed", (long long)t->failed);
   mscr_json_open_object(&j, "histogram");
@@ -352,6 +374,13 @@ static void print_human(const mscr_certify_space *s, const mscr_certify_tally *t
          mscr_cli_deg(s->spec.field_angle), s->spec.force_min, s->spec.force_max);
   printf("  evaluated %" PRIu64 ", feasible %" PRIu64 ", failed %" PRIu64 "\n", t->evaluated, t->feasible,
          t->failed);
+  if (s->floor > -INFINITY) {
+    printf("  floor %.4f deg: %" PRIu64 " designs proven below it were not scored in full", mscr_cli_deg(s->floor),
+           t->below_floor);
+    const size_t c = top_certified(s, t);
+    if (c < t->top_len) printf("; entries after %zu are below the floor and not certified", c);
+    putchar('\n');
+  }
   if (t->top_len == 0) {
     printf("  no design is feasible\n");
     return;
@@ -371,9 +400,9 @@ static void print_human(const mscr_certify_space *s, const mscr_certify_tally *t
 
 typedef struct {
   const char *phi_set, *checkpoint, *resume, *schedule;
-  size_t voxels, elements, top, threads, block;
-  double b2_mT, angle_deg, force_min, force_max, checkpoint_s;
-  int json, progress;
+  size_t voxels, elements, top, threads, block, prune_seed;
+  double b2_mT, angle_deg, force_min, force_max, checkpoint_s, floor_deg;
+  int json, progress, prune;
 } certify_args;
 
 /* Parse and check the flags into a space. Returns 0 to go on, or nonzero to stop with *exit_code (0 after --help,
@@ -396,6 +425,7 @@ static int parse(int argc, char **argv, certify_args *a, mscr_certify_space *s, 
   a->force_min = spec.force_min;
   a->force_max = spec.force_max;
   a->checkpoint_s = 60.0;
+  a->prune_seed = 1;
   mscr_cli_option options[] = {
       {"--phi-set", MSCR_CLI_TEXT, &a->phi_set, 0, 0, 0},
       {"--voxels", MSCR_CLI_COUNT, &a->voxels, 1, MSCR_CERTIFY_VOXELS_MAX, 0},
@@ -405,6 +435,9 @@ static int parse(int argc, char **argv, certify_args *a, mscr_certify_space *s, 
       {"--force-min-N", MSCR_CLI_NUMBER, &a->force_min, 0.0, HUGE_VAL, 0},
       {"--force-max-N", MSCR_CLI_NUMBER, &a->force_max, 0.0, HUGE_VAL, 0},
       {"--top", MSCR_CLI_COUNT, &a->top, 1, MSCR_CERTIFY_TOP_MAX, 0},
+      {"--prune", MSCR_CLI_SWITCH, &a->prune, 0, 0, 0},
+      {"--prune-seed", MSCR_CLI_COUNT, &a->prune_seed, 0, 4294967295.0, 0},
+      {"--floor-deg", MSCR_CLI_NUMBER, &a->floor_deg, -MSCR_CLI_ANGLE_LIMIT_DEG, MSCR_CLI_ANGLE_LIMIT_DEG, 0},
       {"--threads", MSCR_CLI_COUNT, &a->threads, 0, CERTIFY_THREADS_MAX, 0},
       {"--checkpoint", MSCR_CLI_TEXT, &a->checkpoint, 0, 0, 0},
       {"--checkpoint-s", MSCR_CLI_NUMBER, &a->checkpoint_s, 0.0, 1e9, 0},
@@ -427,6 +460,10 @@ static int parse(int argc, char **argv, certify_args *a, mscr_certify_space *s, 
     return mscr_cli_error(cmd, "--checkpoint-s needs --checkpoint FILE or --resume FILE");
   if (strcmp(a->schedule, "dynamic") != 0 && strcmp(a->schedule, "static") != 0)
     return mscr_cli_error(cmd, "--schedule must be dynamic or static (got '%s')", a->schedule);
+  const int floor_given = mscr_cli_option_find(&c, "--floor-deg")->given;
+  if (a->prune && floor_given) return mscr_cli_error(cmd, "--prune and --floor-deg exclude each other");
+  if (mscr_cli_option_find(&c, "--prune-seed")->given && !a->prune)
+    return mscr_cli_error(cmd, "--prune-seed needs --prune");
 
   double *phi = NULL;
   size_t n = 0;
@@ -449,6 +486,7 @@ static int parse(int argc, char **argv, certify_args *a, mscr_certify_space *s, 
   if (s->spec.field2 > s->params.max_field)
     return mscr_cli_error(cmd, "--b2-mT %g mT is above the maximum field %g mT", a->b2_mT,
                           s->params.max_field * MSCR_MT_PER_T);
+  if (floor_given) s->floor = mscr_cli_rad(a->floor_deg);
   if (mscr_certify_space_check(s, why, sizeof why) != MSCR_OK) return mscr_cli_error(cmd, "%s", why);
   return 0;
 }
@@ -491,9 +529,39 @@ int mscr_cmd_certify(int argc, char **argv)
     goto finish;
   }
 
+  char why[512];
+  /* The floor is a setting of the run (a checkpoint records it): rank 0 finds it and tells the others. */
+  if (a.prune) {
+    uint64_t msg[2] = {0, 0}; /* the floor's bits, failed */
+    if (r.rank == 0) {
+      mscr_ga_params ga;
+      mscr_ga_params_default(&ga);
+      ga.seed = (unsigned long)a.prune_seed;
+      ga.threads = (int)a.threads;
+      double floor = -INFINITY;
+      size_t scored = 0;
+      const double t_ga = now_s();
+      if (mscr_certify_floor_from_ga(&s, &ga, &floor, &scored, why, sizeof why) != MSCR_OK) {
+        mscr_cli_error(cmd, "--prune: the GA run failed: %s", why);
+        msg[1] = 1;
+      } else {
+        memcpy(&msg[0], &floor, sizeof floor);
+        fprintf(stderr,
+                "certify: floor %.6f deg: the design ranked %zu among the %zu that a GA run (seed %zu) scored in "
+                "%.1f s\n",
+                mscr_cli_deg(floor), s.top_n, scored, a.prune_seed, now_s() - t_ga);
+      }
+    }
+    ranks_bcast(&r, msg, 2);
+    if (msg[1]) {
+      code = MSCR_EXIT_BAD_INPUT;
+      goto finish;
+    }
+    memcpy(&s.floor, &msg[0], sizeof s.floor);
+  }
+
   /* Rank 0 reads the checkpoint and tells the others where to start, or that it was refused. */
   uint64_t start[2] = {0, 0}; /* next index, refused */
-  char why[512];
   if (a.resume && r.rank == 0) {
     mscr_status st = mscr_certify_checkpoint_load(a.resume, &s, &start[0], total, why, sizeof why);
     if (st != MSCR_OK) {

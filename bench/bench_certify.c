@@ -102,8 +102,7 @@ int main(int argc, char **argv)
       printf("\nevery design scored in full\n");
     }
     double wall1, cpu1, wall2, cpu2;
-    if (run(&s, 1, start, n_blocks, len, t1, &wall1, &cpu1) ||
-        run(&s, 2, start, n_blocks, len, t2, &wall2, &cpu2)) {
+    if (run(&s, 1, start, n_blocks, len, t1, &wall1, &cpu1) || run(&s, 2, start, n_blocks, len, t2, &wall2, &cpu2)) {
       fprintf(stderr, "bench_certify: the run failed\n");
       return 1;
     }
@@ -117,8 +116,7 @@ int main(int argc, char **argv)
            t1->evaluated, t1->below_floor, t1->feasible, t1->failed);
     printf("  1 thread : %.3f s wall, %.3f s CPU, %.1f designs/s, %.3f ms CPU per design\n", wall1, cpu1, rate1,
            1e3 * cpu1 / (double)n);
-    printf("  2 threads: %.3f s wall, %.3f s CPU, %.1f designs/s, speed-up %.2f\n", wall2, cpu2, rate2,
-           rate2 / rate1);
+    printf("  2 threads: %.3f s wall, %.3f s CPU, %.1f designs/s, speed-up %.2f\n", wall2, cpu2, rate2, rate2 / rate1);
     printf("  1 and 2 threads agree: %s\n", same ? "yes" : "NO");
     printf("  projected wall time of %" PRIu64 " designs: %.2f h on 1 core, %.2f h on 2 threads\n", total,
            (double)total / rate1 / 3600.0, (double)total / rate2 / 3600.0);
@@ -140,8 +138,7 @@ int main(int argc, char **argv)
         if (k >= t1->top_len || memcmp(&full_top->top[k], &t1->top[k], sizeof t1->top[k]) != 0) ok = 0;
         k++;
       }
-      printf("  the %zu designs of the full run's top list at or above the floor are kept: %s\n", k,
-             ok ? "yes" : "NO");
+      printf("  the %zu designs of the full run's top list at or above the floor are kept: %s\n", k, ok ? "yes" : "NO");
     }
   }
   free(start);

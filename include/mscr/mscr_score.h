@@ -36,10 +36,10 @@ typedef struct {
   unsigned contact_solves; /* step-2 solves (one per B1 evaluated) */
   unsigned contact_folds;  /* of these, branches that ended at a fold before B2 (infeasible B1) */
   unsigned contact_failures; /* of these, solves that did not converge (counted infeasible) */
-  int reswept;        /* 1 when the warm-started sweep's answer failed the check from its own B1's ramp and the sweep
-                         was repeated with the ramp alone */
-  int below_floor;    /* mscr_score_above only: 1 when the score was proven to be below the floor and not computed
-                         (feasible, score, field1 and force are then 0) */
+  int reswept;     /* 1 when the warm-started sweep's answer failed the check from its own B1's ramp and the sweep
+                      was repeated with the ramp alone */
+  int below_floor; /* mscr_score_above only: 1 when the score was proven to be below the floor and not computed
+                      (feasible, score, field1 and force are then 0) */
 } mscr_score_result;
 
 /* Fill s with the paper's values documented above. */

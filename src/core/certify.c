@@ -428,10 +428,14 @@ mscr_status mscr_certify_floor_from_ga(const mscr_certify_space *s, const mscr_g
 
 /* Each settings line, in file order; a checkpoint is for the same settings when every line is equal as text. */
 enum { SET_VALUES, SET_VOXELS, SET_MATERIAL, SET_PARAMS, SET_SPEC, SET_TOP, SET_FLOOR, SET_REVISION, SET_COUNT };
-static const char *const setting_names[SET_COUNT] = {
-    "the phi set", "the voxel count", "the material", "the solver parameters (K, tolerances, max field)",
-    "the score settings (B2, field angle, force band)", "the top list length", "the floor",
-    "the solver revision (the scores of another build of mscr)"};
+static const char *const setting_names[SET_COUNT] = {"the phi set",
+                                                     "the voxel count",
+                                                     "the material",
+                                                     "the solver parameters (K, tolerances, max field)",
+                                                     "the score settings (B2, field angle, force band)",
+                                                     "the top list length",
+                                                     "the floor",
+                                                     "the solver revision (the scores of another build of mscr)"};
 
 static void settings_line(const mscr_certify_space *s, int which, char *buf, size_t size)
 {

@@ -125,7 +125,8 @@ void mscr_shoot2(const mscr_rod *rod, const double z[3], double b, const mscr_di
       const double beta = rod->compliance[n];
       const double delta = beta * (b * sum + (fy * xs - fx * ys) * inv_ds);
       th -= delta;
-      for (int j = 0; j < nt; j++) dth[j] -= beta * (b * dsum[j] + (fy * dx[j] - fx * dy[j]) * inv_ds);
+      for (int j = 0; j < nt; j++)
+        dth[j] -= beta * (b * dsum[j] + (fy * dx[j] - fx * dy[j]) * inv_ds);
       dth[1] -= beta * (-ys * inv_ds);
       dth[2] -= beta * (xs * inv_ds);
       if (rb) dth[3] -= beta * sum;

@@ -39,9 +39,9 @@ void mscr_direction_set(mscr_direction *d, double field_angle);
 static inline void mscr_turn(double d, double *c, double *s)
 {
   /* 1 / n! */
-  static const double f3 = 1.0 / 6.0, f5 = 1.0 / 120.0, f7 = 1.0 / 5040.0, f9 = 1.0 / 362880.0,
-                      f11 = 1.0 / 39916800.0, f4 = 1.0 / 24.0, f6 = 1.0 / 720.0, f8 = 1.0 / 40320.0,
-                      f10 = 1.0 / 3628800.0, f12 = 1.0 / 479001600.0;
+  static const double f3 = 1.0 / 6.0, f5 = 1.0 / 120.0, f7 = 1.0 / 5040.0, f9 = 1.0 / 362880.0, f11 = 1.0 / 39916800.0,
+                      f4 = 1.0 / 24.0, f6 = 1.0 / 720.0, f8 = 1.0 / 40320.0, f10 = 1.0 / 3628800.0,
+                      f12 = 1.0 / 479001600.0;
   const double x = d * d, x2 = x * x;
   double sp, cm1;
   if (x <= 1.0 / 1024.0) {

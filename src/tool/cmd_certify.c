@@ -298,7 +298,8 @@ static int ranks_merge(ranks *r, const mscr_certify_tally *round, mscr_certify_t
 static size_t top_certified(const mscr_certify_space *s, const mscr_certify_tally *t)
 {
   size_t n = 0;
-  while (n < t->top_len && t->top[n].score >= s->floor) n++;
+  while (n < t->top_len && t->top[n].score >= s->floor)
+    n++;
   return n;
 }
 

@@ -530,7 +530,7 @@ int mscr_cmd_certify(int argc, char **argv)
     goto finish;
   }
 
-  char why[512];
+  char why[512], floor_note[256] = "";
   /* The floor is a setting of the run (a checkpoint records it): rank 0 finds it and tells the others. */
   if (a.prune) {
     uint64_t msg[2] = {0, 0}; /* the floor's bits, failed */
@@ -547,10 +547,10 @@ int mscr_cmd_certify(int argc, char **argv)
         msg[1] = 1;
       } else {
         memcpy(&msg[0], &floor, sizeof floor);
-        fprintf(stderr,
-                "certify: floor %.6f deg: the design ranked %zu among the %zu that a GA run (seed %zu) scored in "
-                "%.1f s\n",
-                mscr_cli_deg(floor), s.top_n, scored, a.prune_seed, now_s() - t_ga);
+        snprintf(floor_note, sizeof floor_note,
+                 "certify: floor %.6f deg: the design ranked %zu among the %zu that a GA run (seed %zu) scored in "
+                 "%.1f s\n",
+                 mscr_cli_deg(floor), s.top_n, scored, a.prune_seed, now_s() - t_ga);
       }
     }
     ranks_bcast(&r, msg, 2);
@@ -583,6 +583,7 @@ int mscr_cmd_certify(int argc, char **argv)
   }
 
   const int show = r.rank == 0 && (a.progress || isatty(STDERR_FILENO));
+  if (show) fputs(floor_note, stderr);
   uint64_t next = start[0];
   const uint64_t round_len = (uint64_t)a.block * CERTIFY_ROUND_BLOCKS * (uint64_t)r.size;
   const double t0 = now_s();

@@ -1,6 +1,7 @@
 # mscr certify: the exhaustive search equals `mscr score` run on every design (listed by an independent loop here),
 # 1 and 2 threads and 1 and 2 MPI ranks give the same answer, a run killed after a checkpoint and resumed gives the
-# uninterrupted answer, and bad input (phi sets, sizes, checkpoints) is refused with one line and exit 2.
+# uninterrupted answer, pruning below a floor keeps the top list, and bad input (phi sets, sizes, checkpoints, floors)
+# is refused with one line and exit 2.
 # Usage: bash test_certify.sh <path-to-mscr> <source-dir>
 MSCR=$1
 SRC=$2
@@ -78,6 +79,39 @@ run certify $SPACE --threads 2 --block 5
 expect_rc 0 "certify 4^5, 2 threads"
 same "$WORK/t1.json" "$WORK/out" "1 vs 2 threads"
 
+# Pruning: the floor of a GA run leaves the top 15 as it is, counts every design once, and does not depend on the
+# thread count; an explicit floor keeps every design at or above it.
+run certify $SPACE --threads 2 --prune
+expect_rc 0 "certify 4^5 --prune"
+cp "$WORK/out" "$WORK/p2.json"
+if "$PY" -c 'import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:3])
+assert b["top"] == a["top"], "top lists differ"
+assert b["designs_evaluated"] + b["designs_below_floor"] == 1024
+assert 0 < b["designs_below_floor"] < 1024, b["designs_below_floor"]
+assert b["floor_deg"] is not None and b["floor_deg"] <= a["top"][-1]["score_deg"]
+assert b["top_certified"] == 15 and a["floor_deg"] is None and a["designs_below_floor"] == 0
+' "$WORK/t1.json" "$WORK/p2.json"; then pass; else fail "--prune changed the top list or the counts"; fi
+run certify $SPACE --threads 1 --prune
+same "$WORK/p2.json" "$WORK/out" "--prune: 1 vs 2 threads"
+FLOOR=$("$PY" -c 'import json, sys; print(repr(json.load(open(sys.argv[1]))["top"][4]["score_deg"]))' "$WORK/t1.json")
+run certify $SPACE --threads 2 --floor-deg "$FLOOR"
+expect_rc 0 "certify 4^5 --floor-deg (the 5th best)"
+if "$PY" -c 'import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:3])
+assert b["top"][:5] == a["top"][:5], "the 5 designs at or above the floor differ"
+assert b["top_certified"] >= 5
+' "$WORK/t1.json" "$WORK/out"; then pass; else fail "--floor-deg lost a design at or above the floor"; fi
+run certify $SPACE --threads 2 --prune --checkpoint "$WORK/pruned.ckpt"
+same "$WORK/p2.json" "$WORK/out" "--prune with a checkpoint"
+run certify $SPACE --resume "$WORK/pruned.ckpt"
+one_error "a pruned run's checkpoint resumed without --prune"
+grep -q "the floor" "$WORK/err" && pass || fail "floor mismatch not named: $(cat "$WORK/err")"
+run certify $SPACE --prune --prune-seed 2 --resume "$WORK/pruned.ckpt"
+one_error "a pruned run's checkpoint resumed with another GA seed (another floor)"
+run certify $SPACE --prune --resume "$WORK/pruned.ckpt"
+same "$WORK/p2.json" "$WORK/out" "a finished pruned checkpoint resumed with --prune"
+
 # Kill after the first checkpoint: small blocks make rounds of 256 designs and a checkpoint after each.
 CK="$WORK/run.ckpt"
 # mscr itself is the background job (not under timeout), so that the kill reaches it.
@@ -146,6 +180,8 @@ else
   cp "$WORK/partial.ckpt" "$WORK/mpi.ckpt"
   mpi 2 certify $SPACE --threads 1 --resume "$WORK/mpi.ckpt"
   same "$WORK/t1.json" "$WORK/out" "mpirun -np 2 resuming a one-process checkpoint"
+  mpi 2 certify $SPACE --threads 1 --prune
+  same "$WORK/p2.json" "$WORK/out" "mpirun -np 2 --prune"
   mpi 2 certify $SPACE --resume "$WORK/garbage.ckpt"
   # mpirun adds its own note about the exit status; mscr's ranks print one line between them.
   if [ "$RC" -eq 2 ] && [ "$(grep -c '^mscr' "$WORK/err")" -eq 1 ] && [ ! -s "$WORK/out" ]; then pass
@@ -176,6 +212,14 @@ run certify --phi-set 0,1 --voxels 5 --checkpoint-s 5
 one_error "--checkpoint-s without a checkpoint"
 run certify --phi-set 0,1 --voxels 5 --schedule round-robin
 one_error "unknown schedule"
+run certify --phi-set 0,1 --voxels 5 --prune --floor-deg 150
+one_error "--prune with --floor-deg"
+run certify --phi-set 0,1 --voxels 5 --prune-seed 3
+one_error "--prune-seed without --prune"
+run certify --phi-set 0,1 --voxels 5 --floor-deg nan
+one_error "--floor-deg nan"
+run certify --phi-set 0,1 --voxels 5 --floor-deg 1e9
+one_error "--floor-deg out of range"
 run certify --phi-set 0,1 --voxels 5 --checkpoint /nonexistent-dir/x.ckpt
 one_error "unwritable checkpoint"
 grep -q "cannot write checkpoint" "$WORK/err" && pass || fail "unwritable checkpoint: $(cat "$WORK/err")"

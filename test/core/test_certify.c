@@ -16,7 +16,8 @@
 
 static int tallies_equal(const mscr_certify_tally *a, const mscr_certify_tally *b)
 {
-  return a->evaluated == b->evaluated && a->feasible == b->feasible && a->failed == b->failed &&
+  return a->evaluated == b->evaluated && a->below_floor == b->below_floor && a->feasible == b->feasible &&
+         a->failed == b->failed &&
          a->histogram_below == b->histogram_below && a->histogram_above == b->histogram_above &&
          memcmp(a->histogram, b->histogram, sizeof a->histogram) == 0 && a->top_len == b->top_len &&
          memcmp(a->top, b->top, a->top_len * sizeof *a->top) == 0;
@@ -152,6 +153,10 @@ typedef struct {
   int feasible;
 } bf_row;
 
+/* The brute force's designs, best first (filled by test_against_brute_force). */
+static bf_row bf_rows[BF_TOTAL];
+static size_t bf_feasible;
+
 static int bf_compare(const void *pa, const void *pb)
 {
   const bf_row *a = pa, *b = pb;
@@ -168,7 +173,7 @@ static void test_against_brute_force(void)
   CHECK_MSG(mscr_certify_space_init(&s, values, BF_VALUES, BF_VOXELS, why, sizeof why) == MSCR_OK, "space: %s", why);
   s.top_n = BF_TOP;
 
-  bf_row rows[BF_TOTAL];
+  bf_row *rows = bf_rows;
   size_t n = 0;
   long hist[MSCR_CERTIFY_BINS] = {0};
   for (int a = 0; a < BF_VALUES; ++a)
@@ -196,6 +201,7 @@ static void test_against_brute_force(void)
     feasible += (size_t)rows[k].feasible;
   CHECK_MSG(feasible > BF_TOP && feasible < BF_TOTAL, "a meaningful test space: %zu of %d feasible", feasible,
             BF_TOTAL);
+  bf_feasible = feasible;
 
   mscr_certify_tally *t1 = mscr_certify_tally_alloc(BF_TOP), *t2 = mscr_certify_tally_alloc(BF_TOP);
   mscr_certify_tally *ts = mscr_certify_tally_alloc(BF_TOP), *part = mscr_certify_tally_alloc(BF_TOP);
@@ -293,6 +299,133 @@ static void test_against_brute_force(void)
   mscr_certify_workers_free(w2);
 }
 
+/* Floors against the brute force: for floors from the best score down to below every score, the search with the
+ * floor keeps every brute-force design at or above it at its rank, bit for bit, skips only designs the brute force
+ * scores below it, counts every design once, and does not depend on the thread count. The floor of a GA run is at
+ * most the brute force's N-th best score, so with it the whole top N is the brute force's. */
+static void test_floor_against_brute_force(void)
+{
+  const double values[BF_VALUES] = {0, 0.2, 1};
+  mscr_certify_space s;
+  char why[256];
+  CHECK_MSG(mscr_certify_space_init(&s, values, BF_VALUES, BF_VOXELS, why, sizeof why) == MSCR_OK, "space: %s", why);
+  s.top_n = BF_TOP;
+  CHECK_MSG(s.floor == -INFINITY, "no floor by default");
+  const bf_row *rows = bf_rows;
+  const size_t nf = bf_feasible;
+  if (nf < BF_TOP + 2) {
+    CHECK_MSG(0, "the brute force ran first");
+    return;
+  }
+  mscr_certify_tally *t1 = mscr_certify_tally_alloc(BF_TOP), *t2 = mscr_certify_tally_alloc(BF_TOP);
+  mscr_certify_workers *w1 = mscr_certify_workers_alloc(&s, 1), *w2 = mscr_certify_workers_alloc(&s, 2);
+  if (!t1 || !t2 || !w1 || !w2) {
+    CHECK_MSG(0, "out of memory");
+    return;
+  }
+  const double floors[] = {rows[0].score, rows[4].score, 0.5 * (rows[5].score + rows[6].score),
+                           rows[BF_TOP - 1].score, rows[nf - 1].score, 0.0};
+  uint64_t skipped_at_best = 0;
+  for (size_t f = 0; f < sizeof floors / sizeof floors[0]; ++f) {
+    s.floor = floors[f];
+    mscr_certify_tally_clear(t1);
+    mscr_certify_tally_clear(t2);
+    CHECK_MSG(mscr_certify_run(&s, w1, 0, BF_TOTAL, t1) == MSCR_OK, "1 thread");
+    CHECK_MSG(mscr_certify_run(&s, w2, 0, BF_TOTAL, t2) == MSCR_OK, "2 threads");
+    CHECK_MSG(tallies_equal(t1, t2), "floor %zu: 1 and 2 threads agree bit for bit", f);
+    CHECK_MSG(t1->evaluated + t1->below_floor == BF_TOTAL && t1->failed == 0,
+              "floor %zu: every design counted once (%llu scored, %llu below)", f, (unsigned long long)t1->evaluated,
+              (unsigned long long)t1->below_floor);
+    size_t above = 0;
+    while (above < nf && rows[above].score >= floors[f]) above++;
+    for (size_t k = 0; k < above && k < BF_TOP; ++k) {
+      const mscr_certify_entry *e = k < t1->top_len ? &t1->top[k] : NULL;
+      CHECK_MSG(e && (long)e->index == rows[k].number && e->score == rows[k].score && e->field1 == rows[k].b1 &&
+                    e->force == rows[k].force,
+                "floor %zu: rank %zu is the brute force's %ld", f, k + 1, rows[k].number);
+    }
+    /* What was skipped scores below the floor, or is infeasible: the designs at or above it were all scored. */
+    CHECK_MSG(t1->feasible >= above, "floor %zu: %llu feasible scored, %zu at or above the floor", f,
+              (unsigned long long)t1->feasible, above);
+    if (f == 0) skipped_at_best = t1->below_floor;
+  }
+  CHECK_MSG(skipped_at_best * 2 > BF_TOTAL, "the best score as a floor skips most designs (%llu of %d)",
+            (unsigned long long)skipped_at_best, BF_TOTAL);
+
+  /* The floor of a GA run: at most the N-th best; with it, the top N is the brute force's. */
+  mscr_ga_params ga;
+  mscr_ga_params_default(&ga);
+  ga.population = 20;
+  ga.elites = 2;
+  ga.crossover = 16;
+  ga.mutants = 2;
+  ga.threads = 2;
+  double floor1 = 0.0, floor2 = 0.0;
+  size_t scored = 0;
+  s.floor = -INFINITY;
+  CHECK_MSG(mscr_certify_floor_from_ga(&s, &ga, &floor2, &scored, why, sizeof why) == MSCR_OK, "GA floor: %s", why);
+  ga.threads = 1;
+  CHECK_MSG(mscr_certify_floor_from_ga(&s, &ga, &floor1, NULL, why, sizeof why) == MSCR_OK, "GA floor: %s", why);
+  CHECK_MSG(floor1 == floor2, "the GA floor does not depend on the thread count (%.17g, %.17g)", floor1, floor2);
+  CHECK_MSG(scored >= BF_TOP && scored <= BF_TOTAL, "the GA scored %zu distinct designs", scored);
+  CHECK_MSG(floor1 > 0.0 && floor1 <= rows[BF_TOP - 1].score, "GA floor %.6f deg <= the %d-th best %.6f deg",
+            floor1 * 180.0 / M_PI, BF_TOP, rows[BF_TOP - 1].score * 180.0 / M_PI);
+  s.floor = floor1;
+  mscr_certify_tally_clear(t1);
+  CHECK_MSG(mscr_certify_run(&s, w2, 0, BF_TOTAL, t1) == MSCR_OK, "run with the GA floor");
+  int same = t1->top_len == BF_TOP;
+  for (size_t k = 0; k < BF_TOP && same; ++k)
+    same = (long)t1->top[k].index == rows[k].number && t1->top[k].score == rows[k].score;
+  CHECK_MSG(same, "with the GA floor the top %d is the brute force's", BF_TOP);
+  s.top_n = BF_TOTAL;
+  CHECK_MSG(mscr_certify_floor_from_ga(&s, &ga, &floor1, NULL, why, sizeof why) == MSCR_OK && floor1 == -INFINITY,
+            "fewer feasible designs than the top list: no floor");
+  s.top_n = BF_TOP;
+
+  /* Checkpoints record the floor and the solver revision. */
+  char path[] = "/tmp/test_certify_floor_XXXXXX";
+  int fd = mkstemp(path);
+  if (fd >= 0) close(fd);
+  s.floor = rows[4].score;
+  CHECK_MSG(mscr_certify_checkpoint_save(path, &s, 0, t2, why, sizeof why) != MSCR_OK ||
+                mscr_certify_checkpoint_load(path, &s, &(uint64_t){0}, t2, why, sizeof why) == MSCR_EFORMAT,
+            "a tally that does not match its progress is refused");
+  mscr_certify_tally_clear(t2);
+  CHECK_MSG(mscr_certify_run(&s, w1, 0, 30, t2) == MSCR_OK, "first 30 designs with a floor");
+  CHECK_MSG(mscr_certify_checkpoint_save(path, &s, 30, t2, why, sizeof why) == MSCR_OK, "save: %s", why);
+  uint64_t next = 0;
+  CHECK_MSG(mscr_certify_checkpoint_load(path, &s, &next, t1, why, sizeof why) == MSCR_OK && next == 30 &&
+                tallies_equal(t1, t2),
+            "round trip with a floor: %s", why);
+  mscr_certify_space other = s;
+  other.floor = rows[5].score;
+  CHECK_MSG(mscr_certify_checkpoint_load(path, &other, &next, t1, why, sizeof why) == MSCR_EINVAL &&
+                strstr(why, "floor"),
+            "another floor refused: %s", why);
+  other.floor = -INFINITY;
+  CHECK_MSG(mscr_certify_checkpoint_load(path, &other, &next, t1, why, sizeof why) == MSCR_EINVAL &&
+                strstr(why, "floor"),
+            "no floor refused for a checkpoint with one: %s", why);
+  FILE *f = fopen(path, "r");
+  char buf[8192];
+  const size_t len = f ? fread(buf, 1, sizeof buf - 1, f) : 0;
+  buf[len] = '\0';
+  if (f) fclose(f);
+  char line[64];
+  snprintf(line, sizeof line, "\nscore_revision %d\n", MSCR_SCORE_REVISION);
+  CHECK_MSG(strstr(buf, line) != NULL, "the checkpoint names the solver revision");
+  remove(path);
+  s.floor = NAN;
+  CHECK_MSG(mscr_certify_space_check(&s, why, sizeof why) == MSCR_EINVAL, "a NaN floor is refused");
+  s.floor = INFINITY;
+  CHECK_MSG(mscr_certify_space_check(&s, why, sizeof why) == MSCR_EINVAL, "an infinite floor is refused");
+
+  mscr_certify_tally_free(t1);
+  mscr_certify_tally_free(t2);
+  mscr_certify_workers_free(w1);
+  mscr_certify_workers_free(w2);
+}
+
 int main(void)
 {
   gsl_set_error_handler_off();
@@ -300,5 +433,6 @@ int main(void)
   test_rod_refill();
   test_tally();
   test_against_brute_force();
+  test_floor_against_brute_force();
   return mscr_test_report("test_certify");
 }

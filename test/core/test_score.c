@@ -1,4 +1,6 @@
 /* The design score against the paper's published values (Fig. 5-6), its band edge, and the rigid-magnet limit. */
+#include <math.h>
+
 #include <gsl/gsl_errno.h>
 
 #include "mscr/mscr_contact.h"
@@ -176,6 +178,63 @@ static void test_inert_designs(void)
   CHECK(!score_of(no_magnet, &p).feasible);
 }
 
+/* mscr_score_above: a floor at or below the score changes nothing, bit for bit; a design it skips scores below the
+ * floor; a floor far above the score of a design with a monotone branch skips it (the bound must bite); a NaN floor
+ * is refused. */
+static void same_result(const mscr_score_result *a, const mscr_score_result *b, const char *what, double floor_deg)
+{
+  CHECK_MSG(a->feasible == b->feasible && a->score == b->score && a->field1 == b->field1 && a->force == b->force,
+            "%s, floor %.6f deg: score %.17g at %.17g T vs %.17g at %.17g T", what, floor_deg, a->score, a->field1,
+            b->score, b->field1);
+}
+
+static void test_floor(void)
+{
+  mscr_params p;
+  mscr_params_default(&p);
+  mscr_score_spec spec;
+  mscr_score_spec_default(&spec);
+  mscr_workspace *w = mscr_workspace_alloc(p.elements);
+  const struct {
+    const char *name;
+    double phi[10];
+  } designs[] = {
+      {"GA optimum", {0.2, 0, 1, 1, 1, 0, 1, 0, 1, 1}},
+      {"certified optimum", {0, 1, 1, 1, 0, 1, 1, 0, 1, 1}},
+      {"two magnets", {0, 0, 0, 0, 1, 1, 0, 0, 1, 1}},
+      {"tip magnet", {0, 0, 0, 0, 0, 0, 0, 0, 0, 1}},
+      {"uniform 0.2", {0.2, 0.2, 0.2, 0.2, 0.2, 0.2, 0.2, 0.2, 0.2, 0.2}},
+      {"soft, magnetic tip", {0, 0, 0.1, 0.1, 0.2, 0.2, 0.3, 0.3, 0.4, 0.4}},
+  };
+  int skipped_far_above = 0;
+  for (size_t d = 0; d < sizeof designs / sizeof designs[0]; ++d) {
+    mscr_rod *rod = rod_of(designs[d].phi, 10, &p);
+    mscr_score_result full, r;
+    CHECK_STATUS(mscr_score(rod, &spec, &p, w, &full), MSCR_OK);
+    const double s = full.feasible ? full.score : 0.0;
+    const double floors[] = {-INFINITY, 0.0, s - 10.0 * DEG, s - 1e-9, s, s + 1e-9, s + 1.0 * DEG, s + 25.0 * DEG};
+    for (size_t f = 0; f < sizeof floors / sizeof floors[0]; ++f) {
+      CHECK_STATUS(mscr_score_above(rod, &spec, floors[f], &p, w, &r), MSCR_OK);
+      const double floor_deg = floors[f] * 180.0 / M_PI;
+      if (r.below_floor) {
+        CHECK_MSG(!full.feasible || full.score < floors[f], "%s: skipped below %.6f deg, but scores %.6f deg",
+                  designs[d].name, floor_deg, full.score * 180.0 / M_PI);
+        CHECK_MSG(!r.feasible && r.score == 0.0, "%s: a skipped design reports no score", designs[d].name);
+      } else {
+        same_result(&full, &r, designs[d].name, floor_deg);
+      }
+      if (full.feasible && floors[f] <= full.score)
+        CHECK_MSG(!r.below_floor, "%s: a floor at or below the score (%.6f deg) skips nothing", designs[d].name,
+                  floor_deg);
+      if (f + 1 == sizeof floors / sizeof floors[0]) skipped_far_above += r.below_floor;
+    }
+    CHECK_STATUS(mscr_score_above(rod, &spec, NAN, &p, w, &r), MSCR_EINVAL);
+    mscr_rod_free(rod);
+  }
+  CHECK_MSG(skipped_far_above >= 4, "a floor 25 deg above the score skips most designs (%d of 6)", skipped_far_above);
+  mscr_workspace_free(w);
+}
+
 int main(void)
 {
   gsl_set_error_handler_off();
@@ -184,5 +243,6 @@ int main(void)
   test_score_convergence();
   test_rigid_limit();
   test_inert_designs();
+  test_floor();
   return mscr_test_report("test_score");
 }

@@ -53,7 +53,8 @@ static const char design_help[] =
     "  --force-max-N F        upper edge of the contact force band [N] (default 0.4)\n"
     "  --elements K           finite-difference elements, a multiple of --voxels (default 100)\n"
     "  --max-field-mT B       largest field the navigation system may command [mT] (default 80)\n"
-    "  --out FILE.yaml        write the best design as a design file (read by the node and --design-file)\n"
+    "  --out FILE.yaml        write the best design as a design file (read by the node and --design-file); not\n"
+    "                         written when no design of the run is feasible\n"
     "  --history FILE.csv     write generation, best and mean tip angle [deg] of each generation\n"
     "  --plot DIR             write SVG figures: convergence, voxels, centerlines, force\n"
     "  --json                 print one JSON object: design, score_deg, b1_mT, force_N, generations, stop_rule,\n"
@@ -261,7 +262,10 @@ int mscr_cmd_design(int argc, char **argv)
 
   /* The files, each complete or absent. */
   int files_failed = 0;
-  if (out_path) {
+  if (out_path && !best.feasible) {
+    /* A design file is something to load into the node: an infeasible design is not written. */
+    fprintf(stderr, "mscr %s: --out: not written, no design of the run is feasible\n", cmd);
+  } else if (out_path) {
     mscr_design *d = mscr_design_alloc(ga.n_voxels);
     if (!d) {
       snprintf(why, sizeof why, "out of memory");

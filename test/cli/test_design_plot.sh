@@ -101,9 +101,10 @@ if [ -w /dev/full ]; then
 fi
 
 # A set of one inert value cannot give a feasible design: exit 1, feasible false, score 0.
-run design "${SMALL[@]}" --seed 3 --phi-set 0 --json
+run design "${SMALL[@]}" --seed 3 --phi-set 0 --json --out "$WORK/inert.yaml"
 expect_rc 1 "design with phi set {0}"
 check_py "j['feasible'] is False and j['score_deg'] == 0 and j['design'] == [0] * 10" "design: inert set scores 0"
+[ ! -e "$WORK/inert.yaml" ] && grep -q "not written" "$WORK/err" && pass || fail "an infeasible design was written to --out"
 
 # ---------------------------------------------------------------------------------------------------------------
 # mscr plot

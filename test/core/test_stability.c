@@ -1,6 +1,9 @@
 /* The stability test of the solver against brute force: the energy Hessian by finite differences of the energy
  * itself, projected on the pin's tangent space for step 2, and its eigenvalues by GSL. Also the fold at the end of a
- * step-2 branch, against the square-root law of a saddle-node. */
+ * step-2 branch, against the square-root law of a saddle-node, and the shots' turn of sine and cosine against long
+ * double arithmetic. */
+#include <math.h>
+
 #include <gsl/gsl_blas.h>
 #include <gsl/gsl_eigen.h>
 #include <gsl/gsl_errno.h>
@@ -201,9 +204,70 @@ static void test_fold(void)
   close_fixture(&f);
 }
 
+/* The turn that replaces sin and cos in the shots: against libm over the whole range of steps it takes, and a whole
+ * step-1 shot against the same scheme evaluated in long double with libm's sinl and cosl at every element. */
+static void test_turn(void)
+{
+  double worst = 0.0;
+  for (int i = 0; i <= 400; ++i) {
+    const double th = -7.0 + 14.0 * i / 400.0;
+    for (int j = -200; j <= 200; ++j) {
+      const double d = MSCR_TURN_MAX * j / 200.0;
+      double c = cos(th), s = sin(th);
+      mscr_turn(d, &c, &s);
+      const double ec = fabs(c - (double)cosl((long double)th - (long double)d)),
+                   es = fabs(s - (double)sinl((long double)th - (long double)d));
+      if (ec > worst) worst = ec;
+      if (es > worst) worst = es;
+    }
+  }
+  CHECK_MSG(worst <= 2.3e-16, "one turn: worst error %.3g against cosl and sinl", worst);
+
+  mscr_params p;
+  mscr_params_default(&p);
+  mscr_material m;
+  mscr_material_default(&m);
+  const double designs[][10] = {{0.2, 0, 1, 1, 1, 0, 1, 0, 1, 1}, {0, 0, 0, 0, 0, 0, 0, 0, 0, 0.4},
+                                {0.4, 0.4, 0.4, 0.4, 0.4, 0.4, 0.4, 0.4, 0.4, 0.4}, {0, 0.1, 0, 0.1, 0, 0.1, 0, 0.1, 0, 1}};
+  double worst_r = 0.0, worst_x = 0.0;
+  for (size_t d = 0; d < sizeof designs / sizeof designs[0]; ++d) {
+    mscr_rod *rod = NULL;
+    if (mscr_rod_alloc(&m, designs[d], 10, &p, &rod, NULL, 0) != MSCR_OK) {
+      CHECK_MSG(0, "rod");
+      continue;
+    }
+    for (int a = 0; a < 3; ++a) {
+      mscr_direction dir;
+      mscr_direction_set(&dir, a == 0 ? M_PI : a == 1 ? 2.0 : 0.7);
+      for (int q = 1; q <= 8; ++q) {
+        /* Tip angles and fields up to strong bending, where single steps exceed MSCR_TURN_MAX. */
+        const double t = 0.4 * q, b = 0.01 * q;
+        mscr_shot1 o;
+        mscr_shoot1(rod, t, b, &dir, MSCR_SHOT_T, NULL, &o);
+        long double th = t, sum = 0.0L, x = 0.0L, y = 0.0L;
+        for (size_t n = rod->n_elements; n-- > 0;) {
+          const long double c = cosl(th), sn = sinl(th);
+          x += c;
+          y += sn;
+          sum += (long double)rod->moment[n] * ((long double)dir.s * c - (long double)dir.c * sn);
+          if (!rod->rigid[n]) th -= (long double)b * (long double)rod->compliance[n] * sum;
+        }
+        const double er = fabs(o.r - (double)th) / (1.0 + fabs((double)th));
+        const double ex = hypot(o.x - (double)(x * rod->ds), o.y - (double)(y * rod->ds)) / rod->length;
+        if (er > worst_r) worst_r = er;
+        if (ex > worst_x) worst_x = ex;
+      }
+    }
+    mscr_rod_free(rod);
+  }
+  CHECK_MSG(worst_r <= 5e-14 && worst_x <= 5e-14, "step-1 shots: clamp angle %.3g, tip %.3g (relative) from long double",
+            worst_r, worst_x);
+}
+
 int main(void)
 {
   gsl_set_error_handler_off();
+  test_turn();
   test_stability_verdicts();
   test_fold();
   return mscr_test_report("test_stability");

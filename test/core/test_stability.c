@@ -227,8 +227,10 @@ static void test_turn(void)
   mscr_params_default(&p);
   mscr_material m;
   mscr_material_default(&m);
-  const double designs[][10] = {{0.2, 0, 1, 1, 1, 0, 1, 0, 1, 1}, {0, 0, 0, 0, 0, 0, 0, 0, 0, 0.4},
-                                {0.4, 0.4, 0.4, 0.4, 0.4, 0.4, 0.4, 0.4, 0.4, 0.4}, {0, 0.1, 0, 0.1, 0, 0.1, 0, 0.1, 0, 1}};
+  const double designs[][10] = {{0.2, 0, 1, 1, 1, 0, 1, 0, 1, 1},
+                                {0, 0, 0, 0, 0, 0, 0, 0, 0, 0.4},
+                                {0.4, 0.4, 0.4, 0.4, 0.4, 0.4, 0.4, 0.4, 0.4, 0.4},
+                                {0, 0.1, 0, 0.1, 0, 0.1, 0, 0.1, 0, 1}};
   double worst_r = 0.0, worst_x = 0.0;
   for (size_t d = 0; d < sizeof designs / sizeof designs[0]; ++d) {
     mscr_rod *rod = NULL;
@@ -260,8 +262,8 @@ static void test_turn(void)
     }
     mscr_rod_free(rod);
   }
-  CHECK_MSG(worst_r <= 5e-14 && worst_x <= 5e-14, "step-1 shots: clamp angle %.3g, tip %.3g (relative) from long double",
-            worst_r, worst_x);
+  CHECK_MSG(worst_r <= 5e-14 && worst_x <= 5e-14,
+            "step-1 shots: clamp angle %.3g, tip %.3g (relative) from long double", worst_r, worst_x);
 }
 
 int main(void)

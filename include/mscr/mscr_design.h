@@ -44,6 +44,9 @@ mscr_status mscr_design_check(const mscr_design *d, char *why, size_t why_size);
  * value that is not a valid volume fraction. */
 mscr_status mscr_design_parse_phi(const char *text, double **phi, size_t *n_voxels, char *why, size_t why_size);
 
+/* The same for a set of allowed values (a --phi-set), whose entries the sentences call values, not voxels. */
+mscr_status mscr_design_parse_phi_set(const char *text, double **values, size_t *n_values, char *why, size_t why_size);
+
 /* Read a design file (YAML: a flat mapping with keys design, length, diameter, matrix_shear_modulus,
  * particle_magnetization, elements, max_field, force_min, force_max; design is required, the others default).
  * Unknown keys are refused, so a typo is not silently ignored. MSCR_EIO when unreadable, MSCR_EFORMAT or MSCR_EINVAL

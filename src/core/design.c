@@ -165,9 +165,12 @@ static int phi_push(phi_list *l, double x)
   return 0;
 }
 
-mscr_status mscr_design_parse_phi(const char *text, double **phi, size_t *n_voxels, char *why, size_t why_size)
+/* A comma-separated list of volume fractions; what names the list ("design", "set") and item its entries ("voxel",
+ * "value") in the sentences. */
+static mscr_status parse_list(const char *text, const char *what, const char *item_name, double **phi, size_t *n_voxels,
+                              char *why, size_t why_size)
 {
-  if (!text) return mscr_why(MSCR_EINVAL, why, why_size, "no design given");
+  if (!text) return mscr_why(MSCR_EINVAL, why, why_size, "no %s given", what);
   phi_list l = {NULL, 0, 0};
   const char *p = text;
   size_t item = 0;
@@ -180,22 +183,22 @@ mscr_status mscr_design_parse_phi(const char *text, double **phi, size_t *n_voxe
     double x;
     if (n == 0) {
       free(l.x);
-      if (!comma && item == 1) return mscr_why(MSCR_EINVAL, why, why_size, "the design is empty");
-      return mscr_why(MSCR_EINVAL, why, why_size, "item %zu of the design is empty", item);
+      if (!comma && item == 1) return mscr_why(MSCR_EINVAL, why, why_size, "the %s is empty", what);
+      return mscr_why(MSCR_EINVAL, why, why_size, "item %zu of the %s is empty", item, what);
     }
     if (parse_decimal(s, n, &x) != 0) {
       free(l.x);
-      return mscr_why(MSCR_EINVAL, why, why_size, "item %zu of the design ('%.*s') is not a finite number", item,
+      return mscr_why(MSCR_EINVAL, why, why_size, "item %zu of the %s ('%.*s') is not a finite number", item, what,
                       (int)(n > 32 ? 32 : n), s);
     }
     if (!mscr_phi_is_valid(x)) {
       free(l.x);
-      return mscr_why(MSCR_EINVAL, why, why_size, "voxel %zu: phi = %.*s is not a valid volume fraction (%s)", item,
-                      (int)(n > 32 ? 32 : n), s, phi_rule);
+      return mscr_why(MSCR_EINVAL, why, why_size, "%s %zu: phi = %.*s is not a valid volume fraction (%s)", item_name,
+                      item, (int)(n > 32 ? 32 : n), s, phi_rule);
     }
     if (phi_push(&l, x) != 0) {
       free(l.x);
-      return mscr_why(MSCR_ENOMEM, why, why_size, "out of memory reading the design");
+      return mscr_why(MSCR_ENOMEM, why, why_size, "out of memory reading the %s", what);
     }
     if (!comma) break;
     p = comma + 1;
@@ -203,6 +206,16 @@ mscr_status mscr_design_parse_phi(const char *text, double **phi, size_t *n_voxe
   *phi = l.x;
   *n_voxels = l.n;
   return MSCR_OK;
+}
+
+mscr_status mscr_design_parse_phi(const char *text, double **phi, size_t *n_voxels, char *why, size_t why_size)
+{
+  return parse_list(text, "design", "voxel", phi, n_voxels, why, why_size);
+}
+
+mscr_status mscr_design_parse_phi_set(const char *text, double **values, size_t *n_values, char *why, size_t why_size)
+{
+  return parse_list(text, "set", "value", values, n_values, why, why_size);
 }
 
 /* ---------------------------------------------------------------------------------------------------------------- */

@@ -469,7 +469,7 @@ static int parse(int argc, char **argv, certify_args *a, mscr_certify_space *s, 
   double *phi = NULL;
   size_t n = 0;
   char why[256];
-  if (mscr_design_parse_phi(a->phi_set, &phi, &n, why, sizeof why) != MSCR_OK)
+  if (mscr_design_parse_phi_set(a->phi_set, &phi, &n, why, sizeof why) != MSCR_OK)
     return mscr_cli_error(cmd, "--phi-set: %s", why);
   if (n > MSCR_CERTIFY_VALUES_MAX) {
     free(phi);

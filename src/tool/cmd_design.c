@@ -211,7 +211,7 @@ int mscr_cmd_design(int argc, char **argv)
   if (phi_set) {
     double *values = NULL;
     size_t n = 0;
-    if (mscr_design_parse_phi(phi_set, &values, &n, why, sizeof why) != MSCR_OK)
+    if (mscr_design_parse_phi_set(phi_set, &values, &n, why, sizeof why) != MSCR_OK)
       return mscr_cli_error(cmd, "--phi-set: %s", why);
     if (n > MSCR_GA_ALLOWED_MAX) {
       free(values);

@@ -195,6 +195,7 @@ run certify --phi-set "" --voxels 3
 one_error "empty phi set"
 run certify --phi-set 0,0.5 --voxels 3
 one_error "phi 0.5"
+grep -q "value 2" "$WORK/err" && pass || fail "phi 0.5 is not named as value 2 of the set: $(cat "$WORK/err")"
 run certify --phi-set 0,0.1,0 --voxels 3
 one_error "repeated phi"
 run certify --phi-set 0,abc --voxels 3

@@ -124,6 +124,16 @@ static void test_parse_phi(void)
               bad[k].named);
     CHECK_MSG(phi == NULL, "'%s' left an array", bad[k].text);
   }
+  /* A set of allowed values names its values, not voxels. */
+  phi = NULL;
+  CHECK_MSG(mscr_design_parse_phi_set("0,0.2,0.7", &phi, &n, why, sizeof why) == MSCR_EINVAL &&
+                strstr(why, "value 3") && !strstr(why, "voxel") && phi == NULL,
+            "a bad value of a set: '%s'", why);
+  CHECK_MSG(mscr_design_parse_phi_set("0,,1", &phi, &n, why, sizeof why) == MSCR_EINVAL && strstr(why, "of the set"),
+            "an empty item of a set: '%s'", why);
+  CHECK_MSG(mscr_design_parse_phi_set("0, 0.2 ,1", &phi, &n, why, sizeof why) == MSCR_OK && n == 3 && phi[1] == 0.2,
+            "a set of three values");
+  free(phi);
 }
 
 static const char *source_dir(void)

@@ -57,12 +57,23 @@ mscr_status mscr_score_spec_check(const mscr_score_spec *s, const mscr_params *p
 mscr_status mscr_score(const mscr_rod *rod, const mscr_score_spec *s, const mscr_params *p, mscr_workspace *w,
                        mscr_score_result *result);
 
-/* As mscr_score, but stop as soon as the score is proven to be below floor [rad]. The bound is the monotone sweep's
- * own: when the traced tip angle never decreases as B1 rises, no B1 below a sampled one scores more than its tip
- * angle, so the sweep stops at the first grid point whose angle is below the floor (after the edge search between it
- * and the grid point above, which may still hold a feasible edge above the floor). Then below_floor = 1 and nothing
- * else is reported. Otherwise the result is mscr_score's, bit for bit: the same samples in the same order. On a
- * branch whose tip angle is not monotone nothing is stopped early. floor = -INFINITY is mscr_score. */
+/* A bound on |theta_L| of every step-1 equilibrium at any field up to b [T], in any direction: the scheme turns
+ * joint i by ds^2 / EI_i * b * sum_{q >= i} AM_q sin(psi - theta_q), and |sin| <= 1, so |theta_L| <= b sum_i
+ * ds^2 / EI_i sum_{q >= i} AM_q. It needs no solve, holds on every branch, stable or not, and is reached in the
+ * limit of small fields perpendicular to the rod. */
+double mscr_score_tip_angle_bound(const mscr_rod *rod, double b);
+
+/* As mscr_score, but stop as soon as the score is proven to be below floor [rad]; then below_floor = 1 and nothing
+ * else is reported. Two bounds, both exact consequences of the scheme:
+ *  - before any solve: the scheme turns joint i by ds^2 / EI_i * b * sum_{q >= i} AM_q sin(psi - theta_q), so no
+ *    step-1 state at a field up to B2 has a tip angle above B2 sum_i ds^2 / EI_i sum_{q >= i} AM_q;
+ *  - the monotone sweep's own: when the traced tip angle never decreases as B1 rises, no B1 below a sampled one
+ *    scores more than its tip angle, so the sweep stops at the first grid point whose angle is below the floor
+ *    (after the edge search between it and the grid point above, which may still hold a feasible edge above the
+ *    floor). A stop is only trusted when the sweep with the ramp alone (mscr_score's fallback) stops too; otherwise
+ *    mscr_score decides.
+ * A result that is not below the floor is mscr_score's, bit for bit: the same samples in the same order. On a
+ * branch whose tip angle is not monotone only the first bound applies. floor = -INFINITY is mscr_score. */
 mscr_status mscr_score_above(const mscr_rod *rod, const mscr_score_spec *s, double floor, const mscr_params *p,
                              mscr_workspace *w, mscr_score_result *result);
 

@@ -245,6 +245,16 @@ static mscr_status sweep_checked(scorer *sc)
   return st;
 }
 
+double mscr_score_tip_angle_bound(const mscr_rod *rod, double b)
+{
+  double tail = 0.0, bound = 0.0;
+  for (size_t i = rod->n_elements; i-- > 0;) {
+    tail += rod->moment[i];
+    bound += rod->compliance[i] * tail;
+  }
+  return b * bound;
+}
+
 static mscr_status score(const mscr_rod *rod, const mscr_score_spec *spec, double floor, const mscr_params *p,
                          mscr_workspace *w, mscr_score_result *result)
 {
@@ -253,6 +263,12 @@ static mscr_status score(const mscr_rod *rod, const mscr_score_spec *spec, doubl
   if (st != MSCR_OK) return st;
   *result = (mscr_score_result){0};
   if (mscr_rod_is_inert(rod)) return MSCR_OK;
+  /* The score is the tip angle of a step-1 state at some B1 <= B2. The bound is strict so that a design scoring
+   * exactly the floor is scored. */
+  if (floor > -INFINITY && mscr_score_tip_angle_bound(rod, spec->field2) < floor) {
+    result->below_floor = 1;
+    return MSCR_OK;
+  }
   const size_t k = rod->n_elements;
   mscr_state *s1 = mscr_state_alloc(k), *s2 = mscr_state_alloc(k);
   if (!s1 || !s2) {

@@ -188,6 +188,42 @@ static void same_result(const mscr_score_result *a, const mscr_score_result *b, 
             b->score, b->field1);
 }
 
+/* The tip-angle bound of mscr_score_above: above every step-1 tip angle at fields up to b, on both sides of the rod
+ * and across buckling, and reached in the small-field limit of a perpendicular field (where sin(psi - theta) -> 1). */
+static void test_tip_angle_bound(void)
+{
+  mscr_params p;
+  mscr_params_default(&p);
+  mscr_workspace *w = mscr_workspace_alloc(p.elements);
+  mscr_state *s = mscr_state_alloc(p.elements);
+  const double designs[][10] = {{0.2, 0, 1, 1, 1, 0, 1, 0, 1, 1},
+                                {0, 1, 1, 1, 0, 1, 1, 0, 1, 1},
+                                {0.4, 0.4, 0.4, 0.4, 0.4, 0.4, 0.4, 0.4, 0.4, 0.4},
+                                {0, 0, 0, 0, 0, 0, 0, 0, 0, 1},
+                                {0.1, 0.3, 0.1, 0.3, 0.1, 0.3, 0.1, 0.3, 0.1, 0.3}};
+  for (size_t d = 0; d < sizeof designs / sizeof designs[0]; ++d) {
+    mscr_rod *rod = rod_of(designs[d], 10, &p);
+    const double angles[] = {M_PI, 0.5 * M_PI, 2.5, -2.0};
+    double worst = 0.0;
+    for (size_t a = 0; a < sizeof angles / sizeof angles[0]; ++a)
+      for (int q = 1; q <= 8; ++q) {
+        const double b = 0.01 * q;
+        if (mscr_shape_solve(rod, b, angles[a], &p, w, s) != MSCR_OK) continue;
+        const double ratio = fabs(s->tip_angle) / mscr_score_tip_angle_bound(rod, b);
+        if (ratio > worst) worst = ratio;
+      }
+    CHECK_MSG(worst <= 1.0, "design %zu: a tip angle of %.3f times the bound", d, worst);
+    /* Small perpendicular fields: the bound is the linear response. */
+    const double b = 1e-5;
+    CHECK_STATUS(mscr_shape_solve(rod, b, 0.5 * M_PI, &p, w, s), MSCR_OK);
+    const double ratio = s->tip_angle / mscr_score_tip_angle_bound(rod, b);
+    CHECK_MSG(ratio > 0.999 && ratio <= 1.0, "design %zu: at %g T perpendicular, angle / bound = %.6f", d, b, ratio);
+    mscr_rod_free(rod);
+  }
+  mscr_state_free(s);
+  mscr_workspace_free(w);
+}
+
 static void test_floor(void)
 {
   mscr_params p;
@@ -243,6 +279,7 @@ int main(void)
   test_score_convergence();
   test_rigid_limit();
   test_inert_designs();
+  test_tip_angle_bound();
   test_floor();
   return mscr_test_report("test_score");
 }

@@ -74,8 +74,8 @@ int main(int argc, char **argv)
   uint64_t *start = malloc(n_blocks * sizeof *start);
   gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
   mscr_certify_tally *t1 = mscr_certify_tally_alloc(s.top_n), *t2 = mscr_certify_tally_alloc(s.top_n);
-  mscr_certify_tally *full_top = NULL;
-  if (!start || !rng || !t1 || !t2) return 1;
+  mscr_certify_tally *full = mscr_certify_tally_alloc(s.top_n); /* the full run's tally, to compare with */
+  if (!start || !rng || !t1 || !t2 || !full) return 1;
   gsl_rng_set(rng, seed);
   for (size_t b = 0; b < n_blocks; ++b) {
     /* Two draws make a uniform index below 2^62, reduced into the space (6^10 is far below 2^32, so the bias of the
@@ -121,21 +121,15 @@ int main(int argc, char **argv)
     printf("  projected wall time of %" PRIu64 " designs: %.2f h on 1 core, %.2f h on 2 threads\n", total,
            (double)total / rate1 / 3600.0, (double)total / rate2 / 3600.0);
     if (!pruned) {
-      /* Keep the full run's top list to compare with the pruned one. */
-      memcpy(t2->top, t1->top, t1->top_len * sizeof *t1->top);
-      t2->top_len = t1->top_len;
+      mscr_certify_tally_merge(full, t1);
       if (t1->top_len > 0)
         printf("  best of the sample: index %" PRIu64 ", %.4f deg\n", t1->top[0].index,
                t1->top[0].score * 180.0 / M_PI);
-      mscr_certify_tally *keep = t2;
-      t2 = mscr_certify_tally_alloc(s.top_n);
-      full_top = keep;
-      if (!t2) return 1;
     } else {
       /* Every entry of the full top list at or above the floor must be in the pruned one, at the same place. */
       size_t k = 0;
-      while (k < full_top->top_len && full_top->top[k].score >= s.floor) {
-        if (k >= t1->top_len || memcmp(&full_top->top[k], &t1->top[k], sizeof t1->top[k]) != 0) ok = 0;
+      while (k < full->top_len && full->top[k].score >= s.floor) {
+        if (k >= t1->top_len || memcmp(&full->top[k], &t1->top[k], sizeof t1->top[k]) != 0) ok = 0;
         k++;
       }
       printf("  the %zu designs of the full run's top list at or above the floor are kept: %s\n", k, ok ? "yes" : "NO");
@@ -145,6 +139,6 @@ int main(int argc, char **argv)
   gsl_rng_free(rng);
   mscr_certify_tally_free(t1);
   mscr_certify_tally_free(t2);
-  mscr_certify_tally_free(full_top);
+  mscr_certify_tally_free(full);
   return ok ? 0 : 1;
 }

@@ -233,15 +233,38 @@ struct mscr_certify_workers {
   worker *w;
 };
 
+static void worker_release(worker *w)
+{
+  mscr_rod_free(w->rod);
+  mscr_workspace_free(w->workspace);
+  mscr_certify_tally_free(w->tally);
+  free(w->phi);
+  memset(w, 0, sizeof *w);
+}
+
+/* A rod (of design 0), a workspace, a tally and room for a design; 0, or -1 when out of memory (w released). */
+static int worker_init(worker *w, const mscr_certify_space *s)
+{
+  memset(w, 0, sizeof *w);
+  w->phi = malloc(s->n_voxels * sizeof *w->phi);
+  w->workspace = mscr_workspace_alloc(s->params.elements);
+  w->tally = mscr_certify_tally_alloc(s->top_n);
+  if (w->phi) {
+    mscr_certify_design(s, 0, w->phi, NULL);
+    mscr_rod_alloc(&s->material, w->phi, s->n_voxels, &s->params, &w->rod, NULL, 0);
+  }
+  if (!w->phi || !w->workspace || !w->tally || !w->rod) {
+    worker_release(w);
+    return -1;
+  }
+  return 0;
+}
+
 void mscr_certify_workers_free(mscr_certify_workers *ws)
 {
   if (!ws) return;
-  for (int t = 0; t < ws->n_threads && ws->w; ++t) {
-    mscr_rod_free(ws->w[t].rod);
-    mscr_workspace_free(ws->w[t].workspace);
-    mscr_certify_tally_free(ws->w[t].tally);
-    free(ws->w[t].phi);
-  }
+  for (int t = 0; t < ws->n_threads && ws->w; ++t)
+    worker_release(&ws->w[t]);
   free(ws->w);
   free(ws);
 }
@@ -262,33 +285,25 @@ mscr_certify_workers *mscr_certify_workers_alloc(const mscr_certify_space *s, in
     free(ws);
     return NULL;
   }
-  for (int t = 0; t < n_threads; ++t) {
-    worker *w = &ws->w[t];
-    w->phi = malloc(s->n_voxels * sizeof *w->phi);
-    w->workspace = mscr_workspace_alloc(s->params.elements);
-    w->tally = mscr_certify_tally_alloc(s->top_n);
-    if (w->phi) {
-      mscr_certify_design(s, 0, w->phi, NULL);
-      mscr_rod_alloc(&s->material, w->phi, s->n_voxels, &s->params, &w->rod, NULL, 0);
-    }
-    if (!w->phi || !w->workspace || !w->tally || !w->rod) {
+  for (int t = 0; t < n_threads; ++t)
+    if (worker_init(&ws->w[t], s) != 0) {
       mscr_certify_workers_free(ws);
       return NULL;
     }
-  }
   return ws;
 }
 
 int mscr_certify_workers_threads(const mscr_certify_workers *w) { return w->n_threads; }
 
-static void score_one(const mscr_certify_space *s, worker *w, uint64_t index)
+/* Score design index with the given floor into *r and the worker's tally. */
+static mscr_status score_one(const mscr_certify_space *s, worker *w, uint64_t index, double floor, mscr_score_result *r)
 {
-  mscr_score_result r;
-  memset(&r, 0, sizeof r);
+  memset(r, 0, sizeof *r);
   mscr_status st = mscr_certify_design(s, index, w->phi, NULL);
   if (st == MSCR_OK) st = mscr_rod_set_design(w->rod, &s->material, w->phi, &s->params);
-  if (st == MSCR_OK) st = mscr_score_above(w->rod, &s->spec, s->floor, &s->params, w->workspace, &r);
-  mscr_certify_tally_add(w->tally, index, st, &r);
+  if (st == MSCR_OK) st = mscr_score_above(w->rod, &s->spec, floor, &s->params, w->workspace, r);
+  mscr_certify_tally_add(w->tally, index, st, r);
+  return st;
 }
 
 mscr_status mscr_certify_run(const mscr_certify_space *s, mscr_certify_workers *ws, uint64_t lo, uint64_t hi,
@@ -311,7 +326,8 @@ mscr_status mscr_certify_run(const mscr_certify_space *s, mscr_certify_workers *
 #else
     worker *w = &ws->w[0];
 #endif
-    score_one(s, w, lo + (uint64_t)k);
+    mscr_score_result r;
+    score_one(s, w, lo + (uint64_t)k, s->floor, &r);
   }
   for (int t = 0; t < ws->n_threads; ++t) mscr_certify_tally_merge(tally, ws->w[t].tally);
   return MSCR_OK;
@@ -337,32 +353,19 @@ static void pilot_thread_free(void *state, void *user)
   (void)user;
   pilot_thread *t = state;
   if (!t) return;
-  if (t->w.tally) mscr_certify_tally_merge(t->owner->merged, t->w.tally);
-  mscr_rod_free(t->w.rod);
-  mscr_workspace_free(t->w.workspace);
-  mscr_certify_tally_free(t->w.tally);
-  free(t->w.phi);
+  mscr_certify_tally_merge(t->owner->merged, t->w.tally);
+  worker_release(&t->w);
   free(t);
 }
 
 static void *pilot_thread_alloc(void *user)
 {
   pilot *pl = user;
-  const mscr_certify_space *s = pl->space;
   pilot_thread *t = calloc(1, sizeof *t);
   if (!t) return NULL;
   t->owner = pl;
-  t->w.phi = malloc(s->n_voxels * sizeof *t->w.phi);
-  t->w.workspace = mscr_workspace_alloc(s->params.elements);
-  t->w.tally = mscr_certify_tally_alloc(s->top_n);
-  if (t->w.phi) {
-    mscr_certify_design(s, 0, t->w.phi, NULL);
-    mscr_rod_alloc(&s->material, t->w.phi, s->n_voxels, &s->params, &t->w.rod, NULL, 0);
-  }
-  if (!t->w.phi || !t->w.workspace || !t->w.tally || !t->w.rod) {
-    mscr_certify_tally_free(t->w.tally);
-    t->w.tally = NULL;
-    pilot_thread_free(t, user);
+  if (worker_init(&t->w, pl->space) != 0) {
+    free(t);
     return NULL;
   }
   return t;
@@ -378,12 +381,9 @@ static mscr_status pilot_fitness(const double *phi, const unsigned char *digits,
   uint64_t index;
   mscr_status st = mscr_certify_index(pl->space, digits, &index);
   if (st != MSCR_OK) return MSCR_EINVAL;
+  /* Every design the GA scores is a design of the space, scored as the search scores it, without a floor. */
   mscr_score_result r;
-  memset(&r, 0, sizeof r);
-  st = mscr_certify_design(pl->space, index, t->w.phi, NULL);
-  if (st == MSCR_OK) st = mscr_rod_set_design(t->w.rod, &pl->space->material, t->w.phi, &pl->space->params);
-  if (st == MSCR_OK) st = mscr_score(t->w.rod, &pl->space->spec, &pl->space->params, t->w.workspace, &r);
-  mscr_certify_tally_add(t->w.tally, index, st, &r);
+  st = score_one(pl->space, &t->w, index, -INFINITY, &r);
   if (st != MSCR_OK) return st;
   *fitness = r.feasible ? r.score : 0.0;
   return MSCR_OK;

@@ -85,14 +85,15 @@ static mscr_status contact_at_b2(scorer *sc)
   return mscr_contact_solve(sc->rod, sc->s1, sc->spec->field2, sc->p, sc->w, sc->s2);
 }
 
-static mscr_status evaluate(scorer *sc, double b1, sample *out)
+/* Evaluate B1 = b1; have_state says that sc->s1 already holds its step-1 state. */
+static mscr_status evaluate(scorer *sc, double b1, int have_state, sample *out)
 {
   out->b1 = b1;
   out->tip_angle = 0.0;
   out->force = 0.0;
   out->solved = 0;
   out->feasible = 0;
-  mscr_status st = mscr_branch_state(sc->rod, b1, sc->p, sc->w, sc->s1);
+  mscr_status st = have_state ? MSCR_OK : mscr_branch_state(sc->rod, b1, sc->p, sc->w, sc->s1);
   if (st != MSCR_OK) return st;
   out->tip_angle = sc->s1->tip_angle;
   sc->result->contact_solves++;
@@ -138,7 +139,7 @@ static mscr_status refine_edge(scorer *sc, sample a, sample b, sample *edge)
     if (!(dir * (b1 - in.b1) >= 0.5 * tol)) b1 = in.b1 + dir * 0.5 * tol;
     if (!(dir * (out.b1 - b1) >= 0.5 * tol)) b1 = out.b1 - dir * 0.5 * tol;
     sample m;
-    mscr_status st = evaluate(sc, b1, &m);
+    mscr_status st = evaluate(sc, b1, 0, &m);
     if (st != MSCR_OK) return st;
     if (m.feasible) {
       in = m;
@@ -194,14 +195,15 @@ static mscr_status sweep(scorer *sc)
     /* With a monotone tip angle, a B1 whose angle is below the floor bounds every lower B1 by it. Above the first
      * grid point there is nothing left to search; below a later one, the edge search between it and the previous
      * grid point still needs its force. */
-    if (monotone && k == 0 && sc->floor > -INFINITY) {
+    const int precheck = monotone && k == 0 && sc->floor > -INFINITY;
+    if (precheck) {
       if ((st = mscr_branch_state(sc->rod, b1, sc->p, sc->w, sc->s1)) != MSCR_OK) return st;
       if (sc->s1->tip_angle < sc->floor) {
         sc->stopped_below = 1;
         return MSCR_OK;
       }
     }
-    if ((st = evaluate(sc, b1, &cur)) != MSCR_OK) return st;
+    if ((st = evaluate(sc, b1, precheck, &cur)) != MSCR_OK) return st;
     if (cur.feasible) take(sc->result, &cur);
     if (k > 0 && cur.feasible != prev.feasible) {
       sample edge;
@@ -221,6 +223,20 @@ static mscr_status sweep(scorer *sc)
   return MSCR_OK;
 }
 
+/* Start a sweep afresh on the same traced branch: an empty result (the solves spent so far still counted), the
+ * warm start on or off, and the floor. */
+static void restart(scorer *sc, int use_warm, double floor)
+{
+  const unsigned spent = sc->result->contact_solves;
+  *sc->result = (mscr_score_result){0};
+  sc->result->contact_solves = spent;
+  sc->use_warm = use_warm;
+  sc->have_warm = 0;
+  sc->warm_used = 0;
+  sc->floor = floor;
+  sc->stopped_below = 0;
+}
+
 /* The sweep from B2 down and its check at the answer. A sweep that stopped below the floor has no answer to check;
  * the floor is then only trusted when the ramp alone agrees (below). */
 static mscr_status sweep_checked(scorer *sc)
@@ -234,12 +250,8 @@ static mscr_status sweep_checked(scorer *sc)
   if ((st = mscr_branch_state(sc->rod, result->field1, sc->p, sc->w, sc->s1)) != MSCR_OK) return st;
   st = mscr_contact_solve(sc->rod, sc->s1, spec->field2, sc->p, sc->w, sc->s2);
   if (st != MSCR_OK || fabs(mscr_contact_force(sc->s2) - result->force) > 1e-9 * fmax(1.0, result->force)) {
-    const unsigned spent = result->contact_solves;
-    *result = (mscr_score_result){0};
-    result->contact_solves = spent;
+    restart(sc, 0, sc->floor);
     result->reswept = 1;
-    sc->use_warm = 0;
-    sc->have_warm = 0;
     st = sweep(sc);
   }
   return st;
@@ -282,20 +294,13 @@ static mscr_status score(const mscr_rod *rod, const mscr_score_spec *spec, doubl
    * alone. The warm-started sweep has found no feasible B1 at or above the floor; when the ramp-alone sweep agrees,
    * neither answer can reach the floor. When it does not, the full score decides. */
   if (sc.warm_used) {
-    const unsigned spent = result->contact_solves;
-    *result = (mscr_score_result){0};
-    result->contact_solves = spent;
-    sc.use_warm = 0;
-    sc.have_warm = 0;
-    sc.stopped_below = 0;
+    restart(&sc, 0, floor);
     if ((st = sweep(&sc)) != MSCR_OK) goto done;
     if (!sc.stopped_below) {
-      const unsigned spent2 = result->contact_solves;
-      mscr_state_free(s1);
-      mscr_state_free(s2);
-      st = score(rod, spec, -INFINITY, p, w, result);
-      result->contact_solves += spent2;
-      return st;
+      /* mscr_score itself, on the branch already traced. */
+      restart(&sc, 1, -INFINITY);
+      st = sweep_checked(&sc);
+      goto done;
     }
   }
   *result = (mscr_score_result){.contact_solves = result->contact_solves, .below_floor = 1};

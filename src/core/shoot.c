@@ -189,20 +189,20 @@ int mscr_solve3(const double a_in[9], const double rhs[3], double x[3])
 
 /* The energy is sum over flexible joints EI_i / (2 ds) (theta_i - theta_{i-1})^2 - sum AM_i b ds cos(psi - theta_i)
  * - F . r_tip. Its Hessian in the angles of the flexible links (runs of elements joined rigidly) is tridiagonal.
- * Assemble it with the pin's constraint gradients and factor it as LDL^T in place (pivots in diag, multipliers in
- * off). Returns the number of links. */
-static size_t factor_hessian(const mscr_rod *rod, const double *theta, double b, const mscr_direction *dir, double fx,
-                             double fy, mscr_workspace *w, size_t *negative, int *singular, double *min_pivot)
+ * Assemble it (diagonal in diag, off-diagonal in off) with the pin's constraint gradients (c1, c2) and the field
+ * derivative of the diagonal (z1); theta NULL is the straight rod. Returns the number of links. */
+static size_t assemble_hessian(const mscr_rod *rod, const double *theta, double b, const mscr_direction *dir, double fx,
+                               double fy, mscr_workspace *w)
 {
   const size_t k = rod->n_elements;
   const double ds = rod->ds;
-  double *diag = w->diag, *off = w->off, *c1 = w->c1, *c2 = w->c2;
+  double *diag = w->diag, *off = w->off, *c1 = w->c1, *c2 = w->c2, *slope = w->z1;
   long cur = -1; /* current link; -1 while the elements are rigidly attached to the clamp */
   size_t n = 0;
   double c = 1.0, s = 0.0;
   unsigned run = MSCR_TURN_RUN;
   for (size_t i = 0; i < k; i++) {
-    if (theta) mscr_turn_to(theta[i], i > 0 ? theta[i - 1] - theta[i] : 2.0 * MSCR_TURN_MAX, &c, &s, &run);
+    if (theta) mscr_turn_to(theta[i], i > 0 ? theta[i - 1] - theta[i] : 0.0, &c, &s, &run);
     if (!rod->rigid[i]) {
       /* A flexible joint starts a new link; it couples to the previous link, or only to the clamp. */
       const double kj = rod->stiffness[i] / ds;
@@ -213,12 +213,25 @@ static size_t factor_hessian(const mscr_rod *rod, const double *theta, double b,
       off[cur] = coupled ? -kj : 0.0;
       c1[cur] = 0.0;
       c2[cur] = 0.0;
+      slope[cur] = 0.0;
     }
     if (cur < 0) continue;
-    diag[cur] += rod->moment[i] * b * ds * (dir->c * c + dir->s * s) + (fx * c + fy * s) * ds;
+    const double along = dir->c * c + dir->s * s; /* cos(psi - theta) */
+    diag[cur] += rod->moment[i] * b * ds * along + (fx * c + fy * s) * ds;
+    slope[cur] += rod->moment[i] * ds * along;
     c1[cur] -= s * ds;
     c2[cur] += c * ds;
   }
+  return n;
+}
+
+/* Assemble the Hessian and factor it as LDL^T in place (pivots in diag, multipliers in off). Returns the number of
+ * links. */
+static size_t factor_hessian(const mscr_rod *rod, const double *theta, double b, const mscr_direction *dir, double fx,
+                             double fy, mscr_workspace *w, size_t *negative, int *singular, double *min_pivot)
+{
+  const size_t n = assemble_hessian(rod, theta, b, dir, fx, fy, w);
+  double *diag = w->diag, *off = w->off;
   *negative = 0;
   *singular = 0;
   double dmin = INFINITY;
@@ -250,27 +263,10 @@ size_t mscr_straight_hessian(const mscr_rod *rod, double b, const mscr_direction
                              double *dlogdet)
 {
   /* The straight rod's Hessian is K + b D over the links: K the joints' stiffness (tridiagonal), D diagonal with
-   * the links' magnetic terms. Its pivots d_j = a_j + b m_j - e_j^2 / d_{j-1} have d_j' = m_j + e_j^2 d_{j-1}' /
-   * d_{j-1}^2, and (log |det|)' = sum d_j' / d_j. */
-  const size_t k = rod->n_elements;
-  const double ds = rod->ds;
-  double *diag = w->diag, *off = w->off, *slope = w->c1;
-  long cur = -1;
-  size_t n = 0;
-  for (size_t i = 0; i < k; i++) {
-    if (!rod->rigid[i]) {
-      const double kj = rod->stiffness[i] / ds;
-      const int coupled = cur >= 0;
-      if (coupled) diag[cur] += kj;
-      cur = (long)n++;
-      diag[cur] = kj;
-      off[cur] = coupled ? -kj : 0.0;
-      slope[cur] = 0.0;
-    }
-    if (cur < 0) continue;
-    diag[cur] += rod->moment[i] * b * ds * dir->c;
-    slope[cur] += rod->moment[i] * ds * dir->c;
-  }
+   * the links' magnetic terms (the field derivative of the diagonal). Its pivots d_j = a_j + b m_j - e_j^2 / d_{j-1}
+   * have d_j' = m_j + e_j^2 d_{j-1}' / d_{j-1}^2, and (log |det|)' = sum d_j' / d_j. */
+  const size_t n = assemble_hessian(rod, NULL, b, dir, 0.0, 0.0, w);
+  const double *diag = w->diag, *off = w->off, *slope = w->z1;
   size_t negative = 0;
   double d_prev = 1.0, s_prev = 0.0, sum = 0.0;
   for (size_t j = 0; j < n; j++) {
@@ -342,7 +338,7 @@ void mscr_state_finish(const mscr_rod *rod, mscr_state *s, double b, const mscr_
     double x = 0.0, y = 0.0, c = 1.0, sn = 0.0;
     unsigned run = MSCR_TURN_RUN;
     for (size_t i = 0; i < rod->n_elements; i++) {
-      mscr_turn_to(s->theta[i], i > 0 ? s->theta[i - 1] - s->theta[i] : 2.0 * MSCR_TURN_MAX, &c, &sn, &run);
+      mscr_turn_to(s->theta[i], i > 0 ? s->theta[i - 1] - s->theta[i] : 0.0, &c, &sn, &run);
       x += c;
       y += sn;
     }

@@ -124,7 +124,7 @@ typedef struct {
 struct mscr_workspace {
   size_t capacity;          /* largest K served */
   double *theta;            /* trial angles */
-  double *diag, *off, *c1, *c2, *z1, *z2; /* Hessian of the flexible links and the pin's constraint gradients */
+  double *diag, *off, *c1, *c2, *z1, *z2; /* Hessian of the flexible links, the pin's constraint gradients, scratch */
   mscr_branch_point *path;  /* step-1 branch */
   size_t path_len, path_cap;
   double path_psi;          /* direction of the traced branch */

@@ -9,7 +9,7 @@
 #include <time.h>
 
 #include "mscr/mscr_contact.h"
-#include "mscr/mscr_inverse.h"
+#include "mscr/mscr_reach.h"
 #include "mscr/mscr_material.h"
 #include "mscr/mscr_rod.h"
 #include "mscr/mscr_score.h"
@@ -53,10 +53,10 @@ int main(int argc, char **argv)
     mscr_params_default(&p);
     p.elements = k;
     mscr_rod *rod, *soft;
-    if (mscr_rod_alloc(&m, optimum, 10, &p, &rod, NULL, 0) != MSCR_OK ||
-        mscr_rod_alloc(&m, tip_magnet, 10, &p, &soft, NULL, 0) != MSCR_OK)
+    if (mscr_rod_from_design(&m, optimum, 10, &p, &rod, NULL, 0) != MSCR_OK ||
+        mscr_rod_from_design(&m, tip_magnet, 10, &p, &soft, NULL, 0) != MSCR_OK)
       return 1;
-    mscr_workspace *w = mscr_workspace_alloc(k);
+    mscr_scratch *w = mscr_scratch_alloc(k);
     mscr_state *s = mscr_state_alloc(k), *s2 = mscr_state_alloc(k);
     volatile double sink = 0.0;
 
@@ -130,7 +130,7 @@ int main(int argc, char **argv)
     (void)sink;
     mscr_state_free(s);
     mscr_state_free(s2);
-    mscr_workspace_free(w);
+    mscr_scratch_free(w);
     mscr_rod_free(rod);
     mscr_rod_free(soft);
   }

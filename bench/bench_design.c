@@ -8,7 +8,7 @@
 
 #include <gsl/gsl_errno.h>
 
-#include "mscr/mscr_optimizer.h"
+#include "mscr/mscr_ga.h"
 
 #define RAD_TO_DEG (180.0 / M_PI)
 #define BENCH_SEEDS_DEFAULT 10
@@ -40,7 +40,7 @@ int main(int argc, char **argv)
   mscr_material_default(&m);
   mscr_params_default(&p);
   mscr_score_spec_default(&s);
-  ga.threads = (int)threads;
+  ga.threads = (unsigned)threads;
   mscr_ga_result *r = mscr_ga_result_alloc(ga.n_voxels, ga.generations_max);
   if (!r) return 1;
 
@@ -53,7 +53,7 @@ int main(int argc, char **argv)
     char why[256];
     const double t0 = now_seconds();
     const clock_t c0 = clock();
-    mscr_status st = mscr_optimize_design(&ga, &m, &p, &s, NULL, NULL, r, &best, why, sizeof why);
+    mscr_status st = mscr_ga_optimize_design(&ga, &m, &p, &s, NULL, NULL, r, &best, why, sizeof why);
     const double dt = now_seconds() - t0;
     /* CPU time of all threads: on a loaded machine the wall time says little, this says what the run costs. */
     const double cpu = (double)(clock() - c0) / CLOCKS_PER_SEC;

@@ -40,7 +40,7 @@ int main(int argc, char **argv)
   mscr_params_default(&p);
   mscr_rod *rod = NULL;
   char why[256];
-  if (mscr_rod_alloc(&m, mscr_design_default_phi, MSCR_DESIGN_DEFAULT_VOXELS, &p, &rod, why, sizeof why) != MSCR_OK) {
+  if (mscr_rod_from_design(&m, mscr_design_default_phi, MSCR_DESIGN_DEFAULT_VOXELS, &p, &rod, why, sizeof why) != MSCR_OK) {
     fprintf(stderr, "bench_workspace: %s\n", why);
     return 1;
   }

@@ -15,7 +15,7 @@
 #include <stdint.h>
 
 #include "mscr/mscr_material.h"
-#include "mscr/mscr_optimizer.h"
+#include "mscr/mscr_ga.h"
 #include "mscr/mscr_params.h"
 #include "mscr/mscr_rod.h"
 #include "mscr/mscr_score.h"
@@ -114,10 +114,10 @@ typedef struct mscr_certify_workers mscr_certify_workers;
 
 /* Workers for a checked space; n_threads = 0 uses the OpenMP default (1 without OpenMP). NULL when out of memory or
  * the space is invalid. */
-mscr_certify_workers *mscr_certify_workers_alloc(const mscr_certify_space *s, int n_threads);
+mscr_certify_workers *mscr_certify_workers_alloc(const mscr_certify_space *s, unsigned n_threads);
 void mscr_certify_workers_free(mscr_certify_workers *w);
 /* The number of threads the workers use. */
-int mscr_certify_workers_threads(const mscr_certify_workers *w);
+unsigned mscr_certify_workers_threads(const mscr_certify_workers *w);
 
 /* Score every design with index in [lo, hi) and add it to tally (which is not cleared first). With a floor, a design
  * that mscr_score_above proves to score below it is counted in below_floor instead (see docs/certify.md).
@@ -126,7 +126,7 @@ mscr_status mscr_certify_run(const mscr_certify_space *s, mscr_certify_workers *
                              mscr_certify_tally *tally);
 
 /* A floor for the space: the top_n-th best score among the distinct designs that the genetic algorithm of
- * mscr_optimizer.h (run with ga, whose allowed set and voxel count are replaced by the space's) scores on its way.
+ * mscr_ga.h (run with ga, whose allowed set and voxel count are replaced by the space's) scores on its way.
  * Those are top_n designs of the space scoring at least the floor, so the space's top_n-th best score is at least
  * the floor, and a design below it cannot enter the top list. *floor is -INFINITY when the run scored fewer than
  * top_n feasible designs; *scored (may be NULL) receives the number of distinct designs it scored. The result is a

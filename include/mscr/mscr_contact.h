@@ -6,7 +6,7 @@
 #include "mscr/mscr_rod.h"
 #include "mscr/mscr_state.h"
 #include "mscr/mscr_status.h"
-#include "mscr/mscr_workspace.h"
+#include "mscr/mscr_scratch.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -20,12 +20,12 @@ extern "C" {
  * force the inextensible model leaves undetermined; MSCR_EFOLD when the branch ends at a fold before field2: out then holds the last equilibrium before
  * the fold (out->field is the largest B2 reached); MSCR_EMAXITER when the continuation fails. */
 mscr_status mscr_contact_solve(const mscr_rod *rod, const mscr_state *start, double field2, const mscr_params *p,
-                               mscr_workspace *w, mscr_state *out);
+                               mscr_scratch *w, mscr_state *out);
 
 /* One continuation step of a pinned state to a neighbouring field at the same pin and direction (the step-2 analogue
  * of mscr_shape_continue). MSCR_EFOLD (out untouched) when the branch folds in between. */
 mscr_status mscr_contact_continue(const mscr_rod *rod, const mscr_state *from, double field2, const mscr_params *p,
-                                  mscr_workspace *w, mscr_state *out);
+                                  mscr_scratch *w, mscr_state *out);
 
 /* [N] magnitude of the contact force of a state. */
 double mscr_contact_force(const mscr_state *state);

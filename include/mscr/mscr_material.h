@@ -29,19 +29,19 @@ void mscr_material_default(mscr_material *m);
 mscr_status mscr_material_check(const mscr_material *m, char *why, size_t why_size);
 
 /* Nonzero when phi is a volume fraction the model accepts: 0 <= phi <= 0.4, or exactly 1 (rigid magnet). */
-int mscr_phi_is_valid(double phi);
+int mscr_material_phi_is_valid(double phi);
 
 /* [A/m] M = M0 phi. */
-double mscr_magnetization(const mscr_material *m, double phi);
+double mscr_material_magnetization(const mscr_material *m, double phi);
 
 /* [Pa] Mooney's law G = G0 exp(2.5 phi / (1 - 1.35 phi)) for phi <= 0.4; INFINITY for a rigid magnet. */
-double mscr_shear_modulus(const mscr_material *m, double phi);
+double mscr_material_shear_modulus(const mscr_material *m, double phi);
 
 /* [m^2] cross-section A = pi D^2 / 4. */
-double mscr_cross_section(const mscr_material *m);
+double mscr_material_cross_section(const mscr_material *m);
 
 /* [N m^2] bending stiffness EI = 3 G pi D^4 / 64 of an incompressible rod (E = 3 G) of shear modulus G [Pa]. */
-double mscr_bending_stiffness(const mscr_material *m, double shear_modulus);
+double mscr_material_bending_stiffness(const mscr_material *m, double shear_modulus);
 
 #ifdef __cplusplus
 }

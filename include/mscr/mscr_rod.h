@@ -26,13 +26,22 @@ typedef struct {
   unsigned char *rigid;     /* 1 where joint i is rigid: theta_i = theta_{i-1} exactly */
 } mscr_rod;
 
-/* Discretise a design of n_voxels volume fractions phi with K = p->elements elements.
- * Fails with MSCR_EINVAL (and a sentence in why) for an invalid material, a phi that is not a valid volume fraction,
- * no voxels, or K not a positive multiple of n_voxels. *rod is NULL on failure. */
-mscr_status mscr_rod_alloc(const mscr_material *material, const double *phi, size_t n_voxels,
-                           const mscr_params *p, mscr_rod **rod, char *why, size_t why_size);
+/* A rod of n_voxels voxels and n_elements elements, every element unmagnetised and of zero stiffness until
+ * mscr_rod_set_design fills it; NULL when out of memory, a size is 0 or n_elements is not a multiple of n_voxels.
+ * Every mscr_*_alloc takes only what fixes the object's size and returns NULL on failure. */
+mscr_rod *mscr_rod_alloc(size_t n_voxels, size_t n_elements);
 
-/* Refill an existing rod (from mscr_rod_alloc with the same n_voxels and p->elements) with the design phi and the
+/* Discretise a design of n_voxels volume fractions phi with K = p->elements elements: mscr_rod_alloc followed by
+ * mscr_rod_set_design, with every input checked. Fails with MSCR_EINVAL (and a sentence in why) for an invalid
+ * material, a phi that is not a valid volume fraction, no voxels, or K not a positive multiple of n_voxels;
+ * MSCR_ENOMEM when out of memory. *rod is NULL on failure. */
+mscr_status mscr_rod_from_design(const mscr_material *material, const double *phi, size_t n_voxels,
+                                 const mscr_params *p, mscr_rod **rod, char *why, size_t why_size);
+
+/* A deep copy of rod (its own arrays); NULL when out of memory or rod is NULL. */
+mscr_rod *mscr_rod_clone(const mscr_rod *rod);
+
+/* Refill an existing rod (from mscr_rod_alloc or mscr_rod_from_design with the same n_voxels and p->elements) with the design phi and the
  * given material, exactly as mscr_rod_alloc builds it, without allocating: the way to score many designs on one rod.
  * MSCR_EINVAL when the sizes do not match or a phi is not a valid volume fraction (the rod is then unchanged). */
 mscr_status mscr_rod_set_design(mscr_rod *rod, const mscr_material *material, const double *phi,

@@ -7,7 +7,7 @@
 #include "mscr/mscr_params.h"
 #include "mscr/mscr_rod.h"
 #include "mscr/mscr_status.h"
-#include "mscr/mscr_workspace.h"
+#include "mscr/mscr_scratch.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -54,7 +54,7 @@ mscr_status mscr_score_spec_check(const mscr_score_spec *s, const mscr_params *p
  * B1 is swept downward from B2 on a grid of spacing grid_step; every change of feasibility between grid points is
  * refined to edge_tol. When the step-1 tip angle rises monotonically with B1 (checked on the traced branch), nothing
  * below the highest feasible B1 can score more and the sweep stops there; otherwise every grid point is visited. */
-mscr_status mscr_score(const mscr_rod *rod, const mscr_score_spec *s, const mscr_params *p, mscr_workspace *w,
+mscr_status mscr_score(const mscr_rod *rod, const mscr_score_spec *s, const mscr_params *p, mscr_scratch *w,
                        mscr_score_result *result);
 
 /* A bound on |theta_L| of every step-1 equilibrium at any field up to b [T], in any direction: the scheme turns
@@ -75,7 +75,7 @@ double mscr_score_tip_angle_bound(const mscr_rod *rod, double b);
  * A result that is not below the floor is mscr_score's, bit for bit: the same samples in the same order. On a
  * branch whose tip angle is not monotone only the first bound applies. floor = -INFINITY is mscr_score. */
 mscr_status mscr_score_above(const mscr_rod *rod, const mscr_score_spec *s, double floor, const mscr_params *p,
-                             mscr_workspace *w, mscr_score_result *result);
+                             mscr_scratch *w, mscr_score_result *result);
 
 #ifdef __cplusplus
 }

@@ -7,7 +7,7 @@
 #include "mscr/mscr_rod.h"
 #include "mscr/mscr_state.h"
 #include "mscr/mscr_status.h"
-#include "mscr/mscr_workspace.h"
+#include "mscr/mscr_scratch.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -20,14 +20,14 @@ extern "C" {
  * MSCR_EINVAL for a NaN, infinite or negative field, a non-finite angle, or a state of another size;
  * MSCR_EFIELD above p->max_field; MSCR_EMAXITER if the continuation fails (out then holds the last equilibrium). */
 mscr_status mscr_shape_solve(const mscr_rod *rod, double field, double field_angle, const mscr_params *p,
-                             mscr_workspace *w, mscr_state *out);
+                             mscr_scratch *w, mscr_state *out);
 
 /* One continuation step: from the step-1 equilibrium `from`, solve at the neighbouring field (field, field_angle).
  * Cheaper than mscr_shape_solve when the field changes little; the result is on the same branch as long as that
  * branch does not fold in between (in which case MSCR_EFOLD is returned and out is untouched).
  * from and out may be the same state. */
 mscr_status mscr_shape_continue(const mscr_rod *rod, const mscr_state *from, double field, double field_angle,
-                                const mscr_params *p, mscr_workspace *w, mscr_state *out);
+                                const mscr_params *p, mscr_scratch *w, mscr_state *out);
 
 #ifdef __cplusplus
 }

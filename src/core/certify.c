@@ -13,7 +13,7 @@
 #endif
 
 #include "mscr/mscr_certify.h"
-#include "mscr/mscr_workspace.h"
+#include "mscr/mscr_scratch.h"
 #include "why.h"
 
 #define CHECKPOINT_MAGIC "mscr-certify-checkpoint 2"
@@ -47,7 +47,7 @@ mscr_status mscr_certify_space_check(const mscr_certify_space *s, char *why, siz
     return mscr_why(MSCR_EINVAL, why, why_size, "%zu voxels are more than the %d supported", s->n_voxels,
                     MSCR_CERTIFY_VOXELS_MAX);
   for (size_t i = 0; i < s->n_values; ++i) {
-    if (!mscr_phi_is_valid(s->values[i]))
+    if (!mscr_material_phi_is_valid(s->values[i]))
       return mscr_why(MSCR_EINVAL, why, why_size,
                       "value %g is not a volume fraction (0 to %g, or exactly %g for a rigid magnet)", s->values[i],
                       MSCR_PHI_PARTICLES_MAX, MSCR_PHI_RIGID);
@@ -223,20 +223,20 @@ mscr_status mscr_certify_tally_merge(mscr_certify_tally *dst, const mscr_certify
 
 typedef struct {
   mscr_rod *rod;
-  mscr_workspace *workspace;
+  mscr_scratch *workspace;
   mscr_certify_tally *tally;
   double *phi;
 } worker;
 
 struct mscr_certify_workers {
-  int n_threads;
+  unsigned n_threads;
   worker *w;
 };
 
 static void worker_release(worker *w)
 {
   mscr_rod_free(w->rod);
-  mscr_workspace_free(w->workspace);
+  mscr_scratch_free(w->workspace);
   mscr_certify_tally_free(w->tally);
   free(w->phi);
   memset(w, 0, sizeof *w);
@@ -247,11 +247,11 @@ static int worker_init(worker *w, const mscr_certify_space *s)
 {
   memset(w, 0, sizeof *w);
   w->phi = malloc(s->n_voxels * sizeof *w->phi);
-  w->workspace = mscr_workspace_alloc(s->params.elements);
+  w->workspace = mscr_scratch_alloc(s->params.elements);
   w->tally = mscr_certify_tally_alloc(s->top_n);
   if (w->phi) {
     mscr_certify_design(s, 0, w->phi, NULL);
-    mscr_rod_alloc(&s->material, w->phi, s->n_voxels, &s->params, &w->rod, NULL, 0);
+    mscr_rod_from_design(&s->material, w->phi, s->n_voxels, &s->params, &w->rod, NULL, 0);
   }
   if (!w->phi || !w->workspace || !w->tally || !w->rod) {
     worker_release(w);
@@ -263,17 +263,17 @@ static int worker_init(worker *w, const mscr_certify_space *s)
 void mscr_certify_workers_free(mscr_certify_workers *ws)
 {
   if (!ws) return;
-  for (int t = 0; t < ws->n_threads && ws->w; ++t)
+  for (unsigned t = 0; t < ws->n_threads && ws->w; ++t)
     worker_release(&ws->w[t]);
   free(ws->w);
   free(ws);
 }
 
-mscr_certify_workers *mscr_certify_workers_alloc(const mscr_certify_space *s, int n_threads)
+mscr_certify_workers *mscr_certify_workers_alloc(const mscr_certify_space *s, unsigned n_threads)
 {
-  if (mscr_certify_space_check(s, NULL, 0) != MSCR_OK || n_threads < 0) return NULL;
+  if (mscr_certify_space_check(s, NULL, 0) != MSCR_OK) return NULL;
 #ifdef _OPENMP
-  if (n_threads == 0) n_threads = omp_get_max_threads();
+  if (n_threads == 0) n_threads = (unsigned)omp_get_max_threads();
 #else
   n_threads = 1;
 #endif
@@ -285,7 +285,7 @@ mscr_certify_workers *mscr_certify_workers_alloc(const mscr_certify_space *s, in
     free(ws);
     return NULL;
   }
-  for (int t = 0; t < n_threads; ++t)
+  for (unsigned t = 0; t < n_threads; ++t)
     if (worker_init(&ws->w[t], s) != 0) {
       mscr_certify_workers_free(ws);
       return NULL;
@@ -293,7 +293,7 @@ mscr_certify_workers *mscr_certify_workers_alloc(const mscr_certify_space *s, in
   return ws;
 }
 
-int mscr_certify_workers_threads(const mscr_certify_workers *w) { return w->n_threads; }
+unsigned mscr_certify_workers_threads(const mscr_certify_workers *w) { return w->n_threads; }
 
 /* Score design index with the given floor into *r and the worker's tally. */
 static mscr_status score_one(const mscr_certify_space *s, worker *w, uint64_t index, double floor, mscr_score_result *r)
@@ -313,12 +313,12 @@ mscr_status mscr_certify_run(const mscr_certify_space *s, mscr_certify_workers *
       ws->w[0].rod->n_voxels != s->n_voxels || ws->w[0].rod->n_elements != s->params.elements)
     return MSCR_EINVAL;
   const int64_t n = (int64_t)(hi - lo);
-  for (int t = 0; t < ws->n_threads; ++t) mscr_certify_tally_clear(ws->w[t].tally);
+  for (unsigned t = 0; t < ws->n_threads; ++t) mscr_certify_tally_clear(ws->w[t].tally);
   /* Designs differ in cost by an order of magnitude (an inert rod returns at once), so they are handed out one at a
    * time. Each thread tallies its own designs; merging is exact and order-free, so the result does not depend on
    * which thread scored what. */
 #ifdef _OPENMP
-#pragma omp parallel for schedule(dynamic, 1) num_threads(ws->n_threads) if (ws->n_threads > 1 && n > 1)
+#pragma omp parallel for schedule(dynamic, 1) num_threads((int)ws->n_threads) if (ws->n_threads > 1 && n > 1)
 #endif
   for (int64_t k = 0; k < n; ++k) {
 #ifdef _OPENMP
@@ -329,7 +329,7 @@ mscr_status mscr_certify_run(const mscr_certify_space *s, mscr_certify_workers *
     mscr_score_result r;
     score_one(s, w, lo + (uint64_t)k, s->floor, &r);
   }
-  for (int t = 0; t < ws->n_threads; ++t) mscr_certify_tally_merge(tally, ws->w[t].tally);
+  for (unsigned t = 0; t < ws->n_threads; ++t) mscr_certify_tally_merge(tally, ws->w[t].tally);
   return MSCR_OK;
 }
 

@@ -62,7 +62,7 @@ static int newton3(const mscr_rod *rod, double z[3], double b, const mscr_direct
 /* Fill out from the converged z. theta_current says that w->theta already holds the angles of a shot at z (the last
  * shot of a successful Newton), which saves shooting again. */
 static mscr_status finish(const mscr_rod *rod, const double z[3], double b, const mscr_direction *dir, double px,
-                          double py, int theta_current, mscr_workspace *w, mscr_state *out)
+                          double py, int theta_current, mscr_scratch *w, mscr_state *out)
 {
   if (theta_current) {
     memcpy(out->theta, w->theta, rod->n_elements * sizeof *out->theta);
@@ -96,7 +96,7 @@ static int is_straight(const mscr_state *s)
  * field b_end. */
 static mscr_status follow(const mscr_rod *rod, pinned_point *pt, double jac[9], double rb[3], double b_end,
                           const mscr_direction *dir, double px, double py, double det0, const mscr_params *p,
-                          mscr_workspace *w, unsigned *iterations, unsigned *steps)
+                          mscr_scratch *w, unsigned *iterations, unsigned *steps)
 {
   double h = b_end - pt->b;
   unsigned attempts = 0;
@@ -140,7 +140,7 @@ static mscr_status follow(const mscr_rod *rod, pinned_point *pt, double jac[9], 
 }
 
 mscr_status mscr_contact_solve(const mscr_rod *rod, const mscr_state *start, double field2, const mscr_params *p,
-                               mscr_workspace *w, mscr_state *out)
+                               mscr_scratch *w, mscr_state *out)
 {
   if (!rod || !start || !p || !w || !out) return MSCR_EINVAL;
   if (start->n_elements != rod->n_elements || out->n_elements != rod->n_elements || w->capacity < rod->n_elements)
@@ -166,7 +166,7 @@ mscr_status mscr_contact_solve(const mscr_rod *rod, const mscr_state *start, dou
 }
 
 mscr_status mscr_contact_continue(const mscr_rod *rod, const mscr_state *from, double field2, const mscr_params *p,
-                                  mscr_workspace *w, mscr_state *out)
+                                  mscr_scratch *w, mscr_state *out)
 {
   if (!rod || !from || !p || !w || !out) return MSCR_EINVAL;
   if (from->n_elements != rod->n_elements || out->n_elements != rod->n_elements || w->capacity < rod->n_elements)
@@ -197,7 +197,7 @@ mscr_status mscr_contact_continue(const mscr_rod *rod, const mscr_state *from, d
 }
 
 mscr_status mscr_contact_repin(const mscr_rod *rod, const double guess[3], const mscr_state *start, double field2,
-                               const mscr_params *p, mscr_workspace *w, mscr_state *out)
+                               const mscr_params *p, mscr_scratch *w, mscr_state *out)
 {
   mscr_direction dir;
   mscr_direction_set(&dir, start->field_angle);

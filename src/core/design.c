@@ -69,7 +69,7 @@ mscr_status mscr_design_check(const mscr_design *d, char *why, size_t why_size)
   if (!d) return mscr_why(MSCR_EINVAL, why, why_size, "no design given");
   if (d->n_voxels == 0 || !d->phi) return mscr_why(MSCR_EINVAL, why, why_size, "the design has no voxels");
   for (size_t v = 0; v < d->n_voxels; ++v)
-    if (!mscr_phi_is_valid(d->phi[v]))
+    if (!mscr_material_phi_is_valid(d->phi[v]))
       return mscr_why(MSCR_EINVAL, why, why_size, "voxel %zu: phi = %g is not a valid volume fraction (%s)", v + 1,
                       d->phi[v], phi_rule);
   mscr_status s = mscr_material_check(&d->material, why, why_size);
@@ -191,7 +191,7 @@ static mscr_status parse_list(const char *text, const char *what, const char *it
       return mscr_why(MSCR_EINVAL, why, why_size, "item %zu of the %s ('%.*s') is not a finite number", item, what,
                       (int)(n > 32 ? 32 : n), s);
     }
-    if (!mscr_phi_is_valid(x)) {
+    if (!mscr_material_phi_is_valid(x)) {
       free(l.x);
       return mscr_why(MSCR_EINVAL, why, why_size, "%s %zu: phi = %.*s is not a valid volume fraction (%s)", item_name,
                       item, (int)(n > 32 ? 32 : n), s, phi_rule);
@@ -284,7 +284,7 @@ static mscr_status read_phi_item(const reader *r, const char *s, size_t n, size_
   if (n == 0) return fail(r, MSCR_EFORMAT, "design item %zu is empty", index);
   if (parse_decimal(s, n, &x) != 0)
     return fail(r, MSCR_EFORMAT, "design item %zu ('%.*s') is not a finite decimal number", index, QUOTE(n), s);
-  if (!mscr_phi_is_valid(x))
+  if (!mscr_material_phi_is_valid(x))
     return fail(r, MSCR_EINVAL, "design item %zu: phi = %.*s is not a valid volume fraction (%s)", index, QUOTE(n), s,
                 phi_rule);
   if (phi_push(l, x) != 0) return fail(r, MSCR_ENOMEM, "out of memory");

@@ -29,22 +29,22 @@ mscr_status mscr_material_check(const mscr_material *m, char *why, size_t why_si
   return MSCR_OK;
 }
 
-int mscr_phi_is_valid(double phi)
+int mscr_material_phi_is_valid(double phi)
 {
   return isfinite(phi) && ((phi >= 0.0 && phi <= MSCR_PHI_PARTICLES_MAX) || phi == MSCR_PHI_RIGID);
 }
 
-double mscr_magnetization(const mscr_material *m, double phi) { return m->particle_magnetization * phi; }
+double mscr_material_magnetization(const mscr_material *m, double phi) { return m->particle_magnetization * phi; }
 
-double mscr_shear_modulus(const mscr_material *m, double phi)
+double mscr_material_shear_modulus(const mscr_material *m, double phi)
 {
   if (phi == MSCR_PHI_RIGID) return INFINITY;
   return m->matrix_shear_modulus * exp(2.5 * phi / (1.0 - 1.35 * phi));
 }
 
-double mscr_cross_section(const mscr_material *m) { return M_PI * m->diameter * m->diameter / 4.0; }
+double mscr_material_cross_section(const mscr_material *m) { return M_PI * m->diameter * m->diameter / 4.0; }
 
-double mscr_bending_stiffness(const mscr_material *m, double shear_modulus)
+double mscr_material_bending_stiffness(const mscr_material *m, double shear_modulus)
 {
   const double d2 = m->diameter * m->diameter;
   return 3.0 * shear_modulus * M_PI * d2 * d2 / 64.0;

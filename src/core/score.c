@@ -55,7 +55,7 @@ typedef struct {
   const mscr_rod *rod;
   const mscr_score_spec *spec;
   const mscr_params *p;
-  mscr_workspace *w;
+  mscr_scratch *w;
   mscr_state *s1, *s2;
   /* Pinned solutions z = (tip angle, Fx, Fy) at B2 of the last two B1 solved: the next B1 starts Newton from their
    * linear extrapolation. */
@@ -159,7 +159,7 @@ static mscr_status refine_edge(scorer *sc, sample a, sample b, sample *edge)
 }
 
 /* Nonzero when the quasi-static tip angle never decreases as the field rises along the traced branch. */
-static int tip_angle_monotone(const mscr_workspace *w)
+static int tip_angle_monotone(const mscr_scratch *w)
 {
   double record_b = -INFINITY, record_t = -INFINITY;
   for (size_t j = 0; j < w->path_len; j++) {
@@ -268,7 +268,7 @@ double mscr_score_tip_angle_bound(const mscr_rod *rod, double b)
 }
 
 static mscr_status score(const mscr_rod *rod, const mscr_score_spec *spec, double floor, const mscr_params *p,
-                         mscr_workspace *w, mscr_score_result *result)
+                         mscr_scratch *w, mscr_score_result *result)
 {
   if (!rod || !spec || !p || !w || !result || w->capacity < rod->n_elements || isnan(floor)) return MSCR_EINVAL;
   mscr_status st = mscr_score_spec_check(spec, p, NULL, 0);
@@ -310,14 +310,14 @@ done:
   return st;
 }
 
-mscr_status mscr_score(const mscr_rod *rod, const mscr_score_spec *spec, const mscr_params *p, mscr_workspace *w,
+mscr_status mscr_score(const mscr_rod *rod, const mscr_score_spec *spec, const mscr_params *p, mscr_scratch *w,
                        mscr_score_result *result)
 {
   return score(rod, spec, -INFINITY, p, w, result);
 }
 
 mscr_status mscr_score_above(const mscr_rod *rod, const mscr_score_spec *spec, double floor, const mscr_params *p,
-                             mscr_workspace *w, mscr_score_result *result)
+                             mscr_scratch *w, mscr_score_result *result)
 {
   return score(rod, spec, floor, p, w, result);
 }

@@ -90,7 +90,7 @@ int mscr_newton1(const mscr_rod *rod, double *t, double b, const mscr_direction 
   return 0;
 }
 
-static mscr_status path_push(mscr_workspace *w, double t, double b)
+static mscr_status path_push(mscr_scratch *w, double t, double b)
 {
   if (w->path_len == w->path_cap) {
     const size_t cap = 2 * w->path_cap;
@@ -105,7 +105,7 @@ static mscr_status path_push(mscr_workspace *w, double t, double b)
   return MSCR_OK;
 }
 
-static size_t straight_negative_pivots(const mscr_rod *rod, double b, mscr_workspace *w, double *dlogdet)
+static size_t straight_negative_pivots(const mscr_rod *rod, double b, mscr_scratch *w, double *dlogdet)
 {
   mscr_direction dir;
   mscr_direction_set(&dir, M_PI);
@@ -118,7 +118,7 @@ static size_t straight_negative_pivots(const mscr_rod *rod, double b, mscr_works
  * b_c: it climbs to it monotonically, quadratically at the end. The Sturm count then closes a bracket around the
  * Newton limit, which bisection narrows to 1e-15 relative; should Newton stall, the bisection starts from
  * [0, b_max]. */
-static double buckling_field(const mscr_rod *rod, double b_max, mscr_workspace *w)
+static double buckling_field(const mscr_rod *rod, double b_max, mscr_scratch *w)
 {
   if (straight_negative_pivots(rod, b_max, w, NULL) == 0) return INFINITY;
   double lo = 0.0, hi = b_max, b = 0.0;
@@ -153,7 +153,7 @@ static double buckling_field(const mscr_rod *rod, double b_max, mscr_workspace *
 }
 
 mscr_status mscr_branch_trace(const mscr_rod *rod, double field_angle, double b_max, const mscr_params *p,
-                              mscr_workspace *w)
+                              mscr_scratch *w)
 {
   mscr_direction dir;
   mscr_direction_set(&dir, field_angle);
@@ -321,7 +321,7 @@ static int bracketed_root(const mscr_rod *rod, double lo, double hi, double b, c
   return 0;
 }
 
-mscr_status mscr_branch_state(const mscr_rod *rod, double b, const mscr_params *p, mscr_workspace *w, mscr_state *out)
+mscr_status mscr_branch_state(const mscr_rod *rod, double b, const mscr_params *p, mscr_scratch *w, mscr_state *out)
 {
   mscr_direction dir;
   mscr_direction_set(&dir, w->path_psi);
@@ -371,7 +371,7 @@ mscr_status mscr_branch_state(const mscr_rod *rod, double b, const mscr_params *
 }
 
 static mscr_status check_request(const mscr_rod *rod, double field, double field_angle, const mscr_params *p,
-                                 mscr_workspace *w, const mscr_state *out)
+                                 mscr_scratch *w, const mscr_state *out)
 {
   if (!rod || !p || !w || !out) return MSCR_EINVAL;
   if (!isfinite(field) || field < 0.0 || !isfinite(field_angle)) return MSCR_EINVAL;
@@ -381,7 +381,7 @@ static mscr_status check_request(const mscr_rod *rod, double field, double field
 }
 
 mscr_status mscr_shape_solve(const mscr_rod *rod, double field, double field_angle, const mscr_params *p,
-                             mscr_workspace *w, mscr_state *out)
+                             mscr_scratch *w, mscr_state *out)
 {
   mscr_status st = check_request(rod, field, field_angle, p, w, out);
   if (st != MSCR_OK) return st;
@@ -390,7 +390,7 @@ mscr_status mscr_shape_solve(const mscr_rod *rod, double field, double field_ang
 }
 
 mscr_status mscr_shape_continue(const mscr_rod *rod, const mscr_state *from, double field, double field_angle,
-                                const mscr_params *p, mscr_workspace *w, mscr_state *out)
+                                const mscr_params *p, mscr_scratch *w, mscr_state *out)
 {
   mscr_status st = check_request(rod, field, field_angle, p, w, out);
   if (st != MSCR_OK) return st;

@@ -192,7 +192,7 @@ int mscr_solve3(const double a_in[9], const double rhs[3], double x[3])
  * Assemble it (diagonal in diag, off-diagonal in off) with the pin's constraint gradients (c1, c2) and the field
  * derivative of the diagonal (z1); theta NULL is the straight rod. Returns the number of links. */
 static size_t assemble_hessian(const mscr_rod *rod, const double *theta, double b, const mscr_direction *dir, double fx,
-                               double fy, mscr_workspace *w)
+                               double fy, mscr_scratch *w)
 {
   const size_t k = rod->n_elements;
   const double ds = rod->ds;
@@ -228,7 +228,7 @@ static size_t assemble_hessian(const mscr_rod *rod, const double *theta, double 
 /* Assemble the Hessian and factor it as LDL^T in place (pivots in diag, multipliers in off). Returns the number of
  * links. */
 static size_t factor_hessian(const mscr_rod *rod, const double *theta, double b, const mscr_direction *dir, double fx,
-                             double fy, mscr_workspace *w, size_t *negative, int *singular, double *min_pivot)
+                             double fy, mscr_scratch *w, size_t *negative, int *singular, double *min_pivot)
 {
   const size_t n = assemble_hessian(rod, theta, b, dir, fx, fy, w);
   double *diag = w->diag, *off = w->off;
@@ -250,7 +250,7 @@ static size_t factor_hessian(const mscr_rod *rod, const double *theta, double b,
 }
 
 size_t mscr_hessian_negative_pivots(const mscr_rod *rod, const double *theta, double b, const mscr_direction *dir,
-                                    mscr_workspace *w)
+                                    mscr_scratch *w)
 {
   size_t negative;
   int singular;
@@ -259,7 +259,7 @@ size_t mscr_hessian_negative_pivots(const mscr_rod *rod, const double *theta, do
   return negative;
 }
 
-size_t mscr_straight_hessian(const mscr_rod *rod, double b, const mscr_direction *dir, mscr_workspace *w,
+size_t mscr_straight_hessian(const mscr_rod *rod, double b, const mscr_direction *dir, mscr_scratch *w,
                              double *dlogdet)
 {
   /* The straight rod's Hessian is K + b D over the links: K the joints' stiffness (tridiagonal), D diagonal with
@@ -286,7 +286,7 @@ size_t mscr_straight_hessian(const mscr_rod *rod, double b, const mscr_direction
 }
 
 int mscr_stability(const mscr_rod *rod, const double *theta, double b, const mscr_direction *dir, double fx,
-                   double fy, int pinned, mscr_workspace *w, double *min_pivot)
+                   double fy, int pinned, mscr_scratch *w, double *min_pivot)
 {
   size_t negative;
   int singular;
@@ -331,7 +331,7 @@ int mscr_stability(const mscr_rod *rod, const double *theta, double b, const msc
 }
 
 void mscr_state_finish(const mscr_rod *rod, mscr_state *s, double b, const mscr_direction *dir, double fx, double fy,
-                       int pinned, mscr_workspace *w)
+                       int pinned, mscr_scratch *w)
 {
   /* A pinned tip is where the pin is; the caller sets it. */
   if (!pinned) {

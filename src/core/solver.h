@@ -13,7 +13,7 @@
 #include "mscr/mscr_params.h"
 #include "mscr/mscr_rod.h"
 #include "mscr/mscr_state.h"
-#include "mscr/mscr_workspace.h"
+#include "mscr/mscr_scratch.h"
 
 /* Field direction with its sine and cosine; `symmetric` marks psi = pi exactly, where the straight rod is an
  * equilibrium at every field and sin(psi) is taken as exactly 0. */
@@ -99,29 +99,29 @@ double mscr_det3(const double a[9]);
  * joints merged); for a pinned state also the inertia of the Hessian bordered by the pin's two constraints.
  * Returns 1 when stable and writes the smallest pivot of the (unbordered) reduced Hessian to *min_pivot. */
 int mscr_stability(const mscr_rod *rod, const double *theta, double b, const mscr_direction *dir, double fx,
-                   double fy, int pinned, mscr_workspace *w, double *min_pivot);
+                   double fy, int pinned, mscr_scratch *w, double *min_pivot);
 
 /* Number of negative pivots of the free-tip Hessian at the angles theta (NULL: the straight rod): by Sturm's theorem
  * the number of its negative eigenvalues. */
 size_t mscr_hessian_negative_pivots(const mscr_rod *rod, const double *theta, double b, const mscr_direction *dir,
-                                    mscr_workspace *w);
+                                    mscr_scratch *w);
 
 /* The straight rod (every angle 0, free tip) at field b: the number of negative pivots of its Hessian, and in
  * *dlogdet (may be NULL) the derivative of log |det H| in b. */
-size_t mscr_straight_hessian(const mscr_rod *rod, double b, const mscr_direction *dir, mscr_workspace *w,
+size_t mscr_straight_hessian(const mscr_rod *rod, double b, const mscr_direction *dir, mscr_scratch *w,
                              double *dlogdet);
 
 /* Fill the summary fields of a state (tip, angle, stability) from its angles; a pinned state's tip is left to the
  * caller (it is the pin). */
 void mscr_state_finish(const mscr_rod *rod, mscr_state *s, double b, const mscr_direction *dir, double fx, double fy,
-                       int pinned, mscr_workspace *w);
+                       int pinned, mscr_scratch *w);
 
 /* A traced step-1 branch: points (t, b) along r(t, b) = 0 in arclength order from the unloaded rod. */
 typedef struct {
   double t, b;
 } mscr_branch_point;
 
-struct mscr_workspace {
+struct mscr_scratch {
   size_t capacity;          /* largest K served */
   double *theta;            /* trial angles */
   double *diag, *off, *c1, *c2, *z1, *z2; /* Hessian of the flexible links, the pin's constraint gradients, scratch */
@@ -137,11 +137,11 @@ struct mscr_workspace {
 
 /* Trace the quasi-static step-1 branch at direction psi up to (at least) field b_max into w->path. */
 mscr_status mscr_branch_trace(const mscr_rod *rod, double field_angle, double b_max, const mscr_params *p,
-                              mscr_workspace *w);
+                              mscr_scratch *w);
 
 /* The quasi-static state at field b <= the traced range, from the traced branch: the first crossing of b along the
  * branch (which is where a slowly rising field leaves the rod, snaps included), Newton-corrected. */
-mscr_status mscr_branch_state(const mscr_rod *rod, double b, const mscr_params *p, mscr_workspace *w,
+mscr_status mscr_branch_state(const mscr_rod *rod, double b, const mscr_params *p, mscr_scratch *w,
                               mscr_state *out);
 
 /* Newton on the tip angle at fixed field from guess t; on success *t is the root and theta its angles. */
@@ -152,6 +152,6 @@ int mscr_newton1(const mscr_rod *rod, double *t, double b, const mscr_direction 
  * state of a neighbouring pin at the same field and direction. MSCR_OK only when Newton converges to a stable state;
  * the caller decides whether that state is the one the field ramp from start would reach. */
 mscr_status mscr_contact_repin(const mscr_rod *rod, const double z[3], const mscr_state *start, double field2,
-                               const mscr_params *p, mscr_workspace *w, mscr_state *out);
+                               const mscr_params *p, mscr_scratch *w, mscr_state *out);
 
 #endif /* MSCR_CORE_SOLVER_H */

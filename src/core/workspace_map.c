@@ -12,7 +12,7 @@
 #include "mscr/mscr_contact.h"
 #include "mscr/mscr_shape.h"
 #include "mscr/mscr_state.h"
-#include "mscr/mscr_workspace.h"
+#include "mscr/mscr_scratch.h"
 #include "mscr/mscr_workspace_map.h"
 #include "why.h"
 
@@ -129,7 +129,7 @@ static int curve_push(curve *c, double field, const mscr_state *s, double force,
 
 /* Per-thread solver objects: a workspace, scratch states and the step-1 states of the column being computed. */
 typedef struct {
-  mscr_workspace *w;
+  mscr_scratch *w;
   mscr_state *cur, *next, *sub, *pinned, *check;
   mscr_state **column; /* n_fields states */
   size_t n_column;
@@ -137,7 +137,7 @@ typedef struct {
 
 static void worker_free(worker *k)
 {
-  mscr_workspace_free(k->w);
+  mscr_scratch_free(k->w);
   mscr_state_free(k->cur);
   mscr_state_free(k->next);
   mscr_state_free(k->sub);
@@ -152,7 +152,7 @@ static void worker_free(worker *k)
 static int worker_alloc(worker *k, size_t n_elements, size_t n_fields)
 {
   memset(k, 0, sizeof *k);
-  k->w = mscr_workspace_alloc(n_elements);
+  k->w = mscr_scratch_alloc(n_elements);
   k->cur = mscr_state_alloc(n_elements);
   k->next = mscr_state_alloc(n_elements);
   k->sub = mscr_state_alloc(n_elements);

@@ -218,19 +218,19 @@ PlannerNode::PlannerNode(const ros::NodeHandle& private_nh) : nh_(private_nh), d
   }
 
   mscr_rod* rod = nullptr;
-  if (mscr_rod_alloc(&design_->material, design_->phi, design_->n_voxels, &params_, &rod, why, sizeof why) !=
+  if (mscr_rod_from_design(&design_->material, design_->phi, design_->n_voxels, &params_, &rod, why, sizeof why) !=
       MSCR_OK)
     throw ParameterError(std::string("mscr_planner: bad design parameters: ") + why);
   rod_.reset(rod);
   if (map_enabled) {
     // The map's thread gets a rod of its own, so that it shares no core object with the services.
-    if (mscr_rod_alloc(&design_->material, design_->phi, design_->n_voxels, &params_, &rod, why, sizeof why) !=
+    if (mscr_rod_from_design(&design_->material, design_->phi, design_->n_voxels, &params_, &rod, why, sizeof why) !=
         MSCR_OK)
       throw ParameterError(std::string("mscr_planner: bad design parameters: ") + why);
     map_rod_.reset(rod);
   }
   const size_t k = rod_->n_elements;
-  workspace_.reset(mscr_workspace_alloc(k));
+  workspace_.reset(mscr_scratch_alloc(k));
   for (StatePtr* s : {&predict_state_, &reach_state_, &last_reach_, &step1_state_, &contact_state_})
     s->reset(mscr_state_alloc(k));
   if (!workspace_ || !predict_state_ || !reach_state_ || !last_reach_ || !step1_state_ || !contact_state_)

@@ -14,11 +14,12 @@
 #include <visualization_msgs/MarkerArray.h>
 
 #include "mscr/mscr_design.h"
-#include "mscr/mscr_inverse.h"
+#include "mscr/mscr_force.h"
+#include "mscr/mscr_reach.h"
 #include "mscr/mscr_params.h"
 #include "mscr/mscr_rod.h"
 #include "mscr/mscr_state.h"
-#include "mscr/mscr_workspace.h"
+#include "mscr/mscr_scratch.h"
 #include "mscr/mscr_workspace_map.h"
 #include "mscr_planner/Contact.h"
 #include "mscr_planner/Predict.h"
@@ -40,13 +41,13 @@ struct CoreDeleter
 {
   void operator()(mscr_design* d) const { mscr_design_free(d); }
   void operator()(mscr_rod* r) const { mscr_rod_free(r); }
-  void operator()(mscr_workspace* w) const { mscr_workspace_free(w); }
+  void operator()(mscr_scratch* w) const { mscr_scratch_free(w); }
   void operator()(mscr_state* s) const { mscr_state_free(s); }
   void operator()(mscr_workspace_map* m) const { mscr_workspace_map_free(m); }
 };
 using DesignPtr = std::unique_ptr<mscr_design, CoreDeleter>;
 using RodPtr = std::unique_ptr<mscr_rod, CoreDeleter>;
-using WorkspacePtr = std::unique_ptr<mscr_workspace, CoreDeleter>;
+using ScratchPtr = std::unique_ptr<mscr_scratch, CoreDeleter>;
 using StatePtr = std::unique_ptr<mscr_state, CoreDeleter>;
 
 // Read the design from the private parameters of private_nh (the keys of a design file: design is required, the
@@ -93,7 +94,7 @@ private:
   mscr_params params_;
   mscr_reach_spec reach_spec_;
   RodPtr rod_;
-  WorkspacePtr workspace_;
+  ScratchPtr workspace_;
   StatePtr predict_state_;  // step-1 answer of ~predict
   StatePtr reach_state_;    // step-1 answer of ~reach being computed
   StatePtr last_reach_;     // step-1 state of the last successful ~reach, the default start of ~contact

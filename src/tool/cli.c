@@ -407,7 +407,7 @@ void mscr_cli_model_close(mscr_cli_model *m)
   if (!m) return;
   mscr_design_free(m->design);
   mscr_rod_free(m->rod);
-  mscr_workspace_free(m->workspace);
+  mscr_scratch_free(m->workspace);
   mscr_state_free(m->state);
   mscr_state_free(m->state2);
   free(m->centerline);
@@ -474,14 +474,14 @@ int mscr_cli_model_open(const char *cmd, const mscr_cli_model_args *args, mscr_c
   m->params.elements = d->elements;
   m->params.max_field = d->max_field;
   mscr_status s = mscr_params_check(&m->params, why, sizeof why);
-  if (s == MSCR_OK) s = mscr_rod_alloc(&d->material, d->phi, d->n_voxels, &m->params, &m->rod, why, sizeof why);
+  if (s == MSCR_OK) s = mscr_rod_from_design(&d->material, d->phi, d->n_voxels, &m->params, &m->rod, why, sizeof why);
   if (s != MSCR_OK) {
     int code = mscr_cli_error(cmd, "%s", why);
     mscr_cli_model_close(m);
     return code;
   }
   const size_t k = d->elements;
-  m->workspace = mscr_workspace_alloc(k);
+  m->workspace = mscr_scratch_alloc(k);
   m->state = mscr_state_alloc(k);
   m->state2 = mscr_state_alloc(k);
   m->centerline = malloc(2 * (k + 1) * sizeof *m->centerline);

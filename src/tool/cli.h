@@ -13,7 +13,7 @@
 #include "mscr/mscr_rod.h"
 #include "mscr/mscr_state.h"
 #include "mscr/mscr_status.h"
-#include "mscr/mscr_workspace.h"
+#include "mscr/mscr_scratch.h"
 
 /* Exit codes of every subcommand. */
 #define MSCR_EXIT_OK 0          /* the answer was found and printed */
@@ -163,7 +163,7 @@ typedef struct {
   mscr_design *design;
   mscr_params params;         /* defaults, with elements and max_field from the design and the flags */
   mscr_rod *rod;
-  mscr_workspace *workspace;
+  mscr_scratch *workspace;
   mscr_state *state;          /* a scratch state of K elements */
   mscr_state *state2;         /* a second one (step 2) */
   double *centerline;         /* 2 (K + 1) doubles for mscr_state_centerline */

@@ -524,7 +524,7 @@ int mscr_cmd_certify(int argc, char **argv)
   total = mscr_certify_tally_alloc(s.top_n);
   round = mscr_certify_tally_alloc(s.top_n);
   tmp = mscr_certify_tally_alloc(s.top_n);
-  w = mscr_certify_workers_alloc(&s, (int)a.threads);
+  w = mscr_certify_workers_alloc(&s, (unsigned)a.threads);
   if (!total || !round || !tmp || !w || ranks_open_counter(&r)) {
     code = mscr_cli_error(cmd, "out of memory");
     goto finish;
@@ -538,7 +538,7 @@ int mscr_cmd_certify(int argc, char **argv)
       mscr_ga_params ga;
       mscr_ga_params_default(&ga);
       ga.seed = (unsigned long)a.prune_seed;
-      ga.threads = (int)a.threads;
+      ga.threads = (unsigned)a.threads;
       double floor = -INFINITY;
       size_t scored = 0;
       const double t_ga = now_s();

@@ -11,10 +11,10 @@
 #include "commands.h"
 #include "figures.h"
 #include "mscr/mscr_design.h"
-#include "mscr/mscr_optimizer.h"
+#include "mscr/mscr_ga.h"
 #include "mscr/mscr_rod.h"
 #include "mscr/mscr_score.h"
-#include "mscr/mscr_workspace.h"
+#include "mscr/mscr_scratch.h"
 #include "svg.h"
 
 /* Limits of the tool on the GA's sizes: far above any useful run, they keep a typo from exhausting memory. */
@@ -204,7 +204,7 @@ int mscr_cmd_design(int argc, char **argv)
   ga.stall_generations = stall;
   ga.generations_max = generations_max;
   ga.seed = (unsigned long)seed;
-  ga.threads = (int)threads;
+  ga.threads = (unsigned)threads;
   ga.n_voxels = voxels;
   if (scaling && parse_scaling(scaling, &ga.scaling) != 0)
     return mscr_cli_error(cmd, "--scaling must be proportional or rank (got '%s')", scaling);
@@ -246,7 +246,7 @@ int mscr_cmd_design(int argc, char **argv)
   ps.show = !quiet && isatty(STDERR_FILENO);
   mscr_score_result best;
   memset(&best, 0, sizeof best);
-  mscr_status st = mscr_optimize_design(&ga, &material, &params, &spec, ps.show ? show_progress : NULL, &ps, result,
+  mscr_status st = mscr_ga_optimize_design(&ga, &material, &params, &spec, ps.show ? show_progress : NULL, &ps, result,
                                         &best, why, sizeof why);
   const double elapsed = seconds_since(&ps.start);
   if (ps.show) fputc('\n', stderr);
@@ -288,8 +288,8 @@ int mscr_cmd_design(int argc, char **argv)
   }
   if (plot_dir) {
     mscr_rod *rod = NULL;
-    mscr_workspace *w = mscr_workspace_alloc(params.elements);
-    int failed = !w || mscr_rod_alloc(&material, result->best_phi, ga.n_voxels, &params, &rod, why, sizeof why) !=
+    mscr_scratch *w = mscr_scratch_alloc(params.elements);
+    int failed = !w || mscr_rod_from_design(&material, result->best_phi, ga.n_voxels, &params, &rod, why, sizeof why) !=
                            MSCR_OK;
     if (!failed) {
       const mscr_fig_input in = {rod,  &params, w, &spec, &best, result->best_history, result->mean_history,
@@ -303,7 +303,7 @@ int mscr_cmd_design(int argc, char **argv)
       files_failed = 1;
     }
     mscr_rod_free(rod);
-    mscr_workspace_free(w);
+    mscr_scratch_free(w);
   }
 
   if (json) {

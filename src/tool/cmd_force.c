@@ -4,7 +4,7 @@
 
 #include "cli.h"
 #include "commands.h"
-#include "mscr/mscr_inverse.h"
+#include "mscr/mscr_force.h"
 #include "mscr/mscr_shape.h"
 
 static const char force_help[] =

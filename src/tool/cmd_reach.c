@@ -3,7 +3,7 @@
 
 #include "cli.h"
 #include "commands.h"
-#include "mscr/mscr_inverse.h"
+#include "mscr/mscr_reach.h"
 
 static const char reach_help[] =
     "usage: mscr reach --design PHI,... --target-m X,Y [flags]\n"

@@ -189,7 +189,7 @@ static int score_designs(const char *cmd, const char *path, mscr_cli_model *base
       d->max_field = base->design->max_field;
       d->force_min = spec->force_min;
       d->force_max = spec->force_max;
-      s = mscr_rod_alloc(&d->material, d->phi, d->n_voxels, &base->params, &rod, why, sizeof why);
+      s = mscr_rod_from_design(&d->material, d->phi, d->n_voxels, &base->params, &rod, why, sizeof why);
     }
     if (s == MSCR_EINVAL) {
       /* Every line was checked beforehand, so this is the library refusing what the tool let through. */

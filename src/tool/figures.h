@@ -7,7 +7,7 @@
 #include "mscr/mscr_params.h"
 #include "mscr/mscr_rod.h"
 #include "mscr/mscr_score.h"
-#include "mscr/mscr_workspace.h"
+#include "mscr/mscr_scratch.h"
 
 /* File names inside the figure directory. */
 #define MSCR_FIG_CONVERGENCE "convergence.svg"
@@ -26,7 +26,7 @@
 typedef struct {
   const mscr_rod *rod;
   const mscr_params *params;
-  mscr_workspace *workspace;
+  mscr_scratch *workspace;
   const mscr_score_spec *spec;
   const mscr_score_result *score;
   const double *best;

@@ -11,7 +11,7 @@
 #include <gsl/gsl_errno.h>
 
 #include "mscr/mscr_certify.h"
-#include "mscr/mscr_workspace.h"
+#include "mscr/mscr_scratch.h"
 #include "mscr_test.h"
 
 static int tallies_equal(const mscr_certify_tally *a, const mscr_certify_tally *b)
@@ -88,8 +88,8 @@ static void test_rod_refill(void)
   mscr_params_default(&p);
   const double a[5] = {0.2, 0, 1, 0.4, 0.1}, b[5] = {1, 1, 0.3, 0, 0};
   mscr_rod *ra = NULL, *rb = NULL;
-  CHECK_MSG(mscr_rod_alloc(&m, a, 5, &p, &ra, NULL, 0) == MSCR_OK &&
-                mscr_rod_alloc(&m, b, 5, &p, &rb, NULL, 0) == MSCR_OK,
+  CHECK_MSG(mscr_rod_from_design(&m, a, 5, &p, &ra, NULL, 0) == MSCR_OK &&
+                mscr_rod_from_design(&m, b, 5, &p, &rb, NULL, 0) == MSCR_OK,
             "rods");
   if (!ra || !rb) return;
   CHECK_MSG(mscr_rod_set_design(ra, &m, b, &p) == MSCR_OK, "refill");
@@ -182,9 +182,9 @@ static void test_against_brute_force(void)
         for (int d = 0; d < BF_VALUES; ++d) {
           const double phi[BF_VOXELS] = {values[a], values[b], values[c], values[d]};
           mscr_rod *rod = NULL;
-          mscr_workspace *w = mscr_workspace_alloc(s.params.elements);
+          mscr_scratch *w = mscr_scratch_alloc(s.params.elements);
           mscr_score_result r;
-          CHECK_MSG(mscr_rod_alloc(&s.material, phi, BF_VOXELS, &s.params, &rod, NULL, 0) == MSCR_OK && w, "rod");
+          CHECK_MSG(mscr_rod_from_design(&s.material, phi, BF_VOXELS, &s.params, &rod, NULL, 0) == MSCR_OK && w, "rod");
           const mscr_status st = mscr_score(rod, &s.spec, &s.params, w, &r);
           CHECK_MSG(st == MSCR_OK, "brute-force score of %g,%g,%g,%g: %s", phi[0], phi[1], phi[2], phi[3],
                     mscr_strerror(st));
@@ -193,7 +193,7 @@ static void test_against_brute_force(void)
           if (rows[n].feasible) hist[(size_t)floor(r.score * 180.0 / M_PI)]++;
           ++n;
           mscr_rod_free(rod);
-          mscr_workspace_free(w);
+          mscr_scratch_free(w);
         }
   qsort(rows, n, sizeof *rows, bf_compare);
   size_t feasible = 0;

@@ -59,7 +59,7 @@ typedef struct {
   mscr_material m;
   mscr_params p;
   mscr_rod *rod;
-  mscr_workspace *w;
+  mscr_scratch *w;
   mscr_state *s1, *s2;
 } fixture;
 
@@ -69,11 +69,11 @@ static void fixture_open(fixture *f, const double *phi, size_t n_voxels, size_t 
   mscr_params_default(&f->p);
   f->p.elements = k;
   char why[256];
-  if (mscr_rod_alloc(&f->m, phi, n_voxels, &f->p, &f->rod, why, sizeof why) != MSCR_OK) {
+  if (mscr_rod_from_design(&f->m, phi, n_voxels, &f->p, &f->rod, why, sizeof why) != MSCR_OK) {
     fprintf(stderr, "rod: %s\n", why);
     exit(EXIT_FAILURE);
   }
-  f->w = mscr_workspace_alloc(k);
+  f->w = mscr_scratch_alloc(k);
   f->s1 = mscr_state_alloc(k);
   f->s2 = mscr_state_alloc(k);
 }
@@ -81,7 +81,7 @@ static void fixture_open(fixture *f, const double *phi, size_t n_voxels, size_t 
 static void fixture_close(fixture *f)
 {
   mscr_rod_free(f->rod);
-  mscr_workspace_free(f->w);
+  mscr_scratch_free(f->w);
   mscr_state_free(f->s1);
   mscr_state_free(f->s2);
 }
@@ -90,8 +90,8 @@ static const double UNIFORM[10] = {0.2, 0.2, 0.2, 0.2, 0.2, 0.2, 0.2, 0.2, 0.2, 
 
 static double load_of(const fixture *f, double phi, double field)
 {
-  const double am = mscr_cross_section(&f->m) * mscr_magnetization(&f->m, phi);
-  const double ei = mscr_bending_stiffness(&f->m, mscr_shear_modulus(&f->m, phi));
+  const double am = mscr_material_cross_section(&f->m) * mscr_material_magnetization(&f->m, phi);
+  const double ei = mscr_material_bending_stiffness(&f->m, mscr_material_shear_modulus(&f->m, phi));
   return am * field * f->m.length * f->m.length / ei;
 }
 
@@ -203,7 +203,7 @@ static void test_uniform_contact_force(void)
       const double psi = cases[c][0] * DEG, b1 = cases[c][1], b2 = cases[c][2];
       CHECK_STATUS(mscr_shape_solve(f.rod, b1, psi, &f.p, f.w, f.s1), MSCR_OK);
       CHECK_STATUS(mscr_contact_solve(f.rod, f.s1, b2, &f.p, f.w, f.s2), MSCR_OK);
-      const double am = mscr_cross_section(&f.m) * mscr_magnetization(&f.m, 0.2);
+      const double am = mscr_material_cross_section(&f.m) * mscr_material_magnetization(&f.m, 0.2);
       CHECK_NEAR(f.s2->force_x, -am * (b2 - b1) * cos(psi), 1e-9);
       CHECK_NEAR(f.s2->force_y, -am * (b2 - b1) * sin(psi), 1e-9);
       CHECK_NEAR(mscr_contact_force(f.s2), am * (b2 - b1), 1e-9);

@@ -3,7 +3,8 @@
 #include <string.h>
 
 #include "mscr/mscr_contact.h"
-#include "mscr/mscr_inverse.h"
+#include "mscr/mscr_force.h"
+#include "mscr/mscr_reach.h"
 #include "mscr/mscr_material.h"
 #include "mscr/mscr_rod.h"
 #include "mscr/mscr_score.h"
@@ -31,23 +32,23 @@ static void test_rod_errors(void)
   mscr_material_default(&m);
   mscr_params_default(&p);
   m.length = -0.03;
-  CHECK_STATUS(mscr_rod_alloc(&m, OPTIMUM, 10, &p, &rod, why, sizeof why), MSCR_EINVAL);
+  CHECK_STATUS(mscr_rod_from_design(&m, OPTIMUM, 10, &p, &rod, why, sizeof why), MSCR_EINVAL);
   CHECK(rod == NULL);
   CHECK_WHY(why, "length");
   m.length = NAN;
-  CHECK_STATUS(mscr_rod_alloc(&m, OPTIMUM, 10, &p, &rod, why, sizeof why), MSCR_EINVAL);
+  CHECK_STATUS(mscr_rod_from_design(&m, OPTIMUM, 10, &p, &rod, why, sizeof why), MSCR_EINVAL);
   CHECK_WHY(why, "length");
   mscr_material_default(&m);
   m.diameter = 0.0;
-  CHECK_STATUS(mscr_rod_alloc(&m, OPTIMUM, 10, &p, &rod, why, sizeof why), MSCR_EINVAL);
+  CHECK_STATUS(mscr_rod_from_design(&m, OPTIMUM, 10, &p, &rod, why, sizeof why), MSCR_EINVAL);
   CHECK_WHY(why, "diameter");
   mscr_material_default(&m);
   m.matrix_shear_modulus = INFINITY;
-  CHECK_STATUS(mscr_rod_alloc(&m, OPTIMUM, 10, &p, &rod, why, sizeof why), MSCR_EINVAL);
+  CHECK_STATUS(mscr_rod_from_design(&m, OPTIMUM, 10, &p, &rod, why, sizeof why), MSCR_EINVAL);
   CHECK_WHY(why, "matrix_shear_modulus");
   mscr_material_default(&m);
   m.particle_magnetization = -1.0;
-  CHECK_STATUS(mscr_rod_alloc(&m, OPTIMUM, 10, &p, &rod, why, sizeof why), MSCR_EINVAL);
+  CHECK_STATUS(mscr_rod_from_design(&m, OPTIMUM, 10, &p, &rod, why, sizeof why), MSCR_EINVAL);
   CHECK_WHY(why, "particle_magnetization");
   mscr_material_default(&m);
 
@@ -57,20 +58,20 @@ static void test_rod_errors(void)
     double phi[10];
     memcpy(phi, OPTIMUM, sizeof phi);
     phi[7] = bad_phi[i];
-    CHECK_STATUS(mscr_rod_alloc(&m, phi, 10, &p, &rod, why, sizeof why), MSCR_EINVAL);
+    CHECK_STATUS(mscr_rod_from_design(&m, phi, 10, &p, &rod, why, sizeof why), MSCR_EINVAL);
     CHECK_WHY(why, "voxel 8");
-    CHECK(!mscr_phi_is_valid(bad_phi[i]));
+    CHECK(!mscr_material_phi_is_valid(bad_phi[i]));
   }
   const double good_phi[] = {0.0, 0.1, 0.25, 0.4, 1.0};
-  for (size_t i = 0; i < 5; i++) CHECK(mscr_phi_is_valid(good_phi[i]));
+  for (size_t i = 0; i < 5; i++) CHECK(mscr_material_phi_is_valid(good_phi[i]));
 
   /* The voxel count must divide K. */
-  CHECK_STATUS(mscr_rod_alloc(&m, OPTIMUM, 7, &p, &rod, why, sizeof why), MSCR_EINVAL);
+  CHECK_STATUS(mscr_rod_from_design(&m, OPTIMUM, 7, &p, &rod, why, sizeof why), MSCR_EINVAL);
   CHECK_WHY(why, "multiple");
-  CHECK_STATUS(mscr_rod_alloc(&m, OPTIMUM, 0, &p, &rod, why, sizeof why), MSCR_EINVAL);
+  CHECK_STATUS(mscr_rod_from_design(&m, OPTIMUM, 0, &p, &rod, why, sizeof why), MSCR_EINVAL);
   CHECK_WHY(why, "no voxels");
   p.elements = 0;
-  CHECK_STATUS(mscr_rod_alloc(&m, OPTIMUM, 10, &p, &rod, why, sizeof why), MSCR_EINVAL);
+  CHECK_STATUS(mscr_rod_from_design(&m, OPTIMUM, 10, &p, &rod, why, sizeof why), MSCR_EINVAL);
   CHECK_WHY(why, "elements");
   mscr_params_default(&p);
   p.max_field = NAN;
@@ -88,9 +89,9 @@ static void test_rod_errors(void)
   CHECK_STATUS(mscr_params_check(&p, NULL, 0), MSCR_EINVAL);
   mscr_rod_free(NULL);
   mscr_state_free(NULL);
-  mscr_workspace_free(NULL);
+  mscr_scratch_free(NULL);
   CHECK(mscr_state_alloc(0) == NULL);
-  CHECK(mscr_workspace_alloc(0) == NULL);
+  CHECK(mscr_scratch_alloc(0) == NULL);
   for (int s = MSCR_OK; s <= MSCR_EFORMAT; s++) CHECK(strlen(mscr_strerror((mscr_status)s)) > 0);
 }
 
@@ -101,8 +102,8 @@ static void test_solver_errors(void)
   mscr_material_default(&m);
   mscr_params_default(&p);
   mscr_rod *rod;
-  CHECK_STATUS(mscr_rod_alloc(&m, OPTIMUM, 10, &p, &rod, NULL, 0), MSCR_OK);
-  mscr_workspace *w = mscr_workspace_alloc(100);
+  CHECK_STATUS(mscr_rod_from_design(&m, OPTIMUM, 10, &p, &rod, NULL, 0), MSCR_OK);
+  mscr_scratch *w = mscr_scratch_alloc(100);
   mscr_state *s1 = mscr_state_alloc(100), *s2 = mscr_state_alloc(100), *small = mscr_state_alloc(50);
 
   /* Step 1: NaN, infinite and negative fields, non-finite angles, fields above the limit, wrong state size. */
@@ -177,7 +178,7 @@ static void test_solver_errors(void)
   mscr_state_free(s1);
   mscr_state_free(s2);
   mscr_state_free(small);
-  mscr_workspace_free(w);
+  mscr_scratch_free(w);
   mscr_rod_free(rod);
 }
 
@@ -190,16 +191,16 @@ static void test_inert(void)
   mscr_params_default(&p);
   const double rigid[10] = {1, 1, 1, 1, 1, 1, 1, 1, 1, 1};
   mscr_rod *rod;
-  CHECK_STATUS(mscr_rod_alloc(&m, rigid, 10, &p, &rod, NULL, 0), MSCR_OK);
+  CHECK_STATUS(mscr_rod_from_design(&m, rigid, 10, &p, &rod, NULL, 0), MSCR_OK);
   CHECK(mscr_rod_is_inert(rod));
-  mscr_workspace *w = mscr_workspace_alloc(100);
+  mscr_scratch *w = mscr_scratch_alloc(100);
   mscr_state *s1 = mscr_state_alloc(100), *s2 = mscr_state_alloc(100);
   CHECK_STATUS(mscr_shape_solve(rod, 0.08, 2.0, &p, w, s1), MSCR_OK);
   CHECK(s1->tip_angle == 0.0 && s1->tip_y == 0.0);
   CHECK_STATUS(mscr_contact_solve(rod, s1, 0.08, &p, w, s2), MSCR_EINVAL);
   mscr_state_free(s1);
   mscr_state_free(s2);
-  mscr_workspace_free(w);
+  mscr_scratch_free(w);
   mscr_rod_free(rod);
 }
 

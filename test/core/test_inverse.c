@@ -4,7 +4,8 @@
 #include <gsl/gsl_rng.h>
 
 #include "mscr/mscr_contact.h"
-#include "mscr/mscr_inverse.h"
+#include "mscr/mscr_force.h"
+#include "mscr/mscr_reach.h"
 #include "mscr/mscr_material.h"
 #include "mscr/mscr_rod.h"
 #include "mscr/mscr_shape.h"
@@ -15,7 +16,7 @@ static const double OPTIMUM[10] = {0.2, 0, 1, 1, 1, 0, 1, 0, 1, 1};
 typedef struct {
   mscr_params p;
   mscr_rod *rod;
-  mscr_workspace *w;
+  mscr_scratch *w;
   mscr_state *s1, *s2, *s3;
 } fixture;
 
@@ -24,8 +25,8 @@ static void open_fixture(fixture *f, const double *phi)
   mscr_material m;
   mscr_material_default(&m);
   mscr_params_default(&f->p);
-  if (mscr_rod_alloc(&m, phi, 10, &f->p, &f->rod, NULL, 0) != MSCR_OK) exit(EXIT_FAILURE);
-  f->w = mscr_workspace_alloc(100);
+  if (mscr_rod_from_design(&m, phi, 10, &f->p, &f->rod, NULL, 0) != MSCR_OK) exit(EXIT_FAILURE);
+  f->w = mscr_scratch_alloc(100);
   f->s1 = mscr_state_alloc(100);
   f->s2 = mscr_state_alloc(100);
   f->s3 = mscr_state_alloc(100);
@@ -34,7 +35,7 @@ static void open_fixture(fixture *f, const double *phi)
 static void close_fixture(fixture *f)
 {
   mscr_rod_free(f->rod);
-  mscr_workspace_free(f->w);
+  mscr_scratch_free(f->w);
   mscr_state_free(f->s1);
   mscr_state_free(f->s2);
   mscr_state_free(f->s3);
@@ -184,7 +185,7 @@ static void test_force_round_trip(void)
   open_fixture(&f, uniform);
   mscr_material m;
   mscr_material_default(&m);
-  const double am = mscr_cross_section(&m) * mscr_magnetization(&m, 0.3);
+  const double am = mscr_material_cross_section(&m) * mscr_material_magnetization(&m, 0.3);
   CHECK_STATUS(mscr_shape_solve(f.rod, 0.02, 100.0 * DEG, &f.p, f.w, f.s1), MSCR_OK);
   CHECK_STATUS(mscr_force(f.rod, f.s1, 0.05, 0.08, &f.p, f.w, &r, NULL), MSCR_OK);
   CHECK_NEAR(r.field2, 0.02 + 0.05 / am, 1e-9);

@@ -16,7 +16,7 @@ static mscr_rod *rod_of(const double *phi, size_t n, const mscr_params *p)
   mscr_material_default(&m);
   mscr_rod *rod = NULL;
   char why[256];
-  if (mscr_rod_alloc(&m, phi, n, p, &rod, why, sizeof why) != MSCR_OK) {
+  if (mscr_rod_from_design(&m, phi, n, p, &rod, why, sizeof why) != MSCR_OK) {
     fprintf(stderr, "rod: %s\n", why);
     exit(EXIT_FAILURE);
   }
@@ -26,12 +26,12 @@ static mscr_rod *rod_of(const double *phi, size_t n, const mscr_params *p)
 static mscr_score_result score_of(const double *phi, const mscr_params *p)
 {
   mscr_rod *rod = rod_of(phi, 10, p);
-  mscr_workspace *w = mscr_workspace_alloc(p->elements);
+  mscr_scratch *w = mscr_scratch_alloc(p->elements);
   mscr_score_spec spec;
   mscr_score_spec_default(&spec);
   mscr_score_result r;
   CHECK_STATUS(mscr_score(rod, &spec, p, w, &r), MSCR_OK);
-  mscr_workspace_free(w);
+  mscr_scratch_free(w);
   mscr_rod_free(rod);
   return r;
 }
@@ -93,7 +93,7 @@ static void test_band_edge(void)
   for (size_t d = 0; d < 2; d++) {
     const mscr_score_result r = score_of(designs[d], &p);
     mscr_rod *rod = rod_of(designs[d], 10, &p);
-    mscr_workspace *w = mscr_workspace_alloc(100);
+    mscr_scratch *w = mscr_scratch_alloc(100);
     mscr_state *s1 = mscr_state_alloc(100), *s2 = mscr_state_alloc(100);
     CHECK_STATUS(mscr_shape_solve(rod, r.field1, M_PI, &p, w, s1), MSCR_OK);
     CHECK_NEAR(s1->tip_angle, r.score, 1e-9);
@@ -105,7 +105,7 @@ static void test_band_edge(void)
     CHECK(mscr_contact_force(s2) < 0.1);
     mscr_state_free(s1);
     mscr_state_free(s2);
-    mscr_workspace_free(w);
+    mscr_scratch_free(w);
     mscr_rod_free(rod);
   }
 }
@@ -136,7 +136,7 @@ static void test_rigid_limit(void)
   mscr_params exact;
   mscr_params_default(&exact);
   mscr_rod *rigid = rod_of(phi, 10, &exact);
-  mscr_workspace *w = mscr_workspace_alloc(100);
+  mscr_scratch *w = mscr_scratch_alloc(100);
   mscr_state *a = mscr_state_alloc(100), *b = mscr_state_alloc(100);
   const mscr_score_result ref = score_of(phi, &exact);
   double previous_gap = 0.0;
@@ -164,7 +164,7 @@ static void test_rigid_limit(void)
   }
   mscr_state_free(a);
   mscr_state_free(b);
-  mscr_workspace_free(w);
+  mscr_scratch_free(w);
   mscr_rod_free(rigid);
 }
 
@@ -194,7 +194,7 @@ static void test_tip_angle_bound(void)
 {
   mscr_params p;
   mscr_params_default(&p);
-  mscr_workspace *w = mscr_workspace_alloc(p.elements);
+  mscr_scratch *w = mscr_scratch_alloc(p.elements);
   mscr_state *s = mscr_state_alloc(p.elements);
   const double designs[][10] = {{0.2, 0, 1, 1, 1, 0, 1, 0, 1, 1},
                                 {0, 1, 1, 1, 0, 1, 1, 0, 1, 1},
@@ -221,7 +221,7 @@ static void test_tip_angle_bound(void)
     mscr_rod_free(rod);
   }
   mscr_state_free(s);
-  mscr_workspace_free(w);
+  mscr_scratch_free(w);
 }
 
 static void test_floor(void)
@@ -230,7 +230,7 @@ static void test_floor(void)
   mscr_params_default(&p);
   mscr_score_spec spec;
   mscr_score_spec_default(&spec);
-  mscr_workspace *w = mscr_workspace_alloc(p.elements);
+  mscr_scratch *w = mscr_scratch_alloc(p.elements);
   const struct {
     const char *name;
     double phi[10];
@@ -268,7 +268,7 @@ static void test_floor(void)
     mscr_rod_free(rod);
   }
   CHECK_MSG(skipped_far_above >= 4, "a floor 25 deg above the score skips most designs (%d of 6)", skipped_far_above);
-  mscr_workspace_free(w);
+  mscr_scratch_free(w);
 }
 
 int main(void)

@@ -121,7 +121,7 @@ static double brute_force_min_eigenvalue(const mscr_rod *rod, const mscr_state *
 typedef struct {
   mscr_params p;
   mscr_rod *rod;
-  mscr_workspace *w;
+  mscr_scratch *w;
   mscr_state *s1, *s2;
 } fixture;
 
@@ -131,8 +131,8 @@ static void open_fixture(fixture *f, const double *phi, size_t k)
   mscr_material_default(&m);
   mscr_params_default(&f->p);
   f->p.elements = k;
-  if (mscr_rod_alloc(&m, phi, 10, &f->p, &f->rod, NULL, 0) != MSCR_OK) exit(EXIT_FAILURE);
-  f->w = mscr_workspace_alloc(k);
+  if (mscr_rod_from_design(&m, phi, 10, &f->p, &f->rod, NULL, 0) != MSCR_OK) exit(EXIT_FAILURE);
+  f->w = mscr_scratch_alloc(k);
   f->s1 = mscr_state_alloc(k);
   f->s2 = mscr_state_alloc(k);
 }
@@ -140,7 +140,7 @@ static void open_fixture(fixture *f, const double *phi, size_t k)
 static void close_fixture(fixture *f)
 {
   mscr_rod_free(f->rod);
-  mscr_workspace_free(f->w);
+  mscr_scratch_free(f->w);
   mscr_state_free(f->s1);
   mscr_state_free(f->s2);
 }
@@ -234,7 +234,7 @@ static void test_turn(void)
   double worst_r = 0.0, worst_x = 0.0;
   for (size_t d = 0; d < sizeof designs / sizeof designs[0]; ++d) {
     mscr_rod *rod = NULL;
-    if (mscr_rod_alloc(&m, designs[d], 10, &p, &rod, NULL, 0) != MSCR_OK) {
+    if (mscr_rod_from_design(&m, designs[d], 10, &p, &rod, NULL, 0) != MSCR_OK) {
       CHECK_MSG(0, "rod");
       continue;
     }

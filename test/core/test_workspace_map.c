@@ -28,7 +28,7 @@ static mscr_rod *rod_uniform(double phi)
     v[i] = phi;
   mscr_rod *rod = NULL;
   char why[256];
-  if (mscr_rod_alloc(&material, v, 10, &params, &rod, why, sizeof why) != MSCR_OK) {
+  if (mscr_rod_from_design(&material, v, 10, &params, &rod, why, sizeof why) != MSCR_OK) {
     fprintf(stderr, "rod: %s\n", why);
     exit(2);
   }
@@ -39,7 +39,7 @@ static mscr_rod *rod_of(const double *phi)
 {
   mscr_rod *rod = NULL;
   char why[256];
-  if (mscr_rod_alloc(&material, phi, 10, &params, &rod, why, sizeof why) != MSCR_OK) {
+  if (mscr_rod_from_design(&material, phi, 10, &params, &rod, why, sizeof why) != MSCR_OK) {
     fprintf(stderr, "rod: %s\n", why);
     exit(2);
   }
@@ -105,7 +105,7 @@ static double polygon_area(const mscr_polygon *p)
 static double outline_tolerance(const mscr_workspace_map *map) { return M_SQRT2 * map->cell; }
 
 /* The step-1 tip at (B, psi) from a fresh ramp, mirrored for psi < 0 as the map defines it. */
-static int tip_point_by_point(const mscr_rod *rod, double b, double psi, int mirrored, mscr_workspace *w, mscr_state *s,
+static int tip_point_by_point(const mscr_rod *rod, double b, double psi, int mirrored, mscr_scratch *w, mscr_state *s,
                               double *x, double *y)
 {
   if (mscr_shape_solve(rod, b, mirrored ? -psi : psi, &params, w, s) != MSCR_OK) return 0;
@@ -120,7 +120,7 @@ static void test_uniform(void)
   mscr_workspace_map_spec s;
   coarse_spec(&s);
   mscr_workspace_map *map = compute(rod, &s);
-  mscr_workspace *w = mscr_workspace_alloc(rod->n_elements);
+  mscr_scratch *w = mscr_scratch_alloc(rod->n_elements);
   mscr_state *st = mscr_state_alloc(rod->n_elements);
   const double tol = outline_tolerance(map);
   CHECK_MSG(map->inert == 0, "a uniform rod bends");
@@ -190,7 +190,7 @@ static void test_uniform(void)
             off, b->n_points - 1, tol, worst_vertex);
 
   /* Step 2 of a uniform rod has the closed form F = -AM (B2 - B1) (cos psi, sin psi) for any K. */
-  const double am = mscr_cross_section(&material) * mscr_magnetization(&material, 0.2);
+  const double am = mscr_material_cross_section(&material) * mscr_material_magnetization(&material, 0.2);
   size_t with_force = 0;
   double worst_force = 0.0;
   for (size_t i = 0; i < map->n_fields * map->n_angles; i++) {
@@ -238,7 +238,7 @@ static void test_uniform(void)
   CHECK_MSG(inside_checked > 10, "only %zu interior samples checked", inside_checked);
 
   mscr_state_free(st);
-  mscr_workspace_free(w);
+  mscr_scratch_free(w);
   mscr_workspace_map_free(map);
   mscr_rod_free(rod);
 }
@@ -263,7 +263,7 @@ static void test_optimum(void)
   mscr_score_spec ss;
   mscr_score_result sr;
   mscr_score_spec_default(&ss);
-  mscr_workspace *w = mscr_workspace_alloc(rod->n_elements);
+  mscr_scratch *w = mscr_scratch_alloc(rod->n_elements);
   CHECK_MSG(mscr_score(rod, &ss, &params, w, &sr) == MSCR_OK && sr.feasible, "score");
   const size_t f_op = (size_t)floor(sr.field1 / one->field_step);
   const mscr_workspace_map_sample *op = mscr_workspace_map_sample_at(one, one->n_angles - 1, f_op);
@@ -276,7 +276,7 @@ static void test_optimum(void)
     d_op = fmin(d_op, polygon_distance(&one->force_capable[k], op->tip_x, op->tip_y));
   CHECK_MSG(mscr_workspace_map_force_capable_at(one, op->tip_x, op->tip_y) || d_op <= outline_tolerance(one),
             "the operating point is force-capable (%g m from the outline)", d_op);
-  mscr_workspace_free(w);
+  mscr_scratch_free(w);
   /* Every force-capable outline lies in the reachable set. */
   const double tol = outline_tolerance(one);
   size_t stray = 0;

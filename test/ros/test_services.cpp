@@ -15,7 +15,7 @@
 #include "mscr/mscr_rod.h"
 #include "mscr/mscr_shape.h"
 #include "mscr/mscr_state.h"
-#include "mscr/mscr_workspace.h"
+#include "mscr/mscr_scratch.h"
 #include "mscr_planner/Contact.h"
 #include "mscr_planner/FieldCommand.h"
 #include "mscr_planner/Predict.h"
@@ -59,10 +59,10 @@ protected:
     mscr_params_default(&params_);
     params_.elements = design_->elements;
     params_.max_field = design_->max_field;
-    ASSERT_EQ(mscr_rod_alloc(&design_->material, design_->phi, design_->n_voxels, &params_, &rod_, why, sizeof why),
+    ASSERT_EQ(mscr_rod_from_design(&design_->material, design_->phi, design_->n_voxels, &params_, &rod_, why, sizeof why),
               MSCR_OK)
         << why;
-    workspace_ = mscr_workspace_alloc(rod_->n_elements);
+    workspace_ = mscr_scratch_alloc(rod_->n_elements);
     step1_ = mscr_state_alloc(rod_->n_elements);
     step2_ = mscr_state_alloc(rod_->n_elements);
     ASSERT_TRUE(workspace_ && step1_ && step2_);
@@ -72,7 +72,7 @@ protected:
   {
     mscr_state_free(step2_);
     mscr_state_free(step1_);
-    mscr_workspace_free(workspace_);
+    mscr_scratch_free(workspace_);
     mscr_rod_free(rod_);
     mscr_design_free(design_);
   }
@@ -154,7 +154,7 @@ protected:
   mscr_design* design_ = nullptr;
   mscr_params params_;
   mscr_rod* rod_ = nullptr;
-  mscr_workspace* workspace_ = nullptr;
+  mscr_scratch* workspace_ = nullptr;
   mscr_state* step1_ = nullptr;
   mscr_state* step2_ = nullptr;
 };

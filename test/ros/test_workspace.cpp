@@ -13,10 +13,10 @@
 #include <visualization_msgs/MarkerArray.h>
 
 #include "mscr/mscr_design.h"
-#include "mscr/mscr_inverse.h"
+#include "mscr/mscr_reach.h"
 #include "mscr/mscr_params.h"
 #include "mscr/mscr_rod.h"
-#include "mscr/mscr_workspace.h"
+#include "mscr/mscr_scratch.h"
 #include "mscr/mscr_workspace_map.h"
 #include "mscr_planner/Predict.h"
 #include "mscr_planner/Reach.h"
@@ -122,16 +122,16 @@ protected:
     mscr_params_default(&params_);
     params_.elements = design_->elements;
     params_.max_field = design_->max_field;
-    ASSERT_EQ(mscr_rod_alloc(&design_->material, design_->phi, design_->n_voxels, &params_, &rod_, why, sizeof why),
+    ASSERT_EQ(mscr_rod_from_design(&design_->material, design_->phi, design_->n_voxels, &params_, &rod_, why, sizeof why),
               MSCR_OK)
         << why;
-    solver_ = mscr_workspace_alloc(rod_->n_elements);
+    solver_ = mscr_scratch_alloc(rod_->n_elements);
     ASSERT_TRUE(solver_ != nullptr);
   }
 
   void TearDown() override
   {
-    mscr_workspace_free(solver_);
+    mscr_scratch_free(solver_);
     mscr_rod_free(rod_);
     mscr_design_free(design_);
   }
@@ -204,7 +204,7 @@ protected:
   mscr_design* design_ = nullptr;
   mscr_params params_;
   mscr_rod* rod_ = nullptr;
-  mscr_workspace* solver_ = nullptr;
+  mscr_scratch* solver_ = nullptr;
 };
 
 mscr_workspace_map* PlannerWorkspace::core_map_ = nullptr;

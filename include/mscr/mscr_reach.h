@@ -1,13 +1,12 @@
-/* The inverse problems behind the navigation services: the field that puts the tip on a target (reach), and the
- * field rise that presses on the wall with a given force (force). */
-#ifndef MSCR_INVERSE_H
-#define MSCR_INVERSE_H
+/* Reach: the uniform field (B1, psi) whose free-tip equilibrium puts the tip on a target point. */
+#ifndef MSCR_REACH_H
+#define MSCR_REACH_H
 
 #include "mscr/mscr_params.h"
 #include "mscr/mscr_rod.h"
+#include "mscr/mscr_scratch.h"
 #include "mscr/mscr_state.h"
 #include "mscr/mscr_status.h"
-#include "mscr/mscr_workspace.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -46,26 +45,10 @@ void mscr_reach_spec_default(mscr_reach_spec *s);
  * MSCR_OK when reachable; MSCR_EUNREACHABLE when not, with result holding the nearest reachable tip and its field;
  * MSCR_EINVAL for non-finite input or a max_field above p->max_field. */
 mscr_status mscr_reach(const mscr_rod *rod, double target_x, double target_y, const mscr_reach_spec *s,
-                       const mscr_params *p, mscr_workspace *w, mscr_reach_result *result, mscr_state *state);
-
-typedef struct {
-  int attainable;     /* 1 when R(B2) = the requested force for some B2 in [B1, max_field] */
-  double field2;      /* [T] that B2, or the B2 of the largest force available */
-  double force;       /* [N] R at field2 */
-  double force_x;     /* [N] contact force on the tip */
-  double force_y;     /* [N] */
-} mscr_force_result;
-
-/* From the step-1 state `start` (B1, psi), find B2 in [B1, max_field] [T] with contact force R(B2) = force [N]
- * (to 1e-9 N). The step-2 state goes to `state` when not NULL.
- * MSCR_OK when attainable; MSCR_EUNATTAINABLE when R stays below it up to max_field or up to a fold of the branch,
- * with result holding the largest R available; MSCR_EINVAL for non-finite input, force <= 0, or max_field outside
- * [B1, p->max_field]. */
-mscr_status mscr_force(const mscr_rod *rod, const mscr_state *start, double force, double max_field,
-                       const mscr_params *p, mscr_workspace *w, mscr_force_result *result, mscr_state *state);
+                       const mscr_params *p, mscr_scratch *w, mscr_reach_result *result, mscr_state *state);
 
 #ifdef __cplusplus
 }
 #endif
 
-#endif /* MSCR_INVERSE_H */
+#endif /* MSCR_REACH_H */

@@ -10,7 +10,7 @@
 #include <gsl/gsl_errno.h>
 
 #include "mscr/mscr_design.h"
-#include "mscr/mscr_optimizer.h"
+#include "mscr/mscr_ga.h"
 #include "mscr_test.h"
 
 /* ----------------------------------------------------------------------------------------------------------------
@@ -348,12 +348,12 @@ static void test_design_errors(void)
   mscr_ga_result *r = mscr_ga_result_alloc(ga.n_voxels, ga.generations_max);
   char why[256] = "";
   ga.allowed[2] = 0.5;
-  CHECK_MSG(mscr_optimize_design(&ga, &m, &p, &s, NULL, NULL, r, NULL, why, sizeof why) == MSCR_EINVAL &&
+  CHECK_MSG(mscr_ga_optimize_design(&ga, &m, &p, &s, NULL, NULL, r, NULL, why, sizeof why) == MSCR_EINVAL &&
                 strstr(why, "0.5") != NULL,
             "a volume fraction of 0.5 is refused: '%s'", why);
   mscr_ga_params_default(&ga);
   p.elements = 95;
-  CHECK_MSG(mscr_optimize_design(&ga, &m, &p, &s, NULL, NULL, r, NULL, why, sizeof why) == MSCR_EINVAL &&
+  CHECK_MSG(mscr_ga_optimize_design(&ga, &m, &p, &s, NULL, NULL, r, NULL, why, sizeof why) == MSCR_EINVAL &&
                 strstr(why, "multiple") != NULL,
             "K must be a multiple of the voxels: '%s'", why);
   mscr_ga_result_free(r);
@@ -376,9 +376,9 @@ static void test_design_reproducible(void)
   mscr_score_result sa, sb;
   char why[256] = "";
   ga.threads = 1;
-  CHECK_MSG(mscr_optimize_design(&ga, &m, &p, &s, NULL, NULL, a, &sa, why, sizeof why) == MSCR_OK, "%s", why);
+  CHECK_MSG(mscr_ga_optimize_design(&ga, &m, &p, &s, NULL, NULL, a, &sa, why, sizeof why) == MSCR_OK, "%s", why);
   ga.threads = 2;
-  CHECK_MSG(mscr_optimize_design(&ga, &m, &p, &s, NULL, NULL, b, &sb, why, sizeof why) == MSCR_OK, "%s", why);
+  CHECK_MSG(mscr_ga_optimize_design(&ga, &m, &p, &s, NULL, NULL, b, &sb, why, sizeof why) == MSCR_OK, "%s", why);
   CHECK_MSG(same_run(a, b), "design runs with 1 and 2 threads agree bit for bit");
   CHECK_MSG(memcmp(&sa.score, &sb.score, sizeof sa.score) == 0 && memcmp(&sa.field1, &sb.field1, sizeof sa.field1) == 0,
             "and so do their final scores");
@@ -398,7 +398,7 @@ static void test_design_file_round_trip(void)
   d->force_min = 0.1 / 3.0; /* a value with no short decimal form */
   char path[64];
   char why[256] = "";
-  snprintf(path, sizeof path, "/tmp/mscr_test_optimizer_%ld.yaml", (long)getpid());
+  snprintf(path, sizeof path, "/tmp/mscr_test_ga_%ld.yaml", (long)getpid());
   mscr_status st = mscr_design_save(path, d, why, sizeof why);
   CHECK_MSG(st == MSCR_OK, "save: %s", why);
   mscr_design *e = NULL;
@@ -434,7 +434,7 @@ static void test_design_default_run(void)
   mscr_ga_result *r = mscr_ga_result_alloc(ga.n_voxels, ga.generations_max);
   mscr_score_result best;
   char why[256] = "";
-  mscr_status st = mscr_optimize_design(&ga, &m, &p, &s, NULL, NULL, r, &best, why, sizeof why);
+  mscr_status st = mscr_ga_optimize_design(&ga, &m, &p, &s, NULL, NULL, r, &best, why, sizeof why);
   CHECK_MSG(st == MSCR_OK, "default run: %s", why);
   if (st != MSCR_OK) {
     mscr_ga_result_free(r);
@@ -466,5 +466,5 @@ int main(void)
   test_design_file_round_trip();
   test_design_reproducible();
   test_design_default_run();
-  return mscr_test_report("test_optimizer");
+  return mscr_test_report("test_ga");
 }

@@ -1,5 +1,4 @@
-/* The inverse problems: the field that puts the tip on a target (reach), and the field rise that gives a contact
- * force (force).
+/* Reach: the field (B1, psi) that puts the free tip on a target.
  *
  * Reach works in the upper half plane (a target below the x-axis is the mirror image of one above, with the field
  * angle negated). A coarse picture of the workspace comes first: the quasi-static branch of a rod discretised with
@@ -12,7 +11,7 @@
 #include <string.h>
 
 #include "mscr/mscr_contact.h"
-#include "mscr/mscr_inverse.h"
+#include "mscr/mscr_reach.h"
 #include "mscr/mscr_shape.h"
 #include "solver.h"
 
@@ -306,36 +305,33 @@ static size_t coarse_seeds(const mscr_rod *rod, double tx, double ty, double b_m
   seed per_angle[COARSE_ANGLES];
   size_t n = 0;
   *status = MSCR_OK;
-  /* The coarse rod shares the voxels' stiffness and moment; only the element count differs. */
-  mscr_rod coarse = *rod;
-  coarse.n_elements = nv;
-  coarse.ds = rod->length / (double)nv;
-  coarse.stiffness = malloc(nv * sizeof *coarse.stiffness);
-  coarse.compliance = malloc(nv * sizeof *coarse.compliance);
-  coarse.moment = malloc(nv * sizeof *coarse.moment);
-  coarse.rigid = malloc(nv * sizeof *coarse.rigid);
-  mscr_workspace *w = mscr_workspace_alloc(nv);
-  if (!coarse.stiffness || !coarse.compliance || !coarse.moment || !coarse.rigid || !w) {
+  /* The coarse rod has one element per voxel, with the voxels' stiffness and moment. */
+  mscr_rod *c = mscr_rod_alloc(nv, nv);
+  mscr_scratch *w = mscr_scratch_alloc(nv);
+  if (!c || !w) {
     *status = MSCR_ENOMEM;
     goto done;
   }
+  c->length = rod->length;
+  c->ds = rod->length / (double)nv;
+  memcpy(c->phi, rod->phi, nv * sizeof *c->phi);
   for (size_t v = 0; v < nv; v++) {
-    coarse.stiffness[v] = rod->stiffness[v * per];
-    coarse.compliance[v] = rod->rigid[v * per] ? 0.0 : coarse.ds * coarse.ds / coarse.stiffness[v];
-    coarse.moment[v] = rod->moment[v * per];
-    coarse.rigid[v] = rod->rigid[v * per];
+    c->stiffness[v] = rod->stiffness[v * per];
+    c->compliance[v] = rod->rigid[v * per] ? 0.0 : c->ds * c->ds / c->stiffness[v];
+    c->moment[v] = rod->moment[v * per];
+    c->rigid[v] = rod->rigid[v * per];
   }
   for (size_t j = 0; j < COARSE_ANGLES; j++) {
     const double psi = psi_max * (double)j / (double)(COARSE_ANGLES - 1);
     seed s = {0.0, psi, 0.0, hypot(rod->length - tx, ty)};
-    if (mscr_branch_trace(&coarse, psi, b_max, &pc, w) == MSCR_OK) {
+    if (mscr_branch_trace(c, psi, b_max, &pc, w) == MSCR_OK) {
       mscr_direction dir;
       mscr_direction_set(&dir, psi);
       double px = rod->length, py = 0.0, pt = 0.0, pb = 0.0;
       for (size_t i = 0; i < w->path_len; i++) {
         const mscr_branch_point q = w->path[i];
         mscr_shot1 sh;
-        mscr_shoot1(&coarse, q.t, q.b, &dir, 0, NULL, &sh);
+        mscr_shoot1(c, q.t, q.b, &dir, 0, NULL, &sh);
         if (q.b < 0.0 || q.b > b_max * (1.0 + 1e-12)) break;
         /* Nearest point of the segment from the previous tip to this one. */
         const double sx = sh.x - px, sy = sh.y - py, len2 = sx * sx + sy * sy;
@@ -365,16 +361,13 @@ static size_t coarse_seeds(const mscr_rod *rod, double tx, double ty, double b_m
   }
   qsort(out, n, sizeof *out, seed_by_field);
 done:
-  free(coarse.stiffness);
-  free(coarse.compliance);
-  free(coarse.moment);
-  free(coarse.rigid);
-  mscr_workspace_free(w);
+  mscr_rod_free(c);
+  mscr_scratch_free(w);
   return n;
 }
 
 mscr_status mscr_reach(const mscr_rod *rod, double target_x, double target_y, const mscr_reach_spec *s,
-                       const mscr_params *p, mscr_workspace *w, mscr_reach_result *result, mscr_state *state)
+                       const mscr_params *p, mscr_scratch *w, mscr_reach_result *result, mscr_state *state)
 {
   if (!rod || !s || !p || !w || !result || w->capacity < rod->n_elements) return MSCR_EINVAL;
   if (state && state->n_elements != rod->n_elements) return MSCR_EINVAL;
@@ -464,115 +457,3 @@ mscr_status mscr_reach(const mscr_rod *rod, double target_x, double target_y, co
   return found ? MSCR_OK : MSCR_EUNREACHABLE;
 }
 
-/* ---------------------------------------------------------------------------------------------------------------- */
-
-/* Carry the pinned state `from` to field b by continuation steps that halve where a step does not converge.
- * MSCR_EFOLD when the steps shrink below step_min: the branch ends before b. */
-static mscr_status pinned_advance(const mscr_rod *rod, const mscr_state *from, double b, const mscr_params *p,
-                                  mscr_workspace *w, mscr_state *out, mscr_state *tmp)
-{
-  mscr_status st = mscr_state_copy(out, from);
-  if (st != MSCR_OK) return st;
-  double h = b - out->field;
-  unsigned attempts = 0;
-  while (out->field < b) {
-    if (++attempts > p->continuation_max_steps) return MSCR_EMAXITER;
-    const double next = fmin(out->field + h, b);
-    st = mscr_contact_continue(rod, out, next, p, w, tmp);
-    if (st == MSCR_EFOLD) {
-      h *= 0.5;
-      if (h < p->step_min) return MSCR_EFOLD;
-      continue;
-    }
-    if (st != MSCR_OK) return st;
-    mscr_state_copy(out, tmp);
-    h *= 2.0;
-  }
-  return MSCR_OK;
-}
-
-mscr_status mscr_force(const mscr_rod *rod, const mscr_state *start, double force, double max_field,
-                       const mscr_params *p, mscr_workspace *w, mscr_force_result *result, mscr_state *state)
-{
-  if (!rod || !start || !p || !w || !result || start->pinned || start->n_elements != rod->n_elements)
-    return MSCR_EINVAL;
-  if (state && state->n_elements != rod->n_elements) return MSCR_EINVAL;
-  if (!isfinite(force) || !(force > 0.0) || !isfinite(max_field) || max_field < start->field) return MSCR_EINVAL;
-  if (max_field > p->max_field) return MSCR_EFIELD;
-  const size_t k = rod->n_elements;
-  mscr_state *lo = mscr_state_alloc(k), *hi = mscr_state_alloc(k), *mid = mscr_state_alloc(k),
-             *best = mscr_state_alloc(k), *tmp = mscr_state_alloc(k);
-  mscr_status st = MSCR_OK;
-  if (!lo || !hi || !mid || !best || !tmp) {
-    st = MSCR_ENOMEM;
-    goto done;
-  }
-  memset(result, 0, sizeof *result);
-  /* The pinned state at B2 = B1, zero force. */
-  if ((st = mscr_contact_solve(rod, start, start->field, p, w, lo)) != MSCR_OK) goto done;
-  mscr_state_copy(best, lo);
-  /* Walk up the branch until R passes the request, then close in on it by regula falsi from the lower state. */
-  double h = fmin(p->step_initial, max_field - lo->field);
-  int bracketed = 0;
-  while (lo->field < max_field && h > 0.0) {
-    const double b = fmin(lo->field + h, max_field);
-    st = mscr_contact_continue(rod, lo, b, p, w, hi);
-    if (st == MSCR_EFOLD) {
-      h *= 0.5;
-      if (h < p->step_min) break; /* the branch ends at a fold: the largest force is the last one reached */
-      continue;
-    }
-    if (st != MSCR_OK) goto done;
-    if (mscr_contact_force(hi) > mscr_contact_force(best)) mscr_state_copy(best, hi);
-    if (mscr_contact_force(hi) >= force) {
-      bracketed = 1;
-      break;
-    }
-    mscr_state_copy(lo, hi);
-    h = fmin(2.0 * h, p->step_max);
-  }
-  st = MSCR_OK;
-  if (bracketed) {
-    double flo = mscr_contact_force(lo) - force, fhi = mscr_contact_force(hi) - force;
-    int side = 0;
-    for (unsigned it = 0; it < 200; it++) {
-      if (fabs(fhi) <= 1e-9 || hi->field - lo->field <= 1e-15) break;
-      double b = lo->field - flo * (hi->field - lo->field) / (fhi - flo);
-      if (!(b > lo->field && b < hi->field)) b = 0.5 * (lo->field + hi->field);
-      /* The bracket was reached by steps of the branch, so the branch runs through it: no fold inside. */
-      if ((st = pinned_advance(rod, lo, b, p, w, mid, tmp)) != MSCR_OK) goto done;
-      const double fm = mscr_contact_force(mid) - force;
-      if (fm >= 0.0) {
-        mscr_state_copy(hi, mid);
-        fhi = fm;
-        if (side == 1) flo *= 0.5;
-        side = 1;
-      } else {
-        mscr_state_copy(lo, mid);
-        flo = fm;
-        if (side == -1) fhi *= 0.5;
-        side = -1;
-      }
-      if (fabs(fm) <= 1e-9) {
-        mscr_state_copy(hi, mid);
-        fhi = fm;
-        break;
-      }
-    }
-    mscr_state_copy(best, hi);
-  }
-  result->attainable = bracketed;
-  result->field2 = best->field;
-  result->force = mscr_contact_force(best);
-  result->force_x = best->force_x;
-  result->force_y = best->force_y;
-  if (state) mscr_state_copy(state, best);
-  st = bracketed ? MSCR_OK : MSCR_EUNATTAINABLE;
-done:
-  mscr_state_free(lo);
-  mscr_state_free(hi);
-  mscr_state_free(mid);
-  mscr_state_free(best);
-  mscr_state_free(tmp);
-  return st;
-}

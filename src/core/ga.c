@@ -10,9 +10,9 @@
 #include <omp.h>
 #endif
 
-#include "mscr/mscr_optimizer.h"
+#include "mscr/mscr_ga.h"
 #include "mscr/mscr_rod.h"
-#include "mscr/mscr_workspace.h"
+#include "mscr/mscr_scratch.h"
 #include "why.h"
 
 /* Number of cache slots of a fresh run; the table doubles whenever it is half full. */
@@ -76,7 +76,6 @@ mscr_status mscr_ga_params_check(const mscr_ga_params *p, char *why, size_t why_
   if (!isfinite(p->tolerance) || p->tolerance < 0.0)
     return mscr_why(MSCR_EINVAL, why, why_size, "tolerance must be finite and >= 0 (got %g)", p->tolerance);
   if (p->generations_max < 1) return mscr_why(MSCR_EINVAL, why, why_size, "generations_max must be at least 1");
-  if (p->threads < 0) return mscr_why(MSCR_EINVAL, why, why_size, "threads must be >= 0 (got %d)", p->threads);
   return MSCR_OK;
 }
 
@@ -548,7 +547,7 @@ typedef struct {
 
 typedef struct {
   mscr_rod *rod;
-  mscr_workspace *workspace;
+  mscr_scratch *workspace;
 } design_thread;
 
 static void design_thread_free(void *state, void *user)
@@ -557,7 +556,7 @@ static void design_thread_free(void *state, void *user)
   design_thread *t = state;
   if (!t) return;
   mscr_rod_free(t->rod);
-  mscr_workspace_free(t->workspace);
+  mscr_scratch_free(t->workspace);
   free(t);
 }
 
@@ -570,10 +569,10 @@ static void *design_thread_alloc(void *user)
   double *phi = malloc(d->ga->n_voxels * sizeof *phi);
   if (phi) {
     for (size_t i = 0; i < d->ga->n_voxels; ++i) phi[i] = d->ga->allowed[0];
-    mscr_rod_alloc(d->material, phi, d->ga->n_voxels, d->params, &t->rod, NULL, 0);
+    mscr_rod_from_design(d->material, phi, d->ga->n_voxels, d->params, &t->rod, NULL, 0);
     free(phi);
   }
-  t->workspace = mscr_workspace_alloc(d->params->elements);
+  t->workspace = mscr_scratch_alloc(d->params->elements);
   if (!t->rod || !t->workspace) {
     design_thread_free(t, user);
     return NULL;
@@ -597,7 +596,7 @@ static mscr_status design_fitness(const double *phi, const unsigned char *index,
   return MSCR_OK;
 }
 
-mscr_status mscr_optimize_design(const mscr_ga_params *ga, const mscr_material *m, const mscr_params *p,
+mscr_status mscr_ga_optimize_design(const mscr_ga_params *ga, const mscr_material *m, const mscr_params *p,
                                  const mscr_score_spec *s, mscr_ga_progress_fn progress, void *progress_user,
                                  mscr_ga_result *result, mscr_score_result *best_score, char *why, size_t why_size)
 {
@@ -607,7 +606,7 @@ mscr_status mscr_optimize_design(const mscr_ga_params *ga, const mscr_material *
   if ((st = mscr_params_check(p, why, why_size)) != MSCR_OK) return st;
   if ((st = mscr_score_spec_check(s, p, why, why_size)) != MSCR_OK) return st;
   for (size_t i = 0; i < ga->n_allowed; ++i)
-    if (!mscr_phi_is_valid(ga->allowed[i]))
+    if (!mscr_material_phi_is_valid(ga->allowed[i]))
       return mscr_why(MSCR_EINVAL, why, why_size,
                       "allowed value %g is not a volume fraction (0 to %g, or %g for a rigid magnet)", ga->allowed[i],
                       MSCR_PHI_PARTICLES_MAX, MSCR_PHI_RIGID);
@@ -627,8 +626,8 @@ mscr_status mscr_optimize_design(const mscr_ga_params *ga, const mscr_material *
   if (st == MSCR_OK && best_score) {
     /* Score the winner once more on a rod built from scratch: the figures reported come from the plain solver. */
     mscr_rod *rod = NULL;
-    mscr_workspace *w = mscr_workspace_alloc(p->elements);
-    st = w ? mscr_rod_alloc(m, result->best_phi, ga->n_voxels, p, &rod, why, why_size) : MSCR_ENOMEM;
+    mscr_scratch *w = mscr_scratch_alloc(p->elements);
+    st = w ? mscr_rod_from_design(m, result->best_phi, ga->n_voxels, p, &rod, why, why_size) : MSCR_ENOMEM;
     if (st == MSCR_OK) {
       st = mscr_score(rod, s, p, w, best_score);
       if (st != MSCR_OK) mscr_why(st, why, why_size, "scoring the best design failed: %s", mscr_strerror(st));
@@ -636,7 +635,7 @@ mscr_status mscr_optimize_design(const mscr_ga_params *ga, const mscr_material *
       mscr_why(st, why, why_size, "out of memory scoring the best design");
     }
     mscr_rod_free(rod);
-    mscr_workspace_free(w);
+    mscr_scratch_free(w);
   }
 
   return st;

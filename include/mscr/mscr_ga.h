@@ -1,8 +1,8 @@
 /* The paper's genetic algorithm over voxel designs: a population of designs whose voxels take values from a finite
  * allowed set, stochastic universal sampling, elitism, crossover and mutation. Generic over a fitness callback (larger
- * is better); mscr_optimize_design runs it with the design score of mscr_score.h as the fitness. */
-#ifndef MSCR_OPTIMIZER_H
-#define MSCR_OPTIMIZER_H
+ * is better); mscr_ga_optimize_design runs it with the design score of mscr_score.h as the fitness. */
+#ifndef MSCR_GA_H
+#define MSCR_GA_H
 
 #include <stddef.h>
 
@@ -56,7 +56,7 @@ typedef struct {
                                ga's MaxStallGenerations). 0 disables the rule. */
   size_t generations_max;   /* cap on the generations evaluated, the initial one included. Default 500. */
   unsigned long seed;       /* seed of the random number generator (gsl_rng_mt19937). Default 1. */
-  int threads;              /* threads evaluating a generation; 0 uses the OpenMP default (all cores). The result
+  unsigned threads;         /* threads evaluating a generation; 0 uses the OpenMP default (all cores). The result
                                does not depend on it. Default 0. */
 } mscr_ga_params;
 
@@ -65,7 +65,7 @@ void mscr_ga_params_default(mscr_ga_params *p);
 
 /* MSCR_OK when p describes a run: population >= 2, n_voxels >= 1, 1 <= n_allowed <= MSCR_GA_ALLOWED_MAX with
  * finite distinct values, elites <= population, elites + crossover + mutants = population, rates in [0, 1],
- * tolerance finite and >= 0, generations_max >= 1, threads >= 0. Otherwise MSCR_EINVAL with a sentence in why. */
+ * tolerance finite and >= 0, generations_max >= 1. Otherwise MSCR_EINVAL with a sentence in why. */
 mscr_status mscr_ga_params_check(const mscr_ga_params *p, char *why, size_t why_size);
 
 /* The fitness of one design. phi holds the n_voxels values and index their positions in the allowed set.
@@ -130,7 +130,7 @@ mscr_status mscr_ga_run(const mscr_ga_params *p, const mscr_ga_problem *problem,
  * p->elements a multiple of ga->n_voxels. The best design is scored once more at the end into best_score (when not
  * NULL): its score, the B1 that attains it and the force there. Statuses as mscr_ga_run, plus those of the final
  * score. */
-mscr_status mscr_optimize_design(const mscr_ga_params *ga, const mscr_material *m, const mscr_params *p,
+mscr_status mscr_ga_optimize_design(const mscr_ga_params *ga, const mscr_material *m, const mscr_params *p,
                                  const mscr_score_spec *s, mscr_ga_progress_fn progress, void *progress_user,
                                  mscr_ga_result *result, mscr_score_result *best_score, char *why, size_t why_size);
 
@@ -141,4 +141,4 @@ const char *mscr_ga_stop_name(mscr_ga_stop rule);
 }
 #endif
 
-#endif /* MSCR_OPTIMIZER_H */
+#endif /* MSCR_GA_H */

@@ -1,0 +1,35 @@
+/* Force: the field rise B2 from a step-1 state that presses on the wall with a given contact force. */
+#ifndef MSCR_FORCE_H
+#define MSCR_FORCE_H
+
+#include "mscr/mscr_params.h"
+#include "mscr/mscr_rod.h"
+#include "mscr/mscr_scratch.h"
+#include "mscr/mscr_state.h"
+#include "mscr/mscr_status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct {
+  int attainable;     /* 1 when R(B2) = the requested force for some B2 in [B1, max_field] */
+  double field2;      /* [T] that B2, or the B2 of the largest force available */
+  double force;       /* [N] R at field2 */
+  double force_x;     /* [N] contact force on the tip */
+  double force_y;     /* [N] */
+} mscr_force_result;
+
+/* From the step-1 state `start` (B1, psi), find B2 in [B1, max_field] [T] with contact force R(B2) = force [N]
+ * (to 1e-9 N). The step-2 state goes to `state` when not NULL.
+ * MSCR_OK when attainable; MSCR_EUNATTAINABLE when R stays below it up to max_field or up to a fold of the branch,
+ * with result holding the largest R available; MSCR_EINVAL for non-finite input, force <= 0, or max_field outside
+ * [B1, p->max_field]. */
+mscr_status mscr_force(const mscr_rod *rod, const mscr_state *start, double force, double max_field,
+                       const mscr_params *p, mscr_scratch *w, mscr_force_result *result, mscr_state *state);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* MSCR_FORCE_H */

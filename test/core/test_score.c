@@ -38,7 +38,7 @@ static mscr_score_result score_of(const double *phi, const mscr_params *p)
 
 /* Fig. 6 of the paper at B2 = 80 mT, psi = 180 deg, K = 100. The paper swept B1 on a grid and rounded to whole
  * degrees; we locate the band edge to 1e-6 T, where the angle is still climbing, so we may score up to a few degrees
- * more (SPEC: "a degree or two") and, with the rounding, half a degree less. The window is [paper - 1, paper + 3].
+ * more (docs/model.md: "a degree or two") and, with the rounding, half a degree less. The window is [paper - 1, paper + 3].
  * The linear and parabolic profiles are described in words only ("from 0 to 0.4"); we take phi_v = 0.4 v / 9 and
  * 0.4 (v / 9)^2 on the ten voxels, and allow +-2.5 deg for that reading. */
 static void test_paper_values(void)
@@ -127,7 +127,7 @@ static void test_score_convergence(void)
 }
 
 /* A rigid magnet as a very stiff voxel: for G in [1e3, 1e6] G0 the states and the score agree with the exact rigid
- * constraint to 0.1 deg (SPEC). Just past the buckling field at psi = pi (the optimum buckles a little below 10 mT)
+ * constraint to 0.1 deg (docs/model.md, "Material of a voxel"). Just past the buckling field at psi = pi (the optimum buckles a little below 10 mT)
  * the tip angle grows like sqrt(B - B_c), which magnifies the small shift of B_c that a finite stiffness causes: there
  * the agreement is checked as convergence instead, the gap shrinking tenfold with each tenfold stiffer magnet. */
 static void test_rigid_limit(void)

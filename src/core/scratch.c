@@ -1,5 +1,6 @@
 #include <stdlib.h>
 
+#include "out_of_plane.h"
 #include "solver.h"
 
 mscr_scratch *mscr_scratch_alloc(size_t n_elements)
@@ -15,6 +16,11 @@ mscr_scratch *mscr_scratch_alloc(size_t n_elements)
       mscr_scratch_free(w);
       return NULL;
     }
+  }
+  w->lift = calloc(MSCR_OUT_OF_PLANE_WORK(n_elements), sizeof(double));
+  if (!w->lift) {
+    mscr_scratch_free(w);
+    return NULL;
   }
   w->path_cap = 512;
   w->path = malloc(w->path_cap * sizeof *w->path);
@@ -35,6 +41,7 @@ void mscr_scratch_free(mscr_scratch *w)
   free(w->c2);
   free(w->z1);
   free(w->z2);
+  free(w->lift);
   free(w->path);
   free(w);
 }

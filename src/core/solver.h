@@ -125,6 +125,7 @@ struct mscr_scratch {
   size_t capacity;          /* largest K served */
   double *theta;            /* trial angles */
   double *diag, *off, *c1, *c2, *z1, *z2; /* Hessian of the flexible links, the pin's constraint gradients, scratch */
+  double *lift;             /* MSCR_OUT_OF_PLANE_WORK(K) doubles: the out-of-plane block of the lifted energy (out_of_plane.h) */
   mscr_branch_point *path;  /* step-1 branch */
   size_t path_len, path_cap;
   double path_psi;          /* direction of the traced branch */

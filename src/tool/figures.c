@@ -180,14 +180,20 @@ static void draw_voxels(FILE *out, const mscr_fig_input *in)
 }
 
 /* The B1 values of the centerline figure: the round values below the attained B1 (10, 20, 30 mT ...) and the attained
- * B1 itself; an infeasible design gets round values up to B2. */
-static size_t centerline_fields(const mscr_fig_input *in, double *fields)
+ * B1 itself; an infeasible design gets round values up to B2. Their number grows with B2 (100 at 1 T), so they are
+ * counted first and held in memory of that size, then thinned to at most MSCR_FIG_CENTERLINES_MAX into out.
+ * Returns the number written to out, or 0 when out of memory. */
+static size_t centerline_fields(const mscr_fig_input *in, double out[MSCR_FIG_CENTERLINES_MAX])
 {
   const double top = in->score->feasible ? in->score->field1 : in->spec->field2;
-  size_t n = 0;
   /* A round value closer than a quarter step to the attained one would draw the same curve twice. */
+  size_t n_round = 0;
   for (double b = MSCR_FIG_CENTERLINE_STEP; b < top - 0.25 * MSCR_FIG_CENTERLINE_STEP; b += MSCR_FIG_CENTERLINE_STEP)
-    fields[n++] = b;
+    n_round++;
+  double *fields = malloc((n_round + 1) * sizeof *fields);
+  if (!fields) return 0;
+  size_t n = 0;
+  for (double b = MSCR_FIG_CENTERLINE_STEP; n < n_round; b += MSCR_FIG_CENTERLINE_STEP) fields[n++] = b;
   if (in->score->feasible || n == 0 || fabs(fields[n - 1] - top) > 1e-12) fields[n++] = top;
   /* Too many: keep every other round value, always keeping the last. */
   while (n > MSCR_FIG_CENTERLINES_MAX) {
@@ -196,6 +202,8 @@ static size_t centerline_fields(const mscr_fig_input *in, double *fields)
     fields[m++] = fields[n - 1];
     n = m;
   }
+  memcpy(out, fields, n * sizeof *fields);
+  free(fields);
   return n;
 }
 
@@ -204,8 +212,12 @@ static int draw_centerlines(FILE *out, const mscr_fig_input *in, char *why, size
 {
   const mscr_rod *rod = in->rod;
   const size_t K = rod->n_elements;
-  double fields[2 * MSCR_FIG_CENTERLINES_MAX + 64];
-  size_t n = centerline_fields(in, fields);
+  double fields[MSCR_FIG_CENTERLINES_MAX];
+  const size_t n = centerline_fields(in, fields);
+  if (n == 0) {
+    snprintf(why, why_size, "out of memory drawing the centerlines");
+    return -1;
+  }
   mscr_state *state = mscr_state_alloc(K);
   double *xy = malloc(2 * (K + 1) * sizeof *xy);
   double *x = malloc(n * (K + 1) * sizeof *x), *y = malloc(n * (K + 1) * sizeof *y);
@@ -243,8 +255,8 @@ static int draw_centerlines(FILE *out, const mscr_fig_input *in, char *why, size
     const double frame = frame_width() - FIG_LEGEND_BESIDE;
     mscr_svg_axes_draw(&a, &s, FIG_LEFT, FIG_TOP, frame, frame_height(), lo_x - pad, hi_x + pad, lo_y - pad,
                        hi_y + pad, 1, "x [mm]", "y [mm]", title);
-    mscr_svg_legend_entry legend[2 * MSCR_FIG_CENTERLINES_MAX + 64];
-    char labels[2 * MSCR_FIG_CENTERLINES_MAX + 64][48];
+    mscr_svg_legend_entry legend[MSCR_FIG_CENTERLINES_MAX];
+    char labels[MSCR_FIG_CENTERLINES_MAX][48];
     for (size_t c = 0; c < n; ++c) {
       const int attained = in->score->feasible && c == n - 1;
       mscr_svg_polyline(&a, x + c * (K + 1), y + c * (K + 1), K + 1, palette[c % MSCR_FIG_CENTERLINES_MAX],

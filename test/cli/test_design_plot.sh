@@ -137,6 +137,19 @@ expect_rc 0 "plot again into the same directory, from the design file"
 for f in voxels centerlines force; do
   if svg_ok "$WORK/plot/figs/$f.svg"; then pass; else fail "plot again: $f.svg not well-formed SVG"; fi
 done
+# B2 at the tool's limit of 1 T on an inert rod: 99 round values of B1 below B2 (one per 10 mT), thinned to at most
+# eight curves. The round values once went into a fixed array on the stack and overran it.
+run plot --design 0,0 --max-field-mT 1000 --b2-mT 1000 --out "$WORK/plot/wide"
+expect_rc 0 "plot of an inert rod at B2 = 1000 mT"
+if svg_ok "$WORK/plot/wide/centerlines.svg"; then pass; else fail "plot at 1 T: centerlines.svg not well-formed"; fi
+if "$PY" - "$WORK/plot/wide/centerlines.svg" <<'EOF'
+import re, sys
+fields = [float(b) for b in re.findall(r'B1 = ([0-9.]+) mT', open(sys.argv[1]).read())]
+ok = 2 <= len(fields) <= 8 and fields[0] == 10 and fields[-1] == 1000
+ok = ok and all(a < b for a, b in zip(fields, fields[1:])) and all(b % 10 == 0 for b in fields)
+sys.exit(0 if ok else 1)
+EOF
+then pass; else fail "plot at 1 T: the curves are not 2 to 8 increasing multiples of 10 mT from 10 to 1000 mT"; fi
 
 # ---------------------------------------------------------------------------------------------------------------
 # Bad input: exit 2, one line `mscr <cmd>: ...` naming the problem, nothing on stdout, nothing written.

@@ -13,6 +13,7 @@
 #include "mscr/mscr_ga.h"
 #include "mscr/mscr_rod.h"
 #include "mscr/mscr_scratch.h"
+#include "hash.h"
 #include "why.h"
 
 /* Number of cache slots of a fresh run; the table doubles whenever it is half full. */
@@ -134,17 +135,6 @@ typedef struct {
   size_t *slot;          /* entry + 1, or 0 for an empty slot */
 } design_cache;
 
-static uint64_t hash_key(const unsigned char *key, size_t n)
-{
-  /* FNV-1a: the keys are short and this mixes every byte. */
-  uint64_t h = 1469598103934665603ULL;
-  for (size_t i = 0; i < n; ++i) {
-    h ^= key[i];
-    h *= 1099511628211ULL;
-  }
-  return h;
-}
-
 static void cache_free(design_cache *c)
 {
   free(c->keys);
@@ -173,7 +163,7 @@ static mscr_status cache_init(design_cache *c, size_t n_voxels)
 static size_t cache_probe(const design_cache *c, const unsigned char *key)
 {
   size_t mask = c->n_slots - 1;
-  size_t i = (size_t)hash_key(key, c->n_voxels) & mask;
+  size_t i = (size_t)mscr_hash_fnv1a(key, c->n_voxels) & mask;
   while (c->slot[i] != 0 && memcmp(c->keys + (c->slot[i] - 1) * c->n_voxels, key, c->n_voxels) != 0)
     i = (i + 1) & mask;
   return i;

@@ -54,7 +54,8 @@ typedef struct {
 
 /* Set up a space with the default material, parameters and score spec, and top_n = 10. MSCR_EINVAL with a sentence in
  * why for no values, too many values or voxels, a value that is not a valid volume fraction, repeated values, or a
- * space with more than MSCR_CERTIFY_TOTAL_MAX designs. */
+ * space with more than MSCR_CERTIFY_TOTAL_MAX designs. The rest (K a multiple of n_voxels, say) is checked by
+ * mscr_certify_space_check once the members are set. */
 mscr_status mscr_certify_space_init(mscr_certify_space *s, const double *values, size_t n_values, size_t n_voxels,
                                     char *why, size_t why_size);
 
@@ -106,6 +107,12 @@ void mscr_certify_tally_clear(mscr_certify_tally *t);
 void mscr_certify_tally_add(mscr_certify_tally *t, uint64_t index, mscr_status status, const mscr_score_result *r);
 /* Merge src into dst (same top capacity; MSCR_EINVAL otherwise). The result does not depend on the order of merges. */
 mscr_status mscr_certify_tally_merge(mscr_certify_tally *dst, const mscr_certify_tally *src);
+/* A tally as a flat array of mscr_certify_tally_words(top_n) 64-bit words (doubles by their bits), for processes to
+ * exchange: every counter, the top list's length and top_n entries. Unpacking into a tally of the same capacity gives
+ * back the packed tally exactly; MSCR_EINVAL for another word count or a top length above the capacity. */
+size_t mscr_certify_tally_words(size_t top_n);
+void mscr_certify_tally_pack(const mscr_certify_tally *t, uint64_t *words);
+mscr_status mscr_certify_tally_unpack(const uint64_t *words, size_t n_words, mscr_certify_tally *t);
 /* Nonzero when a ranks before b in a top list. */
 int mscr_certify_entry_before(const mscr_certify_entry *a, const mscr_certify_entry *b);
 

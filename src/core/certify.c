@@ -1,12 +1,10 @@
-/* Exhaustive enumeration of a discrete design space: index <-> design, the tally of scores, OpenMP evaluation and
- * checkpoints. */
-#include <errno.h>
+/* Exhaustive enumeration of a discrete design space: index <-> design, the tally of scores and OpenMP evaluation.
+ * Checkpoints are in certify_checkpoint.c. */
 #include <inttypes.h>
 #include <math.h>
-#include <stdio.h>
+#include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -14,11 +12,8 @@
 
 #include "mscr/mscr_certify.h"
 #include "mscr/mscr_scratch.h"
+#include "certify_tally.h"
 #include "why.h"
-
-#define CHECKPOINT_MAGIC "mscr-certify-checkpoint 2"
-/* A checkpoint line holds at most the histogram: MSCR_CERTIFY_BINS counts of up to 20 digits. */
-#define CHECKPOINT_LINE_MAX (32 * (MSCR_CERTIFY_BINS + 8))
 
 /* ----------------------------------------------------------------------------------------------------------------
  * The space
@@ -35,7 +30,8 @@ static uint64_t space_size(size_t n_values, size_t n_voxels)
   return total;
 }
 
-mscr_status mscr_certify_space_check(const mscr_certify_space *s, char *why, size_t why_size)
+/* The set of values and the size of the space: what mscr_certify_space_init checks. */
+static mscr_status check_set(const mscr_certify_space *s, char *why, size_t why_size)
 {
   if (!s) return mscr_why(MSCR_EINVAL, why, why_size, "no design space given");
   if (s->n_values == 0) return mscr_why(MSCR_EINVAL, why, why_size, "the set of allowed values is empty");
@@ -59,12 +55,18 @@ mscr_status mscr_certify_space_check(const mscr_certify_space *s, char *why, siz
     return mscr_why(MSCR_EINVAL, why, why_size,
                     "%zu values over %zu voxels give more than %" PRIu64 " designs: too large to index", s->n_values,
                     s->n_voxels, MSCR_CERTIFY_TOTAL_MAX);
+  return MSCR_OK;
+}
+
+mscr_status mscr_certify_space_check(const mscr_certify_space *s, char *why, size_t why_size)
+{
+  mscr_status st = check_set(s, why, why_size);
+  if (st != MSCR_OK) return st;
   if (isnan(s->floor) || s->floor == INFINITY)
     return mscr_why(MSCR_EINVAL, why, why_size, "the floor must be a number or -infinity (no floor)");
   if (s->top_n == 0 || s->top_n > MSCR_CERTIFY_TOP_MAX)
     return mscr_why(MSCR_EINVAL, why, why_size, "the top list must keep 1 to %d designs (got %zu)",
                     MSCR_CERTIFY_TOP_MAX, s->top_n);
-  mscr_status st;
   if ((st = mscr_material_check(&s->material, why, why_size)) != MSCR_OK) return st;
   if ((st = mscr_params_check(&s->params, why, why_size)) != MSCR_OK) return st;
   if (s->params.elements % s->n_voxels != 0)
@@ -90,7 +92,8 @@ mscr_status mscr_certify_space_init(mscr_certify_space *s, const double *values,
   mscr_score_spec_default(&s->spec);
   s->top_n = 10;
   s->floor = -INFINITY;
-  return mscr_certify_space_check(s, why, why_size);
+  /* K is left to mscr_certify_space_check: the default K need not be a multiple of n_voxels before it is set. */
+  return check_set(s, why, why_size);
 }
 
 uint64_t mscr_certify_total(const mscr_certify_space *s) { return space_size(s->n_values, s->n_voxels); }
@@ -200,20 +203,85 @@ void mscr_certify_tally_add(mscr_certify_tally *t, uint64_t index, mscr_status s
   top_insert(t, &e);
 }
 
+const mscr_certify_counter mscr_certify_counters[MSCR_CERTIFY_COUNTERS] = {
+    {"evaluated", offsetof(mscr_certify_tally, evaluated), 1, MSCR_CERTIFY_MERGE_SUM},
+    {"feasible", offsetof(mscr_certify_tally, feasible), 1, MSCR_CERTIFY_MERGE_SUM},
+    {"failed", offsetof(mscr_certify_tally, failed), 1, MSCR_CERTIFY_MERGE_SUM},
+    {"first_failed", offsetof(mscr_certify_tally, first_failed), 1, MSCR_CERTIFY_MERGE_FIRST_FAILED},
+    {"histogram_below", offsetof(mscr_certify_tally, histogram_below), 1, MSCR_CERTIFY_MERGE_SUM},
+    {"histogram_above", offsetof(mscr_certify_tally, histogram_above), 1, MSCR_CERTIFY_MERGE_SUM},
+    {"below_floor", offsetof(mscr_certify_tally, below_floor), 1, MSCR_CERTIFY_MERGE_SUM},
+    {"histogram", offsetof(mscr_certify_tally, histogram), MSCR_CERTIFY_BINS, MSCR_CERTIFY_MERGE_SUM},
+};
+
 mscr_status mscr_certify_tally_merge(mscr_certify_tally *dst, const mscr_certify_tally *src)
 {
   if (!dst || !src || dst->top_capacity != src->top_capacity) return MSCR_EINVAL;
-  dst->evaluated += src->evaluated;
-  dst->below_floor += src->below_floor;
-  dst->feasible += src->feasible;
-  if (src->failed > 0) {
-    if (dst->failed == 0 || src->first_failed < dst->first_failed) dst->first_failed = src->first_failed;
-    dst->failed += src->failed;
+  /* The first failure is decided on the counts before the merge. */
+  const uint64_t dst_failed = dst->failed;
+  for (size_t k = 0; k < MSCR_CERTIFY_COUNTERS; ++k) {
+    uint64_t *d = mscr_certify_counter_words(dst, k);
+    const uint64_t *s = mscr_certify_counter_words_const(src, k);
+    switch (mscr_certify_counters[k].merge) {
+    case MSCR_CERTIFY_MERGE_SUM:
+      for (size_t i = 0; i < mscr_certify_counters[k].length; ++i) d[i] += s[i];
+      break;
+    case MSCR_CERTIFY_MERGE_FIRST_FAILED:
+      if (src->failed > 0 && (dst_failed == 0 || s[0] < d[0])) d[0] = s[0];
+      break;
+    }
   }
-  for (size_t b = 0; b < MSCR_CERTIFY_BINS; ++b) dst->histogram[b] += src->histogram[b];
-  dst->histogram_below += src->histogram_below;
-  dst->histogram_above += src->histogram_above;
   for (size_t k = 0; k < src->top_len; ++k) top_insert(dst, &src->top[k]);
+  return MSCR_OK;
+}
+
+/* The counters in table order, then the top list's length and top_capacity entries of four words (index, then the
+ * bits of score, field1 and force), the unused ones zero. */
+size_t mscr_certify_tally_words(size_t top_n)
+{
+  size_t n = 1 + 4 * top_n;
+  for (size_t k = 0; k < MSCR_CERTIFY_COUNTERS; ++k) n += mscr_certify_counters[k].length;
+  return n;
+}
+
+void mscr_certify_tally_pack(const mscr_certify_tally *t, uint64_t *words)
+{
+  size_t w = 0;
+  for (size_t k = 0; k < MSCR_CERTIFY_COUNTERS; ++k) {
+    memcpy(words + w, mscr_certify_counter_words_const(t, k), mscr_certify_counters[k].length * sizeof *words);
+    w += mscr_certify_counters[k].length;
+  }
+  words[w++] = t->top_len;
+  for (size_t e = 0; e < t->top_capacity; ++e) {
+    const mscr_certify_entry none = {.index = 0, .score = 0.0, .field1 = 0.0, .force = 0.0};
+    const mscr_certify_entry *x = e < t->top_len ? &t->top[e] : &none;
+    words[w++] = x->index;
+    memcpy(&words[w++], &x->score, sizeof x->score);
+    memcpy(&words[w++], &x->field1, sizeof x->field1);
+    memcpy(&words[w++], &x->force, sizeof x->force);
+  }
+}
+
+mscr_status mscr_certify_tally_unpack(const uint64_t *words, size_t n_words, mscr_certify_tally *t)
+{
+  if (!words || !t || n_words != mscr_certify_tally_words(t->top_capacity)) return MSCR_EINVAL;
+  size_t w = 0;
+  for (size_t k = 0; k < MSCR_CERTIFY_COUNTERS; ++k) w += mscr_certify_counters[k].length;
+  if (words[w] > t->top_capacity) return MSCR_EINVAL;
+  mscr_certify_tally_clear(t);
+  w = 0;
+  for (size_t k = 0; k < MSCR_CERTIFY_COUNTERS; ++k) {
+    memcpy(mscr_certify_counter_words(t, k), words + w, mscr_certify_counters[k].length * sizeof *words);
+    w += mscr_certify_counters[k].length;
+  }
+  t->top_len = (size_t)words[w++];
+  for (size_t e = 0; e < t->top_len; ++e) {
+    mscr_certify_entry *x = &t->top[e];
+    x->index = words[w + 4 * e];
+    memcpy(&x->score, &words[w + 4 * e + 1], sizeof x->score);
+    memcpy(&x->field1, &words[w + 4 * e + 2], sizeof x->field1);
+    memcpy(&x->force, &words[w + 4 * e + 3], sizeof x->force);
+  }
   return MSCR_OK;
 }
 
@@ -418,302 +486,5 @@ mscr_status mscr_certify_floor_from_ga(const mscr_certify_space *s, const mscr_g
   }
   mscr_certify_tally_free(pl.merged);
   mscr_ga_result_free(res);
-  return st;
-}
-
-/* ----------------------------------------------------------------------------------------------------------------
- * Checkpoints: a text file of settings lines, progress and tally lines, and an FNV-1a checksum of everything above
- * the checksum line. Numbers are written with 17 significant digits, which read back to the same double.
- * ---------------------------------------------------------------------------------------------------------------- */
-
-/* Each settings line, in file order; a checkpoint is for the same settings when every line is equal as text. */
-enum { SET_VALUES, SET_VOXELS, SET_MATERIAL, SET_PARAMS, SET_SPEC, SET_TOP, SET_FLOOR, SET_REVISION, SET_COUNT };
-static const char *const setting_names[SET_COUNT] = {"the phi set",
-                                                     "the voxel count",
-                                                     "the material",
-                                                     "the solver parameters (K, tolerances, max field)",
-                                                     "the score settings (B2, field angle, force band)",
-                                                     "the top list length",
-                                                     "the floor",
-                                                     "the solver revision (the scores of another build of mscr)"};
-
-static void settings_line(const mscr_certify_space *s, int which, char *buf, size_t size)
-{
-  int n = 0;
-  const mscr_params *p = &s->params;
-  const mscr_score_spec *q = &s->spec;
-  switch (which) {
-  case SET_VALUES:
-    n = snprintf(buf, size, "values %zu", s->n_values);
-    for (size_t i = 0; i < s->n_values && n > 0 && (size_t)n < size; ++i)
-      n += snprintf(buf + n, size - (size_t)n, " %.17g", s->values[i]);
-    break;
-  case SET_VOXELS:
-    snprintf(buf, size, "voxels %zu", s->n_voxels);
-    break;
-  case SET_MATERIAL:
-    snprintf(buf, size, "material %.17g %.17g %.17g %.17g", s->material.length, s->material.diameter,
-             s->material.matrix_shear_modulus, s->material.particle_magnetization);
-    break;
-  case SET_PARAMS:
-    snprintf(buf, size, "params %zu %.17g %.17g %.17g %u %.17g %.17g %.17g %.17g %u %.17g", p->elements,
-             p->rigid_modulus_ratio, p->newton_tol, p->position_tol, p->newton_max_iter, p->step_initial, p->step_min,
-             p->step_max, p->angle_step_max, p->continuation_max_steps, p->max_field);
-    break;
-  case SET_SPEC:
-    snprintf(buf, size, "spec %.17g %.17g %.17g %.17g %.17g %.17g", q->field2, q->field_angle, q->force_min,
-             q->force_max, q->edge_tol, q->grid_step);
-    break;
-  case SET_TOP:
-    snprintf(buf, size, "top_n %zu", s->top_n);
-    break;
-  case SET_FLOOR:
-    if (s->floor == -INFINITY)
-      snprintf(buf, size, "floor none");
-    else
-      snprintf(buf, size, "floor %.17g", s->floor);
-    break;
-  default:
-    snprintf(buf, size, "score_revision %d", MSCR_SCORE_REVISION);
-    break;
-  }
-}
-
-static uint64_t fnv1a(const char *data, size_t n)
-{
-  uint64_t h = UINT64_C(14695981039346656037);
-  for (size_t i = 0; i < n; ++i) {
-    h ^= (unsigned char)data[i];
-    h *= UINT64_C(1099511628211);
-  }
-  return h;
-}
-
-/* A growing text buffer. */
-typedef struct {
-  char *data;
-  size_t len, cap;
-  int failed;
-} text;
-
-static void text_printf(text *t, const char *fmt, ...)
-#if defined(__GNUC__)
-    __attribute__((format(printf, 2, 3)))
-#endif
-    ;
-
-static void text_printf(text *t, const char *fmt, ...)
-{
-  if (t->failed) return;
-  for (;;) {
-    va_list ap;
-    va_start(ap, fmt);
-    const int n = vsnprintf(t->data ? t->data + t->len : NULL, t->data ? t->cap - t->len : 0, fmt, ap);
-    va_end(ap);
-    if (n < 0) {
-      t->failed = 1;
-      return;
-    }
-    if (t->data && t->len + (size_t)n < t->cap) {
-      t->len += (size_t)n;
-      return;
-    }
-    size_t cap = t->cap ? 2 * t->cap : 4096;
-    while (cap < t->len + (size_t)n + 1) cap *= 2;
-    char *d = realloc(t->data, cap);
-    if (!d) {
-      t->failed = 1;
-      return;
-    }
-    t->data = d;
-    t->cap = cap;
-  }
-}
-
-mscr_status mscr_certify_checkpoint_save(const char *path, const mscr_certify_space *s, uint64_t next,
-                                         const mscr_certify_tally *tally, char *why, size_t why_size)
-{
-  if (!path || !s || !tally) return mscr_why(MSCR_EINVAL, why, why_size, "no checkpoint path, space or tally given");
-  text t = {0};
-  char line[CHECKPOINT_LINE_MAX];
-  text_printf(&t, "%s\n", CHECKPOINT_MAGIC);
-  for (int k = 0; k < SET_COUNT; ++k) {
-    settings_line(s, k, line, sizeof line);
-    text_printf(&t, "%s\n", line);
-  }
-  text_printf(&t, "next %" PRIu64 "\n", next);
-  text_printf(&t, "counts %" PRIu64 " %" PRIu64 " %" PRIu64 " %" PRIu64 " %" PRIu64 " %" PRIu64 " %" PRIu64 "\n",
-              tally->evaluated, tally->feasible, tally->failed, tally->first_failed, tally->histogram_below,
-              tally->histogram_above, tally->below_floor);
-  text_printf(&t, "histogram");
-  for (size_t b = 0; b < MSCR_CERTIFY_BINS; ++b) text_printf(&t, " %" PRIu64, tally->histogram[b]);
-  text_printf(&t, "\ntop %zu\n", tally->top_len);
-  for (size_t k = 0; k < tally->top_len; ++k)
-    text_printf(&t, "%" PRIu64 " %.17g %.17g %.17g\n", tally->top[k].index, tally->top[k].score,
-                tally->top[k].field1, tally->top[k].force);
-  if (!t.failed) {
-    const uint64_t h = fnv1a(t.data, t.len);
-    text_printf(&t, "checksum %016" PRIx64 "\n", h);
-  }
-  if (t.failed) {
-    free(t.data);
-    return mscr_why(MSCR_ENOMEM, why, why_size, "out of memory writing the checkpoint");
-  }
-
-  const size_t tmp_size = strlen(path) + 32;
-  char *tmp = malloc(tmp_size);
-  if (!tmp) {
-    free(t.data);
-    return mscr_why(MSCR_ENOMEM, why, why_size, "out of memory writing the checkpoint");
-  }
-  snprintf(tmp, tmp_size, "%s.tmp.%ld", path, (long)getpid());
-  mscr_status st = MSCR_OK;
-  FILE *f = fopen(tmp, "w");
-  if (!f) {
-    st = mscr_why(MSCR_EIO, why, why_size, "cannot write checkpoint '%s': %s", tmp, strerror(errno));
-  } else {
-    const int ok = fwrite(t.data, 1, t.len, f) == t.len && fflush(f) == 0 && fsync(fileno(f)) == 0;
-    const int err = errno;
-    if (fclose(f) != 0 || !ok) {
-      remove(tmp);
-      st = mscr_why(MSCR_EIO, why, why_size, "cannot write checkpoint '%s': %s", tmp, strerror(ok ? errno : err));
-    } else if (rename(tmp, path) != 0) {
-      st = mscr_why(MSCR_EIO, why, why_size, "cannot rename checkpoint '%s' to '%s': %s", tmp, path,
-                    strerror(errno));
-      remove(tmp);
-    }
-  }
-  free(tmp);
-  free(t.data);
-  return st;
-}
-
-/* Read one line of at most size - 1 characters into buf, append it to all (the text the checksum covers) and strip
- * its newline; -1 at the end of the file or on a line too long. */
-static int read_line(FILE *f, char *buf, size_t size, text *all)
-{
-  if (!fgets(buf, (int)size, f)) return -1;
-  const size_t n = strlen(buf);
-  if (n == 0 || buf[n - 1] != '\n') return -1;
-  text_printf(all, "%s", buf);
-  buf[n - 1] = '\0';
-  return 0;
-}
-
-static int parse_u64(const char *s, char **end, uint64_t *out)
-{
-  if (*s < '0' || *s > '9') return -1;
-  errno = 0;
-  unsigned long long v = strtoull(s, end, 10);
-  if (errno != 0) return -1;
-  *out = (uint64_t)v;
-  return 0;
-}
-
-static int parse_dbl(const char *s, char **end, double *out)
-{
-  while (*s == ' ') ++s;
-  errno = 0;
-  *out = strtod(s, end);
-  if (*end == s || errno != 0 || !isfinite(*out)) return -1;
-  return 0;
-}
-
-mscr_status mscr_certify_checkpoint_load(const char *path, const mscr_certify_space *s, uint64_t *next,
-                                         mscr_certify_tally *tally, char *why, size_t why_size)
-{
-  if (!path || !s || !next || !tally || tally->top_capacity != s->top_n)
-    return mscr_why(MSCR_EINVAL, why, why_size, "no checkpoint path, space or tally of the right size given");
-  FILE *f = fopen(path, "r");
-  if (!f) return mscr_why(MSCR_EIO, why, why_size, "cannot read checkpoint '%s': %s", path, strerror(errno));
-  char *line = malloc(CHECKPOINT_LINE_MAX), want[CHECKPOINT_LINE_MAX];
-  text all = {0};
-  mscr_status st = MSCR_OK;
-  char *end;
-  if (!line) {
-    fclose(f);
-    return mscr_why(MSCR_ENOMEM, why, why_size, "out of memory reading the checkpoint");
-  }
-#define BAD(...)                                                                                                 \
-  do {                                                                                                           \
-    st = mscr_why(MSCR_EFORMAT, why, why_size, __VA_ARGS__);                                                     \
-    goto done;                                                                                                   \
-  } while (0)
-  if (read_line(f, line, CHECKPOINT_LINE_MAX, &all) || strcmp(line, CHECKPOINT_MAGIC) != 0)
-    BAD("'%s' is not a certify checkpoint", path);
-  for (int k = 0; k < SET_COUNT; ++k) {
-    if (read_line(f, line, CHECKPOINT_LINE_MAX, &all)) BAD("checkpoint '%s' is truncated", path);
-    settings_line(s, k, want, sizeof want);
-    if (strcmp(line, want) != 0) {
-      st = mscr_why(MSCR_EINVAL, why, why_size, "checkpoint '%s' was written for other settings (%s)", path,
-                    setting_names[k]);
-      goto done;
-    }
-  }
-  mscr_certify_tally_clear(tally);
-  uint64_t v[7], top_len;
-  if (read_line(f, line, CHECKPOINT_LINE_MAX, &all) || strncmp(line, "next ", 5) != 0 ||
-      parse_u64(line + 5, &end, next) || *end)
-    BAD("checkpoint '%s': bad 'next' line", path);
-  if (read_line(f, line, CHECKPOINT_LINE_MAX, &all) || strncmp(line, "counts", 6) != 0)
-    BAD("checkpoint '%s': bad 'counts' line", path);
-  end = line + 6;
-  for (int k = 0; k < 7; ++k)
-    if (*end != ' ' || parse_u64(end + 1, &end, &v[k])) BAD("checkpoint '%s': bad 'counts' line", path);
-  if (*end) BAD("checkpoint '%s': bad 'counts' line", path);
-  tally->evaluated = v[0];
-  tally->feasible = v[1];
-  tally->failed = v[2];
-  tally->first_failed = v[3];
-  tally->histogram_below = v[4];
-  tally->histogram_above = v[5];
-  tally->below_floor = v[6];
-  if (read_line(f, line, CHECKPOINT_LINE_MAX, &all) || strncmp(line, "histogram", 9) != 0)
-    BAD("checkpoint '%s': bad 'histogram' line", path);
-  end = line + 9;
-  for (size_t b = 0; b < MSCR_CERTIFY_BINS; ++b)
-    if (*end != ' ' || parse_u64(end + 1, &end, &tally->histogram[b]))
-      BAD("checkpoint '%s': bad 'histogram' line", path);
-  if (*end) BAD("checkpoint '%s': bad 'histogram' line", path);
-  if (read_line(f, line, CHECKPOINT_LINE_MAX, &all) || strncmp(line, "top ", 4) != 0 ||
-      parse_u64(line + 4, &end, &top_len) || *end || top_len > s->top_n)
-    BAD("checkpoint '%s': bad 'top' line", path);
-  for (uint64_t k = 0; k < top_len; ++k) {
-    mscr_certify_entry e;
-    if (read_line(f, line, CHECKPOINT_LINE_MAX, &all) || parse_u64(line, &end, &e.index) ||
-        parse_dbl(end, &end, &e.score) || parse_dbl(end, &end, &e.field1) || parse_dbl(end, &end, &e.force) ||
-        *end)
-      BAD("checkpoint '%s': bad top entry %" PRIu64, path, k + 1);
-    tally->top[k] = e;
-  }
-  tally->top_len = (size_t)top_len;
-  {
-    const uint64_t covered = all.len;
-    uint64_t sum;
-    if (all.failed) {
-      st = mscr_why(MSCR_ENOMEM, why, why_size, "out of memory reading the checkpoint");
-      goto done;
-    }
-    const uint64_t h = fnv1a(all.data, (size_t)covered);
-    if (read_line(f, line, CHECKPOINT_LINE_MAX, &all) || strncmp(line, "checksum ", 9) != 0)
-      BAD("checkpoint '%s' is truncated (no checksum)", path);
-    errno = 0;
-    sum = strtoull(line + 9, &end, 16);
-    if (errno || *end || sum != h) BAD("checkpoint '%s' is damaged (checksum mismatch)", path);
-    if (fgetc(f) != EOF) BAD("checkpoint '%s' has data after its checksum", path);
-  }
-  /* The counts must be those of exactly the indices below next. */
-  if (*next > mscr_certify_total(s) || tally->evaluated > *next || tally->below_floor != *next - tally->evaluated ||
-      tally->feasible + tally->failed > tally->evaluated)
-    BAD("checkpoint '%s' is inconsistent (counts do not match its progress)", path);
-  for (size_t k = 1; k < tally->top_len; ++k)
-    if (!mscr_certify_entry_before(&tally->top[k - 1], &tally->top[k]) || tally->top[k].index >= *next)
-      BAD("checkpoint '%s' is inconsistent (top list out of order)", path);
-#undef BAD
-done:
-  if (st != MSCR_OK) mscr_certify_tally_clear(tally);
-  free(all.data);
-  free(line);
-  fclose(f);
   return st;
 }

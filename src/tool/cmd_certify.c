@@ -10,16 +10,13 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 #include <unistd.h>
 
-#ifdef MSCR_HAVE_MPI
-#include <mpi.h>
-#endif
-
+#include "certify_mpi.h"
 #include "cli.h"
 #include "commands.h"
 #include "mscr/mscr_certify.h"
+#include "mscr/mscr_clock.h"
 #include "mscr/mscr_design.h"
 
 #define CERTIFY_THREADS_MAX 1024
@@ -77,218 +74,6 @@ static const char certify_help[] =
     "This mscr was built without MPI: under mpirun every rank would run the whole space on its own.\n"
 #endif
     "exit status: 0 done, 1 no design is feasible (the answer is still printed), 2 bad input\n";
-
-static double now_s(void)
-{
-  struct timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
-/* ----------------------------------------------------------------------------------------------------------------
- * Ranks: without MPI (or when not started by mpirun) there is one, and the collective steps are local.
- * ---------------------------------------------------------------------------------------------------------------- */
-
-typedef struct {
-  int rank, size;
-  int mpi;        /* MPI was initialised by this command */
-  int dynamic;    /* blocks are claimed from the shared counter */
-  uint64_t local_claim; /* the next block of a one-rank or static round */
-#ifdef MSCR_HAVE_MPI
-  MPI_Win win;
-  uint64_t *counter; /* rank 0's window: the next unclaimed block of the round */
-#endif
-} ranks;
-
-#ifdef MSCR_HAVE_MPI
-/* Nonzero when the process was started by an MPI launcher (Open MPI, or a PMI/PMIx one such as MPICH's or Slurm's).
- * Only then is MPI initialised, so that a plain run never starts an MPI runtime. */
-static int launched_by_mpi(void)
-{
-  return getenv("OMPI_COMM_WORLD_SIZE") || getenv("PMI_SIZE") || getenv("PMIX_RANK");
-}
-#endif
-
-static void ranks_init(ranks *r, int *argc, char ***argv)
-{
-  memset(r, 0, sizeof *r);
-  r->size = 1;
-#ifdef MSCR_HAVE_MPI
-  if (launched_by_mpi()) {
-    MPI_Init(argc, argv);
-    r->mpi = 1;
-    MPI_Comm_rank(MPI_COMM_WORLD, &r->rank);
-    MPI_Comm_size(MPI_COMM_WORLD, &r->size);
-  }
-#else
-  (void)argc;
-  (void)argv;
-#endif
-}
-
-static int ranks_open_counter(ranks *r)
-{
-#ifdef MSCR_HAVE_MPI
-  if (r->mpi && r->size > 1 && r->dynamic) {
-    if (MPI_Win_allocate(r->rank == 0 ? (MPI_Aint)sizeof(uint64_t) : 0, sizeof(uint64_t), MPI_INFO_NULL,
-                         MPI_COMM_WORLD, &r->counter, &r->win) != MPI_SUCCESS)
-      return -1;
-    if (r->rank == 0) *r->counter = 0;
-    MPI_Barrier(MPI_COMM_WORLD);
-  }
-#else
-  (void)r;
-#endif
-  return 0;
-}
-
-static void ranks_finish(ranks *r)
-{
-#ifdef MSCR_HAVE_MPI
-  if (r->mpi) {
-    if (r->size > 1 && r->dynamic) MPI_Win_free(&r->win);
-    MPI_Finalize();
-  }
-#else
-  (void)r;
-#endif
-}
-
-/* A failure on one rank while the others wait in a collective step: stop them all. */
-static void ranks_abort(ranks *r, int code)
-{
-#ifdef MSCR_HAVE_MPI
-  if (r->mpi && r->size > 1) MPI_Abort(MPI_COMM_WORLD, code);
-#else
-  (void)r;
-  (void)code;
-#endif
-}
-
-/* Every rank learns rank 0's value of x. */
-static void ranks_bcast(ranks *r, uint64_t *x, int n)
-{
-#ifdef MSCR_HAVE_MPI
-  if (r->mpi && r->size > 1) MPI_Bcast(x, n, MPI_UINT64_T, 0, MPI_COMM_WORLD);
-#else
-  (void)r;
-  (void)x;
-  (void)n;
-#endif
-}
-
-/* The next block of the round for this rank. */
-static uint64_t ranks_claim(ranks *r)
-{
-#ifdef MSCR_HAVE_MPI
-  if (r->mpi && r->size > 1 && r->dynamic) {
-    const uint64_t one = 1;
-    uint64_t got = 0;
-    MPI_Win_lock(MPI_LOCK_SHARED, 0, 0, r->win);
-    MPI_Fetch_and_op(&one, &got, MPI_UINT64_T, 0, 0, MPI_SUM, r->win);
-    MPI_Win_unlock(0, r->win);
-    return got;
-  }
-#endif
-  const uint64_t b = r->local_claim;
-  r->local_claim += (uint64_t)r->size;
-  return b;
-}
-
-/* Start a round: every rank's claims begin at block 0 again. Collective. */
-static void ranks_new_round(ranks *r)
-{
-  r->local_claim = (uint64_t)r->rank;
-#ifdef MSCR_HAVE_MPI
-  if (r->mpi && r->size > 1 && r->dynamic) {
-    MPI_Barrier(MPI_COMM_WORLD); /* nobody claims from the old round any more */
-    if (r->rank == 0) {
-      MPI_Win_lock(MPI_LOCK_EXCLUSIVE, 0, 0, r->win);
-      *r->counter = 0;
-      MPI_Win_unlock(0, r->win);
-    }
-    MPI_Barrier(MPI_COMM_WORLD); /* nobody claims before the reset */
-  }
-#endif
-}
-
-#ifdef MSCR_HAVE_MPI
-/* A tally as a flat array of 64-bit words (doubles by their bits), for the gather. */
-static size_t packed_words(size_t top_n) { return 8 + MSCR_CERTIFY_BINS + 4 * top_n; }
-
-static void pack(const mscr_certify_tally *t, uint64_t *w)
-{
-  size_t k = 0;
-  w[k++] = t->evaluated;
-  w[k++] = t->feasible;
-  w[k++] = t->failed;
-  w[k++] = t->first_failed;
-  w[k++] = t->histogram_below;
-  w[k++] = t->histogram_above;
-  w[k++] = t->top_len;
-  w[k++] = t->below_floor;
-  for (size_t b = 0; b < MSCR_CERTIFY_BINS; ++b) w[k++] = t->histogram[b];
-  for (size_t e = 0; e < t->top_capacity; ++e) {
-    const mscr_certify_entry z = {0, 0, 0, 0}, *x = e < t->top_len ? &t->top[e] : &z;
-    w[k++] = x->index;
-    memcpy(&w[k++], &x->score, sizeof(double));
-    memcpy(&w[k++], &x->field1, sizeof(double));
-    memcpy(&w[k++], &x->force, sizeof(double));
-  }
-}
-
-static void unpack(const uint64_t *w, mscr_certify_tally *t)
-{
-  size_t k = 0;
-  mscr_certify_tally_clear(t);
-  t->evaluated = w[k++];
-  t->feasible = w[k++];
-  t->failed = w[k++];
-  t->first_failed = w[k++];
-  t->histogram_below = w[k++];
-  t->histogram_above = w[k++];
-  t->top_len = (size_t)w[k++];
-  t->below_floor = w[k++];
-  for (size_t b = 0; b < MSCR_CERTIFY_BINS; ++b) t->histogram[b] = w[k++];
-  for (size_t e = 0; e < t->top_capacity; ++e) {
-    mscr_certify_entry *x = &t->top[e];
-    x->index = w[k++];
-    memcpy(&x->score, &w[k++], sizeof(double));
-    memcpy(&x->field1, &w[k++], sizeof(double));
-    memcpy(&x->force, &w[k++], sizeof(double));
-  }
-}
-
-#endif
-
-/* Merge every rank's round tally into total on rank 0. Collective. Returns 0, or -1 when out of memory. */
-static int ranks_merge(ranks *r, const mscr_certify_tally *round, mscr_certify_tally *total, mscr_certify_tally *tmp)
-{
-#ifdef MSCR_HAVE_MPI
-  if (r->mpi && r->size > 1) {
-    const size_t n = packed_words(round->top_capacity);
-    uint64_t *mine = malloc(n * sizeof *mine);
-    uint64_t *all = r->rank == 0 ? malloc((size_t)r->size * n * sizeof *all) : NULL;
-    int ok = mine && (r->rank != 0 || all);
-    if (ok) {
-      pack(round, mine);
-      MPI_Gather(mine, (int)n, MPI_UINT64_T, all, (int)n, MPI_UINT64_T, 0, MPI_COMM_WORLD);
-      if (r->rank == 0)
-        for (int k = 0; k < r->size; ++k) {
-          unpack(all + (size_t)k * n, tmp);
-          mscr_certify_tally_merge(total, tmp);
-        }
-    }
-    free(mine);
-    free(all);
-    return ok ? 0 : -1;
-  }
-#endif
-  (void)r;
-  (void)tmp;
-  mscr_certify_tally_merge(total, round);
-  return 0;
-}
 
 /* ----------------------------------------------------------------------------------------------------------------
  * Output
@@ -494,7 +279,7 @@ static int parse(int argc, char **argv, certify_args *a, mscr_certify_space *s, 
 
 static void progress_line(uint64_t done, uint64_t total, uint64_t start, double t0, int final)
 {
-  const double dt = now_s() - t0;
+  const double dt = mscr_clock_seconds() - t0;
   const double rate = dt > 0.0 ? (double)(done - start) / dt : 0.0;
   const double eta = rate > 0.0 ? (double)(total - done) / rate : 0.0;
   fprintf(stderr, "\rcertify: %" PRIu64 " / %" PRIu64 " designs (%.1f%%), %.0f designs/s, ETA %.0f s   %s", done,
@@ -505,8 +290,8 @@ static void progress_line(uint64_t done, uint64_t total, uint64_t start, double 
 int mscr_cmd_certify(int argc, char **argv)
 {
   const char *cmd = "certify";
-  ranks r;
-  ranks_init(&r, &argc, &argv);
+  mscr_certify_ranks r;
+  mscr_certify_ranks_init(&r, &argc, &argv);
   /* Every rank parses the same flags and would print the same error: rank 0 speaks for all. */
   if (r.rank != 0 && !freopen("/dev/null", "w", stderr)) return MSCR_EXIT_BAD_INPUT;
 
@@ -525,7 +310,7 @@ int mscr_cmd_certify(int argc, char **argv)
   round = mscr_certify_tally_alloc(s.top_n);
   tmp = mscr_certify_tally_alloc(s.top_n);
   w = mscr_certify_workers_alloc(&s, (unsigned)a.threads);
-  if (!total || !round || !tmp || !w || ranks_open_counter(&r)) {
+  if (!total || !round || !tmp || !w || mscr_certify_ranks_open_counter(&r)) {
     code = mscr_cli_error(cmd, "out of memory");
     goto finish;
   }
@@ -541,7 +326,7 @@ int mscr_cmd_certify(int argc, char **argv)
       ga.threads = (unsigned)a.threads;
       double floor = -INFINITY;
       size_t scored = 0;
-      const double t_ga = now_s();
+      const double t_ga = mscr_clock_seconds();
       if (mscr_certify_floor_from_ga(&s, &ga, &floor, &scored, why, sizeof why) != MSCR_OK) {
         mscr_cli_error(cmd, "--prune: the GA run failed: %s", why);
         msg[1] = 1;
@@ -550,10 +335,10 @@ int mscr_cmd_certify(int argc, char **argv)
         snprintf(floor_note, sizeof floor_note,
                  "certify: floor %.6f deg: the design ranked %zu among the %zu that a GA run (seed %zu) scored in "
                  "%.1f s\n",
-                 mscr_cli_deg(floor), s.top_n, scored, a.prune_seed, now_s() - t_ga);
+                 mscr_cli_deg(floor), s.top_n, scored, a.prune_seed, mscr_clock_seconds() - t_ga);
       }
     }
-    ranks_bcast(&r, msg, 2);
+    mscr_certify_ranks_bcast(&r, msg, 2);
     if (msg[1]) {
       code = MSCR_EXIT_BAD_INPUT;
       goto finish;
@@ -576,7 +361,7 @@ int mscr_cmd_certify(int argc, char **argv)
     mscr_cli_error(cmd, "--checkpoint: %s", why);
     start[1] = 1;
   }
-  ranks_bcast(&r, start, 2);
+  mscr_certify_ranks_bcast(&r, start, 2);
   if (start[1]) {
     code = MSCR_EXIT_BAD_INPUT;
     goto finish;
@@ -586,38 +371,38 @@ int mscr_cmd_certify(int argc, char **argv)
   if (show) fputs(floor_note, stderr);
   uint64_t next = start[0];
   const uint64_t round_len = (uint64_t)a.block * CERTIFY_ROUND_BLOCKS * (uint64_t)r.size;
-  const double t0 = now_s();
+  const double t0 = mscr_clock_seconds();
   double last_ckpt = t0, last_progress = t0;
   while (next < n_total) {
     const uint64_t hi = n_total - next > round_len ? next + round_len : n_total;
-    ranks_new_round(&r);
+    mscr_certify_ranks_new_round(&r);
     mscr_certify_tally_clear(round);
     for (;;) {
-      const uint64_t b = ranks_claim(&r);
+      const uint64_t b = mscr_certify_ranks_claim(&r);
       if (b >= (hi - next + a.block - 1) / a.block) break;
       const uint64_t lo = next + b * a.block;
       const uint64_t bhi = hi - lo > a.block ? lo + a.block : hi;
       if (mscr_certify_run(&s, w, lo, bhi, round) != MSCR_OK) {
         code = mscr_cli_error(cmd, "internal error: the block [%" PRIu64 ", %" PRIu64 ") was refused", lo, bhi);
-        ranks_abort(&r, code);
+        mscr_certify_ranks_abort(&r, code);
         goto finish;
       }
     }
-    if (ranks_merge(&r, round, total, tmp)) {
+    if (mscr_certify_ranks_merge(&r, round, total, tmp)) {
       code = mscr_cli_error(cmd, "out of memory merging the tallies");
-      ranks_abort(&r, code);
+      mscr_certify_ranks_abort(&r, code);
       goto finish;
     }
     next = hi;
     if (r.rank != 0) continue;
-    const double t = now_s();
+    const double t = mscr_clock_seconds();
     if (show && (t - last_progress >= CERTIFY_PROGRESS_S || next == n_total)) {
       progress_line(next, n_total, start[0], t0, next == n_total);
       last_progress = t;
     }
     if (ckpt && (t - last_ckpt >= a.checkpoint_s || next == n_total)) {
       if (mscr_certify_checkpoint_save(ckpt, &s, next, total, why, sizeof why) != MSCR_OK)
-        fprintf(stderr, "mscr certify: warning: %s\n", why);
+        fprintf(stderr, "mscr certify: warning: checkpoint not written: %s\n", why);
       last_ckpt = t;
     }
   }
@@ -641,6 +426,6 @@ finish:
   mscr_certify_tally_free(total);
   mscr_certify_tally_free(round);
   mscr_certify_tally_free(tmp);
-  ranks_finish(&r);
+  mscr_certify_ranks_finish(&r);
   return code;
 }

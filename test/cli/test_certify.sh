@@ -61,6 +61,14 @@ for r in feas: hist[int(r["score_deg"] // 1)] += 1
 assert c["histogram"]["counts"] == hist
 ' "$WORK/brute.jsonl" "$WORK/c32.json"; then pass; else fail "certify {0,1}^5 differs from mscr score on every design"; fi
 
+# A voxel count that does not divide the default K = 100 runs with an --elements it divides, and is refused without.
+run certify --phi-set 0,1 --voxels 6 --elements 60 --json
+expect_rc 0 "certify {0,1}^6 with K = 60"
+check_py "j['designs_total'] == 64 and j['designs_evaluated'] == 64 and j['elements'] == 60" "certify: 64 designs, K = 60"
+run certify --phi-set 0,1 --voxels 6
+expect_rc 2 "certify with 6 voxels and the default K = 100"
+grep -q "multiple of the voxel count" "$WORK/err" && pass || fail "6 voxels, K = 100: $(cat "$WORK/err")"
+
 # A band no design reaches (5 to 6 N is far above what 80 mT presses with): exit 1, best null, all counted.
 run certify --phi-set 0,1 --voxels 5 --force-min-N 5 --force-max-N 6 --json
 expect_rc 1 "certify with an unreachable force band"
@@ -128,7 +136,7 @@ kill -KILL "$pid" 2>/dev/null
 wait "$pid" 2>/dev/null
 if [ -s "$CK" ] && [ ! -s "$WORK/killed.out" ]; then pass
 else fail "kill after the first checkpoint: no checkpoint, or the run finished first"; fi
-ls "$WORK"/run.ckpt.tmp.* >/dev/null 2>&1 && fail "a temporary checkpoint file was left behind" || pass
+ls "$WORK"/run.ckpt.tmp* >/dev/null 2>&1 && fail "a temporary checkpoint file was left behind" || pass
 done_at=$(sed -n 's/^next //p' "$CK")
 if [ -n "$done_at" ] && [ "$done_at" -gt 0 ] && [ "$done_at" -lt 1024 ]; then pass
 else fail "the checkpoint is not partial (next = $done_at)"; fi
@@ -223,6 +231,6 @@ run certify --phi-set 0,1 --voxels 5 --floor-deg 1e9
 one_error "--floor-deg out of range"
 run certify --phi-set 0,1 --voxels 5 --checkpoint /nonexistent-dir/x.ckpt
 one_error "unwritable checkpoint"
-grep -q "cannot write checkpoint" "$WORK/err" && pass || fail "unwritable checkpoint: $(cat "$WORK/err")"
+grep -q "cannot write '/nonexistent-dir/x.ckpt'" "$WORK/err" && pass || fail "unwritable checkpoint: $(cat "$WORK/err")"
 
 finish

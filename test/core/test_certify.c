@@ -61,8 +61,10 @@ static void test_space(void)
   for (int k = 0; k < 32; ++k)
     many[k] = k < 31 ? 0.4 * k / 30.0 : 1.0;
   char why[256] = "";
-  CHECK_MSG(mscr_certify_space_init(&s, two, 2, 62, why, sizeof why) == MSCR_EINVAL && strstr(why, "elements"),
-            "2^62 is indexable (refused only for K = 100 not dividing 62): %s", why);
+  /* init checks the set and the size; K = 100 not dividing 62 voxels is for mscr_certify_space_check to refuse. */
+  CHECK_MSG(mscr_certify_space_init(&s, two, 2, 62, why, sizeof why) == MSCR_OK, "2^62 is indexable: %s", why);
+  CHECK_MSG(mscr_certify_space_check(&s, why, sizeof why) == MSCR_EINVAL && strstr(why, "elements"),
+            "K = 100 does not divide 62 voxels: %s", why);
   s.params.elements = 62 * 2;
   CHECK_MSG(mscr_certify_space_check(&s, NULL, 0) == MSCR_OK && mscr_certify_total(&s) == (UINT64_C(1) << 62),
             "2^62 designs with K = 124");

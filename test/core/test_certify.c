@@ -17,7 +17,7 @@
 static int tallies_equal(const mscr_certify_tally *a, const mscr_certify_tally *b)
 {
   return a->evaluated == b->evaluated && a->below_floor == b->below_floor && a->feasible == b->feasible &&
-         a->failed == b->failed &&
+         a->failed == b->failed && (a->failed == 0 || a->first_failed == b->first_failed) &&
          a->histogram_below == b->histogram_below && a->histogram_above == b->histogram_above &&
          memcmp(a->histogram, b->histogram, sizeof a->histogram) == 0 && a->top_len == b->top_len &&
          memcmp(a->top, b->top, a->top_len * sizeof *a->top) == 0;
@@ -136,6 +136,24 @@ static void test_tally(void)
   CHECK_MSG(z->evaluated == 8 && z->feasible == 6 && z->failed == 1 && z->first_failed == 6, "counts");
   const double deg = 2.0 * 180.0 / M_PI;
   CHECK_MSG(z->histogram[(size_t)deg] == 3, "three designs in the %g deg bin", floor(deg));
+
+  /* The packed word form gives back every counter and the top list; a wrong length or top length is refused. */
+  const size_t n_words = mscr_certify_tally_words(3);
+  CHECK_MSG(n_words == 7 + MSCR_CERTIFY_BINS + 1 + 4 * 3, "%zu words", n_words);
+  uint64_t *words = calloc(n_words, sizeof *words);
+  mscr_certify_tally *back = mscr_certify_tally_alloc(3);
+  if (words && back) {
+    z->histogram_above = 11, z->histogram_below = 12, z->below_floor = 13;
+    mscr_certify_tally_pack(z, words);
+    CHECK_STATUS(mscr_certify_tally_unpack(words, n_words, back), MSCR_OK);
+    CHECK_MSG(tallies_equal(z, back) && back->first_failed == 6 && back->below_floor == 13, "unpacked = packed");
+    CHECK_STATUS(mscr_certify_tally_unpack(words, n_words - 1, back), MSCR_EINVAL);
+    CHECK_STATUS(mscr_certify_tally_unpack(words, n_words, u), MSCR_EINVAL);
+    words[7 + MSCR_CERTIFY_BINS] = 4; /* the top length, above the capacity of 3 */
+    CHECK_STATUS(mscr_certify_tally_unpack(words, n_words, back), MSCR_EINVAL);
+  }
+  free(words);
+  mscr_certify_tally_free(back);
   mscr_certify_tally_free(x);
   mscr_certify_tally_free(y);
   mscr_certify_tally_free(z);

@@ -47,8 +47,39 @@ mscr_status mscr_design_parse_phi(const char *text, double **phi, size_t *n_voxe
 /* The same for a set of allowed values (a --phi-set), whose entries the sentences call values, not voxels. */
 mscr_status mscr_design_parse_phi_set(const char *text, double **values, size_t *n_values, char *why, size_t why_size);
 
-/* Read a design file (YAML: a flat mapping with keys design, length, diameter, matrix_shear_modulus,
- * particle_magnetization, elements, max_field, force_min, force_max; design is required, the others default).
+/* The keys of a design file, which are also the node's design parameters. */
+typedef enum {
+  MSCR_DESIGN_KEY_PHI_LIST, /* a list of volume fractions, clamp first (each checked by mscr_design_check) */
+  MSCR_DESIGN_KEY_NUMBER,   /* a positive finite number */
+  MSCR_DESIGN_KEY_COUNT     /* a positive whole number */
+} mscr_design_key_kind;
+
+typedef struct {
+  const char *name;        /* "max_field" */
+  mscr_design_key_kind kind;
+  const char *unit;        /* SI unit, "" for none: "T" */
+  const char *description; /* what it is, in a few words, for comments and errors */
+  int required;            /* 1 when a design file must give it (design); the others default as mscr_design_alloc */
+} mscr_design_key;
+
+/* Every key, in the order a design file lists them. */
+#define MSCR_DESIGN_KEYS 9
+extern const mscr_design_key mscr_design_keys[MSCR_DESIGN_KEYS];
+
+/* The key named by the n characters at name (not NUL-terminated), or NULL when there is none. */
+const mscr_design_key *mscr_design_key_find(const char *name, size_t n);
+
+/* Set the value of a number or count key (not design) from a number. MSCR_EINVAL with a sentence naming the key when
+ * it is unknown or the phi list, the value is not positive and finite, or a count's value is not whole. */
+mscr_status mscr_design_set_number(mscr_design *d, const char *key, double value, char *why, size_t why_size);
+
+/* The same from the n characters at text, read strictly (mscr_number.h: a count's text is digits only):
+ * MSCR_EFORMAT with a sentence when the text is not a number of that kind, MSCR_EINVAL as above. */
+mscr_status mscr_design_set_text(mscr_design *d, const char *key, const char *text, size_t n, char *why,
+                                 size_t why_size);
+
+/* Read a design file (YAML: a flat mapping with the keys of mscr_design_keys; design is required, the others
+ * default).
  * Unknown keys are refused, so a typo is not silently ignored. MSCR_EIO when unreadable, MSCR_EFORMAT or MSCR_EINVAL
  * with the line and key in why. */
 mscr_status mscr_design_load(const char *path, mscr_design **design, char *why, size_t why_size);

@@ -1,14 +1,15 @@
 #include <errno.h>
 #include <math.h>
 #include <stdarg.h>
+#include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include "mscr/mscr_design.h"
+#include "mscr/mscr_file.h"
+#include "mscr/mscr_number.h"
 #include "mscr/mscr_params.h"
 #include "mscr/mscr_score.h"
 #include "why.h"
@@ -17,8 +18,6 @@ const double mscr_design_default_phi[MSCR_DESIGN_DEFAULT_VOXELS] = {0.2, 0, 1, 1
 
 /* A design file is a dozen short lines; anything past this is not one (and reading /dev/zero must end). */
 #define DESIGN_FILE_MAX_BYTES (1u << 20)
-/* Room for one formatted number: sign, 17 digits, point, exponent, and the ".0" added for YAML 1.1 floats. */
-#define NUMBER_TEXT_MAX 40
 
 /* ---------------------------------------------------------------------------------------------------------------- */
 
@@ -90,54 +89,7 @@ mscr_status mscr_design_check(const mscr_design *d, char *why, size_t why_size)
 
 /* ---------------------------------------------------------------------------------------------------------------- */
 
-static int is_digit(char c) { return c >= '0' && c <= '9'; }
 static int is_blank(char c) { return c == ' ' || c == '\t'; }
-
-/* Parse exactly the n characters at s as a plain finite decimal number ([+-] digits [. digits] [e [+-] digits]).
- * strtod alone would also take "nan", "inf", hexadecimal and leading spaces. */
-static int parse_decimal(const char *s, size_t n, double *out)
-{
-  char buf[NUMBER_TEXT_MAX * 2];
-  if (n == 0 || n >= sizeof buf) return -1;
-  memcpy(buf, s, n);
-  buf[n] = '\0';
-  size_t i = 0, digits = 0;
-  if (buf[i] == '+' || buf[i] == '-') ++i;
-  while (is_digit(buf[i])) ++i, ++digits;
-  if (buf[i] == '.') {
-    ++i;
-    while (is_digit(buf[i])) ++i, ++digits;
-  }
-  if (digits == 0) return -1;
-  if (buf[i] == 'e' || buf[i] == 'E') {
-    size_t exp_digits = 0;
-    ++i;
-    if (buf[i] == '+' || buf[i] == '-') ++i;
-    while (is_digit(buf[i])) ++i, ++exp_digits;
-    if (exp_digits == 0) return -1;
-  }
-  if (buf[i] != '\0') return -1;
-  char *end = NULL;
-  double x = strtod(buf, &end);
-  if (end != buf + n || !isfinite(x)) return -1;
-  *out = x;
-  return 0;
-}
-
-/* Parse exactly n characters as a decimal integer (digits only) that fits in size_t. */
-static int parse_count(const char *s, size_t n, size_t *out)
-{
-  if (n == 0) return -1;
-  size_t x = 0;
-  for (size_t i = 0; i < n; ++i) {
-    if (!is_digit(s[i])) return -1;
-    size_t d = (size_t)(s[i] - '0');
-    if (x > (SIZE_MAX - d) / 10) return -1;
-    x = 10 * x + d;
-  }
-  *out = x;
-  return 0;
-}
 
 /* Trim blanks around [*s, *s + *n). */
 static void trim(const char **s, size_t *n)
@@ -186,7 +138,7 @@ static mscr_status parse_list(const char *text, const char *what, const char *it
       if (!comma && item == 1) return mscr_why(MSCR_EINVAL, why, why_size, "the %s is empty", what);
       return mscr_why(MSCR_EINVAL, why, why_size, "item %zu of the %s is empty", item, what);
     }
-    if (parse_decimal(s, n, &x) != 0) {
+    if (mscr_number_parse_span(s, n, &x) != MSCR_OK) {
       free(l.x);
       return mscr_why(MSCR_EINVAL, why, why_size, "item %zu of the %s ('%.*s') is not a finite number", item, what,
                       (int)(n > 32 ? 32 : n), s);
@@ -226,22 +178,109 @@ mscr_status mscr_design_parse_phi_set(const char *text, double **values, size_t 
  *     (`design:` followed by `  - a` lines at one indentation);
  *   - `#` comments (at the start of a line or after a blank), blank lines, and `---` as the first line. */
 
-typedef enum {
-  KEY_DESIGN,
-  KEY_LENGTH,
-  KEY_DIAMETER,
-  KEY_MATRIX_SHEAR_MODULUS,
-  KEY_PARTICLE_MAGNETIZATION,
-  KEY_ELEMENTS,
-  KEY_MAX_FIELD,
-  KEY_FORCE_MIN,
-  KEY_FORCE_MAX,
-  KEY_COUNT
-} design_key;
+const mscr_design_key mscr_design_keys[MSCR_DESIGN_KEYS] = {
+    {"design", MSCR_DESIGN_KEY_PHI_LIST, "", "particle volume fraction of each voxel, clamp first; 1 = rigid magnet", 1},
+    {"length", MSCR_DESIGN_KEY_NUMBER, "m", "length of the magnetic distal portion", 0},
+    {"diameter", MSCR_DESIGN_KEY_NUMBER, "m", "rod diameter", 0},
+    {"matrix_shear_modulus", MSCR_DESIGN_KEY_NUMBER, "Pa", "shear modulus G0 of the polymer matrix", 0},
+    {"particle_magnetization", MSCR_DESIGN_KEY_NUMBER, "A/m", "remanent magnetisation M0 of the particles", 0},
+    {"elements", MSCR_DESIGN_KEY_COUNT, "", "finite-difference elements K (a multiple of the voxel count)", 0},
+    {"max_field", MSCR_DESIGN_KEY_NUMBER, "T", "largest field the navigation system may command", 0},
+    {"force_min", MSCR_DESIGN_KEY_NUMBER, "N", "lower edge of the clinical contact force band", 0},
+    {"force_max", MSCR_DESIGN_KEY_NUMBER, "N", "upper edge of the clinical contact force band", 0},
+};
 
-static const char *const key_names[KEY_COUNT] = {
-    "design", "length", "diameter", "matrix_shear_modulus", "particle_magnetization",
-    "elements", "max_field", "force_min", "force_max"};
+/* The table's rows by name, in its order. */
+enum { KEY_DESIGN, KEY_LENGTH, KEY_DIAMETER, KEY_MATRIX_SHEAR_MODULUS, KEY_PARTICLE_MAGNETIZATION, KEY_ELEMENTS,
+       KEY_MAX_FIELD, KEY_FORCE_MIN, KEY_FORCE_MAX };
+
+const mscr_design_key *mscr_design_key_find(const char *name, size_t n)
+{
+  if (!name) return NULL;
+  for (size_t k = 0; k < MSCR_DESIGN_KEYS; ++k)
+    if (strlen(mscr_design_keys[k].name) == n && strncmp(mscr_design_keys[k].name, name, n) == 0)
+      return &mscr_design_keys[k];
+  return NULL;
+}
+
+/* Where each number key lives in a design; 0 for the phi list and the count, which are not doubles. */
+static const size_t number_offset[MSCR_DESIGN_KEYS] = {
+    [KEY_LENGTH] = offsetof(mscr_design, material.length),
+    [KEY_DIAMETER] = offsetof(mscr_design, material.diameter),
+    [KEY_MATRIX_SHEAR_MODULUS] = offsetof(mscr_design, material.matrix_shear_modulus),
+    [KEY_PARTICLE_MAGNETIZATION] = offsetof(mscr_design, material.particle_magnetization),
+    [KEY_MAX_FIELD] = offsetof(mscr_design, max_field),
+    [KEY_FORCE_MIN] = offsetof(mscr_design, force_min),
+    [KEY_FORCE_MAX] = offsetof(mscr_design, force_max),
+};
+
+static double *number_member(mscr_design *d, size_t k) { return (double *)((char *)d + number_offset[k]); }
+static double number_value(const mscr_design *d, size_t k)
+{
+  return *(const double *)((const char *)d + number_offset[k]);
+}
+
+/* The largest count that a double holds exactly. */
+#define COUNT_EXACT_MAX 9007199254740992.0
+
+/* Row k of the table for key, or a sentence. */
+static mscr_status scalar_key(const char *key, size_t *k, char *why, size_t why_size)
+{
+  const mscr_design_key *row = key ? mscr_design_key_find(key, strlen(key)) : NULL;
+  if (!row) return mscr_why(MSCR_EINVAL, why, why_size, "unknown design key '%s'", key ? key : "(none)");
+  if (row->kind == MSCR_DESIGN_KEY_PHI_LIST)
+    return mscr_why(MSCR_EINVAL, why, why_size, "%s is a list of volume fractions, not a number", row->name);
+  *k = (size_t)(row - mscr_design_keys);
+  return MSCR_OK;
+}
+
+mscr_status mscr_design_set_number(mscr_design *d, const char *key, double value, char *why, size_t why_size)
+{
+  if (!d) return mscr_why(MSCR_EINVAL, why, why_size, "no design given");
+  size_t k = 0;
+  mscr_status st = scalar_key(key, &k, why, why_size);
+  if (st != MSCR_OK) return st;
+  const char *name = mscr_design_keys[k].name;
+  if (mscr_design_keys[k].kind == MSCR_DESIGN_KEY_COUNT) {
+    if (!(value >= 1.0)) return mscr_why(MSCR_EINVAL, why, why_size, "%s must be at least 1 (got %g)", name, value);
+    if (value != floor(value) || value > COUNT_EXACT_MAX)
+      return mscr_why(MSCR_EINVAL, why, why_size, "%s must be a whole number (got %g)", name, value);
+    d->elements = (size_t)value;
+    return MSCR_OK;
+  }
+  if (!isfinite(value) || !(value > 0.0))
+    return mscr_why(MSCR_EINVAL, why, why_size, "%s must be positive and finite (got %g)", name, value);
+  *number_member(d, k) = value;
+  return MSCR_OK;
+}
+
+/* At most this many characters of a bad value are quoted back. */
+#define QUOTE_MAX 40
+#define QUOTE(n) ((int)((n) > QUOTE_MAX ? QUOTE_MAX : (n)))
+
+mscr_status mscr_design_set_text(mscr_design *d, const char *key, const char *text, size_t n, char *why,
+                                 size_t why_size)
+{
+  if (!d || !text) return mscr_why(MSCR_EINVAL, why, why_size, "no design or value given");
+  size_t k = 0;
+  mscr_status st = scalar_key(key, &k, why, why_size);
+  if (st != MSCR_OK) return st;
+  const char *name = mscr_design_keys[k].name;
+  if (mscr_design_keys[k].kind == MSCR_DESIGN_KEY_COUNT) {
+    size_t e;
+    if (mscr_number_parse_count_span(text, n, &e) != MSCR_OK)
+      return mscr_why(MSCR_EFORMAT, why, why_size, "%s ('%.*s') is not a whole number", name, QUOTE(n), text);
+    if (e == 0) return mscr_why(MSCR_EINVAL, why, why_size, "%s must be at least 1", name);
+    d->elements = e;
+    return MSCR_OK;
+  }
+  double x;
+  if (mscr_number_parse_span(text, n, &x) != MSCR_OK)
+    return mscr_why(MSCR_EFORMAT, why, why_size, "%s ('%.*s') is not a finite decimal number", name, QUOTE(n), text);
+  if (!(x > 0.0)) return mscr_why(MSCR_EINVAL, why, why_size, "%s must be positive (got %.*s)", name, QUOTE(n), text);
+  *number_member(d, k) = x;
+  return MSCR_OK;
+}
 
 typedef struct {
   const char *path;
@@ -273,16 +312,12 @@ static mscr_status fail(const reader *r, mscr_status status, const char *fmt, ..
   return status;
 }
 
-/* At most this many characters of a bad value are quoted back. */
-#define QUOTE_MAX 40
-#define QUOTE(n) ((int)((n) > QUOTE_MAX ? QUOTE_MAX : (n)))
-
 static mscr_status read_phi_item(const reader *r, const char *s, size_t n, size_t index, phi_list *l)
 {
   double x;
   trim(&s, &n);
   if (n == 0) return fail(r, MSCR_EFORMAT, "design item %zu is empty", index);
-  if (parse_decimal(s, n, &x) != 0)
+  if (mscr_number_parse_span(s, n, &x) != MSCR_OK)
     return fail(r, MSCR_EFORMAT, "design item %zu ('%.*s') is not a finite decimal number", index, QUOTE(n), s);
   if (!mscr_material_phi_is_valid(x))
     return fail(r, MSCR_EINVAL, "design item %zu: phi = %.*s is not a valid volume fraction (%s)", index, QUOTE(n), s,
@@ -292,35 +327,15 @@ static mscr_status read_phi_item(const reader *r, const char *s, size_t n, size_
 }
 
 /* Read one scalar value of key k from [s, s + n) into d. */
-static mscr_status read_scalar(const reader *r, design_key k, const char *s, size_t n, mscr_design *d)
+static mscr_status read_scalar(const reader *r, size_t k, const char *s, size_t n, mscr_design *d)
 {
-  const char *name = key_names[k];
+  const char *name = mscr_design_keys[k].name;
   if (n > 0 && (s[0] == '"' || s[0] == '\''))
     return fail(r, MSCR_EFORMAT, "%s: quoted values are text in YAML; write the number unquoted", name);
   if (n > 0 && s[0] == '[') return fail(r, MSCR_EFORMAT, "%s takes a number, not a list", name);
-  if (k == KEY_ELEMENTS) {
-    size_t e;
-    if (parse_count(s, n, &e) != 0)
-      return fail(r, MSCR_EFORMAT, "elements ('%.*s') is not a whole number", QUOTE(n), s);
-    if (e == 0) return fail(r, MSCR_EINVAL, "elements must be at least 1");
-    d->elements = e;
-    return MSCR_OK;
-  }
-  double x;
-  if (parse_decimal(s, n, &x) != 0)
-    return fail(r, MSCR_EFORMAT, "%s ('%.*s') is not a finite decimal number", name, QUOTE(n), s);
-  if (!(x > 0.0)) return fail(r, MSCR_EINVAL, "%s must be positive (got %.*s)", name, QUOTE(n), s);
-  switch (k) {
-  case KEY_LENGTH: d->material.length = x; break;
-  case KEY_DIAMETER: d->material.diameter = x; break;
-  case KEY_MATRIX_SHEAR_MODULUS: d->material.matrix_shear_modulus = x; break;
-  case KEY_PARTICLE_MAGNETIZATION: d->material.particle_magnetization = x; break;
-  case KEY_MAX_FIELD: d->max_field = x; break;
-  case KEY_FORCE_MIN: d->force_min = x; break;
-  case KEY_FORCE_MAX: d->force_max = x; break;
-  default: break;
-  }
-  return MSCR_OK;
+  char reason[256];
+  const mscr_status st = mscr_design_set_text(d, name, s, n, reason, sizeof reason);
+  return st == MSCR_OK ? MSCR_OK : fail(r, st, "%s", reason);
 }
 
 /* Read a one-line flow list "[a, b, ...]" (s[0] == '['). */
@@ -378,8 +393,8 @@ static mscr_status read_file(const char *path, char **text, size_t *size, char *
 
 static mscr_status parse_design_text(reader *r, char *text, mscr_design *d, phi_list *phi)
 {
-  int seen[KEY_COUNT] = {0};
-  size_t key_line[KEY_COUNT] = {0};
+  int seen[MSCR_DESIGN_KEYS] = {0};
+  size_t key_line[MSCR_DESIGN_KEYS] = {0};
   int in_block = 0;           /* reading `  - x` items of design */
   size_t block_indent = 0;    /* their indentation, fixed by the first item */
   int any_content = 0;
@@ -444,15 +459,16 @@ static mscr_status parse_design_text(reader *r, char *text, mscr_design *d, phi_
       return fail(r, MSCR_EFORMAT, "expected 'key: value' (got '%.*s')", QUOTE(cn), content);
     if (kn + 1 < cn && !is_blank(content[kn + 1]))
       return fail(r, MSCR_EFORMAT, "expected a blank after '%.*s:'", QUOTE(kn), content);
-    design_key k = KEY_COUNT;
-    for (int j = 0; j < KEY_COUNT; ++j)
-      if (strlen(key_names[j]) == kn && strncmp(key_names[j], content, kn) == 0) k = (design_key)j;
-    if (k == KEY_COUNT)
-      return fail(r, MSCR_EFORMAT,
-                  "unknown key '%.*s' (known: design, length, diameter, matrix_shear_modulus, "
-                  "particle_magnetization, elements, max_field, force_min, force_max)",
-                  QUOTE(kn), content);
-    if (seen[k]) return fail(r, MSCR_EFORMAT, "duplicate key '%s' (first on line %zu)", key_names[k], key_line[k]);
+    const mscr_design_key *row = mscr_design_key_find(content, kn);
+    if (!row) {
+      char known[512];
+      size_t used = 0;
+      for (size_t j = 0; j < MSCR_DESIGN_KEYS && used < sizeof known; ++j)
+        used += (size_t)snprintf(known + used, sizeof known - used, "%s%s", j ? ", " : "", mscr_design_keys[j].name);
+      return fail(r, MSCR_EFORMAT, "unknown key '%.*s' (known: %s)", QUOTE(kn), content, known);
+    }
+    const size_t k = (size_t)(row - mscr_design_keys);
+    if (seen[k]) return fail(r, MSCR_EFORMAT, "duplicate key '%s' (first on line %zu)", row->name, key_line[k]);
     seen[k] = 1;
     key_line[k] = r->line;
 
@@ -470,7 +486,7 @@ static mscr_status parse_design_text(reader *r, char *text, mscr_design *d, phi_
         return fail(r, MSCR_EFORMAT, "design must be a list of volume fractions, like [0.2, 0, 1]");
       }
     } else {
-      if (vn == 0) return fail(r, MSCR_EFORMAT, "%s has no value", key_names[k]);
+      if (vn == 0) return fail(r, MSCR_EFORMAT, "%s has no value", row->name);
       mscr_status st = read_scalar(r, k, value, vn, d);
       if (st != MSCR_OK) return st;
     }
@@ -526,69 +542,34 @@ mscr_status mscr_design_load(const char *path, mscr_design **design, char *why, 
 
 /* ---------------------------------------------------------------------------------------------------------------- */
 
-/* The shortest text that reads back to exactly x, written so that YAML 1.1 readers (the ROS parameter server's)
- * take it as a float: with a point in the mantissa ("1.0", "1.0e-05", never "1" or "1e-05"). */
-static void format_yaml_float(char *buf, size_t size, double x)
-{
-  char tmp[NUMBER_TEXT_MAX - 8];
-  int digits;
-  for (digits = 1; digits < 17; ++digits) {
-    snprintf(tmp, sizeof tmp, "%.*g", digits, x);
-    if (strtod(tmp, NULL) == x) break;
-  }
-  snprintf(tmp, sizeof tmp, "%.*g", digits, x);
-  /* %g writes 400000 as 4e+05; below 1e17 the plain decimal with the same digits reads better and back as well. */
-  if (strchr(tmp, 'e') && fabs(x) >= 1e-5 && fabs(x) < 1e17) {
-    char plain[NUMBER_TEXT_MAX - 8];
-    int decimals = digits - 1 - (int)floor(log10(fabs(x)));
-    snprintf(plain, sizeof plain, "%.*f", decimals > 0 ? decimals : 0, x);
-    if (strtod(plain, NULL) == x) memcpy(tmp, plain, sizeof tmp);
-  }
-  if (strchr(tmp, '.')) {
-    snprintf(buf, size, "%s", tmp);
-    return;
-  }
-  char *e = strchr(tmp, 'e');
-  if (e) {
-    *e = '\0';
-    snprintf(buf, size, "%s.0e%s", tmp, e + 1);
-  } else {
-    snprintf(buf, size, "%s.0", tmp);
-  }
-}
-
+/* Every key of the table with its comment; numbers with round-trip precision, floats as YAML 1.1 floats. */
 static int write_design(FILE *f, const mscr_design *d)
 {
-  char num[NUMBER_TEXT_MAX];
+  char num[MSCR_NUMBER_TEXT_MAX];
   fputs("# mscr_planner design file. SI units.\n", f);
-  fputs("design: [", f);
-  for (size_t v = 0; v < d->n_voxels; ++v) {
-    format_yaml_float(num, sizeof num, d->phi[v]);
-    fprintf(f, "%s%s", v ? ", " : "", num);
+  for (size_t k = 0; k < MSCR_DESIGN_KEYS; ++k) {
+    const mscr_design_key *row = &mscr_design_keys[k];
+    fprintf(f, "%s: ", row->name);
+    switch (row->kind) {
+    case MSCR_DESIGN_KEY_PHI_LIST:
+      fputc('[', f);
+      for (size_t v = 0; v < d->n_voxels; ++v) {
+        mscr_number_format_yaml(num, sizeof num, d->phi[v]);
+        fprintf(f, "%s%s", v ? ", " : "", num);
+      }
+      fputc(']', f);
+      break;
+    case MSCR_DESIGN_KEY_COUNT: fprintf(f, "%zu", d->elements); break;
+    case MSCR_DESIGN_KEY_NUMBER:
+      mscr_number_format_yaml(num, sizeof num, number_value(d, k));
+      fputs(num, f);
+      break;
+    }
+    if (*row->unit)
+      fprintf(f, "   # [%s] %s\n", row->unit, row->description);
+    else
+      fprintf(f, "   # %s\n", row->description);
   }
-  fputs("]   # particle volume fraction of each voxel, clamp first; 1 = rigid magnet\n", f);
-  const struct {
-    const char *key;
-    double value;
-    const char *comment;
-  } rows[] = {
-      {"length", d->material.length, "[m] length of the magnetic distal portion"},
-      {"diameter", d->material.diameter, "[m] rod diameter"},
-      {"matrix_shear_modulus", d->material.matrix_shear_modulus, "[Pa] shear modulus G0 of the polymer matrix"},
-      {"particle_magnetization", d->material.particle_magnetization,
-       "[A/m] remanent magnetisation M0 of the particles"},
-  };
-  for (size_t i = 0; i < sizeof rows / sizeof rows[0]; ++i) {
-    format_yaml_float(num, sizeof num, rows[i].value);
-    fprintf(f, "%s: %s   # %s\n", rows[i].key, num, rows[i].comment);
-  }
-  fprintf(f, "elements: %zu   # finite-difference elements K (a multiple of the voxel count)\n", d->elements);
-  format_yaml_float(num, sizeof num, d->max_field);
-  fprintf(f, "max_field: %s   # [T] largest field the navigation system may command\n", num);
-  format_yaml_float(num, sizeof num, d->force_min);
-  fprintf(f, "force_min: %s   # [N] lower edge of the clinical contact force band\n", num);
-  format_yaml_float(num, sizeof num, d->force_max);
-  fprintf(f, "force_max: %s   # [N] upper edge of the clinical contact force band\n", num);
   return ferror(f) ? -1 : 0;
 }
 
@@ -597,48 +578,12 @@ mscr_status mscr_design_save(const char *path, const mscr_design *d, char *why, 
   if (!path || !*path) return mscr_why(MSCR_EINVAL, why, why_size, "no design file name given");
   mscr_status st = mscr_design_check(d, why, why_size);
   if (st != MSCR_OK) return st;
-
-  size_t n = strlen(path);
-  static const char suffix[] = ".tmpXXXXXX";
-  char *tmp = malloc(n + sizeof suffix);
-  if (!tmp) return mscr_why(MSCR_ENOMEM, why, why_size, "out of memory writing '%s'", path);
-  memcpy(tmp, path, n);
-  memcpy(tmp + n, suffix, sizeof suffix);
-
-  int fd = mkstemp(tmp);
-  if (fd < 0) {
-    st = mscr_why(MSCR_EIO, why, why_size, "cannot create a temporary file beside '%s': %s", path, strerror(errno));
-    free(tmp);
-    return st;
+  mscr_file_atomic f;
+  st = mscr_file_atomic_open(&f, path, why, why_size);
+  if (st != MSCR_OK) return st;
+  if (write_design(f.out, d) != 0) {
+    mscr_file_atomic_abort(&f);
+    return mscr_why(MSCR_EIO, why, why_size, "cannot write '%s'", path);
   }
-  /* mkstemp makes the file private; a design file keeps the mode of the file it replaces, or is world-readable. */
-  struct stat old;
-  mode_t mode = (stat(path, &old) == 0) ? (old.st_mode & 07777) : 0644;
-  FILE *f = fdopen(fd, "w");
-  if (!f) {
-    st = mscr_why(MSCR_EIO, why, why_size, "cannot write '%s': %s", tmp, strerror(errno));
-    close(fd);
-    unlink(tmp);
-    free(tmp);
-    return st;
-  }
-  int ok = fchmod(fd, mode) == 0;
-  ok = ok && write_design(f, d) == 0;
-  ok = ok && fflush(f) == 0;
-  ok = ok && fsync(fd) == 0;
-  int saved_errno = errno;
-  if (fclose(f) != 0 && ok) {
-    ok = 0;
-    saved_errno = errno;
-  }
-  if (ok && rename(tmp, path) != 0) {
-    ok = 0;
-    saved_errno = errno;
-  }
-  if (!ok) {
-    unlink(tmp);
-    st = mscr_why(MSCR_EIO, why, why_size, "cannot write '%s': %s", path, strerror(saved_errno));
-  }
-  free(tmp);
-  return st;
+  return mscr_file_atomic_commit(&f, why, why_size);
 }

@@ -374,6 +374,68 @@ static void test_save(void)
   mscr_design_free(d);
 }
 
+/* The key table and the setters that the file reader and the node share. */
+static void test_keys(void)
+{
+  static const char *const names[] = {
+      "design",    "length",    "diameter", "matrix_shear_modulus", "particle_magnetization", "elements",
+      "max_field", "force_min", "force_max"};
+  CHECK(sizeof names / sizeof names[0] == MSCR_DESIGN_KEYS);
+  for (size_t k = 0; k < MSCR_DESIGN_KEYS; ++k) {
+    CHECK_MSG(strcmp(mscr_design_keys[k].name, names[k]) == 0, "key %zu is '%s'", k, mscr_design_keys[k].name);
+    CHECK(mscr_design_key_find(names[k], strlen(names[k])) == &mscr_design_keys[k]);
+    CHECK(mscr_design_keys[k].required == (k == 0));
+  }
+  CHECK(mscr_design_key_find("max_field_x", 9) == &mscr_design_keys[6]);
+  CHECK(mscr_design_key_find("max_fiel", 8) == NULL && mscr_design_key_find("", 0) == NULL &&
+        mscr_design_key_find(NULL, 3) == NULL);
+  CHECK(strcmp(mscr_design_key_find("max_field", 9)->unit, "T") == 0 &&
+        mscr_design_key_find("elements", 8)->kind == MSCR_DESIGN_KEY_COUNT &&
+        mscr_design_key_find("design", 6)->kind == MSCR_DESIGN_KEY_PHI_LIST);
+
+  mscr_design *d = mscr_design_alloc(2);
+  char why[256] = "";
+  if (!d) return;
+  /* Every number key lands in its member. */
+  const double v[] = {0.031, 0.0031, 410e3, 650e3, 0.07, 0.11, 0.39};
+  const char *const number_keys[] = {
+      "length", "diameter", "matrix_shear_modulus", "particle_magnetization", "max_field", "force_min", "force_max"};
+  for (size_t k = 0; k < 7; ++k)
+    CHECK_MSG(mscr_design_set_number(d, number_keys[k], v[k], why, sizeof why) == MSCR_OK, "%s", why);
+  CHECK(d->material.length == 0.031 && d->material.diameter == 0.0031 && d->material.matrix_shear_modulus == 410e3 &&
+        d->material.particle_magnetization == 650e3 && d->max_field == 0.07 && d->force_min == 0.11 &&
+        d->force_max == 0.39);
+  CHECK(mscr_design_set_number(d, "elements", 60.0, why, sizeof why) == MSCR_OK && d->elements == 60);
+  CHECK(mscr_design_set_text(d, "max_field", "3e-2", 4, why, sizeof why) == MSCR_OK && d->max_field == 0.03);
+  CHECK(mscr_design_set_text(d, "elements", "40]", 2, why, sizeof why) == MSCR_OK && d->elements == 40);
+
+  /* Refusals, each naming the key; the design keeps its values. */
+  CHECK_MSG(mscr_design_set_number(d, "length", -1.0, why, sizeof why) == MSCR_EINVAL && strstr(why, "length"), "%s",
+            why);
+  CHECK_MSG(mscr_design_set_number(d, "length", NAN, why, sizeof why) == MSCR_EINVAL, "%s", why);
+  CHECK_MSG(mscr_design_set_number(d, "diameter", INFINITY, why, sizeof why) == MSCR_EINVAL, "%s", why);
+  CHECK_MSG(mscr_design_set_number(d, "max_field", 0.0, why, sizeof why) == MSCR_EINVAL, "%s", why);
+  CHECK_MSG(mscr_design_set_number(d, "elements", 10.5, why, sizeof why) == MSCR_EINVAL && strstr(why, "whole"), "%s",
+            why);
+  CHECK_MSG(mscr_design_set_number(d, "elements", 0.0, why, sizeof why) == MSCR_EINVAL, "%s", why);
+  CHECK_MSG(mscr_design_set_number(d, "elements", 1e300, why, sizeof why) == MSCR_EINVAL, "%s", why);
+  CHECK_MSG(mscr_design_set_number(d, "lenght", 1.0, why, sizeof why) == MSCR_EINVAL && strstr(why, "lenght"), "%s",
+            why);
+  CHECK_MSG(mscr_design_set_number(d, "design", 1.0, why, sizeof why) == MSCR_EINVAL && strstr(why, "list"), "%s", why);
+  CHECK_MSG(mscr_design_set_number(d, NULL, 1.0, why, sizeof why) == MSCR_EINVAL, "%s", why);
+  CHECK_MSG(mscr_design_set_number(NULL, "length", 1.0, why, sizeof why) == MSCR_EINVAL, "%s", why);
+  CHECK_MSG(mscr_design_set_text(d, "length", "nan", 3, why, sizeof why) == MSCR_EFORMAT && strstr(why, "length"), "%s",
+            why);
+  CHECK_MSG(mscr_design_set_text(d, "length", "0x10", 4, why, sizeof why) == MSCR_EFORMAT, "%s", why);
+  CHECK_MSG(mscr_design_set_text(d, "length", "-0.03", 5, why, sizeof why) == MSCR_EINVAL, "%s", why);
+  CHECK_MSG(mscr_design_set_text(d, "elements", "100.0", 5, why, sizeof why) == MSCR_EFORMAT && strstr(why, "whole"),
+            "%s", why);
+  CHECK_MSG(mscr_design_set_text(d, "elements", "0", 1, why, sizeof why) == MSCR_EINVAL, "%s", why);
+  CHECK_MSG(mscr_design_set_text(d, "elements", NULL, 0, why, sizeof why) == MSCR_EINVAL, "%s", why);
+  CHECK(d->material.length == 0.031 && d->material.diameter == 0.0031 && d->max_field == 0.03 && d->elements == 40);
+  mscr_design_free(d);
+}
+
 static void remove_tmpdir(void)
 {
   DIR *d = opendir(tmpdir);
@@ -401,6 +463,7 @@ int main(void)
   test_load_accepted();
   test_load_refused();
   test_save();
+  test_keys();
   remove_tmpdir();
   return mscr_test_report("test_design");
 }

@@ -1,13 +1,12 @@
 #include "cli.h"
 
-#include <errno.h>
 #include <math.h>
 #include <stdarg.h>
-#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "mscr/mscr_material.h"
+#include "mscr/mscr_number.h"
 
 /* Longest error line; a longer message (a pasted file name, say) is cut, never split over lines. */
 #define MSCR_CLI_ERROR_MAX 1024
@@ -36,67 +35,18 @@ int mscr_cli_error(const char *cmd, const char *fmt, ...)
 
 static int is_digit(char c) { return c >= '0' && c <= '9'; }
 
-/* The length of the longest prefix of s that is a plain decimal number ([+-] digits [. digits] [e [+-] digits]),
- * or 0 when s does not start with one. strtod alone would also take "nan", "inf" and hexadecimal. */
-static size_t decimal_prefix(const char *s)
-{
-  size_t i = 0, digits = 0;
-  if (s[i] == '+' || s[i] == '-') ++i;
-  while (is_digit(s[i])) ++i, ++digits;
-  if (s[i] == '.') {
-    ++i;
-    while (is_digit(s[i])) ++i, ++digits;
-  }
-  if (digits == 0) return 0;
-  if (s[i] == 'e' || s[i] == 'E') {
-    size_t j = i + 1, exp_digits = 0;
-    if (s[j] == '+' || s[j] == '-') ++j;
-    while (is_digit(s[j])) ++j, ++exp_digits;
-    if (exp_digits == 0) return 0;
-    i = j;
-  }
-  return i;
-}
+int mscr_cli_parse_double(const char *text, double *out) { return mscr_number_parse(text, out) == MSCR_OK ? 0 : -1; }
 
-int mscr_cli_parse_double(const char *text, double *out)
-{
-  if (!text) return -1;
-  size_t n = decimal_prefix(text);
-  if (n == 0 || text[n] != '\0') return -1;
-  errno = 0;
-  char *end = NULL;
-  double x = strtod(text, &end);
-  if (end != text + n || !isfinite(x)) return -1;
-  *out = x;
-  return 0;
-}
-
-int mscr_cli_parse_size(const char *text, size_t *out)
-{
-  if (!text || !*text) return -1;
-  size_t x = 0;
-  for (const char *p = text; *p; ++p) {
-    if (!is_digit(*p)) return -1;
-    size_t d = (size_t)(*p - '0');
-    if (x > (SIZE_MAX - d) / 10) return -1;
-    x = 10 * x + d;
-  }
-  *out = x;
-  return 0;
-}
+int mscr_cli_parse_size(const char *text, size_t *out) { return mscr_number_parse_count(text, out) == MSCR_OK ? 0 : -1; }
 
 int mscr_cli_parse_pair(const char *text, double out[2])
 {
   if (!text) return -1;
   const char *comma = strchr(text, ',');
   if (!comma || strchr(comma + 1, ',')) return -1;
-  size_t n = (size_t)(comma - text);
-  char first[64];
-  if (n == 0 || n >= sizeof first) return -1;
-  memcpy(first, text, n);
-  first[n] = '\0';
   double x, y;
-  if (mscr_cli_parse_double(first, &x) != 0 || mscr_cli_parse_double(comma + 1, &y) != 0) return -1;
+  if (mscr_number_parse_span(text, (size_t)(comma - text), &x) != MSCR_OK || mscr_number_parse(comma + 1, &y) != MSCR_OK)
+    return -1;
   out[0] = x;
   out[1] = y;
   return 0;
@@ -118,6 +68,19 @@ const mscr_cli_option *mscr_cli_option_find(const mscr_cli_command *c, const cha
   for (size_t k = 0; k < c->n_options; ++k)
     if (strcmp(c->options[k].name, name) == 0) return &c->options[k];
   return NULL;
+}
+
+int mscr_cli_require(const mscr_cli_command *c, const char *const *required, size_t n)
+{
+  for (size_t k = 0; k < n; ++k) {
+    const size_t name_len = strcspn(required[k], " ");
+    const mscr_cli_option *o = NULL;
+    for (size_t i = 0; i < c->n_options && !o; ++i)
+      if (strlen(c->options[i].name) == name_len && strncmp(c->options[i].name, required[k], name_len) == 0)
+        o = &c->options[i];
+    if (!o || !o->given) return mscr_cli_error(c->name, "%s is required", required[k]);
+  }
+  return 0;
 }
 
 static int set_value(mscr_cli_command *c, mscr_cli_option *o, const char *value)
@@ -221,24 +184,10 @@ int mscr_cli_parse(mscr_cli_command *c, int argc, char **argv, int *exit_code)
 
 void mscr_cli_format_double(char *buf, size_t size, double x)
 {
-  if (!isfinite(x)) {
+  if (isfinite(x))
+    mscr_number_format(buf, size, x);
+  else
     snprintf(buf, size, "null");
-    return;
-  }
-  /* The shortest of %.1g .. %.17g that reads back exactly; %.17g always does. */
-  int digits;
-  for (digits = 1; digits < 17; ++digits) {
-    snprintf(buf, size, "%.*g", digits, x);
-    if (strtod(buf, NULL) == x) break;
-  }
-  snprintf(buf, size, "%.*g", digits, x);
-  /* %g writes 80 as 8e+01; below 1e17 the plain decimal with the same digits reads better and back as well. */
-  if (strchr(buf, 'e') && fabs(x) >= 1e-5 && fabs(x) < 1e17) {
-    char plain[64];
-    int decimals = digits - 1 - (int)floor(log10(fabs(x)));
-    snprintf(plain, sizeof plain, "%.*f", decimals > 0 ? decimals : 0, x);
-    if (strtod(plain, NULL) == x && strlen(plain) < size) snprintf(buf, size, "%s", plain);
-  }
 }
 
 static void json_separator(mscr_json *j)
@@ -278,7 +227,7 @@ static void json_key(mscr_json *j, const char *key)
 
 static void json_write_number(FILE *out, double x)
 {
-  char buf[32];
+  char buf[MSCR_NUMBER_TEXT_MAX];
   mscr_cli_format_double(buf, sizeof buf, x);
   fputs(buf, out);
 }

@@ -9,6 +9,7 @@
 #include <stdio.h>
 
 #include "mscr/mscr_design.h"
+#include "mscr/mscr_number.h"
 #include "mscr/mscr_params.h"
 #include "mscr/mscr_rod.h"
 #include "mscr/mscr_state.h"
@@ -44,8 +45,9 @@ int mscr_cli_error(const char *cmd, const char *fmt, ...)
     ;
 
 /* ----------------------------------------------------------------------------------------------------------------
- * Strict number parsing: the whole text must be a finite decimal number; no trailing garbage, no NaN, no inf,
- * no hexadecimal, no empty text. Return 0 on success, -1 otherwise (with *out untouched).
+ * Strict number parsing, in the grammar of mscr_number.h: the whole text must be a finite decimal number; no trailing
+ * garbage, no NaN, no inf, no hexadecimal, no empty text. Return 0 on success, -1 otherwise (with *out untouched).
+ * Lists of volume fractions are parsed by the core's mscr_design_parse_phi and mscr_design_parse_phi_set.
  * ---------------------------------------------------------------------------------------------------------------- */
 
 int mscr_cli_parse_double(const char *text, double *out);
@@ -95,6 +97,11 @@ int mscr_cli_parse(mscr_cli_command *c, int argc, char **argv, int *exit_code);
 /* The option named name in c's table (NULL when absent): use it to ask `->given`. */
 const mscr_cli_option *mscr_cli_option_find(const mscr_cli_command *c, const char *name);
 
+/* Refuse a command line without each of the n flags in required (after mscr_cli_parse). An entry may carry a hint of
+ * the value after a blank ("--target-m X,Y"), which the error repeats. Returns 0, or prints
+ * `mscr <cmd>: <entry> is required` for the first flag missing and returns MSCR_EXIT_BAD_INPUT. */
+int mscr_cli_require(const mscr_cli_command *c, const char *const *required, size_t n);
+
 /* ----------------------------------------------------------------------------------------------------------------
  * JSON output: one object per call sequence, printed on one line, numbers with round-trip precision (non-finite
  * numbers become null).
@@ -130,7 +137,7 @@ void mscr_json_open_object(mscr_json *j, const char *key);
 void mscr_json_value_number(mscr_json *j, double x);
 void mscr_json_close(mscr_json *j);
 
-/* Format x with the fewest significant digits (at most 17) that read back to exactly x. buf needs 32 bytes. */
+/* x as mscr_number_format writes it, and non-finite x as JSON's null. buf needs MSCR_NUMBER_TEXT_MAX bytes. */
 void mscr_cli_format_double(char *buf, size_t size, double x);
 
 /* ----------------------------------------------------------------------------------------------------------------

@@ -39,8 +39,7 @@ int mscr_cmd_contact(int argc, char **argv)
   int code;
   if (mscr_cli_parse(&c, argc, argv, &code)) return code;
   static const char *const required[] = {"--b1-mT", "--b2-mT", "--angle-deg"};
-  for (size_t k = 0; k < sizeof required / sizeof required[0]; ++k)
-    if (!mscr_cli_option_find(&c, required[k])->given) return mscr_cli_error(cmd, "%s is required", required[k]);
+  if ((code = mscr_cli_require(&c, required, sizeof required / sizeof required[0])) != 0) return code;
   if (b2_mT < b1_mT) return mscr_cli_error(cmd, "--b2-mT %g is below --b1-mT %g", b2_mT, b1_mT);
 
   mscr_cli_model m;

@@ -4,13 +4,14 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 #include <unistd.h>
 
 #include "cli.h"
 #include "commands.h"
 #include "figures.h"
+#include "mscr/mscr_clock.h"
 #include "mscr/mscr_design.h"
+#include "mscr/mscr_file.h"
 #include "mscr/mscr_ga.h"
 #include "mscr/mscr_rod.h"
 #include "mscr/mscr_score.h"
@@ -65,30 +66,23 @@ static const char design_help[] =
     "exit status: 0 a feasible design was found, 1 no design of the run is feasible or a solve failed, 2 bad input\n";
 
 typedef struct {
-  struct timespec start;
+  double start; /* [s] on mscr_clock_seconds */
   int show;
 } progress_state;
-
-static double seconds_since(const struct timespec *start)
-{
-  struct timespec now;
-  clock_gettime(CLOCK_MONOTONIC, &now);
-  return (double)(now.tv_sec - start->tv_sec) + 1e-9 * (double)(now.tv_nsec - start->tv_nsec);
-}
 
 static int show_progress(const mscr_ga_progress *g, void *user)
 {
   progress_state *ps = user;
   if (ps->show)
     fprintf(stderr, "\rgeneration %4zu  best %8.3f deg  mean %8.3f deg  designs %6zu  %6.1f s ", g->generation,
-            mscr_cli_deg(g->best), mscr_cli_deg(g->mean), g->unique_designs, seconds_since(&ps->start));
+            mscr_cli_deg(g->best), mscr_cli_deg(g->mean), g->unique_designs, mscr_clock_seconds() - ps->start);
   return 0;
 }
 
 static int write_history(const char *path, const mscr_ga_result *r, char *why, size_t why_size)
 {
-  mscr_atomic_file f;
-  if (mscr_atomic_open(&f, path, why, why_size) != 0) return -1;
+  mscr_file_atomic f;
+  if (mscr_file_atomic_open(&f, path, why, why_size) != MSCR_OK) return -1;
   char best[32], mean[32];
   fputs("generation,best_deg,mean_deg\n", f.out);
   for (size_t g = 0; g < r->generations; ++g) {
@@ -96,7 +90,7 @@ static int write_history(const char *path, const mscr_ga_result *r, char *why, s
     mscr_cli_format_double(mean, sizeof mean, mscr_cli_deg(r->mean_history[g]));
     fprintf(f.out, "%zu,%s,%s\n", g + 1, best, mean);
   }
-  return mscr_atomic_commit(&f, why, why_size);
+  return mscr_file_atomic_commit(&f, why, why_size) == MSCR_OK ? 0 : -1;
 }
 
 /* Whether two of the outputs would land on one file (one would silently replace the other after the run): 1 with a
@@ -242,13 +236,13 @@ int mscr_cmd_design(int argc, char **argv)
   mscr_ga_result *result = mscr_ga_result_alloc(ga.n_voxels, ga.generations_max);
   if (!result) return mscr_cli_error(cmd, "out of memory for a run of %zu generations", ga.generations_max);
   progress_state ps;
-  clock_gettime(CLOCK_MONOTONIC, &ps.start);
+  ps.start = mscr_clock_seconds();
   ps.show = !quiet && isatty(STDERR_FILENO);
   mscr_score_result best;
   memset(&best, 0, sizeof best);
   mscr_status st = mscr_ga_optimize_design(&ga, &material, &params, &spec, ps.show ? show_progress : NULL, &ps, result,
                                         &best, why, sizeof why);
-  const double elapsed = seconds_since(&ps.start);
+  const double elapsed = mscr_clock_seconds() - ps.start;
   if (ps.show) fputc('\n', stderr);
   if (st == MSCR_EINVAL) {
     mscr_ga_result_free(result);

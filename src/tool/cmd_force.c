@@ -39,8 +39,7 @@ int mscr_cmd_force(int argc, char **argv)
   int code;
   if (mscr_cli_parse(&c, argc, argv, &code)) return code;
   static const char *const required[] = {"--b1-mT", "--angle-deg", "--force-N"};
-  for (size_t k = 0; k < sizeof required / sizeof required[0]; ++k)
-    if (!mscr_cli_option_find(&c, required[k])->given) return mscr_cli_error(cmd, "%s is required", required[k]);
+  if ((code = mscr_cli_require(&c, required, sizeof required / sizeof required[0])) != 0) return code;
   if (!(force > 0.0)) return mscr_cli_error(cmd, "--force-N must be positive (got %g)", force);
 
   mscr_cli_model m;

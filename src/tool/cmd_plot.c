@@ -44,7 +44,8 @@ int mscr_cmd_plot(int argc, char **argv)
   mscr_cli_command c = {cmd, plot_help, options, sizeof options / sizeof options[0], NULL, 0, 0};
   int code;
   if (mscr_cli_parse(&c, argc, argv, &code)) return code;
-  if (!dir) return mscr_cli_error(cmd, "--out DIR is required");
+  static const char *const required[] = {"--out DIR"};
+  if ((code = mscr_cli_require(&c, required, 1)) != 0) return code;
   char why[512];
   if (mscr_fig_check_dir(dir, why, sizeof why) != 0) return mscr_cli_error(cmd, "--out: %s", why);
 

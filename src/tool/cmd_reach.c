@@ -32,7 +32,8 @@ int mscr_cmd_reach(int argc, char **argv)
   mscr_cli_command c = {cmd, reach_help, options, sizeof options / sizeof options[0], NULL, 0, 0};
   int code;
   if (mscr_cli_parse(&c, argc, argv, &code)) return code;
-  if (!target_text) return mscr_cli_error(cmd, "--target-m X,Y is required");
+  static const char *const required[] = {"--target-m X,Y"};
+  if ((code = mscr_cli_require(&c, required, 1)) != 0) return code;
   double target[2];
   if (mscr_cli_parse_pair(target_text, target) != 0)
     return mscr_cli_error(cmd, "--target-m must be two finite numbers X,Y in m (got '%s')", target_text);

@@ -33,8 +33,8 @@ int mscr_cmd_shape(int argc, char **argv)
   mscr_cli_command c = {cmd, shape_help, options, sizeof options / sizeof options[0], NULL, 0, 0};
   int code;
   if (mscr_cli_parse(&c, argc, argv, &code)) return code;
-  if (!mscr_cli_option_find(&c, "--field-mT")->given) return mscr_cli_error(cmd, "--field-mT is required");
-  if (!mscr_cli_option_find(&c, "--angle-deg")->given) return mscr_cli_error(cmd, "--angle-deg is required");
+  static const char *const required[] = {"--field-mT", "--angle-deg"};
+  if ((code = mscr_cli_require(&c, required, 2)) != 0) return code;
 
   mscr_cli_model m;
   if ((code = mscr_cli_model_open(cmd, &margs, &m)) != 0) return code;

@@ -2,10 +2,11 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
-#include <time.h>
 
 #include "cli.h"
 #include "commands.h"
+#include "mscr/mscr_clock.h"
+#include "mscr/mscr_file.h"
 #include "mscr/mscr_shape.h"
 #include "mscr/mscr_workspace_map.h"
 #include "svg.h"
@@ -169,13 +170,6 @@ static int draw_map(FILE *f, const mscr_workspace_map *map, mscr_cli_model *m, d
   return 0;
 }
 
-static double now_seconds(void)
-{
-  struct timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
 int mscr_cmd_workspace(int argc, char **argv)
 {
   const char *cmd = "workspace";
@@ -229,9 +223,9 @@ int mscr_cmd_workspace(int argc, char **argv)
   }
 
   mscr_workspace_map *map = NULL;
-  const double t0 = now_seconds();
+  const double t0 = mscr_clock_seconds();
   mscr_status s = mscr_workspace_map_compute(m.rod, &spec, &m.params, &map, why, sizeof why);
-  const double elapsed = now_seconds() - t0;
+  const double elapsed = mscr_clock_seconds() - t0;
   if (s != MSCR_OK) {
     mscr_cli_model_close(&m);
     if (s == MSCR_EINVAL) return mscr_cli_error(cmd, "%s", why);
@@ -250,13 +244,13 @@ int mscr_cmd_workspace(int argc, char **argv)
                                    : NULL;
 
   if (plot) {
-    mscr_atomic_file af;
-    int rc = mscr_atomic_open(&af, plot, why, sizeof why);
+    mscr_file_atomic af;
+    int rc = mscr_file_atomic_open(&af, plot, why, sizeof why) == MSCR_OK ? 0 : -1;
     if (rc == 0 && draw_map(af.out, map, &m, max_force, why, sizeof why) != 0) {
-      mscr_atomic_abort(&af);
+      mscr_file_atomic_abort(&af);
       rc = -1;
     } else if (rc == 0) {
-      rc = mscr_atomic_commit(&af, why, sizeof why);
+      rc = mscr_file_atomic_commit(&af, why, sizeof why) == MSCR_OK ? 0 : -1;
     }
     if (rc != 0) {
       mscr_workspace_map_free(map);

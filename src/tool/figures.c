@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "mscr/mscr_contact.h"
+#include "mscr/mscr_file.h"
 #include "mscr/mscr_material.h"
 #include "mscr/mscr_shape.h"
 #include "mscr/mscr_state.h"
@@ -351,14 +352,14 @@ int mscr_fig_write(const char *dir, const mscr_fig_input *in, char *why, size_t 
     snprintf(why, why_size, "cannot create figure directory '%s': %s", dir, strerror(errno));
     return -1;
   }
-  mscr_atomic_file files[FIG_COUNT];
+  mscr_file_atomic files[FIG_COUNT];
   memset(files, 0, sizeof files);
   int rc = 0;
   for (int k = 0; k < FIG_COUNT && rc == 0; ++k) {
     if (k == FIG_CONVERGENCE && (!in->best || !in->mean || in->n_generations == 0)) continue;
     char path[FIG_PATH_MAX];
     snprintf(path, sizeof path, "%s/%s", dir, names[k]);
-    if (mscr_atomic_open(&files[k], path, why, why_size) != 0) {
+    if (mscr_file_atomic_open(&files[k], path, why, why_size) != MSCR_OK) {
       rc = -1;
       break;
     }
@@ -373,9 +374,9 @@ int mscr_fig_write(const char *dir, const mscr_fig_input *in, char *why, size_t 
   for (int k = 0; k < FIG_COUNT; ++k) {
     if (!files[k].out) continue;
     if (rc == 0)
-      rc = mscr_atomic_commit(&files[k], why, why_size);
+      rc = mscr_file_atomic_commit(&files[k], why, why_size) == MSCR_OK ? 0 : -1;
     else
-      mscr_atomic_abort(&files[k]);
+      mscr_file_atomic_abort(&files[k]);
   }
   return rc;
 }

@@ -59,8 +59,8 @@ int mscr_check_writable(const char *path, char *why, size_t why_size)
     snprintf(why, why_size, "cannot write '%s': the file is not writable", path);
     return -1;
   }
-  /* Permission bits do not tell the whole story (read-only mounts, pseudo file systems, root): create the temporary
-   * file that mscr_atomic_open would create, and remove it again. */
+  /* Permission bits do not tell the whole story (read-only mounts, pseudo file systems, root): create a file beside
+   * path, as mscr_file_atomic_open will, and remove it again. */
   char probe[4096 + 32];
   snprintf(probe, sizeof probe, "%s.tmp%ld", path, (long)getpid());
   FILE *f = fopen(probe, "w");
@@ -71,42 +71,6 @@ int mscr_check_writable(const char *path, char *why, size_t why_size)
   fclose(f);
   remove(probe);
   return 0;
-}
-
-int mscr_atomic_open(mscr_atomic_file *f, const char *path, char *why, size_t why_size)
-{
-  memset(f, 0, sizeof *f);
-  if (mscr_check_writable(path, why, why_size) != 0) return -1;
-  snprintf(f->path, sizeof f->path, "%s", path);
-  snprintf(f->temp, sizeof f->temp, "%s.tmp%ld", path, (long)getpid());
-  f->out = fopen(f->temp, "w");
-  if (!f->out) {
-    snprintf(why, why_size, "cannot write '%s': %s", path, strerror(errno));
-    return -1;
-  }
-  return 0;
-}
-
-int mscr_atomic_commit(mscr_atomic_file *f, char *why, size_t why_size)
-{
-  int failed = ferror(f->out) != 0;
-  failed |= fflush(f->out) != 0;
-  failed |= fsync(fileno(f->out)) != 0;
-  failed |= fclose(f->out) != 0;
-  f->out = NULL;
-  if (failed || rename(f->temp, f->path) != 0) {
-    snprintf(why, why_size, "cannot write '%s': %s", f->path, strerror(errno));
-    remove(f->temp);
-    return -1;
-  }
-  return 0;
-}
-
-void mscr_atomic_abort(mscr_atomic_file *f)
-{
-  if (f->out) fclose(f->out);
-  f->out = NULL;
-  if (f->temp[0]) remove(f->temp);
 }
 
 /* path with its directory resolved (links, "." and ".."), so that two spellings of one output compare equal. A

@@ -1,28 +1,13 @@
 /* A tiny SVG writer for the figures of the mscr tool: a canvas, plot axes with ticks and labels, polylines,
- * rectangles, text and a legend. Files are written beside their final path and renamed when complete, so a failed
- * run leaves nothing half-written. Coordinates given to the axes calls are data units; the others are pixels. */
+ * rectangles, text and a legend; and the checks of output paths before a run. Coordinates given to the axes calls are data units; the others are pixels. */
 #ifndef MSCR_TOOL_SVG_H
 #define MSCR_TOOL_SVG_H
 
 #include <stddef.h>
 #include <stdio.h>
 
-/* An output file written atomically: opened as a temporary file in the same directory, renamed on commit. */
-typedef struct {
-  FILE *out;
-  char path[4096];
-  char temp[4096];
-} mscr_atomic_file;
-
-/* Open a temporary file beside path. Returns 0, or -1 with a sentence in why (directory missing, not writable,
- * path too long, path is a directory). */
-int mscr_atomic_open(mscr_atomic_file *f, const char *path, char *why, size_t why_size);
-/* Flush, close and rename onto the final path. Returns 0, or -1 with a sentence in why (the temporary is removed). */
-int mscr_atomic_commit(mscr_atomic_file *f, char *why, size_t why_size);
-/* Close and remove the temporary file; the final path is left as it was. */
-void mscr_atomic_abort(mscr_atomic_file *f);
-
-/* Whether path could be written by mscr_atomic_open, without creating anything: 0, or -1 with why. */
+/* Whether path could be written by mscr_file_atomic_open (mscr_file.h), creating nothing that stays: 0, or -1 with
+ * a sentence in why (directory missing, not writable, path too long, path is a directory). */
 int mscr_check_writable(const char *path, char *why, size_t why_size);
 
 /* 1 when the output paths a and b name the same file (the same text, the same file when both exist, or the same

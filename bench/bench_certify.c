@@ -19,13 +19,7 @@
 #include <gsl/gsl_rng.h>
 
 #include "mscr/mscr_certify.h"
-
-static double now_s(void)
-{
-  struct timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
+#include "mscr/mscr_clock.h"
 
 static double cpu_s(void)
 {
@@ -41,13 +35,13 @@ static int run(const mscr_certify_space *s, int threads, const uint64_t *start, 
   mscr_certify_workers *w = mscr_certify_workers_alloc(s, threads);
   if (!w) return -1;
   mscr_certify_tally_clear(t);
-  const double w0 = now_s(), c0 = cpu_s();
+  const double w0 = mscr_clock_seconds(), c0 = cpu_s();
   for (size_t b = 0; b < n_blocks; ++b)
     if (mscr_certify_run(s, w, start[b], start[b] + len, t) != MSCR_OK) {
       mscr_certify_workers_free(w);
       return -1;
     }
-  *wall = now_s() - w0;
+  *wall = mscr_clock_seconds() - w0;
   *cpu = cpu_s() - c0;
   mscr_certify_workers_free(w);
   return 0;
@@ -91,13 +85,13 @@ int main(int argc, char **argv)
       mscr_ga_params ga;
       mscr_ga_params_default(&ga);
       size_t scored = 0;
-      const double g0 = now_s();
+      const double g0 = mscr_clock_seconds();
       if (mscr_certify_floor_from_ga(&s, &ga, &s.floor, &scored, why, sizeof why) != MSCR_OK) {
         fprintf(stderr, "bench_certify: %s\n", why);
         return 1;
       }
       printf("\nwith the floor %.4f deg (GA run: %zu designs, %.2f s wall on all cores, not in the rates below)\n",
-             s.floor * 180.0 / M_PI, scored, now_s() - g0);
+             s.floor * 180.0 / M_PI, scored, mscr_clock_seconds() - g0);
     } else {
       printf("\nevery design scored in full\n");
     }

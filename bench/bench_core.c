@@ -6,21 +6,14 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
-#include <time.h>
 
+#include "mscr/mscr_clock.h"
 #include "mscr/mscr_contact.h"
-#include "mscr/mscr_reach.h"
 #include "mscr/mscr_material.h"
+#include "mscr/mscr_reach.h"
 #include "mscr/mscr_rod.h"
 #include "mscr/mscr_score.h"
 #include "mscr/mscr_shape.h"
-
-static double now(void)
-{
-  struct timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
 static int by_value(const void *a, const void *b)
 {
@@ -63,9 +56,9 @@ int main(int argc, char **argv)
     /* One continuation step: from the equilibrium at 45 mT to 45.5 mT, psi = 120 deg. */
     mscr_shape_solve(rod, 0.045, 120.0 * M_PI / 180.0, &p, w, s);
     for (int i = 0; i < repeats; i++) {
-      const double t0 = now();
+      const double t0 = mscr_clock_seconds();
       for (int j = 0; j < 20; j++) mscr_shape_continue(rod, s, 0.0455, 120.0 * M_PI / 180.0, &p, w, s2);
-      t[i] = (now() - t0) / 20.0;
+      t[i] = (mscr_clock_seconds() - t0) / 20.0;
       sink += s2->tip_angle;
     }
     report("step 1, one continuation step (0.5 mT)", k, t, repeats);
@@ -74,9 +67,9 @@ int main(int argc, char **argv)
     const char *names[2] = {"step 1, ramp 0 -> 80 mT, psi = 180 deg", "step 1, ramp 0 -> 80 mT, psi = 120 deg"};
     for (int a = 0; a < 2; a++) {
       for (int i = 0; i < repeats; i++) {
-        const double t0 = now();
+        const double t0 = mscr_clock_seconds();
         mscr_shape_solve(rod, 0.08, angles[a], &p, w, s);
-        t[i] = now() - t0;
+        t[i] = mscr_clock_seconds() - t0;
         sink += s->tip_angle;
       }
       report(names[a], k, t, repeats);
@@ -84,9 +77,9 @@ int main(int argc, char **argv)
 
     mscr_shape_solve(rod, 0.045, M_PI, &p, w, s);
     for (int i = 0; i < repeats; i++) {
-      const double t0 = now();
+      const double t0 = mscr_clock_seconds();
       mscr_contact_solve(rod, s, 0.08, &p, w, s2);
-      t[i] = now() - t0;
+      t[i] = mscr_clock_seconds() - t0;
       sink += s2->force_x;
     }
     report("step 2, ramp 45 -> 80 mT, psi = 180 deg", k, t, repeats);
@@ -96,16 +89,16 @@ int main(int argc, char **argv)
     mscr_score_result r;
     const int score_repeats = k > 100 ? repeats / 10 + 1 : repeats;
     for (int i = 0; i < score_repeats; i++) {
-      const double t0 = now();
+      const double t0 = mscr_clock_seconds();
       mscr_score(rod, &spec, &p, w, &r);
-      t[i] = now() - t0;
+      t[i] = mscr_clock_seconds() - t0;
       sink += r.score;
     }
     report("design score, default design", k, t, score_repeats);
     for (int i = 0; i < score_repeats; i++) {
-      const double t0 = now();
+      const double t0 = mscr_clock_seconds();
       mscr_score(soft, &spec, &p, w, &r);
-      t[i] = now() - t0;
+      t[i] = mscr_clock_seconds() - t0;
       sink += r.score;
     }
     report("design score, tip magnet [0,...,0,1]", k, t, score_repeats);
@@ -120,9 +113,9 @@ int main(int argc, char **argv)
       const double b = 0.005 + 0.075 * gsl_rng_uniform(rng), psi = M_PI * (2.0 * gsl_rng_uniform(rng) - 1.0);
       mscr_shape_solve(rod, b, psi, &p, w, s);
       mscr_reach_result rr;
-      const double t0 = now();
+      const double t0 = mscr_clock_seconds();
       reached += mscr_reach(rod, s->tip_x, s->tip_y, &rs, &p, w, &rr, s2) == MSCR_OK;
-      t[i] = now() - t0;
+      t[i] = mscr_clock_seconds() - t0;
     }
     report("reach, random reachable targets", k, t, score_repeats);
     if (reached != score_repeats) printf("  (%d of %d targets reached)\n", reached, score_repeats);

@@ -8,19 +8,13 @@
 
 #include <gsl/gsl_errno.h>
 
+#include "mscr/mscr_clock.h"
 #include "mscr/mscr_ga.h"
 
 #define RAD_TO_DEG (180.0 / M_PI)
 #define BENCH_SEEDS_DEFAULT 10
 /* The paper's optimum scores 161 deg on its B1 grid; the score with an exact band edge gives 161.6 deg. */
 #define BENCH_PAPER_SCORE_DEG 161.0
-
-static double now_seconds(void)
-{
-  struct timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
 int main(int argc, char **argv)
 {
@@ -51,10 +45,10 @@ int main(int argc, char **argv)
     ga.seed = (unsigned long)seed;
     mscr_score_result best;
     char why[256];
-    const double t0 = now_seconds();
+    const double t0 = mscr_clock_seconds();
     const clock_t c0 = clock();
     mscr_status st = mscr_ga_optimize_design(&ga, &m, &p, &s, NULL, NULL, r, &best, why, sizeof why);
-    const double dt = now_seconds() - t0;
+    const double dt = mscr_clock_seconds() - t0;
     /* CPU time of all threads: on a loaded machine the wall time says little, this says what the run costs. */
     const double cpu = (double)(clock() - c0) / CLOCKS_PER_SEC;
     if (st != MSCR_OK) {

@@ -9,6 +9,7 @@
 
 #include <gsl/gsl_errno.h>
 
+#include "mscr/mscr_clock.h"
 #include "mscr/mscr_design.h"
 #include "mscr/mscr_rod.h"
 #include "mscr/mscr_workspace_map.h"
@@ -16,13 +17,6 @@
 #define BENCH_REPEATS_DEFAULT 3
 #define BENCH_TARGET_S 2.0
 #define M2_TO_MM2 1e6
-
-static double now_seconds(void)
-{
-  struct timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
 int main(int argc, char **argv)
 {
@@ -60,10 +54,10 @@ int main(int argc, char **argv)
     s.threads = threads;
     for (long r = 0; r < repeats; r++) {
       mscr_workspace_map *map = NULL;
-      const double t0 = now_seconds();
+      const double t0 = mscr_clock_seconds();
       const clock_t c0 = clock();
       const mscr_status st = mscr_workspace_map_compute(rod, &s, &p, &map, why, sizeof why);
-      const double dt = now_seconds() - t0;
+      const double dt = mscr_clock_seconds() - t0;
       /* CPU time of all threads: on a loaded machine the wall time says little, this says what the map costs. */
       const double cpu = (double)(clock() - c0) / CLOCKS_PER_SEC;
       if (st != MSCR_OK) {

@@ -20,6 +20,7 @@
 
 #include "mscr/mscr_certify.h"
 #include "mscr/mscr_clock.h"
+#include "mscr/mscr_design.h"
 
 static double cpu_s(void)
 {
@@ -57,10 +58,10 @@ int main(int argc, char **argv)
     fprintf(stderr, "bench_certify: BLOCKS and BLOCK_LEN must be positive\n");
     return 2;
   }
-  const double values[] = {0, 0.1, 0.2, 0.3, 0.4, 1};
   mscr_certify_space s;
   char why[256];
-  if (mscr_certify_space_init(&s, values, 6, 10, why, sizeof why) != MSCR_OK) {
+  if (mscr_certify_space_init(&s, mscr_material_phi_set, MSCR_MATERIAL_PHI_SET_SIZE, MSCR_DESIGN_DEFAULT_VOXELS, why,
+                              sizeof why) != MSCR_OK) {
     fprintf(stderr, "bench_certify: %s\n", why);
     return 1;
   }

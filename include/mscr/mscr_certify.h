@@ -30,8 +30,9 @@ extern "C" {
 #define MSCR_CERTIFY_VOXELS_MAX 64
 /* Largest space that is indexed: designs_total must fit a signed 63-bit count (a JSON integer any reader takes). */
 #define MSCR_CERTIFY_TOTAL_MAX ((uint64_t)INT64_MAX)
-/* Largest top list kept. */
+/* Largest top list kept, and the length mscr_certify_space_init sets. */
 #define MSCR_CERTIFY_TOP_MAX 10000
+#define MSCR_CERTIFY_TOP_DEFAULT 10
 /* The score histogram: bins of 1 degree from 0 to 360 degrees (feasible designs only). */
 #define MSCR_CERTIFY_BINS 360
 #define MSCR_CERTIFY_BIN_DEG 1.0
@@ -52,7 +53,7 @@ typedef struct {
                                              unchanged. */
 } mscr_certify_space;
 
-/* Set up a space with the default material, parameters and score spec, and top_n = 10. MSCR_EINVAL with a sentence in
+/* Set up a space with the default material, parameters and score spec, and top_n = MSCR_CERTIFY_TOP_DEFAULT. MSCR_EINVAL with a sentence in
  * why for no values, too many values or voxels, a value that is not a valid volume fraction, repeated values, or a
  * space with more than MSCR_CERTIFY_TOTAL_MAX designs. The rest (K a multiple of n_voxels, say) is checked by
  * mscr_certify_space_check once the members are set. */

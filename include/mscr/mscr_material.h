@@ -14,6 +14,11 @@ extern "C" {
 #define MSCR_PHI_PARTICLES_MAX 0.4
 #define MSCR_PHI_RIGID 1.0
 
+/* The paper's set of values a voxel may take: particle fractions 0 to 0.4 in steps of 0.1, and the rigid magnet. The
+ * default of the GA's allowed set and of `mscr certify --phi-set`. */
+#define MSCR_MATERIAL_PHI_SET_SIZE 6
+extern const double mscr_material_phi_set[MSCR_MATERIAL_PHI_SET_SIZE];
+
 typedef struct {
   double length;                /* [m] length L of the magnetic distal portion. Default 0.03. */
   double diameter;              /* [m] diameter D of the rod. Default 0.003. */

@@ -90,7 +90,7 @@ mscr_status mscr_certify_space_init(mscr_certify_space *s, const double *values,
   mscr_material_default(&s->material);
   mscr_params_default(&s->params);
   mscr_score_spec_default(&s->spec);
-  s->top_n = 10;
+  s->top_n = MSCR_CERTIFY_TOP_DEFAULT;
   s->floor = -INFINITY;
   /* K is left to mscr_certify_space_check: the default K need not be a multiple of n_voxels before it is set. */
   return check_set(s, why, why_size);

@@ -21,12 +21,12 @@
 
 void mscr_ga_params_default(mscr_ga_params *p)
 {
-  static const double paper_set[] = {0.0, 0.1, 0.2, 0.3, 0.4, 1.0};
+
   memset(p, 0, sizeof *p);
   p->population = 100;
   p->n_voxels = 10;
-  p->n_allowed = sizeof paper_set / sizeof paper_set[0];
-  memcpy(p->allowed, paper_set, sizeof paper_set);
+  p->n_allowed = MSCR_MATERIAL_PHI_SET_SIZE;
+  memcpy(p->allowed, mscr_material_phi_set, sizeof mscr_material_phi_set);
   p->elites = 5;
   p->crossover = 85;
   p->mutants = 10;

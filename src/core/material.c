@@ -3,6 +3,8 @@
 #include "mscr/mscr_material.h"
 #include "why.h"
 
+const double mscr_material_phi_set[MSCR_MATERIAL_PHI_SET_SIZE] = {0.0, 0.1, 0.2, 0.3, 0.4, MSCR_PHI_RIGID};
+
 void mscr_material_default(mscr_material *m)
 {
   m->length = 0.03;

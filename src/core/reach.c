@@ -18,7 +18,9 @@
 void mscr_reach_spec_default(mscr_reach_spec *s)
 {
   s->tolerance = 1e-6;
-  s->max_field = 0.08;
+  mscr_params p;
+  mscr_params_default(&p);
+  s->max_field = p.max_field;
   s->seeds = NULL;
   s->n_seeds = 0;
 }

@@ -10,7 +10,10 @@
 
 void mscr_score_spec_default(mscr_score_spec *s)
 {
-  s->field2 = 0.08;
+  /* B2 defaults to the solvers' field limit. */
+  mscr_params p;
+  mscr_params_default(&p);
+  s->field2 = p.max_field;
   s->field_angle = M_PI;
   s->force_min = 0.1;
   s->force_max = 0.4;

@@ -27,7 +27,9 @@ static const double BARYCENTRIC_SLACK = 1e-12;
 
 void mscr_workspace_map_spec_default(mscr_workspace_map_spec *s)
 {
-  s->max_field = 0.08;
+  mscr_params p;
+  mscr_params_default(&p);
+  s->max_field = p.max_field;
   s->field_step = 1e-3;
   s->angle_step = M_PI / 180.0;
   s->force_min = 0.1;

@@ -199,12 +199,13 @@ static int parse(int argc, char **argv, certify_args *a, mscr_certify_space *s, 
   const char *cmd = "certify";
   mscr_score_spec spec;
   mscr_score_spec_default(&spec);
+  mscr_params params;
+  mscr_params_default(&params);
   memset(a, 0, sizeof *a);
-  a->phi_set = "0,0.1,0.2,0.3,0.4,1";
   a->schedule = "dynamic";
-  a->voxels = 10;
-  a->elements = 100;
-  a->top = 10;
+  a->voxels = MSCR_DESIGN_DEFAULT_VOXELS;
+  a->elements = params.elements;
+  a->top = MSCR_CERTIFY_TOP_DEFAULT;
   a->block = CERTIFY_BLOCK_DEFAULT;
   a->b2_mT = spec.field2 * MSCR_MT_PER_T;
   a->angle_deg = mscr_cli_deg(spec.field_angle);
@@ -251,16 +252,17 @@ static int parse(int argc, char **argv, certify_args *a, mscr_certify_space *s, 
   if (mscr_cli_option_find(&c, "--prune-seed")->given && !a->prune)
     return mscr_cli_error(cmd, "--prune-seed needs --prune");
 
+  /* Without --phi-set, the paper's set. */
   double *phi = NULL;
-  size_t n = 0;
+  size_t n = MSCR_MATERIAL_PHI_SET_SIZE;
   char why[256];
-  if (mscr_design_parse_phi_set(a->phi_set, &phi, &n, why, sizeof why) != MSCR_OK)
+  if (a->phi_set && mscr_design_parse_phi_set(a->phi_set, &phi, &n, why, sizeof why) != MSCR_OK)
     return mscr_cli_error(cmd, "--phi-set: %s", why);
   if (n > MSCR_CERTIFY_VALUES_MAX) {
     free(phi);
     return mscr_cli_error(cmd, "--phi-set has %zu values, more than the %d supported", n, MSCR_CERTIFY_VALUES_MAX);
   }
-  mscr_status st = mscr_certify_space_init(s, phi, n, a->voxels, why, sizeof why);
+  mscr_status st = mscr_certify_space_init(s, phi ? phi : mscr_material_phi_set, n, a->voxels, why, sizeof why);
   free(phi);
   if (st != MSCR_OK) return mscr_cli_error(cmd, "%s", why);
   s->params.elements = a->elements;

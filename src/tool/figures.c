@@ -169,9 +169,9 @@ static void draw_voxels(FILE *out, const mscr_fig_input *in)
   mscr_svg_text(&s, left + 0.5 * width, axis_y + 40.0, 14.0, "middle", "arc length from the clamp [mm]");
   /* Colour key. */
   const double key_y = 232.0;
-  const double values[] = {0.0, 0.1, 0.2, 0.3, 0.4, MSCR_PHI_RIGID};
+  const double *values = mscr_material_phi_set;
   double x = left;
-  for (size_t k = 0; k < sizeof values / sizeof values[0]; ++k) {
+  for (size_t k = 0; k < MSCR_MATERIAL_PHI_SET_SIZE; ++k) {
     mscr_svg_rect(&s, x, key_y - 10.0, 12.0, 12.0, voxel_fill(values[k], fill, sizeof fill), "#555555");
     snprintf(buf, sizeof buf, values[k] == MSCR_PHI_RIGID ? "1 (rigid magnet)" : "%g", values[k]);
     mscr_svg_text(&s, x + 17.0, key_y, 12.0, "start", buf);

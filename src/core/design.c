@@ -179,7 +179,8 @@ mscr_status mscr_design_parse_phi_set(const char *text, double **values, size_t 
  *   - `#` comments (at the start of a line or after a blank), blank lines, and `---` as the first line. */
 
 const mscr_design_key mscr_design_keys[MSCR_DESIGN_KEYS] = {
-    {"design", MSCR_DESIGN_KEY_PHI_LIST, "", "particle volume fraction of each voxel, clamp first; 1 = rigid magnet", 1},
+    {"design", MSCR_DESIGN_KEY_PHI_LIST, "", "particle volume fraction of each voxel, clamp first; 1 = rigid magnet",
+     1},
     {"length", MSCR_DESIGN_KEY_NUMBER, "m", "length of the magnetic distal portion", 0},
     {"diameter", MSCR_DESIGN_KEY_NUMBER, "m", "rod diameter", 0},
     {"matrix_shear_modulus", MSCR_DESIGN_KEY_NUMBER, "Pa", "shear modulus G0 of the polymer matrix", 0},

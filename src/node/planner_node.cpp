@@ -5,10 +5,11 @@
 #include <cstdio>
 #include <cstdlib>
 #include <new>
-#include <regex>
 
 #include "converter.h"
 #include "mscr/mscr_contact.h"
+#include "mscr/mscr_design.h"
+#include "mscr/mscr_number.h"
 #include "mscr/mscr_shape.h"
 #include "mscr/mscr_status.h"
 #include "mscr_planner/FieldCommand.h"
@@ -19,9 +20,7 @@ namespace mscr_planner
 namespace
 {
 
-// The keys of a design file (read by mscr_design_load as well), then the node's own.
-const char* const kDesignKeys[] = {"design",    "length",    "diameter",  "matrix_shear_modulus", "particle_magnetization",
-                                   "elements",  "max_field", "force_min", "force_max"};
+// The node's own keys; those of the design are the core's table, mscr_design_keys, shared with the design files.
 const char* const kNodeKeys[] = {"frame_id", "workspace_map", "workspace_field_step", "workspace_angle_step"};
 const char* const kDefaultFrameId = "mscr_base";
 
@@ -67,21 +66,17 @@ const char* typeName(const XmlRpc::XmlRpcValue& v)
   }
 }
 
-// A number from an integer, a double, or a string that is a plain decimal number: YAML 1.1 (rosparam) reads an
-// exponent without a decimal point such as 3e-2 as a string, while the design file loader reads it as a number.
-// The grammar is the loader's ([+-] digits [. digits] [e [+-] digits]), so that text such as "nan" or "0x1p-5"
-// that strtod alone would take is refused here as it is there.
+// A number from an integer, a double, or a string: YAML 1.1 (rosparam) reads an exponent without a decimal point
+// such as 3e-2 as a string, while the design file loader reads it as a number. The string is read in the loader's
+// grammar (mscr_number.h), so that text such as "nan" or "0x1p-5" is refused here as it is there.
 bool toDouble(XmlRpc::XmlRpcValue v, double* out)
 {
-  static const std::regex decimal("[+-]?([0-9]+\\.?[0-9]*|\\.[0-9]+)([eE][+-]?[0-9]+)?");
   switch (v.getType()) {
     case XmlRpc::XmlRpcValue::TypeInt: *out = static_cast<int>(v); return true;
     case XmlRpc::XmlRpcValue::TypeDouble: *out = static_cast<double>(v); return true;
     case XmlRpc::XmlRpcValue::TypeString: {
       const std::string& text = static_cast<std::string&>(v);
-      if (!std::regex_match(text, decimal)) return false;
-      *out = std::strtod(text.c_str(), nullptr);
-      return std::isfinite(*out);
+      return mscr_number_parse_span(text.data(), text.size(), out) == MSCR_OK;
     }
     default: return false;
   }
@@ -113,7 +108,7 @@ void checkKnownKeys(const ros::NodeHandle& nh)
       known = known || key == k;
       list += (list.empty() ? "" : ", ") + std::string(k);
     };
-    for (const char* k : kDesignKeys) consider(k);
+    for (const mscr_design_key& k : mscr_design_keys) consider(k.name);
     for (const char* k : kNodeKeys) consider(k);
     if (!known) throw ParameterError("mscr_planner: unknown parameter ~" + key + " (known: " + list + ")");
   }
@@ -131,41 +126,65 @@ std::string replaceAll(std::string text, const std::string& from, const std::str
 
 }  // namespace
 
+namespace
+{
+
+// The design's volume fractions (key, of kind MSCR_DESIGN_KEY_PHI_LIST) into a new design of that many voxels.
+DesignPtr readPhiList(const ros::NodeHandle& nh, const mscr_design_key& key)
+{
+  XmlRpc::XmlRpcValue phi;
+  if (!nh.getParam(key.name, phi)) {
+    // Required, as in a design file: a node started without its design file must not run on a default.
+    throw ParameterError(std::string("mscr_planner: missing parameter ~") + key.name +
+                         ": load a design file (planner.launch design:=FILE)");
+  }
+  if (phi.getType() != XmlRpc::XmlRpcValue::TypeArray)
+    throw ParameterError(
+        badParameter(key.name, std::string("must be a list of volume fractions, not ") + typeName(phi)));
+  if (phi.size() == 0) throw ParameterError(badParameter(key.name, "must list at least one volume fraction"));
+  DesignPtr design(mscr_design_alloc(static_cast<size_t>(phi.size())));
+  if (!design) throw std::bad_alloc();
+  for (int i = 0; i < phi.size(); ++i)
+    if (!toDouble(phi[i], &design->phi[i]))
+      throw ParameterError(badParameter(key.name, format("item %d must be a number, not %s", i + 1, typeName(phi[i]))));
+  return design;
+}
+
+// One number or count key into design, when given (otherwise it keeps its default, as in a design file).
+void readDesignValue(const ros::NodeHandle& nh, const mscr_design_key& key, mscr_design* design)
+{
+  XmlRpc::XmlRpcValue v;
+  if (!nh.getParam(key.name, v)) return;
+  char why[256];
+  mscr_status st;
+  if (key.kind == MSCR_DESIGN_KEY_COUNT) {
+    // A design file takes digits only: 100.0 is not a count there, nor here.
+    if (v.getType() != XmlRpc::XmlRpcValue::TypeInt)
+      throw ParameterError(badParameter(key.name, std::string("must be an integer, not ") + typeName(v)));
+    st = mscr_design_set_number(design, key.name, static_cast<int>(v), why, sizeof why);
+  } else if (v.getType() == XmlRpc::XmlRpcValue::TypeString) {
+    const std::string& text = static_cast<std::string&>(v);
+    st = mscr_design_set_text(design, key.name, text.data(), text.size(), why, sizeof why);
+  } else {
+    double x;
+    if (!toDouble(v, &x))
+      throw ParameterError(badParameter(key.name, std::string("must be a number, not ") + typeName(v)));
+    st = mscr_design_set_number(design, key.name, x, why, sizeof why);
+  }
+  if (st != MSCR_OK) throw ParameterError(badParameter(key.name, why));
+}
+
+}  // namespace
+
 DesignPtr readDesign(const ros::NodeHandle& nh)
 {
   checkKnownKeys(nh);
+  // The volume fractions first: their number is the voxel count of the design that the other keys fill.
   DesignPtr design;
-  XmlRpc::XmlRpcValue phi;
-  if (nh.getParam("design", phi)) {
-    if (phi.getType() != XmlRpc::XmlRpcValue::TypeArray)
-      throw ParameterError(badParameter("design", std::string("must be a list of volume fractions, not ") +
-                                                      typeName(phi)));
-    if (phi.size() == 0) throw ParameterError(badParameter("design", "must list at least one volume fraction"));
-    design.reset(mscr_design_alloc(static_cast<size_t>(phi.size())));
-    if (!design) throw std::bad_alloc();
-    for (int i = 0; i < phi.size(); ++i) {
-      if (!toDouble(phi[i], &design->phi[i]))
-        throw ParameterError(badParameter("design", format("item %d must be a number, not %s", i + 1, typeName(phi[i]))));
-    }
-  } else {
-    // Required, as in a design file: a node started without its design file must not run on a default.
-    throw ParameterError("mscr_planner: missing parameter ~design: load a design file (planner.launch design:=FILE)");
-  }
-  readNumber(nh, "length", &design->material.length);
-  readNumber(nh, "diameter", &design->material.diameter);
-  readNumber(nh, "matrix_shear_modulus", &design->material.matrix_shear_modulus);
-  readNumber(nh, "particle_magnetization", &design->material.particle_magnetization);
-  readNumber(nh, "max_field", &design->max_field);
-  readNumber(nh, "force_min", &design->force_min);
-  readNumber(nh, "force_max", &design->force_max);
-  XmlRpc::XmlRpcValue elements;
-  if (nh.getParam("elements", elements)) {
-    if (elements.getType() != XmlRpc::XmlRpcValue::TypeInt)
-      throw ParameterError(badParameter("elements", std::string("must be an integer, not ") + typeName(elements)));
-    const int k = static_cast<int>(elements);
-    if (k <= 0) throw ParameterError(badParameter("elements", format("must be a positive integer (got %d)", k)));
-    design->elements = static_cast<size_t>(k);
-  }
+  for (const mscr_design_key& key : mscr_design_keys)
+    if (key.kind == MSCR_DESIGN_KEY_PHI_LIST) design = readPhiList(nh, key);
+  for (const mscr_design_key& key : mscr_design_keys)
+    if (key.kind != MSCR_DESIGN_KEY_PHI_LIST) readDesignValue(nh, key, design.get());
   char why[256];
   if (mscr_design_check(design.get(), why, sizeof why) != MSCR_OK)
     throw ParameterError(std::string("mscr_planner: bad design parameters: ") + why);

@@ -37,7 +37,10 @@ static int is_digit(char c) { return c >= '0' && c <= '9'; }
 
 int mscr_cli_parse_double(const char *text, double *out) { return mscr_number_parse(text, out) == MSCR_OK ? 0 : -1; }
 
-int mscr_cli_parse_size(const char *text, size_t *out) { return mscr_number_parse_count(text, out) == MSCR_OK ? 0 : -1; }
+int mscr_cli_parse_size(const char *text, size_t *out)
+{
+  return mscr_number_parse_count(text, out) == MSCR_OK ? 0 : -1;
+}
 
 int mscr_cli_parse_pair(const char *text, double out[2])
 {
@@ -45,7 +48,8 @@ int mscr_cli_parse_pair(const char *text, double out[2])
   const char *comma = strchr(text, ',');
   if (!comma || strchr(comma + 1, ',')) return -1;
   double x, y;
-  if (mscr_number_parse_span(text, (size_t)(comma - text), &x) != MSCR_OK || mscr_number_parse(comma + 1, &y) != MSCR_OK)
+  if (mscr_number_parse_span(text, (size_t)(comma - text), &x) != MSCR_OK ||
+      mscr_number_parse(comma + 1, &y) != MSCR_OK)
     return -1;
   out[0] = x;
   out[1] = y;

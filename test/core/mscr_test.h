@@ -3,9 +3,11 @@
 #ifndef MSCR_TEST_H
 #define MSCR_TEST_H
 
+#include <dirent.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "mscr/mscr_status.h"
 
@@ -60,6 +62,17 @@ static int mscr_test_report(const char *name)
 {
   printf("%s: %d checks, %d failed\n", name, mscr_test_checks, mscr_test_failures);
   return mscr_test_failures == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
+}
+
+/* The entries of directory dir other than "." and "..": a failed write must leave none behind. */
+static inline int mscr_test_count_files(const char *dir)
+{
+  DIR *d = opendir(dir);
+  int n = 0;
+  for (struct dirent *e; d && (e = readdir(d));)
+    if (strcmp(e->d_name, ".") && strcmp(e->d_name, "..")) ++n;
+  if (d) closedir(d);
+  return n;
 }
 
 /* One degree in radians: 30.0 * DEG is 30 degrees. */

@@ -30,16 +30,7 @@ static const char *write_file(const char *name, const char *text, size_t size)
 
 static const char *write_text(const char *name, const char *text) { return write_file(name, text, strlen(text)); }
 
-/* Files in tmpdir, to prove that a failed save leaves nothing behind. */
-static int count_files(void)
-{
-  DIR *d = opendir(tmpdir);
-  int n = 0;
-  for (struct dirent *e; d && (e = readdir(d));)
-    if (strcmp(e->d_name, ".") && strcmp(e->d_name, "..")) ++n;
-  if (d) closedir(d);
-  return n;
-}
+static int count_files(void) { return mscr_test_count_files(tmpdir); }
 
 static void test_default(void)
 {

@@ -1,6 +1,5 @@
 /* mscr_file.h: an atomic write replaces the file whole and keeps its mode, a new file gets 0644, an aborted or failed
  * write leaves the old file and no temporary behind; and mscr_clock.h's clock runs forward in seconds. */
-#include <dirent.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -14,15 +13,7 @@
 
 static char dir[256];
 
-static int count_files(void)
-{
-  DIR *d = opendir(dir);
-  int n = 0;
-  for (struct dirent *e; d && (e = readdir(d));)
-    if (strcmp(e->d_name, ".") && strcmp(e->d_name, "..")) ++n;
-  if (d) closedir(d);
-  return n;
-}
+static int count_files(void) { return mscr_test_count_files(dir); }
 
 static int file_is(const char *path, const char *text)
 {

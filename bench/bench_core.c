@@ -9,6 +9,7 @@
 
 #include "mscr/mscr_clock.h"
 #include "mscr/mscr_contact.h"
+#include "mscr/mscr_design.h"
 #include "mscr/mscr_material.h"
 #include "mscr/mscr_reach.h"
 #include "mscr/mscr_rod.h"
@@ -35,7 +36,6 @@ int main(int argc, char **argv)
     fprintf(stderr, "bench_core: repeats must be at least 10\n");
     return 2;
   }
-  const double optimum[10] = {0.2, 0, 1, 1, 1, 0, 1, 0, 1, 1};
   const double tip_magnet[10] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 1};
   double *t = malloc((size_t)repeats * sizeof *t);
   mscr_material m;
@@ -46,7 +46,7 @@ int main(int argc, char **argv)
     mscr_params_default(&p);
     p.elements = k;
     mscr_rod *rod, *soft;
-    if (mscr_rod_from_design(&m, optimum, 10, &p, &rod, NULL, 0) != MSCR_OK ||
+    if (mscr_rod_from_design(&m, mscr_design_default_phi, MSCR_DESIGN_DEFAULT_VOXELS, &p, &rod, NULL, 0) != MSCR_OK ||
         mscr_rod_from_design(&m, tip_magnet, 10, &p, &soft, NULL, 0) != MSCR_OK)
       return 1;
     mscr_scratch *w = mscr_scratch_alloc(k);

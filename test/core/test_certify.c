@@ -1,6 +1,7 @@
 /* The exhaustive search: index <-> design, the refusal of spaces too large to index, the rod refill, the tally's
  * merge rules, the search against an independent brute-force loop over every design, 1 vs 2 threads and split runs
  * bit for bit, and checkpoints (round trip, other settings refused, damage detected). */
+#include <stddef.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -11,6 +12,7 @@
 #include <gsl/gsl_errno.h>
 
 #include "mscr/mscr_certify.h"
+#include "certify_tally.h"
 #include "mscr/mscr_scratch.h"
 #include "mscr_test.h"
 
@@ -136,6 +138,19 @@ static void test_tally(void)
   CHECK_MSG(z->evaluated == 8 && z->feasible == 6 && z->failed == 1 && z->first_failed == 6, "counts");
   const double deg = 2.0 * 180.0 / M_PI;
   CHECK_MSG(z->histogram[(size_t)deg] == 3, "three designs in the %g deg bin", floor(deg));
+
+  /* The counter table covers the tally: every word from the first counter to the end of the struct is one of its
+   * counters, listed once, so a counter added to the struct and not to the table fails here. */
+  size_t covered = 0;
+  int disjoint = 1;
+  for (size_t k = 0; k < MSCR_CERTIFY_COUNTERS; ++k) {
+    covered += mscr_certify_counters[k].length * sizeof(uint64_t);
+    for (size_t j = 0; j < k; ++j)
+      disjoint = disjoint && mscr_certify_counters[j].offset != mscr_certify_counters[k].offset;
+  }
+  CHECK_MSG(disjoint && covered == sizeof(mscr_certify_tally) - offsetof(mscr_certify_tally, evaluated),
+            "the table covers %zu of %zu bytes of counters", covered,
+            sizeof(mscr_certify_tally) - offsetof(mscr_certify_tally, evaluated));
 
   /* The packed word form gives back every counter and the top list; a wrong length or top length is refused. */
   const size_t n_words = mscr_certify_tally_words(3);

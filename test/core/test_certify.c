@@ -1,8 +1,8 @@
 /* The exhaustive search: index <-> design, the refusal of spaces too large to index, the rod refill, the tally's
  * merge rules, the search against an independent brute-force loop over every design, 1 vs 2 threads and split runs
  * bit for bit, and checkpoints (round trip, other settings refused, damage detected). */
-#include <stddef.h>
 #include <math.h>
+#include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>

@@ -498,7 +498,9 @@ static mscr_status parse_design_text(reader *r, char *text, mscr_design *d, phi_
     return fail(r, MSCR_EFORMAT, "design has no value");
   }
   r->line = 0;
-  if (!seen[KEY_DESIGN]) return fail(r, MSCR_EFORMAT, "missing required key 'design'");
+  for (size_t k = 0; k < MSCR_DESIGN_KEYS; ++k)
+    if (mscr_design_keys[k].required && !seen[k])
+      return fail(r, MSCR_EFORMAT, "missing required key '%s'", mscr_design_keys[k].name);
   return MSCR_OK;
 }
 

@@ -21,13 +21,13 @@ typedef struct {
   char *temp; /* the temporary path beside it (owned) */
 } mscr_file_atomic;
 
-/* Create the temporary file beside path. MSCR_OK, or MSCR_EIO (the directory is missing or not writable, ...) or
- * MSCR_EINVAL (no path) with a sentence naming path in why; f is then empty and needs no abort. */
+/* Create the temporary file beside path. MSCR_OK, or MSCR_EIO (the directory is missing or not writable, ...),
+ * MSCR_EINVAL (no path) or MSCR_ENOMEM with a sentence naming path in why; f is then empty and needs no abort. */
 mscr_status mscr_file_atomic_open(mscr_file_atomic *f, const char *path, char *why, size_t why_size);
 
 /* Flush, sync and close the temporary file and rename it onto the final path. MSCR_OK, or MSCR_EIO with a sentence
- * in why (an earlier write failed, the disk is full, ...), the temporary file removed and the final path as it was.
- * f is empty afterwards either way. */
+ * in why (an earlier write failed, the disk is full, a directory is in the way, ...), the temporary file removed and
+ * the final path as it was; MSCR_EINVAL for an f that is not open. f is empty afterwards either way. */
 mscr_status mscr_file_atomic_commit(mscr_file_atomic *f, char *why, size_t why_size);
 
 /* Close and remove the temporary file, leaving the final path as it was; an empty f is a no-op. */

@@ -149,7 +149,7 @@ static int draw_map(FILE *f, const mscr_workspace_map *map, mscr_cli_model *m, d
   char labels[WS_FIG_BINS][48];
   size_t n = 0;
   legend[n++] = (mscr_svg_legend_entry){"reachable boundary", "#000000", NULL, 0};
-  static char fc_label[48];
+  char fc_label[48];
   snprintf(fc_label, sizeof fc_label, "force >= %g N", map->spec.force_min);
   legend[n++] = (mscr_svg_legend_entry){fc_label, "#e8590c", NULL, 0};
   legend[n++] = (mscr_svg_legend_entry){"rod at psi = 180 deg", "#555555", "5,3", 0};

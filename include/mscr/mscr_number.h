@@ -33,10 +33,6 @@ mscr_status mscr_number_parse_count(const char *text, size_t *out);
 /* The same for exactly the n characters at text. */
 mscr_status mscr_number_parse_count_span(const char *text, size_t n, size_t *out);
 
-/* The length of the longest prefix of text that is a number of the grammar, or 0 when it does not start with one:
- * for readers that take a number from the front of a longer text. */
-size_t mscr_number_prefix(const char *text);
-
 /* x with the fewest significant digits (at most 17) that read back to exactly x, written as a plain decimal when
  * that is as exact and 1e-5 <= |x| < 1e17 ("80", not "8e+01"; from 1e16 on the plain whole number can show a digit
  * more than the shortest). Non-finite x is written as "nan", "inf" or "-inf".

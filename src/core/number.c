@@ -37,8 +37,6 @@ static size_t prefix_n(const char *s, size_t n)
   return i;
 }
 
-size_t mscr_number_prefix(const char *text) { return text ? prefix_n(text, SIZE_MAX) : 0; }
-
 mscr_status mscr_number_parse_span(const char *text, size_t n, double *out)
 {
   if (!text || !out || n == 0 || n == SIZE_MAX || prefix_n(text, n) != n) return MSCR_EFORMAT;

@@ -53,11 +53,6 @@ static void test_parse(void)
   longer[sizeof longer - 2] = '0';
   longer[sizeof longer - 3] = '1';
   CHECK(mscr_number_parse(longer, &x) == MSCR_OK && x == 10.0);
-
-  CHECK(mscr_number_prefix("0.25, 1") == 4);
-  CHECK(mscr_number_prefix("1e") == 1);
-  CHECK(mscr_number_prefix("-2.5e-3x") == 7);
-  CHECK(mscr_number_prefix("x1") == 0 && mscr_number_prefix(".") == 0 && mscr_number_prefix(NULL) == 0);
 }
 
 static void test_count(void)

@@ -19,7 +19,8 @@ extern "C" {
 #define MSCR_NUMBER_TEXT_MAX 40
 
 /* The text (NUL-terminated) as a finite decimal number into *out. MSCR_OK, or MSCR_EFORMAT (also for NULL text, and
- * for a number whose magnitude overflows a double) with *out untouched. */
+ * for a number whose magnitude overflows a double) with *out untouched. A magnitude below the smallest double reads
+ * as 0 or a subnormal, as strtod reads it. */
 mscr_status mscr_number_parse(const char *text, double *out);
 
 /* The same for exactly the n characters at text (which need not be NUL-terminated); MSCR_ENOMEM when a very long

@@ -2,6 +2,7 @@
  * merge rules, the search against an independent brute-force loop over every design, 1 vs 2 threads and split runs
  * bit for bit, and checkpoints (round trip, other settings refused, damage detected). */
 #include <math.h>
+#include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -11,13 +12,14 @@
 #include <gsl/gsl_errno.h>
 
 #include "mscr/mscr_certify.h"
+#include "certify_tally.h"
 #include "mscr/mscr_scratch.h"
 #include "mscr_test.h"
 
 static int tallies_equal(const mscr_certify_tally *a, const mscr_certify_tally *b)
 {
   return a->evaluated == b->evaluated && a->below_floor == b->below_floor && a->feasible == b->feasible &&
-         a->failed == b->failed &&
+         a->failed == b->failed && (a->failed == 0 || a->first_failed == b->first_failed) &&
          a->histogram_below == b->histogram_below && a->histogram_above == b->histogram_above &&
          memcmp(a->histogram, b->histogram, sizeof a->histogram) == 0 && a->top_len == b->top_len &&
          memcmp(a->top, b->top, a->top_len * sizeof *a->top) == 0;
@@ -61,8 +63,10 @@ static void test_space(void)
   for (int k = 0; k < 32; ++k)
     many[k] = k < 31 ? 0.4 * k / 30.0 : 1.0;
   char why[256] = "";
-  CHECK_MSG(mscr_certify_space_init(&s, two, 2, 62, why, sizeof why) == MSCR_EINVAL && strstr(why, "elements"),
-            "2^62 is indexable (refused only for K = 100 not dividing 62): %s", why);
+  /* init checks the set and the size; K = 100 not dividing 62 voxels is for mscr_certify_space_check to refuse. */
+  CHECK_MSG(mscr_certify_space_init(&s, two, 2, 62, why, sizeof why) == MSCR_OK, "2^62 is indexable: %s", why);
+  CHECK_MSG(mscr_certify_space_check(&s, why, sizeof why) == MSCR_EINVAL && strstr(why, "elements"),
+            "K = 100 does not divide 62 voxels: %s", why);
   s.params.elements = 62 * 2;
   CHECK_MSG(mscr_certify_space_check(&s, NULL, 0) == MSCR_OK && mscr_certify_total(&s) == (UINT64_C(1) << 62),
             "2^62 designs with K = 124");
@@ -134,6 +138,37 @@ static void test_tally(void)
   CHECK_MSG(z->evaluated == 8 && z->feasible == 6 && z->failed == 1 && z->first_failed == 6, "counts");
   const double deg = 2.0 * 180.0 / M_PI;
   CHECK_MSG(z->histogram[(size_t)deg] == 3, "three designs in the %g deg bin", floor(deg));
+
+  /* The counter table covers the tally: every word from the first counter to the end of the struct is one of its
+   * counters, listed once, so a counter added to the struct and not to the table fails here. */
+  size_t covered = 0;
+  int disjoint = 1;
+  for (size_t k = 0; k < MSCR_CERTIFY_COUNTERS; ++k) {
+    covered += mscr_certify_counters[k].length * sizeof(uint64_t);
+    for (size_t j = 0; j < k; ++j)
+      disjoint = disjoint && mscr_certify_counters[j].offset != mscr_certify_counters[k].offset;
+  }
+  CHECK_MSG(disjoint && covered == sizeof(mscr_certify_tally) - offsetof(mscr_certify_tally, evaluated),
+            "the table covers %zu of %zu bytes of counters", covered,
+            sizeof(mscr_certify_tally) - offsetof(mscr_certify_tally, evaluated));
+
+  /* The packed word form gives back every counter and the top list; a wrong length or top length is refused. */
+  const size_t n_words = mscr_certify_tally_words(3);
+  CHECK_MSG(n_words == 7 + MSCR_CERTIFY_BINS + 1 + 4 * 3, "%zu words", n_words);
+  uint64_t *words = calloc(n_words, sizeof *words);
+  mscr_certify_tally *back = mscr_certify_tally_alloc(3);
+  if (words && back) {
+    z->histogram_above = 11, z->histogram_below = 12, z->below_floor = 13;
+    mscr_certify_tally_pack(z, words);
+    CHECK_STATUS(mscr_certify_tally_unpack(words, n_words, back), MSCR_OK);
+    CHECK_MSG(tallies_equal(z, back) && back->first_failed == 6 && back->below_floor == 13, "unpacked = packed");
+    CHECK_STATUS(mscr_certify_tally_unpack(words, n_words - 1, back), MSCR_EINVAL);
+    CHECK_STATUS(mscr_certify_tally_unpack(words, n_words, u), MSCR_EINVAL);
+    words[7 + MSCR_CERTIFY_BINS] = 4; /* the top length, above the capacity of 3 */
+    CHECK_STATUS(mscr_certify_tally_unpack(words, n_words, back), MSCR_EINVAL);
+  }
+  free(words);
+  mscr_certify_tally_free(back);
   mscr_certify_tally_free(x);
   mscr_certify_tally_free(y);
   mscr_certify_tally_free(z);

@@ -103,6 +103,8 @@ foreach(src ${MSCR_BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE mscr_core)
+  # Some benchmarks time private kernels, as the core tests check them.
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/core)
 endforeach()
 
 # ---------------------------------------------------------------------------------------------------------------

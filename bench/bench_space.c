@@ -1,0 +1,105 @@
+/* Benchmarks of the 3-D checks on one thread: the out-of-plane stability verdict of a state and the search for
+ * every equilibrium at a field, for the default design at K = 100 (and 400). Prints medians and 90th percentiles.
+ * Usage: bench_space [repeats] */
+#include <gsl/gsl_errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "mscr/mscr_clock.h"
+#include "mscr/mscr_design.h"
+#include "mscr/mscr_equilibria.h"
+#include "mscr/mscr_material.h"
+#include "mscr/mscr_rod.h"
+#include "mscr/mscr_shape.h"
+#include "out_of_plane.h"
+#include "solver.h"
+
+static int by_value(const void *a, const void *b)
+{
+  const double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
+static void report(const char *what, size_t k, double *t, int n)
+{
+  qsort(t, (size_t)n, sizeof *t, by_value);
+  printf("  %-56s K=%-5zu median %9.2f us   p90 %9.2f us\n", what, k, 1e6 * t[n / 2], 1e6 * t[(9 * n) / 10]);
+}
+
+int main(int argc, char **argv)
+{
+  gsl_set_error_handler_off();
+  const int repeats = argc > 1 ? atoi(argv[1]) : 200;
+  if (repeats < 1) {
+    fprintf(stderr, "bench_space: repeats must be a positive integer\n");
+    return 2;
+  }
+  const size_t ks[] = {100, 400};
+  double *t = malloc((size_t)repeats * sizeof *t);
+  for (size_t ki = 0; ki < sizeof ks / sizeof ks[0]; ki++) {
+    const size_t k = ks[ki];
+    mscr_material m;
+    mscr_params p;
+    mscr_material_default(&m);
+    mscr_params_default(&p);
+    p.elements = k;
+    mscr_rod *rod = NULL;
+    if (mscr_rod_from_design(&m, mscr_design_default_phi, MSCR_DESIGN_DEFAULT_VOXELS, &p, &rod, NULL, 0) != MSCR_OK)
+      return 1;
+    mscr_scratch *w = mscr_scratch_alloc(k);
+    mscr_state *s = mscr_state_alloc(k), *ramp = mscr_state_alloc(k);
+    /* The verdict of a ramp state and of a pinned one. */
+    mscr_shape_solve(rod, 0.05, 120.0 * M_PI / 180.0, &p, w, s);
+    mscr_direction dir;
+    mscr_direction_set(&dir, s->field_angle);
+    double pivot;
+    volatile int sink = 0;
+    for (int r = 0; r < repeats; r++) {
+      const double t0 = mscr_clock_seconds();
+      for (int j = 0; j < 100; j++)
+        sink += mscr_out_of_plane_stability(rod, s->theta, s->field, &dir, 0.0, 0.0, 0, w->lift, &pivot);
+      t[r] = (mscr_clock_seconds() - t0) / 100.0;
+    }
+    report("out-of-plane verdict, free tip (50 mT, 120 deg)", k, t, repeats);
+    mscr_direction_set(&dir, M_PI);
+    mscr_shape_solve(rod, 0.05, M_PI, &p, w, s);
+    for (int r = 0; r < repeats; r++) {
+      const double t0 = mscr_clock_seconds();
+      for (int j = 0; j < 100; j++)
+        sink += mscr_out_of_plane_stability(rod, s->theta, s->field, &dir, 0.0, 0.0, 0, w->lift, &pivot);
+      t[r] = (mscr_clock_seconds() - t0) / 100.0;
+    }
+    report("out-of-plane verdict, field on the axis (neutral mode)", k, t, repeats);
+    /* Every equilibrium at a field: a spread of fields and directions. */
+    mscr_equilibria_spec spec;
+    mscr_equilibria_spec_default(&spec);
+    mscr_equilibrium eq[MSCR_EQUILIBRIA_MAX];
+    const double fields[] = {0.01, 0.03, 0.05, 0.08}, angles[] = {30.0, 90.0, 150.0, 180.0, -120.0};
+    const int n_cases = (int)(sizeof fields / sizeof fields[0] * sizeof angles / sizeof angles[0]);
+    const int rounds = repeats / n_cases > 0 ? repeats / n_cases : 1;
+    double *te = malloc((size_t)(rounds * n_cases) * sizeof *te);
+    int n = 0;
+    size_t most = 0;
+    for (int r = 0; r < rounds; r++)
+      for (size_t f = 0; f < sizeof fields / sizeof fields[0]; f++)
+        for (size_t a = 0; a < sizeof angles / sizeof angles[0]; a++) {
+          size_t count = 0;
+          const double t0 = mscr_clock_seconds();
+          mscr_equilibria(rod, fields[f], angles[a] * M_PI / 180.0, &spec, &p, w, eq, MSCR_EQUILIBRIA_MAX, &count,
+                          ramp);
+          te[n++] = mscr_clock_seconds() - t0;
+          if (count > most) most = count;
+        }
+    report("every equilibrium at a field, [-2 pi, 2 pi], with the ramp", k, te, n);
+    printf("  %-56s K=%-5zu %zu at the most\n", "  (equilibria found)", k, most);
+    (void)sink;
+    free(te);
+    mscr_state_free(s);
+    mscr_state_free(ramp);
+    mscr_scratch_free(w);
+    mscr_rod_free(rod);
+  }
+  free(t);
+  return 0;
+}

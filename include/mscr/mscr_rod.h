@@ -1,4 +1,5 @@
-/* The discretised rod: K equal elements, each with its bending stiffness and magnetic moment per length. */
+/* The discretised rod: K equal elements, each with its bending stiffness and magnetic moment per length, and, when the
+ * catheter is advanced, the free shaft between the clamp and the magnetic portion. */
 #ifndef MSCR_ROD_H
 #define MSCR_ROD_H
 
@@ -13,17 +14,23 @@ extern "C" {
 #endif
 
 typedef struct {
-  size_t n_elements;        /* K */
-  size_t n_voxels;          /* number of design voxels; each spans K / n_voxels elements */
-  double length;            /* [m] L */
-  double ds;                /* [m] element length L / K */
-  double *phi;              /* [1] volume fraction of each voxel, n_voxels values */
-  double *stiffness;        /* [N m^2] EI_i of element i (0-based, element i + 1 of the paper); it sets the joint
-                               between element i - 1 (the clamp for i = 0) and element i. INFINITY when rigid. */
-  double *compliance;       /* [1/N] ds^2 / EI_i: the change of angle at joint i per newton of shear load carried
-                               there (0 at a rigid joint). Derived from stiffness and ds by mscr_rod_set_design. */
-  double *moment;           /* [N/T] AM_i = A M_i of element i: magnetic moment per unit length */
-  unsigned char *rigid;     /* 1 where joint i is rigid: theta_i = theta_{i-1} exactly */
+  size_t n_elements;    /* all elements: the shaft's n_shaft, then the magnetic portion's K */
+  size_t n_voxels;      /* number of design voxels; each spans K / n_voxels elements */
+  double length;        /* [m] L, the magnetic portion */
+  double ds;            /* [m] element length L / K of the magnetic portion */
+  size_t n_shaft;       /* the leading elements 0 .. n_shaft - 1 that belong to a soft shaft (0 without one) */
+  double shaft_ds;      /* [m] length of each shaft element, advance / n_shaft (0 without a soft shaft) */
+  double advance;       /* [m] s: how far the shaft reaches beyond the clamp (0: the paper's rod) */
+  double offset;        /* [m] x of the magnetic portion's base when a rigid shaft is advanced (= advance);
+                           0 otherwise */
+  double *phi;          /* [1] volume fraction of each voxel, n_voxels values */
+  double *stiffness;    /* [N m^2] EI_i of element i (0-based, element i + 1 of the paper); it sets the joint
+                           between element i - 1 (the clamp for i = 0) and element i. INFINITY when rigid. */
+  double *compliance;   /* [1/N] l_i ds / EI_i, l_i the element's length (ds, or shaft_ds on the shaft): the change
+                           of angle at joint i per newton of shear load carried there, times ds (0 at a rigid
+                           joint). Derived from stiffness and the lengths by mscr_rod_set_design. */
+  double *moment;       /* [N/T] AM_i = A M_i of element i: magnetic moment per unit length */
+  unsigned char *rigid; /* 1 where joint i is rigid: theta_i = theta_{i-1} exactly */
 } mscr_rod;
 
 /* A rod of n_voxels voxels and n_elements elements, every element unmagnetised and of zero stiffness until
@@ -41,11 +48,43 @@ mscr_status mscr_rod_from_design(const mscr_material *material, const double *ph
 /* A deep copy of rod (its own arrays); NULL when out of memory or rod is NULL. */
 mscr_rod *mscr_rod_clone(const mscr_rod *rod);
 
-/* Refill an existing rod (from mscr_rod_alloc or mscr_rod_from_design with the same n_voxels and p->elements) with the design phi and the
- * given material, exactly as mscr_rod_alloc builds it, without allocating: the way to score many designs on one rod.
- * MSCR_EINVAL when the sizes do not match or a phi is not a valid volume fraction (the rod is then unchanged). */
-mscr_status mscr_rod_set_design(mscr_rod *rod, const mscr_material *material, const double *phi,
-                                const mscr_params *p);
+/* The catheter's non-magnetic shaft, which leaves the clamp along +x when the catheter is advanced. */
+typedef struct {
+  double shear_modulus; /* [Pa] G_s. Default: the matrix's G0 (the unfilled matrix). */
+  double diameter;      /* [m] D_s. Default: the rod's diameter. */
+  int rigid;            /* 1: the shaft does not bend, and advancing it only translates the magnetic portion along
+                           +x. Default 0. */
+} mscr_shaft;
+
+/* Fill s with the defaults documented above, for the rod material m. */
+void mscr_shaft_default(mscr_shaft *s, const mscr_material *m);
+
+/* MSCR_OK when the shaft's modulus and diameter are finite and positive; otherwise MSCR_EINVAL with a sentence. */
+mscr_status mscr_shaft_check(const mscr_shaft *s, char *why, size_t why_size);
+
+/* Largest advance [m] a rod takes: 100 times its magnetic portion's length. */
+#define MSCR_ADVANCE_MAX_LENGTHS 100.0
+
+/* The rod `rod` (a plain one, without an advance) advanced by s [m] on the shaft: a soft shaft puts
+ * n = ceil(s / ds) elements of length s / n (at most ds, so about the magnetic portion's element length) with no
+ * magnetic moment and the stiffness 3 G_s pi D_s^4 / 64 between the clamp and the magnetic portion; a rigid shaft
+ * translates the magnetic portion by s along +x. s = 0 gives a copy of rod. *out is a new rod (free it with
+ * mscr_rod_free); MSCR_EINVAL with a sentence for a rod that is already advanced, an s that is negative, not finite
+ * or above MSCR_ADVANCE_MAX_LENGTHS rod lengths, or a shaft that mscr_shaft_check refuses; MSCR_ENOMEM. */
+mscr_status mscr_rod_advance(const mscr_rod *rod, const mscr_shaft *shaft, double s, mscr_rod **out, char *why,
+                             size_t why_size);
+
+/* [m] length of element i. */
+static inline double mscr_rod_element_length(const mscr_rod *rod, size_t i)
+{
+  return i < rod->n_shaft ? rod->shaft_ds : rod->ds;
+}
+
+/* Refill an existing rod (from mscr_rod_alloc or mscr_rod_from_design with the same n_voxels and p->elements) with the
+ * design phi and the given material, exactly as mscr_rod_alloc builds it, without allocating: the way to score many
+ * designs on one rod. MSCR_EINVAL when the sizes do not match or a phi is not a valid volume fraction (the rod is then
+ * unchanged). */
+mscr_status mscr_rod_set_design(mscr_rod *rod, const mscr_material *material, const double *phi, const mscr_params *p);
 
 /* Free a rod; NULL is a no-op. */
 void mscr_rod_free(mscr_rod *rod);

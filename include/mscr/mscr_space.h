@@ -15,6 +15,7 @@
 
 #include <stddef.h>
 
+#include "mscr/mscr_rod.h"
 #include "mscr/mscr_state.h"
 
 #ifdef __cplusplus
@@ -37,9 +38,14 @@ void mscr_space_plane_of(const double p[3], double *x, double *y, double *azimut
  * rotation carries any in-plane vector (a contact force, a field) into 3-D. */
 void mscr_space_from_plane(double x, double y, double azimuth, double p[3]);
 
-/* The K + 1 centreline points of a planar state, from the clamp to the tip, rotated into the bending plane of azimuth
- * alpha [rad]: 3 (K + 1) doubles, x, y, z for each point [m]. ds [m] is the element length. */
-void mscr_space_centerline(const mscr_state *state, double ds, double azimuth, double *xyz);
+/* The number of centreline points of a state of rod: one per element and the clamp, and, for a rigid shaft that is
+ * advanced, the magnetic portion's base as well. */
+size_t mscr_space_centerline_points(const mscr_rod *rod);
+
+/* The centreline points of a planar state of rod, from the clamp to the tip (through the shaft when the rod is
+ * advanced), rotated into the bending plane of azimuth alpha [rad]: 3 mscr_space_centerline_points(rod) doubles, x, y,
+ * z for each point [m]. */
+void mscr_space_centerline(const mscr_rod *rod, const mscr_state *state, double azimuth, double *xyz);
 
 #ifdef __cplusplus
 }

@@ -21,7 +21,7 @@ size_t mscr_out_of_plane_hessian(const mscr_rod *rod, const double *theta, doubl
   size_t n = 0;
   double prev = 0.0; /* angle of the element before the joint (the clamp's for the first) */
   for (size_t i = 0; i < k; i++) {
-    const double th = theta[i];
+    const double th = theta[i], len = mscr_rod_element_length(rod, i);
     if (!rod->rigid[i]) {
       const double d = th - prev, c = cos(d), s = sin(d), g = half_cot(d);
       const double ei = rod->stiffness[i], gj = (2.0 / 3.0) * ei;
@@ -33,10 +33,10 @@ size_t mscr_out_of_plane_hessian(const mscr_rod *rod, const double *theta, doubl
         lk[r] = g * lp[r] + 0.5 * d * lq[r];
       for (int r = 0; r < 4; r++)
         for (int col = 0; col < 4; col++)
-          h[r][col] = (ei * g * (lp[r] * lp[col] + lq[r] * lq[col]) + (gj - ei) * lk[r] * lk[col]) / ds;
-      /* EI Delta c_z / ds, c_z = -(u_{i-1} (s u_i + c v_i) - v_{i-1} (c u_i - s v_i)) / 2: the joint's bending moment
+          h[r][col] = (ei * g * (lp[r] * lp[col] + lq[r] * lq[col]) + (gj - ei) * lk[r] * lk[col]) / len;
+      /* EI Delta c_z / l, c_z = -(u_{i-1} (s u_i + c v_i) - v_{i-1} (c u_i - s v_i)) / 2: the joint's bending moment
        * times the second-order rotation about z. */
-      const double m = ei * d / ds;
+      const double m = ei * d / len;
       const double x[2][2] = {{-0.5 * s * m, -0.5 * c * m}, {0.5 * c * m, -0.5 * s * m}};
       for (int r = 0; r < 2; r++)
         for (int col = 0; col < 2; col++) {
@@ -69,11 +69,12 @@ size_t mscr_out_of_plane_hessian(const mscr_rod *rod, const double *theta, doubl
     prev = th;
     if (cur < 0) continue;
     const double ct = cos(th), st = sin(th);
-    const double along = rod->moment[i] * b * (dir->c * ct + dir->s * st) + fx * ct + fy * st;  /* g . t */
-    const double across = rod->moment[i] * b * (dir->s * ct - dir->c * st) - fx * st + fy * ct; /* g . n */
-    diag[3 * cur + 2] += ds * along;
-    diag[3 * cur + 1] -= 0.5 * ds * across;
-    if (pin) pin[2 * cur + 1] += ds;
+    /* g . t and g . n times the element's length: the moment acts on ds, the tip's force on every element. */
+    const double along = rod->moment[i] * b * (dir->c * ct + dir->s * st) * ds + (fx * ct + fy * st) * len;
+    const double across = rod->moment[i] * b * (dir->s * ct - dir->c * st) * ds + (fy * ct - fx * st) * len;
+    diag[3 * cur + 2] += along;
+    diag[3 * cur + 1] -= 0.5 * across;
+    if (pin) pin[2 * cur + 1] += len;
   }
   return n;
 }

@@ -35,7 +35,7 @@
  * (fx, fy), zero for a free tip) over the rod's links: diag[3 j .. 3 j + 2] = (H_uu, H_uv, H_vv) of link j and
  * off[4 j .. 4 j + 3] = (H_{u_{j-1} u_j}, H_{u_{j-1} v_j}, H_{v_{j-1} u_j}, H_{v_{j-1} v_j}) its coupling to link j - 1
  * (zero for the first link). When mode is not NULL it receives the rotation about the x-axis, (u, v) = (cos theta - 1,
- * -sin theta) per link, and when pin is not NULL the gradient of the tip's z, (0, ds * elements) per link. Returns the
+ * -sin theta) per link, and when pin is not NULL the gradient of the tip's z, (0, its length) per link. Returns the
  * number of links. */
 size_t mscr_out_of_plane_hessian(const mscr_rod *rod, const double *theta, double b, const mscr_direction *dir,
                                  double fx, double fy, double *diag, double *off, double *mode, double *pin);

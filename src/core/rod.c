@@ -5,9 +5,9 @@
 #include "mscr/mscr_rod.h"
 #include "why.h"
 
-mscr_rod *mscr_rod_alloc(size_t n_voxels, size_t n_elements)
+/* A rod's arrays for n_voxels voxels and n_elements elements, zeroed; NULL when out of memory. */
+static mscr_rod *rod_arrays(size_t n_voxels, size_t n_elements)
 {
-  if (n_voxels == 0 || n_elements == 0 || n_elements % n_voxels != 0) return NULL;
   mscr_rod *r = calloc(1, sizeof *r);
   if (!r) return NULL;
   r->phi = calloc(n_voxels, sizeof *r->phi);
@@ -22,6 +22,12 @@ mscr_rod *mscr_rod_alloc(size_t n_voxels, size_t n_elements)
   r->n_elements = n_elements;
   r->n_voxels = n_voxels;
   return r;
+}
+
+mscr_rod *mscr_rod_alloc(size_t n_voxels, size_t n_elements)
+{
+  if (n_voxels == 0 || n_elements == 0 || n_elements % n_voxels != 0) return NULL;
+  return rod_arrays(n_voxels, n_elements);
 }
 
 mscr_status mscr_rod_from_design(const mscr_material *material, const double *phi, size_t n_voxels,
@@ -53,11 +59,15 @@ mscr_status mscr_rod_from_design(const mscr_material *material, const double *ph
 mscr_rod *mscr_rod_clone(const mscr_rod *rod)
 {
   if (!rod) return NULL;
-  mscr_rod *r = mscr_rod_alloc(rod->n_voxels, rod->n_elements);
+  mscr_rod *r = rod_arrays(rod->n_voxels, rod->n_elements);
   if (!r) return NULL;
   const size_t k = rod->n_elements;
   r->length = rod->length;
   r->ds = rod->ds;
+  r->n_shaft = rod->n_shaft;
+  r->shaft_ds = rod->shaft_ds;
+  r->advance = rod->advance;
+  r->offset = rod->offset;
   memcpy(r->phi, rod->phi, rod->n_voxels * sizeof *r->phi);
   memcpy(r->stiffness, rod->stiffness, k * sizeof *r->stiffness);
   memcpy(r->compliance, rod->compliance, k * sizeof *r->compliance);
@@ -66,21 +76,20 @@ mscr_rod *mscr_rod_clone(const mscr_rod *rod)
   return r;
 }
 
-mscr_status mscr_rod_set_design(mscr_rod *rod, const mscr_material *material, const double *phi,
-                                const mscr_params *p)
+mscr_status mscr_rod_set_design(mscr_rod *rod, const mscr_material *material, const double *phi, const mscr_params *p)
 {
-  if (!rod || !material || !phi || !p || rod->n_elements != p->elements || rod->n_voxels == 0 ||
-      rod->n_elements % rod->n_voxels != 0)
+  if (!rod || !material || !phi || !p || rod->n_elements - rod->n_shaft != p->elements || rod->n_voxels == 0 ||
+      p->elements % rod->n_voxels != 0)
     return MSCR_EINVAL;
   for (size_t v = 0; v < rod->n_voxels; v++)
     if (!mscr_material_phi_is_valid(phi[v])) return MSCR_EINVAL;
   const double area = mscr_material_cross_section(material);
-  const size_t per_voxel = rod->n_elements / rod->n_voxels;
+  const size_t first = rod->n_shaft, per_voxel = p->elements / rod->n_voxels;
   memcpy(rod->phi, phi, rod->n_voxels * sizeof *phi);
   rod->length = material->length;
-  rod->ds = material->length / (double)rod->n_elements;
-  for (size_t i = 0; i < rod->n_elements; i++) {
-    const double f = phi[i / per_voxel];
+  rod->ds = material->length / (double)p->elements;
+  for (size_t i = first; i < rod->n_elements; i++) {
+    const double f = phi[(i - first) / per_voxel];
     double g = mscr_material_shear_modulus(material, f);
     int rigid = 0;
     if (isinf(g)) {
@@ -94,6 +103,68 @@ mscr_status mscr_rod_set_design(mscr_rod *rod, const mscr_material *material, co
     rod->compliance[i] = rigid ? 0.0 : rod->ds * rod->ds / rod->stiffness[i];
     rod->moment[i] = area * mscr_material_magnetization(material, f);
   }
+  return MSCR_OK;
+}
+
+void mscr_shaft_default(mscr_shaft *s, const mscr_material *m)
+{
+  s->shear_modulus = m->matrix_shear_modulus;
+  s->diameter = m->diameter;
+  s->rigid = 0;
+}
+
+mscr_status mscr_shaft_check(const mscr_shaft *s, char *why, size_t why_size)
+{
+  if (!s) return mscr_why(MSCR_EINVAL, why, why_size, "no shaft given");
+  if (!(isfinite(s->shear_modulus) && s->shear_modulus > 0.0))
+    return mscr_why(MSCR_EINVAL, why, why_size, "shaft shear modulus must be positive and finite (got %g Pa)",
+                    s->shear_modulus);
+  if (!(isfinite(s->diameter) && s->diameter > 0.0))
+    return mscr_why(MSCR_EINVAL, why, why_size, "shaft diameter must be positive and finite (got %g m)", s->diameter);
+  return MSCR_OK;
+}
+
+mscr_status mscr_rod_advance(const mscr_rod *rod, const mscr_shaft *shaft, double s, mscr_rod **out, char *why,
+                             size_t why_size)
+{
+  mscr_status st;
+  if (!out) return mscr_why(MSCR_EINVAL, why, why_size, "no rod pointer given");
+  *out = NULL;
+  if (!rod) return mscr_why(MSCR_EINVAL, why, why_size, "no rod given");
+  if (rod->advance != 0.0 || rod->n_shaft != 0)
+    return mscr_why(MSCR_EINVAL, why, why_size, "the rod is advanced already (by %g m)", rod->advance);
+  if ((st = mscr_shaft_check(shaft, why, why_size)) != MSCR_OK) return st;
+  const double s_max = MSCR_ADVANCE_MAX_LENGTHS * rod->length;
+  if (!isfinite(s) || s < 0.0 || s > s_max)
+    return mscr_why(MSCR_EINVAL, why, why_size, "advance must be finite and in [0, %g] m (got %g m)", s_max, s);
+  const size_t n = s == 0.0 || shaft->rigid ? 0 : (size_t)ceil(s / rod->ds * (1.0 - 1e-12));
+  const size_t k = rod->n_elements;
+  mscr_rod *r = rod_arrays(rod->n_voxels, n + k);
+  if (!r) return mscr_why(MSCR_ENOMEM, why, why_size, "out of memory");
+  r->n_elements = n + k;
+  r->n_voxels = rod->n_voxels;
+  r->length = rod->length;
+  r->ds = rod->ds;
+  r->n_shaft = n;
+  r->shaft_ds = n > 0 ? s / (double)n : 0.0;
+  r->advance = s;
+  r->offset = shaft->rigid ? s : 0.0;
+  memcpy(r->phi, rod->phi, rod->n_voxels * sizeof *r->phi);
+  if (n > 0) {
+    /* E = 3 G of the incompressible matrix, as for the voxels. */
+    const double ei = 3.0 * shaft->shear_modulus * M_PI * pow(shaft->diameter, 4) / 64.0;
+    for (size_t i = 0; i < n; i++) {
+      r->stiffness[i] = ei;
+      r->compliance[i] = r->shaft_ds * rod->ds / ei;
+      r->moment[i] = 0.0;
+      r->rigid[i] = 0;
+    }
+  }
+  memcpy(r->stiffness + n, rod->stiffness, k * sizeof *r->stiffness);
+  memcpy(r->compliance + n, rod->compliance, k * sizeof *r->compliance);
+  memcpy(r->moment + n, rod->moment, k * sizeof *r->moment);
+  memcpy(r->rigid + n, rod->rigid, k * sizeof *r->rigid);
+  *out = r;
   return MSCR_OK;
 }
 

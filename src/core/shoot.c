@@ -36,7 +36,8 @@ void mscr_shoot1(const mscr_rod *rod, double t, double b, const mscr_direction *
   double c = cos(th), s = sin(th);
   double cos_rel = cp * c + sp * s, sin_rel = sp * c - cp * s;
   unsigned run = 0;
-  for (size_t n = k; n-- > 0;) {
+  const size_t ns = rod->n_shaft;
+  for (size_t n = k; n-- > ns;) {
     const double am = rod->moment[n];
     if (theta) theta[n] = th;
     x += c;
@@ -81,11 +82,42 @@ void mscr_shoot1(const mscr_rod *rod, double t, double b, const mscr_direction *
       }
     }
   }
+  /* The shaft carries no moment: the magnetic sums stay as they are, and each of its elements, shaft_ds long, turns by
+   * the same b beta sum (a circular arc). Its positions weigh shaft_ds / ds of an element. */
+  if (ns > 0) {
+    const double wgt = rod->shaft_ds / ds;
+    for (size_t n = ns; n-- > 0;) {
+      if (theta) theta[n] = th;
+      x += c * wgt;
+      y += s * wgt;
+      if (want & MSCR_SHOT_T) {
+        xt -= s * u * wgt;
+        yt += c * u * wgt;
+      }
+      if (want & MSCR_SHOT_B) {
+        xb -= s * v * wgt;
+        yb += c * v * wgt;
+      }
+      if (want & MSCR_SHOT_PSI) {
+        xp -= s * w * wgt;
+        yp += c * w * wgt;
+      }
+      const double beta = rod->compliance[n];
+      th -= b * beta * sum;
+      if (want & MSCR_SHOT_T) u -= b * beta * su;
+      if (want & MSCR_SHOT_B) v -= beta * sum + b * beta * sv;
+      if (want & MSCR_SHOT_PSI) w -= b * beta * sw;
+      if (n > 0) {
+        c = cos(th);
+        s = sin(th);
+      }
+    }
+  }
   o->r = th;
   o->r_t = u;
   o->r_b = v;
   o->r_psi = w;
-  o->x = x * ds;
+  o->x = x * ds + rod->offset;
   o->y = y * ds;
   o->x_t = xt * ds;
   o->y_t = yt * ds;
@@ -102,6 +134,7 @@ void mscr_shoot2(const mscr_rod *rod, const double z[3], double b, const mscr_di
   const size_t k = rod->n_elements;
   const double ds = rod->ds, sp = dir->s, cp = dir->c;
   const double fx = z[1], fy = z[2], inv_ds = 1.0 / ds;
+  const size_t ns = rod->n_shaft;
   double th = z[0];
   double sum = 0.0, xs = 0.0, ys = 0.0;
   /* Tangents with respect to t, Fx, Fy and b: angle, magnetic sum, tail x and y sums. */
@@ -112,14 +145,15 @@ void mscr_shoot2(const mscr_rod *rod, const double z[3], double b, const mscr_di
     const double am = rod->moment[n];
     const double sin_rel = sp * c - cp * s;
     const double cos_rel = cp * c + sp * s;
+    const double len = n < ns ? rod->shaft_ds : ds;
     if (theta) theta[n] = th;
     sum += am * sin_rel;
-    xs += c * ds;
-    ys += s * ds;
+    xs += c * len;
+    ys += s * len;
     for (int j = 0; j < nt; j++) {
       dsum[j] -= am * cos_rel * dth[j];
-      dx[j] -= s * ds * dth[j];
-      dy[j] += c * ds * dth[j];
+      dx[j] -= s * len * dth[j];
+      dy[j] += c * len * dth[j];
     }
     if (!rod->rigid[n]) {
       const double beta = rod->compliance[n];
@@ -137,7 +171,7 @@ void mscr_shoot2(const mscr_rod *rod, const double z[3], double b, const mscr_di
     }
   }
   r[0] = th;
-  r[1] = xs - px;
+  r[1] = xs + rod->offset - px;
   r[2] = ys - py;
   for (int j = 0; j < 3; j++) {
     jac[0 * 3 + j] = dth[j];
@@ -160,7 +194,8 @@ int mscr_solve3(const double a_in[9], const double rhs[3], double x[3])
 {
   double a[3][4];
   for (int i = 0; i < 3; i++) {
-    for (int j = 0; j < 3; j++) a[i][j] = a_in[3 * i + j];
+    for (int j = 0; j < 3; j++)
+      a[i][j] = a_in[3 * i + j];
     a[i][3] = rhs[i];
   }
   for (int col = 0; col < 3; col++) {
@@ -176,12 +211,14 @@ int mscr_solve3(const double a_in[9], const double rhs[3], double x[3])
       }
     for (int i = col + 1; i < 3; i++) {
       const double f = a[i][col] / a[col][col];
-      for (int j = col; j < 4; j++) a[i][j] -= f * a[col][j];
+      for (int j = col; j < 4; j++)
+        a[i][j] -= f * a[col][j];
     }
   }
   for (int i = 2; i >= 0; i--) {
     double s = a[i][3];
-    for (int j = i + 1; j < 3; j++) s -= a[i][j] * x[j];
+    for (int j = i + 1; j < 3; j++)
+      s -= a[i][j] * x[j];
     x[i] = s / a[i][i];
   }
   return isfinite(x[0]) && isfinite(x[1]) && isfinite(x[2]);
@@ -202,10 +239,11 @@ static size_t assemble_hessian(const mscr_rod *rod, const double *theta, double 
   double c = 1.0, s = 0.0;
   unsigned run = MSCR_TURN_RUN;
   for (size_t i = 0; i < k; i++) {
+    const double len = i < rod->n_shaft ? rod->shaft_ds : ds;
     if (theta) mscr_turn_to(theta[i], i > 0 ? theta[i - 1] - theta[i] : 0.0, &c, &s, &run);
     if (!rod->rigid[i]) {
       /* A flexible joint starts a new link; it couples to the previous link, or only to the clamp. */
-      const double kj = rod->stiffness[i] / ds;
+      const double kj = rod->stiffness[i] / len;
       const int coupled = cur >= 0;
       if (coupled) diag[cur] += kj;
       cur = (long)n++;
@@ -217,10 +255,10 @@ static size_t assemble_hessian(const mscr_rod *rod, const double *theta, double 
     }
     if (cur < 0) continue;
     const double along = dir->c * c + dir->s * s; /* cos(psi - theta) */
-    diag[cur] += rod->moment[i] * b * ds * along + (fx * c + fy * s) * ds;
+    diag[cur] += rod->moment[i] * b * ds * along + (fx * c + fy * s) * len;
     slope[cur] += rod->moment[i] * ds * along;
-    c1[cur] -= s * ds;
-    c2[cur] += c * ds;
+    c1[cur] -= s * len;
+    c2[cur] += c * len;
   }
   return n;
 }
@@ -259,8 +297,7 @@ size_t mscr_hessian_negative_pivots(const mscr_rod *rod, const double *theta, do
   return negative;
 }
 
-size_t mscr_straight_hessian(const mscr_rod *rod, double b, const mscr_direction *dir, mscr_scratch *w,
-                             double *dlogdet)
+size_t mscr_straight_hessian(const mscr_rod *rod, double b, const mscr_direction *dir, mscr_scratch *w, double *dlogdet)
 {
   /* The straight rod's Hessian is K + b D over the links: K the joints' stiffness (tridiagonal), D diagonal with
    * the links' magnetic terms (the field derivative of the diagonal). Its pivots d_j = a_j + b m_j - e_j^2 / d_{j-1}
@@ -285,8 +322,8 @@ size_t mscr_straight_hessian(const mscr_rod *rod, double b, const mscr_direction
   return negative;
 }
 
-int mscr_stability(const mscr_rod *rod, const double *theta, double b, const mscr_direction *dir, double fx,
-                   double fy, int pinned, mscr_scratch *w, double *min_pivot)
+int mscr_stability(const mscr_rod *rod, const double *theta, double b, const mscr_direction *dir, double fx, double fy,
+                   int pinned, mscr_scratch *w, double *min_pivot)
 {
   size_t negative;
   int singular;
@@ -337,12 +374,18 @@ void mscr_state_finish(const mscr_rod *rod, mscr_state *s, double b, const mscr_
   if (!pinned) {
     double x = 0.0, y = 0.0, c = 1.0, sn = 0.0;
     unsigned run = MSCR_TURN_RUN;
+    const double wgt = rod->n_shaft > 0 ? rod->shaft_ds / rod->ds : 1.0;
     for (size_t i = 0; i < rod->n_elements; i++) {
       mscr_turn_to(s->theta[i], i > 0 ? s->theta[i - 1] - s->theta[i] : 0.0, &c, &sn, &run);
-      x += c;
-      y += sn;
+      if (i < rod->n_shaft) {
+        x += c * wgt;
+        y += sn * wgt;
+      } else {
+        x += c;
+        y += sn;
+      }
     }
-    s->tip_x = x * rod->ds;
+    s->tip_x = x * rod->ds + rod->offset;
     s->tip_y = y * rod->ds;
   }
   s->field = b;

@@ -58,16 +58,27 @@ void mscr_space_from_plane(double x, double y, double azimuth, double p[3])
   }
 }
 
-void mscr_space_centerline(const mscr_state *state, double ds, double azimuth, double *xyz)
+size_t mscr_space_centerline_points(const mscr_rod *rod) { return rod->n_elements + 1 + (rod->offset > 0.0); }
+
+void mscr_space_centerline(const mscr_rod *rod, const mscr_state *state, double azimuth, double *xyz)
 {
   const double ca = azimuth == 0.0 ? 1.0 : cos(azimuth), sa = azimuth == 0.0 ? 0.0 : sin(azimuth);
   double x = 0.0, y = 0.0;
+  size_t j = 0;
   xyz[0] = xyz[1] = xyz[2] = 0.0;
+  if (rod->offset > 0.0) {
+    x = rod->offset;
+    j++;
+    xyz[3] = x;
+    xyz[4] = xyz[5] = 0.0;
+  }
   for (size_t i = 0; i < state->n_elements; i++) {
-    x += cos(state->theta[i]) * ds;
-    y += sin(state->theta[i]) * ds;
-    xyz[3 * (i + 1)] = x;
-    xyz[3 * (i + 1) + 1] = y * ca;
-    xyz[3 * (i + 1) + 2] = y * sa;
+    const double len = mscr_rod_element_length(rod, i);
+    x += cos(state->theta[i]) * len;
+    y += sin(state->theta[i]) * len;
+    j++;
+    xyz[3 * j] = x;
+    xyz[3 * j + 1] = y * ca;
+    xyz[3 * j + 2] = y * sa;
   }
 }

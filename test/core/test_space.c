@@ -90,7 +90,7 @@ static void test_rotated_equilibrium(void)
     CHECK_STATUS(mscr_shape_solve(rod, b, psi, &p, w, s), MSCR_OK);
     double field[3];
     mscr_space_field_vector(b, psi, alpha, field);
-    mscr_space_centerline(s, rod->ds, alpha, xyz);
+    mscr_space_centerline(rod, s, alpha, xyz);
     const double normal[3] = {0.0, -sin(alpha), cos(alpha)};
     double torque[3] = {0.0, 0.0, 0.0}, scale = 0.0;
     for (size_t i = k; i-- > 0;) {
@@ -109,7 +109,7 @@ static void test_rotated_equilibrium(void)
     }
     /* The same field as (-psi, alpha + pi): the planar solve at -psi, rotated the other way. */
     CHECK_STATUS(mscr_shape_solve(rod, b, -psi, &p, w, mirror), MSCR_OK);
-    mscr_space_centerline(mirror, rod->ds, alpha + M_PI, xyz2);
+    mscr_space_centerline(rod, mirror, alpha + M_PI, xyz2);
     for (size_t j = 0; j < 3 * (k + 1); j++)
       worst_mirror = fmax(worst_mirror, fabs(xyz2[j] - xyz[j]) / rod->length);
   }

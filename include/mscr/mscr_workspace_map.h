@@ -9,9 +9,11 @@
  *
  * How the outlines are built: the tips of neighbouring samples (B_i..B_i+1) x (psi_j..psi_j+1) form quadrilaterals;
  * each is split into two triangles that are rasterised onto a fine grid of nodes (a node is in the set when it lies in
- * a triangle), and marching squares traces the boundary between inside and outside nodes. The union of the swept
- * triangles is therefore exact up to the node spacing `cell`: each outline vertex lies on a grid edge within cell / 2
- * of the true crossing, and the simplification of the outline moves it by at most outline_tolerance * cell more.
+ * a triangle, or is the node nearest to a triangle's vertex), and marching squares traces the boundary between inside
+ * and outside nodes (mscr_outline.h). The union of the swept triangles is therefore exact up to the node spacing
+ * `cell`: each outline vertex lies on a grid edge within cell / 2 of the crossing between marked nodes, a marked node
+ * lies within cell / sqrt 2 of a triangle, and the simplification of the outline moves it by at most
+ * outline_tolerance * cell more.
  * A fold of the tip curve (snap-through) makes no quadrilateral: the tips before and after the snap are not joined.
  * Where the field step moves the tip by more than tip_spacing, the curve of fixed psi is sampled finer, and where
  * neighbouring columns of psi lie farther apart than that, columns are added between them (step 1 only, forces
@@ -30,6 +32,7 @@
 
 #include <stddef.h>
 
+#include "mscr/mscr_outline.h"
 #include "mscr/mscr_params.h"
 #include "mscr/mscr_rod.h"
 #include "mscr/mscr_status.h"
@@ -105,13 +108,6 @@ typedef struct {
   double force_field;  /* [T] the B2 at which that force is reached: max_field, or the fold's field. NAN with force. */
   mscr_status force_status; /* of mscr_contact_solve: MSCR_OK, MSCR_EFOLD (force at the fold), MSCR_ESINGULAR, ... */
 } mscr_workspace_map_sample;
-
-/* A closed polygon. */
-typedef struct {
-  size_t n_points; /* vertices, the first repeated as the last */
-  double *xy;      /* [m] x then y of each vertex */
-  double area;     /* [m^2] signed: positive for a counter-clockwise outline, negative for a clockwise hole */
-} mscr_polygon;
 
 typedef struct {
   mscr_workspace_map_spec spec; /* as given */

@@ -1,7 +1,7 @@
 /* Workspace and force maps: the step-1 tip over a (B1, psi) grid, the force available from each tip, and the outlines
- * of the swept region by rasterisation and marching squares (see mscr_workspace_map.h for the method and its error). */
+ * of the swept region, whose geometry (rasterisation, marching squares, simplification, joining) is mscr_outline.h's
+ * (see mscr_workspace_map.h for the method and its error). */
 #include <math.h>
-#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -10,6 +10,7 @@
 #endif
 
 #include "mscr/mscr_contact.h"
+#include "mscr/mscr_outline.h"
 #include "mscr/mscr_shape.h"
 #include "mscr/mscr_state.h"
 #include "mscr/mscr_scratch.h"
@@ -21,9 +22,6 @@
 static const double COLUMN_CHECK_TOL = 1e-8;
 /* Nodes of empty border around the tips' bounding box, so that every traced outline closes inside the raster. */
 static const size_t RASTER_PAD = 2;
-/* Barycentric coordinates down to this (relative to 1) still count as inside a triangle, so that nodes on a shared
- * edge are not lost to rounding. */
-static const double BARYCENTRIC_SLACK = 1e-12;
 
 void mscr_workspace_map_spec_default(mscr_workspace_map_spec *s)
 {
@@ -467,57 +465,14 @@ static int refine_interval(const mscr_rod *rod, const mscr_workspace_map_spec *s
 }
 
 /* ---------------------------------------------------------------------------------------------------------------- */
-/* The raster: nodes inside the swept triangles, with the largest force interpolated onto them.                     */
+/* The raster: nodes inside the swept triangles, with the largest force interpolated onto them (mscr_outline.h).   */
 
-typedef struct {
-  size_t nx, ny;
-  double x0, y0, h;     /* node (i, j) is at (x0 + i h, y0 + j h) */
-  unsigned char *in;    /* reachable */
-  double *force;        /* largest interpolated force; -INFINITY where no triangle with known forces covers it */
-} raster;
-
-/* Mark the node nearest to a triangle's vertex: a triangle thinner than the node spacing may hold no node, and the
- * thin parts of the set (the wedges at the unloaded tip, the cusps) would be lost. */
-static void raster_vertex(raster *g, const curve_point *a)
+static mscr_outline_vertex outline_vertex(const curve_point *a)
 {
-  const long i = lround((a->x - g->x0) / g->h), j = lround((a->y - g->y0) / g->h);
-  if (i < 0 || j < 0 || i >= (long)g->nx || j >= (long)g->ny) return;
-  const size_t n = (size_t)j * g->nx + (size_t)i;
-  g->in[n] = 1;
-  if (isfinite(a->force) && a->force > g->force[n]) g->force[n] = a->force;
+  const mscr_outline_vertex v = {.x = a->x, .y = a->y, .value = a->force};
+  return v;
 }
 
-static void raster_triangle(raster *g, const curve_point *a, const curve_point *b, const curve_point *c)
-{
-  raster_vertex(g, a);
-  raster_vertex(g, b);
-  raster_vertex(g, c);
-  const double det = (b->x - a->x) * (c->y - a->y) - (c->x - a->x) * (b->y - a->y);
-  if (!(fabs(det) > 0.0) || !isfinite(det)) return;
-  const double xmin = fmin(a->x, fmin(b->x, c->x)), xmax = fmax(a->x, fmax(b->x, c->x));
-  const double ymin = fmin(a->y, fmin(b->y, c->y)), ymax = fmax(a->y, fmax(b->y, c->y));
-  const long i0 = (long)ceil((xmin - g->x0) / g->h), i1 = (long)floor((xmax - g->x0) / g->h);
-  const long j0 = (long)ceil((ymin - g->y0) / g->h), j1 = (long)floor((ymax - g->y0) / g->h);
-  const int with_force = isfinite(a->force) && isfinite(b->force) && isfinite(c->force);
-  for (long j = j0 < 0 ? 0 : j0; j <= j1 && j < (long)g->ny; j++) {
-    const double y = g->y0 + (double)j * g->h;
-    for (long i = i0 < 0 ? 0 : i0; i <= i1 && i < (long)g->nx; i++) {
-      const double x = g->x0 + (double)i * g->h;
-      const double l1 = ((x - a->x) * (c->y - a->y) - (c->x - a->x) * (y - a->y)) / det;
-      const double l2 = ((b->x - a->x) * (y - a->y) - (x - a->x) * (b->y - a->y)) / det;
-      const double l0 = 1.0 - l1 - l2;
-      if (l0 < -BARYCENTRIC_SLACK || l1 < -BARYCENTRIC_SLACK || l2 < -BARYCENTRIC_SLACK) continue;
-      const size_t n = (size_t)j * g->nx + (size_t)i;
-      g->in[n] = 1;
-      if (with_force) {
-        const double r = l0 * a->force + l1 * b->force + l2 * c->force;
-        if (r > g->force[n]) g->force[n] = r;
-      }
-    }
-  }
-}
-
-/* Two points of neighbouring columns are on the same branch when their tip angles are close. */
 static int same_branch(const curve_point *a, const curve_point *b, double continuity_angle)
 {
   return fabs(a->angle - b->angle) <= continuity_angle;
@@ -527,7 +482,7 @@ static int point_solved(const curve_point *a) { return isfinite(a->x) && isfinit
 
 /* Triangulate the strip between the tip curves of two neighbouring columns by walking both in field order (each
  * triangle advances one of them by one point) and rasterise every triangle whose edges stay on one branch. */
-static void raster_strip(raster *g, const curve *u, const curve *v, double continuity_angle)
+static void raster_strip(mscr_outline_raster *g, const curve *u, const curve *v, double continuity_angle)
 {
   size_t i = 0, k = 0;
   while (i + 1 < u->n || k + 1 < v->n) {
@@ -547,212 +502,9 @@ static void raster_strip(raster *g, const curve *u, const curve *v, double conti
     if (!same_branch(a, b, continuity_angle) || !same_branch(b, c, continuity_angle) ||
         !same_branch(a, c, continuity_angle))
       continue;
-    raster_triangle(g, a, b, c);
+    const mscr_outline_vertex va = outline_vertex(a), vb = outline_vertex(b), vc = outline_vertex(c);
+    mscr_outline_raster_triangle(g, &va, &vb, &vc);
   }
-}
-
-/* ---------------------------------------------------------------------------------------------------------------- */
-/* Marching squares on the raster, with the inside to the left of every traced edge, so that outlines come out
- * counter-clockwise and holes clockwise.                                                                           */
-
-typedef struct {
-  mscr_polygon *p;
-  size_t n, cap;
-} polygon_list;
-
-static void polygon_list_free(polygon_list *l)
-{
-  for (size_t i = 0; i < l->n; i++) free(l->p[i].xy);
-  free(l->p);
-  memset(l, 0, sizeof *l);
-}
-
-/* Whether node n is inside the contoured set; value is the interpolated quantity (NULL: crossings at midpoints). */
-typedef struct {
-  const raster *g;
-  int force_set;        /* 0: the reachable set; 1: reachable with force >= level */
-  double level;
-} contour_field;
-
-static int node_inside(const contour_field *cf, size_t n)
-{
-  if (!cf->g->in[n]) return 0;
-  return !cf->force_set || cf->g->force[n] >= cf->level;
-}
-
-/* Edge ids: horizontal edge (i, j)-(i+1, j) is j (nx - 1) + i; vertical edge (i, j)-(i, j+1) is
- * H + j nx + i with H = (nx - 1) ny. */
-static void edge_point(const contour_field *cf, size_t e, double *x, double *y)
-{
-  const raster *g = cf->g;
-  const size_t H = (g->nx - 1) * g->ny;
-  size_t n0, n1;
-  double x0, y0, dx = 0.0, dy = 0.0;
-  if (e < H) {
-    const size_t j = e / (g->nx - 1), i = e % (g->nx - 1);
-    n0 = j * g->nx + i;
-    n1 = n0 + 1;
-    x0 = g->x0 + (double)i * g->h;
-    y0 = g->y0 + (double)j * g->h;
-    dx = g->h;
-  } else {
-    const size_t j = (e - H) / g->nx, i = (e - H) % g->nx;
-    n0 = j * g->nx + i;
-    n1 = n0 + g->nx;
-    x0 = g->x0 + (double)i * g->h;
-    y0 = g->y0 + (double)j * g->h;
-    dy = g->h;
-  }
-  double u = 0.5;
-  /* On the force set, a crossing between two reachable nodes with known forces is where the interpolated force
-   * equals the level; against an unreachable node it is the midpoint, as for the reachable set. */
-  if (cf->force_set && g->in[n0] && g->in[n1] && isfinite(g->force[n0]) && isfinite(g->force[n1]) &&
-      g->force[n0] != g->force[n1]) {
-    u = (cf->level - g->force[n0]) / (g->force[n1] - g->force[n0]);
-    if (u < 0.0) u = 0.0;
-    if (u > 1.0) u = 1.0;
-  }
-  *x = x0 + u * dx;
-  *y = y0 + u * dy;
-}
-
-static double polygon_area(const double *xy, size_t n)
-{
-  double a = 0.0;
-  for (size_t i = 0; i + 1 < n; i++) a += xy[2 * i] * xy[2 * i + 3] - xy[2 * i + 2] * xy[2 * i + 1];
-  return 0.5 * a;
-}
-
-static double segment_distance(double px, double py, double ax, double ay, double bx, double by)
-{
-  const double dx = bx - ax, dy = by - ay, l2 = dx * dx + dy * dy;
-  double u = l2 > 0.0 ? ((px - ax) * dx + (py - ay) * dy) / l2 : 0.0;
-  if (u < 0.0) u = 0.0;
-  if (u > 1.0) u = 1.0;
-  return hypot(px - (ax + u * dx), py - (ay + u * dy));
-}
-
-/* Douglas-Peucker on the open chain xy[first..last] (inclusive), marking the vertices to keep. */
-static void simplify(const double *xy, size_t first, size_t last, double tol, unsigned char *keep)
-{
-  while (last > first + 1) {
-    double worst = -1.0;
-    size_t at = first;
-    for (size_t i = first + 1; i < last; i++) {
-      const double d = segment_distance(xy[2 * i], xy[2 * i + 1], xy[2 * first], xy[2 * first + 1], xy[2 * last],
-                                        xy[2 * last + 1]);
-      if (d > worst) {
-        worst = d;
-        at = i;
-      }
-    }
-    if (worst <= tol) return;
-    keep[at] = 1;
-    simplify(xy, first, at, tol, keep);
-    first = at;
-  }
-}
-
-/* Close the loop in xy (n vertices, the first not repeated), simplify it and append it to out. 0 when out of memory. */
-static int emit_loop(polygon_list *out, double *xy, size_t n, double tol, unsigned char *keep)
-{
-  if (n < 3) return 1;
-  /* Split the loop at its first vertex and at the vertex farthest from it, and simplify both chains. */
-  size_t far = 0;
-  double worst = -1.0;
-  for (size_t i = 1; i < n; i++) {
-    const double d = hypot(xy[2 * i] - xy[0], xy[2 * i + 1] - xy[1]);
-    if (d > worst) {
-      worst = d;
-      far = i;
-    }
-  }
-  xy[2 * n] = xy[0];
-  xy[2 * n + 1] = xy[1];
-  memset(keep, 0, n + 1);
-  keep[0] = keep[far] = keep[n] = 1;
-  simplify(xy, 0, far, tol, keep);
-  simplify(xy, far, n, tol, keep);
-  size_t m = 0;
-  for (size_t i = 0; i <= n; i++) m += keep[i];
-  if (m < 4) return 1;
-  if (out->n == out->cap) {
-    const size_t cap = out->cap ? 2 * out->cap : 8;
-    mscr_polygon *grown = realloc(out->p, cap * sizeof *grown);
-    if (!grown) return 0;
-    out->p = grown;
-    out->cap = cap;
-  }
-  double *poly = malloc(2 * m * sizeof *poly);
-  if (!poly) return 0;
-  for (size_t i = 0, k = 0; i <= n; i++)
-    if (keep[i]) {
-      poly[2 * k] = xy[2 * i];
-      poly[2 * k + 1] = xy[2 * i + 1];
-      k++;
-    }
-  mscr_polygon *p = &out->p[out->n++];
-  p->n_points = m;
-  p->xy = poly;
-  p->area = polygon_area(poly, m);
-  return 1;
-}
-
-/* Trace every boundary of the set of cf into out. 0 when out of memory. */
-static int contour(const contour_field *cf, double tol, polygon_list *out)
-{
-  const raster *g = cf->g;
-  const size_t nx = g->nx, ny = g->ny, H = (nx - 1) * ny, n_edges = H + nx * (ny - 1);
-  int32_t *succ = malloc(n_edges * sizeof *succ);
-  if (!succ) return 0;
-  for (size_t e = 0; e < n_edges; e++) succ[e] = -1;
-  size_t n_crossings = 0;
-  for (size_t j = 0; j + 1 < ny; j++)
-    for (size_t i = 0; i + 1 < nx; i++) {
-      const size_t v[4] = {j * nx + i, j * nx + i + 1, (j + 1) * nx + i + 1, (j + 1) * nx + i};
-      int in[4];
-      for (int q = 0; q < 4; q++) in[q] = node_inside(cf, v[q]);
-      if (in[0] == in[1] && in[1] == in[2] && in[2] == in[3]) continue;
-      /* The cell's edges counter-clockwise: bottom (v0 v1), right (v1 v2), top (v2 v3), left (v3 v0). */
-      const size_t edge[4] = {j * (nx - 1) + i, H + j * nx + i + 1, (j + 1) * (nx - 1) + i, H + j * nx + i};
-      /* A contour enters where the walk goes from inside to outside and leaves where it comes back in. */
-      int out_edges[2] = {0, 0}, in_edges[2] = {0, 0}, n_out = 0, n_in = 0;
-      for (int q = 0; q < 4; q++) {
-        if (in[q] && !in[(q + 1) % 4]) out_edges[n_out++] = q;
-        if (!in[q] && in[(q + 1) % 4]) in_edges[n_in++] = q;
-      }
-      if (n_out == 1) {
-        succ[edge[out_edges[0]]] = (int32_t)edge[in_edges[0]];
-      } else {
-        /* A saddle: the two inside corners are taken as joined through the cell's centre, so each contour turns
-         * to the next in-edge counter-clockwise (inside on the left). */
-        for (int a = 0; a < 2; a++) {
-          const int q = out_edges[a];
-          const int nq = (in_edges[0] - q + 4) % 4 < (in_edges[1] - q + 4) % 4 ? in_edges[0] : in_edges[1];
-          succ[edge[q]] = (int32_t)edge[nq];
-        }
-      }
-      n_crossings += (size_t)n_out;
-    }
-  double *xy = malloc(2 * (n_crossings + 1) * sizeof *xy);
-  unsigned char *keep = malloc(n_crossings + 1);
-  int ok = xy && keep;
-  for (size_t e = 0; ok && e < n_edges; e++) {
-    if (succ[e] < 0) continue;
-    size_t n = 0, cur = e;
-    while (succ[cur] >= 0) {
-      edge_point(cf, cur, &xy[2 * n], &xy[2 * n + 1]);
-      n++;
-      const size_t nxt = (size_t)succ[cur];
-      succ[cur] = -1;
-      cur = nxt;
-    }
-    ok = emit_loop(out, xy, n, tol, keep);
-  }
-  free(xy);
-  free(keep);
-  free(succ);
-  return ok;
 }
 
 /* ---------------------------------------------------------------------------------------------------------------- */
@@ -789,10 +541,8 @@ void mscr_workspace_map_free(mscr_workspace_map *map)
   if (!map) return;
   free(map->samples);
   free(map->boundary.xy);
-  for (size_t i = 0; i < map->n_reachable; i++) free(map->reachable[i].xy);
-  free(map->reachable);
-  for (size_t i = 0; i < map->n_force_capable; i++) free(map->force_capable[i].xy);
-  free(map->force_capable);
+  mscr_outline_polygons_free(map->reachable, map->n_reachable);
+  mscr_outline_polygons_free(map->force_capable, map->n_force_capable);
   free(map);
 }
 
@@ -885,82 +635,6 @@ static int compute_columns(const mscr_rod *rod, const mscr_workspace_map_spec *s
   return ok;
 }
 
-typedef struct {
-  size_t outline, vertex;
-  double angle;
-} outline_join;
-
-static int compare_joins(const void *a, const void *b)
-{
-  const double x = ((const outline_join *)a)->angle, y = ((const outline_join *)b)->angle;
-  return (x > y) - (x < y);
-}
-
-/* The outer boundary: the one outline, or the outlines (counter-clockwise ones only) joined through (L, 0) in the
- * order of the direction of their nearest vertex from it. 0 when out of memory. */
-static int join_outlines(mscr_workspace_map *map, double length)
-{
-  size_t n_outer = 0, n_points = 1;
-  for (size_t i = 0; i < map->n_reachable; i++)
-    if (map->reachable[i].area > 0.0) {
-      n_outer++;
-      n_points += map->reachable[i].n_points + 1;
-    }
-  if (n_outer == 0) return 1;
-  mscr_polygon *b = &map->boundary;
-  if (n_outer == 1) {
-    for (size_t i = 0; i < map->n_reachable; i++)
-      if (map->reachable[i].area > 0.0) {
-        b->n_points = map->reachable[i].n_points;
-        if (!(b->xy = malloc(2 * b->n_points * sizeof *b->xy))) return 0;
-        memcpy(b->xy, map->reachable[i].xy, 2 * b->n_points * sizeof *b->xy);
-        b->area = map->reachable[i].area;
-      }
-    return 1;
-  }
-  outline_join *joins = malloc(n_outer * sizeof *joins);
-  b->xy = malloc(2 * n_points * sizeof *b->xy);
-  if (!joins || !b->xy) {
-    free(joins);
-    return 0;
-  }
-  size_t k = 0;
-  for (size_t i = 0; i < map->n_reachable; i++) {
-    const mscr_polygon *p = &map->reachable[i];
-    if (!(p->area > 0.0)) continue;
-    double best = INFINITY;
-    for (size_t v = 0; v + 1 < p->n_points; v++) {
-      const double d = hypot(p->xy[2 * v] - length, p->xy[2 * v + 1]);
-      if (d < best) {
-        best = d;
-        joins[k].vertex = v;
-      }
-    }
-    joins[k].outline = i;
-    joins[k].angle = atan2(p->xy[2 * joins[k].vertex + 1], p->xy[2 * joins[k].vertex] - length);
-    k++;
-  }
-  qsort(joins, n_outer, sizeof *joins, compare_joins);
-  size_t n = 0;
-  b->xy[2 * n] = length;
-  b->xy[2 * n++ + 1] = 0.0;
-  for (k = 0; k < n_outer; k++) {
-    const mscr_polygon *p = &map->reachable[joins[k].outline];
-    const size_t m = p->n_points - 1; /* distinct vertices */
-    for (size_t q = 0; q <= m; q++) {
-      const size_t v = (joins[k].vertex + q) % m;
-      b->xy[2 * n] = p->xy[2 * v];
-      b->xy[2 * n++ + 1] = p->xy[2 * v + 1];
-    }
-    b->xy[2 * n] = length;
-    b->xy[2 * n++ + 1] = 0.0;
-  }
-  b->n_points = n;
-  b->area = polygon_area(b->xy, n);
-  free(joins);
-  return 1;
-}
-
 /* Rasterise the swept strips and trace both sets. 0 when out of memory. */
 static int trace_sets(const mscr_workspace_map_spec *spec, mscr_workspace_map *map, const curve *curves,
                       const curve_set *subs, double rod_length)
@@ -991,49 +665,37 @@ static int trace_sets(const mscr_workspace_map_spec *spec, mscr_workspace_map *m
     free(order);
     return 1; /* every tip at one point: no area */
   }
-  raster g;
-  g.h = extent / (double)(spec->raster_size - 1);
-  g.nx = (size_t)ceil((xmax - xmin) / g.h) + 1 + 2 * RASTER_PAD;
-  g.ny = (size_t)ceil((ymax - ymin) / g.h) + 1 + 2 * RASTER_PAD;
-  g.x0 = xmin - (double)RASTER_PAD * g.h;
-  g.y0 = ymin - (double)RASTER_PAD * g.h;
-  map->cell = g.h;
-  map->raster_nx = g.nx;
-  map->raster_ny = g.ny;
-  g.in = calloc(g.nx * g.ny, 1);
-  g.force = malloc(g.nx * g.ny * sizeof *g.force);
-  if (!g.in || !g.force) {
+  const double h = extent / (double)(spec->raster_size - 1);
+  mscr_outline_raster *g = mscr_outline_raster_alloc((size_t)ceil((xmax - xmin) / h) + 1 + 2 * RASTER_PAD,
+                                                     (size_t)ceil((ymax - ymin) / h) + 1 + 2 * RASTER_PAD);
+  if (!g) {
     free(order);
-    free(g.in);
-    free(g.force);
     return 0;
   }
-  for (size_t n = 0; n < g.nx * g.ny; n++) g.force[n] = -INFINITY;
-  for (size_t a = 0; a + 1 < n_order; a++) raster_strip(&g, order[a], order[a + 1], spec->continuity_angle);
+  g->h = h;
+  g->x0 = xmin - (double)RASTER_PAD * h;
+  g->y0 = ymin - (double)RASTER_PAD * h;
+  map->cell = h;
+  map->raster_nx = g->nx;
+  map->raster_ny = g->ny;
+  for (size_t a = 0; a + 1 < n_order; a++) raster_strip(g, order[a], order[a + 1], spec->continuity_angle);
   /* Every solved tip is reachable, also one that no triangle joins (beside a snap). */
   for (size_t a = 0; a < n_order; a++)
     for (size_t i = 0; i < order[a]->n; i++)
-      if (point_solved(&order[a]->p[i])) raster_vertex(&g, &order[a]->p[i]);
+      if (point_solved(&order[a]->p[i])) {
+        const mscr_outline_vertex v = outline_vertex(&order[a]->p[i]);
+        mscr_outline_raster_vertex(g, &v);
+      }
   free(order);
 
-  polygon_list reach = {0}, force = {0};
-  const contour_field cr = {&g, 0, 0.0}, cfc = {&g, 1, spec->force_min};
-  const double tol = spec->outline_tolerance * g.h;
-  int ok = contour(&cr, tol, &reach) && contour(&cfc, tol, &force);
-  free(g.in);
-  free(g.force);
-  if (!ok) {
-    polygon_list_free(&reach);
-    polygon_list_free(&force);
-    return 0;
-  }
-  map->reachable = reach.p;
-  map->n_reachable = reach.n;
-  map->force_capable = force.p;
-  map->n_force_capable = force.n;
-  for (size_t i = 0; i < reach.n; i++) map->reachable_area += reach.p[i].area;
-  if (!join_outlines(map, rod_length)) return 0;
-  for (size_t i = 0; i < force.n; i++) map->force_capable_area += force.p[i].area;
+  const double tol = spec->outline_tolerance * h;
+  int ok = mscr_outline_trace(g, 0, 0.0, tol, &map->reachable, &map->n_reachable) == MSCR_OK &&
+           mscr_outline_trace(g, 1, spec->force_min, tol, &map->force_capable, &map->n_force_capable) == MSCR_OK;
+  mscr_outline_raster_free(g);
+  if (!ok) return 0;
+  for (size_t i = 0; i < map->n_reachable; i++) map->reachable_area += map->reachable[i].area;
+  if (mscr_outline_join(map->reachable, map->n_reachable, rod_length, 0.0, &map->boundary) != MSCR_OK) return 0;
+  for (size_t i = 0; i < map->n_force_capable; i++) map->force_capable_area += map->force_capable[i].area;
   return 1;
 }
 
@@ -1104,44 +766,22 @@ const mscr_workspace_map_sample *mscr_workspace_map_sample_at(const mscr_workspa
   return &map->samples[a * map->n_fields + f];
 }
 
-/* Even-odd rule over a list of closed polygons. */
-static int polygons_contain(const mscr_polygon *p, size_t n, double x, double y)
-{
-  int inside = 0;
-  for (size_t k = 0; k < n; k++) {
-    const double *v = p[k].xy;
-    for (size_t i = 0; i + 1 < p[k].n_points; i++) {
-      const double x0 = v[2 * i], y0 = v[2 * i + 1], x1 = v[2 * i + 2], y1 = v[2 * i + 3];
-      if ((y0 > y) != (y1 > y) && x < x0 + (y - y0) * (x1 - x0) / (y1 - y0)) inside = !inside;
-    }
-  }
-  return inside;
-}
-
 int mscr_workspace_map_contains(const mscr_workspace_map *map, double x, double y)
 {
   if (!map || !isfinite(x) || !isfinite(y)) return 0;
-  return polygons_contain(map->reachable, map->n_reachable, x, y);
+  return mscr_outline_contains(map->reachable, map->n_reachable, x, y);
 }
 
 int mscr_workspace_map_force_capable_at(const mscr_workspace_map *map, double x, double y)
 {
   if (!map || !isfinite(x) || !isfinite(y)) return 0;
-  return polygons_contain(map->force_capable, map->n_force_capable, x, y);
+  return mscr_outline_contains(map->force_capable, map->n_force_capable, x, y);
 }
 
 double mscr_workspace_map_boundary_distance(const mscr_workspace_map *map, double x, double y)
 {
-  double best = INFINITY;
-  if (!map) return best;
-  for (size_t k = 0; k < map->n_reachable; k++) {
-    const double *v = map->reachable[k].xy;
-    for (size_t i = 0; i + 1 < map->reachable[k].n_points; i++) {
-      const double d = segment_distance(x, y, v[2 * i], v[2 * i + 1], v[2 * i + 2], v[2 * i + 3]);
-      if (d < best) best = d;
-    }
-  }
-  return best;
+  if (!map) return INFINITY;
+  return mscr_outline_distance(map->reachable, map->n_reachable, x, y);
 }
 
 const mscr_workspace_map_sample *mscr_workspace_map_nearest(const mscr_workspace_map *map, double x, double y)

@@ -122,6 +122,9 @@ foreach(src ${MSCR_CORE_TESTS})
   add_test(NAME core.${name} COMMAND ${name})
   add_dependencies(tests ${name})
 endforeach()
+# test_scratch checks that no solve allocates: the linker routes the core's malloc, calloc and realloc through its
+# counters.
+target_link_libraries(test_scratch PRIVATE "-Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc")
 # Tests of the command-line tool: exit codes, JSON contract, error lines.
 file(GLOB MSCR_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/cli/test_*.sh)
 foreach(script ${MSCR_CLI_TESTS})

@@ -41,14 +41,11 @@ mscr_status mscr_force(const mscr_rod *rod, const mscr_state *start, double forc
   if (state && state->n_elements != rod->n_elements) return MSCR_EINVAL;
   if (!isfinite(force) || !(force > 0.0) || !isfinite(max_field) || max_field < start->field) return MSCR_EINVAL;
   if (max_field > p->max_field) return MSCR_EFIELD;
+  if (w->capacity < rod->n_elements) return MSCR_EINVAL;
   const size_t k = rod->n_elements;
-  mscr_state *lo = mscr_state_alloc(k), *hi = mscr_state_alloc(k), *mid = mscr_state_alloc(k),
-             *best = mscr_state_alloc(k), *tmp = mscr_state_alloc(k);
+  mscr_state *lo = mscr_scratch_state(w, 0, k), *hi = mscr_scratch_state(w, 1, k), *mid = mscr_scratch_state(w, 2, k),
+             *best = mscr_scratch_state(w, 3, k), *tmp = mscr_scratch_state(w, 4, k);
   mscr_status st = MSCR_OK;
-  if (!lo || !hi || !mid || !best || !tmp) {
-    st = MSCR_ENOMEM;
-    goto done;
-  }
   memset(result, 0, sizeof *result);
   /* The pinned state at B2 = B1, zero force. */
   if ((st = mscr_contact_solve(rod, start, start->field, p, w, lo)) != MSCR_OK) goto done;
@@ -111,10 +108,5 @@ mscr_status mscr_force(const mscr_rod *rod, const mscr_state *start, double forc
   if (state) mscr_state_copy(state, best);
   st = bracketed ? MSCR_OK : MSCR_EUNATTAINABLE;
 done:
-  mscr_state_free(lo);
-  mscr_state_free(hi);
-  mscr_state_free(mid);
-  mscr_state_free(best);
-  mscr_state_free(tmp);
   return st;
 }

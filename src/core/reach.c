@@ -41,6 +41,9 @@ static const double LM_STEP_MAX = 0.3;
  * upward by convention, so the mirror image must stay short of it. */
 static const double PSI_BELOW_AXIS_MAX = M_PI - 1e-7;
 
+/* The scratch state that holds the fresh ramp checking each answer. */
+enum { REACH_CHECK_STATE = 0 };
+
 typedef struct {
   double b, psi, t;        /* field, field angle, tip angle of the tracked step-1 state */
   double x, y;             /* tip */
@@ -297,21 +300,19 @@ static int seed_by_field(const void *a, const void *b)
 
 /* Seeds from the coarse rod's branches: for each field angle, the point of its tip curve nearest the target. */
 static size_t coarse_seeds(const mscr_rod *rod, double tx, double ty, double b_max, double psi_max,
-                           const mscr_params *p, seed *out, mscr_status *status)
+                           const mscr_params *p, mscr_scratch *ws, seed *out)
 {
   mscr_params pc = *p;
   pc.elements = rod->n_voxels;
   const size_t nv = rod->n_voxels, per = rod->n_elements / nv;
   seed per_angle[COARSE_ANGLES];
   size_t n = 0;
-  *status = MSCR_OK;
-  /* The coarse rod has one element per voxel, with the voxels' stiffness and moment. */
-  mscr_rod *c = mscr_rod_alloc(nv, nv);
-  mscr_scratch *w = mscr_scratch_alloc(nv);
-  if (!c || !w) {
-    *status = MSCR_ENOMEM;
-    goto done;
-  }
+  /* The coarse rod has one element per voxel, with the voxels' stiffness and moment; it and its scratch are the
+   * caller's scratch's, sized for as many voxels as elements. */
+  mscr_rod *c = ws->coarse_rod;
+  mscr_scratch *w = ws->coarse;
+  c->n_voxels = nv;
+  c->n_elements = nv;
   c->length = rod->length;
   c->ds = rod->length / (double)nv;
   memcpy(c->phi, rod->phi, nv * sizeof *c->phi);
@@ -360,9 +361,6 @@ static size_t coarse_seeds(const mscr_rod *rod, double tx, double ty, double b_m
     if (left && right) out[n++] = per_angle[j];
   }
   qsort(out, n, sizeof *out, seed_by_field);
-done:
-  mscr_rod_free(c);
-  mscr_scratch_free(w);
   return n;
 }
 
@@ -378,24 +376,20 @@ mscr_status mscr_reach(const mscr_rod *rod, double target_x, double target_y, co
   const int below = target_y < 0.0;
   const double ty = fabs(target_y), tx = target_x;
   const double psi_max = below ? PSI_BELOW_AXIS_MAX : M_PI;
-  mscr_state *check = mscr_state_alloc(rod->n_elements);
-  if (!check) return MSCR_ENOMEM;
+  mscr_state *check = mscr_scratch_state(w, REACH_CHECK_STATE, rod->n_elements);
 
   memset(result, 0, sizeof *result);
   result->distance = INFINITY;
   seed seeds[CANDIDATES_MAX];
-  mscr_status st = MSCR_OK;
   size_t n = 0;
   if (mscr_rod_is_inert(rod)) {
-    st = MSCR_OK;
+    n = 0;
   } else if (s->n_seeds > 0) {
     /* The caller's seeds, in the upper half plane of the mirrored problem. */
     for (size_t i = 0; i < s->n_seeds && n < CANDIDATES_MAX; i++) {
       const mscr_reach_seed *g = &s->seeds[i];
-      if (!isfinite(g->field) || !isfinite(g->field_angle) || !isfinite(g->tip_angle) || g->field < 0.0) {
-        mscr_state_free(check);
+      if (!isfinite(g->field) || !isfinite(g->field_angle) || !isfinite(g->tip_angle) || g->field < 0.0)
         return MSCR_EINVAL;
-      }
       const double psi = remainder(g->field_angle, 2.0 * M_PI);
       seeds[n].b = fmin(g->field, s->max_field);
       seeds[n].psi = fmin(fabs(psi), psi_max);
@@ -405,11 +399,7 @@ mscr_status mscr_reach(const mscr_rod *rod, double target_x, double target_y, co
     }
     qsort(seeds, n, sizeof *seeds, seed_by_field);
   } else {
-    n = coarse_seeds(rod, tx, ty, s->max_field, psi_max, p, seeds, &st);
-  }
-  if (st != MSCR_OK) {
-    mscr_state_free(check);
-    return st;
+    n = coarse_seeds(rod, tx, ty, s->max_field, psi_max, p, w, seeds);
   }
   int found = 0;
   /* The unloaded tip is always reachable; it is the answer for an inert rod and the fallback nearest point. */
@@ -453,7 +443,6 @@ mscr_status mscr_reach(const mscr_rod *rod, double target_x, double target_y, co
     mscr_shape_solve(rod, 0.0, 0.0, p, w, state);
   }
   result->reachable = found;
-  mscr_state_free(check);
   return found ? MSCR_OK : MSCR_EUNREACHABLE;
 }
 

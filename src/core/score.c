@@ -282,11 +282,7 @@ static mscr_status score(const mscr_rod *rod, const mscr_score_spec *spec, doubl
     return MSCR_OK;
   }
   const size_t k = rod->n_elements;
-  mscr_state *s1 = mscr_state_alloc(k), *s2 = mscr_state_alloc(k);
-  if (!s1 || !s2) {
-    st = MSCR_ENOMEM;
-    goto done;
-  }
+  mscr_state *s1 = mscr_scratch_state(w, 0, k), *s2 = mscr_scratch_state(w, 1, k);
   scorer sc = {rod, spec, p, w, s1, s2, {0.0, 0.0}, {{0.0}}, 0, 1, floor, 0, 0, result};
   if ((st = mscr_branch_trace(rod, spec->field_angle, spec->field2, p, w)) != MSCR_OK) goto done;
   if ((st = sweep_checked(&sc)) != MSCR_OK || !sc.stopped_below) goto done;
@@ -305,8 +301,6 @@ static mscr_status score(const mscr_rod *rod, const mscr_score_spec *spec, doubl
   }
   *result = (mscr_score_result){.contact_solves = result->contact_solves, .below_floor = 1};
 done:
-  mscr_state_free(s1);
-  mscr_state_free(s2);
   return st;
 }
 

@@ -2,7 +2,9 @@
 
 #include "solver.h"
 
-mscr_scratch *mscr_scratch_alloc(size_t n_elements)
+/* The arrays of one scratch; with_solvers adds what reach, force and score need besides: their states and, for
+ * reach, the coarse rod and its own (plain) scratch. */
+static mscr_scratch *scratch_alloc(size_t n_elements, int with_solvers)
 {
   if (n_elements == 0) return NULL;
   mscr_scratch *w = calloc(1, sizeof *w);
@@ -16,14 +18,30 @@ mscr_scratch *mscr_scratch_alloc(size_t n_elements)
       return NULL;
     }
   }
-  w->path_cap = 512;
+  w->path_cap = MSCR_SCRATCH_PATH_POINTS;
   w->path = malloc(w->path_cap * sizeof *w->path);
   if (!w->path) {
     mscr_scratch_free(w);
     return NULL;
   }
+  if (with_solvers) {
+    for (size_t i = 0; i < MSCR_SCRATCH_STATES; i++)
+      if (!(w->states[i] = mscr_state_alloc(n_elements))) {
+        mscr_scratch_free(w);
+        return NULL;
+      }
+    /* A rod has at most as many voxels as elements. */
+    w->coarse_rod = mscr_rod_alloc(n_elements, n_elements);
+    w->coarse = scratch_alloc(n_elements, 0);
+    if (!w->coarse_rod || !w->coarse) {
+      mscr_scratch_free(w);
+      return NULL;
+    }
+  }
   return w;
 }
+
+mscr_scratch *mscr_scratch_alloc(size_t n_elements) { return scratch_alloc(n_elements, 1); }
 
 void mscr_scratch_free(mscr_scratch *w)
 {
@@ -36,5 +54,16 @@ void mscr_scratch_free(mscr_scratch *w)
   free(w->z1);
   free(w->z2);
   free(w->path);
+  for (size_t i = 0; i < MSCR_SCRATCH_STATES; i++)
+    mscr_state_free(w->states[i]);
+  mscr_rod_free(w->coarse_rod);
+  mscr_scratch_free(w->coarse);
   free(w);
+}
+
+mscr_state *mscr_scratch_state(mscr_scratch *w, size_t i, size_t n_elements)
+{
+  mscr_state *s = w->states[i];
+  s->n_elements = n_elements;
+  return s;
 }

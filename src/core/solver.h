@@ -121,6 +121,13 @@ typedef struct {
   double t, b;
 } mscr_branch_point;
 
+/* Points of a traced branch that a new scratch holds; a longer branch grows the storage (kept for later calls). A
+ * branch over 0..80 mT takes about 20 points (continuation steps) for the paper's designs at any K. */
+#define MSCR_SCRATCH_PATH_POINTS 512
+/* Whole states held for the solvers built on the others: force needs five at once, score two, reach one and
+ * reach with a map one more. */
+#define MSCR_SCRATCH_STATES 5
+
 struct mscr_scratch {
   size_t capacity;          /* largest K served */
   double *theta;            /* trial angles */
@@ -133,7 +140,15 @@ struct mscr_scratch {
                                above the traced range) */
   const mscr_rod *path_rod; /* rod of the traced branch */
   int path_valid;
+  /* Only in a scratch from mscr_scratch_alloc (NULL in the coarse one), for mscr_reach, mscr_force and mscr_score:
+   * they hand the solvers below them this scratch but never these members, so each may use them freely. */
+  mscr_state *states[MSCR_SCRATCH_STATES]; /* states of capacity elements; see mscr_scratch_state */
+  mscr_rod *coarse_rod;     /* reach: the rod with one element per voxel, room for capacity voxels */
+  mscr_scratch *coarse;     /* reach: the coarse rod's own scratch */
 };
+
+/* State i (< MSCR_SCRATCH_STATES) of w, sized for a rod of n_elements <= w->capacity elements. */
+mscr_state *mscr_scratch_state(mscr_scratch *w, size_t i, size_t n_elements);
 
 /* Trace the quasi-static step-1 branch at direction psi up to (at least) field b_max into w->path. */
 mscr_status mscr_branch_trace(const mscr_rod *rod, double field_angle, double b_max, const mscr_params *p,

@@ -1,0 +1,149 @@
+/* The promise of mscr_scratch.h: with the scratch and the states allocated beforehand, no solve allocates. This
+ * program is linked with -Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc (see CMakeLists.txt), so that every call of
+ * those in the core library comes through the counters below; the solves run while counting, on designs that fold,
+ * buckle and snap, at K = 100 and 400, and every one must leave the counters at zero. */
+#include <math.h>
+#include <stddef.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include <gsl/gsl_errno.h>
+
+#include "mscr/mscr_contact.h"
+#include "mscr/mscr_force.h"
+#include "mscr/mscr_material.h"
+#include "mscr/mscr_reach.h"
+#include "mscr/mscr_rod.h"
+#include "mscr/mscr_score.h"
+#include "mscr/mscr_shape.h"
+#include "mscr/mscr_workspace_map.h"
+#include "mscr_test.h"
+
+void *__real_malloc(size_t size);
+void *__real_calloc(size_t n, size_t size);
+void *__real_realloc(void *p, size_t size);
+void *__wrap_malloc(size_t size);
+void *__wrap_calloc(size_t n, size_t size);
+void *__wrap_realloc(void *p, size_t size);
+
+static int counting;
+static unsigned long allocations;
+
+void *__wrap_malloc(size_t size)
+{
+  if (counting) allocations++;
+  return __real_malloc(size);
+}
+
+void *__wrap_calloc(size_t n, size_t size)
+{
+  if (counting) allocations++;
+  return __real_calloc(n, size);
+}
+
+void *__wrap_realloc(void *p, size_t size)
+{
+  if (counting) allocations++;
+  return __real_realloc(p, size);
+}
+
+static void count_start(void)
+{
+  allocations = 0;
+  counting = 1;
+}
+
+static unsigned long count_stop(void)
+{
+  counting = 0;
+  return allocations;
+}
+
+/* Run `call`, expecting status `expected`, and check that it allocated nothing. */
+#define CHECK_NO_ALLOC(call, expected)                                                                                 \
+  do {                                                                                                                 \
+    count_start();                                                                                                     \
+    const mscr_status st_ = (call);                                                                                    \
+    const unsigned long n_ = count_stop();                                                                             \
+    CHECK_MSG(st_ == (expected), "%s returned %s, expected %s (K = %zu)", #call, mscr_strerror(st_),                   \
+              mscr_strerror(expected), k);                                                                             \
+    CHECK_MSG(n_ == 0, "%s allocated %lu times (K = %zu)", #call, n_, k);                                              \
+  } while (0)
+
+static const double OPTIMUM[10] = {0.2, 0, 1, 1, 1, 0, 1, 0, 1, 1};
+static const double TIP_MAGNET[10] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 1};
+static const double UNIFORM[10] = {0.2, 0.2, 0.2, 0.2, 0.2, 0.2, 0.2, 0.2, 0.2, 0.2};
+
+/* The counters see the core's own allocations: without this, a broken wrap would pass every check below. */
+static void test_counters_work(void)
+{
+  count_start();
+  mscr_state *s = mscr_state_alloc(10);
+  mscr_scratch *w = mscr_scratch_alloc(10);
+  const unsigned long n = count_stop();
+  CHECK_MSG(s && w && n >= 3, "the counters saw %lu allocations of a state and a scratch", n);
+  mscr_state_free(s);
+  mscr_scratch_free(w);
+}
+
+static void test_design(const double *phi, size_t k)
+{
+  mscr_material m;
+  mscr_material_default(&m);
+  mscr_params p;
+  mscr_params_default(&p);
+  p.elements = k;
+  mscr_rod *rod = NULL;
+  if (mscr_rod_from_design(&m, phi, 10, &p, &rod, NULL, 0) != MSCR_OK) exit(2);
+  mscr_scratch *w = mscr_scratch_alloc(k);
+  mscr_state *s1 = mscr_state_alloc(k), *s2 = mscr_state_alloc(k), *s3 = mscr_state_alloc(k);
+  if (!w || !s1 || !s2 || !s3) exit(2);
+
+  /* Step 1: psi = pi (buckling), an oblique field, a continuation step; step 2 from there. */
+  CHECK_NO_ALLOC(mscr_shape_solve(rod, 0.08, M_PI, &p, w, s1), MSCR_OK);
+  CHECK_NO_ALLOC(mscr_shape_solve(rod, 0.05, 2.0, &p, w, s1), MSCR_OK);
+  CHECK_NO_ALLOC(mscr_shape_continue(rod, s1, 0.0505, 2.0, &p, w, s2), MSCR_OK);
+  CHECK_NO_ALLOC(mscr_contact_solve(rod, s1, 0.07, &p, w, s2), MSCR_OK);
+  /* Force: one attainable, one not. */
+  CHECK_NO_ALLOC(mscr_force(rod, s1, 1e-3, 0.08, &p, w, &(mscr_force_result){0}, s2), MSCR_OK);
+  CHECK_NO_ALLOC(mscr_force(rod, s1, 100.0, 0.08, &p, w, &(mscr_force_result){0}, s2), MSCR_EUNATTAINABLE);
+  /* Score, and the floored score above and below its own value. */
+  mscr_score_spec ss;
+  mscr_score_spec_default(&ss);
+  mscr_score_result sr;
+  CHECK_NO_ALLOC(mscr_score(rod, &ss, &p, w, &sr), MSCR_OK);
+  CHECK_NO_ALLOC(mscr_score_above(rod, &ss, sr.score + 0.1, &p, w, &sr), MSCR_OK);
+  CHECK_NO_ALLOC(mscr_score_above(rod, &ss, -1.0, &p, w, &sr), MSCR_OK);
+  /* Reach: a forward solve's tip with the built-in first guesses and with a seed, the mirror image below the axis,
+   * and a target out of reach. */
+  mscr_reach_spec rs;
+  mscr_reach_spec_default(&rs);
+  mscr_reach_result rr;
+  if (mscr_shape_solve(rod, 0.03, 2.5, &p, w, s1) != MSCR_OK) exit(2);
+  const double tx = s1->tip_x, ty = s1->tip_y;
+  CHECK_NO_ALLOC(mscr_reach(rod, tx, ty, &rs, &p, w, &rr, s2), MSCR_OK);
+  CHECK_NO_ALLOC(mscr_reach(rod, tx, -ty, &rs, &p, w, &rr, s2), MSCR_OK);
+  CHECK_NO_ALLOC(mscr_reach(rod, 0.0, 0.1, &rs, &p, w, &rr, NULL), MSCR_EUNREACHABLE);
+  const mscr_reach_seed seed = {.field = 0.03, .field_angle = 2.4, .tip_angle = s1->tip_angle};
+  rs.seeds = &seed;
+  rs.n_seeds = 1;
+  CHECK_NO_ALLOC(mscr_reach(rod, tx, ty, &rs, &p, w, &rr, s2), MSCR_OK);
+
+  mscr_state_free(s1);
+  mscr_state_free(s2);
+  mscr_state_free(s3);
+  mscr_scratch_free(w);
+  mscr_rod_free(rod);
+}
+
+int main(void)
+{
+  gsl_set_error_handler_off();
+  test_counters_work();
+  for (size_t k = 100; k <= 400; k *= 4) {
+    test_design(OPTIMUM, k);
+    test_design(TIP_MAGNET, k);
+    test_design(UNIFORM, k);
+  }
+  return mscr_test_report("test_scratch");
+}

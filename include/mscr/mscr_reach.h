@@ -7,10 +7,19 @@
 #include "mscr/mscr_scratch.h"
 #include "mscr/mscr_state.h"
 #include "mscr/mscr_status.h"
+#include "mscr/mscr_workspace_map.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
+
+/* Where the first guesses of a reach came from. */
+typedef enum {
+  MSCR_REACH_GUESS_BUILTIN = 0, /* the built-in coarse picture of the workspace */
+  MSCR_REACH_GUESS_SEEDS,       /* the caller's seeds (mscr_reach_spec.seeds) */
+  MSCR_REACH_GUESS_MAP,         /* the workspace map's sample nearest the target (mscr_reach_with_map) */
+  MSCR_REACH_GUESS_MAP_RETRIED  /* that sample missed, and the built-in guesses gave the answer */
+} mscr_reach_guess;
 
 typedef struct {
   int reachable;      /* 1 when the tip lands on the target within tolerance */
@@ -20,6 +29,7 @@ typedef struct {
   double tip_y;       /* [m] */
   double tip_angle;   /* [rad] */
   double distance;    /* [m] from the tip to the target */
+  mscr_reach_guess guess; /* where the first guess of this answer came from */
 } mscr_reach_result;
 
 /* A first guess for reach: a step-1 state near the answer, e.g. a sample of a workspace map. */
@@ -36,6 +46,11 @@ typedef struct {
                                    workspace (for instance the samples of a workspace map nearest the target, one
                                    per separate region); NULL (default) for the built-in one. Not copied. */
   size_t n_seeds;     /* number of seeds; 0 (default) for the built-in ones */
+  double map_retry_margin; /* [1] mscr_reach_with_map only: when the map's nearest sample misses the target, the
+                              built-in first guesses are tried too if the map puts the target inside the reachable set
+                              or within this many raster node spacings (map->cell) of its boundary, where that sample
+                              may lie on the wrong side of an edge of the set. Default 2: the outline's accuracy
+                              (mscr_workspace_map.h) is about 1.5 node spacings. At least 0. */
 } mscr_reach_spec;
 
 void mscr_reach_spec_default(mscr_reach_spec *s);
@@ -46,6 +61,17 @@ void mscr_reach_spec_default(mscr_reach_spec *s);
  * MSCR_EINVAL for non-finite input or a max_field above p->max_field. */
 mscr_status mscr_reach(const mscr_rod *rod, double target_x, double target_y, const mscr_reach_spec *s,
                        const mscr_params *p, mscr_scratch *w, mscr_reach_result *result, mscr_state *state);
+
+/* mscr_reach with the workspace map of the rod's design (any grid, any K; map may be NULL) for its first guess: the
+ * map's sample nearest the target seeds the search. When that misses and the map puts the target inside the
+ * reachable set or within s->map_retry_margin node spacings of its boundary, the built-in first guesses are tried
+ * as well and the better answer is kept: a hit over a miss, else the nearer tip. Farther out the nearest tip found
+ * from the map's sample stands. Without a map, or with an inert one or one without samples, this is mscr_reach with
+ * the built-in guesses. s->seeds is ignored. result->guess says which guesses gave the answer. Statuses as
+ * mscr_reach's; MSCR_EINVAL also for a negative or non-finite s->map_retry_margin. */
+mscr_status mscr_reach_with_map(const mscr_rod *rod, const mscr_workspace_map *map, double target_x, double target_y,
+                                const mscr_reach_spec *s, const mscr_params *p, mscr_scratch *w,
+                                mscr_reach_result *result, mscr_state *state);
 
 #ifdef __cplusplus
 }

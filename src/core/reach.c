@@ -21,6 +21,7 @@ void mscr_reach_spec_default(mscr_reach_spec *s)
   s->max_field = 0.08;
   s->seeds = NULL;
   s->n_seeds = 0;
+  s->map_retry_margin = 2.0;
 }
 
 /* Field angles of the coarse workspace picture over [0, pi]. */
@@ -42,7 +43,7 @@ static const double LM_STEP_MAX = 0.3;
 static const double PSI_BELOW_AXIS_MAX = M_PI - 1e-7;
 
 /* The scratch state that holds the fresh ramp checking each answer. */
-enum { REACH_CHECK_STATE = 0 };
+enum { REACH_CHECK_STATE = 0, REACH_RETRY_STATE = 1 };
 
 typedef struct {
   double b, psi, t;        /* field, field angle, tip angle of the tracked step-1 state */
@@ -380,6 +381,7 @@ mscr_status mscr_reach(const mscr_rod *rod, double target_x, double target_y, co
 
   memset(result, 0, sizeof *result);
   result->distance = INFINITY;
+  result->guess = s->n_seeds > 0 ? MSCR_REACH_GUESS_SEEDS : MSCR_REACH_GUESS_BUILTIN;
   seed seeds[CANDIDATES_MAX];
   size_t n = 0;
   if (mscr_rod_is_inert(rod)) {
@@ -446,3 +448,39 @@ mscr_status mscr_reach(const mscr_rod *rod, double target_x, double target_y, co
   return found ? MSCR_OK : MSCR_EUNREACHABLE;
 }
 
+
+mscr_status mscr_reach_with_map(const mscr_rod *rod, const mscr_workspace_map *map, double target_x, double target_y,
+                                const mscr_reach_spec *s, const mscr_params *p, mscr_scratch *w,
+                                mscr_reach_result *result, mscr_state *state)
+{
+  if (!rod || !s || !p || !w || !result || w->capacity < rod->n_elements) return MSCR_EINVAL;
+  if (!isfinite(s->map_retry_margin) || !(s->map_retry_margin >= 0.0)) return MSCR_EINVAL;
+  mscr_reach_spec builtin = *s;
+  builtin.seeds = NULL;
+  builtin.n_seeds = 0;
+  const mscr_workspace_map_sample *nearest =
+      map && !map->inert ? mscr_workspace_map_nearest(map, target_x, target_y) : NULL;
+  if (!nearest) return mscr_reach(rod, target_x, target_y, &builtin, p, w, result, state);
+
+  const mscr_reach_seed seed = {
+      .field = nearest->field, .field_angle = nearest->field_angle, .tip_angle = nearest->tip_angle};
+  mscr_reach_spec seeded = builtin;
+  seeded.seeds = &seed;
+  seeded.n_seeds = 1;
+  const mscr_status st = mscr_reach(rod, target_x, target_y, &seeded, p, w, result, state);
+  if (st != MSCR_OK && st != MSCR_EUNREACHABLE) return st;
+  result->guess = MSCR_REACH_GUESS_MAP;
+  if (st == MSCR_OK) return st;
+  const int inside = mscr_workspace_map_contains(map, target_x, target_y);
+  if (!inside && !(mscr_workspace_map_boundary_distance(map, target_x, target_y) <= s->map_retry_margin * map->cell))
+    return st;
+  /* The retry's state goes to the scratch, so that the seeded answer's stays in `state` should it be kept. */
+  mscr_state *retry_state = state ? mscr_scratch_state(w, REACH_RETRY_STATE, rod->n_elements) : NULL;
+  mscr_reach_result retry;
+  const mscr_status rst = mscr_reach(rod, target_x, target_y, &builtin, p, w, &retry, retry_state);
+  if (rst != MSCR_OK && !(rst == MSCR_EUNREACHABLE && retry.distance < result->distance)) return st;
+  *result = retry;
+  result->guess = MSCR_REACH_GUESS_MAP_RETRIED;
+  if (state) mscr_state_copy(state, retry_state);
+  return rst;
+}

@@ -128,6 +128,18 @@ static void test_design(const double *phi, size_t k)
   rs.seeds = &seed;
   rs.n_seeds = 1;
   CHECK_NO_ALLOC(mscr_reach(rod, tx, ty, &rs, &p, w, &rr, s2), MSCR_OK);
+  /* Reach with a coarse map, computed beforehand: a hit, and a miss that tries the built-in guesses as well. */
+  mscr_workspace_map_spec ms;
+  mscr_workspace_map_spec_default(&ms);
+  ms.field_step = 8e-3;
+  ms.angle_step = 10.0 * M_PI / 180.0;
+  mscr_workspace_map *map = NULL;
+  if (mscr_workspace_map_compute(rod, &ms, &p, &map, NULL, 0) != MSCR_OK) exit(2);
+  mscr_reach_spec_default(&rs);
+  CHECK_NO_ALLOC(mscr_reach_with_map(rod, map, tx, ty, &rs, &p, w, &rr, s2), MSCR_OK);
+  rs.map_retry_margin = 1e9;
+  CHECK_NO_ALLOC(mscr_reach_with_map(rod, map, 0.0, 0.1, &rs, &p, w, &rr, s2), MSCR_EUNREACHABLE);
+  mscr_workspace_map_free(map);
 
   mscr_state_free(s1);
   mscr_state_free(s2);

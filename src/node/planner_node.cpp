@@ -36,11 +36,6 @@ const double kOutlineWidthScale = 0.003;
 // The workspace map runs on one thread (one core), so that the services keep the other core of a two-core machine
 // while it is computed.
 const unsigned kMapThreads = 1;
-// A target that the map-seeded reach misses is tried again with the core's built-in first guesses when the map puts
-// it inside the reachable set or within this many outline accuracies (raster node spacings) of its boundary: there
-// the map's nearest sample may sit on the wrong side of an edge. Farther out, the map-seeded answer (the nearest
-// reachable tip found from the nearest sample) stands.
-const double kMapRetryMargin = 2.0;
 
 std::string format(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
 
@@ -448,44 +443,25 @@ bool PlannerNode::reach(Reach::Request& request, Reach::Response& response)
                        "': transform it first (or leave frame_id empty)";
     return true;
   }
-  // With the map: its sample nearest the target is the first guess. Without it (still computing, off, failed, or a
-  // rod that cannot bend), or when that guess misses a target the map may contain, the core's built-in guesses.
+  // With the map, the core seeds the reach with the map's nearest sample (and its retry rule); without it (still
+  // computing, off, failed, or a rod that cannot bend) it uses its built-in first guesses.
   MapState map_state;
   const std::shared_ptr<const mscr_workspace_map> map = readyMap(&map_state);
   const bool have_map = map && !map->inert;
-  const int inside = have_map ? mscr_workspace_map_contains(map.get(), target.x, target.y) : 0;
-  const double outside_by = have_map ? mscr_workspace_map_boundary_distance(map.get(), target.x, target.y) : NAN;
-  mscr_reach_result r;
-  mscr_status st = MSCR_EUNREACHABLE;
-  const char* guess = map_state == MapState::kComputing ? "built-in first guesses, no workspace map yet"
-                      : map_state == MapState::kOff     ? "built-in first guesses, the workspace map is off"
-                      : map_state == MapState::kFailed  ? "built-in first guesses, the workspace map failed"
-                                                        : "built-in first guesses";
-  bool seeded = false;
-  if (have_map) {
-    const mscr_workspace_map_sample* nearest = mscr_workspace_map_nearest(map.get(), target.x, target.y);
-    if (nearest) {
-      const mscr_reach_seed seed = {nearest->field, nearest->field_angle, nearest->tip_angle};
-      mscr_reach_spec spec = reach_spec_;
-      spec.seeds = &seed;
-      spec.n_seeds = 1;
-      st = mscr_reach(rod_.get(), target.x, target.y, &spec, &params_, workspace_.get(), &r, reach_state_.get());
-      seeded = true;
-      guess = "first guess from the workspace map";
-    }
-  }
-  if (!seeded || (st != MSCR_OK && (inside || outside_by <= kMapRetryMargin * map->cell))) {
-    // reach_state_ is only used on success, so the retry may overwrite it even when the first answer stays.
-    mscr_reach_result retry;
-    const mscr_status rst = mscr_reach(rod_.get(), target.x, target.y, &reach_spec_, &params_, workspace_.get(),
-                                       &retry, reach_state_.get());
-    if (!seeded || rst == MSCR_OK || (st != MSCR_EUNREACHABLE && st != MSCR_OK) ||
-        (rst == MSCR_EUNREACHABLE && retry.distance < r.distance)) {
-      r = retry;
-      st = rst;
-      if (seeded) guess = "built-in first guesses after the map's nearest sample missed";
-    }
-  }
+  mscr_reach_result r = {};
+  const mscr_status st = mscr_reach_with_map(rod_.get(), have_map ? map.get() : nullptr, target.x, target.y,
+                                             &reach_spec_, &params_, workspace_.get(), &r, reach_state_.get());
+  const char* guess = "built-in first guesses";
+  if (r.guess == MSCR_REACH_GUESS_MAP)
+    guess = "first guess from the workspace map";
+  else if (r.guess == MSCR_REACH_GUESS_MAP_RETRIED)
+    guess = "built-in first guesses after the map's nearest sample missed";
+  else if (map_state == MapState::kComputing)
+    guess = "built-in first guesses, no workspace map yet";
+  else if (map_state == MapState::kOff)
+    guess = "built-in first guesses, the workspace map is off";
+  else if (map_state == MapState::kFailed)
+    guess = "built-in first guesses, the workspace map failed";
   if (st != MSCR_OK && st != MSCR_EUNREACHABLE) {
     response.status = st == MSCR_EINVAL ? Reach::Response::INVALID_REQUEST : Reach::Response::SOLVER_FAILED;
     response.message = format("reach of (%g, %g) m failed: %s", target.x, target.y, mscr_strerror(st));
@@ -501,6 +477,8 @@ bool PlannerNode::reach(Reach::Request& request, Reach::Response& response)
   response.distance = std::hypot(r.distance, target.z);
   if (st == MSCR_EUNREACHABLE || std::fabs(target.z) > reach_spec_.tolerance) {
     response.status = Reach::Response::UNREACHABLE;
+    const int inside = have_map ? mscr_workspace_map_contains(map.get(), target.x, target.y) : 0;
+    const double outside_by = have_map ? mscr_workspace_map_boundary_distance(map.get(), target.x, target.y) : NAN;
     std::string map_says;
     if (have_map && !inside)
       map_says = format("; the workspace map puts (%g, %g) m %.3g m outside its boundary", target.x, target.y,

@@ -80,6 +80,10 @@ check_py "$(boolean reachable)" "reach: reachable"
 for k in field_mT angle_deg tip_x_m tip_y_m; do check_py "$(num $k)" "reach: $k"; done
 check_py "(j['reachable'] and 'message' not in j) or (not j['reachable'] and isinstance(j.get('message'), str))" \
   "reach: a message exactly when unreachable"
+check_py "j['first_guess'] == 'built-in' and 'map_field_step_mT' not in j" "reach: built-in first guesses without --map"
+run reach --help
+if grep -q -- "--map " "$WORK/out" && grep -q -- "--map-field-step-mT" "$WORK/out" && grep -q -- "--map-angle-step-deg" "$WORK/out" &&
+  grep -q -- "--map-threads" "$WORK/out"; then pass; else fail "reach --help does not describe --map and its flags"; fi
 run reach --design "$OPT" --target-m 1,1 --json
 expect_rc 1 "reach of a point beyond the rod's length"
 check_py "j['reachable'] is False and isinstance(j.get('message'), str) and len(j['message']) > 0" "reach unreachable: message"

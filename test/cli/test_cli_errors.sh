@@ -138,6 +138,12 @@ bad reach 0.01,0.02,0.03 --design "$OPT" --target-m 0.01,0.02,0.03
 bad reach 0.01,inf --design "$OPT" --target-m 0.01,inf
 bad reach --target-m --design "$OPT"
 bad reach 1e4 --design "$OPT" --target-m 0.012,0.021 --max-field-mT 1e4
+bad reach "needs --map" --design "$OPT" --target-m 0.012,0.021 --map-threads 2
+bad reach "needs --map" --design "$OPT" --target-m 0.012,0.021 --map-field-step-mT 4
+bad reach --map-field-step-mT --design "$OPT" --target-m 0.012,0.021 --map --map-field-step-mT 90
+bad reach "limit of 1000000" --design "$OPT" --target-m 0.012,0.021 --map --map-angle-step-deg 0.01 --map-field-step-mT 0.01
+bad reach --map-angle-step-deg --design "$OPT" --target-m 0.012,0.021 --map --map-angle-step-deg 0
+bad reach --map --design "$OPT" --target-m 0.012,0.021 --map --map
 
 # force
 F=(--design "$OPT" --angle-deg 120 --b1-mT 30)

@@ -74,6 +74,31 @@ for fa in "20 90" "35 150" "60 45"; do
   check_py "math.hypot(j['tip_x_m'] - $tx, j['tip_y_m'] - $ty) <= 1e-6" "shape at the reach answer ($b mT, $p deg) lands on the target"
 done
 
+# reach --map: the same round trip with a workspace map of 4 mT x 4 deg for the first guess (on this grid the map's
+# nearest sample misses the tips of 60 mT, 3 deg and 3.6 mT, 150 deg, so these go through the retry with the built-in
+# guesses), and a point 50 mm from the clamp: unreachable (exit 1), its nearest tip at least 50 mm - L away.
+for fa in "20 90" "35 150" "60 45" "60 3" "3.6 150"; do
+  set -- $fa
+  run shape --design "$OPT" --field-mT "$1" --angle-deg "$2" --json
+  tx=$(py "repr(j['tip_x_m'])")
+  ty=$(py "repr(j['tip_y_m'])")
+  run reach --design "$OPT" --target-m "$tx,$ty" --map --map-field-step-mT 4 --map-angle-step-deg 4 --json
+  expect_rc 0 "reach --map of the tip of shape at $1 mT, $2 deg"
+  check_py "j['reachable'] is True and math.hypot(j['tip_x_m'] - $tx, j['tip_y_m'] - $ty) <= 1e-6" \
+    "reach --map of ($tx, $ty): tip within 1e-6 m"
+  check_py "j['first_guess'] in ('map', 'map, then built-in') and j['map_field_step_mT'] == 4" \
+    "reach --map of ($tx, $ty): the first guess came from the map"
+  b=$(py "repr(j['field_mT'])")
+  p=$(py "repr(j['angle_deg'])")
+  run shape --design "$OPT" --field-mT "$b" --angle-deg "$p" --json
+  check_py "math.hypot(j['tip_x_m'] - $tx, j['tip_y_m'] - $ty) <= 1e-6" \
+    "shape at the reach --map answer ($b mT, $p deg) lands on the target"
+done
+run reach --design "$OPT" --target-m 0.04,0.03 --map --map-field-step-mT 4 --map-angle-step-deg 4 --json
+expect_rc 1 "reach --map of a point 50 mm from the clamp"
+check_py "j['reachable'] is False and j['first_guess'] == 'map' and abs(j['distance_m'] - math.hypot(j['tip_x_m'] - 0.04, j['tip_y_m'] - 0.03)) <= 1e-12 and j['distance_m'] >= 0.05 - 0.03 - 1e-12" \
+  "reach --map unreachable: the nearest tip from the map, at least 50 mm - L away"
+
 # The score's B1 reproduces the score through shape and contact.
 run score --design "$OPT" --json
 expect_rc 0 "score of the optimum"

@@ -134,14 +134,18 @@ static void test_uniform(void)
   CHECK_MSG(fabs(polygon_area(b) - map->reachable_area) <= 1e-9 * map->reachable_area + 1e-15,
             "boundary area %g against the set's %g m^2 (no holes expected)", polygon_area(b), map->reachable_area);
 
-  /* Every sample's tip, solved again point by point, is inside the boundary or within the tolerance of it. */
-  size_t outside = 0, solved = 0;
+  /* Every sample's tip, solved again point by point, is inside the boundary or within the tolerance of it. A fresh
+   * ramp that fails is counted, and none may: every field up to B_max has a quasi-static state. */
+  size_t outside = 0, solved = 0, failed = 0;
   double worst = 0.0;
   for (size_t a = 0; a < map->n_angles; a++)
     for (size_t f = 0; f < map->n_fields; f++) {
       const mscr_workspace_map_sample *q = mscr_workspace_map_sample_at(map, a, f);
       double x, y;
-      if (!tip_point_by_point(rod, q->field, q->field_angle, q->mirrored, w, st, &x, &y)) continue;
+      if (!tip_point_by_point(rod, q->field, q->field_angle, q->mirrored, w, st, &x, &y)) {
+        failed++;
+        continue;
+      }
       solved++;
       CHECK_MSG(hypot(x - q->tip_x, y - q->tip_y) <= 1e-9,
                 "sample (%g T, %g rad) tip differs from a fresh ramp by %g m", q->field, q->field_angle,
@@ -152,25 +156,29 @@ static void test_uniform(void)
         if (d > tol) outside++;
       }
     }
-  CHECK_MSG(solved == map->n_fields * map->n_angles, "%zu of %zu samples solved", solved,
-            map->n_fields * map->n_angles);
+  CHECK_MSG(failed == 0 && solved == map->n_fields * map->n_angles, "%zu of %zu samples solved, %zu failed", solved,
+            map->n_fields * map->n_angles, failed);
   CHECK_MSG(outside == 0, "%zu tips outside the boundary by more than %g m (worst %g m)", outside, tol, worst);
 
   /* The boundary is made of the parameter boundary's tips: B1 = B_max at every psi and psi = +-pi at every B1.
    * Solve them point by point on finer grids than the map's and check that every boundary vertex lies on them. */
   enum { N_PSI = 4 * 180 + 1, N_B = 1601 };
   static double curve_bmax[2 * N_PSI], curve_up[2 * N_B], curve_down[2 * N_B];
+  size_t boundary_failed = 0;
   for (int i = 0; i < N_PSI; i++) {
     const double psi = -M_PI + 2.0 * M_PI * i / (N_PSI - 1);
     const int mirrored = psi < 0.0;
-    tip_point_by_point(rod, s.max_field, psi, mirrored, w, st, &curve_bmax[2 * i], &curve_bmax[2 * i + 1]);
+    if (!tip_point_by_point(rod, s.max_field, psi, mirrored, w, st, &curve_bmax[2 * i], &curve_bmax[2 * i + 1]))
+      boundary_failed++;
   }
   for (int i = 0; i < N_B; i++) {
     const double bb = s.max_field * i / (N_B - 1);
-    tip_point_by_point(rod, bb, M_PI, 0, w, st, &curve_up[2 * i], &curve_up[2 * i + 1]);
+    if (!tip_point_by_point(rod, bb, M_PI, 0, w, st, &curve_up[2 * i], &curve_up[2 * i + 1])) boundary_failed++;
     curve_down[2 * i] = curve_up[2 * i];
     curve_down[2 * i + 1] = -curve_up[2 * i + 1];
   }
+  /* A failed solve would leave its point at the origin and the comparison below meaningless. */
+  CHECK_MSG(boundary_failed == 0, "%zu of %d point-by-point boundary solves failed", boundary_failed, N_PSI + N_B);
   size_t off = 0;
   double worst_vertex = 0.0;
   for (size_t i = 0; i + 1 < b->n_points; i++) {
@@ -191,15 +199,25 @@ static void test_uniform(void)
 
   /* Step 2 of a uniform rod has the closed form F = -AM (B2 - B1) (cos psi, sin psi) for any K. */
   const double am = mscr_material_cross_section(&material) * mscr_material_magnetization(&material, 0.2);
-  size_t with_force = 0;
+  size_t with_force = 0, straight = 0;
   double worst_force = 0.0;
   for (size_t i = 0; i < map->n_fields * map->n_angles; i++) {
     const mscr_workspace_map_sample *q = &map->samples[i];
-    if (!isfinite(q->force)) continue;
+    if (!isfinite(q->force)) {
+      /* The only sample without a force is the straight rod, whose axial force the model leaves undetermined. */
+      CHECK_MSG(q->force_status == MSCR_ESINGULAR && q->tip_angle == 0.0,
+                "sample (%g T, %g rad) has no force: %s, tip angle %g", q->field, q->field_angle,
+                mscr_strerror(q->force_status), q->tip_angle);
+      straight++;
+      continue;
+    }
     with_force++;
     worst_force = fmax(worst_force, fabs(q->force - am * (s.max_field - q->field)));
   }
   CHECK_MSG(with_force > map->n_fields * map->n_angles / 2, "only %zu samples have a force", with_force);
+  CHECK_MSG(straight == map->force_singular && map->force_failures == 0 && map->force_folds == 0,
+            "%zu straight samples, %zu singular, %zu step-2 failures, %zu folds", straight, map->force_singular,
+            map->force_failures, map->force_folds);
   CHECK_MSG(worst_force <= 1e-9, "step-2 force differs from AM (B2 - B1) by %g N", worst_force);
   /* Its largest force AM B_max = 0.072 N is below 0.1 N: no force-capable set (the paper: uniform 0.2 never reaches
    * 0.1 N). */
@@ -254,6 +272,18 @@ static void test_optimum(void)
   s.threads = 2;
   mscr_workspace_map *two = compute(rod, &s);
   CHECK_MSG(one->reachable_area > 0.0, "reachable area %g", one->reachable_area);
+  /* No solve of the coarse grid fails (the default 1 mT grid leaves B1 = 1 mT's creeping step-2 branches unknown,
+   * docs/workspace.md; 2 mT has none of them), and a sample without a force is the straight rod. */
+  CHECK_MSG(one->step1_failures == 0 && one->force_failures == 0, "%zu step-1 and %zu step-2 failures",
+            one->step1_failures, one->force_failures);
+  size_t no_force = 0, straight = 0;
+  for (size_t i = 0; i < one->n_fields * one->n_angles; i++)
+    if (!isfinite(one->samples[i].force)) {
+      no_force++;
+      if (one->samples[i].force_status == MSCR_ESINGULAR && one->samples[i].tip_angle == 0.0) straight++;
+    }
+  CHECK_MSG(no_force == straight && straight == one->force_singular, "%zu samples without a force, %zu straight, %zu "
+            "counted singular", no_force, straight, one->force_singular);
   CHECK_MSG(one->force_capable_area > 0.0, "the optimum has a force-capable set (area %g m^2)",
             one->force_capable_area);
   CHECK_MSG(one->force_capable_area < one->reachable_area, "force-capable %g < reachable %g m^2",

@@ -113,6 +113,7 @@ if(NOT TARGET tests)
   add_custom_target(tests)
 endif()
 file(GLOB MSCR_CORE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/core/test_*.c)
+list(FILTER MSCR_CORE_TESTS EXCLUDE REGEX "/test_scratch\\.c$")
 foreach(src ${MSCR_CORE_TESTS})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
@@ -123,8 +124,14 @@ foreach(src ${MSCR_CORE_TESTS})
   add_dependencies(tests ${name})
 endforeach()
 # test_scratch checks that no solve allocates: the linker routes the core's malloc, calloc and realloc through its
-# counters.
-target_link_libraries(test_scratch PRIVATE "-Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc")
+# counters. --wrap only reaches the objects linked into the executable, so the test is built from the core's sources
+# itself: mscr_core is a shared library in a catkin build.
+add_executable(test_scratch ${CMAKE_CURRENT_SOURCE_DIR}/test/core/test_scratch.c ${MSCR_CORE_SOURCES})
+target_include_directories(test_scratch PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}/src/core
+  ${CMAKE_CURRENT_SOURCE_DIR}/test/core)
+target_link_libraries(test_scratch PRIVATE GSL::gsl m ${MSCR_OPENMP_LIB} "-Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc")
+add_test(NAME core.test_scratch COMMAND test_scratch)
+add_dependencies(tests test_scratch)
 # Tests of the command-line tool: exit codes, JSON contract, error lines.
 file(GLOB MSCR_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/cli/test_*.sh)
 foreach(script ${MSCR_CLI_TESTS})

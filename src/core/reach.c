@@ -42,7 +42,8 @@ static const double LM_STEP_MAX = 0.3;
  * upward by convention, so the mirror image must stay short of it. */
 static const double PSI_BELOW_AXIS_MAX = M_PI - 1e-7;
 
-/* The scratch state that holds the fresh ramp checking each answer. */
+/* The scratch states that hold the fresh ramp checking each answer and, in mscr_reach_with_map, the answer of the
+ * retry with the built-in guesses. */
 enum { REACH_CHECK_STATE = 0, REACH_RETRY_STATE = 1 };
 
 typedef struct {
@@ -385,7 +386,7 @@ mscr_status mscr_reach(const mscr_rod *rod, double target_x, double target_y, co
   seed seeds[CANDIDATES_MAX];
   size_t n = 0;
   if (mscr_rod_is_inert(rod)) {
-    n = 0;
+    /* No seeds: every field leaves the rod straight, and the unloaded tip below is the answer. */
   } else if (s->n_seeds > 0) {
     /* The caller's seeds, in the upper half plane of the mirrored problem. */
     for (size_t i = 0; i < s->n_seeds && n < CANDIDATES_MAX; i++) {
@@ -447,7 +448,6 @@ mscr_status mscr_reach(const mscr_rod *rod, double target_x, double target_y, co
   result->reachable = found;
   return found ? MSCR_OK : MSCR_EUNREACHABLE;
 }
-
 
 mscr_status mscr_reach_with_map(const mscr_rod *rod, const mscr_workspace_map *map, double target_x, double target_y,
                                 const mscr_reach_spec *s, const mscr_params *p, mscr_scratch *w,

@@ -332,7 +332,8 @@ static int column_step1(const mscr_rod *rod, double psi, size_t n_intervals, con
     return 0;
   }
   cc->retraced++;
-  return column_slow(rod, psi, n_intervals, s, p, k, col, c);
+  /* column_slow returns 1 when done, this function 0: refine_interval takes anything else for out of memory. */
+  return column_slow(rod, psi, n_intervals, s, p, k, col, c) == -2 ? -2 : 0;
 }
 
 /* [N] the force of a column at field b, linear between the samples that bracket it; NAN inside a step where the rod

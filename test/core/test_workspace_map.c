@@ -342,6 +342,24 @@ static void test_optimum(void)
   mscr_rod_free(rod);
 }
 
+/* A column whose continuation disagrees with the fresh ramp is recomputed by fresh ramps; between grid columns (the
+ * refinement near psi = pi) that once made the whole map fail as out of memory. The tip magnet's default grid has
+ * such columns. */
+static void test_retraced(void)
+{
+  static const double tip_magnet[10] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 1};
+  mscr_rod *rod = rod_of(tip_magnet);
+  mscr_workspace_map_spec s;
+  mscr_workspace_map_spec_default(&s);
+  s.threads = 2;
+  mscr_workspace_map *map = compute(rod, &s);
+  CHECK_MSG(map->columns_retraced > 0, "no column retraced (%zu)", map->columns_retraced);
+  CHECK_MSG(map->reachable_area > 0.0 && map->boundary.n_points > 10, "reachable area %g m^2", map->reachable_area);
+  CHECK_MSG(map->step1_failures == 0, "%zu step-1 failures", map->step1_failures);
+  mscr_workspace_map_free(map);
+  mscr_rod_free(rod);
+}
+
 static void test_inert(void)
 {
   static const double rigid[10] = {1, 1, 1, 1, 1, 1, 1, 1, 1, 1};
@@ -427,6 +445,7 @@ int main(void)
   mscr_params_default(&params);
   test_refusals();
   test_inert();
+  test_retraced();
   test_uniform();
   test_optimum();
   return mscr_test_report("test_workspace_map");

@@ -23,6 +23,7 @@ void mscr_reach_spec_default(mscr_reach_spec *s)
   s->max_field = p.max_field;
   s->seeds = NULL;
   s->n_seeds = 0;
+  s->map_retry_margin = 2.0;
 }
 
 /* Field angles of the coarse workspace picture over [0, pi]. */
@@ -42,6 +43,10 @@ static const double LM_STEP_MAX = 0.3;
 /* Upper bound of the field angle in the mirrored problem for a target below the axis: psi = pi exactly buckles
  * upward by convention, so the mirror image must stay short of it. */
 static const double PSI_BELOW_AXIS_MAX = M_PI - 1e-7;
+
+/* The scratch states that hold the fresh ramp checking each answer and, in mscr_reach_with_map, the answer of the
+ * retry with the built-in guesses. */
+enum { REACH_CHECK_STATE = 0, REACH_RETRY_STATE = 1 };
 
 typedef struct {
   double b, psi, t;        /* field, field angle, tip angle of the tracked step-1 state */
@@ -299,21 +304,19 @@ static int seed_by_field(const void *a, const void *b)
 
 /* Seeds from the coarse rod's branches: for each field angle, the point of its tip curve nearest the target. */
 static size_t coarse_seeds(const mscr_rod *rod, double tx, double ty, double b_max, double psi_max,
-                           const mscr_params *p, seed *out, mscr_status *status)
+                           const mscr_params *p, mscr_scratch *ws, seed *out)
 {
   mscr_params pc = *p;
   pc.elements = rod->n_voxels;
   const size_t nv = rod->n_voxels, per = rod->n_elements / nv;
   seed per_angle[COARSE_ANGLES];
   size_t n = 0;
-  *status = MSCR_OK;
-  /* The coarse rod has one element per voxel, with the voxels' stiffness and moment. */
-  mscr_rod *c = mscr_rod_alloc(nv, nv);
-  mscr_scratch *w = mscr_scratch_alloc(nv);
-  if (!c || !w) {
-    *status = MSCR_ENOMEM;
-    goto done;
-  }
+  /* The coarse rod has one element per voxel, with the voxels' stiffness and moment; it and its scratch are the
+   * caller's scratch's, sized for as many voxels as elements. */
+  mscr_rod *c = ws->coarse_rod;
+  mscr_scratch *w = ws->coarse;
+  c->n_voxels = nv;
+  c->n_elements = nv;
   c->length = rod->length;
   c->ds = rod->length / (double)nv;
   memcpy(c->phi, rod->phi, nv * sizeof *c->phi);
@@ -362,9 +365,6 @@ static size_t coarse_seeds(const mscr_rod *rod, double tx, double ty, double b_m
     if (left && right) out[n++] = per_angle[j];
   }
   qsort(out, n, sizeof *out, seed_by_field);
-done:
-  mscr_rod_free(c);
-  mscr_scratch_free(w);
   return n;
 }
 
@@ -380,24 +380,21 @@ mscr_status mscr_reach(const mscr_rod *rod, double target_x, double target_y, co
   const int below = target_y < 0.0;
   const double ty = fabs(target_y), tx = target_x;
   const double psi_max = below ? PSI_BELOW_AXIS_MAX : M_PI;
-  mscr_state *check = mscr_state_alloc(rod->n_elements);
-  if (!check) return MSCR_ENOMEM;
+  mscr_state *check = mscr_scratch_state(w, REACH_CHECK_STATE, rod->n_elements);
 
   memset(result, 0, sizeof *result);
   result->distance = INFINITY;
+  result->guess = s->n_seeds > 0 ? MSCR_REACH_GUESS_SEEDS : MSCR_REACH_GUESS_BUILTIN;
   seed seeds[CANDIDATES_MAX];
-  mscr_status st = MSCR_OK;
   size_t n = 0;
   if (mscr_rod_is_inert(rod)) {
-    st = MSCR_OK;
+    /* No seeds: every field leaves the rod straight, and the unloaded tip below is the answer. */
   } else if (s->n_seeds > 0) {
     /* The caller's seeds, in the upper half plane of the mirrored problem. */
     for (size_t i = 0; i < s->n_seeds && n < CANDIDATES_MAX; i++) {
       const mscr_reach_seed *g = &s->seeds[i];
-      if (!isfinite(g->field) || !isfinite(g->field_angle) || !isfinite(g->tip_angle) || g->field < 0.0) {
-        mscr_state_free(check);
+      if (!isfinite(g->field) || !isfinite(g->field_angle) || !isfinite(g->tip_angle) || g->field < 0.0)
         return MSCR_EINVAL;
-      }
       const double psi = remainder(g->field_angle, 2.0 * M_PI);
       seeds[n].b = fmin(g->field, s->max_field);
       seeds[n].psi = fmin(fabs(psi), psi_max);
@@ -407,11 +404,7 @@ mscr_status mscr_reach(const mscr_rod *rod, double target_x, double target_y, co
     }
     qsort(seeds, n, sizeof *seeds, seed_by_field);
   } else {
-    n = coarse_seeds(rod, tx, ty, s->max_field, psi_max, p, seeds, &st);
-  }
-  if (st != MSCR_OK) {
-    mscr_state_free(check);
-    return st;
+    n = coarse_seeds(rod, tx, ty, s->max_field, psi_max, p, w, seeds);
   }
   int found = 0;
   /* The unloaded tip is always reachable; it is the answer for an inert rod and the fallback nearest point. */
@@ -455,7 +448,41 @@ mscr_status mscr_reach(const mscr_rod *rod, double target_x, double target_y, co
     mscr_shape_solve(rod, 0.0, 0.0, p, w, state);
   }
   result->reachable = found;
-  mscr_state_free(check);
   return found ? MSCR_OK : MSCR_EUNREACHABLE;
 }
 
+mscr_status mscr_reach_with_map(const mscr_rod *rod, const mscr_workspace_map *map, double target_x, double target_y,
+                                const mscr_reach_spec *s, const mscr_params *p, mscr_scratch *w,
+                                mscr_reach_result *result, mscr_state *state)
+{
+  if (!rod || !s || !p || !w || !result || w->capacity < rod->n_elements) return MSCR_EINVAL;
+  if (!isfinite(s->map_retry_margin) || !(s->map_retry_margin >= 0.0)) return MSCR_EINVAL;
+  mscr_reach_spec builtin = *s;
+  builtin.seeds = NULL;
+  builtin.n_seeds = 0;
+  const mscr_workspace_map_sample *nearest =
+      map && !map->inert ? mscr_workspace_map_nearest(map, target_x, target_y) : NULL;
+  if (!nearest) return mscr_reach(rod, target_x, target_y, &builtin, p, w, result, state);
+
+  const mscr_reach_seed seed = {
+      .field = nearest->field, .field_angle = nearest->field_angle, .tip_angle = nearest->tip_angle};
+  mscr_reach_spec seeded = builtin;
+  seeded.seeds = &seed;
+  seeded.n_seeds = 1;
+  const mscr_status st = mscr_reach(rod, target_x, target_y, &seeded, p, w, result, state);
+  if (st != MSCR_OK && st != MSCR_EUNREACHABLE) return st;
+  result->guess = MSCR_REACH_GUESS_MAP;
+  if (st == MSCR_OK) return st;
+  const int inside = mscr_workspace_map_contains(map, target_x, target_y);
+  if (!inside && !(mscr_workspace_map_boundary_distance(map, target_x, target_y) <= s->map_retry_margin * map->cell))
+    return st;
+  /* The retry's state goes to the scratch, so that the seeded answer's stays in `state` should it be kept. */
+  mscr_state *retry_state = state ? mscr_scratch_state(w, REACH_RETRY_STATE, rod->n_elements) : NULL;
+  mscr_reach_result retry;
+  const mscr_status rst = mscr_reach(rod, target_x, target_y, &builtin, p, w, &retry, retry_state);
+  if (rst != MSCR_OK && !(rst == MSCR_EUNREACHABLE && retry.distance < result->distance)) return st;
+  *result = retry;
+  result->guess = MSCR_REACH_GUESS_MAP_RETRIED;
+  if (state) mscr_state_copy(state, retry_state);
+  return rst;
+}

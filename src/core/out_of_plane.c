@@ -4,12 +4,13 @@
 #include <math.h>
 #include <string.h>
 
-/* g(d) = (d / 2) cot(d / 2), even and smooth at 0 (1 - d^2 / 12 - d^4 / 720 - ...). */
-static double half_cot(double d)
+/* g(d) = (d / 2) cot(d / 2) = (d / 2) (1 + cos d) / sin d, even and smooth at 0: its series below 0.05, where the
+ * next term, d^10 / 47900160, is below 1e-20. */
+static double half_cot(double d, double c, double s)
 {
   const double x = d * d;
-  if (x < 1e-4) return 1.0 - x * (1.0 / 12.0 + x * (1.0 / 720.0 + x / 30240.0));
-  return 0.5 * d / tan(0.5 * d);
+  if (x < 0.0025) return 1.0 - x * (1.0 / 12.0 + x * (1.0 / 720.0 + x * (1.0 / 30240.0 + x / 1209600.0)));
+  return 0.5 * d * (1.0 + c) / s;
 }
 
 size_t mscr_out_of_plane_hessian(const mscr_rod *rod, const double *theta, double b, const mscr_direction *dir,
@@ -19,11 +20,15 @@ size_t mscr_out_of_plane_hessian(const mscr_rod *rod, const double *theta, doubl
   const double ds = rod->ds;
   long cur = -1; /* current link; -1 while the elements are rigidly attached to the clamp */
   size_t n = 0;
-  double prev = 0.0; /* angle of the element before the joint (the clamp's for the first) */
+  double prev = 0.0;         /* angle of the element before the joint (the clamp's for the first) */
+  double ct = 1.0, st = 0.0; /* its cosine and sine, turned to the element's own (mscr_turn_to) */
+  unsigned run = MSCR_TURN_RUN;
   for (size_t i = 0; i < k; i++) {
     const double th = theta[i], len = mscr_rod_element_length(rod, i);
+    const double pc = ct, ps = st;
+    mscr_turn_to(th, prev - th, &ct, &st, &run);
     if (!rod->rigid[i]) {
-      const double d = th - prev, c = cos(d), s = sin(d), g = half_cot(d);
+      const double d = th - prev, c = ct * pc + st * ps, s = st * pc - ct * ps, g = half_cot(d, c, s);
       const double ei = rod->stiffness[i], gj = (2.0 / 3.0) * ei;
       /* Linear forms of p, q and k_x in (u_{i-1}, v_{i-1}, u_i, v_i). */
       const double lp[4] = {-1.0, 0.0, c, -s};
@@ -58,8 +63,8 @@ size_t mscr_out_of_plane_hessian(const mscr_rod *rod, const double *theta, doubl
       off[4 * cur + 2] = coupled ? h[1][2] : 0.0;
       off[4 * cur + 3] = coupled ? h[1][3] : 0.0;
       if (mode) {
-        mode[2 * cur] = cos(th) - 1.0;
-        mode[2 * cur + 1] = -sin(th);
+        mode[2 * cur] = ct - 1.0;
+        mode[2 * cur + 1] = -st;
       }
       if (pin) {
         pin[2 * cur] = 0.0;
@@ -68,7 +73,6 @@ size_t mscr_out_of_plane_hessian(const mscr_rod *rod, const double *theta, doubl
     }
     prev = th;
     if (cur < 0) continue;
-    const double ct = cos(th), st = sin(th);
     /* g . t and g . n times the element's length: the moment acts on ds, the tip's force on every element. */
     const double along = rod->moment[i] * b * (dir->c * ct + dir->s * st) * ds + (fx * ct + fy * st) * len;
     const double across = rod->moment[i] * b * (dir->s * ct - dir->c * st) * ds + (fy * ct - fx * st) * len;

@@ -270,10 +270,14 @@ double mscr_score_tip_angle_bound(const mscr_rod *rod, double b)
   return b * bound;
 }
 
-static mscr_status score(const mscr_rod *rod, const mscr_score_spec *spec, double floor, const mscr_params *p,
+static mscr_status score(const mscr_rod *rod, const mscr_score_spec *spec, double floor, const mscr_params *params,
                          mscr_scratch *w, mscr_score_result *result)
 {
-  if (!rod || !spec || !p || !w || !result || w->capacity < rod->n_elements || isnan(floor)) return MSCR_EINVAL;
+  if (!rod || !spec || !params || !w || !result || w->capacity < rod->n_elements || isnan(floor)) return MSCR_EINVAL;
+  /* The paper's score decides on the planar model: its states need no out-of-plane verdict. */
+  mscr_params planar = *params;
+  planar.check_out_of_plane = 0;
+  const mscr_params *p = &planar;
   mscr_status st = mscr_score_spec_check(spec, p, NULL, 0);
   if (st != MSCR_OK) return st;
   *result = (mscr_score_result){0};

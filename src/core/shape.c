@@ -332,7 +332,7 @@ mscr_status mscr_branch_state(const mscr_rod *rod, double b, const mscr_params *
   const int deflate = dir.symmetric;
   if (mscr_rod_is_inert(rod) || b == 0.0 || (deflate && b <= w->buckling_field)) {
     memset(out->theta, 0, k * sizeof *out->theta);
-    mscr_state_finish(rod, out, b, &dir, 0.0, 0.0, 0, w);
+    mscr_state_finish(rod, out, b, &dir, 0.0, 0.0, 0, p->check_out_of_plane, w);
     return MSCR_OK;
   }
   const mscr_branch_point *pt = w->path;
@@ -364,8 +364,8 @@ mscr_status mscr_branch_state(const mscr_rod *rod, double b, const mscr_params *
     if (!ok) continue;
     mscr_shot1 s;
     mscr_shoot1(rod, t, b, &dir, 0, out->theta, &s);
-    mscr_state_finish(rod, out, b, &dir, 0.0, 0.0, 0, w);
-    if (out->stable) return MSCR_OK;
+    mscr_state_finish(rod, out, b, &dir, 0.0, 0.0, 0, p->check_out_of_plane, w);
+    if (out->stable_in_plane) return MSCR_OK;
   }
   return MSCR_EMAXITER;
 }
@@ -412,7 +412,7 @@ mscr_status mscr_shape_continue(const mscr_rod *rod, const mscr_state *from, dou
   if ((s1.r_t > 0.0) != (s.r_t > 0.0)) return MSCR_EFOLD;
   const unsigned prev_iters = from->iterations, prev_steps = from->steps;
   memcpy(out->theta, w->theta, rod->n_elements * sizeof *out->theta);
-  mscr_state_finish(rod, out, field, &d1, 0.0, 0.0, 0, w);
+  mscr_state_finish(rod, out, field, &d1, 0.0, 0.0, 0, p->check_out_of_plane, w);
   out->iterations = prev_iters + iters;
   out->steps = prev_steps + 1;
   return MSCR_OK;

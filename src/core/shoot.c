@@ -3,6 +3,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "out_of_plane.h"
 #include "solver.h"
 
 void mscr_direction_set(mscr_direction *d, double field_angle)
@@ -194,8 +195,7 @@ int mscr_solve3(const double a_in[9], const double rhs[3], double x[3])
 {
   double a[3][4];
   for (int i = 0; i < 3; i++) {
-    for (int j = 0; j < 3; j++)
-      a[i][j] = a_in[3 * i + j];
+    for (int j = 0; j < 3; j++) a[i][j] = a_in[3 * i + j];
     a[i][3] = rhs[i];
   }
   for (int col = 0; col < 3; col++) {
@@ -211,14 +211,12 @@ int mscr_solve3(const double a_in[9], const double rhs[3], double x[3])
       }
     for (int i = col + 1; i < 3; i++) {
       const double f = a[i][col] / a[col][col];
-      for (int j = col; j < 4; j++)
-        a[i][j] -= f * a[col][j];
+      for (int j = col; j < 4; j++) a[i][j] -= f * a[col][j];
     }
   }
   for (int i = 2; i >= 0; i--) {
     double s = a[i][3];
-    for (int j = i + 1; j < 3; j++)
-      s -= a[i][j] * x[j];
+    for (int j = i + 1; j < 3; j++) s -= a[i][j] * x[j];
     x[i] = s / a[i][i];
   }
   return isfinite(x[0]) && isfinite(x[1]) && isfinite(x[2]);
@@ -368,7 +366,7 @@ int mscr_stability(const mscr_rod *rod, const double *theta, double b, const msc
 }
 
 void mscr_state_finish(const mscr_rod *rod, mscr_state *s, double b, const mscr_direction *dir, double fx, double fy,
-                       int pinned, mscr_scratch *w)
+                       int pinned, int out_of_plane, mscr_scratch *w)
 {
   /* A pinned tip is where the pin is; the caller sets it. */
   if (!pinned) {
@@ -394,5 +392,12 @@ void mscr_state_finish(const mscr_rod *rod, mscr_state *s, double b, const mscr_
   s->force_x = fx;
   s->force_y = fy;
   s->pinned = pinned;
-  s->stable = mscr_stability(rod, s->theta, b, dir, fx, fy, pinned, w, &s->min_pivot);
+  s->stable_in_plane = mscr_stability(rod, s->theta, b, dir, fx, fy, pinned, w, &s->min_pivot);
+  if (out_of_plane) {
+    double pivot;
+    s->stable_out_of_plane = mscr_out_of_plane_stability(rod, s->theta, b, dir, fx, fy, pinned, w->lift, &pivot);
+  } else {
+    s->stable_out_of_plane = -1;
+  }
+  s->stable = s->stable_in_plane && s->stable_out_of_plane != 0;
 }

@@ -228,7 +228,7 @@ static int column_advance(const mscr_rod *rod, double psi, double b0, double b1,
                           const mscr_params *p, worker *k, curve *c, column_counts *cc, mscr_status *st)
 {
   mscr_status r = mscr_shape_continue(rod, k->cur, b1, psi, p, k->w, k->next);
-  const int direct = r == MSCR_OK && k->next->stable;
+  const int direct = r == MSCR_OK && k->next->stable_in_plane;
   const double dist = direct ? hypot(k->next->tip_x - k->cur->tip_x, k->next->tip_y - k->cur->tip_y) : INFINITY;
   if (direct && dist <= s->tip_spacing) {
     mscr_state_copy(k->cur, k->next);
@@ -245,7 +245,7 @@ static int column_advance(const mscr_rod *rod, double psi, double b0, double b1,
   for (unsigned q = 1; q <= pieces; q++) {
     const double b = q == pieces ? b1 : b0 + (b1 - b0) * (double)q / (double)pieces;
     r = mscr_shape_continue(rod, k->sub, b, psi, p, k->w, k->sub);
-    if (r != MSCR_OK || !k->sub->stable) {
+    if (r != MSCR_OK || !k->sub->stable_in_plane) {
       followed = 0;
       break;
     }
@@ -311,7 +311,7 @@ static int column_slow(const mscr_rod *rod, double psi, size_t n_intervals, cons
   for (size_t f = 0; f <= n_intervals; f++) {
     const double b = field_at(f, n_intervals, s->max_field);
     const mscr_status st = mscr_shape_solve(rod, b, psi, p, k->w, k->column[f]);
-    const int solved = st == MSCR_OK && k->column[f]->stable;
+    const int solved = st == MSCR_OK && k->column[f]->stable_in_plane;
     sample_step1(&col[f], b, psi, k->column[f], solved ? MSCR_OK : (st == MSCR_OK ? MSCR_EMAXITER : st));
     const int joined = solved && isfinite(prev_angle) && fabs(k->column[f]->tip_angle - prev_angle) <= s->continuity_angle;
     col[f].snapped = solved && isfinite(prev_angle) && !joined;
@@ -377,7 +377,7 @@ static void column_compute(const mscr_rod *rod, double psi, size_t n_intervals, 
     if (o->snapped) cc->snaps++;
     const mscr_status st = mscr_contact_solve(rod, k->column[f], s->max_field, &pc, k->w, k->pinned);
     o->force_status = st;
-    if ((st == MSCR_OK || st == MSCR_EFOLD) && k->pinned->stable) {
+    if ((st == MSCR_OK || st == MSCR_EFOLD) && k->pinned->stable_in_plane) {
       o->force = mscr_contact_force(k->pinned);
       o->force_field = k->pinned->field;
       if (st == MSCR_EFOLD) cc->folds++;
@@ -746,7 +746,10 @@ mscr_status mscr_workspace_map_compute(const mscr_rod *rod, const mscr_workspace
       }
     map->force_singular = map->n_fields * map->n_angles;
   } else if (ok) {
-    ok = compute_columns(rod, spec, p, map, curves, subs) && trace_sets(spec, map, curves, subs, rod->length);
+    /* The map's samples are planar: they need no out-of-plane verdict. */
+    mscr_params planar = *p;
+    planar.check_out_of_plane = 0;
+    ok = compute_columns(rod, spec, &planar, map, curves, subs) && trace_sets(spec, map, curves, subs, rod->length);
   }
   for (size_t a = 0; curves && a < map->n_angles; a++) free(curves[a].p);
   free(curves);

@@ -12,6 +12,7 @@
 #include "mscr/mscr_material.h"
 #include "mscr/mscr_rod.h"
 #include "mscr/mscr_shape.h"
+#include "mscr/mscr_space.h"
 #include "out_of_plane.h"
 #include "solver.h"
 
@@ -93,6 +94,51 @@ int main(int argc, char **argv)
         }
     report("every equilibrium at a field, [-2 pi, 2 pi], with the ramp", k, te, n);
     printf("  %-56s K=%-5zu %zu at the most\n", "  (equilibria found)", k, most);
+    /* Reach in space over an advance range of 20 mm: targets made by forward solves at random advances, fields and
+     * azimuths; alone, and to press with 0.1 N. */
+    if (k == 100) {
+      mscr_space_reach_spec rs;
+      mscr_space_reach_spec_default(&rs, &m);
+      rs.advance_max = 0.02;
+      const int targets = repeats / 4 > 10 ? repeats / 4 : 10;
+      double *tr = malloc((size_t)targets * sizeof *tr), *tp = malloc((size_t)targets * sizeof *tp);
+      unsigned seed = 7;
+      int nr = 0, np = 0, hits = 0, pressed = 0;
+      for (int i = 0; i < targets; i++) {
+        seed = seed * 1103515245u + 12345u;
+        const double u1 = (double)(seed >> 8) / 16777216.0;
+        seed = seed * 1103515245u + 12345u;
+        const double u2 = (double)(seed >> 8) / 16777216.0;
+        seed = seed * 1103515245u + 12345u;
+        const double u3 = (double)(seed >> 8) / 16777216.0;
+        mscr_rod *adv = NULL;
+        if (mscr_rod_advance(rod, &rs.shaft, 0.02 * u1, &adv, NULL, 0) != MSCR_OK) continue;
+        mscr_scratch *wa = mscr_scratch_alloc(adv->n_elements);
+        mscr_state *sa = mscr_state_alloc(adv->n_elements);
+        const int ok = mscr_shape_solve(adv, 0.01 + 0.05 * u2, M_PI * (0.2 + 0.7 * u3), &p, wa, sa) == MSCR_OK;
+        double target[3];
+        if (ok) mscr_space_from_plane(sa->tip_x, sa->tip_y, 2.0 * M_PI * u3, target);
+        mscr_state_free(sa);
+        mscr_scratch_free(wa);
+        mscr_rod_free(adv);
+        if (!ok) continue;
+        mscr_space_reach_result rr;
+        rs.press_force = 0.0;
+        double t0 = mscr_clock_seconds();
+        hits += mscr_space_reach(rod, target, &rs, &p, &rr, NULL, 0) == MSCR_OK;
+        tr[nr++] = mscr_clock_seconds() - t0;
+        rs.press_force = 0.1;
+        t0 = mscr_clock_seconds();
+        pressed += mscr_space_reach(rod, target, &rs, &p, &rr, NULL, 0) == MSCR_OK;
+        tp[np++] = mscr_clock_seconds() - t0;
+      }
+      report("reach in space, advance range 20 mm", k, tr, nr);
+      printf("  %-56s K=%-5zu %d of %d reached\n", "  (targets)", k, hits, nr);
+      report("reach to press 0.1 N, advance range 20 mm", k, tp, np);
+      printf("  %-56s K=%-5zu %d of %d pressed\n", "  (targets)", k, pressed, np);
+      free(tr);
+      free(tp);
+    }
     (void)sink;
     free(te);
     mscr_state_free(s);

@@ -74,6 +74,12 @@ mscr_status mscr_shaft_check(const mscr_shaft *s, char *why, size_t why_size);
 mscr_status mscr_rod_advance(const mscr_rod *rod, const mscr_shaft *shaft, double s, mscr_rod **out, char *why,
                              size_t why_size);
 
+/* [m] x of the unloaded tip: the magnetic portion's length, behind the advance. */
+static inline double mscr_rod_unloaded_tip(const mscr_rod *rod)
+{
+  return rod->offset + (double)rod->n_shaft * rod->shaft_ds + rod->length;
+}
+
 /* [m] length of element i. */
 static inline double mscr_rod_element_length(const mscr_rod *rod, size_t i)
 {

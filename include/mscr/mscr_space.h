@@ -15,8 +15,11 @@
 
 #include <stddef.h>
 
+#include "mscr/mscr_params.h"
+#include "mscr/mscr_reach.h"
 #include "mscr/mscr_rod.h"
 #include "mscr/mscr_state.h"
+#include "mscr/mscr_status.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -46,6 +49,56 @@ size_t mscr_space_centerline_points(const mscr_rod *rod);
  * advanced), rotated into the bending plane of azimuth alpha [rad]: 3 mscr_space_centerline_points(rod) doubles, x, y,
  * z for each point [m]. */
 void mscr_space_centerline(const mscr_rod *rod, const mscr_state *state, double azimuth, double *xyz);
+
+/* Reach in space: a target (x, y, z) and a range of advances. */
+#define MSCR_SPACE_REACH_SAMPLES_MAX 64
+typedef struct {
+  mscr_reach_spec reach;  /* tolerance, max_field and the rest of the planar reach (its seeds are not used) */
+  double advance_min;     /* [m] the advances allowed: [advance_min, advance_max], 0 <= min <= max. Default 0. */
+  double advance_max;     /* [m] Default 0: the paper's fixed free length. */
+  mscr_shaft shaft;       /* the shaft that advances (default: mscr_shaft_default of the material given) */
+  double press_force;     /* [N] > 0: only answers from which raising the field in the same direction up to
+                             reach.max_field presses on the target with this force count (reach to press); 0
+                             (default): any answer. */
+  unsigned advance_samples; /* advances tried across a range before the best is refined, 2 to
+                               MSCR_SPACE_REACH_SAMPLES_MAX. Default 6. */
+} mscr_space_reach_spec;
+
+/* Fill s with the defaults documented above, for the rod material m. */
+void mscr_space_reach_spec_default(mscr_space_reach_spec *s, const mscr_material *m);
+
+typedef struct {
+  int reachable;          /* 1 when the tip lands on the target within the tolerance */
+  int pressable;          /* with press_force: 1 when the answer presses with it (press_field and press_force) */
+  double field;           /* [T] |B1| of the answer (or of the nearest tip) */
+  double field_angle;     /* [rad] psi in the bending plane */
+  double azimuth;         /* [rad] alpha of the bending plane */
+  double field_vector[3]; /* [T] B1 in 3-D */
+  double advance;         /* [m] s */
+  double tip[3];          /* [m] the tip reached (the target, or the nearest tip found) */
+  double tip_angle;       /* [rad] in the bending plane */
+  double distance;        /* [m] from the tip to the target */
+  double press_field;     /* [T] with press_force: the B2 that presses with it, or of the largest force available */
+  double press_force;     /* [N] with press_force: the force at press_field (the largest available when it falls
+                             short) */
+  unsigned reaches;       /* planar reaches spent */
+} mscr_space_reach_result;
+
+/* The field (|B1|, psi, alpha) and the advance s in [advance_min, advance_max] whose step-1 tip lands on the target
+ * [m]: the target's bending plane has azimuth alpha (mscr_space_plane_of), where the planar reach of the advanced rod
+ * solves it. Over a range of advances the smallest |B1| wins, ties to the smallest s: the range is sampled at
+ * advance_samples advances and at the one that puts the unloaded tip at the target's x, and the local minima of the
+ * sampled answers (by field; by the distance to the target where the tip does not reach it, so that a thin reachable
+ * set passing between two samples is found) are refined by golden-section search between their neighbours, the best
+ * first, until one reaches. With press_force, an answer counts only when mscr_force from it
+ * reaches the force by reach.max_field; when none does, the best force available is reported (pressable = 0).
+ * rod is the design's plain rod (not advanced); the advanced rods and their scratch are allocated here.
+ * MSCR_OK when reachable (and pressable, with press_force); MSCR_EUNREACHABLE with the nearest tip found;
+ * MSCR_EUNATTAINABLE when reachable but no answer presses with the force; MSCR_EINVAL with a sentence for a
+ * non-finite target or range, a negative or inverted range, a target on the clamp, a negative or non-finite press
+ * force, or a shaft that mscr_shaft_check refuses; MSCR_EFIELD for a reach.max_field above p->max_field. */
+mscr_status mscr_space_reach(const mscr_rod *rod, const double target[3], const mscr_space_reach_spec *s,
+                             const mscr_params *p, mscr_space_reach_result *result, char *why, size_t why_size);
 
 #ifdef __cplusplus
 }

@@ -308,31 +308,45 @@ static size_t coarse_seeds(const mscr_rod *rod, double tx, double ty, double b_m
 {
   mscr_params pc = *p;
   pc.elements = rod->n_voxels;
-  const size_t nv = rod->n_voxels, per = rod->n_elements / nv;
+  const size_t nv = rod->n_voxels, ns = rod->n_shaft, per = (rod->n_elements - ns) / nv;
   seed per_angle[COARSE_ANGLES];
   size_t n = 0;
-  /* The coarse rod has one element per voxel, with the voxels' stiffness and moment; it and its scratch are the
-   * caller's scratch's, sized for as many voxels as elements. */
+  /* The coarse rod has one element per voxel, with the voxels' stiffness and moment, behind a shaft of elements about
+   * a voxel long; it and its scratch are the caller's scratch's, sized for as many elements as the rod has. */
   mscr_rod *c = ws->coarse_rod;
   mscr_scratch *w = ws->coarse;
+  const double voxel = rod->length / (double)nv, shaft = (double)ns * rod->shaft_ds;
+  const size_t ncs = ns > 0 ? (size_t)ceil(shaft / voxel * (1.0 - 1e-12)) : 0;
   c->n_voxels = nv;
-  c->n_elements = nv;
+  c->n_elements = ncs + nv;
   c->length = rod->length;
-  c->ds = rod->length / (double)nv;
+  c->ds = voxel;
+  c->n_shaft = ncs;
+  c->shaft_ds = ncs > 0 ? shaft / (double)ncs : 0.0;
+  c->advance = rod->advance;
+  c->offset = rod->offset;
   memcpy(c->phi, rod->phi, nv * sizeof *c->phi);
-  for (size_t v = 0; v < nv; v++) {
-    c->stiffness[v] = rod->stiffness[v * per];
-    c->compliance[v] = rod->rigid[v * per] ? 0.0 : c->ds * c->ds / c->stiffness[v];
-    c->moment[v] = rod->moment[v * per];
-    c->rigid[v] = rod->rigid[v * per];
+  for (size_t i = 0; i < ncs; i++) {
+    c->stiffness[i] = rod->stiffness[0];
+    c->compliance[i] = c->shaft_ds * c->ds / c->stiffness[i];
+    c->moment[i] = 0.0;
+    c->rigid[i] = 0;
   }
+  for (size_t v = 0; v < nv; v++) {
+    const size_t e = ns + v * per;
+    c->stiffness[ncs + v] = rod->stiffness[e];
+    c->compliance[ncs + v] = rod->rigid[e] ? 0.0 : c->ds * c->ds / rod->stiffness[e];
+    c->moment[ncs + v] = rod->moment[e];
+    c->rigid[ncs + v] = rod->rigid[e];
+  }
+  const double unloaded_x = mscr_rod_unloaded_tip(rod);
   for (size_t j = 0; j < COARSE_ANGLES; j++) {
     const double psi = psi_max * (double)j / (double)(COARSE_ANGLES - 1);
-    seed s = {0.0, psi, 0.0, hypot(rod->length - tx, ty)};
+    seed s = {0.0, psi, 0.0, hypot(unloaded_x - tx, ty)};
     if (mscr_branch_trace(c, psi, b_max, &pc, w) == MSCR_OK) {
       mscr_direction dir;
       mscr_direction_set(&dir, psi);
-      double px = rod->length, py = 0.0, pt = 0.0, pb = 0.0;
+      double px = unloaded_x, py = 0.0, pt = 0.0, pb = 0.0;
       for (size_t i = 0; i < w->path_len; i++) {
         const mscr_branch_point q = w->path[i];
         mscr_shot1 sh;
@@ -410,10 +424,10 @@ mscr_status mscr_reach(const mscr_rod *rod, double target_x, double target_y, co
   /* The unloaded tip is always reachable; it is the answer for an inert rod and the fallback nearest point. */
   result->field = 0.0;
   result->field_angle = 0.0;
-  result->tip_x = rod->length;
+  result->tip_x = mscr_rod_unloaded_tip(rod);
   result->tip_y = 0.0;
   result->tip_angle = 0.0;
-  result->distance = hypot(rod->length - tx, ty);
+  result->distance = hypot(result->tip_x - tx, ty);
   /* Seeds are in increasing field; each may lead to its own solution, and the smallest field wins. */
   for (size_t c = 0; c < n; c++) {
     if (found && seeds[c].b >= result->field) break;

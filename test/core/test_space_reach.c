@@ -1,0 +1,202 @@
+/* Reach in space against forward solves: targets made by advanced rods in rotated fields are reached, and each answer,
+ * solved again from its own advance, field and azimuth, lands on its target; over a range the answer's field is no
+ * larger than at the range's ends; a target on the axis is reached with no field by advancing; reach to press presses,
+ * checked by an independent force solve; bad requests are refused with a sentence. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_rng.h>
+
+#include "mscr/mscr_force.h"
+#include "mscr/mscr_material.h"
+#include "mscr/mscr_rod.h"
+#include "mscr/mscr_shape.h"
+#include "mscr/mscr_space.h"
+#include "mscr_test.h"
+
+static const double OPTIMUM[10] = {0.2, 0, 1, 1, 1, 0, 1, 0, 1, 1};
+
+typedef struct {
+  mscr_material m;
+  mscr_params p;
+  mscr_rod *rod;
+} fixture;
+
+static void open_fixture(fixture *f)
+{
+  mscr_material_default(&f->m);
+  mscr_params_default(&f->p);
+  if (mscr_rod_from_design(&f->m, OPTIMUM, 10, &f->p, &f->rod, NULL, 0) != MSCR_OK) exit(EXIT_FAILURE);
+}
+
+/* The 3-D tip of the rod advanced by s in the field (b, psi, alpha), and its step-1 state into st (NULL: none). */
+static int forward(const fixture *f, const mscr_shaft *shaft, double s, double b, double psi, double alpha,
+                   double tip[3], double *force_for, double press)
+{
+  mscr_rod *rod = NULL;
+  if (mscr_rod_advance(f->rod, shaft, s, &rod, NULL, 0) != MSCR_OK) return 0;
+  mscr_scratch *w = mscr_scratch_alloc(rod->n_elements);
+  mscr_state *st = mscr_state_alloc(rod->n_elements);
+  const int ok = mscr_shape_solve(rod, b, psi, &f->p, w, st) == MSCR_OK;
+  if (ok) mscr_space_from_plane(st->tip_x, st->tip_y, alpha, tip);
+  if (ok && force_for) {
+    mscr_force_result fr;
+    *force_for = mscr_force(rod, st, press, 0.08, &f->p, w, &fr, NULL) == MSCR_OK ? fr.force : -1.0;
+  }
+  mscr_state_free(st);
+  mscr_scratch_free(w);
+  mscr_rod_free(rod);
+  return ok;
+}
+
+static double dist3(const double a[3], const double b[3])
+{
+  return sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
+}
+
+static void test_round_trips(void)
+{
+  fixture f;
+  open_fixture(&f);
+  mscr_space_reach_spec spec;
+  mscr_space_reach_spec_default(&spec, &f.m);
+  gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+  gsl_rng_set(rng, 21);
+  int fixed_hits = 0, range_hits = 0, below_generator = 0, trials = 0;
+  for (int n = 0; n < 30; n++) {
+    const double s = 0.02 * gsl_rng_uniform(rng), b = 0.01 + 0.06 * gsl_rng_uniform(rng),
+                 psi = M_PI * (0.2 + 0.7 * gsl_rng_uniform(rng)), alpha = M_PI * (2.0 * gsl_rng_uniform(rng) - 1.0);
+    double target[3];
+    if (!forward(&f, &spec.shaft, s, b, psi, alpha, target, NULL, 0.0)) continue;
+    trials++;
+    /* The generating advance alone. */
+    spec.advance_min = spec.advance_max = s;
+    mscr_space_reach_result r;
+    CHECK_STATUS(mscr_space_reach(f.rod, target, &spec, &f.p, &r, NULL, 0), MSCR_OK);
+    double again[3];
+    CHECK(forward(&f, &spec.shaft, r.advance, r.field, r.field_angle, r.azimuth, again, NULL, 0.0));
+    CHECK_MSG(dist3(again, target) <= 1.01e-6, "fixed advance: the answer lands %.3g m from the target",
+              dist3(again, target));
+    CHECK(r.advance == s && r.field <= b * (1.0 + 1e-9));
+    fixed_hits += dist3(again, target) <= 1.01e-6;
+    /* The field vector is the 3-D field of (field, field_angle, azimuth). */
+    double v[3];
+    mscr_space_field_vector(r.field, r.field_angle, r.azimuth, v);
+    for (int i = 0; i < 3; i++)
+      CHECK(v[i] == r.field_vector[i]);
+    /* A range of 20 mm: the answer is on the target, at an advance in the range, with a field no larger than at the
+     * range's ends. */
+    spec.advance_min = 0.0;
+    spec.advance_max = 0.02;
+    CHECK_STATUS(mscr_space_reach(f.rod, target, &spec, &f.p, &r, NULL, 0), MSCR_OK);
+    CHECK(r.advance >= 0.0 && r.advance <= 0.02);
+    CHECK(forward(&f, &spec.shaft, r.advance, r.field, r.field_angle, r.azimuth, again, NULL, 0.0));
+    CHECK_MSG(dist3(again, target) <= 1.01e-6, "range: the answer lands %.3g m from the target", dist3(again, target));
+    range_hits += dist3(again, target) <= 1.01e-6;
+    below_generator += r.field <= b * (1.0 + 1e-9);
+    for (int end = 0; end < 2; end++) {
+      mscr_space_reach_spec one = spec;
+      one.advance_min = one.advance_max = end ? 0.02 : 0.0;
+      mscr_space_reach_result e;
+      if (mscr_space_reach(f.rod, target, &one, &f.p, &e, NULL, 0) == MSCR_OK)
+        CHECK_MSG(r.field <= e.field * (1.0 + 1e-9), "the range's answer %.6g T is above its end's %.6g T", r.field,
+                  e.field);
+    }
+  }
+  if (getenv("MSCR_TEST_VERBOSE"))
+    fprintf(stderr, "round trips: %d trials, %d fixed, %d range hits, %d at or below the generating field\n", trials,
+            fixed_hits, range_hits, below_generator);
+  CHECK(trials >= 25);
+  gsl_rng_free(rng);
+  mscr_rod_free(f.rod);
+}
+
+/* A target on the axis beyond the unloaded tip: advancing puts the tip there with no field. */
+static void test_axis_target(void)
+{
+  fixture f;
+  open_fixture(&f);
+  mscr_space_reach_spec spec;
+  mscr_space_reach_spec_default(&spec, &f.m);
+  spec.advance_max = 0.02;
+  const double target[3] = {f.rod->length + 0.0125, 0.0, 0.0};
+  mscr_space_reach_result r;
+  CHECK_STATUS(mscr_space_reach(f.rod, target, &spec, &f.p, &r, NULL, 0), MSCR_OK);
+  CHECK(r.field == 0.0);
+  CHECK_NEAR(r.advance, 0.0125, 1e-6);
+  mscr_rod_free(f.rod);
+}
+
+/* Reach to press: the answer presses with the force, by an independent force solve from the re-solved state; a force
+ * above what the field limit allows is refused with the best force found. */
+static void test_press(void)
+{
+  fixture f;
+  open_fixture(&f);
+  mscr_space_reach_spec spec;
+  mscr_space_reach_spec_default(&spec, &f.m);
+  double target[3];
+  CHECK(forward(&f, &spec.shaft, 0.005, 0.02, 120.0 * DEG, 0.7, target, NULL, 0.0));
+  spec.advance_max = 0.02;
+  spec.press_force = 0.1;
+  mscr_space_reach_result r;
+  CHECK_STATUS(mscr_space_reach(f.rod, target, &spec, &f.p, &r, NULL, 0), MSCR_OK);
+  CHECK(r.pressable && r.press_field > r.field && r.press_field <= 0.08);
+  CHECK_NEAR(r.press_force, 0.1, 1e-9);
+  double again[3], force = 0.0;
+  CHECK(forward(&f, &spec.shaft, r.advance, r.field, r.field_angle, r.azimuth, again, &force, 0.1));
+  CHECK_NEAR(force, 0.1, 1e-8);
+  spec.press_force = 5.0;
+  CHECK_STATUS(mscr_space_reach(f.rod, target, &spec, &f.p, &r, NULL, 0), MSCR_EUNATTAINABLE);
+  CHECK(r.reachable && !r.pressable && r.press_force > 0.0 && r.press_force < 5.0);
+  mscr_rod_free(f.rod);
+}
+
+static void test_errors(void)
+{
+  fixture f;
+  open_fixture(&f);
+  mscr_space_reach_spec spec;
+  mscr_space_reach_spec_default(&spec, &f.m);
+  mscr_space_reach_result r;
+  char why[256];
+  const double good[3] = {0.02, 0.01, 0.005}, bad[3] = {0.02, NAN, 0.0}, clamp[3] = {0.0, 0.0, 0.0};
+  CHECK_STATUS(mscr_space_reach(f.rod, bad, &spec, &f.p, &r, why, sizeof why), MSCR_EINVAL);
+  CHECK(strstr(why, "target") != NULL);
+  CHECK_STATUS(mscr_space_reach(f.rod, clamp, &spec, &f.p, &r, why, sizeof why), MSCR_EINVAL);
+  CHECK(strstr(why, "clamp") != NULL);
+  spec.advance_min = 0.01;
+  spec.advance_max = 0.005;
+  CHECK_STATUS(mscr_space_reach(f.rod, good, &spec, &f.p, &r, why, sizeof why), MSCR_EINVAL);
+  CHECK(strstr(why, "advance range") != NULL);
+  spec.advance_min = -0.001;
+  spec.advance_max = 0.005;
+  CHECK_STATUS(mscr_space_reach(f.rod, good, &spec, &f.p, &r, why, sizeof why), MSCR_EINVAL);
+  spec.advance_min = 0.0;
+  spec.advance_max = INFINITY;
+  CHECK_STATUS(mscr_space_reach(f.rod, good, &spec, &f.p, &r, why, sizeof why), MSCR_EINVAL);
+  mscr_space_reach_spec_default(&spec, &f.m);
+  spec.press_force = -0.1;
+  CHECK_STATUS(mscr_space_reach(f.rod, good, &spec, &f.p, &r, why, sizeof why), MSCR_EINVAL);
+  CHECK(strstr(why, "press force") != NULL);
+  mscr_space_reach_spec_default(&spec, &f.m);
+  spec.shaft.diameter = -1.0;
+  CHECK_STATUS(mscr_space_reach(f.rod, good, &spec, &f.p, &r, why, sizeof why), MSCR_EINVAL);
+  CHECK(strstr(why, "shaft diameter") != NULL);
+  mscr_space_reach_spec_default(&spec, &f.m);
+  spec.reach.max_field = 0.09;
+  CHECK_STATUS(mscr_space_reach(f.rod, good, &spec, &f.p, &r, why, sizeof why), MSCR_EFIELD);
+  mscr_rod_free(f.rod);
+}
+
+int main(void)
+{
+  gsl_set_error_handler_off();
+  test_round_trips();
+  test_axis_target();
+  test_press();
+  test_errors();
+  return mscr_test_report("test_space_reach");
+}

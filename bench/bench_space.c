@@ -1,6 +1,6 @@
 /* Benchmarks of the 3-D checks on one thread: the out-of-plane stability verdict of a state and the search for
  * every equilibrium at a field, for the default design at K = 100 (and 400). Prints medians and 90th percentiles.
- * Usage: bench_space [repeats] */
+ * Usage: bench_space [repeats [map]] (map 0 skips the map in space, which takes seconds) */
 #include <gsl/gsl_errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -138,6 +138,22 @@ int main(int argc, char **argv)
       printf("  %-56s K=%-5zu %d of %d pressed\n", "  (targets)", k, pressed, np);
       free(tr);
       free(tp);
+    }
+    /* The map in space over an advance range of 20 mm at the default grid, on two threads. */
+    if (k == 100 && (argc < 3 || atoi(argv[2]) != 0)) {
+      mscr_space_map_spec ms;
+      mscr_space_map_spec_default(&ms, &m);
+      ms.advance_max = 0.02;
+      ms.map.threads = 2;
+      mscr_space_map *sm = NULL;
+      const double t0 = mscr_clock_seconds();
+      const mscr_status st = mscr_space_map_compute(rod, &ms, &p, &sm, NULL, 0);
+      const double dt = mscr_clock_seconds() - t0;
+      if (st == MSCR_OK)
+        printf("  %-56s K=%-5zu %9.2f s  (%u advances; section %.1f mm^2, volume %.0f mm^3)\n",
+               "map in space, advance range 20 mm, 2 threads", k, dt, ms.n_advances, 1e6 * sm->reachable_area,
+               1e9 * sm->reachable_volume);
+      mscr_space_map_free(sm);
     }
     (void)sink;
     free(te);

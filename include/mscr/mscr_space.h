@@ -15,11 +15,13 @@
 
 #include <stddef.h>
 
+#include "mscr/mscr_outline.h"
 #include "mscr/mscr_params.h"
 #include "mscr/mscr_reach.h"
 #include "mscr/mscr_rod.h"
 #include "mscr/mscr_state.h"
 #include "mscr/mscr_status.h"
+#include "mscr/mscr_workspace_map.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -99,6 +101,55 @@ typedef struct {
  * force, or a shaft that mscr_shaft_check refuses; MSCR_EFIELD for a reach.max_field above p->max_field. */
 mscr_status mscr_space_reach(const mscr_rod *rod, const double target[3], const mscr_space_reach_spec *s,
                              const mscr_params *p, mscr_space_reach_result *result, char *why, size_t why_size);
+
+/* Maps in space: the reachable and force-capable sets of a design over a range of advances, as their sections in the
+ * half-plane (x, rho), rho = sqrt(y^2 + z^2) >= 0, and the volumes of the solids of revolution about x.
+ *
+ * The 3-D set is the planar set rotated about the x-axis (mscr_space.h's symmetries), and the planar set is symmetric
+ * about the axis, so its section is the planar set's part y >= 0. Over a range of advances it is the union of the
+ * sets of every advance in it: the workspace map is computed at n_advances advances spread over the range, each
+ * advance's outlines are filled into one raster, and the tips of the grid samples (B1, psi) of neighbouring advances
+ * are joined into quadrilaterals in (B1, s) and (psi, s). The image of every cell of the (B1, psi, s) grid is covered
+ * by the images of its faces (a point's preimage in a cell is a curve that leaves it through a face), so their union
+ * is the set, to the grid's resolution; snaps (tip angles jumping by more than the map's continuity angle) make no
+ * face. A single advance (advance_min = advance_max) is its planar map's outlines cut at the axis. The sections' areas are
+ * the outlines' (holes subtracted); the volumes follow from Pappus: V = 2 pi times the section's first moment
+ * integral rho dA. */
+typedef struct {
+  mscr_workspace_map_spec map; /* the grid, field limit, force level and raster of every advance's map */
+  double advance_min;          /* [m] Default 0. */
+  double advance_max;          /* [m] Default 0: a single map, the planar one's upper half. */
+  unsigned n_advances;         /* advances over the range, 2 to 64 when it is not a point. Default 11. */
+  mscr_shaft shaft;            /* the shaft that advances */
+} mscr_space_map_spec;
+
+void mscr_space_map_spec_default(mscr_space_map_spec *s, const mscr_material *m);
+
+typedef struct {
+  size_t n_advances;            /* the advances computed */
+  mscr_polygon *reachable;      /* outlines of the section of the reachable set, in (x, rho) [m] */
+  size_t n_reachable;
+  mscr_polygon *force_capable;  /* outlines of the section of the force-capable set */
+  size_t n_force_capable;
+  double reachable_area;        /* [m^2] of the section */
+  double force_capable_area;    /* [m^2] */
+  double reachable_volume;      /* [m^3] of the solid of revolution */
+  double force_capable_volume;  /* [m^3] */
+  double cell;                  /* [m] node spacing of the raster: the outlines' accuracy (mscr_outline.h) */
+  size_t step1_failures;        /* samples of all the maps that failed (left out) */
+} mscr_space_map;
+
+/* Compute the section for the plain rod `rod` and the spec. On MSCR_OK *out is a new map (mscr_space_map_free).
+ * MSCR_EINVAL with a sentence for a bad range, n_advances, shaft or map spec; MSCR_ENOMEM; the statuses of
+ * mscr_workspace_map_compute. cancel as in mscr_workspace_map_spec. */
+mscr_status mscr_space_map_compute(const mscr_rod *rod, const mscr_space_map_spec *s, const mscr_params *p,
+                                   mscr_space_map **out, char *why, size_t why_size);
+
+void mscr_space_map_free(mscr_space_map *m);
+
+/* [m^3] the volume of the solid swept by rotating the n polygons (in (x, rho), rho >= 0) about the x-axis: 2 pi times
+ * the sum of their signed first moments integral rho dA. */
+double mscr_space_revolution_volume(const mscr_polygon *polygons, size_t n);
 
 #ifdef __cplusplus
 }

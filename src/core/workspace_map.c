@@ -736,7 +736,7 @@ mscr_status mscr_workspace_map_compute(const mscr_rod *rod, const mscr_workspace
         o->field = f == n_intervals ? spec->max_field : spec->max_field * (double)f / (double)n_intervals;
         o->field_angle = psi;
         o->mirrored = psi < 0.0;
-        o->tip_x = rod->length;
+        o->tip_x = mscr_rod_unloaded_tip(rod);
         o->tip_y = 0.0;
         o->tip_angle = 0.0;
         o->status = MSCR_OK;
@@ -749,7 +749,8 @@ mscr_status mscr_workspace_map_compute(const mscr_rod *rod, const mscr_workspace
     /* The map's samples are planar: they need no out-of-plane verdict. */
     mscr_params planar = *p;
     planar.check_out_of_plane = 0;
-    ok = compute_columns(rod, spec, &planar, map, curves, subs) && trace_sets(spec, map, curves, subs, rod->length);
+    ok = compute_columns(rod, spec, &planar, map, curves, subs) &&
+         trace_sets(spec, map, curves, subs, mscr_rod_unloaded_tip(rod));
   }
   for (size_t a = 0; curves && a < map->n_angles; a++) free(curves[a].p);
   free(curves);

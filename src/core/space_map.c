@@ -1,0 +1,292 @@
+/* Maps in space: the sections of the reachable and force-capable solids over a range of advances, from workspace
+ * maps at spread advances joined by faces in (B1, psi), (B1, s) and (psi, s); volumes by Pappus. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "mscr/mscr_space.h"
+#include "why.h"
+
+/* Most advances one map in space computes. */
+enum { ADVANCES_MAX = 64, RASTER_PAD = 3 };
+
+void mscr_space_map_spec_default(mscr_space_map_spec *s, const mscr_material *m)
+{
+  mscr_workspace_map_spec_default(&s->map);
+  s->advance_min = 0.0;
+  s->advance_max = 0.0;
+  s->n_advances = 11;
+  mscr_shaft_default(&s->shaft, m);
+}
+
+double mscr_space_revolution_volume(const mscr_polygon *polygons, size_t n)
+{
+  /* integral y dA over a polygon = (1/6) sum (x_i y_{i+1} - x_{i+1} y_i) (y_i + y_{i+1}), signed like its area. */
+  double moment = 0.0;
+  for (size_t k = 0; k < n; k++) {
+    const double *xy = polygons[k].xy;
+    for (size_t i = 0; i + 1 < polygons[k].n_points; i++) {
+      const double x0 = xy[2 * i], y0 = xy[2 * i + 1], x1 = xy[2 * i + 2], y1 = xy[2 * i + 3];
+      moment += (x0 * y1 - x1 * y0) * (y0 + y1);
+    }
+  }
+  return 2.0 * M_PI * moment / 6.0;
+}
+
+/* Clip a closed polygon to the half-plane y >= 0 (Sutherland-Hodgman: exact for any polygon against a half-plane; a
+ * polygon cut in two keeps a zero-width bridge along y = 0, which adds no area and no moment). Returns 0 when out of
+ * memory. */
+static int clip_upper(mscr_polygon *poly)
+{
+  const size_t n = poly->n_points > 0 ? poly->n_points - 1 : 0; /* distinct vertices */
+  double *out = malloc((2 * n + 2) * 2 * sizeof *out);
+  if (!out) return 0;
+  size_t m = 0;
+  for (size_t i = 0; i < n; i++) {
+    const double *a = poly->xy + 2 * i, *b = poly->xy + 2 * ((i + 1) % n);
+    const int ina = a[1] >= 0.0, inb = b[1] >= 0.0;
+    if (ina) {
+      out[2 * m] = a[0];
+      out[2 * m + 1] = a[1];
+      m++;
+    }
+    if (ina != inb) {
+      const double u = a[1] / (a[1] - b[1]);
+      out[2 * m] = a[0] + u * (b[0] - a[0]);
+      out[2 * m + 1] = 0.0;
+      m++;
+    }
+  }
+  if (m > 0) {
+    out[2 * m] = out[0];
+    out[2 * m + 1] = out[1];
+    m++;
+  }
+  free(poly->xy);
+  poly->xy = out;
+  poly->n_points = m;
+  poly->area = m >= 4 ? mscr_outline_area(out, m) : 0.0;
+  return 1;
+}
+
+/* clip_upper applied to a copy of src in dst (whose xy holds src's size). */
+static int clip_upper_copy(const mscr_polygon *src, mscr_polygon *dst)
+{
+  memcpy(dst->xy, src->xy, 2 * src->n_points * sizeof *dst->xy);
+  dst->n_points = src->n_points;
+  return clip_upper(dst);
+}
+
+/* A sample's tip as a raster vertex with its force as value; 0 when the sample is not part of the map. */
+static int vertex_of(const mscr_workspace_map_sample *s, mscr_outline_vertex *v)
+{
+  if (s->status != MSCR_OK || !isfinite(s->tip_x)) return 0;
+  v->x = s->tip_x;
+  v->y = s->tip_y;
+  v->value = s->force;
+  return 1;
+}
+
+/* Rasterise the quadrilateral a, b, c, d of samples when its four edges join states of one branch. */
+static void raster_quad(mscr_outline_raster *r, const mscr_workspace_map_sample *q[4], const int edge_ok[4],
+                        double continuity)
+{
+  mscr_outline_vertex v[4];
+  for (int i = 0; i < 4; i++)
+    if (!vertex_of(q[i], &v[i])) return;
+  for (int i = 0; i < 4; i++)
+    if (!edge_ok[i] || fabs(q[i]->tip_angle - q[(i + 1) % 4]->tip_angle) > continuity) return;
+  mscr_outline_raster_triangle(r, &v[0], &v[1], &v[2]);
+  mscr_outline_raster_triangle(r, &v[0], &v[2], &v[3]);
+}
+
+/* Mark the nodes inside the polygons (even-odd, so holes stay out) and give them value when it is larger: a scanline
+ * fill, each row crossing the polygons' edges. Returns 0 when out of memory. */
+static int raster_polygons(mscr_outline_raster *r, const mscr_polygon *polys, size_t n, double value)
+{
+  size_t edges = 0;
+  for (size_t k = 0; k < n; k++)
+    edges += polys[k].n_points;
+  double *cross = malloc((edges + 1) * sizeof *cross);
+  if (!cross) return 0;
+  for (size_t j = 0; j < r->ny; j++) {
+    const double y = r->y0 + r->h * (double)j;
+    size_t m = 0;
+    for (size_t k = 0; k < n; k++)
+      for (size_t i = 0; i + 1 < polys[k].n_points; i++) {
+        const double *a = polys[k].xy + 2 * i, *b = a + 2;
+        if ((a[1] <= y) != (b[1] <= y)) cross[m++] = a[0] + (y - a[1]) / (b[1] - a[1]) * (b[0] - a[0]);
+      }
+    /* Insertion sort: a row crosses few edges. */
+    for (size_t i = 1; i < m; i++)
+      for (size_t q = i; q > 0 && cross[q - 1] > cross[q]; q--) {
+        const double t = cross[q];
+        cross[q] = cross[q - 1];
+        cross[q - 1] = t;
+      }
+    for (size_t i = 0; i + 1 < m; i += 2) {
+      const double lo = ceil((cross[i] - r->x0) / r->h), hi = floor((cross[i + 1] - r->x0) / r->h);
+      for (double x = fmax(lo, 0.0); x <= hi && x < (double)r->nx; x += 1.0) {
+        const size_t at = j * r->nx + (size_t)x;
+        r->in[at] = 1;
+        if (value > r->value[at]) r->value[at] = value;
+      }
+    }
+  }
+  free(cross);
+  return 1;
+}
+
+/* Copies of the polygons, clipped to y >= 0, into *out; 0 when out of memory. */
+static int clipped_copy(const mscr_polygon *polys, size_t n, mscr_polygon **out, size_t *n_out)
+{
+  *out = NULL;
+  *n_out = 0;
+  if (n == 0) return 1;
+  mscr_polygon *c = calloc(n, sizeof *c);
+  if (!c) return 0;
+  for (size_t k = 0; k < n; k++) {
+    c[k].n_points = polys[k].n_points;
+    c[k].xy = malloc(2 * polys[k].n_points * sizeof *c[k].xy);
+    if (!c[k].xy || !clip_upper_copy(&polys[k], &c[k])) {
+      mscr_outline_polygons_free(c, n);
+      return 0;
+    }
+  }
+  *out = c;
+  *n_out = n;
+  return 1;
+}
+
+void mscr_space_map_free(mscr_space_map *m)
+{
+  if (!m) return;
+  mscr_outline_polygons_free(m->reachable, m->n_reachable);
+  mscr_outline_polygons_free(m->force_capable, m->n_force_capable);
+  free(m);
+}
+
+mscr_status mscr_space_map_compute(const mscr_rod *rod, const mscr_space_map_spec *s, const mscr_params *p,
+                                   mscr_space_map **out, char *why, size_t why_size)
+{
+  mscr_status st;
+  if (!rod || !s || !p || !out) return mscr_why(MSCR_EINVAL, why, why_size, "a NULL argument");
+  *out = NULL;
+  if (!isfinite(s->advance_min) || !isfinite(s->advance_max) || s->advance_min < 0.0 || s->advance_max < s->advance_min)
+    return mscr_why(MSCR_EINVAL, why, why_size, "the advance range must satisfy 0 <= min <= max (got %g, %g m)",
+                    s->advance_min, s->advance_max);
+  const int point = s->advance_max == s->advance_min;
+  if (!point && (s->n_advances < 2 || s->n_advances > ADVANCES_MAX))
+    return mscr_why(MSCR_EINVAL, why, why_size, "n_advances must be in [2, %d] (got %u)", ADVANCES_MAX, s->n_advances);
+  if ((st = mscr_shaft_check(&s->shaft, why, why_size)) != MSCR_OK) return st;
+  if ((st = mscr_workspace_map_spec_check(&s->map, p, why, why_size)) != MSCR_OK) return st;
+  const size_t n = point ? 1 : s->n_advances;
+  mscr_workspace_map *maps[ADVANCES_MAX] = {NULL};
+  mscr_space_map *m = calloc(1, sizeof *m);
+  mscr_outline_raster *r = NULL;
+  if (!m) return mscr_why(MSCR_ENOMEM, why, why_size, "out of memory");
+  m->n_advances = n;
+  for (size_t j = 0; j < n; j++) {
+    const double a =
+        point ? s->advance_min : s->advance_min + (s->advance_max - s->advance_min) * (double)j / (double)(n - 1);
+    mscr_rod *adv = NULL;
+    if ((st = mscr_rod_advance(rod, &s->shaft, a, &adv, why, why_size)) != MSCR_OK) goto fail;
+    mscr_params q = *p;
+    q.elements = adv->n_elements;
+    st = mscr_workspace_map_compute(adv, &s->map, &q, &maps[j], why, why_size);
+    mscr_rod_free(adv);
+    if (st != MSCR_OK) goto fail;
+    m->step1_failures += maps[j]->step1_failures;
+  }
+  if (point) {
+    /* One advance: the planar map's own outlines, cut at the axis. */
+    m->cell = maps[0]->cell;
+    if (!clipped_copy(maps[0]->reachable, maps[0]->n_reachable, &m->reachable, &m->n_reachable) ||
+        !clipped_copy(maps[0]->force_capable, maps[0]->n_force_capable, &m->force_capable, &m->n_force_capable))
+      goto nomem;
+    goto measure;
+  }
+  /* The raster spans the tips with y above -RASTER_PAD nodes; everything below is cut off at y = 0 afterwards. */
+  double x_lo = INFINITY, x_hi = -INFINITY, y_hi = 0.0;
+  for (size_t j = 0; j < n; j++)
+    for (size_t i = 0; i < maps[j]->n_angles * maps[j]->n_fields; i++) {
+      const mscr_workspace_map_sample *q = &maps[j]->samples[i];
+      if (q->status != MSCR_OK || !isfinite(q->tip_x)) continue;
+      x_lo = fmin(x_lo, q->tip_x);
+      x_hi = fmax(x_hi, q->tip_x);
+      y_hi = fmax(y_hi, q->tip_y);
+    }
+  if (!(x_hi >= x_lo)) x_lo = x_hi = rod->length;
+  const double extent = fmax(fmax(x_hi - x_lo, y_hi), 1e-3 * rod->length);
+  const double h = extent / (double)(s->map.raster_size - 1);
+  const size_t nx = (size_t)ceil((x_hi - x_lo) / h) + 1 + 2 * RASTER_PAD;
+  const size_t ny = (size_t)ceil(y_hi / h) + 1 + 2 * RASTER_PAD;
+  if (!(r = mscr_outline_raster_alloc(nx, ny))) {
+    st = mscr_why(MSCR_ENOMEM, why, why_size, "out of memory for the raster");
+    goto fail;
+  }
+  r->x0 = x_lo - RASTER_PAD * h;
+  r->y0 = -RASTER_PAD * h;
+  r->h = h;
+  m->cell = h;
+  const double cont = s->map.continuity_angle;
+  for (size_t j = 0; j < n; j++) {
+    /* Each advance's own set, from its map's refined outlines; the force-capable part carries the force level. */
+    const mscr_workspace_map *mj = maps[j], *mk = j + 1 < n ? maps[j + 1] : NULL;
+    if (!raster_polygons(r, mj->reachable, mj->n_reachable, -INFINITY) ||
+        !raster_polygons(r, mj->force_capable, mj->n_force_capable, s->map.force_min))
+      goto nomem;
+    if (!mk) continue;
+    /* Between this advance and the next: the faces in (B1, s) and (psi, s). */
+    const size_t na = mj->n_angles, nf = mj->n_fields;
+    for (size_t a = 0; a < na; a++)
+      for (size_t f = 0; f < nf; f++) {
+        const mscr_workspace_map_sample *q0 = &mj->samples[a * nf + f];
+        if (f + 1 < nf) {
+          const mscr_workspace_map_sample *q[4] = {q0, &mj->samples[a * nf + f + 1], &mk->samples[a * nf + f + 1],
+                                                   &mk->samples[a * nf + f]};
+          const int ok[4] = {!q[1]->snapped, 1, !q[2]->snapped, 1};
+          raster_quad(r, q, ok, cont);
+        }
+        if (a + 1 < na) {
+          const mscr_workspace_map_sample *q[4] = {q0, &mj->samples[(a + 1) * nf + f], &mk->samples[(a + 1) * nf + f],
+                                                   &mk->samples[a * nf + f]};
+          const int ok[4] = {1, 1, 1, 1};
+          raster_quad(r, q, ok, cont);
+        }
+      }
+  }
+  /* Outlines close along the raster's border: its bottom rows lie below y = 0, where the clip cuts anyway. */
+  for (size_t i = 0; i < nx; i++)
+    r->in[i] = 0;
+  const double tol = s->map.outline_tolerance * h;
+  if ((st = mscr_outline_trace(r, 0, 0.0, tol, &m->reachable, &m->n_reachable)) != MSCR_OK ||
+      (st = mscr_outline_trace(r, 1, s->map.force_min, tol, &m->force_capable, &m->n_force_capable)) != MSCR_OK) {
+    mscr_why(st, why, why_size, "out of memory for the outlines");
+    goto fail;
+  }
+  for (size_t k = 0; k < m->n_reachable; k++)
+    if (!clip_upper(&m->reachable[k])) goto nomem;
+  for (size_t k = 0; k < m->n_force_capable; k++)
+    if (!clip_upper(&m->force_capable[k])) goto nomem;
+measure:
+  for (size_t k = 0; k < m->n_reachable; k++)
+    m->reachable_area += m->reachable[k].area;
+  for (size_t k = 0; k < m->n_force_capable; k++)
+    m->force_capable_area += m->force_capable[k].area;
+  m->reachable_volume = mscr_space_revolution_volume(m->reachable, m->n_reachable);
+  m->force_capable_volume = mscr_space_revolution_volume(m->force_capable, m->n_force_capable);
+  mscr_outline_raster_free(r);
+  for (size_t j = 0; j < n; j++)
+    mscr_workspace_map_free(maps[j]);
+  *out = m;
+  return MSCR_OK;
+nomem:
+  st = mscr_why(MSCR_ENOMEM, why, why_size, "out of memory for the outlines");
+fail:
+  mscr_outline_raster_free(r);
+  for (size_t j = 0; j < n; j++)
+    mscr_workspace_map_free(maps[j]);
+  mscr_space_map_free(m);
+  return st;
+}

@@ -1,0 +1,205 @@
+/* Maps in space: Pappus volumes against closed forms (a ring of rectangular section, a torus) and against Monte Carlo
+ * sampling of the computed solid; the section of a single advance against the planar map's upper half; a range of
+ * advances holds every advance's set (every sample tip inside the section) and grows with the range; refusals. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_rng.h>
+
+#include "mscr/mscr_material.h"
+#include "mscr/mscr_rod.h"
+#include "mscr/mscr_space.h"
+#include "mscr_test.h"
+
+static const double OPTIMUM[10] = {0.2, 0, 1, 1, 1, 0, 1, 0, 1, 1};
+
+static mscr_polygon polygon(const double *xy, size_t n)
+{
+  mscr_polygon p = {.n_points = n + 1, .xy = malloc(2 * (n + 1) * sizeof(double))};
+  memcpy(p.xy, xy, 2 * n * sizeof(double));
+  p.xy[2 * n] = xy[0];
+  p.xy[2 * n + 1] = xy[1];
+  p.area = mscr_outline_area(p.xy, p.n_points);
+  return p;
+}
+
+static void test_pappus_closed_forms(void)
+{
+  /* A rectangle [a, b] x [r0, r1]: the ring pi (r1^2 - r0^2) (b - a); clockwise, the volume is negative. */
+  const double rect[8] = {0.01, 0.002, 0.03, 0.002, 0.03, 0.005, 0.01, 0.005};
+  mscr_polygon p = polygon(rect, 4);
+  CHECK_NEAR(mscr_space_revolution_volume(&p, 1), M_PI * (0.005 * 0.005 - 0.002 * 0.002) * 0.02, 1e-18);
+  free(p.xy);
+  /* A disc of radius r centred at rho = R: the torus 2 pi^2 R r^2, approached by a polygon of n sides like its area. */
+  const double R = 0.01, r = 0.003;
+  const size_t n = 4096;
+  double *xy = malloc(2 * n * sizeof *xy);
+  for (size_t i = 0; i < n; i++) {
+    xy[2 * i] = 0.02 + r * cos(2.0 * M_PI * (double)i / (double)n);
+    xy[2 * i + 1] = R + r * sin(2.0 * M_PI * (double)i / (double)n);
+  }
+  p = polygon(xy, n);
+  const double shrink = p.area / (M_PI * r * r); /* the inscribed polygon's area deficit, O(1/n^2) */
+  CHECK_NEAR(mscr_space_revolution_volume(&p, 1) / shrink, 2.0 * M_PI * M_PI * R * r * r, 1e-15);
+  free(p.xy);
+  free(xy);
+}
+
+static mscr_rod *make_rod(const mscr_material *m, const mscr_params *p)
+{
+  mscr_rod *rod = NULL;
+  if (mscr_rod_from_design(m, OPTIMUM, 10, p, &rod, NULL, 0) != MSCR_OK) exit(EXIT_FAILURE);
+  return rod;
+}
+
+/* A coarse grid keeps the test fast. */
+static void coarse(mscr_space_map_spec *s)
+{
+  s->map.field_step = 2e-3;
+  s->map.angle_step = 2.0 * M_PI / 180.0;
+  s->map.raster_size = 512;
+  s->map.threads = 2;
+}
+
+static void test_single_advance(void)
+{
+  mscr_material m;
+  mscr_params p;
+  mscr_material_default(&m);
+  mscr_params_default(&p);
+  mscr_rod *rod = make_rod(&m, &p);
+  mscr_space_map_spec s;
+  mscr_space_map_spec_default(&s, &m);
+  coarse(&s);
+  mscr_space_map *sm = NULL;
+  CHECK_STATUS(mscr_space_map_compute(rod, &s, &p, &sm, NULL, 0), MSCR_OK);
+  mscr_workspace_map *planar = NULL;
+  CHECK_STATUS(mscr_workspace_map_compute(rod, &s.map, &p, &planar, NULL, 0), MSCR_OK);
+  /* The planar set is symmetric about the axis: the section is its upper half, the planar outlines cut at y = 0. Its
+   * area is half the planar one to the outlines' asymmetry, a fraction of a node spacing along the perimeter. */
+  const double half = 0.5 * planar->reachable_area;
+  if (getenv("MSCR_TEST_VERBOSE"))
+    fprintf(stderr, "single advance: section %.4g mm^2, planar half %.4g mm^2, volume %.4g mm^3\n",
+            1e6 * sm->reachable_area, 1e6 * half, 1e9 * sm->reachable_volume);
+  CHECK_MSG(fabs(sm->reachable_area - half) <= 0.01 * half, "section %.4g, half the planar map %.4g m^2",
+            sm->reachable_area, half);
+  CHECK(sm->force_capable_area > 0.0 && sm->force_capable_area <= sm->reachable_area);
+  CHECK(sm->reachable_volume > 0.0 && sm->force_capable_volume <= sm->reachable_volume);
+  for (size_t k = 0; k < sm->n_reachable; k++)
+    for (size_t i = 0; i < sm->reachable[k].n_points; i++)
+      CHECK(sm->reachable[k].xy[2 * i + 1] >= 0.0);
+  mscr_workspace_map_free(planar);
+  mscr_space_map_free(sm);
+  mscr_rod_free(rod);
+}
+
+/* A range of 10 mm: every sample tip of every advance (y >= 0) lies in the section, to the outline's accuracy; the
+ * section holds the single advance's; the volume equals Monte Carlo sampling of the solid. */
+static void test_range(void)
+{
+  mscr_material m;
+  mscr_params p;
+  mscr_material_default(&m);
+  mscr_params_default(&p);
+  mscr_rod *rod = make_rod(&m, &p);
+  mscr_space_map_spec s;
+  mscr_space_map_spec_default(&s, &m);
+  coarse(&s);
+  mscr_space_map *one = NULL, *range = NULL;
+  CHECK_STATUS(mscr_space_map_compute(rod, &s, &p, &one, NULL, 0), MSCR_OK);
+  s.advance_max = 0.01;
+  s.n_advances = 6;
+  CHECK_STATUS(mscr_space_map_compute(rod, &s, &p, &range, NULL, 0), MSCR_OK);
+  CHECK(range->reachable_area > 2.0 * one->reachable_area && range->reachable_volume > one->reachable_volume);
+  /* Sample tips of advances 0, 2 and 10 mm: inside, or within 2 cells of the outline. */
+  size_t outside = 0, checked = 0;
+  const double advances[3] = {0.0, 0.002, 0.01};
+  for (int j = 0; j < 3; j++) {
+    mscr_rod *adv = NULL;
+    CHECK_STATUS(mscr_rod_advance(rod, &s.shaft, advances[j], &adv, NULL, 0), MSCR_OK);
+    mscr_params q = p;
+    q.elements = adv->n_elements;
+    mscr_workspace_map *mj = NULL;
+    CHECK_STATUS(mscr_workspace_map_compute(adv, &s.map, &q, &mj, NULL, 0), MSCR_OK);
+    for (size_t i = 0; i < mj->n_angles * mj->n_fields; i += 7) {
+      const mscr_workspace_map_sample *t = &mj->samples[i];
+      if (t->status != MSCR_OK || t->tip_y < 0.0) continue;
+      checked++;
+      if (!mscr_outline_contains(range->reachable, range->n_reachable, t->tip_x, t->tip_y) &&
+          mscr_outline_distance(range->reachable, range->n_reachable, t->tip_x, t->tip_y) > 2.0 * range->cell)
+        outside++;
+    }
+    mscr_workspace_map_free(mj);
+    mscr_rod_free(adv);
+  }
+  CHECK_MSG(outside == 0 && checked > 1000, "%zu of %zu sample tips outside the section", outside, checked);
+  /* Monte Carlo: points of the bounding cylinder whose (x, rho) lies in the section. */
+  double x_lo = INFINITY, x_hi = -INFINITY, rho_hi = 0.0;
+  for (size_t k = 0; k < range->n_reachable; k++)
+    for (size_t i = 0; i < range->reachable[k].n_points; i++) {
+      x_lo = fmin(x_lo, range->reachable[k].xy[2 * i]);
+      x_hi = fmax(x_hi, range->reachable[k].xy[2 * i]);
+      rho_hi = fmax(rho_hi, range->reachable[k].xy[2 * i + 1]);
+    }
+  gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+  gsl_rng_set(rng, 5);
+  const size_t samples = 200000;
+  size_t inside = 0;
+  for (size_t i = 0; i < samples; i++) {
+    const double x = x_lo + (x_hi - x_lo) * gsl_rng_uniform(rng), y = rho_hi * (2.0 * gsl_rng_uniform(rng) - 1.0),
+                 z = rho_hi * (2.0 * gsl_rng_uniform(rng) - 1.0);
+    inside += mscr_outline_contains(range->reachable, range->n_reachable, x, hypot(y, z));
+  }
+  const double box = (x_hi - x_lo) * 4.0 * rho_hi * rho_hi, frac = (double)inside / (double)samples;
+  const double mc = box * frac, sigma = box * sqrt(frac * (1.0 - frac) / (double)samples);
+  if (getenv("MSCR_TEST_VERBOSE"))
+    fprintf(stderr, "range: area %.4g mm^2, Pappus %.5g mm^3, Monte Carlo %.5g +- %.2g mm^3\n",
+            1e6 * range->reachable_area, 1e9 * range->reachable_volume, 1e9 * mc, 1e9 * sigma);
+  CHECK_MSG(fabs(mc - range->reachable_volume) <= 4.0 * sigma, "Pappus %.6g, Monte Carlo %.6g +- %.2g m^3",
+            range->reachable_volume, mc, sigma);
+  gsl_rng_free(rng);
+  mscr_space_map_free(one);
+  mscr_space_map_free(range);
+  mscr_rod_free(rod);
+}
+
+static void test_errors(void)
+{
+  mscr_material m;
+  mscr_params p;
+  mscr_material_default(&m);
+  mscr_params_default(&p);
+  mscr_rod *rod = make_rod(&m, &p);
+  mscr_space_map_spec s;
+  mscr_space_map_spec_default(&s, &m);
+  mscr_space_map *sm = NULL;
+  char why[256];
+  s.advance_min = 0.02;
+  s.advance_max = 0.01;
+  CHECK_STATUS(mscr_space_map_compute(rod, &s, &p, &sm, why, sizeof why), MSCR_EINVAL);
+  CHECK(sm == NULL && strstr(why, "advance range") != NULL);
+  s.advance_min = NAN;
+  CHECK_STATUS(mscr_space_map_compute(rod, &s, &p, &sm, why, sizeof why), MSCR_EINVAL);
+  mscr_space_map_spec_default(&s, &m);
+  s.advance_max = 0.01;
+  s.n_advances = 1;
+  CHECK_STATUS(mscr_space_map_compute(rod, &s, &p, &sm, why, sizeof why), MSCR_EINVAL);
+  CHECK(strstr(why, "n_advances") != NULL);
+  mscr_space_map_spec_default(&s, &m);
+  s.shaft.shear_modulus = -1.0;
+  CHECK_STATUS(mscr_space_map_compute(rod, &s, &p, &sm, why, sizeof why), MSCR_EINVAL);
+  mscr_space_map_free(NULL);
+  mscr_rod_free(rod);
+}
+
+int main(void)
+{
+  gsl_set_error_handler_off();
+  test_pappus_closed_forms();
+  test_single_advance();
+  test_range();
+  test_errors();
+  return mscr_test_report("test_space_map");
+}

@@ -90,13 +90,12 @@ int mscr_cli_parse_pair(const char *text, double out[2])
   if (!text) return -1;
   const char *comma = strchr(text, ',');
   if (!comma || strchr(comma + 1, ',')) return -1;
-  size_t n = (size_t)(comma - text);
-  char first[64];
-  if (n == 0 || n >= sizeof first) return -1;
-  memcpy(first, text, n);
-  first[n] = '\0';
-  double x, y;
-  if (mscr_cli_parse_double(first, &x) != 0 || mscr_cli_parse_double(comma + 1, &y) != 0) return -1;
+  /* The first number must end exactly at the comma, where strtod stops too; no copy, so no length limit. */
+  const size_t n = decimal_prefix(text);
+  if (n == 0 || n != (size_t)(comma - text)) return -1;
+  char *end = NULL;
+  double x = strtod(text, &end), y;
+  if (end != comma || !isfinite(x) || mscr_cli_parse_double(comma + 1, &y) != 0) return -1;
   out[0] = x;
   out[1] = y;
   return 0;

@@ -702,12 +702,27 @@ mscr_status mscr_certify_checkpoint_load(const char *path, const mscr_certify_sp
     if (errno || *end || sum != h) BAD("checkpoint '%s' is damaged (checksum mismatch)", path);
     if (fgetc(f) != EOF) BAD("checkpoint '%s' has data after its checksum", path);
   }
-  /* The counts must be those of exactly the indices below next. */
+  /* The counts must be those of exactly the indices below next (compared without overflow, since every count is
+   * read from the file): each feasible design is in the histogram once, the top list holds the best feasible ones. */
   if (*next > mscr_certify_total(s) || tally->evaluated > *next || tally->below_floor != *next - tally->evaluated ||
-      tally->feasible + tally->failed > tally->evaluated)
+      tally->feasible > tally->evaluated || tally->failed > tally->evaluated - tally->feasible ||
+      (tally->failed > 0 && tally->first_failed >= *next))
     BAD("checkpoint '%s' is inconsistent (counts do not match its progress)", path);
-  for (size_t k = 1; k < tally->top_len; ++k)
-    if (!mscr_certify_entry_before(&tally->top[k - 1], &tally->top[k]) || tally->top[k].index >= *next)
+  {
+    uint64_t binned = tally->histogram_below;
+    int overflow = tally->histogram_above > UINT64_MAX - binned;
+    binned += tally->histogram_above;
+    for (size_t b = 0; b < MSCR_CERTIFY_BINS && !overflow; ++b) {
+      overflow = tally->histogram[b] > UINT64_MAX - binned;
+      binned += tally->histogram[b];
+    }
+    if (overflow || binned != tally->feasible)
+      BAD("checkpoint '%s' is inconsistent (the histogram does not add up to the feasible count)", path);
+  }
+  if (tally->top_len != (tally->feasible < s->top_n ? tally->feasible : (uint64_t)s->top_n))
+    BAD("checkpoint '%s' is inconsistent (the top list's length does not match the feasible count)", path);
+  for (size_t k = 0; k < tally->top_len; ++k)
+    if ((k > 0 && !mscr_certify_entry_before(&tally->top[k - 1], &tally->top[k])) || tally->top[k].index >= *next)
       BAD("checkpoint '%s' is inconsistent (top list out of order)", path);
 #undef BAD
 done:

@@ -15,6 +15,25 @@ set(CMAKE_C_EXTENSIONS OFF)
 set(CMAKE_CXX_STANDARD 14)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 add_compile_options(-Wall -Wextra -Wpedantic)
+
+# AddressSanitizer and UndefinedBehaviorSanitizer over everything this build compiles; undefined behaviour stops the
+# program instead of printing and going on, so that a test fails on it. See docs/quality.md.
+option(MSCR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer (any UB is fatal)" OFF)
+# The libFuzzer targets of test/fuzz (clang only); they imply the sanitizers.
+option(MSCR_FUZZ "Build the fuzz targets of test/fuzz with clang's libFuzzer (implies MSCR_SANITIZE)" OFF)
+if(MSCR_FUZZ)
+  if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "MSCR_FUZZ needs clang (configure with -DCMAKE_C_COMPILER=clang)")
+  endif()
+  set(MSCR_SANITIZE ON)
+  # Coverage for the fuzzers in every object; only the fuzz targets link libFuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+if(MSCR_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  string(APPEND CMAKE_EXE_LINKER_FLAGS " -fsanitize=address,undefined")
+  string(APPEND CMAKE_SHARED_LINKER_FLAGS " -fsanitize=address,undefined")
+endif()
 # M_PI and the POSIX calls (rename, fsync, clock_gettime) under strict C11.
 add_compile_definitions(_DEFAULT_SOURCE)
 
@@ -131,8 +150,67 @@ endforeach()
 add_dependencies(tests mscr)
 
 # ---------------------------------------------------------------------------------------------------------------
+# Fuzz targets (MSCR_FUZZ): each is a libFuzzer program test/fuzz/fuzz_<name>.c with its seed corpus in
+# test/fuzz/<name>/, and a short bounded run of it is a ctest test. A new target is one line below:
+#   mscr_fuzz_target(<name> <sources...> [LIBS <libraries...>])
+# ---------------------------------------------------------------------------------------------------------------
+if(MSCR_FUZZ)
+  set(MSCR_FUZZ_SECONDS 5 CACHE STRING "Seconds of each fuzz target's run under ctest")
+  function(mscr_fuzz_target name)
+    cmake_parse_arguments(FUZZ "" "" "LIBS" ${ARGN})
+    add_executable(fuzz_${name} ${FUZZ_UNPARSED_ARGUMENTS})
+    target_link_libraries(fuzz_${name} PRIVATE mscr_core ${FUZZ_LIBS})
+    target_include_directories(fuzz_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/tool)
+    set_property(TARGET fuzz_${name} APPEND_STRING PROPERTY LINK_FLAGS " -fsanitize=fuzzer")
+    add_test(NAME fuzz.${name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/fuzz.sh --target
+             $<TARGET_FILE:fuzz_${name}> ${CMAKE_CURRENT_SOURCE_DIR}/test/fuzz/${name} ${MSCR_FUZZ_SECONDS})
+    add_dependencies(tests fuzz_${name})
+  endfunction()
+  set(F ${CMAKE_CURRENT_SOURCE_DIR}/test/fuzz)
+  mscr_fuzz_target(design_load ${F}/fuzz_design_load.c)
+  mscr_fuzz_target(cli_numbers ${F}/fuzz_cli_numbers.c ${CMAKE_CURRENT_SOURCE_DIR}/src/tool/cli.c)
+  mscr_fuzz_target(phi_list ${F}/fuzz_phi_list.c)
+  mscr_fuzz_target(certify_checkpoint ${F}/fuzz_certify_checkpoint.c)
+endif()
+
+# ---------------------------------------------------------------------------------------------------------------
 # ROS node and rostests
 # ---------------------------------------------------------------------------------------------------------------
 if(MSCR_ROS)
   include(${CMAKE_CURRENT_SOURCE_DIR}/src/node/ros.cmake)
+endif()
+
+# ---------------------------------------------------------------------------------------------------------------
+# Under the sanitizers every report goes to a file of its own in sanitizer-reports/ as well as failing its program,
+# so that a report is seen even where a test looks only at an exit status (mscr's exit 1 is also "no solution").
+# The test sanitizer.reports runs after all the others and fails when any report was written.
+# ---------------------------------------------------------------------------------------------------------------
+if(MSCR_SANITIZE)
+  set(MSCR_SANITIZER_REPORTS ${CMAKE_BINARY_DIR}/sanitizer-reports)
+  set(MSCR_SANITIZER_SUPP ${CMAKE_CURRENT_SOURCE_DIR}/test/sanitizer)
+  set(MSCR_ASAN_OPTIONS "detect_leaks=1:abort_on_error=0:log_path=${MSCR_SANITIZER_REPORTS}/asan")
+  set(MSCR_SANITIZER_ENV
+    "UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1:log_path=${MSCR_SANITIZER_REPORTS}/ubsan"
+    "LSAN_OPTIONS=suppressions=${MSCR_SANITIZER_SUPP}/lsan.supp:print_suppressions=0")
+  get_property(MSCR_ALL_TESTS DIRECTORY PROPERTY TESTS)
+  foreach(t ${MSCR_ALL_TESTS})
+    if(t MATCHES "^fuzz\\.")
+      # libFuzzer reports its findings itself and saves the input; it needs the reports on stderr.
+      set_property(TEST ${t} PROPERTY ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1"
+        "UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1")
+    elseif(t STREQUAL "cli.test_certify")
+      # Open MPI's leaks are matched by library name, which needs full stacks (test/sanitizer/lsan.supp).
+      set_property(TEST ${t} PROPERTY ENVIRONMENT "ASAN_OPTIONS=${MSCR_ASAN_OPTIONS}:fast_unwind_on_malloc=0"
+        ${MSCR_SANITIZER_ENV})
+    else()
+      set_property(TEST ${t} PROPERTY ENVIRONMENT "ASAN_OPTIONS=${MSCR_ASAN_OPTIONS}" ${MSCR_SANITIZER_ENV})
+    endif()
+    set_property(TEST ${t} PROPERTY FIXTURES_REQUIRED sanitizer_reports)
+  endforeach()
+  add_test(NAME sanitizer.clear COMMAND ${CMAKE_COMMAND} -E remove_directory ${MSCR_SANITIZER_REPORTS})
+  add_test(NAME sanitizer.reports COMMAND bash -c
+    "if ls -A \"$1\" 2>/dev/null | grep -q .; then echo \"sanitizer reports in $1:\"; cat \"$1\"/*; exit 1; fi; echo 'no sanitizer report'"
+    _ ${MSCR_SANITIZER_REPORTS})
+  set_tests_properties(sanitizer.clear PROPERTIES FIXTURES_SETUP sanitizer_reports)
+  set_tests_properties(sanitizer.reports PROPERTIES FIXTURES_CLEANUP sanitizer_reports)
 endif()

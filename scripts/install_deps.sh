@@ -1,5 +1,6 @@
 #!/bin/bash
-# Install the Debian packages the build, the tests and the demo need; installs only what is missing.
+# Install the Debian packages the build, the tests and the demo need (clang, its sanitizer and libFuzzer runtimes and
+# libomp for the sanitizer build); installs only what is missing.
 set -euo pipefail
 export PATH=/usr/bin:/bin:/usr/sbin:/sbin:$PATH
 
@@ -12,6 +13,7 @@ packages=(
   librostest-dev python3-rostest python3-roslaunch python3-rosservice python3-rostopic python3-rosnode
   python3-rosparam python3-rospy python3-roslib
   rosout rosbash rospack-tools libgsl-dev libgtest-dev catkin-lint libopenmpi-dev openmpi-bin
+  clang libclang-rt-14-dev libomp-dev
 )
 
 missing=()

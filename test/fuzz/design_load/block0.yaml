@@ -1,0 +1,4 @@
+design:
+- 0.2
+- 0
+force_max: 0.3

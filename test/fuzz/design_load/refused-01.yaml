@@ -1,0 +1,3 @@
+design: [0.2, 0]
+length: 0.03
+length: 0.04

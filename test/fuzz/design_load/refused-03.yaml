@@ -1,0 +1,2 @@
+design: [0.2, 0]
+length: .nan

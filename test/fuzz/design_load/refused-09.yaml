@@ -1,0 +1,1 @@
+design: [0.2, 0] trailing

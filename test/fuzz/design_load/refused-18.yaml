@@ -1,0 +1,2 @@
+design:
+length: 0.03

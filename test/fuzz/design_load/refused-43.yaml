@@ -1,0 +1,2 @@
+design: [0.2, 0]
+max_field: 0x10

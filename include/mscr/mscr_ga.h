@@ -17,6 +17,8 @@ extern "C" {
 
 /* Largest number of values in the allowed set of a voxel. */
 #define MSCR_GA_ALLOWED_MAX 32
+/* Largest population and voxel count: every random draw of a run must lie within the generator's 32-bit range. */
+#define MSCR_GA_COUNT_MAX 2147483648UL
 
 /* How the fitness values of a generation become expected numbers of offspring in stochastic universal sampling. */
 typedef enum {
@@ -63,8 +65,9 @@ typedef struct {
 /* Fill p with the defaults documented above. */
 void mscr_ga_params_default(mscr_ga_params *p);
 
-/* MSCR_OK when p describes a run: population >= 2, n_voxels >= 1, 1 <= n_allowed <= MSCR_GA_ALLOWED_MAX with
- * finite distinct values, elites <= population, elites + crossover + mutants = population, rates in [0, 1],
+/* MSCR_OK when p describes a run: 2 <= population <= MSCR_GA_COUNT_MAX, 1 <= n_voxels <= MSCR_GA_COUNT_MAX (and
+ * population x n_voxels doubles addressable), 1 <= n_allowed <= MSCR_GA_ALLOWED_MAX with finite distinct values,
+ * elites <= population, elites + crossover + mutants = population (without wrapping around), rates in [0, 1],
  * tolerance finite and >= 0, generations_max >= 1. Otherwise MSCR_EINVAL with a sentence in why. */
 mscr_status mscr_ga_params_check(const mscr_ga_params *p, char *why, size_t why_size);
 

@@ -7,7 +7,9 @@ extern "C" {
 #endif
 
 /* Zero is success; the other values say why a call did not produce its answer.
- * Library code never exits, aborts or prints: it returns one of these. */
+ * Library code never exits, aborts or prints: it returns one of these. This holds with GSL's default error handler
+ * (which aborts) as well as with any other: the library changes no GSL setting, and none of its GSL calls can reach
+ * the handler (test/core/test_no_abort.c keeps the default handler and drives them to their edges). */
 typedef enum {
   MSCR_OK = 0,
   MSCR_EINVAL,        /* an argument is invalid (NaN, infinite, out of range, wrong size) */

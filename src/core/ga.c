@@ -47,6 +47,13 @@ mscr_status mscr_ga_params_check(const mscr_ga_params *p, char *why, size_t why_
   if (p->population < 2)
     return mscr_why(MSCR_EINVAL, why, why_size, "population must be at least 2 (got %zu)", p->population);
   if (p->n_voxels < 1) return mscr_why(MSCR_EINVAL, why, why_size, "a design needs at least one voxel");
+  /* Every random draw is of at most population + 1 or n_voxels values, which the generator's 32-bit range must
+   * hold (GSL would call its error handler otherwise), and population x n_voxels bytes must be countable. */
+  if (p->population > MSCR_GA_COUNT_MAX || p->n_voxels > MSCR_GA_COUNT_MAX ||
+      p->population > SIZE_MAX / sizeof(double) / p->n_voxels)
+    return mscr_why(MSCR_EINVAL, why, why_size,
+                    "population (%zu) and n_voxels (%zu) must each be at most %lu and their product addressable",
+                    p->population, p->n_voxels, (unsigned long)MSCR_GA_COUNT_MAX);
   if (p->n_allowed < 1) return mscr_why(MSCR_EINVAL, why, why_size, "the allowed set of voxel values is empty");
   if (p->n_allowed > MSCR_GA_ALLOWED_MAX)
     return mscr_why(MSCR_EINVAL, why, why_size, "the allowed set has %zu values, more than the %d supported",
@@ -61,7 +68,9 @@ mscr_status mscr_ga_params_check(const mscr_ga_params *p, char *why, size_t why_
   if (p->elites > p->population)
     return mscr_why(MSCR_EINVAL, why, why_size, "elites (%zu) exceed the population (%zu)", p->elites,
                     p->population);
-  if (p->elites + p->crossover + p->mutants != p->population)
+  /* Summed with a check for wrap-around, so that counts whose sum wraps cannot pass for the population. */
+  if (p->crossover > SIZE_MAX - p->elites || p->mutants > SIZE_MAX - p->elites - p->crossover ||
+      p->elites + p->crossover + p->mutants != p->population)
     return mscr_why(MSCR_EINVAL, why, why_size,
                     "elites + crossover + mutants must equal the population (%zu + %zu + %zu != %zu)", p->elites,
                     p->crossover, p->mutants, p->population);
@@ -261,6 +270,28 @@ typedef struct {
   design_cache cache;
 } ga_run;
 
+/* The generator, allocated here rather than by gsl_rng_alloc, which calls GSL's error handler (by default: abort)
+ * when out of memory; the library reports ENOMEM instead. gsl_rng_set has no failure. */
+static gsl_rng *rng_alloc(void)
+{
+  gsl_rng *rng = malloc(sizeof *rng);
+  if (!rng) return NULL;
+  rng->type = gsl_rng_mt19937;
+  rng->state = calloc(1, gsl_rng_mt19937->size);
+  if (!rng->state) {
+    free(rng);
+    return NULL;
+  }
+  return rng;
+}
+
+static void rng_free(gsl_rng *rng)
+{
+  if (!rng) return;
+  free(rng->state);
+  free(rng);
+}
+
 static void run_free(ga_run *r)
 {
   if (r->thread_state) {
@@ -278,7 +309,7 @@ static void run_free(ga_run *r)
   free(r->selected);
   free(r->pending);
   cache_free(&r->cache);
-  gsl_rng_free(r->rng);
+  rng_free(r->rng);
 }
 
 static mscr_status run_alloc(ga_run *r, const mscr_ga_params *p, const mscr_ga_problem *problem)
@@ -294,7 +325,7 @@ static mscr_status run_alloc(ga_run *r, const mscr_ga_params *p, const mscr_ga_p
   if (r->n_threads < 1) r->n_threads = 1;
   const size_t n = p->population, v = p->n_voxels;
   if (cache_init(&r->cache, v) != MSCR_OK) return MSCR_ENOMEM;
-  r->rng = gsl_rng_alloc(gsl_rng_mt19937);
+  r->rng = rng_alloc();
   r->thread_state = calloc(r->n_threads, sizeof *r->thread_state);
   r->thread_phi = malloc(r->n_threads * v * sizeof *r->thread_phi);
   r->genes = malloc(n * v);

@@ -97,14 +97,14 @@ int main(int argc, char **argv)
     const int score_repeats = k > 100 ? repeats / 10 + 1 : repeats;
     for (int i = 0; i < score_repeats; i++) {
       const double t0 = now();
-      mscr_score(rod, &spec, &p, w, &r);
+      mscr_score(rod, &spec, &p, w, &r, NULL, 0);
       t[i] = now() - t0;
       sink += r.score;
     }
     report("design score, default design", k, t, score_repeats);
     for (int i = 0; i < score_repeats; i++) {
       const double t0 = now();
-      mscr_score(soft, &spec, &p, w, &r);
+      mscr_score(soft, &spec, &p, w, &r, NULL, 0);
       t[i] = now() - t0;
       sink += r.score;
     }

@@ -23,7 +23,8 @@ mscr_status mscr_contact_solve(const mscr_rod *rod, const mscr_state *start, dou
                                mscr_scratch *w, mscr_state *out);
 
 /* One continuation step of a pinned state to a neighbouring field at the same pin and direction (the step-2 analogue
- * of mscr_shape_continue). MSCR_EFOLD (out untouched) when the branch folds in between. */
+ * of mscr_shape_continue). MSCR_EFOLD (out untouched) when the branch folds in between; MSCR_EINVAL for a NaN,
+ * infinite or negative field2 or a start that is not pinned; MSCR_EFIELD above p->max_field. */
 mscr_status mscr_contact_continue(const mscr_rod *rod, const mscr_state *from, double field2, const mscr_params *p,
                                   mscr_scratch *w, mscr_state *out);
 

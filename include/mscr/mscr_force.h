@@ -23,8 +23,8 @@ typedef struct {
 /* From the step-1 state `start` (B1, psi), find B2 in [B1, max_field] [T] with contact force R(B2) = force [N]
  * (to 1e-9 N). The step-2 state goes to `state` when not NULL.
  * MSCR_OK when attainable; MSCR_EUNATTAINABLE when R stays below it up to max_field or up to a fold of the branch,
- * with result holding the largest R available; MSCR_EINVAL for non-finite input, force <= 0, or max_field outside
- * [B1, p->max_field]. */
+ * with result holding the largest R available; MSCR_EFIELD for a finite max_field above p->max_field; MSCR_EINVAL
+ * for non-finite input, force <= 0, max_field below B1, or a state of another size. */
 mscr_status mscr_force(const mscr_rod *rod, const mscr_state *start, double force, double max_field,
                        const mscr_params *p, mscr_scratch *w, mscr_force_result *result, mscr_state *state);
 

@@ -131,8 +131,8 @@ mscr_status mscr_ga_run(const mscr_ga_params *p, const mscr_ga_problem *problem,
 /* The paper's design optimisation: mscr_ga_run with the design score (s, solved with p on the material m) as the
  * fitness, each thread with its own rod and workspace. Every allowed value must be a valid volume fraction and
  * p->elements a multiple of ga->n_voxels. The best design is scored once more at the end into best_score (when not
- * NULL): its score, the B1 that attains it and the force there. Statuses as mscr_ga_run, plus those of the final
- * score. */
+ * NULL): its score, the B1 that attains it and the force there. Statuses as mscr_ga_run (MSCR_EFIELD for a spec
+ * whose B2 is above p->max_field), plus those of the final score. */
 mscr_status mscr_ga_optimize_design(const mscr_ga_params *ga, const mscr_material *m, const mscr_params *p,
                                  const mscr_score_spec *s, mscr_ga_progress_fn progress, void *progress_user,
                                  mscr_ga_result *result, mscr_score_result *best_score, char *why, size_t why_size);

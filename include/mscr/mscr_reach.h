@@ -43,7 +43,8 @@ void mscr_reach_spec_default(mscr_reach_spec *s);
 /* Find (B1, psi) with B1 <= s->max_field whose step-1 tip lands on (target_x, target_y) [m]; among several, the one
  * with the smallest B1. The state of the answer goes to `state` when not NULL.
  * MSCR_OK when reachable; MSCR_EUNREACHABLE when not, with result holding the nearest reachable tip and its field;
- * MSCR_EINVAL for non-finite input or a max_field above p->max_field. */
+ * MSCR_EFIELD for a finite s->max_field above p->max_field; MSCR_EINVAL for non-finite input, a max_field or
+ * tolerance that is not positive, or a state of another size. */
 mscr_status mscr_reach(const mscr_rod *rod, double target_x, double target_y, const mscr_reach_spec *s,
                        const mscr_params *p, mscr_scratch *w, mscr_reach_result *result, mscr_state *state);
 

@@ -45,17 +45,20 @@ typedef struct {
 /* Fill s with the paper's values documented above. */
 void mscr_score_spec_default(mscr_score_spec *s);
 
-/* MSCR_OK when the spec is finite and consistent (0 < force_min <= force_max, 0 < field2 <= max_field, steps > 0);
- * otherwise MSCR_EINVAL with a sentence in why. */
+/* MSCR_OK when the spec is finite and consistent (0 < force_min <= force_max, 0 < field2, steps > 0) and field2 is
+ * within p->max_field; otherwise MSCR_EFIELD (a finite field2 above p->max_field) or MSCR_EINVAL, with a sentence in
+ * why. */
 mscr_status mscr_score_spec_check(const mscr_score_spec *s, const mscr_params *p, char *why, size_t why_size);
 
 /* Score a rod. An infeasible design is a result (feasible = 0, MSCR_OK), not an error. A B1 whose step-2 branch
  * folds before B2 is infeasible, as is B1 = 0 at psi = pi (a straight rod has no tip angle to offer).
  * B1 is swept downward from B2 on a grid of spacing grid_step; every change of feasibility between grid points is
  * refined to edge_tol. When the step-1 tip angle rises monotonically with B1 (checked on the traced branch), nothing
- * below the highest feasible B1 can score more and the sweep stops there; otherwise every grid point is visited. */
+ * below the highest feasible B1 can score more and the sweep stops there; otherwise every grid point is visited.
+ * MSCR_EINVAL or MSCR_EFIELD for what mscr_score_spec_check refuses, a NULL argument or a scratch too small;
+ * a solver status when the branch cannot be traced. Every failure puts a sentence in why (when not NULL). */
 mscr_status mscr_score(const mscr_rod *rod, const mscr_score_spec *s, const mscr_params *p, mscr_scratch *w,
-                       mscr_score_result *result);
+                       mscr_score_result *result, char *why, size_t why_size);
 
 /* A bound on |theta_L| of every step-1 equilibrium at any field up to b [T], in any direction: the scheme turns
  * joint i by ds^2 / EI_i * b * sum_{q >= i} AM_q sin(psi - theta_q), and |sin| <= 1, so |theta_L| <= b sum_i
@@ -73,9 +76,10 @@ double mscr_score_tip_angle_bound(const mscr_rod *rod, double b);
  *    floor). A stop is only trusted when the sweep with the ramp alone (mscr_score's fallback) stops too; otherwise
  *    mscr_score decides.
  * A result that is not below the floor is mscr_score's, bit for bit: the same samples in the same order. On a
- * branch whose tip angle is not monotone only the first bound applies. floor = -INFINITY is mscr_score. */
+ * branch whose tip angle is not monotone only the first bound applies. floor = -INFINITY is mscr_score.
+ * Statuses and sentences as mscr_score, and MSCR_EINVAL for a NaN floor. */
 mscr_status mscr_score_above(const mscr_rod *rod, const mscr_score_spec *s, double floor, const mscr_params *p,
-                             mscr_scratch *w, mscr_score_result *result);
+                             mscr_scratch *w, mscr_score_result *result, char *why, size_t why_size);
 
 #ifdef __cplusplus
 }

@@ -10,13 +10,17 @@ extern "C" {
  * Library code never exits, aborts or prints: it returns one of these. This holds with GSL's default error handler
  * (which aborts) as well as with any other: the library changes no GSL setting, and none of its GSL calls can reach
  * the handler (test/core/test_no_abort.c keeps the default handler and drives them to their edges). */
+/* One rule for fields, in every function: a field (or a field limit of a spec) that is finite, in its domain and
+ * above the configured maximum (mscr_params.max_field) is MSCR_EFIELD; a NaN, infinite or negative field, or one
+ * outside its domain for another reason (a B2 below B1, a spec's limit that is not positive), is MSCR_EINVAL.
+ * Functions that take a why buffer put a sentence in it for every MSCR_EINVAL and MSCR_EFIELD they return. */
 typedef enum {
   MSCR_OK = 0,
   MSCR_EINVAL,        /* an argument is invalid (NaN, infinite, out of range, wrong size) */
   MSCR_ENOMEM,        /* an allocation failed */
   MSCR_EMAXITER,      /* Newton or continuation did not converge within its limits */
   MSCR_EFOLD,         /* the loading branch ends at a fold before the requested field */
-  MSCR_EFIELD,        /* a field above the configured maximum was requested */
+  MSCR_EFIELD,        /* a finite field above the configured maximum was requested (see the rule above) */
   MSCR_EUNREACHABLE,  /* no field within the limit puts the tip on the target */
   MSCR_EUNATTAINABLE, /* no field within the limit gives the requested contact force */
   MSCR_ESINGULAR,     /* the pinned system is singular where it starts: a straight rod pressed along its axis

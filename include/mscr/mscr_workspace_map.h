@@ -80,10 +80,10 @@ typedef struct {
 /* Fill s with the defaults documented above. */
 void mscr_workspace_map_spec_default(mscr_workspace_map_spec *s);
 
-/* MSCR_OK when the spec can be computed with the solver parameters p; otherwise MSCR_EINVAL with a sentence in why
- * naming the member and, for a grid too fine, the limit: max_field must be in (0, p->max_field], the steps positive,
- * field_step at most max_field, angle_step at most pi / 2, and the grid at most MSCR_WORKSPACE_MAP_SAMPLES_MAX
- * samples. */
+/* MSCR_OK when the spec can be computed with the solver parameters p; otherwise MSCR_EFIELD for a finite max_field
+ * above p->max_field, or MSCR_EINVAL, with a sentence in why naming the member and, for a grid too fine, the limit:
+ * max_field must be positive, the steps positive, field_step at most max_field, angle_step at most pi / 2, and the
+ * grid at most MSCR_WORKSPACE_MAP_SAMPLES_MAX samples. */
 mscr_status mscr_workspace_map_spec_check(const mscr_workspace_map_spec *s, const mscr_params *p, char *why,
                                           size_t why_size);
 
@@ -151,10 +151,11 @@ typedef struct {
 
 /* Compute the map of rod for spec with solver parameters p. On MSCR_OK *map is a new map (free it with
  * mscr_workspace_map_free); an inert rod gives MSCR_OK and a map with inert = 1, empty outlines and zero areas.
- * MSCR_EINVAL with a sentence in why for a NULL argument, a spec that mscr_workspace_map_spec_check refuses or
- * invalid parameters; MSCR_ENOMEM when memory runs out. *map is NULL on failure. A failed solve at one sample is not a
- * failure of the map: it is counted (step1_failures, force_failures) and the sample left out.
- * The rod is only read; it must stay alive and unchanged during the call. */
+ * MSCR_EINVAL with a sentence in why for a NULL argument, invalid parameters or a spec that
+ * mscr_workspace_map_spec_check refuses (MSCR_EFIELD for a max_field above p->max_field, as there); MSCR_ENOMEM when
+ * memory runs out. *map is NULL on failure. A failed solve at one sample is not a failure of the map: it is counted
+ * (step1_failures, force_failures) and the sample left out. The rod is only read; it must stay alive and unchanged
+ * during the call. */
 mscr_status mscr_workspace_map_compute(const mscr_rod *rod, const mscr_workspace_map_spec *spec, const mscr_params *p,
                                        mscr_workspace_map **map, char *why, size_t why_size);
 

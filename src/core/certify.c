@@ -301,7 +301,7 @@ static mscr_status score_one(const mscr_certify_space *s, worker *w, uint64_t in
   memset(r, 0, sizeof *r);
   mscr_status st = mscr_certify_design(s, index, w->phi, NULL);
   if (st == MSCR_OK) st = mscr_rod_set_design(w->rod, &s->material, w->phi, &s->params);
-  if (st == MSCR_OK) st = mscr_score_above(w->rod, &s->spec, floor, &s->params, w->workspace, r);
+  if (st == MSCR_OK) st = mscr_score_above(w->rod, &s->spec, floor, &s->params, w->workspace, r, NULL, 0);
   mscr_certify_tally_add(w->tally, index, st, r);
   return st;
 }

@@ -171,7 +171,7 @@ mscr_status mscr_contact_continue(const mscr_rod *rod, const mscr_state *from, d
   if (!rod || !from || !p || !w || !out) return MSCR_EINVAL;
   if (from->n_elements != rod->n_elements || out->n_elements != rod->n_elements || w->capacity < rod->n_elements)
     return MSCR_EINVAL;
-  if (!from->pinned || !isfinite(field2)) return MSCR_EINVAL;
+  if (!from->pinned || !isfinite(field2) || field2 < 0.0) return MSCR_EINVAL;
   if (field2 > p->max_field) return MSCR_EFIELD;
   mscr_direction dir;
   mscr_direction_set(&dir, from->field_angle);

@@ -621,7 +621,7 @@ static mscr_status design_fitness(const double *phi, const unsigned char *index,
   mscr_status st = mscr_rod_set_design(t->rod, d->material, phi, d->params);
   if (st != MSCR_OK) return st;
   mscr_score_result s;
-  st = mscr_score(t->rod, d->spec, d->params, t->workspace, &s);
+  st = mscr_score(t->rod, d->spec, d->params, t->workspace, &s, NULL, 0);
   if (st != MSCR_OK) return st;
   *fitness = s.feasible ? s.score : 0.0;
   return MSCR_OK;
@@ -660,7 +660,7 @@ mscr_status mscr_ga_optimize_design(const mscr_ga_params *ga, const mscr_materia
     mscr_scratch *w = mscr_scratch_alloc(p->elements);
     st = w ? mscr_rod_from_design(m, result->best_phi, ga->n_voxels, p, &rod, why, why_size) : MSCR_ENOMEM;
     if (st == MSCR_OK) {
-      st = mscr_score(rod, s, p, w, best_score);
+      st = mscr_score(rod, s, p, w, best_score, NULL, 0);
       if (st != MSCR_OK) mscr_why(st, why, why_size, "scoring the best design failed: %s", mscr_strerror(st));
     } else if (st == MSCR_ENOMEM) {
       mscr_why(st, why, why_size, "out of memory scoring the best design");

@@ -268,10 +268,15 @@ double mscr_score_tip_angle_bound(const mscr_rod *rod, double b)
 }
 
 static mscr_status score(const mscr_rod *rod, const mscr_score_spec *spec, double floor, const mscr_params *p,
-                         mscr_scratch *w, mscr_score_result *result)
+                         mscr_scratch *w, mscr_score_result *result, char *why, size_t why_size)
 {
-  if (!rod || !spec || !p || !w || !result || w->capacity < rod->n_elements || isnan(floor)) return MSCR_EINVAL;
-  mscr_status st = mscr_score_spec_check(spec, p, NULL, 0);
+  if (!rod || !spec || !p || !w || !result)
+    return mscr_why(MSCR_EINVAL, why, why_size, "no rod, score specification, parameters, scratch or result given");
+  if (w->capacity < rod->n_elements)
+    return mscr_why(MSCR_EINVAL, why, why_size, "the scratch holds %zu elements, fewer than the rod's %zu", w->capacity,
+                    rod->n_elements);
+  if (isnan(floor)) return mscr_why(MSCR_EINVAL, why, why_size, "the floor is NaN (-INFINITY means no floor)");
+  mscr_status st = mscr_score_spec_check(spec, p, why, why_size);
   if (st != MSCR_OK) return st;
   *result = (mscr_score_result){0};
   if (mscr_rod_is_inert(rod)) return MSCR_OK;
@@ -307,17 +312,18 @@ static mscr_status score(const mscr_rod *rod, const mscr_score_spec *spec, doubl
 done:
   mscr_state_free(s1);
   mscr_state_free(s2);
+  if (st != MSCR_OK) mscr_why(st, why, why_size, "the design could not be scored: %s", mscr_strerror(st));
   return st;
 }
 
 mscr_status mscr_score(const mscr_rod *rod, const mscr_score_spec *spec, const mscr_params *p, mscr_scratch *w,
-                       mscr_score_result *result)
+                       mscr_score_result *result, char *why, size_t why_size)
 {
-  return score(rod, spec, -INFINITY, p, w, result);
+  return score(rod, spec, -INFINITY, p, w, result, why, why_size);
 }
 
 mscr_status mscr_score_above(const mscr_rod *rod, const mscr_score_spec *spec, double floor, const mscr_params *p,
-                             mscr_scratch *w, mscr_score_result *result)
+                             mscr_scratch *w, mscr_score_result *result, char *why, size_t why_size)
 {
-  return score(rod, spec, floor, p, w, result);
+  return score(rod, spec, floor, p, w, result, why, why_size);
 }

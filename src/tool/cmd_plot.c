@@ -60,10 +60,10 @@ int mscr_cmd_plot(int argc, char **argv)
   }
 
   mscr_score_result score;
-  mscr_status s = mscr_score(m.rod, &spec, &m.params, m.workspace, &score);
+  mscr_status s = mscr_score(m.rod, &spec, &m.params, m.workspace, &score, why, sizeof why);
   if (s != MSCR_OK) {
     mscr_cli_model_close(&m);
-    fprintf(stderr, "mscr %s: the design could not be scored: %s\n", cmd, mscr_strerror(s));
+    fprintf(stderr, "mscr %s: %s\n", cmd, why);
     return mscr_cli_exit_code(s);
   }
   const mscr_fig_input in = {m.rod, &m.params, m.workspace, &spec, &score, NULL, NULL, 0};

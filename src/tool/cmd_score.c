@@ -200,7 +200,7 @@ static int score_designs(const char *cmd, const char *path, mscr_cli_model *base
     }
     mscr_score_result r;
     memset(&r, 0, sizeof r);
-    if (s == MSCR_OK) s = mscr_score(rod, spec, &base->params, base->workspace, &r);
+    if (s == MSCR_OK) s = mscr_score(rod, spec, &base->params, base->workspace, &r, NULL, 0);
     if (d) print_json(d, spec, s, &r);
     if (s != MSCR_OK) code = MSCR_EXIT_NO_SOLUTION;
     mscr_rod_free(rod);
@@ -278,11 +278,11 @@ int mscr_cmd_score(int argc, char **argv)
 
   mscr_score_result r;
   memset(&r, 0, sizeof r);
-  mscr_status s = mscr_score(m.rod, &spec, &m.params, m.workspace, &r);
+  mscr_status s = mscr_score(m.rod, &spec, &m.params, m.workspace, &r, why, sizeof why);
   code = mscr_cli_exit_code(s);
   if (code == MSCR_EXIT_BAD_INPUT) {
     mscr_cli_model_close(&m);
-    return mscr_cli_error(cmd, "%s", mscr_strerror(s));
+    return mscr_cli_error(cmd, "%s", why);
   }
   m.design->force_min = spec.force_min;
   m.design->force_max = spec.force_max;

@@ -234,7 +234,7 @@ int mscr_cmd_workspace(int argc, char **argv)
   const double elapsed = now_seconds() - t0;
   if (s != MSCR_OK) {
     mscr_cli_model_close(&m);
-    if (s == MSCR_EINVAL) return mscr_cli_error(cmd, "%s", why);
+    if (mscr_cli_exit_code(s) == MSCR_EXIT_BAD_INPUT) return mscr_cli_error(cmd, "%s", why);
     fprintf(stderr, "mscr %s: the map could not be computed: %s\n", cmd, why);
     return MSCR_EXIT_NO_SOLUTION;
   }

@@ -185,7 +185,7 @@ static void test_against_brute_force(void)
           mscr_scratch *w = mscr_scratch_alloc(s.params.elements);
           mscr_score_result r;
           CHECK_MSG(mscr_rod_from_design(&s.material, phi, BF_VOXELS, &s.params, &rod, NULL, 0) == MSCR_OK && w, "rod");
-          const mscr_status st = mscr_score(rod, &s.spec, &s.params, w, &r);
+          const mscr_status st = mscr_score(rod, &s.spec, &s.params, w, &r, NULL, 0);
           CHECK_MSG(st == MSCR_OK, "brute-force score of %g,%g,%g,%g: %s", phi[0], phi[1], phi[2], phi[3],
                     mscr_strerror(st));
           rows[n] = (bf_row){((a * BF_VALUES + b) * BF_VALUES + c) * BF_VALUES + d, r.score, r.field1, r.force,

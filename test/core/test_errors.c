@@ -132,7 +132,8 @@ static void test_solver_errors(void)
   char why[256];
   mscr_score_spec_default(&spec);
   spec.force_min = 0.5;
-  CHECK_STATUS(mscr_score(rod, &spec, &p, w, &r), MSCR_EINVAL);
+  CHECK_STATUS(mscr_score(rod, &spec, &p, w, &r, why, sizeof why), MSCR_EINVAL);
+  CHECK_WHY(why, "force_max");
   CHECK_STATUS(mscr_score_spec_check(&spec, &p, why, sizeof why), MSCR_EINVAL);
   CHECK_WHY(why, "force_max");
   mscr_score_spec_default(&spec);

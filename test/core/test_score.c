@@ -30,7 +30,7 @@ static mscr_score_result score_of(const double *phi, const mscr_params *p)
   mscr_score_spec spec;
   mscr_score_spec_default(&spec);
   mscr_score_result r;
-  CHECK_STATUS(mscr_score(rod, &spec, p, w, &r), MSCR_OK);
+  CHECK_STATUS(mscr_score(rod, &spec, p, w, &r, NULL, 0), MSCR_OK);
   mscr_scratch_free(w);
   mscr_rod_free(rod);
   return r;
@@ -246,11 +246,11 @@ static void test_floor(void)
   for (size_t d = 0; d < sizeof designs / sizeof designs[0]; ++d) {
     mscr_rod *rod = rod_of(designs[d].phi, 10, &p);
     mscr_score_result full, r;
-    CHECK_STATUS(mscr_score(rod, &spec, &p, w, &full), MSCR_OK);
+    CHECK_STATUS(mscr_score(rod, &spec, &p, w, &full, NULL, 0), MSCR_OK);
     const double s = full.feasible ? full.score : 0.0;
     const double floors[] = {-INFINITY, 0.0, s - 10.0 * DEG, s - 1e-9, s, s + 1e-9, s + 1.0 * DEG, s + 25.0 * DEG};
     for (size_t f = 0; f < sizeof floors / sizeof floors[0]; ++f) {
-      CHECK_STATUS(mscr_score_above(rod, &spec, floors[f], &p, w, &r), MSCR_OK);
+      CHECK_STATUS(mscr_score_above(rod, &spec, floors[f], &p, w, &r, NULL, 0), MSCR_OK);
       const double floor_deg = floors[f] * 180.0 / M_PI;
       if (r.below_floor) {
         CHECK_MSG(!full.feasible || full.score < floors[f], "%s: skipped below %.6f deg, but scores %.6f deg",
@@ -264,7 +264,7 @@ static void test_floor(void)
                   floor_deg);
       if (f + 1 == sizeof floors / sizeof floors[0]) skipped_far_above += r.below_floor;
     }
-    CHECK_STATUS(mscr_score_above(rod, &spec, NAN, &p, w, &r), MSCR_EINVAL);
+    CHECK_STATUS(mscr_score_above(rod, &spec, NAN, &p, w, &r, NULL, 0), MSCR_EINVAL);
     mscr_rod_free(rod);
   }
   CHECK_MSG(skipped_far_above >= 4, "a floor 25 deg above the score skips most designs (%d of 6)", skipped_far_above);

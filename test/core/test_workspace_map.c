@@ -264,7 +264,7 @@ static void test_optimum(void)
   mscr_score_result sr;
   mscr_score_spec_default(&ss);
   mscr_scratch *w = mscr_scratch_alloc(rod->n_elements);
-  CHECK_MSG(mscr_score(rod, &ss, &params, w, &sr) == MSCR_OK && sr.feasible, "score");
+  CHECK_MSG(mscr_score(rod, &ss, &params, w, &sr, NULL, 0) == MSCR_OK && sr.feasible, "score");
   const size_t f_op = (size_t)floor(sr.field1 / one->field_step);
   const mscr_workspace_map_sample *op = mscr_workspace_map_sample_at(one, one->n_angles - 1, f_op);
   CHECK_MSG(op->field <= sr.field1 && op->field_angle == M_PI, "operating point sample at %g T", op->field);
@@ -357,7 +357,9 @@ static void test_refusals(void)
   s = d, s.max_field = 0.0, expect_refused(&s, "max_field");
   s = d, s.max_field = -0.01, expect_refused(&s, "max_field");
   s = d, s.max_field = NAN, expect_refused(&s, "max_field");
-  s = d, s.max_field = 0.1, expect_refused(&s, "above the solver's maximum field");
+  /* A finite field above the limit is MSCR_EFIELD (test_status_rule covers the rule across the library). */
+  s = d, s.max_field = 0.1;
+  CHECK_MSG(mscr_workspace_map_spec_check(&s, &params, NULL, 0) == MSCR_EFIELD, "max_field above the limit");
   s = d, s.field_step = 0.0, expect_refused(&s, "field_step");
   s = d, s.field_step = -1e-3, expect_refused(&s, "field_step");
   s = d, s.field_step = 0.09, expect_refused(&s, "field_step");

@@ -73,23 +73,41 @@ timeout "$TIMEOUT" "$MSCR" score --designs - <"$WORK/designs.txt" >"$WORK/out" 2
 n=$(wc -l <"$WORK/out")
 if [ "$n" -eq 3 ]; then pass; else fail "score --designs - (standard input): $n lines"; fi
 
-# reach
-run reach --design "$OPT" --target-m 0.012,0.021 --json
-if [ "$RC" -eq 0 ] || [ "$RC" -eq 1 ]; then pass; else fail "reach: exit $RC"; fi
-check_py "$(boolean reachable)" "reach: reachable"
+# reach: a target known to be reachable, the tip of the step-1 shape at 45 mT and 180 deg. The answer must be
+# reachable, and the shape at the field it gives must put the tip on the target (reach's tolerance is 1e-6 m).
+run shape --design "$OPT" --field-mT 45 --angle-deg 180 --json
+target=$(py "repr(j['tip_x_m']) + ',' + repr(j['tip_y_m'])")
+run reach --design "$OPT" --target-m "$target" --json
+expect_rc 0 "reach of the tip at 45 mT, 180 deg ($target)"
+check_py "j['reachable'] is True and 'message' not in j" "reach: reachable, no message"
 for k in field_mT angle_deg tip_x_m tip_y_m; do check_py "$(num $k)" "reach: $k"; done
-check_py "(j['reachable'] and 'message' not in j) or (not j['reachable'] and isinstance(j.get('message'), str))" \
-  "reach: a message exactly when unreachable"
+check_py "math.hypot(j['tip_x_m'] - float('${target%%,*}'), j['tip_y_m'] - float('${target##*,}')) <= 1e-6" \
+  "reach: the reported tip is on the target"
+check_py "j['field_mT'] <= 80" "reach: within the field limit"
+field=$(py "repr(j['field_mT'])")
+angle=$(py "repr(j['angle_deg'])")
+run shape --design "$OPT" --field-mT "$field" --angle-deg "$angle" --json
+check_py "math.hypot(j['tip_x_m'] - float('${target%%,*}'), j['tip_y_m'] - float('${target##*,}')) <= 1e-6" \
+  "reach: the shape at the field found ($field mT, $angle deg) puts the tip on the target"
 run reach --design "$OPT" --target-m 1,1 --json
 expect_rc 1 "reach of a point beyond the rod's length"
 check_py "j['reachable'] is False and isinstance(j.get('message'), str) and len(j['message']) > 0" "reach unreachable: message"
 for k in field_mT angle_deg tip_x_m tip_y_m; do check_py "$(num $k)" "reach unreachable: $k (the nearest tip)"; done
 
-# force
-run force --design "$OPT" --b1-mT 30 --angle-deg 120 --force-N 0.2 --json
-if [ "$RC" -eq 0 ] || [ "$RC" -eq 1 ]; then pass; else fail "force: exit $RC"; fi
-check_py "$(boolean attainable)" "force: attainable"
+# force: the step-2 branch from 30 mT at 120 deg reaches 80 mT without a fold (contact succeeds there), and its force
+# rises continuously from 0 at B2 = B1, so half the force at 80 mT is attained. The B2 it gives must produce that
+# force in mscr contact (force's tolerance is 1e-9 N).
+run contact --design "$OPT" --b1-mT 30 --b2-mT 80 --angle-deg 120 --json
+expect_rc 0 "contact from 30 mT to 80 mT at 120 deg"
+half=$(py "repr(j['force_N'] / 2)")
+run force --design "$OPT" --b1-mT 30 --angle-deg 120 --force-N "$half" --json
+expect_rc 0 "force of half the force at 80 mT ($half N)"
+check_py "j['attainable'] is True and 'message' not in j" "force: attainable, no message"
 for k in b2_mT force_N force_x_N force_y_N; do check_py "$(num $k)" "force: $k"; done
+check_py "30 <= j['b2_mT'] <= 80 and abs(j['force_N'] - $half) <= 1e-9" "force: B2 in [B1, 80 mT] with the force asked"
+b2=$(py "repr(j['b2_mT'])")
+run contact --design "$OPT" --b1-mT 30 --b2-mT "$b2" --angle-deg 120 --json
+check_py "abs(j['force_N'] - $half) <= 1e-9" "force: mscr contact at the B2 found ($b2 mT) gives the force asked"
 run force --design "$OPT" --b1-mT 30 --angle-deg 120 --force-N 50 --json
 expect_rc 1 "force of 50 N"
 check_py "j['attainable'] is False and isinstance(j.get('message'), str)" "force unattainable: message"

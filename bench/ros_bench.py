@@ -150,8 +150,12 @@ def startup(env, count, launch_args=()):
     if launch_args:
         print('first ~reach after startup, no map: %s ms' % ms)
     else:
-        print('first ~reach after startup: %s ms (%d of %d made while the map was computed; map %s s)'
-              % (ms, overlapped, count, ', '.join('%.2f' % s for s in compute_s)))
+        # The reach must not wait for the map: its round trip as a share of the map's time (formerly asserted in
+        # test/ros/test_workspace.cpp, which now checks only that the reach was answered while the map computed).
+        share = max(f / c for f, c in zip(first_s, compute_s))
+        print('first ~reach after startup: %s ms (%d of %d made while the map was computed; map %s s; '
+              'at most %.1f %% of the map\'s time)'
+              % (ms, overlapped, count, ', '.join('%.2f' % s for s in compute_s), 100.0 * share))
 
 
 def timed_reaches(planner, targets):

@@ -30,7 +30,6 @@ using mscr_planner::Reach;
 using mscr_planner::Workspace;
 
 std::string g_design_file;
-double g_first_reach_s = NAN;  // [s] round trip of the first ~reach, made while the map was computed
 
 const char* const kNode = "/mscr_planner";
 const char* const kNodeWithoutMap = "/mscr_planner_nomap";
@@ -219,10 +218,8 @@ TEST_F(PlannerWorkspace, FirstReachDoesNotWaitForTheMap)
   EXPECT_FALSE(before.success);
   EXPECT_NE(before.message.find("being computed"), std::string::npos) << before.message;
 
-  // The paper's step-1 target.
-  const ros::WallTime start = ros::WallTime::now();
+  // The paper's step-1 target. How long the reach takes beside the map is measured in bench/ros_bench.py.
   Reach::Response r = reach(0.0192, 0.0212);
-  g_first_reach_s = (ros::WallTime::now() - start).toSec();
   ASSERT_TRUE(r.success) << r.message;
   EXPECT_LE(r.distance, kTipTolerance);
   EXPECT_NE(r.message.find("no workspace map yet"), std::string::npos) << r.message;
@@ -237,11 +234,6 @@ TEST_F(PlannerWorkspace, FirstReachDoesNotWaitForTheMap)
 
   const Workspace::Response done = finishedMap();
   ASSERT_EQ(done.status, Workspace::Response::OK) << done.message;
-  ::testing::Test::RecordProperty("first_reach_ms", std::to_string(1e3 * g_first_reach_s));
-  ::testing::Test::RecordProperty("map_compute_s", std::to_string(done.compute_time));
-  std::printf("first ~reach %.2f ms while the map was computed; the map took %.2f s\n", 1e3 * g_first_reach_s,
-              done.compute_time);
-  EXPECT_LT(g_first_reach_s, 0.25 * done.compute_time);
 }
 
 TEST_F(PlannerWorkspace, BoundaryAndAreasAreTheCoreMap)

@@ -374,6 +374,35 @@ static void test_save(void)
   mscr_design_free(d);
 }
 
+/* The file round trip of a ten-voxel design (the optimizer's output) whose values have no short decimal form: every
+ * member reads back bit for bit. */
+static void test_round_trip(void)
+{
+  const double phi[10] = {0.2, 0, 1, 1, 1, 0, 1, 0, 1, 0.1};
+  mscr_design *d = mscr_design_alloc(10);
+  CHECK_MSG(d != NULL, "design alloc");
+  if (!d) return;
+  memcpy(d->phi, phi, sizeof phi);
+  d->material.length = 0.031;
+  d->max_field = 0.075;
+  d->force_min = 0.1 / 3.0;
+  char path[600], why[256] = "";
+  snprintf(path, sizeof path, "%s/round-trip.yaml", tmpdir);
+  CHECK_MSG(mscr_design_save(path, d, why, sizeof why) == MSCR_OK, "save: %s", why);
+  mscr_design *e = NULL;
+  CHECK_MSG(mscr_design_load(path, &e, why, sizeof why) == MSCR_OK && e != NULL, "load: %s", why);
+  if (e) {
+    CHECK_MSG(e->n_voxels == 10 && memcmp(e->phi, d->phi, sizeof phi) == 0, "voxels round-trip");
+    CHECK_MSG(memcmp(&e->material, &d->material, sizeof d->material) == 0, "material round-trips");
+    CHECK_MSG(e->elements == d->elements && e->max_field == d->max_field && e->force_min == d->force_min &&
+                  e->force_max == d->force_max,
+              "limits round-trip (force_min %.17g vs %.17g)", e->force_min, d->force_min);
+  }
+  remove(path);
+  mscr_design_free(e);
+  mscr_design_free(d);
+}
+
 static void remove_tmpdir(void)
 {
   DIR *d = opendir(tmpdir);
@@ -401,6 +430,7 @@ int main(void)
   test_load_accepted();
   test_load_refused();
   test_save();
+  test_round_trip();
   remove_tmpdir();
   return mscr_test_report("test_design");
 }

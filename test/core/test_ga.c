@@ -1,15 +1,13 @@
 /* The genetic algorithm: its parameters and error paths, the machinery on toy fitness functions with a known optimum,
- * the stop rules, the cache of designs, reproducibility across thread counts, the design file round trip, and a full
- * run of the paper's settings on the real design score. */
+ * the stop rules, the cache of designs, reproducibility across thread counts, and a full run of the paper's settings
+ * on the real design score. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 #include <gsl/gsl_errno.h>
 
-#include "mscr/mscr_design.h"
 #include "mscr/mscr_ga.h"
 #include "mscr_test.h"
 
@@ -386,39 +384,6 @@ static void test_design_reproducible(void)
   mscr_ga_result_free(b);
 }
 
-static void test_design_file_round_trip(void)
-{
-  const double phi[10] = {0.2, 0, 1, 1, 1, 0, 1, 0, 1, 0.1};
-  mscr_design *d = mscr_design_alloc(10);
-  CHECK_MSG(d != NULL, "design alloc");
-  if (!d) return;
-  memcpy(d->phi, phi, sizeof phi);
-  d->material.length = 0.031;
-  d->max_field = 0.075;
-  d->force_min = 0.1 / 3.0; /* a value with no short decimal form */
-  char path[64];
-  char why[256] = "";
-  snprintf(path, sizeof path, "/tmp/mscr_test_ga_%ld.yaml", (long)getpid());
-  mscr_status st = mscr_design_save(path, d, why, sizeof why);
-  CHECK_MSG(st == MSCR_OK, "save: %s", why);
-  mscr_design *e = NULL;
-  st = mscr_design_load(path, &e, why, sizeof why);
-  CHECK_MSG(st == MSCR_OK && e != NULL, "load: %s", why);
-  if (e) {
-    CHECK_MSG(e->n_voxels == 10 && memcmp(e->phi, d->phi, sizeof phi) == 0, "voxels round-trip");
-    CHECK_MSG(e->material.length == d->material.length && e->material.diameter == d->material.diameter &&
-                  e->material.matrix_shear_modulus == d->material.matrix_shear_modulus &&
-                  e->material.particle_magnetization == d->material.particle_magnetization,
-              "material round-trips");
-    CHECK_MSG(e->elements == d->elements && e->max_field == d->max_field && e->force_min == d->force_min &&
-                  e->force_max == d->force_max,
-              "limits round-trip (force_min %.17g vs %.17g)", e->force_min, d->force_min);
-  }
-  remove(path);
-  mscr_design_free(e);
-  mscr_design_free(d);
-}
-
 /* The paper's settings on the real score: the paper's optimum scores 161 deg; the run must find 160 deg or more, and
  * the reported fitness must be what the plain forward solver gives for the winner. */
 static void test_design_default_run(void)
@@ -463,7 +428,6 @@ int main(void)
   test_stop_rules_and_cache();
   test_reproducible_toy();
   test_design_errors();
-  test_design_file_round_trip();
   test_design_reproducible();
   test_design_default_run();
   return mscr_test_report("test_ga");

@@ -30,6 +30,9 @@ if(MSCR_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 if(MSCR_SANITIZE)
+  # This build usually lives inside the source tree (build-sanitize/); catkin_lint and catkin skip a folder that holds
+  # CATKIN_IGNORE, as they skip build/.
+  file(WRITE ${CMAKE_BINARY_DIR}/CATKIN_IGNORE "")
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   string(APPEND CMAKE_EXE_LINKER_FLAGS " -fsanitize=address,undefined")
   string(APPEND CMAKE_SHARED_LINKER_FLAGS " -fsanitize=address,undefined")

@@ -23,7 +23,7 @@ option(MSCR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer
 option(MSCR_FUZZ "Build the fuzz targets of test/fuzz with clang's libFuzzer (implies MSCR_SANITIZE)" OFF)
 if(MSCR_FUZZ)
   if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
-    message(FATAL_ERROR "MSCR_FUZZ needs clang (configure with -DCMAKE_C_COMPILER=clang)")
+    message(FATAL_ERROR "MSCR_FUZZ needs clang (configure with -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++)")
   endif()
   set(MSCR_SANITIZE ON)
   # Coverage for the fuzzers in every object; only the fuzz targets link libFuzzer's main.

@@ -13,11 +13,12 @@ set -uo pipefail
 
 # run_target NAME BIN SEEDS SECONDS CORPUS FINDINGS: prints one summary line; returns non-zero on a finding.
 run_target() {
-  local name=$1 bin=$2 seeds=$3 seconds=$4 corpus=$5 findings=$6 log rc execs
+  local name=$1 bin=$2 seeds=$3 seconds=$4 corpus=$5 findings=$6 log stamp rc execs
   mkdir -p "$corpus" "$findings"
   local before
   before=$(find "$findings" -type f | wc -l)
   log=$(mktemp "${TMPDIR:-/tmp}/mscr-fuzz-log-XXXXXX")
+  stamp=$(mktemp "${TMPDIR:-/tmp}/mscr-fuzz-start-XXXXXX") # older than every finding of this run
   # -timeout: one input taking longer is a hang; -rss_limit_mb: using more is a finding too. The first corpus
   # directory receives new inputs; the seeds (and every regression input among them) are read and run first.
   ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1} UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1} \
@@ -31,14 +32,14 @@ run_target() {
   if [ "$rc" -ne 0 ] || [ "$found" -ne 0 ]; then
     echo "fuzz $name: FAILED (exit $rc) after ${execs:-?} executions; $found finding(s) in $findings"
     grep -E 'ERROR|property failed|SUMMARY|Test unit written|timeout|leak' "$log" | head -n 20 | sed 's/^/  /'
-    find "$findings" -type f -newer "$log" | while read -r f; do
+    find "$findings" -type f -newer "$stamp" | while read -r f; do
       echo "  input $(basename "$f") (hex):"; od -An -tx1 -v "$f" | head -n 8 | sed 's/^/   /'
     done
-    rm -f "$log"
+    rm -f "$log" "$stamp"
     return 1
   fi
   echo "fuzz $name: ${execs:-?} executions in ${seconds} s, corpus $(ls "$corpus" | wc -l) inputs, 0 findings"
-  rm -f "$log"
+  rm -f "$log" "$stamp"
   return 0
 }
 
@@ -56,7 +57,7 @@ seconds=${1:-60}
 shift || true
 case $seconds in ''|*[!0-9]*) echo "fuzz.sh: SECONDS must be a whole number (got '$seconds')" >&2; exit 2 ;; esac
 build=${MSCR_SANITIZE_BUILD_DIR:-$MSCR_ROOT/build-sanitize}
-cmake -S "$MSCR_ROOT" -B "$build" -DMSCR_WITH_ROS=OFF -DMSCR_FUZZ=ON -DCMAKE_C_COMPILER=clang \
+cmake -S "$MSCR_ROOT" -B "$build" -DMSCR_WITH_ROS=OFF -DMSCR_FUZZ=ON -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
   -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null || { echo "fuzz.sh: configure failed" >&2; exit 1; }
 targets=("$@")
 if [ ${#targets[@]} -eq 0 ]; then

@@ -28,10 +28,14 @@ stage() {
 
 run_ctest() { (cd "$1" && ctest --output-on-failure --timeout 300); }
 configure_sanitize() {
+  # A folder configured by hand with another compiler cannot be switched to clang in place: start it afresh.
+  if [ -f "$SANITIZE_BUILD/CMakeCache.txt" ] && ! grep -q '^CMAKE_C_COMPILER:.*clang' "$SANITIZE_BUILD/CMakeCache.txt"; then
+    rm -rf "$SANITIZE_BUILD"
+  fi
+  mkdir -p "$SANITIZE_BUILD"
   cmake -S "$MSCR_ROOT" -B "$SANITIZE_BUILD" -DMSCR_WITH_ROS=OFF -DMSCR_FUZZ=ON -DCMAKE_C_COMPILER=clang \
-    -DCMAKE_CXX_COMPILER=clang++ \
-    -DCMAKE_BUILD_TYPE=RelWithDebInfo >"$SANITIZE_BUILD.configure.log" 2>&1 \
-    || { cat "$SANITIZE_BUILD.configure.log" >&2; return 1; }
+    -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo >"$SANITIZE_BUILD/configure.log" 2>&1 \
+    || { cat "$SANITIZE_BUILD/configure.log" >&2; return 1; }
   cmake --build "$SANITIZE_BUILD" -j2 && cmake --build "$SANITIZE_BUILD" --target tests -j2
 }
 

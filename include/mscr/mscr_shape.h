@@ -25,7 +25,8 @@ mscr_status mscr_shape_solve(const mscr_rod *rod, double field, double field_ang
 /* One continuation step: from the step-1 equilibrium `from`, solve at the neighbouring field (field, field_angle).
  * Cheaper than mscr_shape_solve when the field changes little; the result is on the same branch as long as that
  * branch does not fold in between (in which case MSCR_EFOLD is returned and out is untouched).
- * from and out may be the same state. */
+ * from and out may be the same state. Refusals as mscr_shape_solve (MSCR_EFIELD above p->max_field, MSCR_EINVAL for a
+ * NaN, infinite or negative field), and MSCR_EINVAL for a from that is pinned or of another size. */
 mscr_status mscr_shape_continue(const mscr_rod *rod, const mscr_state *from, double field, double field_angle,
                                 const mscr_params *p, mscr_scratch *w, mscr_state *out);
 

@@ -13,7 +13,7 @@ set -uo pipefail
 
 # run_target NAME BIN SEEDS SECONDS CORPUS FINDINGS: prints one summary line; returns non-zero on a finding.
 run_target() {
-  local name=$1 bin=$2 seeds=$3 seconds=$4 corpus=$5 findings=$6 log stamp rc execs
+  local name=$1 bin=$2 seeds=$3 seconds=$4 corpus=$5 findings=$6 log stamp scratch rc execs
   mkdir -p "$corpus" "$findings"
   local before
   before=$(find "$findings" -type f | wc -l)
@@ -21,10 +21,14 @@ run_target() {
   stamp=$(mktemp "${TMPDIR:-/tmp}/mscr-fuzz-start-XXXXXX") # older than every finding of this run
   # -timeout: one input taking longer is a hang; -rss_limit_mb: using more is a finding too. The first corpus
   # directory receives new inputs; the seeds (and every regression input among them) are read and run first.
-  ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1} UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1} \
+  # The targets that read files write each input to a file under TMPDIR: a folder of this run's own.
+  scratch=$(mktemp -d "${TMPDIR:-/tmp}/mscr-fuzz-files-XXXXXX")
+  TMPDIR=$scratch ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1} \
+    UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1} \
     "$bin" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=8192 -print_final_stats=1 \
     -artifact_prefix="$findings/" "$corpus" "$seeds" >"$log" 2>&1
   rc=$?
+  rm -rf "$scratch"
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -n 1)
   [ -n "$execs" ] || execs=$(grep -o '^#[0-9]*' "$log" | tail -n 1 | tr -d '#')
   local found

@@ -52,8 +52,8 @@ mscr_status mscr_workspace_map_spec_check(const mscr_workspace_map_spec *s, cons
   if (!isfinite(s->max_field) || !(s->max_field > 0.0))
     return mscr_why(MSCR_EINVAL, why, why_size, "max_field must be a positive field (got %g T)", s->max_field);
   if (s->max_field > p->max_field)
-    return mscr_why(MSCR_EFIELD, why, why_size, "max_field %g T is above the solver's maximum field %g T",
-                    s->max_field, p->max_field);
+    return mscr_why(MSCR_EFIELD, why, why_size, "max_field %g T is above the solver's maximum field %g T", s->max_field,
+                    p->max_field);
   if (!isfinite(s->field_step) || !(s->field_step > 0.0))
     return mscr_why(MSCR_EINVAL, why, why_size, "field_step must be positive (got %g T)", s->field_step);
   if (s->field_step > s->max_field)

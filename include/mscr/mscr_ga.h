@@ -17,6 +17,8 @@ extern "C" {
 
 /* Largest number of values in the allowed set of a voxel. */
 #define MSCR_GA_ALLOWED_MAX 32
+/* Largest population and voxel count: every random draw of a run must lie within the generator's 32-bit range. */
+#define MSCR_GA_COUNT_MAX 2147483648UL
 
 /* How the fitness values of a generation become expected numbers of offspring in stochastic universal sampling. */
 typedef enum {
@@ -63,8 +65,9 @@ typedef struct {
 /* Fill p with the defaults documented above. */
 void mscr_ga_params_default(mscr_ga_params *p);
 
-/* MSCR_OK when p describes a run: population >= 2, n_voxels >= 1, 1 <= n_allowed <= MSCR_GA_ALLOWED_MAX with
- * finite distinct values, elites <= population, elites + crossover + mutants = population, rates in [0, 1],
+/* MSCR_OK when p describes a run: 2 <= population <= MSCR_GA_COUNT_MAX, 1 <= n_voxels <= MSCR_GA_COUNT_MAX (and
+ * population x n_voxels doubles addressable), 1 <= n_allowed <= MSCR_GA_ALLOWED_MAX with finite distinct values,
+ * elites <= population, elites + crossover + mutants = population (without wrapping around), rates in [0, 1],
  * tolerance finite and >= 0, generations_max >= 1. Otherwise MSCR_EINVAL with a sentence in why. */
 mscr_status mscr_ga_params_check(const mscr_ga_params *p, char *why, size_t why_size);
 
@@ -128,8 +131,8 @@ mscr_status mscr_ga_run(const mscr_ga_params *p, const mscr_ga_problem *problem,
 /* The paper's design optimisation: mscr_ga_run with the design score (s, solved with p on the material m) as the
  * fitness, each thread with its own rod and workspace. Every allowed value must be a valid volume fraction and
  * p->elements a multiple of ga->n_voxels. The best design is scored once more at the end into best_score (when not
- * NULL): its score, the B1 that attains it and the force there. Statuses as mscr_ga_run, plus those of the final
- * score. */
+ * NULL): its score, the B1 that attains it and the force there. Statuses as mscr_ga_run (MSCR_EFIELD for a spec
+ * whose B2 is above p->max_field), plus those of the final score. */
 mscr_status mscr_ga_optimize_design(const mscr_ga_params *ga, const mscr_material *m, const mscr_params *p,
                                  const mscr_score_spec *s, mscr_ga_progress_fn progress, void *progress_user,
                                  mscr_ga_result *result, mscr_score_result *best_score, char *why, size_t why_size);

@@ -175,7 +175,7 @@ if(MSCR_FUZZ)
     cmake_parse_arguments(FUZZ "" "" "LIBS" ${ARGN})
     add_executable(fuzz_${name} ${FUZZ_UNPARSED_ARGUMENTS})
     target_link_libraries(fuzz_${name} PRIVATE mscr_core ${FUZZ_LIBS})
-    target_include_directories(fuzz_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/tool)
+    target_include_directories(fuzz_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/tool ${CMAKE_CURRENT_SOURCE_DIR}/src/core)
     set_property(TARGET fuzz_${name} APPEND_STRING PROPERTY LINK_FLAGS " -fsanitize=fuzzer")
     add_test(NAME fuzz.${name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/fuzz.sh --target
              $<TARGET_FILE:fuzz_${name}> ${CMAKE_CURRENT_SOURCE_DIR}/test/fuzz/${name} ${MSCR_FUZZ_SECONDS})

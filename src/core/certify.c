@@ -199,7 +199,7 @@ void mscr_certify_tally_add(mscr_certify_tally *t, uint64_t index, mscr_status s
     t->histogram_above++;
   else
     t->histogram[(size_t)floor(deg)]++;
-  const mscr_certify_entry e = {index, r->score, r->field1, r->force};
+  const mscr_certify_entry e = {.index = index, .score = r->score, .field1 = r->field1, .force = r->force};
   top_insert(t, &e);
 }
 
@@ -470,14 +470,15 @@ mscr_status mscr_certify_floor_from_ga(const mscr_certify_space *s, const mscr_g
   g.n_allowed = s->n_values;
   memcpy(g.allowed, s->values, s->n_values * sizeof *s->values);
   if ((st = mscr_ga_params_check(&g, why, why_size)) != MSCR_OK) return st;
-  pilot pl = {s, mscr_certify_tally_alloc(s->top_n)};
+  pilot pl = {.space = s, .merged = mscr_certify_tally_alloc(s->top_n)};
   mscr_ga_result *res = mscr_ga_result_alloc(g.n_voxels, g.generations_max);
   if (!pl.merged || !res) {
     mscr_certify_tally_free(pl.merged);
     mscr_ga_result_free(res);
     return mscr_why(MSCR_ENOMEM, why, why_size, "out of memory for the GA's floor");
   }
-  const mscr_ga_problem problem = {pilot_fitness, pilot_thread_alloc, pilot_thread_free, &pl};
+  const mscr_ga_problem problem = {
+      .fitness = pilot_fitness, .thread_alloc = pilot_thread_alloc, .thread_free = pilot_thread_free, .user = &pl};
   st = mscr_ga_run(&g, &problem, NULL, NULL, res, why, why_size);
   /* mscr_ga_run frees the threads' scratch, and with it merges their tallies, before it returns. */
   if (st == MSCR_OK) {

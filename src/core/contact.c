@@ -151,7 +151,7 @@ mscr_status mscr_contact_solve(const mscr_rod *rod, const mscr_state *start, dou
   mscr_direction dir;
   mscr_direction_set(&dir, start->field_angle);
   const double px = start->tip_x, py = start->tip_y;
-  pinned_point pt = {{start->tip_angle, 0.0, 0.0}, start->field, 0.0};
+  pinned_point pt = {.z = {start->tip_angle, 0.0, 0.0}, .b = start->field, .det = 0.0};
   unsigned iterations = 0, steps = 0;
   double jac[9], rb[3];
   if (!newton3(rod, pt.z, pt.b, &dir, px, py, p, w->theta, jac, rb, &iterations))
@@ -177,7 +177,7 @@ mscr_status mscr_contact_continue(const mscr_rod *rod, const mscr_state *from, d
   mscr_direction_set(&dir, from->field_angle);
   const double px = from->tip_x, py = from->tip_y;
   double r[3], jac[9], rb[3], dz[3];
-  pinned_point pt = {{from->tip_angle, from->force_x, from->force_y}, from->field, 0.0};
+  pinned_point pt = {.z = {from->tip_angle, from->force_x, from->force_y}, .b = from->field, .det = 0.0};
   mscr_shoot2(rod, pt.z, pt.b, &dir, px, py, NULL, r, jac, rb);
   const double det0 = mscr_det3(jac);
   const double rhs[3] = {-rb[0], -rb[1], -rb[2]};

@@ -123,7 +123,7 @@ static mscr_status parse_list(const char *text, const char *what, const char *it
                               char *why, size_t why_size)
 {
   if (!text) return mscr_why(MSCR_EINVAL, why, why_size, "no %s given", what);
-  phi_list l = {NULL, 0, 0};
+  phi_list l = {.x = NULL, .n = 0, .cap = 0};
   const char *p = text;
   size_t item = 0;
   for (;;) {
@@ -517,12 +517,12 @@ mscr_status mscr_design_load(const char *path, mscr_design **design, char *why, 
 
   /* The values are read into a one-voxel design and moved into the final one once the voxel count is known. */
   mscr_design *d = mscr_design_alloc(1);
-  phi_list phi = {NULL, 0, 0};
+  phi_list phi = {.x = NULL, .n = 0, .cap = 0};
   if (!d) {
     free(text);
     return mscr_why(MSCR_ENOMEM, why, why_size, "out of memory reading '%s'", path);
   }
-  reader r = {path, why, why_size, 0};
+  reader r = {.path = path, .why = why, .why_size = why_size, .line = 0};
   st = parse_design_text(&r, text, d, &phi);
   free(text);
   if (st == MSCR_OK) {

@@ -527,7 +527,8 @@ mscr_status mscr_ga_run(const mscr_ga_params *p, const mscr_ga_problem *problem,
     }
 
     if (progress) {
-      const mscr_ga_progress info = {g, best, mean, result->unique_designs};
+      const mscr_ga_progress info = {
+          .generation = g, .best = best, .mean = mean, .unique_designs = result->unique_designs};
       if (progress(&info, progress_user)) {
         result->stop_rule = MSCR_GA_STOP_CALLBACK;
         break;
@@ -641,7 +642,8 @@ mscr_status mscr_ga_optimize_design(const mscr_ga_params *ga, const mscr_materia
   d.material = m;
   d.params = p;
   d.spec = s;
-  const mscr_ga_problem problem = {design_fitness, design_thread_alloc, design_thread_free, &d};
+  const mscr_ga_problem problem = {
+      .fitness = design_fitness, .thread_alloc = design_thread_alloc, .thread_free = design_thread_free, .user = &d};
   st = mscr_ga_run(ga, &problem, progress, progress_user, result, why, why_size);
 
   if (st == MSCR_OK && best_score) {

@@ -329,7 +329,7 @@ mscr_status mscr_outline_trace(const mscr_outline_raster *r, int by_value, doubl
   if (!r || !polygons || !n_polygons || !r->in || !r->value || r->nx < 2 || r->ny < 2 || !(tol >= 0.0) ||
       (by_value && isnan(level)))
     return MSCR_EINVAL;
-  const contour_field cf = {r, by_value != 0, level};
+  const contour_field cf = {.g = r, .by_value = by_value != 0, .level = level};
   polygon_list list = {0};
   if (!contour(&cf, tol, &list)) {
     mscr_outline_polygons_free(list.p, list.n);

@@ -342,7 +342,7 @@ static size_t coarse_seeds(const mscr_rod *rod, double tx, double ty, double b_m
   const double unloaded_x = mscr_rod_unloaded_tip(rod);
   for (size_t j = 0; j < COARSE_ANGLES; j++) {
     const double psi = psi_max * (double)j / (double)(COARSE_ANGLES - 1);
-    seed s = {0.0, psi, 0.0, hypot(unloaded_x - tx, ty)};
+    seed s = {.b = 0.0, .psi = psi, .t = 0.0, .distance = hypot(unloaded_x - tx, ty)};
     if (mscr_branch_trace(c, psi, b_max, &pc, w) == MSCR_OK) {
       mscr_direction dir;
       mscr_direction_set(&dir, psi);

@@ -295,7 +295,20 @@ static mscr_status score(const mscr_rod *rod, const mscr_score_spec *spec, doubl
   }
   const size_t k = rod->n_elements;
   mscr_state *s1 = mscr_scratch_state(w, 0, k), *s2 = mscr_scratch_state(w, 1, k);
-  scorer sc = {rod, spec, p, w, s1, s2, {0.0, 0.0}, {{0.0}}, 0, 1, floor, 0, 0, result};
+  scorer sc = {.rod = rod,
+               .spec = spec,
+               .p = p,
+               .w = w,
+               .s1 = s1,
+               .s2 = s2,
+               .warm_b1 = {0.0, 0.0},
+               .warm_z = {{0.0}},
+               .have_warm = 0,
+               .use_warm = 1,
+               .floor = floor,
+               .stopped_below = 0,
+               .warm_used = 0,
+               .result = result};
   if ((st = mscr_branch_trace(rod, spec->field_angle, spec->field2, p, w)) != MSCR_OK) goto done;
   if ((st = sweep_checked(&sc)) != MSCR_OK || !sc.stopped_below) goto done;
   /* mscr_score's answer is a B1 of its warm-started sweep, checked by the ramp, or one of the sweep with the ramp

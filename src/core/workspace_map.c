@@ -590,8 +590,10 @@ static int compute_columns(const mscr_rod *rod, const mscr_workspace_map_spec *s
       t = omp_get_thread_num();
 #endif
       const size_t a = half + j;
-      const grid_interval gi = {M_PI * (double)j / (double)half, j + 1 == half ? M_PI : M_PI * (double)(j + 1) / (double)half,
-                                &map->samples[a * map->n_fields], &map->samples[(a + 1) * map->n_fields]};
+      const grid_interval gi = {.psi0 = M_PI * (double)j / (double)half,
+                                .psi1 = j + 1 == half ? M_PI : M_PI * (double)(j + 1) / (double)half,
+                                .col0 = &map->samples[a * map->n_fields],
+                                .col1 = &map->samples[(a + 1) * map->n_fields]};
       if (!refine_interval(rod, spec, p, &workers[t], n_intervals, gi.psi0, gi.col0, gi.psi1, gi.col1, &gi, 0,
                            &subs[a], &counts[half + 1 + j]))
         counts[half + 1 + j].nomem = 1;

@@ -11,6 +11,7 @@
 #include <stdint.h>
 
 #include "fuzz_common.h"
+#include "hash.h"
 #include "mscr/mscr_certify.h"
 
 static char input_path[4096], saved_path[4096];
@@ -31,17 +32,6 @@ int LLVMFuzzerInitialize(int *argc, char ***argv)
   fuzz_temp_path(input_path, sizeof input_path, "mscr-fuzz-checkpoint");
   fuzz_temp_path(saved_path, sizeof saved_path, "mscr-fuzz-checkpoint-saved");
   return 0;
-}
-
-/* The checkpoint's checksum: 64-bit FNV-1a of every byte before the checksum line. */
-static uint64_t checksum(const uint8_t *data, size_t n)
-{
-  uint64_t h = UINT64_C(14695981039346656037);
-  for (size_t i = 0; i < n; ++i) {
-    h ^= data[i];
-    h *= UINT64_C(1099511628211);
-  }
-  return h;
 }
 
 static int same_tally(const mscr_certify_tally *a, const mscr_certify_tally *b)
@@ -89,7 +79,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     fuzz_write_file(input_path, data + 1, size - 1);
   } else {
     char line[64];
-    const int n = snprintf(line, sizeof line, "checksum %016" PRIx64 "\n", checksum(data + 1, size - 1));
+    const int n = snprintf(line, sizeof line, "checksum %016" PRIx64 "\n", mscr_hash_fnv1a(data + 1, size - 1));
     uint8_t *body = malloc(size - 1 + (size_t)n);
     FUZZ_REQUIRE(body != NULL);
     memcpy(body, data + 1, size - 1);

@@ -42,6 +42,10 @@ mscr_design *mscr_design_alloc(size_t n_voxels)
   mscr_score_spec_default(&s);
   d->force_min = s.force_min;
   d->force_max = s.force_max;
+  d->advance = 0.0;
+  d->shaft_shear_modulus = 0.0;
+  d->shaft_diameter = 0.0;
+  d->shaft_rigid = 0;
   return d;
 }
 
@@ -84,7 +88,32 @@ mscr_status mscr_design_check(const mscr_design *d, char *why, size_t why_size)
   if (!isfinite(d->force_max) || d->force_max < d->force_min)
     return mscr_why(MSCR_EINVAL, why, why_size, "force_max must be finite and at least force_min %g N (got %g N)",
                     d->force_min, d->force_max);
+  /* 0 is the default of the shaft's modulus and diameter; anything else must be a valid value. */
+  if (d->shaft_shear_modulus != 0.0 && !positive(d->shaft_shear_modulus))
+    return mscr_why(MSCR_EINVAL, why, why_size, "shaft_shear_modulus must be positive and finite (got %g Pa)",
+                    d->shaft_shear_modulus);
+  if (d->shaft_diameter != 0.0 && !positive(d->shaft_diameter))
+    return mscr_why(MSCR_EINVAL, why, why_size, "shaft_diameter must be positive and finite (got %g m)",
+                    d->shaft_diameter);
+  if (d->shaft_rigid != 0 && d->shaft_rigid != 1)
+    return mscr_why(MSCR_EINVAL, why, why_size, "shaft_rigid must be true or false (got %d)", d->shaft_rigid);
+  mscr_shaft shaft;
+  mscr_design_shaft(d, &shaft);
+  s = mscr_shaft_check(&shaft, why, why_size);
+  if (s != MSCR_OK) return s;
+  const double advance_max = MSCR_ADVANCE_MAX_LENGTHS * d->material.length;
+  if (!(isfinite(d->advance) && d->advance >= 0.0 && d->advance <= advance_max))
+    return mscr_why(MSCR_EINVAL, why, why_size, "advance must be finite and in [0, %g] m (got %g m)", advance_max,
+                    d->advance);
   return MSCR_OK;
+}
+
+void mscr_design_shaft(const mscr_design *d, mscr_shaft *shaft)
+{
+  mscr_shaft_default(shaft, &d->material);
+  if (d->shaft_shear_modulus != 0.0) shaft->shear_modulus = d->shaft_shear_modulus;
+  if (d->shaft_diameter != 0.0) shaft->diameter = d->shaft_diameter;
+  shaft->rigid = d->shaft_rigid;
 }
 
 /* ---------------------------------------------------------------------------------------------------------------- */
@@ -180,20 +209,28 @@ mscr_status mscr_design_parse_phi_set(const char *text, double **values, size_t 
 
 const mscr_design_key mscr_design_keys[MSCR_DESIGN_KEYS] = {
     {"design", MSCR_DESIGN_KEY_PHI_LIST, "", "particle volume fraction of each voxel, clamp first; 1 = rigid magnet",
+     1, 0},
+    {"length", MSCR_DESIGN_KEY_NUMBER, "m", "length of the magnetic distal portion", 0, 0},
+    {"diameter", MSCR_DESIGN_KEY_NUMBER, "m", "rod diameter", 0, 0},
+    {"matrix_shear_modulus", MSCR_DESIGN_KEY_NUMBER, "Pa", "shear modulus G0 of the polymer matrix", 0, 0},
+    {"particle_magnetization", MSCR_DESIGN_KEY_NUMBER, "A/m", "remanent magnetisation M0 of the particles", 0, 0},
+    {"elements", MSCR_DESIGN_KEY_COUNT, "", "finite-difference elements K (a multiple of the voxel count)", 0, 0},
+    {"max_field", MSCR_DESIGN_KEY_NUMBER, "T", "largest field the navigation system may command", 0, 0},
+    {"force_min", MSCR_DESIGN_KEY_NUMBER, "N", "lower edge of the clinical contact force band", 0, 0},
+    {"force_max", MSCR_DESIGN_KEY_NUMBER, "N", "upper edge of the clinical contact force band", 0, 0},
+    {"advance", MSCR_DESIGN_KEY_LENGTH, "m", "shaft length beyond the clamp (0: the magnetic portion starts there)", 0,
      1},
-    {"length", MSCR_DESIGN_KEY_NUMBER, "m", "length of the magnetic distal portion", 0},
-    {"diameter", MSCR_DESIGN_KEY_NUMBER, "m", "rod diameter", 0},
-    {"matrix_shear_modulus", MSCR_DESIGN_KEY_NUMBER, "Pa", "shear modulus G0 of the polymer matrix", 0},
-    {"particle_magnetization", MSCR_DESIGN_KEY_NUMBER, "A/m", "remanent magnetisation M0 of the particles", 0},
-    {"elements", MSCR_DESIGN_KEY_COUNT, "", "finite-difference elements K (a multiple of the voxel count)", 0},
-    {"max_field", MSCR_DESIGN_KEY_NUMBER, "T", "largest field the navigation system may command", 0},
-    {"force_min", MSCR_DESIGN_KEY_NUMBER, "N", "lower edge of the clinical contact force band", 0},
-    {"force_max", MSCR_DESIGN_KEY_NUMBER, "N", "upper edge of the clinical contact force band", 0},
+    {"shaft_shear_modulus", MSCR_DESIGN_KEY_NUMBER, "Pa", "shear modulus of the soft shaft (default: the matrix's)", 0,
+     1},
+    {"shaft_diameter", MSCR_DESIGN_KEY_NUMBER, "m", "diameter of the soft shaft (default: the rod's)", 0, 1},
+    {"shaft_rigid", MSCR_DESIGN_KEY_SWITCH, "", "true: the shaft does not bend and only moves the magnetic portion",
+     0, 1},
 };
 
 /* The table's rows by name, in its order. */
 enum { KEY_DESIGN, KEY_LENGTH, KEY_DIAMETER, KEY_MATRIX_SHEAR_MODULUS, KEY_PARTICLE_MAGNETIZATION, KEY_ELEMENTS,
-       KEY_MAX_FIELD, KEY_FORCE_MIN, KEY_FORCE_MAX };
+       KEY_MAX_FIELD, KEY_FORCE_MIN, KEY_FORCE_MAX, KEY_ADVANCE, KEY_SHAFT_SHEAR_MODULUS, KEY_SHAFT_DIAMETER,
+       KEY_SHAFT_RIGID };
 
 const mscr_design_key *mscr_design_key_find(const char *name, size_t n)
 {
@@ -204,7 +241,8 @@ const mscr_design_key *mscr_design_key_find(const char *name, size_t n)
   return NULL;
 }
 
-/* Where each number key lives in a design; 0 for the phi list and the count, which are not doubles. */
+/* Where each number and length key lives in a design; 0 for the phi list, the count and the switch, which are not
+ * doubles. */
 static const size_t number_offset[MSCR_DESIGN_KEYS] = {
     [KEY_LENGTH] = offsetof(mscr_design, material.length),
     [KEY_DIAMETER] = offsetof(mscr_design, material.diameter),
@@ -213,6 +251,9 @@ static const size_t number_offset[MSCR_DESIGN_KEYS] = {
     [KEY_MAX_FIELD] = offsetof(mscr_design, max_field),
     [KEY_FORCE_MIN] = offsetof(mscr_design, force_min),
     [KEY_FORCE_MAX] = offsetof(mscr_design, force_max),
+    [KEY_ADVANCE] = offsetof(mscr_design, advance),
+    [KEY_SHAFT_SHEAR_MODULUS] = offsetof(mscr_design, shaft_shear_modulus),
+    [KEY_SHAFT_DIAMETER] = offsetof(mscr_design, shaft_diameter),
 };
 
 static double *number_member(mscr_design *d, size_t k) { return (double *)((char *)d + number_offset[k]); }
@@ -249,8 +290,18 @@ mscr_status mscr_design_set_number(mscr_design *d, const char *key, double value
     d->elements = (size_t)value;
     return MSCR_OK;
   }
-  if (!isfinite(value) || !(value > 0.0))
+  if (mscr_design_keys[k].kind == MSCR_DESIGN_KEY_SWITCH) {
+    if (value != 0.0 && value != 1.0)
+      return mscr_why(MSCR_EINVAL, why, why_size, "%s must be true (1) or false (0) (got %g)", name, value);
+    d->shaft_rigid = value == 1.0;
+    return MSCR_OK;
+  }
+  if (mscr_design_keys[k].kind == MSCR_DESIGN_KEY_LENGTH) {
+    if (!isfinite(value) || value < 0.0)
+      return mscr_why(MSCR_EINVAL, why, why_size, "%s must be finite and not negative (got %g)", name, value);
+  } else if (!isfinite(value) || !(value > 0.0)) {
     return mscr_why(MSCR_EINVAL, why, why_size, "%s must be positive and finite (got %g)", name, value);
+  }
   *number_member(d, k) = value;
   return MSCR_OK;
 }
@@ -275,10 +326,25 @@ mscr_status mscr_design_set_text(mscr_design *d, const char *key, const char *te
     d->elements = e;
     return MSCR_OK;
   }
+  if (mscr_design_keys[k].kind == MSCR_DESIGN_KEY_SWITCH) {
+    /* YAML 1.1 has more spellings of a boolean (yes, on, True ...); only these two are read the same everywhere. */
+    if (n == 4 && strncmp(text, "true", 4) == 0)
+      d->shaft_rigid = 1;
+    else if (n == 5 && strncmp(text, "false", 5) == 0)
+      d->shaft_rigid = 0;
+    else
+      return mscr_why(MSCR_EFORMAT, why, why_size, "%s ('%.*s') must be true or false", name, QUOTE(n), text);
+    return MSCR_OK;
+  }
   double x;
   if (mscr_number_parse_span(text, n, &x) != MSCR_OK)
     return mscr_why(MSCR_EFORMAT, why, why_size, "%s ('%.*s') is not a finite decimal number", name, QUOTE(n), text);
-  if (!(x > 0.0)) return mscr_why(MSCR_EINVAL, why, why_size, "%s must be positive (got %.*s)", name, QUOTE(n), text);
+  if (mscr_design_keys[k].kind == MSCR_DESIGN_KEY_LENGTH) {
+    if (x < 0.0)
+      return mscr_why(MSCR_EINVAL, why, why_size, "%s must not be negative (got %.*s)", name, QUOTE(n), text);
+  } else if (!(x > 0.0)) {
+    return mscr_why(MSCR_EINVAL, why, why_size, "%s must be positive (got %.*s)", name, QUOTE(n), text);
+  }
   *number_member(d, k) = x;
   return MSCR_OK;
 }
@@ -552,6 +618,8 @@ static int write_design(FILE *f, const mscr_design *d)
   fputs("# mscr_planner design file. SI units.\n", f);
   for (size_t k = 0; k < MSCR_DESIGN_KEYS; ++k) {
     const mscr_design_key *row = &mscr_design_keys[k];
+    if (row->optional && (row->kind == MSCR_DESIGN_KEY_SWITCH ? d->shaft_rigid == 0 : number_value(d, k) == 0.0))
+      continue;
     fprintf(f, "%s: ", row->name);
     switch (row->kind) {
     case MSCR_DESIGN_KEY_PHI_LIST:
@@ -563,6 +631,8 @@ static int write_design(FILE *f, const mscr_design *d)
       fputc(']', f);
       break;
     case MSCR_DESIGN_KEY_COUNT: fprintf(f, "%zu", d->elements); break;
+    case MSCR_DESIGN_KEY_SWITCH: fputs(d->shaft_rigid ? "true" : "false", f); break;
+    case MSCR_DESIGN_KEY_LENGTH:
     case MSCR_DESIGN_KEY_NUMBER:
       mscr_number_format_yaml(num, sizeof num, number_value(d, k));
       fputs(num, f);

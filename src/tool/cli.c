@@ -7,6 +7,7 @@
 
 #include "mscr/mscr_material.h"
 #include "mscr/mscr_number.h"
+#include "mscr/mscr_space.h"
 
 /* Longest error line; a longer message (a pasted file name, say) is cut, never split over lines. */
 #define MSCR_CLI_ERROR_MAX 1024
@@ -315,35 +316,60 @@ void mscr_json_numbers(mscr_json *j, const char *key, const double *x, size_t n)
   fputc(']', j->out);
 }
 
-void mscr_json_points(mscr_json *j, const char *key, const double *xy, size_t n)
+/* n points of dim coordinates each. */
+static void json_points(mscr_json *j, const char *key, const double *p, size_t n, size_t dim)
 {
   json_key(j, key);
   fputc('[', j->out);
   for (size_t i = 0; i < n; ++i) {
     if (i) fputs(", ", j->out);
     fputc('[', j->out);
-    json_write_number(j->out, xy[2 * i]);
-    fputs(", ", j->out);
-    json_write_number(j->out, xy[2 * i + 1]);
+    for (size_t c = 0; c < dim; ++c) {
+      if (c) fputs(", ", j->out);
+      json_write_number(j->out, p[dim * i + c]);
+    }
     fputc(']', j->out);
   }
   fputc(']', j->out);
 }
+
+void mscr_json_points(mscr_json *j, const char *key, const double *xy, size_t n) { json_points(j, key, xy, n, 2); }
+
+void mscr_json_points3(mscr_json *j, const char *key, const double *xyz, size_t n) { json_points(j, key, xyz, n, 3); }
 
 /* ---------------------------------------------------------------------------------------------------------------- */
 
 double mscr_cli_rad(double deg) { return deg / 180.0 * M_PI; }
 double mscr_cli_deg(double rad) { return rad / M_PI * 180.0; }
 
-void mscr_cli_json_shape(mscr_json *j, mscr_cli_model *m, const mscr_state *state)
+void mscr_cli_json_shape(mscr_json *j, mscr_cli_model *m, const mscr_state *state, double azimuth)
 {
+  double tip[3];
+  mscr_space_from_plane(state->tip_x, state->tip_y, azimuth, tip);
   mscr_json_number(j, "tip_angle_deg", mscr_cli_deg(state->tip_angle));
-  mscr_json_number(j, "tip_x_m", state->tip_x);
-  mscr_json_number(j, "tip_y_m", state->tip_y);
+  mscr_json_number(j, "tip_x_m", tip[0]);
+  mscr_json_number(j, "tip_y_m", tip[1]);
+  mscr_json_number(j, "tip_z_m", tip[2]);
   mscr_json_bool(j, "stable", state->stable);
-  mscr_state_centerline(state, m->rod->ds, m->centerline);
-  mscr_json_points(j, "centerline", m->centerline, state->n_elements + 1);
+  mscr_json_bool(j, "stable_in_plane", state->stable_in_plane);
+  if (state->stable_out_of_plane < 0)
+    mscr_json_number(j, "stable_out_of_plane", NAN);
+  else
+    mscr_json_bool(j, "stable_out_of_plane", state->stable_out_of_plane);
+  mscr_json_number(j, "azimuth_deg", mscr_cli_deg(azimuth));
+  mscr_json_number(j, "advance_m", m->rod->advance);
+  mscr_space_centerline(m->rod, state, azimuth, m->centerline);
+  mscr_json_points3(j, "centerline", m->centerline, mscr_space_centerline_points(m->rod));
 }
+
+void mscr_cli_json_field_vector(mscr_json *j, double field, double field_angle, double azimuth)
+{
+  double b[3];
+  mscr_space_field_vector(field * MSCR_MT_PER_T, field_angle, azimuth, b);
+  mscr_json_numbers(j, "field_vector_mT", b, 3);
+}
+
+const char *mscr_cli_verdict(int verdict) { return verdict < 0 ? "not computed" : verdict ? "yes" : "no"; }
 
 int mscr_cli_exit_code(mscr_status status)
 {
@@ -417,8 +443,44 @@ int mscr_cli_model_open(const char *cmd, const mscr_cli_model_args *args, mscr_c
     mscr_cli_model_close(m);
     return code;
   }
+  const struct {
+    const char *flag, *text;
+    double *value;
+  } shaft_flags[] = {
+      {"--advance-m", args->advance_m, &d->advance},
+      {"--shaft-shear-modulus-Pa", args->shaft_shear_modulus_Pa, &d->shaft_shear_modulus},
+      {"--shaft-diameter-m", args->shaft_diameter_m, &d->shaft_diameter},
+  };
+  for (size_t i = 0; i < sizeof shaft_flags / sizeof shaft_flags[0]; i++) {
+    const char *text = shaft_flags[i].text;
+    double x;
+    if (!text) continue;
+    int code = 0;
+    if (mscr_cli_parse_double(text, &x) != 0)
+      code = mscr_cli_error(cmd, "%s must be a finite decimal number (got '%s')", shaft_flags[i].flag, text);
+    else if (i == 0 && x < 0.0)
+      code = mscr_cli_error(cmd, "%s must not be negative (got %s)", shaft_flags[i].flag, text);
+    else if (i > 0 && !(x > 0.0))
+      code = mscr_cli_error(cmd, "%s must be positive (got %s)", shaft_flags[i].flag, text);
+    if (code) {
+      mscr_cli_model_close(m);
+      return code;
+    }
+    *shaft_flags[i].value = x;
+  }
+  if (args->shaft_rigid) d->shaft_rigid = 1;
   if (mscr_design_check(d, why, sizeof why) != MSCR_OK) {
     int code = mscr_cli_error(cmd, "%s", why);
+    mscr_cli_model_close(m);
+    return code;
+  }
+  mscr_shaft shaft;
+  mscr_design_shaft(d, &shaft);
+  if (shaft.shear_modulus > MSCR_CLI_SHAFT_MODULUS_MAX_PA || shaft.diameter > MSCR_CLI_SHAFT_DIAMETER_MAX_M) {
+    int code = mscr_cli_error(cmd, "the shaft (shear modulus %g Pa, diameter %g m) is beyond the tool's limits %g Pa "
+                              "and %g m",
+                              shaft.shear_modulus, shaft.diameter, MSCR_CLI_SHAFT_MODULUS_MAX_PA,
+                              MSCR_CLI_SHAFT_DIAMETER_MAX_M);
     mscr_cli_model_close(m);
     return code;
   }
@@ -428,16 +490,22 @@ int mscr_cli_model_open(const char *cmd, const mscr_cli_model_args *args, mscr_c
   m->params.max_field = d->max_field;
   mscr_status s = mscr_params_check(&m->params, why, sizeof why);
   if (s == MSCR_OK) s = mscr_rod_from_design(&d->material, d->phi, d->n_voxels, &m->params, &m->rod, why, sizeof why);
+  if (s == MSCR_OK && (d->advance > 0.0 || d->shaft_rigid)) {
+    mscr_rod *advanced = NULL;
+    s = mscr_rod_advance(m->rod, &shaft, d->advance, &advanced, why, sizeof why);
+    mscr_rod_free(m->rod);
+    m->rod = advanced;
+  }
   if (s != MSCR_OK) {
     int code = mscr_cli_error(cmd, "%s", why);
     mscr_cli_model_close(m);
     return code;
   }
-  const size_t k = d->elements;
+  const size_t k = m->rod->n_elements;
   m->workspace = mscr_scratch_alloc(k);
   m->state = mscr_state_alloc(k);
   m->state2 = mscr_state_alloc(k);
-  m->centerline = malloc(2 * (k + 1) * sizeof *m->centerline);
+  m->centerline = malloc(3 * mscr_space_centerline_points(m->rod) * sizeof *m->centerline);
   if (!m->workspace || !m->state || !m->state2 || !m->centerline) {
     int code = mscr_cli_error(cmd, "out of memory for %zu elements", k);
     mscr_cli_model_close(m);

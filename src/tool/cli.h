@@ -26,6 +26,10 @@
  * costs memory and time without changing any answer. */
 #define MSCR_CLI_FIELD_LIMIT_MT 1000.0
 #define MSCR_CLI_ELEMENTS_MAX 100000
+/* A shaft stiffer than steel (80 GPa) by ten times, or thicker than 0.1 m, is no catheter's: the tool refuses it
+ * (the library only asks for finite positive values, and a 1e100 m shaft overflows its stiffness). */
+#define MSCR_CLI_SHAFT_MODULUS_MAX_PA 1e12
+#define MSCR_CLI_SHAFT_DIAMETER_MAX_M 0.1
 /* Field angles are accepted in [-360, 360] degrees. */
 #define MSCR_CLI_ANGLE_LIMIT_DEG 360.0
 
@@ -129,6 +133,8 @@ void mscr_json_string(mscr_json *j, const char *key, const char *s);
 void mscr_json_numbers(mscr_json *j, const char *key, const double *x, size_t n);
 /* A list of n points [x, y] from xy (x then y for each point). */
 void mscr_json_points(mscr_json *j, const char *key, const double *xy, size_t n);
+/* A list of n points [x, y, z] from xyz (x, y, z for each point). */
+void mscr_json_points3(mscr_json *j, const char *key, const double *xyz, size_t n);
 
 /* Lower-level: open a nested list or object under key (key NULL inside a list), add bare values inside a list,
  * and close the innermost level. */
@@ -151,20 +157,35 @@ typedef struct {
   const char *design_file; /* --design-file FILE.yaml; NULL when not given */
   size_t elements;         /* --elements K (overrides the design's K); 0 when not given */
   double max_field_mT;     /* --max-field-mT (overrides the design's max_field); 0 when not given */
+  /* The shaft (overriding the design's): each text is read by mscr_cli_model_open, so that a value given as 0 is
+   * told from one not given; NULL when not given. */
+  const char *advance_m;               /* --advance-m S [m] */
+  const char *shaft_shear_modulus_Pa;  /* --shaft-shear-modulus-Pa G [Pa] */
+  const char *shaft_diameter_m;        /* --shaft-diameter-m D [m] */
+  int shaft_rigid;                     /* --shaft-rigid: 1 when given */
 } mscr_cli_model_args;
 
 #define MSCR_CLI_MODEL_OPTIONS(args)                                                                   \
   {"--design", MSCR_CLI_TEXT, &(args)->design, 0, 0, 0},                                              \
   {"--design-file", MSCR_CLI_TEXT, &(args)->design_file, 0, 0, 0},                                    \
   {"--elements", MSCR_CLI_COUNT, &(args)->elements, 1, MSCR_CLI_ELEMENTS_MAX, 0},                     \
-  {"--max-field-mT", MSCR_CLI_NUMBER, &(args)->max_field_mT, 1e-9, MSCR_CLI_FIELD_LIMIT_MT, 0}
+  {"--max-field-mT", MSCR_CLI_NUMBER, &(args)->max_field_mT, 1e-9, MSCR_CLI_FIELD_LIMIT_MT, 0},                  \
+  {"--advance-m", MSCR_CLI_TEXT, &(args)->advance_m, 0, 0, 0},                                        \
+  {"--shaft-shear-modulus-Pa", MSCR_CLI_TEXT, &(args)->shaft_shear_modulus_Pa, 0, 0, 0},              \
+  {"--shaft-diameter-m", MSCR_CLI_TEXT, &(args)->shaft_diameter_m, 0, 0, 0},                          \
+  {"--shaft-rigid", MSCR_CLI_SWITCH, &(args)->shaft_rigid, 0, 0, 0}
 
 /* The help lines of those flags, to paste into a command's help text. */
 #define MSCR_CLI_MODEL_HELP                                                                             \
   "  --design PHI,PHI,...   volume fraction of each voxel from the clamp: 0 to 0.4, or 1 for a rigid magnet\n" \
   "  --design-file FILE     a design file (YAML, see config/default.yaml) instead of --design\n"             \
   "  --elements K           finite-difference elements, a multiple of the voxel count (default: the design's, 100)\n" \
-  "  --max-field-mT B       largest field the navigation system may command [mT] (default: the design's, 80)\n"
+  "  --max-field-mT B       largest field the navigation system may command [mT] (default: the design's, 80)\n" \
+  "  --advance-m S          advance of the catheter [m]: a shaft of length S between the clamp and the magnetic\n"  \
+  "                         portion (default: the design's, 0)\n"                                                  \
+  "  --shaft-shear-modulus-Pa G  shear modulus of the soft shaft [Pa] (default: the design's, the matrix's)\n"      \
+  "  --shaft-diameter-m D   diameter of the soft shaft [m] (default: the design's, the rod's)\n"                    \
+  "  --shaft-rigid          the shaft does not bend: advancing translates the magnetic portion along +x\n"
 
 typedef struct {
   mscr_design *design;
@@ -173,12 +194,14 @@ typedef struct {
   mscr_scratch *workspace;
   mscr_state *state;          /* a scratch state of K elements */
   mscr_state *state2;         /* a second one (step 2) */
-  double *centerline;         /* 2 (K + 1) doubles for mscr_state_centerline */
+  double *centerline;         /* 3 mscr_space_centerline_points(rod) doubles for mscr_space_centerline */
 } mscr_cli_model;
 
 /* Build the model from the flags: exactly one of args->design or args->design_file is required (a flag that was
- * not given leaves its member NULL or 0). Returns 0, or prints the one-line error (naming the bad value) and returns
- * MSCR_EXIT_BAD_INPUT, leaving m empty. */
+ * not given leaves its member NULL or 0). The rod is the design's, advanced by mscr_rod_advance on the design's shaft
+ * (the flags overriding it) when the advance is positive or the shaft rigid, so that it has the magnetic portion's
+ * K elements plus those of a soft shaft; the workspace, the states and the centreline are sized for all of them.
+ * Returns 0, or prints the one-line error (naming the bad value) and returns MSCR_EXIT_BAD_INPUT, leaving m empty. */
 int mscr_cli_model_open(const char *cmd, const mscr_cli_model_args *args, mscr_cli_model *m);
 
 /* Free everything in m; an empty or zeroed model is a no-op. */
@@ -188,9 +211,25 @@ void mscr_cli_model_close(mscr_cli_model *m);
  * `mscr <cmd>: <flag> <value> mT is above the maximum field <max> mT` and returns MSCR_EXIT_BAD_INPUT. */
 int mscr_cli_check_field(const char *cmd, const char *flag, double field_mT, const mscr_cli_model *m);
 
-/* Write the members shared by every answer that carries a shape: tip_angle_deg, tip_x_m, tip_y_m, stable and
- * centerline (K + 1 points [x, y] in m from the clamp). */
-void mscr_cli_json_shape(mscr_json *j, mscr_cli_model *m, const mscr_state *state);
+/* The flag every command that takes a field adds: --azimuth-deg ALPHA, the azimuth of the bending plane about +x
+ * from the x-y plane [deg] (default 0, the planar answer), within [-360, 360]. */
+#define MSCR_CLI_AZIMUTH_OPTION(azimuth_deg)                                                           \
+  {"--azimuth-deg", MSCR_CLI_NUMBER, (azimuth_deg), -MSCR_CLI_ANGLE_LIMIT_DEG, MSCR_CLI_ANGLE_LIMIT_DEG, 0}
+#define MSCR_CLI_AZIMUTH_HELP                                                                           \
+  "  --azimuth-deg ALPHA    azimuth of the bending plane about +x, from the x-y plane [deg] (default 0): the\n" \
+  "                         field is B (cos PSI, sin PSI cos ALPHA, sin PSI sin ALPHA)\n"
+
+/* Write the members shared by every answer that carries a shape, rotated into the bending plane of azimuth
+ * alpha [rad]: tip_angle_deg, tip_x_m, tip_y_m, tip_z_m, stable_in_plane, stable_out_of_plane (null when not
+ * computed), stable (both), azimuth_deg, advance_m and centerline (mscr_space_centerline_points(rod) points
+ * [x, y, z] in m from the clamp). At alpha = 0 the x and y members are the planar state's, bit for bit. */
+void mscr_cli_json_shape(mscr_json *j, mscr_cli_model *m, const mscr_state *state, double azimuth);
+
+/* field_vector_mT: the field [T] at field_angle and azimuth [rad] as [x, y, z] in mT. */
+void mscr_cli_json_field_vector(mscr_json *j, double field, double field_angle, double azimuth);
+
+/* A verdict for people: "yes", "no" or "not computed" (stable_out_of_plane = -1). */
+const char *mscr_cli_verdict(int verdict);
 
 /* The exit code for a solver status: 0 for MSCR_OK, MSCR_EXIT_BAD_INPUT for MSCR_EINVAL and MSCR_EFIELD, and
  * MSCR_EXIT_NO_SOLUTION for the rest (no solution, or none found). */

@@ -6,6 +6,7 @@
 #include "commands.h"
 #include "mscr/mscr_contact.h"
 #include "mscr/mscr_shape.h"
+#include "mscr/mscr_space.h"
 
 static const char contact_help[] =
     "usage: mscr contact --design PHI,... --b1-mT B1 --b2-mT B2 --angle-deg PSI [flags]\n"
@@ -15,9 +16,13 @@ static const char contact_help[] =
     "\n"
     "  --b1-mT B1             step-1 field [mT]\n"
     "  --b2-mT B2             step-2 field [mT], B1 to the maximum field\n"
-    "  --angle-deg PSI        field direction of both steps [deg] from +x, counter-clockwise\n" MSCR_CLI_MODEL_HELP
-    "  --json                 print one JSON object: force_N, force_x_N, force_y_N, tip_angle_deg, tip_x_m,\n"
-    "                         tip_y_m, stable, centerline (the step-2 shape), b1_mT, b2_mT, angle_deg\n"
+    "  --angle-deg PSI        field direction of both steps [deg] from +x in the bending plane, counter-clockwise\n"
+    MSCR_CLI_AZIMUTH_HELP MSCR_CLI_MODEL_HELP
+    "  --json                 print one JSON object: force_N, force_x_N, force_y_N, force_z_N, force_vector_N\n"
+    "                         ([x, y, z]), tip_angle_deg, tip_x_m, tip_y_m, tip_z_m, stable (in 3-D),\n"
+    "                         stable_in_plane, stable_out_of_plane, azimuth_deg, advance_m, centerline (the\n"
+    "                         step-2 shape, points [x, y, z]), b1_mT, b2_mT, angle_deg, field_vector_mT (B2 as\n"
+    "                         [x, y, z])\n"
     "\n"
     "exit status: 0 solved; 1 the pinned branch folds before B2 (the last equilibrium before the fold is printed,\n"
     "with b2_reached_mT and a message) or the solver failed; 2 bad input\n";
@@ -26,13 +31,14 @@ int mscr_cmd_contact(int argc, char **argv)
 {
   const char *cmd = "contact";
   mscr_cli_model_args margs = {0};
-  double b1_mT = 0.0, b2_mT = 0.0, angle_deg = 0.0;
+  double b1_mT = 0.0, b2_mT = 0.0, angle_deg = 0.0, azimuth_deg = 0.0;
   int json = 0;
   mscr_cli_option options[] = {
       MSCR_CLI_MODEL_OPTIONS(&margs),
       {"--b1-mT", MSCR_CLI_NUMBER, &b1_mT, 0.0, MSCR_CLI_FIELD_LIMIT_MT, 0},
       {"--b2-mT", MSCR_CLI_NUMBER, &b2_mT, 0.0, MSCR_CLI_FIELD_LIMIT_MT, 0},
       {"--angle-deg", MSCR_CLI_NUMBER, &angle_deg, -MSCR_CLI_ANGLE_LIMIT_DEG, MSCR_CLI_ANGLE_LIMIT_DEG, 0},
+      MSCR_CLI_AZIMUTH_OPTION(&azimuth_deg),
       {"--json", MSCR_CLI_SWITCH, &json, 0, 0, 0},
   };
   mscr_cli_command c = {cmd, contact_help, options, sizeof options / sizeof options[0], NULL, 0, 0};
@@ -50,7 +56,7 @@ int mscr_cmd_contact(int argc, char **argv)
     return code;
   }
 
-  const double psi = mscr_cli_rad(angle_deg);
+  const double psi = mscr_cli_rad(angle_deg), alpha = mscr_cli_rad(azimuth_deg);
   mscr_status s = mscr_shape_solve(m.rod, b1_mT / MSCR_MT_PER_T, psi, &m.params, m.workspace, m.state);
   const char *stage = "step 1";
   int step2 = 0;
@@ -69,17 +75,22 @@ int mscr_cmd_contact(int argc, char **argv)
   const int pinned = step2 && (s == MSCR_OK || s == MSCR_EFOLD);
   const mscr_state *st = pinned ? m.state2 : m.state;
   const double force = pinned ? mscr_contact_force(st) : NAN;
+  double f3[3] = {NAN, NAN, NAN};
+  if (pinned) mscr_space_from_plane(st->force_x, st->force_y, alpha, f3);
 
   if (json) {
     mscr_json j;
     mscr_json_begin(&j, stdout);
     mscr_json_number(&j, "force_N", force);
-    mscr_json_number(&j, "force_x_N", pinned ? st->force_x : NAN);
-    mscr_json_number(&j, "force_y_N", pinned ? st->force_y : NAN);
-    mscr_cli_json_shape(&j, &m, st);
+    mscr_json_number(&j, "force_x_N", f3[0]);
+    mscr_json_number(&j, "force_y_N", f3[1]);
+    mscr_json_number(&j, "force_z_N", f3[2]);
+    mscr_json_numbers(&j, "force_vector_N", f3, 3);
+    mscr_cli_json_shape(&j, &m, st, alpha);
     mscr_json_number(&j, "b1_mT", b1_mT);
     mscr_json_number(&j, "b2_mT", b2_mT);
     mscr_json_number(&j, "angle_deg", angle_deg);
+    mscr_cli_json_field_vector(&j, b2_mT / MSCR_MT_PER_T, psi, alpha);
     mscr_json_integer(&j, "elements", (long long)m.rod->n_elements);
     if (s != MSCR_OK) {
       mscr_json_number(&j, "b2_reached_mT", pinned ? st->field * MSCR_MT_PER_T : NAN);
@@ -87,17 +98,21 @@ int mscr_cmd_contact(int argc, char **argv)
     }
     mscr_json_end(&j);
   } else {
-    printf("contact at B1 = %g mT, B2 = %g mT, %g deg (K = %zu)\n", b1_mT, b2_mT, angle_deg, m.rod->n_elements);
+    printf("contact at B1 = %g mT, B2 = %g mT, %g deg, azimuth %g deg, advance %g m (K = %zu)\n", b1_mT, b2_mT,
+           angle_deg, azimuth_deg, m.rod->advance, m.rod->n_elements);
     if (s == MSCR_EFOLD)
       printf("  no answer at B2: the pinned branch folds at %g mT; the last equilibrium before the fold follows\n",
              st->field * MSCR_MT_PER_T);
     else if (s != MSCR_OK)
       printf("  no answer: %s failed: %s\n", stage, mscr_strerror(s));
     if (pinned) {
-      printf("  force      %.6g N  (Fx = %.6g N, Fy = %.6g N)\n", force, st->force_x, st->force_y);
-      printf("  tip        x = %.6g m, y = %.6g m (pinned)\n", st->tip_x, st->tip_y);
+      double tip[3];
+      mscr_space_from_plane(st->tip_x, st->tip_y, alpha, tip);
+      printf("  force      %.6g N  (Fx = %.6g N, Fy = %.6g N, Fz = %.6g N)\n", force, f3[0], f3[1], f3[2]);
+      printf("  tip        x = %.6g m, y = %.6g m, z = %.6g m (pinned)\n", tip[0], tip[1], tip[2]);
       printf("  tip angle  %.4f deg\n", mscr_cli_deg(st->tip_angle));
-      printf("  stable     %s\n", st->stable ? "yes" : "no");
+      printf("  stable     %s (in the plane %s, out of it %s)\n", st->stable ? "yes" : "no",
+             mscr_cli_verdict(st->stable_in_plane), mscr_cli_verdict(st->stable_out_of_plane));
     }
   }
   mscr_cli_model_close(&m);

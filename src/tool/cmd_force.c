@@ -6,6 +6,7 @@
 #include "commands.h"
 #include "mscr/mscr_force.h"
 #include "mscr/mscr_shape.h"
+#include "mscr/mscr_space.h"
 
 static const char force_help[] =
     "usage: mscr force --design PHI,... --b1-mT B1 --angle-deg PSI --force-N R [flags]\n"
@@ -14,10 +15,13 @@ static const char force_help[] =
     "direction whose contact force has magnitude R.\n"
     "\n"
     "  --b1-mT B1             step-1 field [mT]\n"
-    "  --angle-deg PSI        field direction of both steps [deg] from +x, counter-clockwise\n"
+    "  --angle-deg PSI        field direction of both steps [deg] from +x in the bending plane, counter-clockwise\n"
+    MSCR_CLI_AZIMUTH_HELP
     "  --force-N R            requested contact force magnitude [N], positive\n" MSCR_CLI_MODEL_HELP
     "  --json                 print one JSON object: attainable, b2_mT, force_N, force_x_N, force_y_N,\n"
-    "                         b1_mT, angle_deg, requested_force_N (and message when unattainable)\n"
+    "                         force_z_N, force_vector_N ([x, y, z]), b1_mT, angle_deg, azimuth_deg,\n"
+    "                         field_vector_mT (B2 as [x, y, z]), requested_force_N, tip_x_m, tip_y_m, tip_z_m,\n"
+    "                         advance_m (and message when unattainable)\n"
     "\n"
     "exit status: 0 attained; 1 unattainable within the maximum field or before the branch folds (the largest\n"
     "force available and its B2 are printed); 2 bad input\n";
@@ -26,12 +30,13 @@ int mscr_cmd_force(int argc, char **argv)
 {
   const char *cmd = "force";
   mscr_cli_model_args margs = {0};
-  double b1_mT = 0.0, angle_deg = 0.0, force = 0.0;
+  double b1_mT = 0.0, angle_deg = 0.0, force = 0.0, azimuth_deg = 0.0;
   int json = 0;
   mscr_cli_option options[] = {
       MSCR_CLI_MODEL_OPTIONS(&margs),
       {"--b1-mT", MSCR_CLI_NUMBER, &b1_mT, 0.0, MSCR_CLI_FIELD_LIMIT_MT, 0},
       {"--angle-deg", MSCR_CLI_NUMBER, &angle_deg, -MSCR_CLI_ANGLE_LIMIT_DEG, MSCR_CLI_ANGLE_LIMIT_DEG, 0},
+      MSCR_CLI_AZIMUTH_OPTION(&azimuth_deg),
       {"--force-N", MSCR_CLI_NUMBER, &force, 0.0, HUGE_VAL, 0},
       {"--json", MSCR_CLI_SWITCH, &json, 0, 0, 0},
   };
@@ -49,7 +54,7 @@ int mscr_cmd_force(int argc, char **argv)
     return code;
   }
 
-  const double psi = mscr_cli_rad(angle_deg);
+  const double psi = mscr_cli_rad(angle_deg), alpha = mscr_cli_rad(azimuth_deg);
   mscr_force_result r = {0};
   mscr_status s = mscr_shape_solve(m.rod, b1_mT / MSCR_MT_PER_T, psi, &m.params, m.workspace, m.state);
   const int step1_ok = s == MSCR_OK;
@@ -63,6 +68,10 @@ int mscr_cmd_force(int argc, char **argv)
   if (!step1_ok) {
     r.field2 = r.force = r.force_x = r.force_y = NAN;
   }
+  double f3[3], tip[3];
+  mscr_space_from_plane(r.force_x, r.force_y, alpha, f3);
+  if (!step1_ok) f3[2] = NAN;
+  mscr_space_from_plane(m.state->tip_x, m.state->tip_y, alpha, tip);
 
   if (json) {
     mscr_json j;
@@ -70,21 +79,27 @@ int mscr_cmd_force(int argc, char **argv)
     mscr_json_bool(&j, "attainable", s == MSCR_OK && r.attainable);
     mscr_json_number(&j, "b2_mT", r.field2 * MSCR_MT_PER_T);
     mscr_json_number(&j, "force_N", r.force);
-    mscr_json_number(&j, "force_x_N", r.force_x);
-    mscr_json_number(&j, "force_y_N", r.force_y);
+    mscr_json_number(&j, "force_x_N", f3[0]);
+    mscr_json_number(&j, "force_y_N", f3[1]);
+    mscr_json_number(&j, "force_z_N", f3[2]);
+    mscr_json_numbers(&j, "force_vector_N", f3, 3);
     mscr_json_number(&j, "b1_mT", b1_mT);
     mscr_json_number(&j, "angle_deg", angle_deg);
+    mscr_json_number(&j, "azimuth_deg", azimuth_deg);
+    mscr_cli_json_field_vector(&j, r.field2, psi, alpha);
     mscr_json_number(&j, "requested_force_N", force);
     mscr_json_number(&j, "max_field_mT", m.params.max_field * MSCR_MT_PER_T);
-    mscr_json_number(&j, "tip_x_m", m.state->tip_x);
-    mscr_json_number(&j, "tip_y_m", m.state->tip_y);
+    mscr_json_number(&j, "tip_x_m", tip[0]);
+    mscr_json_number(&j, "tip_y_m", tip[1]);
+    mscr_json_number(&j, "tip_z_m", tip[2]);
+    mscr_json_number(&j, "advance_m", m.rod->advance);
     mscr_json_integer(&j, "elements", (long long)m.rod->n_elements);
     if (s != MSCR_OK) mscr_json_string(&j, "message", step1_ok ? mscr_strerror(s) : "step 1 failed: the solver did "
                                                                                      "not converge");
     mscr_json_end(&j);
   } else {
-    printf("force %g N from B1 = %g mT at %g deg, B2 at most %g mT (K = %zu)\n", force, b1_mT, angle_deg,
-           m.params.max_field * MSCR_MT_PER_T, m.rod->n_elements);
+    printf("force %g N from B1 = %g mT at %g deg, azimuth %g deg, B2 at most %g mT (K = %zu)\n", force, b1_mT,
+           angle_deg, azimuth_deg, m.params.max_field * MSCR_MT_PER_T, m.rod->n_elements);
     if (!step1_ok) {
       printf("  no answer: step 1 failed: %s\n", mscr_strerror(s));
     } else {
@@ -93,7 +108,7 @@ int mscr_cmd_force(int argc, char **argv)
       else
         printf("  unattainable (%s); the largest force is at B2 = %.6g mT:\n", mscr_strerror(s),
                r.field2 * MSCR_MT_PER_T);
-      printf("  force      %.6g N  (Fx = %.6g N, Fy = %.6g N)\n", r.force, r.force_x, r.force_y);
+      printf("  force      %.6g N  (Fx = %.6g N, Fy = %.6g N, Fz = %.6g N)\n", r.force, f3[0], f3[1], f3[2]);
     }
   }
   mscr_cli_model_close(&m);

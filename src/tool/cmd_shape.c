@@ -3,18 +3,25 @@
 
 #include "cli.h"
 #include "commands.h"
+#include "figures_space.h"
 #include "mscr/mscr_shape.h"
+#include "mscr/mscr_space.h"
+#include "svg.h"
 
 static const char shape_help[] =
     "usage: mscr shape --design PHI,... --field-mT B --angle-deg PSI [flags]\n"
     "\n"
     "The equilibrium of the rod with a free tip in a uniform field of B mT at PSI degrees from +x, reached by\n"
-    "ramping the field from zero at that direction (step 1 of the model).\n"
+    "ramping the field from zero at that direction (step 1 of the model), in the bending plane of azimuth ALPHA.\n"
     "\n"
     "  --field-mT B           field strength [mT], 0 to the maximum field\n"
-    "  --angle-deg PSI        field direction [deg] from +x, counter-clockwise\n" MSCR_CLI_MODEL_HELP
-    "  --json                 print one JSON object: tip_angle_deg, tip_x_m, tip_y_m, stable, centerline\n"
-    "                         (K + 1 points [x, y] in m from the clamp), field_mT, angle_deg, elements\n"
+    "  --angle-deg PSI        field direction [deg] from +x in the bending plane, counter-clockwise\n"
+    MSCR_CLI_AZIMUTH_HELP MSCR_CLI_MODEL_HELP
+    "  --svg FILE             draw the centreline in 3-D (an oblique view with the axes, the clamp and the shaft)\n"
+    "  --json                 print one JSON object: tip_angle_deg, tip_x_m, tip_y_m, tip_z_m, stable (in 3-D),\n"
+    "                         stable_in_plane, stable_out_of_plane, azimuth_deg, advance_m, centerline (points\n"
+    "                         [x, y, z] in m from the clamp: K + 1, and those of a shaft), field_mT, angle_deg,\n"
+    "                         field_vector_mT ([x, y, z]), elements (all, the shaft's included)\n"
     "\n"
     "exit status: 0 solved, 1 the continuation failed (the last equilibrium is printed), 2 bad input\n";
 
@@ -22,12 +29,15 @@ int mscr_cmd_shape(int argc, char **argv)
 {
   const char *cmd = "shape";
   mscr_cli_model_args margs = {0};
-  double field_mT = 0.0, angle_deg = 0.0;
+  double field_mT = 0.0, angle_deg = 0.0, azimuth_deg = 0.0;
+  const char *svg = NULL;
   int json = 0;
   mscr_cli_option options[] = {
       MSCR_CLI_MODEL_OPTIONS(&margs),
       {"--field-mT", MSCR_CLI_NUMBER, &field_mT, 0.0, MSCR_CLI_FIELD_LIMIT_MT, 0},
       {"--angle-deg", MSCR_CLI_NUMBER, &angle_deg, -MSCR_CLI_ANGLE_LIMIT_DEG, MSCR_CLI_ANGLE_LIMIT_DEG, 0},
+      MSCR_CLI_AZIMUTH_OPTION(&azimuth_deg),
+      {"--svg", MSCR_CLI_TEXT, &svg, 0, 0, 0},
       {"--json", MSCR_CLI_SWITCH, &json, 0, 0, 0},
   };
   mscr_cli_command c = {cmd, shape_help, options, sizeof options / sizeof options[0], NULL, 0, 0};
@@ -35,6 +45,8 @@ int mscr_cmd_shape(int argc, char **argv)
   if (mscr_cli_parse(&c, argc, argv, &code)) return code;
   static const char *const required[] = {"--field-mT", "--angle-deg"};
   if ((code = mscr_cli_require(&c, required, 2)) != 0) return code;
+  char why[512];
+  if (svg && mscr_check_writable(svg, why, sizeof why) != 0) return mscr_cli_error(cmd, "--svg: %s", why);
 
   mscr_cli_model m;
   if ((code = mscr_cli_model_open(cmd, &margs, &m)) != 0) return code;
@@ -43,7 +55,7 @@ int mscr_cmd_shape(int argc, char **argv)
     return code;
   }
 
-  const double field = field_mT / MSCR_MT_PER_T, psi = mscr_cli_rad(angle_deg);
+  const double field = field_mT / MSCR_MT_PER_T, psi = mscr_cli_rad(angle_deg), alpha = mscr_cli_rad(azimuth_deg);
   mscr_status s = mscr_shape_solve(m.rod, field, psi, &m.params, m.workspace, m.state);
   code = mscr_cli_exit_code(s);
   if (code == MSCR_EXIT_BAD_INPUT) {
@@ -52,12 +64,18 @@ int mscr_cmd_shape(int argc, char **argv)
   }
 
   const mscr_state *st = m.state;
+  if (svg && mscr_fig_space_shape_write(svg, m.rod, st, alpha, why, sizeof why) != 0) {
+    mscr_cli_model_close(&m);
+    fprintf(stderr, "mscr %s: --svg: %s\n", cmd, why);
+    return MSCR_EXIT_NO_SOLUTION;
+  }
   if (json) {
     mscr_json j;
     mscr_json_begin(&j, stdout);
-    mscr_cli_json_shape(&j, &m, st);
+    mscr_cli_json_shape(&j, &m, st, alpha);
     mscr_json_number(&j, "field_mT", field_mT);
     mscr_json_number(&j, "angle_deg", angle_deg);
+    mscr_cli_json_field_vector(&j, field, psi, alpha);
     mscr_json_integer(&j, "elements", (long long)m.rod->n_elements);
     mscr_json_number(&j, "min_pivot_Nm", st->min_pivot);
     mscr_json_integer(&j, "steps", st->steps);
@@ -68,13 +86,18 @@ int mscr_cmd_shape(int argc, char **argv)
     }
     mscr_json_end(&j);
   } else {
-    printf("shape at %g mT, %g deg (K = %zu)\n", field_mT, angle_deg, m.rod->n_elements);
+    double tip[3];
+    mscr_space_from_plane(st->tip_x, st->tip_y, alpha, tip);
+    printf("shape at %g mT, %g deg, azimuth %g deg, advance %g m (K = %zu)\n", field_mT, angle_deg, azimuth_deg,
+           m.rod->advance, m.rod->n_elements);
     if (s != MSCR_OK)
       printf("  no equilibrium: %s; the last one reached, at %g mT, follows\n", mscr_strerror(s),
              st->field * MSCR_MT_PER_T);
     printf("  tip angle  %.4f deg\n", mscr_cli_deg(st->tip_angle));
-    printf("  tip        x = %.6g m, y = %.6g m\n", st->tip_x, st->tip_y);
-    printf("  stable     %s\n", st->stable ? "yes" : "no");
+    printf("  tip        x = %.6g m, y = %.6g m, z = %.6g m\n", tip[0], tip[1], tip[2]);
+    printf("  stable     %s (in the plane %s, out of it %s)\n", st->stable ? "yes" : "no",
+           mscr_cli_verdict(st->stable_in_plane), mscr_cli_verdict(st->stable_out_of_plane));
+    if (svg) printf("wrote      %s\n", svg);
   }
   mscr_cli_model_close(&m);
   return code;

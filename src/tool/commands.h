@@ -8,6 +8,7 @@ int mscr_cmd_contact(int argc, char **argv);
 int mscr_cmd_score(int argc, char **argv);
 int mscr_cmd_reach(int argc, char **argv);
 int mscr_cmd_force(int argc, char **argv);
+int mscr_cmd_equilibria(int argc, char **argv);
 int mscr_cmd_design(int argc, char **argv);
 int mscr_cmd_plot(int argc, char **argv);
 int mscr_cmd_workspace(int argc, char **argv);

@@ -23,6 +23,7 @@ static const mscr_subcommand subcommands[] = {
     {"score", mscr_cmd_score, "the design score: largest tip angle with the contact force in the clinical band"},
     {"reach", mscr_cmd_reach, "the field (B1, psi) that puts the tip on a target point"},
     {"force", mscr_cmd_force, "the field B2 that presses on the wall with a given force"},
+    {"equilibria", mscr_cmd_equilibria, "every free-tip equilibrium at a field, with its stability in and out of the plane"},
     {"design", mscr_cmd_design, "optimise a design with the paper's genetic algorithm"},
     {"plot", mscr_cmd_plot, "SVG figures of a design: voxels, centerlines, contact force"},
     {"certify", mscr_cmd_certify, "the best design of a discrete space, certified by scoring every design"},
@@ -41,7 +42,7 @@ static void usage(FILE *out)
         "\n"
         "commands:\n",
         out);
-  for (size_t k = 0; k < n_subcommands; ++k) fprintf(out, "  %-8s %s\n", subcommands[k].name, subcommands[k].summary);
+  for (size_t k = 0; k < n_subcommands; ++k) fprintf(out, "  %-10s %s\n", subcommands[k].name, subcommands[k].summary);
   fputs("\n"
         "  --help     this text\n"
         "  --version  the version of mscr\n"

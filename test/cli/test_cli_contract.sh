@@ -6,27 +6,31 @@ SRC=$2
 source "$(dirname "$0")/cli_lib.sh"
 
 for args in "--help" "--version" "shape --help" "contact --help" "score --help" "reach --help" "force --help" \
-            "design --help" "plot --help" "shape -h"; do
+            "design --help" "plot --help" "equilibria --help" "shape -h"; do
   run $args
   expect_rc 0 "mscr $args"
   if [ -s "$WORK/out" ] && [ ! -s "$WORK/err" ]; then pass; else fail "mscr $args: no text on stdout, or text on stderr"; fi
 done
 run --help
-for cmd in shape contact score reach force design plot; do
+for cmd in shape contact score reach force design plot equilibria; do
   if grep -q "^  $cmd " "$WORK/out"; then pass; else fail "mscr --help does not list $cmd"; fi
 done
 
 # number KEY: the JSON member KEY exists and is a finite number.
 num() { echo "isinstance(j.get('$1'), (int, float)) and not isinstance(j.get('$1'), bool) and math.isfinite(j['$1'])"; }
 boolean() { echo "isinstance(j.get('$1'), bool)"; }
-points() { echo "isinstance(j.get('$1'), list) and len(j['$1']) == $2 and all(len(p) == 2 and all(isinstance(c, (int, float)) for c in p) for p in j['$1'])"; }
+points() { echo "isinstance(j.get('$1'), list) and len(j['$1']) == $2 and all(len(p) == 3 and all(isinstance(c, (int, float)) for c in p) for p in j['$1'])"; }
 
 # shape
 run shape --design "$OPT" --field-mT 45 --angle-deg 180 --json
 expect_rc 0 "shape --json"
 for k in tip_angle_deg tip_x_m tip_y_m; do check_py "$(num $k)" "shape: $k"; done
-check_py "$(boolean stable)" "shape: stable"
-check_py "$(points centerline 101)" "shape: centerline of K + 1 = 101 points"
+for k in tip_z_m azimuth_deg advance_m; do check_py "$(num $k)" "shape: $k"; done
+for k in stable stable_in_plane stable_out_of_plane; do check_py "$(boolean $k)" "shape: $k"; done
+check_py "j['stable'] == (j['stable_in_plane'] and j['stable_out_of_plane'])" "shape: stable means both verdicts"
+check_py "isinstance(j.get('field_vector_mT'), list) and len(j['field_vector_mT']) == 3 and j['field_vector_mT'][2] == 0" \
+  "shape: field_vector_mT [x, y, z], in the x-y plane at azimuth 0"
+check_py "$(points centerline 101)" "shape: centerline of K + 1 = 101 points [x, y, z]"
 check_py "'message' not in j" "shape: no message on success"
 cp "$WORK/out" "$WORK/shape_spaced.json"
 run shape --design="$OPT" --field-mT=45 --angle-deg=180 --json
@@ -45,6 +49,15 @@ run contact --design "$OPT" --b1-mT 45 --b2-mT 80 --angle-deg 180 --json
 expect_rc 0 "contact --json"
 for k in force_N force_x_N force_y_N tip_angle_deg tip_x_m tip_y_m; do check_py "$(num $k)" "contact: $k"; done
 check_py "$(points centerline 101)" "contact: centerline"
+for k in force_z_N tip_z_m azimuth_deg advance_m; do check_py "$(num $k)" "contact: $k"; done
+for k in stable stable_in_plane stable_out_of_plane; do check_py "$(boolean $k)" "contact: $k"; done
+check_py "j['force_vector_N'] == [j['force_x_N'], j['force_y_N'], j['force_z_N']] and len(j['field_vector_mT']) == 3" \
+  "contact: force_vector_N and field_vector_mT"
+# A rod advanced on a soft shaft has more elements, and its centreline one point per element and the clamp.
+run contact --design "$OPT" --b1-mT 45 --b2-mT 80 --angle-deg 180 --advance-m 0.006 --json
+expect_rc 0 "contact --advance-m 0.006"
+check_py "j['elements'] == 120 and $(points centerline 121) and j['advance_m'] == 0.006" \
+  "contact --advance-m 0.006: 20 shaft elements, 121 points"
 check_py "abs(math.hypot(j['force_x_N'], j['force_y_N']) - j['force_N']) <= 1e-12" "contact: force_N = |(force_x_N, force_y_N)|"
 
 # score
@@ -93,10 +106,28 @@ for k in field_mT angle_deg tip_x_m tip_y_m; do check_py "$(num $k)" "reach unre
 run force --design "$OPT" --b1-mT 30 --angle-deg 120 --force-N 0.2 --json
 if [ "$RC" -eq 0 ] || [ "$RC" -eq 1 ]; then pass; else fail "force: exit $RC"; fi
 check_py "$(boolean attainable)" "force: attainable"
-for k in b2_mT force_N force_x_N force_y_N; do check_py "$(num $k)" "force: $k"; done
+for k in b2_mT force_N force_x_N force_y_N force_z_N tip_z_m azimuth_deg advance_m; do check_py "$(num $k)" "force: $k"; done
+check_py "j['force_vector_N'] == [j['force_x_N'], j['force_y_N'], j['force_z_N']] and len(j['field_vector_mT']) == 3" \
+  "force: force_vector_N and field_vector_mT"
 run force --design "$OPT" --b1-mT 30 --angle-deg 120 --force-N 50 --json
 expect_rc 1 "force of 50 N"
 check_py "j['attainable'] is False and isinstance(j.get('message'), str)" "force unattainable: message"
 for k in b2_mT force_N; do check_py "$(num $k)" "force unattainable: $k (the largest force)"; done
+
+# equilibria
+run equilibria --design "$OPT" --field-mT 50 --angle-deg -170 --json
+expect_rc 0 "equilibria --json"
+check_py "isinstance(j.get('equilibria'), list) and len(j['equilibria']) == j['count'] > 0" "equilibria: a list of count entries"
+check_py "all(set(e) == {'tip_angle_deg', 'tip_x_m', 'tip_y_m', 'tip_z_m', 'stable_in_plane', 'stable_out_of_plane', 'ramp'} for e in j['equilibria'])" \
+  "equilibria: every entry has the contract's keys"
+check_py "all(isinstance(e[k], bool) for e in j['equilibria'] for k in ('stable_in_plane', 'stable_out_of_plane', 'ramp'))" \
+  "equilibria: verdicts and ramp are booleans"
+check_py "[e['tip_angle_deg'] for e in j['equilibria']] == sorted(e['tip_angle_deg'] for e in j['equilibria'])" \
+  "equilibria: sorted by tip angle"
+check_py "sum(e['ramp'] for e in j['equilibria']) == 1" "equilibria: exactly one ramp state"
+for k in field_mT angle_deg azimuth_deg advance_m elements; do check_py "$(num $k)" "equilibria: $k"; done
+run equilibria --design "$OPT" --field-mT 50 --angle-deg -170
+expect_rc 0 "equilibria (human)"
+if grep -q "the ramp's" "$WORK/out"; then pass; else fail "equilibria without --json should mark the ramp's state"; fi
 
 finish

@@ -12,7 +12,7 @@ for k in 100 40; do
   run shape --design "$OPT" --field-mT 0 --angle-deg 180 --elements $k --json
   expect_rc 0 "shape at 0 mT, K = $k"
   check_py "abs(j['tip_x_m'] - 0.03) < 1e-15 and j['tip_y_m'] == 0 and j['tip_angle_deg'] == 0" "0 mT, K = $k: tip"
-  check_py "len(j['centerline']) == $k + 1 and all(p[1] == 0 for p in j['centerline']) and j['centerline'][0] == [0, 0]" \
+  check_py "len(j['centerline']) == $k + 1 and all(p[1] == 0 and p[2] == 0 for p in j['centerline']) and j['centerline'][0] == [0, 0, 0]" \
     "0 mT, K = $k: straight centerline from the clamp"
   check_py "all(abs(p[0] - i * 0.03 / $k) < 1e-15 for i, p in enumerate(j['centerline']))" "0 mT, K = $k: equal spacing"
 done

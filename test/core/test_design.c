@@ -370,7 +370,7 @@ static void test_keys(void)
 {
   static const char *const names[] = {
       "design",    "length",    "diameter", "matrix_shear_modulus", "particle_magnetization", "elements",
-      "max_field", "force_min", "force_max"};
+      "max_field", "force_min", "force_max", "advance",  "shaft_shear_modulus", "shaft_diameter", "shaft_rigid"};
   CHECK(sizeof names / sizeof names[0] == MSCR_DESIGN_KEYS);
   for (size_t k = 0; k < MSCR_DESIGN_KEYS; ++k) {
     CHECK_MSG(strcmp(mscr_design_keys[k].name, names[k]) == 0, "key %zu is '%s'", k, mscr_design_keys[k].name);

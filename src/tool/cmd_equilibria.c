@@ -1,0 +1,141 @@
+/* mscr equilibria: every step-1 equilibrium at a field, with both stability verdicts and the ramp's state. */
+#include <math.h>
+#include <stdio.h>
+
+#include "cli.h"
+#include "commands.h"
+#include "figures_space.h"
+#include "mscr/mscr_equilibria.h"
+#include "mscr/mscr_space.h"
+#include "svg.h"
+
+static const char equilibria_help[] =
+    "usage: mscr equilibria --design PHI,... --field-mT B --angle-deg PSI [flags]\n"
+    "\n"
+    "Every equilibrium of the rod with a free tip (step 1) in a uniform field of B mT at PSI degrees from +x in the\n"
+    "bending plane of azimuth ALPHA, whose tip angle lies in [-360, 360] deg: stable or not, with the verdict in the\n"
+    "plane (the planar energy's Hessian) and out of it (the out-of-plane block of the 3-D energy), and the one that\n"
+    "ramping the field from zero at this direction reaches (the state mscr shape prints). The search shoots from the\n"
+    "tip and bisects the tip angle until every interval either holds a root or is excluded by a bound on the\n"
+    "residual's slope, so it cannot miss one.\n"
+    "\n"
+    "  --field-mT B           field strength [mT], 0 to the maximum field\n"
+    "  --angle-deg PSI        field direction [deg] from +x in the bending plane, "
+    "counter-clockwise\n" MSCR_CLI_AZIMUTH_HELP MSCR_CLI_MODEL_HELP
+    "  --svg FILE             draw the equilibria in their bending plane, coloured by verdict, the ramp's ringed\n"
+    "  --json                 print one JSON object: equilibria (a list sorted by tip angle of {tip_angle_deg,\n"
+    "                         tip_x_m, tip_y_m, tip_z_m, stable_in_plane, stable_out_of_plane, ramp}), count,\n"
+    "                         field_mT, angle_deg, azimuth_deg, field_vector_mT ([x, y, z]), advance_m, elements\n"
+    "\n"
+    "exit status: 0 listed; 1 more equilibria than the tool lists (the first are printed) or the ramp failed;\n"
+    "2 bad input\n";
+
+int mscr_cmd_equilibria(int argc, char **argv)
+{
+  const char *cmd = "equilibria";
+  mscr_cli_model_args margs = {0};
+  double field_mT = 0.0, angle_deg = 0.0, azimuth_deg = 0.0;
+  const char *svg = NULL;
+  int json = 0;
+  mscr_cli_option options[] = {
+      MSCR_CLI_MODEL_OPTIONS(&margs),
+      {"--field-mT", MSCR_CLI_NUMBER, &field_mT, 0.0, MSCR_CLI_FIELD_LIMIT_MT, 0},
+      {"--angle-deg", MSCR_CLI_NUMBER, &angle_deg, -MSCR_CLI_ANGLE_LIMIT_DEG, MSCR_CLI_ANGLE_LIMIT_DEG, 0},
+      MSCR_CLI_AZIMUTH_OPTION(&azimuth_deg),
+      {"--svg", MSCR_CLI_TEXT, &svg, 0, 0, 0},
+      {"--json", MSCR_CLI_SWITCH, &json, 0, 0, 0},
+  };
+  mscr_cli_command c = {cmd, equilibria_help, options, sizeof options / sizeof options[0], NULL, 0, 0};
+  int code;
+  if (mscr_cli_parse(&c, argc, argv, &code)) return code;
+  static const char *const required[] = {"--field-mT", "--angle-deg"};
+  if ((code = mscr_cli_require(&c, required, 2)) != 0) return code;
+  char why[512];
+  if (svg && mscr_check_writable(svg, why, sizeof why) != 0) return mscr_cli_error(cmd, "--svg: %s", why);
+
+  mscr_cli_model m;
+  if ((code = mscr_cli_model_open(cmd, &margs, &m)) != 0) return code;
+  if ((code = mscr_cli_check_field(cmd, "--field-mT", field_mT, &m)) != 0) {
+    mscr_cli_model_close(&m);
+    return code;
+  }
+
+  const double field = field_mT / MSCR_MT_PER_T, psi = mscr_cli_rad(angle_deg), alpha = mscr_cli_rad(azimuth_deg);
+  mscr_equilibria_spec spec;
+  mscr_equilibria_spec_default(&spec);
+  mscr_equilibrium eq[MSCR_EQUILIBRIA_MAX];
+  size_t count = 0;
+  mscr_status s =
+      mscr_equilibria(m.rod, field, psi, &spec, &m.params, m.workspace, eq, MSCR_EQUILIBRIA_MAX, &count, m.state);
+  /* More equilibria than the list holds is no bad input: the first ones are still the answer's. */
+  const int too_many = s == MSCR_EINVAL && count > MSCR_EQUILIBRIA_MAX;
+  code = too_many ? MSCR_EXIT_NO_SOLUTION : mscr_cli_exit_code(s);
+  if (code == MSCR_EXIT_BAD_INPUT) {
+    mscr_cli_model_close(&m);
+    return mscr_cli_error(cmd, "%s (--field-mT %g, --angle-deg %g)", mscr_strerror(s), field_mT, angle_deg);
+  }
+  const size_t shown = count < MSCR_EQUILIBRIA_MAX ? count : MSCR_EQUILIBRIA_MAX;
+  const char *message = too_many       ? "more equilibria than the tool lists; the first ones follow"
+                        : s != MSCR_OK ? mscr_strerror(s)
+                                       : NULL;
+
+  if (svg && s == MSCR_OK) {
+    const mscr_fig_equilibria_input in = {.rod = m.rod,
+                                          .field = field,
+                                          .field_angle = psi,
+                                          .azimuth = alpha,
+                                          .equilibria = eq,
+                                          .n = shown,
+                                          .ramp = m.state};
+    if (mscr_fig_space_equilibria_write(svg, &in, why, sizeof why) != 0) {
+      mscr_cli_model_close(&m);
+      fprintf(stderr, "mscr %s: --svg: %s\n", cmd, why);
+      return MSCR_EXIT_NO_SOLUTION;
+    }
+  }
+
+  if (json) {
+    mscr_json j;
+    mscr_json_begin(&j, stdout);
+    mscr_json_open_list(&j, "equilibria");
+    for (size_t k = 0; k < shown; k++) {
+      double tip[3];
+      mscr_space_from_plane(eq[k].tip_x, eq[k].tip_y, alpha, tip);
+      mscr_json_open_object(&j, NULL);
+      mscr_json_number(&j, "tip_angle_deg", mscr_cli_deg(eq[k].tip_angle));
+      mscr_json_number(&j, "tip_x_m", tip[0]);
+      mscr_json_number(&j, "tip_y_m", tip[1]);
+      mscr_json_number(&j, "tip_z_m", tip[2]);
+      mscr_json_bool(&j, "stable_in_plane", eq[k].stable_in_plane);
+      mscr_json_bool(&j, "stable_out_of_plane", eq[k].stable_out_of_plane);
+      mscr_json_bool(&j, "ramp", eq[k].ramp);
+      mscr_json_close(&j);
+    }
+    mscr_json_close(&j);
+    mscr_json_integer(&j, "count", (long long)count);
+    mscr_json_number(&j, "field_mT", field_mT);
+    mscr_json_number(&j, "angle_deg", angle_deg);
+    mscr_json_number(&j, "azimuth_deg", azimuth_deg);
+    mscr_cli_json_field_vector(&j, field, psi, alpha);
+    mscr_json_number(&j, "advance_m", m.rod->advance);
+    mscr_json_integer(&j, "elements", (long long)m.rod->n_elements);
+    if (message) mscr_json_string(&j, "message", message);
+    mscr_json_end(&j);
+  } else {
+    printf("equilibria at %g mT, %g deg, azimuth %g deg, advance %g m (K = %zu): %zu\n", field_mT, angle_deg,
+           azimuth_deg, m.rod->advance, m.rod->n_elements, count);
+    if (message) printf("  %s\n", message);
+    printf("  %12s  %12s  %12s  %12s  %8s  %12s\n", "tip angle", "tip x [m]", "tip y [m]", "tip z [m]", "in plane",
+           "out of plane");
+    for (size_t k = 0; k < shown; k++) {
+      double tip[3];
+      mscr_space_from_plane(eq[k].tip_x, eq[k].tip_y, alpha, tip);
+      printf("  %8.3f deg  %12.6g  %12.6g  %12.6g  %8s  %12s%s\n", mscr_cli_deg(eq[k].tip_angle), tip[0], tip[1],
+             tip[2], eq[k].stable_in_plane ? "stable" : "unstable", eq[k].stable_out_of_plane ? "stable" : "unstable",
+             eq[k].ramp ? "  <- the ramp's" : "");
+    }
+    if (svg && s == MSCR_OK) printf("wrote %s\n", svg);
+  }
+  mscr_cli_model_close(&m);
+  return code;
+}

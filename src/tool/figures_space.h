@@ -1,0 +1,35 @@
+/* The figures of the rod in space: a 3-D view of one state (`mscr shape --svg`) and every equilibrium of a field
+ * in its bending plane (`mscr equilibria --svg`), drawn with svg.h and written whole or not at all (mscr_file.h). */
+#ifndef MSCR_TOOL_FIGURES_SPACE_H
+#define MSCR_TOOL_FIGURES_SPACE_H
+
+#include <stddef.h>
+
+#include "mscr/mscr_equilibria.h"
+#include "mscr/mscr_rod.h"
+#include "mscr/mscr_state.h"
+
+/* The centreline of state (a state of rod) rotated into the bending plane of azimuth [rad], in an oblique (cabinet)
+ * projection: x to the right, y up, z towards the viewer drawn at half length down and to the left. The axes, the
+ * clamp, the shaft (soft or rigid, when the rod is advanced), the rod and its tip. Returns 0, or -1 with why. */
+int mscr_fig_space_shape_write(const char *path, const mscr_rod *rod, const mscr_state *state, double azimuth,
+                               char *why, size_t why_size);
+
+/* What the equilibria figure shows: the field, the n equilibria found (sorted by tip angle) and the ramp's state,
+ * whose centreline is drawn. */
+typedef struct {
+  const mscr_rod *rod;
+  double field;       /* [T] */
+  double field_angle; /* [rad] psi, in the bending plane */
+  double azimuth;     /* [rad] alpha of the bending plane */
+  const mscr_equilibrium *equilibria;
+  size_t n;
+  const mscr_state *ramp; /* the state the ramp from zero reaches */
+} mscr_fig_equilibria_input;
+
+/* The tips of every equilibrium in the bending plane's own coordinates (x, y'), coloured by verdict (stable in 3-D,
+ * stable in the plane only, unstable in the plane), the ramp's state drawn whole and ringed, and the field's
+ * direction. Returns 0, or -1 with why. */
+int mscr_fig_space_equilibria_write(const char *path, const mscr_fig_equilibria_input *in, char *why, size_t why_size);
+
+#endif /* MSCR_TOOL_FIGURES_SPACE_H */

@@ -393,6 +393,21 @@ void mscr_cli_model_close(mscr_cli_model *m)
   memset(m, 0, sizeof *m);
 }
 
+mscr_status mscr_cli_rod_build(const mscr_design *d, const mscr_params *p, mscr_rod **rod, char *why,
+                               size_t why_size)
+{
+  mscr_status s = mscr_rod_from_design(&d->material, d->phi, d->n_voxels, p, rod, why, why_size);
+  if (s == MSCR_OK && (d->advance > 0.0 || d->shaft_rigid)) {
+    mscr_shaft shaft;
+    mscr_design_shaft(d, &shaft);
+    mscr_rod *advanced = NULL;
+    s = mscr_rod_advance(*rod, &shaft, d->advance, &advanced, why, why_size);
+    mscr_rod_free(*rod);
+    *rod = advanced;
+  }
+  return s;
+}
+
 int mscr_cli_model_open(const char *cmd, const mscr_cli_model_args *args, mscr_cli_model *m)
 {
   char why[MSCR_CLI_WHY_MAX];
@@ -489,13 +504,7 @@ int mscr_cli_model_open(const char *cmd, const mscr_cli_model_args *args, mscr_c
   m->params.elements = d->elements;
   m->params.max_field = d->max_field;
   mscr_status s = mscr_params_check(&m->params, why, sizeof why);
-  if (s == MSCR_OK) s = mscr_rod_from_design(&d->material, d->phi, d->n_voxels, &m->params, &m->rod, why, sizeof why);
-  if (s == MSCR_OK && (d->advance > 0.0 || d->shaft_rigid)) {
-    mscr_rod *advanced = NULL;
-    s = mscr_rod_advance(m->rod, &shaft, d->advance, &advanced, why, sizeof why);
-    mscr_rod_free(m->rod);
-    m->rod = advanced;
-  }
+  if (s == MSCR_OK) s = mscr_cli_rod_build(d, &m->params, &m->rod, why, sizeof why);
   if (s != MSCR_OK) {
     int code = mscr_cli_error(cmd, "%s", why);
     mscr_cli_model_close(m);

@@ -204,6 +204,11 @@ typedef struct {
  * Returns 0, or prints the one-line error (naming the bad value) and returns MSCR_EXIT_BAD_INPUT, leaving m empty. */
 int mscr_cli_model_open(const char *cmd, const mscr_cli_model_args *args, mscr_cli_model *m);
 
+/* The rod of design d with the solver parameters p: mscr_rod_from_design, then mscr_rod_advance on the design's shaft
+ * when its advance is positive or its shaft rigid. *rod is NULL on failure (statuses and sentences of those two). */
+mscr_status mscr_cli_rod_build(const mscr_design *d, const mscr_params *p, mscr_rod **rod, char *why,
+                               size_t why_size);
+
 /* Free everything in m; an empty or zeroed model is a no-op. */
 void mscr_cli_model_close(mscr_cli_model *m);
 

@@ -28,7 +28,11 @@ static const char score_help[] =
     "                         # comments skipped; - reads standard input), printing one JSON object per line;\n"
     "                         every line is checked before any is scored\n"
     "  --json                 print one JSON object: score_deg, b1_mT, force_N, feasible, design, b2_mT,\n"
-    "                         angle_deg, force_min_N, force_max_N\n"
+    "                         angle_deg, force_min_N, force_max_N, elements (K of the magnetic portion),\n"
+    "                         advance_m\n"
+    "\n"
+    "The score takes no --azimuth-deg: turning the field about the x-axis turns every state with it (the rod is\n"
+    "round), so the score is the same in every bending plane.\n"
     "\n"
     "exit status: 0 scored (an infeasible design scores 0 and is not an error), 1 the solver failed, 2 bad input\n";
 
@@ -47,6 +51,7 @@ static void print_json(const mscr_design *d, const mscr_score_spec *spec, mscr_s
   mscr_json_number(&j, "force_min_N", spec->force_min);
   mscr_json_number(&j, "force_max_N", spec->force_max);
   mscr_json_integer(&j, "elements", (long long)d->elements);
+  mscr_json_number(&j, "advance_m", d->advance);
   if (s == MSCR_OK) {
     mscr_json_integer(&j, "contact_solves", r->contact_solves);
   } else {
@@ -189,7 +194,11 @@ static int score_designs(const char *cmd, const char *path, mscr_cli_model *base
       d->max_field = base->design->max_field;
       d->force_min = spec->force_min;
       d->force_max = spec->force_max;
-      s = mscr_rod_from_design(&d->material, d->phi, d->n_voxels, &base->params, &rod, why, sizeof why);
+      d->advance = base->design->advance;
+      d->shaft_shear_modulus = base->design->shaft_shear_modulus;
+      d->shaft_diameter = base->design->shaft_diameter;
+      d->shaft_rigid = base->design->shaft_rigid;
+      s = mscr_cli_rod_build(d, &base->params, &rod, why, sizeof why);
     }
     if (s == MSCR_EINVAL) {
       /* Every line was checked beforehand, so this is the library refusing what the tool let through. */

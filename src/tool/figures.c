@@ -12,6 +12,7 @@
 #include "mscr/mscr_file.h"
 #include "mscr/mscr_material.h"
 #include "mscr/mscr_shape.h"
+#include "mscr/mscr_space.h"
 #include "mscr/mscr_state.h"
 #include "svg.h"
 
@@ -212,18 +213,20 @@ static size_t centerline_fields(const mscr_fig_input *in, double out[MSCR_FIG_CE
 static int draw_centerlines(FILE *out, const mscr_fig_input *in, char *why, size_t why_size)
 {
   const mscr_rod *rod = in->rod;
-  const size_t K = rod->n_elements;
+  /* P points per shape: those of mscr_space_centerline, through the shaft of an advanced rod; drawn in the bending
+   * plane's own coordinates (azimuth 0). */
+  const size_t P = mscr_space_centerline_points(rod);
   double fields[MSCR_FIG_CENTERLINES_MAX];
   const size_t n = centerline_fields(in, fields);
   if (n == 0) {
     snprintf(why, why_size, "out of memory drawing the centerlines");
     return -1;
   }
-  mscr_state *state = mscr_state_alloc(K);
-  double *xy = malloc(2 * (K + 1) * sizeof *xy);
-  double *x = malloc(n * (K + 1) * sizeof *x), *y = malloc(n * (K + 1) * sizeof *y);
+  mscr_state *state = mscr_state_alloc(rod->n_elements);
+  double *xyz = malloc(3 * P * sizeof *xyz);
+  double *x = malloc(n * P * sizeof *x), *y = malloc(n * P * sizeof *y);
   int rc = 0;
-  if (!state || !xy || !x || !y) {
+  if (!state || !xyz || !x || !y) {
     snprintf(why, why_size, "out of memory drawing the centerlines");
     rc = -1;
   }
@@ -236,14 +239,14 @@ static int draw_centerlines(FILE *out, const mscr_fig_input *in, char *why, size
       rc = -1;
       break;
     }
-    mscr_state_centerline(state, rod->ds, xy);
-    for (size_t i = 0; i <= K; ++i) {
-      x[c * (K + 1) + i] = xy[2 * i] * M_TO_MM;
-      y[c * (K + 1) + i] = xy[2 * i + 1] * M_TO_MM;
-      lo_x = fmin(lo_x, x[c * (K + 1) + i]);
-      hi_x = fmax(hi_x, x[c * (K + 1) + i]);
-      lo_y = fmin(lo_y, y[c * (K + 1) + i]);
-      hi_y = fmax(hi_y, y[c * (K + 1) + i]);
+    mscr_space_centerline(rod, state, 0.0, xyz);
+    for (size_t i = 0; i < P; ++i) {
+      x[c * P + i] = xyz[3 * i] * M_TO_MM;
+      y[c * P + i] = xyz[3 * i + 1] * M_TO_MM;
+      lo_x = fmin(lo_x, x[c * P + i]);
+      hi_x = fmax(hi_x, x[c * P + i]);
+      lo_y = fmin(lo_y, y[c * P + i]);
+      hi_y = fmax(hi_y, y[c * P + i]);
     }
   }
   if (rc == 0) {
@@ -260,7 +263,7 @@ static int draw_centerlines(FILE *out, const mscr_fig_input *in, char *why, size
     char labels[MSCR_FIG_CENTERLINES_MAX][48];
     for (size_t c = 0; c < n; ++c) {
       const int attained = in->score->feasible && c == n - 1;
-      mscr_svg_polyline(&a, x + c * (K + 1), y + c * (K + 1), K + 1, palette[c % MSCR_FIG_CENTERLINES_MAX],
+      mscr_svg_polyline(&a, x + c * P, y + c * P, P, palette[c % MSCR_FIG_CENTERLINES_MAX],
                         attained ? 3.0 : 2.0, NULL);
       snprintf(labels[c], sizeof labels[c], attained ? "B1 = %.1f mT (score)" : "B1 = %.0f mT", fields[c] * T_TO_MT);
       legend[c].label = labels[c];
@@ -274,7 +277,7 @@ static int draw_centerlines(FILE *out, const mscr_fig_input *in, char *why, size
     mscr_svg_end(&s);
   }
   mscr_state_free(state);
-  free(xy);
+  free(xyz);
   free(x);
   free(y);
   return rc;

@@ -154,6 +154,46 @@ bad force 100 --design "$OPT" --angle-deg 120 --b1-mT 100 --force-N 0.2
 bad force 30 "${F[@]}" --force-N 0.2 --max-field-mT 20
 bad force --force-N "${F[@]}"
 
+# The azimuth, the advance and the shaft, on every command that builds a rod or takes a field.
+for cmd in shape equilibria; do
+  bad $cmd nan "${S[@]}" --field-mT 45 --azimuth-deg nan
+  bad $cmd inf "${S[@]}" --field-mT 45 --azimuth-deg inf
+  bad $cmd 400 "${S[@]}" --field-mT 45 --azimuth-deg 400
+  bad $cmd --advance-m "${S[@]}" --field-mT 45 --advance-m nan
+  bad $cmd --advance-m "${S[@]}" --field-mT 45 --advance-m inf
+  bad $cmd "--advance-m must not be negative" "${S[@]}" --field-mT 45 --advance-m -0.001
+  bad $cmd "advance must be finite and in [0, 3] m" "${S[@]}" --field-mT 45 --advance-m 3.5
+  bad $cmd "--shaft-shear-modulus-Pa must be positive" "${S[@]}" --field-mT 45 --advance-m 0.01 --shaft-shear-modulus-Pa 0
+  bad $cmd --shaft-shear-modulus-Pa "${S[@]}" --field-mT 45 --advance-m 0.01 --shaft-shear-modulus-Pa nan
+  bad $cmd "1e+13 Pa" "${S[@]}" --field-mT 45 --advance-m 0.01 --shaft-shear-modulus-Pa 1e13
+  bad $cmd "--shaft-diameter-m must be positive" "${S[@]}" --field-mT 45 --advance-m 0.01 --shaft-diameter-m -0.002
+  bad $cmd "diameter 1 m" "${S[@]}" --field-mT 45 --advance-m 0.01 --shaft-diameter-m 1
+  bad $cmd --shaft-rigid "${S[@]}" --field-mT 45 --shaft-rigid=1
+done
+bad contact nan "${C[@]}" --b1-mT 45 --b2-mT 80 --azimuth-deg nan
+bad contact "--advance-m must not be negative" "${C[@]}" --b1-mT 45 --b2-mT 80 --advance-m -1
+bad force -inf "${F[@]}" --force-N 0.2 --azimuth-deg -inf
+bad force "--shaft-diameter-m must be positive" "${F[@]}" --force-N 0.2 --shaft-diameter-m 0
+bad score "--advance-m must not be negative" --design "$OPT" --advance-m -0.01
+bad reach "--advance-m must not be negative" --design "$OPT" --target-m 0.012,0.021 --advance-m -0.01
+bad equilibria --field-mT --design "$OPT" --angle-deg 180
+bad equilibria --angle-deg --design "$OPT" --field-mT 45
+bad equilibria 90 --design "$OPT" --angle-deg 180 --field-mT 90
+printf 'design: [0.2, 0, 1, 1, 1, 0, 1, 0, 1, 1]\nadvance: -0.01\n' >"$WORK/adv.yaml"
+bad shape "adv.yaml:2: advance must not be negative" --design-file "$WORK/adv.yaml" --field-mT 45 --angle-deg 180
+printf 'design: [0.2, 0, 1, 1, 1, 0, 1, 0, 1, 1]\nadvance: .inf\n' >"$WORK/advinf.yaml"
+bad shape "advinf.yaml:2" --design-file "$WORK/advinf.yaml" --field-mT 45 --angle-deg 180
+printf 'design: [0.2, 0, 1, 1, 1, 0, 1, 0, 1, 1]\nshaft_rigid: yes\n' >"$WORK/rigid.yaml"
+bad shape "rigid.yaml:2: shaft_rigid ('yes') must be true or false" --design-file "$WORK/rigid.yaml" --field-mT 45 \
+  --angle-deg 180
+printf 'design: [0.2, 0, 1, 1, 1, 0, 1, 0, 1, 1]\nshaft_diameter: 0\n' >"$WORK/shaftd.yaml"
+bad shape "shaftd.yaml:2: shaft_diameter must be positive" --design-file "$WORK/shaftd.yaml" --field-mT 45 --angle-deg 180
+# A refused figure writes nothing.
+bad shape --advance-m "${S[@]}" --field-mT 45 --advance-m -1 --svg "$WORK/refused.svg"
+bad equilibria nan "${S[@]}" --field-mT 45 --azimuth-deg nan --svg "$WORK/refused.svg"
+bad equilibria "--svg" "${S[@]}" --field-mT 45 --svg "$WORK/no-such-dir/eq.svg"
+if [ ! -e "$WORK/refused.svg" ]; then pass; else fail "a refused command wrote its --svg file"; fi
+
 # The tool itself.
 run bogus
 if [ "$RC" -eq 2 ] && [ "$(wc -l <"$WORK/err")" -eq 1 ] && grep -q "^mscr: .*'bogus'" "$WORK/err"; then pass

@@ -319,7 +319,7 @@ static void test_save(void)
   FILE *f = fopen(path, "r");
   char line[512];
   while (f && fgets(line, sizeof line, f)) {
-    if (line[0] == '#' || strncmp(line, "elements:", 9) == 0) continue;
+    if (line[0] == '#' || strncmp(line, "elements:", 9) == 0 || strncmp(line, "shaft_rigid:", 12) == 0) continue;
     char *value = strchr(line, ':');
     CHECK_MSG(value != NULL, "line '%s'", line);
     if (!value) continue;
@@ -427,6 +427,86 @@ static void test_keys(void)
   mscr_design_free(d);
 }
 
+/* 1 when the file at path has a line starting with key. */
+static int file_has_key(const char *path, const char *key)
+{
+  FILE *f = fopen(path, "r");
+  char line[512];
+  int found = 0;
+  while (f && fgets(line, sizeof line, f))
+    if (strncmp(line, key, strlen(key)) == 0) found = 1;
+  if (f) fclose(f);
+  return found;
+}
+
+/* The advance and the shaft: defaults that resolve against the material, written only when set, read back exactly,
+ * and refused out of range. */
+static void test_shaft_keys(void)
+{
+  char why[512] = "", path[512];
+  mscr_design *d = mscr_design_alloc_default();
+  if (!d) return;
+  mscr_shaft shaft;
+  mscr_design_shaft(d, &shaft);
+  CHECK(d->advance == 0.0 && shaft.shear_modulus == d->material.matrix_shear_modulus &&
+        shaft.diameter == d->material.diameter && shaft.rigid == 0);
+  d->material.diameter = 0.002;
+  mscr_design_shaft(d, &shaft);
+  CHECK_MSG(shaft.diameter == 0.002, "the default shaft diameter follows the rod's: %g", shaft.diameter);
+  d->material.diameter = 0.003;
+
+  /* At their defaults the keys are not written, so a design saved today reads as one saved before they existed. */
+  static const char *const shaft_keys[] = {"advance:", "shaft_shear_modulus:", "shaft_diameter:", "shaft_rigid:"};
+  snprintf(path, sizeof path, "%s/plain.yaml", tmpdir);
+  CHECK_MSG(mscr_design_save(path, d, why, sizeof why) == MSCR_OK, "%s", why);
+  for (size_t k = 0; k < 4; k++) CHECK_MSG(!file_has_key(path, shaft_keys[k]), "%s written at its default", shaft_keys[k]);
+
+  d->advance = 0.1 / 3.0;
+  d->shaft_shear_modulus = 2.5e5;
+  d->shaft_diameter = 0.0025;
+  d->shaft_rigid = 1;
+  snprintf(path, sizeof path, "%s/shaft.yaml", tmpdir);
+  CHECK_MSG(mscr_design_save(path, d, why, sizeof why) == MSCR_OK, "%s", why);
+  for (size_t k = 0; k < 4; k++) CHECK_MSG(file_has_key(path, shaft_keys[k]), "%s not written", shaft_keys[k]);
+  CHECK(file_has_key(path, "shaft_rigid: true"));
+  mscr_design *e = NULL;
+  CHECK_MSG(mscr_design_load(path, &e, why, sizeof why) == MSCR_OK, "%s", why);
+  if (e)
+    CHECK_MSG(e->advance == d->advance && e->shaft_shear_modulus == 2.5e5 && e->shaft_diameter == 0.0025 &&
+                  e->shaft_rigid == 1,
+              "shaft changed in the round trip: %.17g %g %g %d", e->advance, e->shaft_shear_modulus, e->shaft_diameter,
+              e->shaft_rigid);
+  mscr_design_free(e);
+
+  /* The setters: an advance of 0 is valid, a negative one is not; a switch is 0 or 1, true or false. */
+  CHECK_MSG(mscr_design_set_text(d, "advance", "0", 1, why, sizeof why) == MSCR_OK && d->advance == 0.0, "%s", why);
+  CHECK_MSG(mscr_design_set_number(d, "advance", -1e-3, why, sizeof why) == MSCR_EINVAL && strstr(why, "advance"), "%s",
+            why);
+  CHECK_MSG(mscr_design_set_number(d, "advance", INFINITY, why, sizeof why) == MSCR_EINVAL, "%s", why);
+  CHECK_MSG(mscr_design_set_text(d, "advance", "-0.5", 4, why, sizeof why) == MSCR_EINVAL, "%s", why);
+  CHECK_MSG(mscr_design_set_number(d, "shaft_rigid", 0.0, why, sizeof why) == MSCR_OK && d->shaft_rigid == 0, "%s", why);
+  CHECK_MSG(mscr_design_set_number(d, "shaft_rigid", 2.0, why, sizeof why) == MSCR_EINVAL, "%s", why);
+  CHECK_MSG(mscr_design_set_text(d, "shaft_rigid", "true", 4, why, sizeof why) == MSCR_OK && d->shaft_rigid == 1, "%s",
+            why);
+  CHECK_MSG(mscr_design_set_text(d, "shaft_rigid", "yes", 3, why, sizeof why) == MSCR_EFORMAT, "%s", why);
+  CHECK_MSG(mscr_design_set_text(d, "shaft_rigid", "1", 1, why, sizeof why) == MSCR_EFORMAT, "%s", why);
+  CHECK_MSG(mscr_design_set_number(d, "shaft_shear_modulus", 0.0, why, sizeof why) == MSCR_EINVAL, "%s", why);
+  CHECK_MSG(mscr_design_set_number(d, "shaft_diameter", NAN, why, sizeof why) == MSCR_EINVAL, "%s", why);
+
+  /* The check: the advance by the rule of mscr_rod_advance (at most 100 lengths), the shaft by mscr_shaft_check. */
+  d->shaft_rigid = 0;
+  d->advance = 3.01;
+  CHECK_MSG(mscr_design_check(d, why, sizeof why) == MSCR_EINVAL && strstr(why, "advance"), "%s", why);
+  d->advance = 3.0;
+  CHECK_MSG(mscr_design_check(d, why, sizeof why) == MSCR_OK, "%s", why);
+  d->shaft_diameter = -1.0;
+  CHECK_MSG(mscr_design_check(d, why, sizeof why) == MSCR_EINVAL && strstr(why, "shaft_diameter"), "%s", why);
+  d->shaft_diameter = 0.0;
+  d->shaft_rigid = 2;
+  CHECK_MSG(mscr_design_check(d, why, sizeof why) == MSCR_EINVAL && strstr(why, "shaft_rigid"), "%s", why);
+  mscr_design_free(d);
+}
+
 static void remove_tmpdir(void)
 {
   DIR *d = opendir(tmpdir);
@@ -455,6 +535,7 @@ int main(void)
   test_load_refused();
   test_save();
   test_keys();
+  test_shaft_keys();
   remove_tmpdir();
   return mscr_test_report("test_design");
 }

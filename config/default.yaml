@@ -9,3 +9,8 @@ elements: 100                # finite-difference elements K (a multiple of the v
 max_field: 0.08              # [T] largest field the navigation system may command
 force_min: 0.1               # [N] lower edge of the clinical contact force band
 force_max: 0.4               # [N] upper edge of the clinical contact force band
+# The catheter's advance and its shaft; without these keys the magnetic portion starts at the clamp (the paper):
+# advance: 0.006             # [m] shaft length beyond the clamp
+# shaft_shear_modulus: 400000.0  # [Pa] shear modulus of the soft shaft (default: the matrix's)
+# shaft_diameter: 0.003      # [m] diameter of the soft shaft (default: the rod's)
+# shaft_rigid: false         # true: the shaft does not bend and only moves the magnetic portion

@@ -458,13 +458,15 @@ int mscr_cli_model_open(const char *cmd, const mscr_cli_model_args *args, mscr_c
     mscr_cli_model_close(m);
     return code;
   }
+  /* The advance may be 0, the shaft's modulus and diameter must be positive. */
   const struct {
     const char *flag, *text;
     double *value;
+    int zero_allowed;
   } shaft_flags[] = {
-      {"--advance-m", args->advance_m, &d->advance},
-      {"--shaft-shear-modulus-Pa", args->shaft_shear_modulus_Pa, &d->shaft_shear_modulus},
-      {"--shaft-diameter-m", args->shaft_diameter_m, &d->shaft_diameter},
+      {"--advance-m", args->advance_m, &d->advance, 1},
+      {"--shaft-shear-modulus-Pa", args->shaft_shear_modulus_Pa, &d->shaft_shear_modulus, 0},
+      {"--shaft-diameter-m", args->shaft_diameter_m, &d->shaft_diameter, 0},
   };
   for (size_t i = 0; i < sizeof shaft_flags / sizeof shaft_flags[0]; i++) {
     const char *text = shaft_flags[i].text;
@@ -473,9 +475,9 @@ int mscr_cli_model_open(const char *cmd, const mscr_cli_model_args *args, mscr_c
     int code = 0;
     if (mscr_cli_parse_double(text, &x) != 0)
       code = mscr_cli_error(cmd, "%s must be a finite decimal number (got '%s')", shaft_flags[i].flag, text);
-    else if (i == 0 && x < 0.0)
+    else if (shaft_flags[i].zero_allowed && x < 0.0)
       code = mscr_cli_error(cmd, "%s must not be negative (got %s)", shaft_flags[i].flag, text);
-    else if (i > 0 && !(x > 0.0))
+    else if (!shaft_flags[i].zero_allowed && !(x > 0.0))
       code = mscr_cli_error(cmd, "%s must be positive (got %s)", shaft_flags[i].flag, text);
     if (code) {
       mscr_cli_model_close(m);
@@ -511,6 +513,12 @@ int mscr_cli_model_open(const char *cmd, const mscr_cli_model_args *args, mscr_c
     return code;
   }
   const size_t k = m->rod->n_elements;
+  if (k > MSCR_CLI_ELEMENTS_MAX) {
+    int code = mscr_cli_error(cmd, "advance %g m puts %zu elements on the shaft: %zu in all is above the tool's limit %d",
+                              d->advance, m->rod->n_shaft, k, MSCR_CLI_ELEMENTS_MAX);
+    mscr_cli_model_close(m);
+    return code;
+  }
   m->workspace = mscr_scratch_alloc(k);
   m->state = mscr_state_alloc(k);
   m->state2 = mscr_state_alloc(k);

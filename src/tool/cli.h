@@ -26,7 +26,7 @@
  * costs memory and time without changing any answer. */
 #define MSCR_CLI_FIELD_LIMIT_MT 1000.0
 #define MSCR_CLI_ELEMENTS_MAX 100000
-/* A shaft stiffer than steel (80 GPa) by ten times, or thicker than 0.1 m, is no catheter's: the tool refuses it
+/* A shaft more than ten times as stiff as steel (80 GPa), or thicker than 0.1 m, is no catheter's: the tool refuses it
  * (the library only asks for finite positive values, and a 1e100 m shaft overflows its stiffness). */
 #define MSCR_CLI_SHAFT_MODULUS_MAX_PA 1e12
 #define MSCR_CLI_SHAFT_DIAMETER_MAX_M 0.1

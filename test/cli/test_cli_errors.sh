@@ -170,6 +170,7 @@ for cmd in shape equilibria; do
   bad $cmd "diameter 1 m" "${S[@]}" --field-mT 45 --advance-m 0.01 --shaft-diameter-m 1
   bad $cmd --shaft-rigid "${S[@]}" --field-mT 45 --shaft-rigid=1
 done
+bad shape "above the tool's limit 100000" "${S[@]}" --field-mT 45 --elements 10000 --advance-m 3
 bad contact nan "${C[@]}" --b1-mT 45 --b2-mT 80 --azimuth-deg nan
 bad contact "--advance-m must not be negative" "${C[@]}" --b1-mT 45 --b2-mT 80 --advance-m -1
 bad force -inf "${F[@]}" --force-N 0.2 --azimuth-deg -inf

@@ -131,6 +131,20 @@ check_py "any(e['stable_in_plane'] and not e['stable_out_of_plane'] for e in j['
   "50 mT, -170 deg: a state stable in the plane and unstable out of it"
 check_py "[e['stable_in_plane'] and e['stable_out_of_plane'] for e in j['equilibria'] if e['ramp']] == [True]" \
   "50 mT, -170 deg: the ramp's state is stable in 3-D"
+# The equilibria of an advanced rod: those of the longer rod on a soft shaft, those of the plain rod moved by s on a
+# rigid one.
+run equilibria --design "$OPT" --advance-m 0.006 --field-mT 50 --angle-deg -170 --json
+save eq_soft
+run equilibria --design-file "$WORK/longer.yaml" --field-mT 50 --angle-deg -170 --json
+save eq_longer
+compare eq_soft eq_longer "len(a['equilibria']) == len(b['equilibria']) == 3 and all(abs(p['tip_x_m'] - q['tip_x_m']) <= 1e-10 and abs(p['tip_y_m'] - q['tip_y_m']) <= 1e-10 and (p['stable_in_plane'], p['stable_out_of_plane'], p['ramp']) == (q['stable_in_plane'], q['stable_out_of_plane'], q['ramp']) for p, q in zip(a['equilibria'], b['equilibria']))" \
+  "50 mT, -170 deg: the soft shaft's equilibria are the longer rod's"
+run equilibria --design "$OPT" --field-mT 50 --angle-deg -170 --json
+save eq_plain
+run equilibria --design "$OPT" --advance-m 0.006 --shaft-rigid --field-mT 50 --angle-deg -170 --json
+save eq_rigid
+compare eq_plain eq_rigid "len(a['equilibria']) == len(b['equilibria']) and all(p['tip_angle_deg'] == q['tip_angle_deg'] and abs(q['tip_x_m'] - p['tip_x_m'] - 0.006) <= 1e-15 and q['tip_y_m'] == p['tip_y_m'] for p, q in zip(a['equilibria'], b['equilibria']))" \
+  "50 mT, -170 deg: a rigid shaft moves every equilibrium by s"
 # No field: the straight rod is the only equilibrium (the residual's slope bound is 1, no other root).
 run equilibria --design "$OPT" --field-mT 0 --angle-deg 90 --json
 check_py "len(j['equilibria']) == 1 and j['equilibria'][0]['tip_angle_deg'] == 0 and j['equilibria'][0]['ramp']" \

@@ -271,14 +271,19 @@ double mscr_score_tip_angle_bound(const mscr_rod *rod, double b)
 }
 
 static mscr_status score(const mscr_rod *rod, const mscr_score_spec *spec, double floor, const mscr_params *params,
-                         mscr_scratch *w, mscr_score_result *result)
+                         mscr_scratch *w, mscr_score_result *result, char *why, size_t why_size)
 {
-  if (!rod || !spec || !params || !w || !result || w->capacity < rod->n_elements || isnan(floor)) return MSCR_EINVAL;
+  if (!rod || !spec || !params || !w || !result)
+    return mscr_why(MSCR_EINVAL, why, why_size, "no rod, score specification, parameters, scratch or result given");
+  if (w->capacity < rod->n_elements)
+    return mscr_why(MSCR_EINVAL, why, why_size, "the scratch holds %zu elements, fewer than the rod's %zu", w->capacity,
+                    rod->n_elements);
+  if (isnan(floor)) return mscr_why(MSCR_EINVAL, why, why_size, "the floor is NaN (-INFINITY means no floor)");
   /* The paper's score decides on the planar model: its states need no out-of-plane verdict. */
   mscr_params planar = *params;
   planar.check_out_of_plane = 0;
   const mscr_params *p = &planar;
-  mscr_status st = mscr_score_spec_check(spec, p, NULL, 0);
+  mscr_status st = mscr_score_spec_check(spec, p, why, why_size);
   if (st != MSCR_OK) return st;
   *result = (mscr_score_result){0};
   if (mscr_rod_is_inert(rod)) return MSCR_OK;
@@ -308,17 +313,18 @@ static mscr_status score(const mscr_rod *rod, const mscr_score_spec *spec, doubl
   }
   *result = (mscr_score_result){.contact_solves = result->contact_solves, .below_floor = 1};
 done:
+  if (st != MSCR_OK) mscr_why(st, why, why_size, "the design could not be scored: %s", mscr_strerror(st));
   return st;
 }
 
 mscr_status mscr_score(const mscr_rod *rod, const mscr_score_spec *spec, const mscr_params *p, mscr_scratch *w,
-                       mscr_score_result *result)
+                       mscr_score_result *result, char *why, size_t why_size)
 {
-  return score(rod, spec, -INFINITY, p, w, result);
+  return score(rod, spec, -INFINITY, p, w, result, why, why_size);
 }
 
 mscr_status mscr_score_above(const mscr_rod *rod, const mscr_score_spec *spec, double floor, const mscr_params *p,
-                             mscr_scratch *w, mscr_score_result *result)
+                             mscr_scratch *w, mscr_score_result *result, char *why, size_t why_size)
 {
-  return score(rod, spec, floor, p, w, result);
+  return score(rod, spec, floor, p, w, result, why, why_size);
 }

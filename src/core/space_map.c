@@ -191,9 +191,7 @@ mscr_status mscr_space_map_compute(const mscr_rod *rod, const mscr_space_map_spe
         point ? s->advance_min : s->advance_min + (s->advance_max - s->advance_min) * (double)j / (double)(n - 1);
     mscr_rod *adv = NULL;
     if ((st = mscr_rod_advance(rod, &s->shaft, a, &adv, why, why_size)) != MSCR_OK) goto fail;
-    mscr_params q = *p;
-    q.elements = adv->n_elements;
-    st = mscr_workspace_map_compute(adv, &s->map, &q, &maps[j], why, why_size);
+    st = mscr_workspace_map_compute(adv, &s->map, p, &maps[j], why, why_size);
     mscr_rod_free(adv);
     if (st != MSCR_OK) goto fail;
     m->step1_failures += maps[j]->step1_failures;

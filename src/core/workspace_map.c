@@ -712,9 +712,9 @@ mscr_status mscr_workspace_map_compute(const mscr_rod *rod, const mscr_workspace
   mscr_status st = mscr_params_check(p, why, why_size);
   if (st != MSCR_OK) return st;
   if ((st = mscr_workspace_map_spec_check(spec, p, why, why_size)) != MSCR_OK) return st;
-  if (rod->n_elements != p->elements)
+  if (rod->n_elements - rod->n_shaft != p->elements)
     return mscr_why(MSCR_EINVAL, why, why_size, "the rod has %zu elements but the parameters ask for %zu",
-                    rod->n_elements, p->elements);
+                    rod->n_elements - rod->n_shaft, p->elements);
 
   mscr_workspace_map *map = calloc(1, sizeof *map);
   if (!map) return mscr_why(MSCR_ENOMEM, why, why_size, "out of memory for the map");

@@ -119,10 +119,8 @@ static void test_range(void)
   for (int j = 0; j < 3; j++) {
     mscr_rod *adv = NULL;
     CHECK_STATUS(mscr_rod_advance(rod, &s.shaft, advances[j], &adv, NULL, 0), MSCR_OK);
-    mscr_params q = p;
-    q.elements = adv->n_elements;
     mscr_workspace_map *mj = NULL;
-    CHECK_STATUS(mscr_workspace_map_compute(adv, &s.map, &q, &mj, NULL, 0), MSCR_OK);
+    CHECK_STATUS(mscr_workspace_map_compute(adv, &s.map, &p, &mj, NULL, 0), MSCR_OK);
     for (size_t i = 0; i < mj->n_angles * mj->n_fields; i += 7) {
       const mscr_workspace_map_sample *t = &mj->samples[i];
       if (t->status != MSCR_OK || t->tip_y < 0.0) continue;

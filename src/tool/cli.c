@@ -43,18 +43,28 @@ int mscr_cli_parse_size(const char *text, size_t *out)
   return mscr_number_parse_count(text, out) == MSCR_OK ? 0 : -1;
 }
 
-int mscr_cli_parse_pair(const char *text, double out[2])
+int mscr_cli_parse_list(const char *text, double *out, size_t n_min, size_t n_max, size_t *n)
 {
   if (!text) return -1;
-  const char *comma = strchr(text, ',');
-  if (!comma || strchr(comma + 1, ',')) return -1;
-  double x, y;
-  if (mscr_number_parse_span(text, (size_t)(comma - text), &x) != MSCR_OK ||
-      mscr_number_parse(comma + 1, &y) != MSCR_OK)
-    return -1;
-  out[0] = x;
-  out[1] = y;
+  double x[MSCR_CLI_LIST_MAX];
+  size_t k = 0;
+  for (const char *start = text;; k++) {
+    const char *comma = strchr(start, ',');
+    const size_t len = comma ? (size_t)(comma - start) : strlen(start);
+    if (k == n_max || k == MSCR_CLI_LIST_MAX || mscr_number_parse_span(start, len, &x[k]) != MSCR_OK) return -1;
+    if (!comma) break;
+    start = comma + 1;
+  }
+  if (++k < n_min) return -1;
+  memcpy(out, x, k * sizeof *x);
+  *n = k;
   return 0;
+}
+
+int mscr_cli_parse_pair(const char *text, double out[2])
+{
+  size_t n;
+  return mscr_cli_parse_list(text, out, 2, 2, &n);
 }
 
 /* ---------------------------------------------------------------------------------------------------------------- */
@@ -537,4 +547,39 @@ int mscr_cli_check_field(const char *cmd, const char *flag, double field_mT, con
     return mscr_cli_error(cmd, "%s %g mT is above the maximum field %g mT (see --max-field-mT)", flag, field_mT,
                           m->params.max_field * MSCR_MT_PER_T);
   return 0;
+}
+
+int mscr_cli_advance_range(const char *cmd, const char *text, const mscr_cli_model_args *args, double range[2])
+{
+  if (args->advance_m)
+    return mscr_cli_error(cmd, "give either --advance-m S (the range S,S) or --advance-range-m MIN,MAX, not both");
+  if (mscr_cli_parse_pair(text, range) != 0)
+    return mscr_cli_error(cmd, "--advance-range-m must be two finite numbers MIN,MAX in m (got '%s')", text);
+  if (range[0] < 0.0) return mscr_cli_error(cmd, "--advance-range-m must not be negative (got %s)", text);
+  if (range[1] < range[0])
+    return mscr_cli_error(cmd, "--advance-range-m %s is inverted: MIN must not exceed MAX", text);
+  return 0;
+}
+
+int mscr_cli_space_rod(const char *cmd, const mscr_cli_model *m, double advance_max, mscr_rod **rod,
+                       mscr_shaft *shaft)
+{
+  char why[MSCR_CLI_WHY_MAX];
+  const mscr_design *d = m->design;
+  mscr_design_shaft(d, shaft);
+  *rod = NULL;
+  mscr_rod *longest = NULL;
+  mscr_status s = mscr_rod_from_design(&d->material, d->phi, d->n_voxels, &m->params, rod, why, sizeof why);
+  int code = s == MSCR_OK ? 0 : mscr_cli_error(cmd, "%s", why);
+  if (!code && mscr_rod_advance(*rod, shaft, advance_max, &longest, why, sizeof why) != MSCR_OK)
+    code = mscr_cli_error(cmd, "--advance-range-m: %s", why);
+  if (!code && longest->n_elements > MSCR_CLI_ELEMENTS_MAX)
+    code = mscr_cli_error(cmd, "advance %g m puts %zu elements on the shaft: %zu in all is above the tool's limit %d",
+                          advance_max, longest->n_shaft, longest->n_elements, MSCR_CLI_ELEMENTS_MAX);
+  mscr_rod_free(longest);
+  if (code) {
+    mscr_rod_free(*rod);
+    *rod = NULL;
+  }
+  return code;
 }

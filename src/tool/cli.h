@@ -62,6 +62,11 @@ int mscr_cli_parse_size(const char *text, size_t *out);
 /* Parse "x,y" (two finite numbers separated by one comma) into out[0], out[1]. */
 int mscr_cli_parse_pair(const char *text, double out[2]);
 
+/* Parse n_min to n_max (at most MSCR_CLI_LIST_MAX) finite numbers separated by single commas into out, their count
+ * into *n. */
+#define MSCR_CLI_LIST_MAX 16
+int mscr_cli_parse_list(const char *text, double *out, size_t n_min, size_t n_max, size_t *n);
+
 /* ----------------------------------------------------------------------------------------------------------------
  * Option tables
  * ---------------------------------------------------------------------------------------------------------------- */
@@ -208,6 +213,18 @@ int mscr_cli_model_open(const char *cmd, const mscr_cli_model_args *args, mscr_c
  * when its advance is positive or its shaft rigid. *rod is NULL on failure (statuses and sentences of those two). */
 mscr_status mscr_cli_rod_build(const mscr_design *d, const mscr_params *p, mscr_rod **rod, char *why,
                                size_t why_size);
+
+/* The flag --advance-range-m MIN,MAX [m] of reach and workspace, in text: two finite numbers, 0 <= MIN <= MAX, and
+ * not together with --advance-m (which means the range S,S). Returns 0 with range[0] = MIN, range[1] = MAX, or
+ * prints the one-line error and returns MSCR_EXIT_BAD_INPUT. */
+int mscr_cli_advance_range(const char *cmd, const char *text, const mscr_cli_model_args *args, double range[2]);
+
+/* What the core's answers in space take: the design's plain rod (mscr_rod_from_design, without the advance) into
+ * *rod and the design's shaft (the flags overriding it) into *shaft, after checking that advancing the rod to
+ * advance_max [m] is possible and within the tool's element limit. Returns 0 (free *rod with mscr_rod_free), or
+ * prints the one-line error and returns MSCR_EXIT_BAD_INPUT with *rod NULL. */
+int mscr_cli_space_rod(const char *cmd, const mscr_cli_model *m, double advance_max, mscr_rod **rod,
+                       mscr_shaft *shaft);
 
 /* Free everything in m; an empty or zeroed model is a no-op. */
 void mscr_cli_model_close(mscr_cli_model *m);

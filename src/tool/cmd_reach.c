@@ -1,33 +1,51 @@
 /* mscr reach: the field (B1, psi) whose step-1 tip lands on a target point. */
+#include <math.h>
 #include <stdio.h>
 
 #include "cli.h"
 #include "commands.h"
 #include "mscr/mscr_reach.h"
+#include "mscr/mscr_space.h"
 #include "mscr/mscr_workspace_map.h"
 
 static const char reach_help[] =
-    "usage: mscr reach --design PHI,... --target-m X,Y [flags]\n"
+    "usage: mscr reach --design PHI,... --target-m X,Y[,Z] [flags]\n"
     "\n"
     "The field (B1, psi) with B1 at most the maximum field whose free-tip equilibrium (step 1) puts the tip on the\n"
     "target point (X, Y) [m] in the clamp's frame (the rod starts along +x); among several, the smallest B1.\n"
     "\n"
-    "  --target-m X,Y         target tip point [m]\n" MSCR_CLI_MODEL_HELP
+    "In space (a target X,Y,Z, or --advance-range-m, or --press-N): the target's bending plane about +x gives the\n"
+    "azimuth, the advance of the catheter runs over a range, and the smallest B1 over the range wins (ties to the\n"
+    "smallest advance); the answer adds the azimuth, the field vector and the advance.\n"
+    "\n"
+    "  --target-m X,Y[,Z]     target tip point [m]; Z (default 0) puts it out of the x-y plane\n"
+    "  --advance-range-m MIN,MAX  advances of the catheter allowed [m], 0 <= MIN <= MAX (default: the design's\n"
+    "                         advance, --advance-m S meaning the range S,S; not both flags)\n"
+    "  --press-N R            reach to press: only answers from which raising the field in the same direction up\n"
+    "                         to the maximum presses on the target with the force R [N] (positive) count\n"
+    MSCR_CLI_MODEL_HELP
     "  --map                  compute the design's workspace map first (as mscr workspace does) and start from its\n"
     "                         sample nearest the target; when that misses a target the map contains (or has within\n"
     "                         two outline accuracies), the built-in first guesses are tried too and the better\n"
-    "                         answer kept. Without --map the built-in first guesses alone\n"
+    "                         answer kept. Without --map the built-in first guesses alone. Planar targets X,Y only\n"
+    "                         (not with Z, --advance-range-m or --press-N)\n"
     "  --map-field-step-mT DB spacing of the map's B1 grid [mT] (default 1; needs --map)\n"
     "  --map-angle-step-deg DPSI  spacing of the map's field-angle grid [deg] (default 1; needs --map)\n"
     "  --map-threads N        threads for the map (default: all cores; needs --map; the answer does not depend\n"
     "                         on it)\n"
     "  --json                 print one JSON object: reachable, field_mT, angle_deg, tip_x_m, tip_y_m,\n"
-    "                         tip_angle_deg, distance_m, target_x_m, target_y_m, first_guess (\"built-in\",\n"
-    "                         \"map\" or \"map, then built-in\"), with --map map_field_step_mT and\n"
-    "                         map_angle_step_deg (and message when unreachable)\n"
+    "                         tip_angle_deg, distance_m, target_x_m, target_y_m, max_field_mT, elements,\n"
+    "                         first_guess (\"built-in\", \"map\" or \"map, then built-in\"), with --map\n"
+    "                         map_field_step_mT and map_angle_step_deg (and message when unreachable). In space\n"
+    "                         first_guess is left out and these are added: azimuth_deg, field_vector_mT\n"
+    "                         ([x, y, z]), advance_m, tip_z_m, target_z_m, advance_range_m ([MIN, MAX]),\n"
+    "                         reaches, and with --press-N pressable, requested_force_N, press_field_mT (B2)\n"
+    "                         and press_force_N (the force at B2; the largest available when it falls short;\n"
+    "                         null when the target is not reached); elements counts the answer's rod\n"
     "\n"
-    "exit status: 0 reached; 1 unreachable within the maximum field (the nearest reachable tip and its field are\n"
-    "printed), or the map could not be computed; 2 bad input\n";
+    "exit status: 0 reached (and pressing with --press-N); 1 unreachable within the maximum field (the nearest\n"
+    "reachable tip and its field are printed), or reached but unable to press with R (the largest force available\n"
+    "is printed), or the map could not be computed; 2 bad input\n";
 
 static const char *guess_name(mscr_reach_guess g)
 {
@@ -44,12 +62,106 @@ static const char *guess_name(mscr_reach_guess g)
   return "built-in";
 }
 
+/* Reach in space: mscr_space_reach on the design's plain rod over the advance range [range[0], range[1]] [m], with the
+ * press force press [N] (0: none). Prints the answer and returns the exit code. */
+static int reach_space(const char *cmd, mscr_cli_model *m, const double target[3], const double range[2], double press,
+                       int json, const char *target_text)
+{
+  mscr_space_reach_spec spec;
+  mscr_space_reach_spec_default(&spec, &m->design->material);
+  mscr_rod *rod = NULL;
+  int code = mscr_cli_space_rod(cmd, m, range[1], &rod, &spec.shaft);
+  if (code) return code;
+  spec.reach.max_field = m->params.max_field;
+  spec.advance_min = range[0];
+  spec.advance_max = range[1];
+  spec.press_force = press;
+  mscr_space_reach_result r;
+  char why[512];
+  const mscr_status s = mscr_space_reach(rod, target, &spec, &m->params, &r, why, sizeof why);
+  code = mscr_cli_exit_code(s);
+  if (code == MSCR_EXIT_BAD_INPUT) {
+    mscr_rod_free(rod);
+    return mscr_cli_error(cmd, "%s (--target-m %s)", why, target_text);
+  }
+  /* The unreachable and unattainable answers carry no sentence; a failed search does. */
+  const int answered = s == MSCR_OK || s == MSCR_EUNREACHABLE || s == MSCR_EUNATTAINABLE;
+  const char *message = s == MSCR_OK ? NULL : answered ? mscr_strerror(s) : why;
+  /* The answer's rod, for its element count. */
+  mscr_rod *answer = NULL;
+  size_t elements = 0;
+  if (answered && mscr_rod_advance(rod, &spec.shaft, r.advance, &answer, NULL, 0) == MSCR_OK)
+    elements = answer->n_elements;
+  mscr_rod_free(answer);
+  const size_t base_elements = rod->n_elements;
+  mscr_rod_free(rod);
+  /* Without a reached target there is no press answer. */
+  const double press_field = r.reachable ? r.press_field : NAN, press_force = r.reachable ? r.press_force : NAN;
+
+  if (json) {
+    mscr_json j;
+    mscr_json_begin(&j, stdout);
+    mscr_json_bool(&j, "reachable", r.reachable);
+    mscr_json_number(&j, "field_mT", r.field * MSCR_MT_PER_T);
+    mscr_json_number(&j, "angle_deg", mscr_cli_deg(r.field_angle));
+    mscr_json_number(&j, "azimuth_deg", mscr_cli_deg(r.azimuth));
+    mscr_cli_json_field_vector(&j, r.field, r.field_angle, r.azimuth);
+    mscr_json_number(&j, "advance_m", r.advance);
+    mscr_json_number(&j, "tip_x_m", r.tip[0]);
+    mscr_json_number(&j, "tip_y_m", r.tip[1]);
+    mscr_json_number(&j, "tip_z_m", r.tip[2]);
+    mscr_json_number(&j, "tip_angle_deg", mscr_cli_deg(r.tip_angle));
+    mscr_json_number(&j, "distance_m", r.distance);
+    mscr_json_number(&j, "target_x_m", target[0]);
+    mscr_json_number(&j, "target_y_m", target[1]);
+    mscr_json_number(&j, "target_z_m", target[2]);
+    mscr_json_numbers(&j, "advance_range_m", range, 2);
+    mscr_json_number(&j, "max_field_mT", spec.reach.max_field * MSCR_MT_PER_T);
+    mscr_json_integer(&j, "elements", (long long)elements);
+    mscr_json_integer(&j, "reaches", (long long)r.reaches);
+    if (press > 0.0) {
+      mscr_json_bool(&j, "pressable", r.pressable);
+      mscr_json_number(&j, "requested_force_N", press);
+      mscr_json_number(&j, "press_field_mT", press_field * MSCR_MT_PER_T);
+      mscr_json_number(&j, "press_force_N", press_force);
+    }
+    if (message) mscr_json_string(&j, "message", message);
+    mscr_json_end(&j);
+  } else {
+    printf("reach (%g, %g, %g) m over advances %g to %g m with at most %g mT (K = %zu)\n", target[0], target[1],
+           target[2], range[0], range[1], spec.reach.max_field * MSCR_MT_PER_T, base_elements);
+    if (!answered) {
+      printf("  no answer: %s\n", why);
+    } else {
+      if (r.reachable)
+        printf("  field      %.6g mT at %.4f deg, azimuth %.4f deg\n", r.field * MSCR_MT_PER_T,
+               mscr_cli_deg(r.field_angle), mscr_cli_deg(r.azimuth));
+      else
+        printf("  unreachable (%s); nearest tip with %.6g mT at %.4f deg, azimuth %.4f deg:\n", message,
+               r.field * MSCR_MT_PER_T, mscr_cli_deg(r.field_angle), mscr_cli_deg(r.azimuth));
+      printf("  advance    %.6g m (K = %zu)\n", r.advance, elements);
+      printf("  tip        x = %.6g m, y = %.6g m, z = %.6g m, %.3g m from the target\n", r.tip[0], r.tip[1], r.tip[2],
+             r.distance);
+      printf("  tip angle  %.4f deg in the bending plane\n", mscr_cli_deg(r.tip_angle));
+      if (press > 0.0 && r.reachable) {
+        if (r.pressable)
+          printf("  press      %g N with B2 = %.6g mT\n", press, press_field * MSCR_MT_PER_T);
+        else
+          printf("  press      cannot press with %g N (%s); at most %.4g N with B2 = %.6g mT\n", press, message,
+                 press_force, press_field * MSCR_MT_PER_T);
+      }
+    }
+  }
+  return code;
+}
+
 int mscr_cmd_reach(int argc, char **argv)
 {
   const char *cmd = "reach";
   mscr_cli_model_args margs = {0};
-  const char *target_text = NULL;
+  const char *target_text = NULL, *range_text = NULL;
   int json = 0, use_map = 0;
+  double press = 0.0;
   mscr_workspace_map_spec ms;
   mscr_workspace_map_spec_default(&ms);
   double map_field_step_mT = ms.field_step * MSCR_MT_PER_T, map_angle_step_deg = mscr_cli_deg(ms.angle_step);
@@ -57,6 +169,8 @@ int mscr_cmd_reach(int argc, char **argv)
   mscr_cli_option options[] = {
       MSCR_CLI_MODEL_OPTIONS(&margs),
       {"--target-m", MSCR_CLI_TEXT, &target_text, 0, 0, 0},
+      {"--advance-range-m", MSCR_CLI_TEXT, &range_text, 0, 0, 0},
+      {"--press-N", MSCR_CLI_NUMBER, &press, 1e-12, 1e6, 0},
       {"--map", MSCR_CLI_SWITCH, &use_map, 0, 0, 0},
       {"--map-field-step-mT", MSCR_CLI_NUMBER, &map_field_step_mT, 1e-9, MSCR_CLI_FIELD_LIMIT_MT, 0},
       {"--map-angle-step-deg", MSCR_CLI_NUMBER, &map_angle_step_deg, 1e-9, 90.0, 0},
@@ -71,15 +185,31 @@ int mscr_cmd_reach(int argc, char **argv)
   const char *map_flags[] = {"--map-field-step-mT", "--map-angle-step-deg", "--map-threads"};
   for (size_t i = 0; !use_map && i < sizeof map_flags / sizeof map_flags[0]; i++)
     if (mscr_cli_option_find(&c, map_flags[i])->given) return mscr_cli_error(cmd, "%s needs --map", map_flags[i]);
-  double target[2];
-  if (mscr_cli_parse_pair(target_text, target) != 0)
-    return mscr_cli_error(cmd, "--target-m must be two finite numbers X,Y in m (got '%s')", target_text);
+  double target[3] = {0.0, 0.0, 0.0};
+  size_t n_target = 0;
+  if (mscr_cli_parse_list(target_text, target, 2, 3, &n_target) != 0)
+    return mscr_cli_error(cmd, "--target-m must be two or three finite numbers X,Y[,Z] in m (got '%s')", target_text);
+  mscr_reach_spec spec;
+  mscr_reach_spec_default(&spec);
+  if (sqrt(target[0] * target[0] + target[1] * target[1] + target[2] * target[2]) <= spec.tolerance)
+    return mscr_cli_error(cmd, "--target-m %s is on the clamp (within the reach tolerance %g m of the origin)",
+                          target_text, spec.tolerance);
+  double range[2] = {0.0, 0.0};
+  if (range_text && (code = mscr_cli_advance_range(cmd, range_text, &margs, range)) != 0) return code;
+  /* A third coordinate, a range of advances or a press force asks for the answer in space. */
+  const int in_space = n_target == 3 || range_text || press > 0.0;
+  if (in_space && use_map)
+    return mscr_cli_error(cmd, "--map takes a planar target X,Y only, without --advance-range-m or --press-N");
 
   mscr_cli_model m;
   if ((code = mscr_cli_model_open(cmd, &margs, &m)) != 0) return code;
+  if (in_space) {
+    if (!range_text) range[0] = range[1] = m.design->advance;
+    code = reach_space(cmd, &m, target, range, press, json, target_text);
+    mscr_cli_model_close(&m);
+    return code;
+  }
 
-  mscr_reach_spec spec;
-  mscr_reach_spec_default(&spec);
   spec.max_field = m.params.max_field;
   mscr_workspace_map *map = NULL;
   if (use_map) {

@@ -8,11 +8,13 @@
 #include "mscr/mscr_clock.h"
 #include "mscr/mscr_file.h"
 #include "mscr/mscr_shape.h"
+#include "mscr/mscr_space.h"
 #include "mscr/mscr_workspace_map.h"
 #include "svg.h"
 
 #define M_TO_MM 1e3
 #define M2_TO_MM2 1e6
+#define M3_TO_MM3 1e9
 /* The figure: its size [px], the most tip points drawn (a finer grid is thinned evenly), the rod's shapes shown for
  * scale (at psi = pi, at these fractions of the maximum field) and the force colour bins. */
 #define WS_FIG_WIDTH 760.0
@@ -35,10 +37,21 @@ static const char workspace_help[] =
     "  --field-step-mT DB     spacing of the B1 grid [mT] (default 1)\n"
     "  --angle-step-deg DPSI  spacing of the field-angle grid [deg] (default 1)\n"
     "  --threads N            threads (default: all cores; the map does not depend on it)\n"
+    "  --advance-range-m MIN,MAX  map in space over the advances MIN to MAX [m] of the catheter, 0 <= MIN <= MAX:\n"
+    "                         the section (x, rho >= 0) of the solids of revolution about x that the reachable\n"
+    "                         and force-capable sets sweep (default: the design's advance, --advance-m S meaning\n"
+    "                         the range S,S, today's planar map; not both flags)\n"
+    "  --advances N           maps computed across the range, 2 to 64 (default 11; needs a range MIN < MAX)\n"
     "  --plot FILE.svg        draw the map: tip points coloured by the force available, the outlines, the rod\n"
+    "                         (with a range: the section's outlines in (x, rho))\n"
     "  --json                 print one JSON object: reachable_boundary (closed polygon, [x, y] in m),\n"
     "                         reachable_area_mm2, force_capable_boundaries (list of closed polygons; clockwise\n"
-    "                         ones are holes), force_capable_area_mm2, and the grid, accuracy and solver counts\n"
+    "                         ones are holes), force_capable_area_mm2, reachable_volume_mm3 and\n"
+    "                         force_capable_volume_mm3 (the solids that the sets' parts y >= 0 sweep about x),\n"
+    "                         and the grid, accuracy and solver counts. With a range MIN < MAX the planar\n"
+    "                         map's members give way to the section's: advance_range_m, advances,\n"
+    "                         section_reachable and section_force_capable (lists of closed polygons [x, rho] in\n"
+    "                         m), section_reachable_area_mm2, section_force_capable_area_mm2 and the two volumes\n"
     "\n"
     "A design that cannot bend gives an empty map (exit 0, with a message).\n"
     "exit status: 0 the map was computed; 1 it could not be (out of memory); 2 bad input\n";
@@ -85,7 +98,6 @@ static void outline(const mscr_svg_axes *a, const mscr_polygon *p, const char *c
 static int draw_map(FILE *f, const mscr_workspace_map *map, mscr_cli_model *m, double max_force, char *why,
                     size_t why_size)
 {
-  const size_t K = m->rod->n_elements;
   const double L = m->rod->length * M_TO_MM;
   double lo_x = 0.0, hi_x = L, lo_y = -0.1 * L, hi_y = 0.1 * L;
   for (size_t i = 0; i < map->n_fields * map->n_angles; i++) {
@@ -119,10 +131,11 @@ static int draw_map(FILE *f, const mscr_workspace_map *map, mscr_cli_model *m, d
       const char *c = isfinite(q->force) ? bin_colors[force_bin(q->force, map->spec.force_min)] : "#bbbbbb";
       mscr_svg_marker(&a, q->tip_x * M_TO_MM, q->tip_y * M_TO_MM, 1.3, c);
     }
-  /* The rod at a few fields at psi = pi, for scale. */
+  /* The rod at a few fields at psi = pi, for scale (through the shaft of an advanced rod). */
   mscr_state *st = m->state;
-  double *xy = m->centerline;
-  double *x = malloc((K + 1) * sizeof *x), *y = malloc((K + 1) * sizeof *y);
+  double *xyz = m->centerline;
+  const size_t points = mscr_space_centerline_points(m->rod);
+  double *x = malloc(points * sizeof *x), *y = malloc(points * sizeof *y);
   if (!x || !y) {
     free(x);
     free(y);
@@ -132,12 +145,12 @@ static int draw_map(FILE *f, const mscr_workspace_map *map, mscr_cli_model *m, d
   for (int k = 0; k < WS_FIG_SHAPES; k++) {
     const double b = map->spec.max_field * (double)k / (WS_FIG_SHAPES - 1);
     if (mscr_shape_solve(m->rod, b, M_PI, &m->params, m->workspace, st) != MSCR_OK) continue;
-    mscr_state_centerline(st, m->rod->ds, xy);
-    for (size_t i = 0; i <= K; i++) {
-      x[i] = xy[2 * i] * M_TO_MM;
-      y[i] = xy[2 * i + 1] * M_TO_MM;
+    mscr_space_centerline(m->rod, st, 0.0, xyz);
+    for (size_t i = 0; i < points; i++) {
+      x[i] = xyz[3 * i] * M_TO_MM;
+      y[i] = xyz[3 * i + 1] * M_TO_MM;
     }
-    mscr_svg_polyline(&a, x, y, K + 1, "#555555", 1.2, k == 0 ? NULL : "5,3");
+    mscr_svg_polyline(&a, x, y, points, "#555555", 1.2, k == 0 ? NULL : "5,3");
   }
   free(x);
   free(y);
@@ -170,6 +183,206 @@ static int draw_map(FILE *f, const mscr_workspace_map *map, mscr_cli_model *m, d
   return 0;
 }
 
+/* [m^3] The volume that the part y >= 0 of the set outlined by the n polygons sweeps about the x-axis: each polygon
+ * is clipped to the half-plane y >= 0 (Sutherland-Hodgman, exact against a half-plane; a polygon cut in two keeps a
+ * zero-width bridge along the axis, which adds no area and no moment) and mscr_space_revolution_volume takes the
+ * result. NAN when out of memory. */
+static double upper_half_volume(const mscr_polygon *polygons, size_t n)
+{
+  double volume = 0.0;
+  for (size_t k = 0; k < n; k++) {
+    const mscr_polygon *p = &polygons[k];
+    const size_t corners = p->n_points > 0 ? p->n_points - 1 : 0; /* the first point is repeated as the last */
+    mscr_polygon half = {.n_points = 0, .xy = malloc((2 * corners + 1) * 2 * sizeof(double)), .area = 0.0};
+    if (!half.xy) return NAN;
+    for (size_t i = 0; i < corners; i++) {
+      const double *a = p->xy + 2 * i, *b = p->xy + 2 * i + 2;
+      if (a[1] >= 0.0) {
+        half.xy[2 * half.n_points] = a[0];
+        half.xy[2 * half.n_points + 1] = a[1];
+        half.n_points++;
+      }
+      if ((a[1] >= 0.0) != (b[1] >= 0.0)) {
+        half.xy[2 * half.n_points] = a[0] + a[1] / (a[1] - b[1]) * (b[0] - a[0]);
+        half.xy[2 * half.n_points + 1] = 0.0;
+        half.n_points++;
+      }
+    }
+    if (half.n_points > 0) {
+      half.xy[2 * half.n_points] = half.xy[0];
+      half.xy[2 * half.n_points + 1] = half.xy[1];
+      half.n_points++;
+    }
+    volume += mscr_space_revolution_volume(&half, 1);
+    free(half.xy);
+  }
+  return volume;
+}
+
+/* Draw the section of a map in space into f: the force-capable set filled, both outlines, the straight rod at the
+ * range's two ends and the clamp. */
+static void draw_section(FILE *f, const mscr_space_map *map, const mscr_space_map_spec *sm, double length)
+{
+  const double L = length * M_TO_MM;
+  double lo_x = 0.0, hi_x = L + sm->advance_max * M_TO_MM, hi_y = 0.1 * L;
+  for (size_t k = 0; k < map->n_reachable; k++)
+    for (size_t i = 0; i < map->reachable[k].n_points; i++) {
+      lo_x = fmin(lo_x, map->reachable[k].xy[2 * i] * M_TO_MM);
+      hi_x = fmax(hi_x, map->reachable[k].xy[2 * i] * M_TO_MM);
+      hi_y = fmax(hi_y, map->reachable[k].xy[2 * i + 1] * M_TO_MM);
+    }
+  mscr_svg s;
+  mscr_svg_begin(&s, f, WS_FIG_WIDTH, WS_FIG_HEIGHT);
+  mscr_svg_axes a;
+  const double pad = 0.05 * L, frame_w = WS_FIG_WIDTH - WS_FIG_LEFT - WS_FIG_LEGEND - 24.0,
+               frame_h = WS_FIG_HEIGHT - WS_FIG_TOP - 64.0;
+  char title[120];
+  snprintf(title, sizeof title, "Section over the advances %g-%g mm, up to %g mT", sm->advance_min * M_TO_MM,
+           sm->advance_max * M_TO_MM, sm->map.max_field * MSCR_MT_PER_T);
+  mscr_svg_axes_draw(&a, &s, WS_FIG_LEFT, WS_FIG_TOP, frame_w, frame_h, lo_x - pad, hi_x + pad, -pad, hi_y + pad, 1,
+                     "x [mm]", "rho [mm]", title);
+  for (size_t k = 0; k < map->n_force_capable; k++) fill_polygon(&a, &map->force_capable[k], "#e8590c", 0.18);
+  for (size_t k = 0; k < map->n_reachable; k++) fill_polygon(&a, &map->reachable[k], "#1c7ed6", 0.08);
+  /* The unloaded rod at both ends of the range, for scale. */
+  const double rod_x[2][2] = {{0.0, L + sm->advance_min * M_TO_MM}, {0.0, L + sm->advance_max * M_TO_MM}},
+               rod_y[2] = {0.0, 0.0};
+  mscr_svg_polyline(&a, rod_x[1], rod_y, 2, "#555555", 1.2, "5,3");
+  mscr_svg_polyline(&a, rod_x[0], rod_y, 2, "#555555", 2.0, NULL);
+  for (size_t k = 0; k < map->n_reachable; k++) outline(&a, &map->reachable[k], "#000000", 1.4);
+  for (size_t k = 0; k < map->n_force_capable; k++) outline(&a, &map->force_capable[k], "#e8590c", 1.4);
+  mscr_svg_marker(&a, 0.0, 0.0, 4.0, "black");
+  char fc_label[48], least[48], most[48];
+  snprintf(fc_label, sizeof fc_label, "force >= %g N", sm->map.force_min);
+  snprintf(least, sizeof least, "rod, advance %g mm", sm->advance_min * M_TO_MM);
+  snprintf(most, sizeof most, "rod, advance %g mm", sm->advance_max * M_TO_MM);
+  const mscr_svg_legend_entry legend[] = {
+      {"reachable section", "#000000", NULL, 0},
+      {fc_label, "#e8590c", NULL, 0},
+      {least, "#555555", NULL, 0},
+      {most, "#555555", "5,3", 0},
+  };
+  const double legend_x = WS_FIG_LEFT + frame_w + 16.0;
+  mscr_svg_legend_at(&s, legend_x, WS_FIG_TOP, legend, sizeof legend / sizeof legend[0]);
+  /* The areas and the volumes of the solids of revolution, below the legend. */
+  char line[4][64];
+  snprintf(line[0], sizeof line[0], "reachable:");
+  snprintf(line[1], sizeof line[1], "%.1f mm2, %.0f mm3", map->reachable_area * M2_TO_MM2,
+           map->reachable_volume * M3_TO_MM3);
+  snprintf(line[2], sizeof line[2], "%s:", fc_label);
+  snprintf(line[3], sizeof line[3], "%.1f mm2, %.0f mm3", map->force_capable_area * M2_TO_MM2,
+           map->force_capable_volume * M3_TO_MM3);
+  for (int k = 0; k < 4; k++) mscr_svg_text(&s, legend_x, WS_FIG_TOP + 120.0 + 16.0 * k, 11.0, "start", line[k]);
+  mscr_svg_end(&s);
+}
+
+/* Write the figure of a map in space to plot, whole or not at all. Returns 0, or prints the error and returns 1. */
+static int plot_section(const char *cmd, const char *plot, const mscr_space_map *map, const mscr_space_map_spec *sm,
+                        double length)
+{
+  char why[512];
+  mscr_file_atomic af;
+  int rc = mscr_file_atomic_open(&af, plot, why, sizeof why) == MSCR_OK ? 0 : -1;
+  if (rc == 0) {
+    draw_section(af.out, map, sm, length);
+    rc = mscr_file_atomic_commit(&af, why, sizeof why) == MSCR_OK ? 0 : -1;
+  }
+  if (rc == 0) return 0;
+  fprintf(stderr, "mscr %s: --plot: %s\n", cmd, why);
+  return MSCR_EXIT_NO_SOLUTION;
+}
+
+/* The map in space over the advances [range[0], range[1]] (range[0] < range[1]) with n_advances maps (0: the default)
+ * on the grid of spec: prints it and returns the exit code. */
+static int workspace_space(const char *cmd, mscr_cli_model *m, const mscr_workspace_map_spec *spec,
+                           const double range[2], size_t n_advances, const char *plot, int json)
+{
+  mscr_space_map_spec sm;
+  mscr_space_map_spec_default(&sm, &m->design->material);
+  mscr_rod *rod = NULL;
+  int code = mscr_cli_space_rod(cmd, m, range[1], &rod, &sm.shaft);
+  if (code) return code;
+  sm.map = *spec;
+  sm.advance_min = range[0];
+  sm.advance_max = range[1];
+  if (n_advances > 0) sm.n_advances = (unsigned)n_advances;
+  char why[512];
+  mscr_space_map *map = NULL;
+  const double t0 = mscr_clock_seconds();
+  const mscr_status s = mscr_space_map_compute(rod, &sm, &m->params, &map, why, sizeof why);
+  const double elapsed = mscr_clock_seconds() - t0;
+  const int inert = mscr_rod_is_inert(rod);
+  const double length = rod->length;
+  const size_t elements = rod->n_elements;
+  mscr_rod_free(rod);
+  if (s != MSCR_OK) {
+    if (mscr_cli_exit_code(s) == MSCR_EXIT_BAD_INPUT) return mscr_cli_error(cmd, "%s", why);
+    fprintf(stderr, "mscr %s: the map could not be computed: %s\n", cmd, why);
+    return MSCR_EXIT_NO_SOLUTION;
+  }
+  if (plot && (code = plot_section(cmd, plot, map, &sm, length)) != 0) {
+    mscr_space_map_free(map);
+    return code;
+  }
+  const char *message = inert ? "the design cannot bend (no flexible magnetic element): every field leaves the rod "
+                                "straight, so the reachable set is a segment of the axis and has no volume"
+                              : NULL;
+  /* The grid as the maps use it: whole steps spanning [0, max_field] and [-pi, pi]. */
+  const double n_fields = ceil(spec->max_field / spec->field_step - 1e-9) + 1.0;
+  const double half_turn = ceil(M_PI / spec->angle_step - 1e-9);
+  if (json) {
+    mscr_json j;
+    mscr_json_begin(&j, stdout);
+    mscr_json_numbers(&j, "design", m->design->phi, m->design->n_voxels);
+    mscr_json_number(&j, "max_field_mT", spec->max_field * MSCR_MT_PER_T);
+    mscr_json_number(&j, "force_min_N", spec->force_min);
+    mscr_json_number(&j, "field_step_mT", spec->max_field / (n_fields - 1.0) * MSCR_MT_PER_T);
+    mscr_json_number(&j, "angle_step_deg", 180.0 / half_turn);
+    mscr_json_integer(&j, "fields", (long long)n_fields);
+    mscr_json_integer(&j, "angles", (long long)(2.0 * half_turn + 1.0));
+    mscr_json_integer(&j, "elements", (long long)elements);
+    mscr_json_bool(&j, "inert", inert);
+    mscr_json_numbers(&j, "advance_range_m", range, 2);
+    mscr_json_integer(&j, "advances", (long long)map->n_advances);
+    mscr_json_open_list(&j, "section_reachable");
+    for (size_t k = 0; k < map->n_reachable; k++)
+      mscr_json_points(&j, NULL, map->reachable[k].xy, map->reachable[k].n_points);
+    mscr_json_close(&j);
+    mscr_json_number(&j, "section_reachable_area_mm2", map->reachable_area * M2_TO_MM2);
+    mscr_json_open_list(&j, "section_force_capable");
+    for (size_t k = 0; k < map->n_force_capable; k++)
+      mscr_json_points(&j, NULL, map->force_capable[k].xy, map->force_capable[k].n_points);
+    mscr_json_close(&j);
+    mscr_json_number(&j, "section_force_capable_area_mm2", map->force_capable_area * M2_TO_MM2);
+    mscr_json_number(&j, "reachable_volume_mm3", map->reachable_volume * M3_TO_MM3);
+    mscr_json_number(&j, "force_capable_volume_mm3", map->force_capable_volume * M3_TO_MM3);
+    mscr_json_number(&j, "outline_accuracy_m", map->cell);
+    mscr_json_integer(&j, "failures", (long long)map->step1_failures);
+    mscr_json_number(&j, "compute_s", elapsed);
+    if (plot) mscr_json_string(&j, "plot", plot);
+    if (message) mscr_json_string(&j, "message", message);
+    mscr_json_end(&j);
+  } else {
+    printf("workspace of [");
+    for (size_t v = 0; v < m->design->n_voxels; ++v) printf("%s%g", v ? ", " : "", m->design->phi[v]);
+    printf("] up to %g mT (K = %zu) over the advances %g to %g m (%zu maps), grid %g mT x %g deg\n",
+           spec->max_field * MSCR_MT_PER_T, elements, range[0], range[1], map->n_advances,
+           spec->max_field / (n_fields - 1.0) * MSCR_MT_PER_T, 180.0 / half_turn);
+    if (message) printf("  %s\n", message);
+    printf("  reachable        section %.2f mm^2 (%zu outline%s), solid of revolution %.1f mm^3\n",
+           map->reachable_area * M2_TO_MM2, map->n_reachable, map->n_reachable == 1 ? "" : "s",
+           map->reachable_volume * M3_TO_MM3);
+    printf("  force >= %g N   section %.2f mm^2 (%zu outline%s), solid of revolution %.1f mm^3\n", spec->force_min,
+           map->force_capable_area * M2_TO_MM2, map->n_force_capable, map->n_force_capable == 1 ? "" : "s",
+           map->force_capable_volume * M3_TO_MM3);
+    printf("  outlines         accurate to %.3g mm (raster node spacing)\n", map->cell * M_TO_MM);
+    printf("  solver           %zu failures\n", map->step1_failures);
+    printf("  time             %.2f s\n", elapsed);
+    if (plot) printf("wrote %s\n", plot);
+  }
+  mscr_space_map_free(map);
+  return MSCR_EXIT_OK;
+}
+
 int mscr_cmd_workspace(int argc, char **argv)
 {
   const char *cmd = "workspace";
@@ -178,10 +391,13 @@ int mscr_cmd_workspace(int argc, char **argv)
   mscr_workspace_map_spec_default(&spec);
   double force_min = 0.0, field_step_mT = spec.field_step * MSCR_MT_PER_T, angle_step_deg = 1.0;
   size_t threads = 0;
-  const char *plot = NULL;
+  const char *plot = NULL, *range_text = NULL;
+  size_t n_advances = 0;
   int json = 0;
   mscr_cli_option options[] = {
       MSCR_CLI_MODEL_OPTIONS(&margs),
+      {"--advance-range-m", MSCR_CLI_TEXT, &range_text, 0, 0, 0},
+      {"--advances", MSCR_CLI_COUNT, &n_advances, 2, 64, 0},
       {"--force-min-N", MSCR_CLI_NUMBER, &force_min, 1e-12, 1e6, 0},
       {"--field-step-mT", MSCR_CLI_NUMBER, &field_step_mT, 1e-9, MSCR_CLI_FIELD_LIMIT_MT, 0},
       {"--angle-step-deg", MSCR_CLI_NUMBER, &angle_step_deg, 1e-9, 90.0, 0},
@@ -192,6 +408,17 @@ int mscr_cmd_workspace(int argc, char **argv)
   mscr_cli_command c = {cmd, workspace_help, options, sizeof options / sizeof options[0], NULL, 0, 0};
   int code;
   if (mscr_cli_parse(&c, argc, argv, &code)) return code;
+  double range[2] = {0.0, 0.0};
+  if (range_text && (code = mscr_cli_advance_range(cmd, range_text, &margs, range)) != 0) return code;
+  const int in_space = range_text && range[1] > range[0];
+  if (n_advances > 0 && !in_space)
+    return mscr_cli_error(cmd, "--advances needs a range of advances, --advance-range-m MIN,MAX with MIN < MAX");
+  /* A single advance is --advance-m: today's planar map of the advanced rod. */
+  char advance_text[32];
+  if (range_text && !in_space) {
+    snprintf(advance_text, sizeof advance_text, "%.17g", range[0]);
+    margs.advance_m = advance_text;
+  }
   char why[512];
   if (plot && mscr_check_writable(plot, why, sizeof why) != 0) return mscr_cli_error(cmd, "--plot: %s", why);
 
@@ -222,6 +449,12 @@ int mscr_cmd_workspace(int argc, char **argv)
     return mscr_cli_error(cmd, "%s", why);
   }
 
+  if (in_space) {
+    code = workspace_space(cmd, &m, &spec, range, n_advances, plot, json);
+    mscr_cli_model_close(&m);
+    return code;
+  }
+
   mscr_workspace_map *map = NULL;
   const double t0 = mscr_clock_seconds();
   mscr_status s = mscr_workspace_map_compute(m.rod, &spec, &m.params, &map, why, sizeof why);
@@ -239,6 +472,16 @@ int mscr_cmd_workspace(int argc, char **argv)
     if (isfinite(map->samples[i].force) && (!strongest || map->samples[i].force > strongest->force))
       strongest = &map->samples[i];
   const double max_force = strongest ? strongest->force : 0.0;
+  /* The solids that the sets' parts above the axis sweep about it: the sets are symmetric about the axis, and in
+   * space every bending plane holds the same section. */
+  const double reachable_volume = upper_half_volume(map->reachable, map->n_reachable),
+               force_capable_volume = upper_half_volume(map->force_capable, map->n_force_capable);
+  if (isnan(reachable_volume) || isnan(force_capable_volume)) {
+    mscr_workspace_map_free(map);
+    mscr_cli_model_close(&m);
+    fprintf(stderr, "mscr %s: out of memory for the volumes\n", cmd);
+    return MSCR_EXIT_NO_SOLUTION;
+  }
   const char *message = map->inert ? "the design cannot bend (no flexible magnetic element): every field leaves the "
                                      "rod straight, so the reachable set is the single point (L, 0) and has no area"
                                    : NULL;
@@ -279,6 +522,8 @@ int mscr_cmd_workspace(int argc, char **argv)
       mscr_json_points(&j, NULL, map->force_capable[k].xy, map->force_capable[k].n_points);
     mscr_json_close(&j);
     mscr_json_number(&j, "force_capable_area_mm2", map->force_capable_area * M2_TO_MM2);
+    mscr_json_number(&j, "reachable_volume_mm3", reachable_volume * M3_TO_MM3);
+    mscr_json_number(&j, "force_capable_volume_mm3", force_capable_volume * M3_TO_MM3);
     mscr_json_integer(&j, "reachable_outlines", (long long)map->n_reachable);
     mscr_json_number(&j, "outline_accuracy_m", map->cell);
     mscr_json_number(&j, "max_force_N", max_force);
@@ -303,6 +548,8 @@ int mscr_cmd_workspace(int argc, char **argv)
            map->n_reachable, map->n_reachable == 1 ? "" : "s", map->boundary.n_points);
     printf("  force >= %g N   %.2f mm^2 (%zu outline%s)\n", spec.force_min, map->force_capable_area * M2_TO_MM2,
            map->n_force_capable, map->n_force_capable == 1 ? "" : "s");
+    printf("  in space         solids of revolution about x: reachable %.1f mm^3, force >= %g N %.1f mm^3\n",
+           reachable_volume * M3_TO_MM3, spec.force_min, force_capable_volume * M3_TO_MM3);
     if (strongest)
       printf("  largest force    %.4g N at B1 = %g mT, psi = %.0f deg\n", max_force,
              strongest->field * MSCR_MT_PER_T, mscr_cli_deg(strongest->field_angle));

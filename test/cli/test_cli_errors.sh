@@ -134,7 +134,7 @@ bad score --design
 bad reach 0.012 --design "$OPT" --target-m 0.012
 bad reach nan,0.02 --design "$OPT" --target-m nan,0.02
 bad reach 0.01,abc --design "$OPT" --target-m 0.01,abc
-bad reach 0.01,0.02,0.03 --design "$OPT" --target-m 0.01,0.02,0.03
+bad reach 0.01,0.02,0.03,0.04 --design "$OPT" --target-m 0.01,0.02,0.03,0.04
 bad reach 0.01,inf --design "$OPT" --target-m 0.01,inf
 bad reach --target-m --design "$OPT"
 bad reach 1e4 --design "$OPT" --target-m 0.012,0.021 --max-field-mT 1e4
@@ -144,6 +144,46 @@ bad reach --map-field-step-mT --design "$OPT" --target-m 0.012,0.021 --map --map
 bad reach "limit of 1000000" --design "$OPT" --target-m 0.012,0.021 --map --map-angle-step-deg 0.01 --map-field-step-mT 0.01
 bad reach --map-angle-step-deg --design "$OPT" --target-m 0.012,0.021 --map --map-angle-step-deg 0
 bad reach --map --design "$OPT" --target-m 0.012,0.021 --map --map
+# reach in space: the target, the range of advances and the press force.
+bad reach 0.01,nan,0.01 --design "$OPT" --target-m 0.01,nan,0.01
+bad reach 0.01,0.01,-inf --design "$OPT" --target-m 0.01,0.01,-inf
+bad reach 1e999 --design "$OPT" --target-m 0.01,0.01,1e999
+bad reach 0.01,,0.01 --design "$OPT" --target-m 0.01,,0.01
+bad reach "on the clamp" --design "$OPT" --target-m 0,0,0
+bad reach "on the clamp" --design "$OPT" --target-m 0,0
+bad reach "on the clamp" --design "$OPT" --target-m 1e-7,0,-1e-7 --advance-range-m 0,0.01
+bad reach "0.02,0.01 is inverted" --design "$OPT" --target-m 0.01,0.02,0.01 --advance-range-m 0.02,0.01
+bad reach "--advance-range-m must not be negative" --design "$OPT" --target-m 0.01,0.02,0.01 --advance-range-m -0.01,0.01
+bad reach "got 'nan,0.01'" --design "$OPT" --target-m 0.01,0.02,0.01 --advance-range-m nan,0.01
+bad reach "got '0,inf'" --design "$OPT" --target-m 0.01,0.02,0.01 --advance-range-m 0,inf
+bad reach "got '0.01'" --design "$OPT" --target-m 0.01,0.02,0.01 --advance-range-m 0.01
+bad reach "advance must be finite and in [0, 3] m" --design "$OPT" --target-m 0.01,0.02,0.01 --advance-range-m 0,3.5
+bad reach "not both" --design "$OPT" --target-m 0.01,0.02,0.01 --advance-range-m 0,0.01 --advance-m 0.005
+bad reach "--press-N must not be negative" --design "$OPT" --target-m 0.01,0.02,0.01 --press-N -0.1
+bad reach "--press-N 0 is out of range" --design "$OPT" --target-m 0.01,0.02,0.01 --press-N 0
+bad reach "--press-N must be a finite" --design "$OPT" --target-m 0.01,0.02,0.01 --press-N nan
+bad reach "--map takes a planar target" --design "$OPT" --target-m 0.01,0.02,0.01 --map
+bad reach "--map takes a planar target" --design "$OPT" --target-m 0.01,0.02 --advance-range-m 0,0.01 --map
+bad reach "--map takes a planar target" --design "$OPT" --target-m 0.01,0.02 --press-N 0.1 --map
+bad reach 1e4 --design "$OPT" --target-m 0.01,0.02,0.01 --max-field-mT 1e4
+bad reach "above the tool's limit 100000" --design "$OPT" --target-m 0.01,0.02,0.01 --elements 10000 --advance-range-m 0,3
+
+# workspace in space: the range of advances and their count.
+W=(--design "$OPT" --field-step-mT 10 --angle-step-deg 10)
+bad workspace "0.01,0 is inverted" "${W[@]}" --advance-range-m 0.01,0
+bad workspace "--advance-range-m must not be negative" "${W[@]}" --advance-range-m -0.01,0
+bad workspace "got 'inf,1'" "${W[@]}" --advance-range-m inf,1
+bad workspace "got '0,nan'" "${W[@]}" --advance-range-m 0,nan
+bad workspace "advance must be finite and in [0, 3] m" "${W[@]}" --advance-range-m 0,4
+bad workspace "not both" "${W[@]}" --advance-range-m 0,0.01 --advance-m 0
+bad workspace "--advances needs a range" "${W[@]}" --advances 3
+bad workspace "--advances needs a range" "${W[@]}" --advance-range-m 0.01,0.01 --advances 3
+bad workspace "--advances 1 is out of range" "${W[@]}" --advance-range-m 0,0.01 --advances 1
+bad workspace "--advances 65 is out of range" "${W[@]}" --advance-range-m 0,0.01 --advances 65
+bad workspace "--advances must be a positive whole number" "${W[@]}" --advance-range-m 0,0.01 --advances 2.5
+bad workspace --advance-range-m "${W[@]}" --advance-range-m 0,0.01 --advance-range-m 0,0.02
+bad workspace --plot "${W[@]}" --advance-range-m 0,0.01 --plot "$WORK/no-such-dir/section.svg"
+bad workspace "0.01,0 is inverted" "${W[@]}" --advance-range-m 0.01,0 --plot "$WORK/refused.svg"
 
 # force
 F=(--design "$OPT" --angle-deg 120 --b1-mT 30)

@@ -128,8 +128,12 @@ static int reach_space(const char *cmd, mscr_cli_model *m, const double target[3
     if (message) mscr_json_string(&j, "message", message);
     mscr_json_end(&j);
   } else {
-    printf("reach (%g, %g, %g) m over advances %g to %g m with at most %g mT (K = %zu)\n", target[0], target[1],
-           target[2], range[0], range[1], spec.reach.max_field * MSCR_MT_PER_T, base_elements);
+    printf("reach (%g, %g, %g) m ", target[0], target[1], target[2]);
+    if (range[1] > range[0])
+      printf("over the advances %g to %g m", range[0], range[1]);
+    else
+      printf("at the advance %g m", range[0]);
+    printf(" with at most %g mT (K = %zu)\n", spec.reach.max_field * MSCR_MT_PER_T, base_elements);
     if (!answered) {
       printf("  no answer: %s\n", why);
     } else {

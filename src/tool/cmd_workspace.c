@@ -219,8 +219,8 @@ static double upper_half_volume(const mscr_polygon *polygons, size_t n)
   return volume;
 }
 
-/* Draw the section of a map in space into f: the force-capable set filled, both outlines, the straight rod at the
- * range's two ends and the clamp. */
+/* Draw the section of a map in space into f: both sets filled and outlined, the unloaded rod at the least advance and
+ * the clamp. */
 static void draw_section(FILE *f, const mscr_space_map *map, const mscr_space_map_spec *sm, double length)
 {
   const double L = length * M_TO_MM;
@@ -243,23 +243,19 @@ static void draw_section(FILE *f, const mscr_space_map *map, const mscr_space_ma
                      "x [mm]", "rho [mm]", title);
   for (size_t k = 0; k < map->n_force_capable; k++) fill_polygon(&a, &map->force_capable[k], "#e8590c", 0.18);
   for (size_t k = 0; k < map->n_reachable; k++) fill_polygon(&a, &map->reachable[k], "#1c7ed6", 0.08);
-  /* The unloaded rod at both ends of the range, for scale. */
-  const double rod_x[2][2] = {{0.0, L + sm->advance_min * M_TO_MM}, {0.0, L + sm->advance_max * M_TO_MM}},
-               rod_y[2] = {0.0, 0.0};
-  mscr_svg_polyline(&a, rod_x[1], rod_y, 2, "#555555", 1.2, "5,3");
-  mscr_svg_polyline(&a, rod_x[0], rod_y, 2, "#555555", 2.0, NULL);
+  /* The unloaded rod at the least advance, for scale. */
+  const double rod_x[2] = {0.0, L + sm->advance_min * M_TO_MM}, rod_y[2] = {0.0, 0.0};
+  mscr_svg_polyline(&a, rod_x, rod_y, 2, "#555555", 2.0, NULL);
   for (size_t k = 0; k < map->n_reachable; k++) outline(&a, &map->reachable[k], "#000000", 1.4);
   for (size_t k = 0; k < map->n_force_capable; k++) outline(&a, &map->force_capable[k], "#e8590c", 1.4);
   mscr_svg_marker(&a, 0.0, 0.0, 4.0, "black");
-  char fc_label[48], least[48], most[48];
+  char fc_label[48], least[48];
   snprintf(fc_label, sizeof fc_label, "force >= %g N", sm->map.force_min);
   snprintf(least, sizeof least, "rod, advance %g mm", sm->advance_min * M_TO_MM);
-  snprintf(most, sizeof most, "rod, advance %g mm", sm->advance_max * M_TO_MM);
   const mscr_svg_legend_entry legend[] = {
       {"reachable section", "#000000", NULL, 0},
       {fc_label, "#e8590c", NULL, 0},
       {least, "#555555", NULL, 0},
-      {most, "#555555", "5,3", 0},
   };
   const double legend_x = WS_FIG_LEFT + frame_w + 16.0;
   mscr_svg_legend_at(&s, legend_x, WS_FIG_TOP, legend, sizeof legend / sizeof legend[0]);

@@ -71,6 +71,7 @@ for case in "40 120 60 0.01" "30 -90 -130 0.004" "55 170 20 0" "25 60 150 0.012 
   expect_rc 0 "$case: shape at the answer"
   check again,answer "dist(tip(again), target(answer)) <= 1e-6 and dist(tip(again), tip(answer)) <= 1e-9 and again['elements'] == answer['elements']" \
     "$case: shape at the answer lands on the target"
+  check again "again['stable']" "$case: the answer's state is stable in 3-D"
 done
 
 # A range of advances: the answer's advance lies in it, shape there lands on the target, and no advance of the range
@@ -88,7 +89,8 @@ for case in "40 120 60 0.008" "35 -150 10 0.003"; do
   check answer,alone "answer['reachable'] and 0 <= answer['advance_m'] <= 0.02 and answer['field_mT'] <= alone['field_mT'] + 1e-9" \
     "$case: the range's answer needs no more field than the advance $4 m alone"
   shape_at answer
-  check again,answer "dist(tip(again), target(answer)) <= 1e-6" "$case: shape at the range's answer lands on the target"
+  check again,answer "dist(tip(again), target(answer)) <= 1e-6 and again['stable']" \
+    "$case: shape at the range's answer lands on the target, stable in 3-D"
 done
 
 # A target in the x-y plane given with Z = 0 is the planar answer: the same field, angle and tip, azimuth 0.

@@ -1,6 +1,7 @@
 /* Benchmarks of the solver core on one thread: a step-1 continuation step, a whole step-1 ramp, a step-2 ramp, a
  * design score and a reach, for K = 100, 400 and 1600. Prints the median (and the 90th percentile) of repeated runs.
- * Usage: bench_core [repeats] */
+ * Usage: bench_core [repeats [out_of_plane]]: out_of_plane 1 adds the out-of-plane verdict to every returned state,
+ * as the solvers do by default (0, the default here, times the planar work alone, comparable with earlier versions). */
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_rng.h>
 #include <math.h>
@@ -32,6 +33,7 @@ int main(int argc, char **argv)
 {
   gsl_set_error_handler_off();
   const int repeats = argc > 1 ? atoi(argv[1]) : 200;
+  const int with_out_of_plane = argc > 2 && atoi(argv[2]) != 0;
   if (repeats < 10) {
     fprintf(stderr, "bench_core: repeats must be at least 10\n");
     return 2;
@@ -45,6 +47,9 @@ int main(int argc, char **argv)
     mscr_params p;
     mscr_params_default(&p);
     p.elements = k;
+    /* The planar solvers' own work, comparable across versions: the out-of-plane verdict that every returned state
+     * now carries (about 2.5 us at K = 100, bench_space) is left out unless asked for. */
+    p.check_out_of_plane = with_out_of_plane;
     mscr_rod *rod, *soft;
     if (mscr_rod_from_design(&m, mscr_design_default_phi, MSCR_DESIGN_DEFAULT_VOXELS, &p, &rod, NULL, 0) != MSCR_OK ||
         mscr_rod_from_design(&m, tip_magnet, 10, &p, &soft, NULL, 0) != MSCR_OK)

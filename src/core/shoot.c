@@ -142,11 +142,13 @@ void mscr_shoot2(const mscr_rod *rod, const double z[3], double b, const mscr_di
   double dth[4] = {1.0, 0.0, 0.0, 0.0}, dsum[4] = {0}, dx[4] = {0}, dy[4] = {0};
   const int nt = rb ? 4 : 3;
   double c = cos(th), s = sin(th);
+  /* The elements of the magnetic portion are ds long, those of the shaft (n < ns, no moment) shaft_ds. */
+  double len = ds;
   for (size_t n = k; n-- > 0;) {
+    if (n + 1 == ns) len = rod->shaft_ds;
     const double am = rod->moment[n];
     const double sin_rel = sp * c - cp * s;
     const double cos_rel = cp * c + sp * s;
-    const double len = n < ns ? rod->shaft_ds : ds;
     if (theta) theta[n] = th;
     sum += am * sin_rel;
     xs += c * len;
@@ -236,8 +238,10 @@ static size_t assemble_hessian(const mscr_rod *rod, const double *theta, double 
   size_t n = 0;
   double c = 1.0, s = 0.0;
   unsigned run = MSCR_TURN_RUN;
+  const size_t ns = rod->n_shaft;
+  const double hs = rod->shaft_ds;
   for (size_t i = 0; i < k; i++) {
-    const double len = i < rod->n_shaft ? rod->shaft_ds : ds;
+    const double len = i < ns ? hs : ds;
     if (theta) mscr_turn_to(theta[i], i > 0 ? theta[i - 1] - theta[i] : 0.0, &c, &s, &run);
     if (!rod->rigid[i]) {
       /* A flexible joint starts a new link; it couples to the previous link, or only to the clamp. */

@@ -2,9 +2,9 @@
  * with a given force.
  *
  * The map samples the step-1 tip over a regular grid of fields 0 <= B1 <= max_field and field directions
- * -pi <= psi <= pi (both bending directions), each on the quasi-static branch (docs/model.md, "Which equilibrium"), and, at every
- * sample, the largest contact force available by pinning the tip there and raising the field to max_field at the same
- * psi (step 2). The reachable set is the region swept by the tip curves of fixed psi; its outline and the outline of
+ * -pi <= psi <= pi (both bending directions), each on the quasi-static branch (docs/model.md, "Which equilibrium"),
+ * and, at every sample, the largest contact force available by pinning the tip there and raising the field to
+ * max_field at the same psi (step 2). The reachable set is the region swept by the tip curves of fixed psi; its outline and the outline of
  * the subset where that force is at least force_min are closed polygons.
  *
  * How the outlines are built: the tips of neighbouring samples (B_i..B_i+1) x (psi_j..psi_j+1) form quadrilaterals;

@@ -102,7 +102,7 @@ file(GLOB MSCR_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench
 foreach(src ${MSCR_BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE mscr_core)
+  target_link_libraries(${name} PRIVATE mscr_core Threads::Threads)
 endforeach()
 
 # ---------------------------------------------------------------------------------------------------------------
@@ -116,7 +116,8 @@ file(GLOB MSCR_CORE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/cor
 foreach(src ${MSCR_CORE_TESTS})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE mscr_core)
+  # Threads: the cancellation test stops a computation from a second thread.
+  target_link_libraries(${name} PRIVATE mscr_core Threads::Threads)
   # The core tests may check private kernels against brute force, as GSL's own tests do.
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/test/core ${CMAKE_CURRENT_SOURCE_DIR}/src/core)
   add_test(NAME core.${name} COMMAND ${name})

@@ -1,8 +1,10 @@
 /* The workspace and force map of the default design (the paper's optimum) at 1 mT x 1 deg over 0..80 mT: wall and
  * CPU time with 1 and 2 threads (target <= 2 s), repeated to see through the load of a shared machine, and the map's
- * figures (areas, outline sizes, solver counts), which must not depend on the thread count.
+ * figures (areas, outline sizes, solver counts), which must not depend on the thread count. Then how soon a map
+ * cancelled from another thread returns (target well under 0.2 s, the node's shutdown budget).
  * Usage: bench_workspace [repeats [field_step_mT [angle_step_deg]]]. */
 #include <math.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <time.h>
@@ -16,12 +18,66 @@
 #define BENCH_REPEATS_DEFAULT 3
 #define BENCH_TARGET_S 2.0
 #define M2_TO_MM2 1e6
+#define BENCH_CANCEL_TARGET_S 0.2
 
 static double now_seconds(void)
 {
   struct timespec t;
   clock_gettime(CLOCK_MONOTONIC, &t);
   return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+typedef struct {
+  const mscr_rod *rod;
+  const mscr_workspace_map_spec *spec;
+  const mscr_params *p;
+  mscr_status status;
+  double returned; /* [s] now_seconds() when the call came back */
+} cancel_run;
+
+static void *compute_until_cancelled(void *arg)
+{
+  cancel_run *r = arg;
+  mscr_workspace_map *map = NULL;
+  r->status = mscr_workspace_map_compute(r->rod, r->spec, r->p, &map, NULL, 0);
+  r->returned = now_seconds();
+  mscr_workspace_map_free(map);
+  return NULL;
+}
+
+/* The latency of a cancellation: a fine map (0.25 mT x 0.25 deg, about ten seconds) is started in a thread and its
+ * flag raised after each delay; the time from the flag to the call's return. 0 when every run came back cancelled. */
+static int bench_cancel(const mscr_rod *rod, const mscr_params *p)
+{
+  static const double delays_s[] = {0.0, 0.01, 0.05, 0.2, 0.5, 1.0, 2.0};
+  printf("cancel: 0.25 mT x 0.25 deg map, flag raised after the delay; latency from the flag to the return\n");
+  printf("threads  delay_s  latency_ms  status\n");
+  double worst = 0.0;
+  int status = 0;
+  for (unsigned threads = 1; threads <= 2; threads++)
+    for (size_t i = 0; i < sizeof delays_s / sizeof delays_s[0]; i++) {
+      volatile int flag = 0;
+      mscr_workspace_map_spec s;
+      mscr_workspace_map_spec_default(&s);
+      s.field_step = 0.25e-3;
+      s.angle_step = 0.25 * M_PI / 180.0;
+      s.threads = threads;
+      s.cancel = &flag;
+      cancel_run r = {.rod = rod, .spec = &s, .p = p, .status = MSCR_OK, .returned = 0.0};
+      pthread_t t;
+      if (pthread_create(&t, NULL, compute_until_cancelled, &r) != 0) return 1;
+      const struct timespec delay = {(time_t)delays_s[i], (long)(1e9 * fmod(delays_s[i], 1.0))};
+      nanosleep(&delay, NULL);
+      const double raised = now_seconds();
+      __atomic_store_n(&flag, 1, __ATOMIC_RELEASE);
+      pthread_join(t, NULL);
+      const double latency = r.returned - raised;
+      printf("%7u  %7.2f  %10.2f  %s\n", threads, delays_s[i], 1e3 * latency, mscr_strerror(r.status));
+      if (r.status != MSCR_ECANCELED) status = 1;
+      if (latency > worst) worst = latency;
+    }
+  printf("worst cancel latency: %.1f ms (target < %.0f ms)\n", 1e3 * worst, 1e3 * BENCH_CANCEL_TARGET_S);
+  return status;
 }
 
 int main(int argc, char **argv)
@@ -87,6 +143,7 @@ int main(int argc, char **argv)
            BENCH_TARGET_S, area[1] == area[2] ? "; 1 and 2 threads give the same map" : "; THE MAPS DIFFER");
     if (area[1] != area[2]) status = 1;
   }
+  if (status == 0) status = bench_cancel(rod, &p);
   mscr_rod_free(rod);
   return status;
 }

@@ -20,7 +20,8 @@ typedef enum {
   MSCR_ESINGULAR,     /* the pinned system is singular where it starts: a straight rod pressed along its axis
                          carries an axial force that the inextensible model leaves undetermined */
   MSCR_EIO,           /* a file could not be read or written */
-  MSCR_EFORMAT        /* a file is not in the expected format */
+  MSCR_EFORMAT,       /* a file is not in the expected format */
+  MSCR_ECANCELED      /* the caller asked a long computation to stop before it finished (no result) */
 } mscr_status;
 
 /* A static, human-readable sentence for a status code; never NULL. */

@@ -75,6 +75,10 @@ typedef struct {
   double outline_tolerance; /* [1] the traced outlines are simplified (Douglas-Peucker) to within this fraction of the
                                raster's node spacing, 0 to 1. Default 0.25. */
   unsigned threads;         /* OpenMP threads; 0 (default) uses the OpenMP default. Ignored without OpenMP. */
+  const volatile int *cancel; /* NULL (default), or a flag that another thread sets non-zero to stop the computation:
+                               mscr_workspace_map_compute then returns MSCR_ECANCELED within about one solve (a few
+                               milliseconds for the default design). It is read, never written, and only during the
+                               call; a finished map keeps NULL here. */
 } mscr_workspace_map_spec;
 
 /* Fill s with the defaults documented above. */
@@ -152,7 +156,8 @@ typedef struct {
 /* Compute the map of rod for spec with solver parameters p. On MSCR_OK *map is a new map (free it with
  * mscr_workspace_map_free); an inert rod gives MSCR_OK and a map with inert = 1, empty outlines and zero areas.
  * MSCR_EINVAL with a sentence in why for a NULL argument, a spec that mscr_workspace_map_spec_check refuses or
- * invalid parameters; MSCR_ENOMEM when memory runs out. *map is NULL on failure. A failed solve at one sample is not a
+ * invalid parameters; MSCR_ENOMEM when memory runs out; MSCR_ECANCELED when *spec->cancel became non-zero before the
+ * map was finished (everything allocated is freed). *map is NULL on failure. A failed solve at one sample is not a
  * failure of the map: it is counted (step1_failures, force_failures) and the sample left out.
  * The rod is only read; it must stay alive and unchanged during the call. */
 mscr_status mscr_workspace_map_compute(const mscr_rod *rod, const mscr_workspace_map_spec *spec, const mscr_params *p,

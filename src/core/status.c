@@ -14,6 +14,7 @@ const char *mscr_strerror(mscr_status status)
   case MSCR_ESINGULAR: return "the pinned rod is straight: its axial contact force is undetermined";
   case MSCR_EIO: return "input/output error";
   case MSCR_EFORMAT: return "malformed file";
+  case MSCR_ECANCELED: return "the computation was cancelled before it finished";
   }
   return "unknown status";
 }

@@ -39,7 +39,11 @@ void mscr_workspace_map_spec_default(mscr_workspace_map_spec *s)
   s->continuity_angle = 0.5;
   s->outline_tolerance = 0.25;
   s->threads = 0;
+  s->cancel = NULL;
 }
+
+/* 1 once the caller asked the computation to stop: the loops below look at this before every solve. */
+static int cancelled(const mscr_workspace_map_spec *s) { return s->cancel && *s->cancel != 0; }
 
 /* Grid counts of a checked spec. */
 static size_t field_intervals(const mscr_workspace_map_spec *s) { return (size_t)ceil(s->max_field / s->field_step - 1e-9); }
@@ -206,6 +210,10 @@ static int refine_fresh(const mscr_rod *rod, double psi, double b0, double x0, d
                         unsigned depth_max, const mscr_workspace_map_spec *s, const mscr_params *p, worker *k,
                         curve *c, column_counts *cc, mscr_status *st)
 {
+  if (cancelled(s)) {
+    *st = MSCR_ECANCELED;
+    return 0;
+  }
   if ((*st = mscr_shape_solve(rod, b1, psi, p, k->w, k->sub)) != MSCR_OK) return 0;
   if (depth >= depth_max || hypot(k->sub->tip_x - x0, k->sub->tip_y - y0) <= s->tip_spacing) return 1;
   const double bm = 0.5 * (b0 + b1);
@@ -289,6 +297,7 @@ static int column_fast(const mscr_rod *rod, double psi, size_t n_intervals, cons
   mscr_state_copy(k->column[0], k->cur);
   if (!curve_push(c, 0.0, k->cur, NAN, 0)) return -2;
   for (size_t f = 1; f <= n_intervals; f++) {
+    if (cancelled(s)) return 0;
     const double b0 = field_at(f - 1, n_intervals, bmax), b1 = field_at(f, n_intervals, bmax);
     const int r = column_advance(rod, psi, b0, b1, s, p, k, c, cc, &st);
     if (r == -2) return -2;
@@ -309,6 +318,7 @@ static int column_slow(const mscr_rod *rod, double psi, size_t n_intervals, cons
   c->n = 0;
   double prev_angle = NAN;
   for (size_t f = 0; f <= n_intervals; f++) {
+    if (cancelled(s)) return -3;
     const double b = field_at(f, n_intervals, s->max_field);
     const mscr_status st = mscr_shape_solve(rod, b, psi, p, k->w, k->column[f]);
     const int solved = st == MSCR_OK && k->column[f]->stable;
@@ -321,7 +331,8 @@ static int column_slow(const mscr_rod *rod, double psi, size_t n_intervals, cons
   return 1;
 }
 
-/* Step 1 of the column psi: fast, checked against a fresh ramp, else slow. 0, or -2 when out of memory. */
+/* Step 1 of the column psi: fast, checked against a fresh ramp, else slow. 0, -2 when out of memory, -3 when
+ * cancelled. */
 static int column_step1(const mscr_rod *rod, double psi, size_t n_intervals, const mscr_workspace_map_spec *s,
                         const mscr_params *p, worker *k, mscr_workspace_map_sample *col, curve *c, column_counts *cc)
 {
@@ -333,6 +344,7 @@ static int column_step1(const mscr_rod *rod, double psi, size_t n_intervals, con
     *cc = fast;
     return 0;
   }
+  if (cancelled(s)) return -3;
   cc->retraced++;
   return column_slow(rod, psi, n_intervals, s, p, k, col, c);
 }
@@ -361,13 +373,13 @@ static void column_compute(const mscr_rod *rod, double psi, size_t n_intervals, 
                            const mscr_params *p, worker *k, mscr_workspace_map_sample *col, curve *c,
                            column_counts *cc)
 {
-  if (column_step1(rod, psi, n_intervals, s, p, k, col, c, cc) == -2) {
-    cc->nomem = 1;
-    return;
-  }
+  const int r = column_step1(rod, psi, n_intervals, s, p, k, col, c, cc);
+  if (r == -2) cc->nomem = 1;
+  if (r != 0) return;
   mscr_params pc = *p;
   pc.continuation_max_steps = s->contact_max_steps;
   for (size_t f = 0; f <= n_intervals; f++) {
+    if (cancelled(s)) return;
     mscr_workspace_map_sample *o = &col[f];
     if (o->status != MSCR_OK) {
       cc->step1_failures++;
@@ -439,7 +451,8 @@ static int refine_interval(const mscr_rod *rod, const mscr_workspace_map_spec *s
                            const mscr_workspace_map_sample *col_r, const grid_interval *gi, unsigned depth,
                            curve_set *out, column_counts *cc)
 {
-  if (depth >= s->angle_bisections_max || column_gap(col_l, col_r, n_intervals + 1) <= s->tip_spacing) return 1;
+  if (cancelled(s) || depth >= s->angle_bisections_max || column_gap(col_l, col_r, n_intervals + 1) <= s->tip_spacing)
+    return 1;
   const double psi = 0.5 * (psi_l + psi_r);
   mscr_workspace_map_sample *col = malloc((n_intervals + 1) * sizeof *col);
   if (!col) return 0;
@@ -796,7 +809,8 @@ void mscr_workspace_map_free(mscr_workspace_map *map)
   free(map);
 }
 
-/* Compute every column psi >= 0 (in parallel) and mirror them. 0 when out of memory. */
+/* Compute every column psi >= 0 (in parallel) and mirror them. 1 when done, 0 when out of memory, -1 when cancelled
+ * (the columns left half done are not used). */
 static int compute_columns(const mscr_rod *rod, const mscr_workspace_map_spec *spec, const mscr_params *p,
                            mscr_workspace_map *map, curve *curves, curve_set *subs)
 {
@@ -817,6 +831,7 @@ static int compute_columns(const mscr_rod *rod, const mscr_workspace_map_spec *s
 #pragma omp parallel for schedule(dynamic, 1) num_threads(n_threads) if (n_threads > 1)
 #endif
     for (size_t j = 0; j <= half; j++) {
+      if (cancelled(spec)) continue; /* an OpenMP loop cannot break: the remaining columns are skipped */
       int t = 0;
 #ifdef _OPENMP
       t = omp_get_thread_num();
@@ -832,6 +847,7 @@ static int compute_columns(const mscr_rod *rod, const mscr_workspace_map_spec *s
 #pragma omp parallel for schedule(dynamic, 1) num_threads(n_threads) if (n_threads > 1)
 #endif
     for (size_t j = 0; j < half; j++) {
+      if (cancelled(spec)) continue;
       int t = 0;
 #ifdef _OPENMP
       t = omp_get_thread_num();
@@ -867,6 +883,7 @@ static int compute_columns(const mscr_rod *rod, const mscr_workspace_map_spec *s
   for (int t = 0; workers && t < n_threads; t++) worker_free(&workers[t]);
   free(workers);
   free(counts);
+  if (cancelled(spec)) return -1;
   for (size_t j = 1; ok && j <= half; j++) {
     const size_t a = half + j, b = half - j;
     for (size_t f = 0; f < map->n_fields; f++)
@@ -1081,16 +1098,19 @@ mscr_status mscr_workspace_map_compute(const mscr_rod *rod, const mscr_workspace
       }
     map->force_singular = map->n_fields * map->n_angles;
   } else if (ok) {
-    ok = compute_columns(rod, spec, p, map, curves, subs) && trace_sets(spec, map, curves, subs, rod->length);
+    ok = compute_columns(rod, spec, p, map, curves, subs);
+    if (ok == 1) ok = trace_sets(spec, map, curves, subs, rod->length);
   }
   for (size_t a = 0; curves && a < map->n_angles; a++) free(curves[a].p);
   free(curves);
   for (size_t a = 0; subs && a < map->n_angles; a++) curve_set_free(&subs[a]);
   free(subs);
-  if (!ok) {
+  if (ok != 1) {
     mscr_workspace_map_free(map);
+    if (ok == -1) return mscr_why(MSCR_ECANCELED, why, why_size, "the map was cancelled before it was finished");
     return mscr_why(MSCR_ENOMEM, why, why_size, "out of memory while computing the map");
   }
+  map->spec.cancel = NULL;
   *out = map;
   return MSCR_OK;
 }

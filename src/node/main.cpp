@@ -6,6 +6,11 @@
 
 #include "planner_node.h"
 
+namespace
+{
+const uint32_t kSpinnerThreads = 4;
+}
+
 int main(int argc, char** argv)
 {
   ros::init(argc, argv, "mscr_planner");
@@ -14,7 +19,10 @@ int main(int argc, char** argv)
   ros::NodeHandle private_nh("~");
   try {
     mscr_planner::PlannerNode node(private_nh);
-    ros::spin();
+    // Several threads, so that ~workspace and the master watch answer while a long solve runs; the solves share the
+    // core objects under one mutex. The spinner joins its threads before the node is destroyed.
+    ros::MultiThreadedSpinner spinner(kSpinnerThreads);
+    spinner.spin();
   } catch (const std::exception& e) {  // a bad parameter (ParameterError) or no memory for the core objects
     ROS_FATAL("%s", e.what());
     return 1;

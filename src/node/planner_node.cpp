@@ -41,6 +41,9 @@ const unsigned kMapThreads = 1;
 // the map's nearest sample may sit on the wrong side of an edge. Farther out, the map-seeded answer (the nearest
 // reachable tip found from the nearest sample) stands.
 const double kMapRetryMargin = 2.0;
+// [s] How often the node asks the ROS master whether it still knows the node (one small XML-RPC call on loopback):
+// after a restart of the master, services and latched topics are found again within this period.
+const double kMasterCheckPeriod = 1.0;
 
 std::string format(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
 
@@ -205,6 +208,7 @@ PlannerNode::PlannerNode(const ros::NodeHandle& private_nh) : nh_(private_nh), d
   map_spec_.max_field = design_->max_field;
   map_spec_.force_min = design_->force_min;
   map_spec_.threads = kMapThreads;
+  map_spec_.cancel = &map_cancel_;
   readNumber(nh_, "workspace_field_step", &map_spec_.field_step);
   readNumber(nh_, "workspace_angle_step", &map_spec_.angle_step);
   // Checked even when the map is off, so that a bad value is found when it is written, not when the map is turned on.
@@ -251,6 +255,18 @@ PlannerNode::PlannerNode(const ros::NodeHandle& private_nh) : nh_(private_nh), d
   predict_server_ = nh_.advertiseService("predict", &PlannerNode::predict, this);
   workspace_markers_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("workspace_markers", 1, true);
   workspace_server_ = nh_.advertiseService("workspace", &PlannerNode::workspace, this);
+  // The service asked about first is ~reach; roscpp's own services and /rosout are registered again with the rest.
+  const std::string name = ros::this_node::getName();
+  master_watch_.reset(new MasterWatch(
+      nh_,
+      {{centerline_pub_.getTopic(), ros::message_traits::datatype<nav_msgs::Path>()},
+       {field_command_pub_.getTopic(), ros::message_traits::datatype<FieldCommand>()},
+       {markers_pub_.getTopic(), ros::message_traits::datatype<visualization_msgs::MarkerArray>()},
+       {workspace_markers_pub_.getTopic(), ros::message_traits::datatype<visualization_msgs::MarkerArray>()},
+       {"/rosout", "rosgraph_msgs/Log"}},
+      {reach_server_.getService(), contact_server_.getService(), predict_server_.getService(),
+       workspace_server_.getService(), name + "/get_loggers", name + "/set_logger_level"},
+      ros::WallDuration(kMasterCheckPeriod)));
   ROS_INFO("mscr_planner: %zu voxels, K = %zu, max_field %g T, force band [%g, %g] N, frame '%s'",
            design_->n_voxels, k, design_->max_field, design_->force_min, design_->force_max, frame_id_.c_str());
   // Last, so that nothing can throw once the thread runs (a joinable thread must not be destroyed).
@@ -263,8 +279,7 @@ PlannerNode::PlannerNode(const ros::NodeHandle& private_nh) : nh_(private_nh), d
 
 PlannerNode::~PlannerNode()
 {
-  // By now ros::shutdown has run (and silenced the console), so the wait cannot be announced; it lasts at most the
-  // rest of the map's computation, about 1 s for the default grid.
+  __atomic_store_n(&map_cancel_, 1, __ATOMIC_RELEASE);
   if (map_thread_.joinable()) map_thread_.join();
 }
 
@@ -278,6 +293,7 @@ void PlannerNode::computeWorkspaceMap()
     mscr_workspace_map* map = nullptr;
     char why[256] = "";
     const mscr_status st = mscr_workspace_map_compute(map_rod_.get(), &map_spec_, &params_, &map, why, sizeof why);
+    if (st == MSCR_ECANCELED) return;  // the node is shutting down
     owned.reset(map, CoreDeleter());
     response.compute_time = (ros::WallTime::now() - start).toSec();
     response.max_field = map_spec_.max_field;

@@ -21,6 +21,7 @@
 #include "mscr/mscr_state.h"
 #include "mscr/mscr_scratch.h"
 #include "mscr/mscr_workspace_map.h"
+#include "master_watch.h"
 #include "mscr_planner/Contact.h"
 #include "mscr_planner/Predict.h"
 #include "mscr_planner/Reach.h"
@@ -59,9 +60,9 @@ class PlannerNode
 {
 public:
   // Reads and validates the parameters, allocates the core objects once, advertises, and starts the workspace map in
-  // a background thread. Throws ParameterError.
+  // a background thread. Throws ParameterError. The services may be called from several threads at once.
   explicit PlannerNode(const ros::NodeHandle& private_nh);
-  // Waits for the workspace map when it is still being computed: the core's computation cannot be interrupted.
+  // Cancels the workspace map when it is still being computed and waits for its thread (a few milliseconds).
   ~PlannerNode();
 
   PlannerNode(const PlannerNode&) = delete;
@@ -120,6 +121,8 @@ private:
   std::shared_ptr<const mscr_workspace_map> map_;
   Workspace::Response map_response_;  // the answer of ~workspace once the map is finished (or failed)
   ros::WallTime map_started_;
+  // Raised by the destructor: the map's computation reads it before every solve and stops (mscr_workspace_map_spec).
+  volatile int map_cancel_ = 0;
   std::thread map_thread_;
 
   ros::ServiceServer reach_server_;
@@ -130,6 +133,8 @@ private:
   ros::Publisher field_command_pub_;
   ros::Publisher markers_pub_;
   ros::Publisher workspace_markers_pub_;
+  // Registers the publishers and services again with a master that was restarted.
+  std::unique_ptr<MasterWatch> master_watch_;
 };
 
 }  // namespace mscr_planner

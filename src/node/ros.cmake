@@ -6,6 +6,7 @@ include_directories(SYSTEM ${catkin_INCLUDE_DIRS})
 add_executable(${PROJECT_NAME}_node
   src/node/converter.cpp
   src/node/main.cpp
+  src/node/master_watch.cpp
   src/node/planner_node.cpp)
 target_link_libraries(${PROJECT_NAME}_node mscr_core Threads::Threads ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_node ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
@@ -36,6 +37,13 @@ if(CATKIN_ENABLE_TESTING)
 
   # A bad parameter file stops the node at startup with one line and a non-zero exit.
   add_rostest(test/ros/bad_parameters.test DEPENDENCIES ${PROJECT_NAME}_node)
+
+  # The master killed and started again: the node is found again without a restart. The test starts its own master
+  # (rostest's would be the one killed), so it runs as a plain script in the devel environment.
+  add_test(NAME ros.master_restart
+    COMMAND ${CATKIN_ENV} /usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/ros/master_restart.py
+            $<TARGET_FILE:${PROJECT_NAME}_node> ${PROJECT_SOURCE_DIR}/config/default.yaml)
+  set_tests_properties(ros.master_restart PROPERTIES TIMEOUT 180)
 
   # Every launch file resolves (packages, nodes, args).
   roslaunch_add_file_check(launch DEPENDENCIES ${PROJECT_NAME}_node)

@@ -194,13 +194,13 @@ def with_map(planner, args):
         targets.append((x, y))
         if len(contact_s) >= args.calls:
             continue
-        probe = planner.contact(ContactRequest(force=FORCE_MAX))
+        probe = planner.contact(ContactRequest(force=FORCE_MAX, from_last_reach=True))
         largest = FORCE_MAX if probe.success else probe.force
         if probe.status not in (probe.OK, probe.FORCE_UNATTAINABLE) or largest < FORCE_MIN:
             continue
         t0 = time.perf_counter()
         wanted = rng.uniform(FORCE_MIN, largest)
-        c = planner.contact(ContactRequest(force=wanted))
+        c = planner.contact(ContactRequest(force=wanted, from_last_reach=True))
         contact_s.append(time.perf_counter() - t0)
         contact_ok += c.success
         if not c.success:
@@ -218,7 +218,7 @@ def with_map(planner, args):
         if kind == 0:
             planner.reach(reach_request(x, y))
         elif kind == 1:
-            planner.contact(ContactRequest(force=0.2))
+            planner.contact(ContactRequest(force=0.2, from_last_reach=True))
         else:
             planner.predict(PredictRequest(field_strength=0.045, field_angle=3.14159))
     rss1 = node_rss_kib(pid)

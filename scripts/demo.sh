@@ -75,12 +75,12 @@ call() {  # service, request, expected success, expected status
 
 call /mscr_planner/predict "{field_strength: 0.045, field_angle: 3.141592653589793}" true 0
 call /mscr_planner/reach "{target: {header: {frame_id: mscr_base}, point: {x: 0.0192, y: 0.0212, z: 0.0}}}" true 0
-call /mscr_planner/contact "{force: 0.2, field_strength: 0.0, field_angle: 0.0}" true 0
+call /mscr_planner/contact "{force: 0.2, from_last_reach: true}" true 0
 echo
 echo "\$ rostopic echo -n 1 /mscr_planner/field_command"
 timeout 30 rostopic echo -n 1 /mscr_planner/field_command || failures=$((failures + 1))
 # Refused: a force above the clinical band, and a target in another frame.
-call /mscr_planner/contact "{force: 0.5, field_strength: 0.0, field_angle: 0.0}" false 4
+call /mscr_planner/contact "{force: 0.5, from_last_reach: true}" false 4
 call /mscr_planner/reach "{target: {header: {frame_id: world}, point: {x: 0.0192, y: 0.0212, z: 0.0}}}" false 2
 # The workspace map, computed in the background since startup (about a second), and a reach outside it.
 wait_for 120 "the workspace map" sh -c 'rosservice call /mscr_planner/workspace | grep -q "^status: 0"' \

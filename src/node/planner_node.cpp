@@ -548,7 +548,10 @@ bool PlannerNode::reach(Reach::Request& request, Reach::Response& response)
 bool PlannerNode::contact(Contact::Request& request, Contact::Response& response)
 {
   std::lock_guard<std::mutex> lock(core_mutex_);
-  const double force = request.force, b1 = request.field_strength, psi = request.field_angle;
+  const double force = request.force;
+  // The step-1 field is not used, and so not checked, when the contact starts from the last reach.
+  const double b1 = request.from_last_reach ? 0.0 : request.field_strength;
+  const double psi = request.from_last_reach ? 0.0 : request.field_angle;
   response.success = false;
   if (!finite(force) || !finite(b1) || !finite(psi)) {
     response.status = Contact::Response::INVALID_REQUEST;
@@ -563,10 +566,10 @@ bool PlannerNode::contact(Contact::Request& request, Contact::Response& response
     return true;
   }
   const mscr_state* start = nullptr;
-  if (b1 == 0.0 && psi == 0.0) {
+  if (request.from_last_reach) {
     if (!have_last_reach_) {
       response.status = Contact::Response::NO_REACH_STATE;
-      response.message = "no successful reach yet: call ~reach first or give the step-1 field";
+      response.message = "no successful reach yet: call ~reach first or give the step-1 field (from_last_reach false)";
       return true;
     }
     start = last_reach_.get();
@@ -595,7 +598,10 @@ bool PlannerNode::contact(Contact::Request& request, Contact::Response& response
   const mscr_status st = mscr_force(rod_.get(), start, force, design_->max_field, &params_, workspace_.get(), &r,
                                     contact_state_.get());
   if (st != MSCR_OK && st != MSCR_EUNATTAINABLE) {
-    response.status = st == MSCR_EINVAL ? Contact::Response::INVALID_REQUEST : Contact::Response::SOLVER_FAILED;
+    // A straight step-1 rod (no field, or a field along the rod) cannot be pressed sideways: a request outside the
+    // domain of ~contact, not a failure of the solver.
+    response.status = st == MSCR_EINVAL || st == MSCR_ESINGULAR ? Contact::Response::INVALID_REQUEST
+                                                                 : Contact::Response::SOLVER_FAILED;
     response.message = format("contact from %g T, %g rad failed: %s", start->field, start->field_angle,
                               mscr_strerror(st));
     return true;

@@ -30,6 +30,8 @@ using mscr_planner::Predict;
 using mscr_planner::Reach;
 
 std::string g_design_file;
+// A second node of the same design that no case asks to reach (services.test).
+const char* const kNodeWithoutReach = "/mscr_planner_without_reach";
 
 // The reach tolerance of the core (mscr_reach_spec_default): the tip lands within 1e-6 m of the target.
 const double kTipTolerance = 1e-6;  // [m]
@@ -97,13 +99,27 @@ protected:
     return srv.response;
   }
 
-  Contact::Response contact(double force, double strength = 0.0, double angle = 0.0)
+  // A contact from the step-1 field given.
+  Contact::Response contact(double force, double strength, double angle, ros::ServiceClient* client = nullptr)
   {
     Contact srv;
     srv.request.force = force;
+    srv.request.from_last_reach = false;
     srv.request.field_strength = strength;
     srv.request.field_angle = angle;
-    EXPECT_TRUE(contact_.call(srv)) << "~contact did not answer";
+    EXPECT_TRUE((client ? *client : contact_).call(srv)) << "~contact did not answer";
+    return srv.response;
+  }
+
+  // A contact from the node's last successful reach (the step-1 field of the request is then ignored).
+  Contact::Response contactFromLastReach(double force, ros::ServiceClient* client = nullptr, double ignored = 0.0)
+  {
+    Contact srv;
+    srv.request.force = force;
+    srv.request.from_last_reach = true;
+    srv.request.field_strength = ignored;
+    srv.request.field_angle = ignored;
+    EXPECT_TRUE((client ? *client : contact_).call(srv)) << "~contact did not answer";
     return srv.response;
   }
 
@@ -159,13 +175,32 @@ protected:
   mscr_state* step2_ = nullptr;
 };
 
-// Declared first and so run first, while the node has not reached anything yet.
+// On a node of its own that is never asked to reach (kNodeWithoutReach), so that the case holds in any order.
 TEST_F(PlannerServices, ContactBeforeAnyReachIsRefused)
 {
-  const Contact::Response c = contact(0.2);
+  ASSERT_TRUE(ros::service::waitForService(std::string(kNodeWithoutReach) + "/contact", ros::Duration(60.0)));
+  ros::ServiceClient fresh = nh_.serviceClient<Contact>(std::string(kNodeWithoutReach) + "/contact");
+  Contact::Response c = contactFromLastReach(0.2, &fresh);
   EXPECT_FALSE(c.success);
   EXPECT_EQ(c.status, Contact::Response::NO_REACH_STATE) << c.message;
   EXPECT_NE(c.message.find("reach"), std::string::npos) << c.message;
+  // It still serves a contact from a step-1 field given (which is not a reach: the next refusal is the same).
+  c = contact(0.2, 0.01, 150.0 * M_PI / 180.0, &fresh);
+  EXPECT_TRUE(c.success) << c.message;
+  c = contactFromLastReach(0.2, &fresh);
+  EXPECT_EQ(c.status, Contact::Response::NO_REACH_STATE) << c.message;
+}
+
+// The field (0, 0) is an ordinary step-1 field, the straight rod, not "the last reach": pressed along its axis it has
+// no answer, and the request is refused as out of the domain of ~contact, whether or not the node has reached before.
+TEST_F(PlannerServices, ContactFromTheStraightRodIsRefused)
+{
+  expectStillServing();  // leaves a successful reach behind, which must not be used
+  const Contact::Response c = contact(0.2, 0.0, 0.0);
+  EXPECT_FALSE(c.success);
+  EXPECT_EQ(c.status, Contact::Response::INVALID_REQUEST) << c.message;
+  EXPECT_NE(c.message.find("straight"), std::string::npos) << c.message;
+  EXPECT_EQ(c.step1_field_strength, 0.0);
   expectStillServing();
 }
 
@@ -223,7 +258,7 @@ TEST_F(PlannerServices, ContactForceMatchesTheCore)
   ASSERT_TRUE(r.success) << r.message;
 
   const double wanted = 0.2;  // [N]
-  const Contact::Response c = contact(wanted);
+  const Contact::Response c = contactFromLastReach(wanted);
   ASSERT_TRUE(c.success) << c.message;
   EXPECT_EQ(c.status, Contact::Response::OK);
   EXPECT_NEAR(c.force, wanted, kForceTolerance);
@@ -247,7 +282,10 @@ TEST_F(PlannerServices, ContactForceMatchesTheCore)
   EXPECT_NEAR(step2_->force_x, c.contact_force.x, kForceTolerance);
   EXPECT_NEAR(step2_->force_y, c.contact_force.y, kForceTolerance);
 
-  // Giving the step-1 field explicitly is the same request.
+  // With from_last_reach the field given is ignored; giving the step-1 field explicitly is the same request.
+  const Contact::Response ignoring = contactFromLastReach(wanted, nullptr, std::nan(""));
+  ASSERT_TRUE(ignoring.success) << ignoring.message;
+  EXPECT_EQ(ignoring.field_strength, c.field_strength);
   const Contact::Response same = contact(wanted, r.field_strength, r.field_angle);
   ASSERT_TRUE(same.success) << same.message;
   EXPECT_NEAR(same.field_strength, c.field_strength, 1e-9);
@@ -303,13 +341,13 @@ TEST_F(PlannerServices, BadContactRequestsAreRefused)
   expectStillServing();  // leaves a successful reach behind
   const double below = 0.5 * design_->force_min, above = 1.5 * design_->force_max;
   for (double force : {below, above, 0.0, -0.2}) {
-    const Contact::Response c = contact(force);
+    const Contact::Response c = contactFromLastReach(force);
     EXPECT_FALSE(c.success);
     EXPECT_EQ(c.status, Contact::Response::FORCE_OUT_OF_BAND) << force << " N: " << c.message;
     expectStillServing();
   }
 
-  Contact::Response c = contact(std::nan(""));
+  Contact::Response c = contactFromLastReach(std::nan(""));
   EXPECT_EQ(c.status, Contact::Response::INVALID_REQUEST) << c.message;
   expectStillServing();
 

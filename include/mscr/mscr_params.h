@@ -26,6 +26,9 @@ typedef struct {
                                   keeps the branch from jumping to a neighbouring equilibrium. Default 0.25. */
   unsigned continuation_max_steps; /* cap on accepted plus rejected continuation steps of one solve. Default 10000. */
   double max_field;            /* [T] largest field the solvers accept. Default 0.08 (a clinical navigation system). */
+  int check_out_of_plane;      /* 1 (default): every state the solvers return carries its out-of-plane verdict (about
+                                  2.5 us at K = 100); 0 leaves it unknown (-1), for loops that decide in the plane
+                                  alone (the design score and the workspace map turn it off for their own states). */
 } mscr_params;
 
 /* Fill p with the defaults documented above. */

@@ -21,7 +21,13 @@ typedef struct {
   double force_x;     /* [N] contact force that the wall applies to the tip; zero for a free tip (step 1) */
   double force_y;     /* [N] */
   int pinned;         /* 1 for a step-2 state (tip held at (tip_x, tip_y)), 0 for a free tip */
-  int stable;         /* 1 when the energy Hessian is positive definite (on the pin's tangent space in step 2) */
+  int stable;         /* 1 when stable in 3-D: stable_in_plane and stable_out_of_plane (or stable_in_plane alone when
+                         the out-of-plane verdict was not computed) */
+  int stable_in_plane;     /* 1 when the planar energy Hessian is positive definite (on the pin's tangent space in
+                              step 2) */
+  int stable_out_of_plane; /* 1 when the out-of-plane block of the lifted 3-D energy is positive definite (the
+                              rotation about the axis excluded when the field is along it; the tip's height held in
+                              step 2), 0 when not, -1 when not computed (mscr_params.check_out_of_plane = 0) */
   double min_pivot;   /* [N m] smallest pivot of the LDL^T factorisation of the (reduced) energy Hessian; its sign
                          is the stability, its size how far the state is from a fold */
   unsigned iterations;/* Newton iterations spent on this state, over all continuation steps */

@@ -43,7 +43,8 @@ static int newton3(const mscr_rod *rod, double z[3], double b, const mscr_direct
     const double rhs[3] = {-r[0], -r[1], -r[2]};
     if (!mscr_solve3(jac, rhs, dz)) return 0;
     if (fabs(dz[0]) > 0.5) return 0; /* a step this large has left the branch */
-    for (int j = 0; j < 3; j++) z[j] += dz[j];
+    for (int j = 0; j < 3; j++)
+      z[j] += dz[j];
     /* Under a large tension the shot from the tip amplifies rounding by exp(L sqrt(F / EI)) (1e9 at 2.6 N on the
      * soft matrix), and the clamp residual stalls above newton_tol while Newton's steps shrink to rounding: the
      * solution is then as accurate as the arithmetic allows, and accepted if the residual is still small. */
@@ -62,7 +63,7 @@ static int newton3(const mscr_rod *rod, double z[3], double b, const mscr_direct
 /* Fill out from the converged z. theta_current says that w->theta already holds the angles of a shot at z (the last
  * shot of a successful Newton), which saves shooting again. */
 static mscr_status finish(const mscr_rod *rod, const double z[3], double b, const mscr_direction *dir, double px,
-                          double py, int theta_current, mscr_scratch *w, mscr_state *out)
+                          double py, int theta_current, const mscr_params *p, mscr_scratch *w, mscr_state *out)
 {
   if (theta_current) {
     memcpy(out->theta, w->theta, rod->n_elements * sizeof *out->theta);
@@ -70,7 +71,7 @@ static mscr_status finish(const mscr_rod *rod, const double z[3], double b, cons
     double r[3], jac[9];
     mscr_shoot2(rod, z, b, dir, px, py, out->theta, r, jac, NULL);
   }
-  mscr_state_finish(rod, out, b, dir, z[1], z[2], 1, w);
+  mscr_state_finish(rod, out, b, dir, z[1], z[2], 1, p->check_out_of_plane, w);
   /* The pin, not the rounding of the shot, is where the tip is. */
   out->tip_x = px;
   out->tip_y = py;
@@ -113,7 +114,8 @@ static mscr_status follow(const mscr_rod *rod, pinned_point *pt, double jac[9], 
     for (;;) {
       double z[3], jac1[9], rb1[3];
       const double b = pt->b + h;
-      for (int j = 0; j < 3; j++) z[j] = pt->z[j] + h * dz[j];
+      for (int j = 0; j < 3; j++)
+        z[j] = pt->z[j] + h * dz[j];
       unsigned it = 0;
       const int ok = newton3(rod, z, b, dir, px, py, p, w->theta, jac1, rb1, &it);
       *iterations += it;
@@ -159,7 +161,7 @@ mscr_status mscr_contact_solve(const mscr_rod *rod, const mscr_state *start, dou
   const double det0 = pt.det = mscr_det3(jac);
   if (det0 == 0.0) return MSCR_ESINGULAR;
   mscr_status st = follow(rod, &pt, jac, rb, field2, &dir, px, py, det0, p, w, &iterations, &steps);
-  finish(rod, pt.z, pt.b, &dir, px, py, 0, w, out);
+  finish(rod, pt.z, pt.b, &dir, px, py, 0, p, w, out);
   out->iterations = start->iterations + iterations;
   out->steps = steps;
   return st;
@@ -184,13 +186,14 @@ mscr_status mscr_contact_continue(const mscr_rod *rod, const mscr_state *from, d
   if (!mscr_solve3(jac, rhs, dz)) return MSCR_EFOLD;
   const double h = field2 - from->field;
   double z[3];
-  for (int j = 0; j < 3; j++) z[j] = pt.z[j] + h * dz[j];
+  for (int j = 0; j < 3; j++)
+    z[j] = pt.z[j] + h * dz[j];
   unsigned it = 0;
   double jac1[9], rb1[3];
   if (!newton3(rod, z, field2, &dir, px, py, p, w->theta, jac1, rb1, &it) || (mscr_det3(jac1) > 0.0) != (det0 > 0.0))
     return MSCR_EFOLD;
   const unsigned prev_iters = from->iterations, prev_steps = from->steps;
-  finish(rod, z, field2, &dir, px, py, 1, w, out);
+  finish(rod, z, field2, &dir, px, py, 1, p, w, out);
   out->iterations = prev_iters + it;
   out->steps = prev_steps + 1;
   return MSCR_OK;
@@ -206,10 +209,10 @@ mscr_status mscr_contact_repin(const mscr_rod *rod, const double guess[3], const
   unsigned it = 0;
   /* No predictor follows, so the field derivative is not needed. */
   if (!newton3(rod, z, field2, &dir, px, py, p, w->theta, jac, NULL, &it)) return MSCR_EMAXITER;
-  finish(rod, z, field2, &dir, px, py, 1, w, out);
+  finish(rod, z, field2, &dir, px, py, 1, p, w, out);
   out->iterations = start->iterations + it;
   out->steps = 1;
-  return out->stable ? MSCR_OK : MSCR_EFOLD;
+  return out->stable_in_plane ? MSCR_OK : MSCR_EFOLD;
 }
 
 double mscr_contact_force(const mscr_state *state) { return hypot(state->force_x, state->force_y); }

@@ -16,6 +16,7 @@ void mscr_params_default(mscr_params *p)
   p->angle_step_max = 0.25;
   p->continuation_max_steps = 10000;
   p->max_field = 0.08;
+  p->check_out_of_plane = 1;
 }
 
 static int positive(double x) { return isfinite(x) && x > 0.0; }
@@ -30,15 +31,18 @@ mscr_status mscr_params_check(const mscr_params *p, char *why, size_t why_size)
   if (!positive(p->newton_tol)) return mscr_why(MSCR_EINVAL, why, why_size, "newton_tol must be positive");
   if (!positive(p->position_tol)) return mscr_why(MSCR_EINVAL, why, why_size, "position_tol must be positive");
   if (p->newton_max_iter == 0) return mscr_why(MSCR_EINVAL, why, why_size, "newton_max_iter must be at least 1");
-  if (!positive(p->step_min) || !positive(p->step_initial) || !positive(p->step_max) ||
-      p->step_min > p->step_initial || p->step_initial > p->step_max)
-    return mscr_why(MSCR_EINVAL, why, why_size, "continuation steps must satisfy 0 < step_min <= step_initial <= "
-                                                "step_max (got %g, %g, %g T)",
+  if (!positive(p->step_min) || !positive(p->step_initial) || !positive(p->step_max) || p->step_min > p->step_initial ||
+      p->step_initial > p->step_max)
+    return mscr_why(MSCR_EINVAL, why, why_size,
+                    "continuation steps must satisfy 0 < step_min <= step_initial <= "
+                    "step_max (got %g, %g, %g T)",
                     p->step_min, p->step_initial, p->step_max);
   if (!positive(p->angle_step_max)) return mscr_why(MSCR_EINVAL, why, why_size, "angle_step_max must be positive");
   if (p->continuation_max_steps == 0)
     return mscr_why(MSCR_EINVAL, why, why_size, "continuation_max_steps must be at least 1");
   if (!positive(p->max_field))
     return mscr_why(MSCR_EINVAL, why, why_size, "max_field must be positive and finite (got %g T)", p->max_field);
+  if (p->check_out_of_plane != 0 && p->check_out_of_plane != 1)
+    return mscr_why(MSCR_EINVAL, why, why_size, "check_out_of_plane must be 0 or 1 (got %d)", p->check_out_of_plane);
   return MSCR_OK;
 }

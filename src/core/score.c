@@ -29,8 +29,7 @@ mscr_status mscr_score_spec_check(const mscr_score_spec *s, const mscr_params *p
   if (s->field2 > p->max_field)
     return mscr_why(MSCR_EFIELD, why, why_size, "B2 = %g mT exceeds the field limit of %g mT", s->field2 * 1e3,
                     p->max_field * 1e3);
-  if (!isfinite(s->field_angle))
-    return mscr_why(MSCR_EINVAL, why, why_size, "the field angle must be finite");
+  if (!isfinite(s->field_angle)) return mscr_why(MSCR_EINVAL, why, why_size, "the field angle must be finite");
   if (!isfinite(s->force_min) || !(s->force_min > 0.0))
     return mscr_why(MSCR_EINVAL, why, why_size, "force_min must be positive and finite (got %g N)", s->force_min);
   if (!isfinite(s->force_max) || s->force_max < s->force_min)
@@ -79,7 +78,8 @@ static mscr_status contact_at_b2(scorer *sc)
     double z[3];
     const double b1 = sc->s1->field, db = sc->warm_b1[1] - sc->warm_b1[0];
     const double u = (sc->have_warm > 1 && db != 0.0) ? (b1 - sc->warm_b1[1]) / db : 0.0;
-    for (int j = 0; j < 3; j++) z[j] = sc->warm_z[1][j] + u * (sc->warm_z[1][j] - sc->warm_z[0][j]);
+    for (int j = 0; j < 3; j++)
+      z[j] = sc->warm_z[1][j] + u * (sc->warm_z[1][j] - sc->warm_z[0][j]);
     if (mscr_contact_repin(sc->rod, z, sc->s1, sc->spec->field2, sc->p, sc->w, sc->s2) == MSCR_OK) {
       sc->warm_used = 1;
       return MSCR_OK;
@@ -270,10 +270,14 @@ double mscr_score_tip_angle_bound(const mscr_rod *rod, double b)
   return b * bound;
 }
 
-static mscr_status score(const mscr_rod *rod, const mscr_score_spec *spec, double floor, const mscr_params *p,
+static mscr_status score(const mscr_rod *rod, const mscr_score_spec *spec, double floor, const mscr_params *params,
                          mscr_scratch *w, mscr_score_result *result)
 {
-  if (!rod || !spec || !p || !w || !result || w->capacity < rod->n_elements || isnan(floor)) return MSCR_EINVAL;
+  if (!rod || !spec || !params || !w || !result || w->capacity < rod->n_elements || isnan(floor)) return MSCR_EINVAL;
+  /* The paper's score decides on the planar model: its states need no out-of-plane verdict. */
+  mscr_params planar = *params;
+  planar.check_out_of_plane = 0;
+  const mscr_params *p = &planar;
   mscr_status st = mscr_score_spec_check(spec, p, NULL, 0);
   if (st != MSCR_OK) return st;
   *result = (mscr_score_result){0};

@@ -7,7 +7,8 @@
  *
  * At psi = pi exactly the straight rod solves the problem at every field. It stays the answer up to the buckling
  * field, found from the signature of the straight rod's Hessian (Sturm count); beyond it the bent branch with t > 0 is
- * traced on the deflated residual r / t, which does not vanish on the straight root, so Newton cannot fall back on it. */
+ * traced on the deflated residual r / t, which does not vanish on the straight root, so Newton cannot fall back on it.
+ */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -60,8 +61,8 @@ static void fixed_field_residual(const mscr_rod *rod, double t, double b, const 
   branch_residual_want(rod, t, b / FIELD_SCALE, dir, deflate, MSCR_SHOT_T, theta, e);
 }
 
-int mscr_newton1(const mscr_rod *rod, double *t, double b, const mscr_direction *dir, int deflate,
-                 const mscr_params *p, double *theta, unsigned *iterations)
+int mscr_newton1(const mscr_rod *rod, double *t, double b, const mscr_direction *dir, int deflate, const mscr_params *p,
+                 double *theta, unsigned *iterations)
 {
   double x = *t;
   for (unsigned it = 0; it <= p->newton_max_iter; it++) {
@@ -332,7 +333,7 @@ mscr_status mscr_branch_state(const mscr_rod *rod, double b, const mscr_params *
   const int deflate = dir.symmetric;
   if (mscr_rod_is_inert(rod) || b == 0.0 || (deflate && b <= w->buckling_field)) {
     memset(out->theta, 0, k * sizeof *out->theta);
-    mscr_state_finish(rod, out, b, &dir, 0.0, 0.0, 0, w);
+    mscr_state_finish(rod, out, b, &dir, 0.0, 0.0, 0, p->check_out_of_plane, w);
     return MSCR_OK;
   }
   const mscr_branch_point *pt = w->path;
@@ -364,8 +365,8 @@ mscr_status mscr_branch_state(const mscr_rod *rod, double b, const mscr_params *
     if (!ok) continue;
     mscr_shot1 s;
     mscr_shoot1(rod, t, b, &dir, 0, out->theta, &s);
-    mscr_state_finish(rod, out, b, &dir, 0.0, 0.0, 0, w);
-    if (out->stable) return MSCR_OK;
+    mscr_state_finish(rod, out, b, &dir, 0.0, 0.0, 0, p->check_out_of_plane, w);
+    if (out->stable_in_plane) return MSCR_OK;
   }
   return MSCR_EMAXITER;
 }
@@ -412,7 +413,7 @@ mscr_status mscr_shape_continue(const mscr_rod *rod, const mscr_state *from, dou
   if ((s1.r_t > 0.0) != (s.r_t > 0.0)) return MSCR_EFOLD;
   const unsigned prev_iters = from->iterations, prev_steps = from->steps;
   memcpy(out->theta, w->theta, rod->n_elements * sizeof *out->theta);
-  mscr_state_finish(rod, out, field, &d1, 0.0, 0.0, 0, w);
+  mscr_state_finish(rod, out, field, &d1, 0.0, 0.0, 0, p->check_out_of_plane, w);
   out->iterations = prev_iters + iters;
   out->steps = prev_steps + 1;
   return MSCR_OK;

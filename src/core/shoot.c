@@ -3,6 +3,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "out_of_plane.h"
 #include "solver.h"
 
 void mscr_direction_set(mscr_direction *d, double field_angle)
@@ -368,7 +369,7 @@ int mscr_stability(const mscr_rod *rod, const double *theta, double b, const msc
 }
 
 void mscr_state_finish(const mscr_rod *rod, mscr_state *s, double b, const mscr_direction *dir, double fx, double fy,
-                       int pinned, mscr_scratch *w)
+                       int pinned, int out_of_plane, mscr_scratch *w)
 {
   /* A pinned tip is where the pin is; the caller sets it. */
   if (!pinned) {
@@ -394,5 +395,12 @@ void mscr_state_finish(const mscr_rod *rod, mscr_state *s, double b, const mscr_
   s->force_x = fx;
   s->force_y = fy;
   s->pinned = pinned;
-  s->stable = mscr_stability(rod, s->theta, b, dir, fx, fy, pinned, w, &s->min_pivot);
+  s->stable_in_plane = mscr_stability(rod, s->theta, b, dir, fx, fy, pinned, w, &s->min_pivot);
+  if (out_of_plane) {
+    double pivot;
+    s->stable_out_of_plane = mscr_out_of_plane_stability(rod, s->theta, b, dir, fx, fy, pinned, w->lift, &pivot);
+  } else {
+    s->stable_out_of_plane = -1;
+  }
+  s->stable = s->stable_in_plane && s->stable_out_of_plane != 0;
 }

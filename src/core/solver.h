@@ -112,9 +112,9 @@ size_t mscr_straight_hessian(const mscr_rod *rod, double b, const mscr_direction
                              double *dlogdet);
 
 /* Fill the summary fields of a state (tip, angle, stability) from its angles; a pinned state's tip is left to the
- * caller (it is the pin). */
+ * caller (it is the pin). The out-of-plane verdict is computed when out_of_plane is 1, else left unknown (-1). */
 void mscr_state_finish(const mscr_rod *rod, mscr_state *s, double b, const mscr_direction *dir, double fx, double fy,
-                       int pinned, mscr_scratch *w);
+                       int pinned, int out_of_plane, mscr_scratch *w);
 
 /* A traced step-1 branch: points (t, b) along r(t, b) = 0 in arclength order from the unloaded rod. */
 typedef struct {

@@ -16,6 +16,8 @@ mscr_state *mscr_state_alloc(size_t n_elements)
   }
   s->n_elements = n_elements;
   s->stable = 1;
+  s->stable_in_plane = 1;
+  s->stable_out_of_plane = 1;
   return s;
 }
 

@@ -355,7 +355,7 @@ static void test_ramp_states(void)
                   fields[f], angles[a] / DEG, c.min_eig, c.verdict);
         if (fields[f] < 0.08) {
           const mscr_status st = mscr_contact_solve(rod, s, 0.08, &p, w, pinned);
-          if (st == MSCR_OK && pinned->stable) {
+          if (st == MSCR_OK && pinned->stable_in_plane) {
             c = compare(rod, pinned);
             pinned_compared++;
             CHECK_MSG(c.max_block_error < BLOCK_TOL, "pinned: block error %.3g", c.max_block_error);
@@ -426,11 +426,14 @@ static void test_far_side(void)
         fprintf(stderr, "far side %g deg: err %.2g min eig %.3g verdict %d\n", psi, c.max_block_error, c.min_eig,
                 c.verdict);
       CHECK_MSG(c.max_block_error < BLOCK_TOL, "%g deg: block error %.3g", psi, c.max_block_error);
-      CHECK_MSG(s->stable, "%g deg: the followed state is stable in the plane", psi);
-      if (psi < 180.0)
+      CHECK_MSG(s->stable_in_plane, "%g deg: the followed state is stable in the plane", psi);
+      if (psi < 180.0) {
         CHECK_MSG(c.min_eig > 0.0 && c.verdict == 1, "%g deg: min eig %.3g, verdict %d", psi, c.min_eig, c.verdict);
-      else
+        CHECK(s->stable_out_of_plane == 1 && s->stable);
+      } else {
         CHECK_MSG(c.min_eig < 0.0 && c.verdict == 0, "%g deg: min eig %.3g, verdict %d", psi, c.min_eig, c.verdict);
+        CHECK(s->stable_out_of_plane == 0 && !s->stable);
+      }
     }
   }
   CHECK_MSG(crossed_ok, "the branch was followed past the axis");
@@ -440,11 +443,50 @@ static void test_far_side(void)
   mscr_scratch_free(w);
 }
 
+/* The pinned branch of a stiff-root design at psi = 90 deg from B1 = 20 mT, up to the fold where it ends in the plane:
+ * its out-of-plane verdicts along the way against the brute force on the pin's tangent space. The branch loses its
+ * stability out of the plane before the in-plane fold (at K = 20: between 53.2 and 54.3 mT, the fold at 55.4 mT): the
+ * pressed tip would slip sideways first. Both the verdict and the brute force see it. */
+static void test_pinned_to_the_fold(void)
+{
+  const double phi[10] = {0.4, 1, 0, 1, 1, 0, 0, 1, 0, 0};
+  const size_t k = 20;
+  mscr_params p;
+  params_for(&p, k);
+  mscr_scratch *w = mscr_scratch_alloc(k);
+  mscr_state *s = mscr_state_alloc(k), *pinned = mscr_state_alloc(k);
+  mscr_rod *rod = make_rod(phi, 10, k);
+  CHECK_STATUS(mscr_shape_solve(rod, 0.02, 90.0 * DEG, &p, w, s), MSCR_OK);
+  const mscr_status st = mscr_contact_solve(rod, s, 0.08, &p, w, pinned);
+  CHECK(st == MSCR_EFOLD);
+  const double b_fold = pinned->field;
+  int unstable_seen = 0, stable_seen = 0;
+  for (int j = 0; j <= 8; j++) {
+    const double b = 0.02 + (b_fold - 0.02) * (1.0 - pow(0.5, j));
+    if (mscr_contact_solve(rod, s, b, &p, w, pinned) != MSCR_OK) continue;
+    const comparison c = compare(rod, pinned);
+    if (getenv("MSCR_TEST_VERBOSE"))
+      fprintf(stderr, "pinned to the fold: %.6f T (fold %.6f): err %.2g min eig %.3g verdict %d\n", b, b_fold,
+              c.max_block_error, c.min_eig, c.verdict);
+    CHECK_MSG(c.max_block_error < BLOCK_TOL, "%g T: block error %.3g", b, c.max_block_error);
+    CHECK_MSG((c.min_eig > 0.0) == (c.verdict == 1), "%g T: min eig %.3g, verdict %d", b, c.min_eig, c.verdict);
+    CHECK(pinned->stable_out_of_plane == c.verdict);
+    unstable_seen += !c.verdict;
+    stable_seen += c.verdict;
+  }
+  CHECK(stable_seen > 0 && unstable_seen > 0);
+  mscr_rod_free(rod);
+  mscr_state_free(s);
+  mscr_state_free(pinned);
+  mscr_scratch_free(w);
+}
+
 int main(void)
 {
   gsl_set_error_handler_off();
   test_ramp_states();
   test_neutral_mode();
   test_far_side();
+  test_pinned_to_the_fold();
   return mscr_test_report("test_out_of_plane");
 }

@@ -40,7 +40,8 @@ static double energy(const mscr_rod *rod, const mscr_state *s, const double *dq)
 static size_t link_count(const mscr_rod *rod)
 {
   size_t n = 0;
-  for (size_t i = 0; i < rod->n_elements; i++) n += !rod->rigid[i];
+  for (size_t i = 0; i < rod->n_elements; i++)
+    n += !rod->rigid[i];
   return n;
 }
 
@@ -157,10 +158,10 @@ static void test_stability_verdicts(void)
     for (size_t c = 0; c < 3; c++) {
       CHECK_STATUS(mscr_shape_solve(f.rod, cases[c][0], cases[c][1] * DEG, &f.p, f.w, f.s1), MSCR_OK);
       const double lo1 = brute_force_min_eigenvalue(f.rod, f.s1);
-      CHECK(f.s1->stable && lo1 > 0.0);
+      CHECK(f.s1->stable_in_plane && lo1 > 0.0);
       CHECK_STATUS(mscr_contact_solve(f.rod, f.s1, cases[c][2], &f.p, f.w, f.s2), MSCR_OK);
       const double lo2 = brute_force_min_eigenvalue(f.rod, f.s2);
-      CHECK(f.s2->stable && lo2 > 0.0);
+      CHECK(f.s2->stable_in_plane && lo2 > 0.0);
     }
     /* The straight rod at psi = pi past buckling: an equilibrium, unstable, by both. */
     CHECK_STATUS(mscr_shape_solve(f.rod, 0.06, M_PI, &f.p, f.w, f.s1), MSCR_OK);
@@ -188,7 +189,9 @@ static void test_fold(void)
   CHECK_STATUS(mscr_contact_solve(f.rod, f.s1, 0.08, &f.p, f.w, f.s2), MSCR_EFOLD);
   const double b_fold = f.s2->field, r_fold = mscr_contact_force(f.s2);
   CHECK(b_fold > 0.02 && b_fold < 0.08);
-  CHECK(f.s2->stable);
+  /* Stable in the plane up to the fold; out of the plane it is not (test_out_of_plane: it loses that first). */
+  CHECK(f.s2->stable_in_plane);
+  CHECK(f.s2->stable_out_of_plane == 0 && !f.s2->stable);
   mscr_state *a = mscr_state_alloc(100);
   double gap[2], eig[2];
   const double d[2] = {1e-6, 4e-6};

@@ -11,6 +11,7 @@
 
 #include <gsl/gsl_errno.h>
 
+#include "mscr/mscr_clock.h"
 #include "mscr/mscr_design.h"
 #include "mscr/mscr_rod.h"
 #include "mscr/mscr_workspace_map.h"
@@ -20,19 +21,12 @@
 #define M2_TO_MM2 1e6
 #define BENCH_CANCEL_TARGET_S 0.2
 
-static double now_seconds(void)
-{
-  struct timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
 typedef struct {
   const mscr_rod *rod;
   const mscr_workspace_map_spec *spec;
   const mscr_params *p;
   mscr_status status;
-  double returned; /* [s] now_seconds() when the call came back */
+  double returned; /* [s] mscr_clock_seconds() when the call came back */
 } cancel_run;
 
 static void *compute_until_cancelled(void *arg)
@@ -40,7 +34,7 @@ static void *compute_until_cancelled(void *arg)
   cancel_run *r = arg;
   mscr_workspace_map *map = NULL;
   r->status = mscr_workspace_map_compute(r->rod, r->spec, r->p, &map, NULL, 0);
-  r->returned = now_seconds();
+  r->returned = mscr_clock_seconds();
   mscr_workspace_map_free(map);
   return NULL;
 }
@@ -68,7 +62,7 @@ static int bench_cancel(const mscr_rod *rod, const mscr_params *p)
       if (pthread_create(&t, NULL, compute_until_cancelled, &r) != 0) return 1;
       const struct timespec delay = {(time_t)delays_s[i], (long)(1e9 * fmod(delays_s[i], 1.0))};
       nanosleep(&delay, NULL);
-      const double raised = now_seconds();
+      const double raised = mscr_clock_seconds();
       __atomic_store_n(&flag, 1, __ATOMIC_RELEASE);
       pthread_join(t, NULL);
       const double latency = r.returned - raised;
@@ -116,10 +110,10 @@ int main(int argc, char **argv)
     s.threads = threads;
     for (long r = 0; r < repeats; r++) {
       mscr_workspace_map *map = NULL;
-      const double t0 = now_seconds();
+      const double t0 = mscr_clock_seconds();
       const clock_t c0 = clock();
       const mscr_status st = mscr_workspace_map_compute(rod, &s, &p, &map, why, sizeof why);
-      const double dt = now_seconds() - t0;
+      const double dt = mscr_clock_seconds() - t0;
       /* CPU time of all threads: on a loaded machine the wall time says little, this says what the map costs. */
       const double cpu = (double)(clock() - c0) / CLOCKS_PER_SEC;
       if (st != MSCR_OK) {

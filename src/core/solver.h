@@ -112,19 +112,27 @@ size_t mscr_straight_hessian(const mscr_rod *rod, double b, const mscr_direction
                              double *dlogdet);
 
 /* Fill the summary fields of a state (tip, angle, stability) from its angles; a pinned state's tip is left to the
- * caller (it is the pin). */
+ * caller (it is the pin). The out-of-plane verdict is computed when out_of_plane is 1, else left unknown (-1). */
 void mscr_state_finish(const mscr_rod *rod, mscr_state *s, double b, const mscr_direction *dir, double fx, double fy,
-                       int pinned, mscr_scratch *w);
+                       int pinned, int out_of_plane, mscr_scratch *w);
 
 /* A traced step-1 branch: points (t, b) along r(t, b) = 0 in arclength order from the unloaded rod. */
 typedef struct {
   double t, b;
 } mscr_branch_point;
 
+/* Points of a traced branch that a new scratch holds; a longer branch grows the storage (kept for later calls). A
+ * branch over 0..80 mT takes about 20 points (continuation steps) for the paper's designs at any K. */
+#define MSCR_SCRATCH_PATH_POINTS 512
+/* Whole states held for the solvers built on the others: force needs five at once, score two, reach one and
+ * reach with a map one more. */
+#define MSCR_SCRATCH_STATES 5
+
 struct mscr_scratch {
   size_t capacity;          /* largest K served */
   double *theta;            /* trial angles */
   double *diag, *off, *c1, *c2, *z1, *z2; /* Hessian of the flexible links, the pin's constraint gradients, scratch */
+  double *lift;             /* MSCR_OUT_OF_PLANE_WORK(K) doubles: the out-of-plane block of the lifted energy (out_of_plane.h) */
   mscr_branch_point *path;  /* step-1 branch */
   size_t path_len, path_cap;
   double path_psi;          /* direction of the traced branch */
@@ -133,7 +141,15 @@ struct mscr_scratch {
                                above the traced range) */
   const mscr_rod *path_rod; /* rod of the traced branch */
   int path_valid;
+  /* Only in a scratch from mscr_scratch_alloc (NULL in the coarse one), for mscr_reach, mscr_force and mscr_score:
+   * they hand the solvers below them this scratch but never these members, so each may use them freely. */
+  mscr_state *states[MSCR_SCRATCH_STATES]; /* states of capacity elements; see mscr_scratch_state */
+  mscr_rod *coarse_rod;     /* reach: the rod with one element per voxel, room for capacity voxels */
+  mscr_scratch *coarse;     /* reach: the coarse rod's own scratch */
 };
+
+/* State i (< MSCR_SCRATCH_STATES) of w, sized for a rod of n_elements <= w->capacity elements. */
+mscr_state *mscr_scratch_state(mscr_scratch *w, size_t i, size_t n_elements);
 
 /* Trace the quasi-static step-1 branch at direction psi up to (at least) field b_max into w->path. */
 mscr_status mscr_branch_trace(const mscr_rod *rod, double field_angle, double b_max, const mscr_params *p,

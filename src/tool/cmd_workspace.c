@@ -2,10 +2,11 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
-#include <time.h>
 
 #include "cli.h"
 #include "commands.h"
+#include "mscr/mscr_clock.h"
+#include "mscr/mscr_file.h"
 #include "mscr/mscr_shape.h"
 #include "mscr/mscr_workspace_map.h"
 #include "svg.h"
@@ -148,7 +149,7 @@ static int draw_map(FILE *f, const mscr_workspace_map *map, mscr_cli_model *m, d
   char labels[WS_FIG_BINS][48];
   size_t n = 0;
   legend[n++] = (mscr_svg_legend_entry){"reachable boundary", "#000000", NULL, 0};
-  static char fc_label[48];
+  char fc_label[48];
   snprintf(fc_label, sizeof fc_label, "force >= %g N", map->spec.force_min);
   legend[n++] = (mscr_svg_legend_entry){fc_label, "#e8590c", NULL, 0};
   legend[n++] = (mscr_svg_legend_entry){"rod at psi = 180 deg", "#555555", "5,3", 0};
@@ -167,13 +168,6 @@ static int draw_map(FILE *f, const mscr_workspace_map *map, mscr_cli_model *m, d
   mscr_svg_legend_at(&s, WS_FIG_LEFT + frame_w + 16.0, WS_FIG_TOP, legend, n);
   mscr_svg_end(&s);
   return 0;
-}
-
-static double now_seconds(void)
-{
-  struct timespec t;
-  clock_gettime(CLOCK_MONOTONIC, &t);
-  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
 int mscr_cmd_workspace(int argc, char **argv)
@@ -229,9 +223,9 @@ int mscr_cmd_workspace(int argc, char **argv)
   }
 
   mscr_workspace_map *map = NULL;
-  const double t0 = now_seconds();
+  const double t0 = mscr_clock_seconds();
   mscr_status s = mscr_workspace_map_compute(m.rod, &spec, &m.params, &map, why, sizeof why);
-  const double elapsed = now_seconds() - t0;
+  const double elapsed = mscr_clock_seconds() - t0;
   if (s != MSCR_OK) {
     mscr_cli_model_close(&m);
     if (s == MSCR_EINVAL) return mscr_cli_error(cmd, "%s", why);
@@ -250,13 +244,13 @@ int mscr_cmd_workspace(int argc, char **argv)
                                    : NULL;
 
   if (plot) {
-    mscr_atomic_file af;
-    int rc = mscr_atomic_open(&af, plot, why, sizeof why);
+    mscr_file_atomic af;
+    int rc = mscr_file_atomic_open(&af, plot, why, sizeof why) == MSCR_OK ? 0 : -1;
     if (rc == 0 && draw_map(af.out, map, &m, max_force, why, sizeof why) != 0) {
-      mscr_atomic_abort(&af);
+      mscr_file_atomic_abort(&af);
       rc = -1;
     } else if (rc == 0) {
-      rc = mscr_atomic_commit(&af, why, sizeof why);
+      rc = mscr_file_atomic_commit(&af, why, sizeof why) == MSCR_OK ? 0 : -1;
     }
     if (rc != 0) {
       mscr_workspace_map_free(map);

@@ -35,6 +35,14 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_planner_workspace mscr_core ${catkin_LIBRARIES})
   add_dependencies(test_planner_workspace ${PROJECT_NAME}_node ${${PROJECT_NAME}_EXPORTED_TARGETS})
 
+  # Several clients at once get the answers they get alone, and nothing hangs.
+  add_rostest_gtest(test_planner_concurrency test/ros/concurrency.test test/ros/test_concurrency.cpp)
+  target_link_libraries(test_planner_concurrency ${catkin_LIBRARIES})
+  add_dependencies(test_planner_concurrency ${PROJECT_NAME}_node ${${PROJECT_NAME}_EXPORTED_TARGETS})
+
+  # Random valid, invalid and boundary requests: the node's promises hold and its memory stays flat.
+  add_rostest(test/ros/property.test DEPENDENCIES ${PROJECT_NAME}_node)
+
   # A bad parameter file stops the node at startup with one line and a non-zero exit.
   add_rostest(test/ros/bad_parameters.test DEPENDENCIES ${PROJECT_NAME}_node)
 
@@ -50,6 +58,8 @@ if(CATKIN_ENABLE_TESTING)
   roslaunch_add_file_check(test/ros/services.test USE_TEST_DEPENDENCIES)
   roslaunch_add_file_check(test/ros/bad_parameters.test USE_TEST_DEPENDENCIES)
   roslaunch_add_file_check(test/ros/workspace.test USE_TEST_DEPENDENCIES)
+  roslaunch_add_file_check(test/ros/concurrency.test USE_TEST_DEPENDENCIES)
+  roslaunch_add_file_check(test/ros/property.test USE_TEST_DEPENDENCIES)
 
   # catkin_lint reports nothing on the package, notices included.
   find_program(CATKIN_LINT catkin_lint)

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """A bad parameter file stops mscr_planner_node at startup with one clear line on stderr and a non-zero exit,
 and `mscr --design-file` refuses the same files. A design file written by `mscr design --out` loads into the node
-unchanged. A node stopped by SIGINT while its workspace map is still being computed exits cleanly.
+unchanged. A node stopped by SIGINT while its workspace map is still being computed cancels it and exits cleanly.
 
 Each file in test/ros/config/bad_*.yaml is loaded as the private parameters of a fresh node name (as planner.launch
 does with <rosparam command="load">), the node is started, and its exit status and stderr are checked. The default
@@ -30,6 +30,8 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 CONFIG = os.path.join(HERE, 'config')
 DEFAULT = os.path.join(os.path.dirname(os.path.dirname(HERE)), 'config', 'default.yaml')
 STARTUP_TIMEOUT = 60.0  # [s] a node must exit (bad file) or serve (good file) within this
+SHUTDOWN_BUDGET = 0.2  # [s] from SIGINT to exit while the map is computed
+SHUTDOWN_LIMIT = 2.0  # [s] what the test enforces: ten times the budget, a fifth of the map's time
 
 # File, and a word the error line must contain: the parameter or value at fault.
 CASES = [
@@ -164,11 +166,14 @@ class BadParameters(unittest.TestCase):
         self.assertEqual(failures, [], '\n'.join(failures))
 
     def test_shutdown_while_the_map_is_computed(self):
-        """SIGINT while the workspace map is still being computed: the node waits for the map (the core's computation
-        cannot be interrupted) and exits with status 0. A grid of 0.5 mT x 0.5 deg (a few seconds) leaves the time to
-        send the signal while it runs."""
+        """SIGINT while the workspace map is still being computed: the node cancels the map and exits with status 0
+        long before the map could have finished. A grid of 0.25 mT x 0.25 deg (about ten seconds on one core) is still
+        being computed when the signal is sent. The time from SIGINT to exit is printed against the budget of 0.2 s
+        (bench/ros_bench.py measures it over many nodes, with and without a map: roscpp's own shutdown, which polls
+        at 0.1 s, takes most of it); the test fails beyond SHUTDOWN_LIMIT, which a node that waited for its map
+        exceeds many times over, so that the load of a shared machine does not decide it."""
         name = 'shutdown_planner'
-        proc = self.start(DEFAULT, name, {'workspace_field_step': 0.0005, 'workspace_angle_step': math.pi / 360})
+        proc = self.start(DEFAULT, name, {'workspace_field_step': 0.00025, 'workspace_angle_step': math.pi / 720})
         try:
             rospy.wait_for_service('/%s/workspace' % name, timeout=STARTUP_TIMEOUT)
             answer = rospy.ServiceProxy('/%s/workspace' % name, Workspace)()
@@ -188,9 +193,11 @@ class BadParameters(unittest.TestCase):
             proc.kill()
             proc.communicate()
             self.fail('the node did not exit within %g s of SIGINT' % STARTUP_TIMEOUT)
-        print('exit %d %.2f s after SIGINT' % (proc.returncode, time.time() - start))
+        elapsed = time.time() - start
+        print('exit %d %.3f s after SIGINT (budget %g s)' % (proc.returncode, elapsed, SHUTDOWN_BUDGET))
         self.assertEqual(proc.returncode, 0, err)
         self.assertNotIn('terminate', err)
+        self.assertLess(elapsed, SHUTDOWN_LIMIT, 'the node waited for its map instead of cancelling it')
 
 
 if __name__ == '__main__':

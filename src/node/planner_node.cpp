@@ -1,15 +1,13 @@
 #include "planner_node.h"
 
 #include <cmath>
-#include <cstdarg>
-#include <cstdio>
-#include <cstdlib>
 #include <new>
+#include <utility>
 
 #include "converter.h"
+#include "format.h"
 #include "mscr/mscr_contact.h"
 #include "mscr/mscr_design.h"
-#include "mscr/mscr_number.h"
 #include "mscr/mscr_shape.h"
 #include "mscr/mscr_status.h"
 #include "mscr_planner/FieldCommand.h"
@@ -19,10 +17,6 @@ namespace mscr_planner
 
 namespace
 {
-
-// The node's own keys; those of the design are the core's table, mscr_design_keys, shared with the design files.
-const char* const kNodeKeys[] = {"frame_id", "workspace_map", "workspace_field_step", "workspace_angle_step"};
-const char* const kDefaultFrameId = "mscr_base";
 
 // rviz only: the target sphere is this fraction of the rod length across, and the field arrow is this fraction of
 // the rod length long at max_field.
@@ -39,213 +33,27 @@ const unsigned kMapThreads = 1;
 // after a restart of the master, services and latched topics are found again within this period.
 const double kMasterCheckPeriod = 1.0;
 
-std::string format(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
-
-std::string format(const char* fmt, ...)
-{
-  char text[1024];
-  va_list ap;
-  va_start(ap, fmt);
-  std::vsnprintf(text, sizeof text, fmt, ap);
-  va_end(ap);
-  return text;
-}
-
-const char* typeName(const XmlRpc::XmlRpcValue& v)
-{
-  switch (v.getType()) {
-    case XmlRpc::XmlRpcValue::TypeBoolean: return "a boolean";
-    case XmlRpc::XmlRpcValue::TypeInt: return "an integer";
-    case XmlRpc::XmlRpcValue::TypeDouble: return "a number";
-    case XmlRpc::XmlRpcValue::TypeString: return "a string";
-    case XmlRpc::XmlRpcValue::TypeArray: return "a list";
-    case XmlRpc::XmlRpcValue::TypeStruct: return "a mapping";
-    default: return "an unsupported value";
-  }
-}
-
-// A number from an integer, a double, or a string: YAML 1.1 (rosparam) reads an exponent without a decimal point
-// such as 3e-2 as a string, while the design file loader reads it as a number. The string is read in the loader's
-// grammar (mscr_number.h), so that text such as "nan" or "0x1p-5" is refused here as it is there.
-bool toDouble(XmlRpc::XmlRpcValue v, double* out)
-{
-  switch (v.getType()) {
-    case XmlRpc::XmlRpcValue::TypeInt: *out = static_cast<int>(v); return true;
-    case XmlRpc::XmlRpcValue::TypeDouble: *out = static_cast<double>(v); return true;
-    case XmlRpc::XmlRpcValue::TypeString: {
-      const std::string& text = static_cast<std::string&>(v);
-      return mscr_number_parse_span(text.data(), text.size(), out) == MSCR_OK;
-    }
-    default: return false;
-  }
-}
-
-std::string badParameter(const std::string& key, const std::string& why)
-{
-  return "mscr_planner: bad parameter ~" + key + ": " + why;
-}
-
-void readNumber(const ros::NodeHandle& nh, const char* key, double* value)
-{
-  XmlRpc::XmlRpcValue v;
-  if (!nh.getParam(key, v)) return;  // keep the default
-  if (!toDouble(v, value)) throw ParameterError(badParameter(key, std::string("must be a number, not ") + typeName(v)));
-}
-
-void checkKnownKeys(const ros::NodeHandle& nh)
-{
-  std::vector<std::string> names;
-  if (!ros::param::getParamNames(names)) throw ParameterError("mscr_planner: cannot list the parameters of the master");
-  const std::string prefix = nh.getNamespace() + "/";
-  for (const std::string& name : names) {
-    if (name.compare(0, prefix.size(), prefix) != 0) continue;
-    const std::string key = name.substr(prefix.size(), name.find('/', prefix.size()) - prefix.size());
-    bool known = false;
-    std::string list;
-    auto consider = [&](const char* k) {
-      known = known || key == k;
-      list += (list.empty() ? "" : ", ") + std::string(k);
-    };
-    for (const mscr_design_key& k : mscr_design_keys) consider(k.name);
-    for (const char* k : kNodeKeys) consider(k);
-    if (!known) throw ParameterError("mscr_planner: unknown parameter ~" + key + " (known: " + list + ")");
-  }
-}
-
 bool finite(double x) { return std::isfinite(x); }
 
-// Replace each occurrence of from in text by to.
-std::string replaceAll(std::string text, const std::string& from, const std::string& to)
-{
-  for (size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size()))
-    text.replace(at, from.size(), to);
-  return text;
-}
-
 }  // namespace
 
-namespace
+PlannerNode::PlannerNode(const ros::NodeHandle& private_nh) : nh_(private_nh)
 {
-
-// The design's volume fractions (key, of kind MSCR_DESIGN_KEY_PHI_LIST) into a new design of that many voxels.
-DesignPtr readPhiList(const ros::NodeHandle& nh, const mscr_design_key& key)
-{
-  XmlRpc::XmlRpcValue phi;
-  if (!nh.getParam(key.name, phi)) {
-    // Required, as in a design file: a node started without its design file must not run on a default.
-    throw ParameterError(std::string("mscr_planner: missing parameter ~") + key.name +
-                         ": load a design file (planner.launch design:=FILE)");
-  }
-  if (phi.getType() != XmlRpc::XmlRpcValue::TypeArray)
-    throw ParameterError(
-        badParameter(key.name, std::string("must be a list of volume fractions, not ") + typeName(phi)));
-  if (phi.size() == 0) throw ParameterError(badParameter(key.name, "must list at least one volume fraction"));
-  DesignPtr design(mscr_design_alloc(static_cast<size_t>(phi.size())));
-  if (!design) throw std::bad_alloc();
-  for (int i = 0; i < phi.size(); ++i)
-    if (!toDouble(phi[i], &design->phi[i]))
-      throw ParameterError(badParameter(key.name, format("item %d must be a number, not %s", i + 1, typeName(phi[i]))));
-  return design;
-}
-
-// One number or count key into design, when given (otherwise it keeps its default, as in a design file).
-void readDesignValue(const ros::NodeHandle& nh, const mscr_design_key& key, mscr_design* design)
-{
-  XmlRpc::XmlRpcValue v;
-  if (!nh.getParam(key.name, v)) return;
-  char why[256];
-  mscr_status st;
-  if (key.kind == MSCR_DESIGN_KEY_COUNT) {
-    // A design file takes digits only: 100.0 is not a count there, nor here.
-    if (v.getType() != XmlRpc::XmlRpcValue::TypeInt)
-      throw ParameterError(badParameter(key.name, std::string("must be an integer, not ") + typeName(v)));
-    st = mscr_design_set_number(design, key.name, static_cast<int>(v), why, sizeof why);
-  } else if (v.getType() == XmlRpc::XmlRpcValue::TypeString) {
-    const std::string& text = static_cast<std::string&>(v);
-    st = mscr_design_set_text(design, key.name, text.data(), text.size(), why, sizeof why);
-  } else {
-    double x;
-    if (!toDouble(v, &x))
-      throw ParameterError(badParameter(key.name, std::string("must be a number, not ") + typeName(v)));
-    st = mscr_design_set_number(design, key.name, x, why, sizeof why);
-  }
-  if (st != MSCR_OK) throw ParameterError(badParameter(key.name, why));
-}
-
-}  // namespace
-
-DesignPtr readDesign(const ros::NodeHandle& nh)
-{
-  checkKnownKeys(nh);
-  // The volume fractions first: their number is the voxel count of the design that the other keys fill.
-  DesignPtr design;
-  for (const mscr_design_key& key : mscr_design_keys)
-    if (key.kind == MSCR_DESIGN_KEY_PHI_LIST) design = readPhiList(nh, key);
-  for (const mscr_design_key& key : mscr_design_keys)
-    if (key.kind != MSCR_DESIGN_KEY_PHI_LIST) readDesignValue(nh, key, design.get());
-  char why[256];
-  if (mscr_design_check(design.get(), why, sizeof why) != MSCR_OK)
-    throw ParameterError(std::string("mscr_planner: bad design parameters: ") + why);
-  return design;
-}
-
-PlannerNode::PlannerNode(const ros::NodeHandle& private_nh) : nh_(private_nh), design_(readDesign(private_nh))
-{
-  XmlRpc::XmlRpcValue frame;
-  frame_id_ = kDefaultFrameId;
-  if (nh_.getParam("frame_id", frame)) {
-    if (frame.getType() != XmlRpc::XmlRpcValue::TypeString)
-      throw ParameterError(badParameter("frame_id", std::string("must be a string, not ") + typeName(frame)));
-    frame_id_ = static_cast<std::string&>(frame);
-    if (frame_id_.empty() || frame_id_[0] == '/')
-      throw ParameterError(badParameter("frame_id", "must be a non-empty frame name without a leading '/' (got '" +
-                                                        frame_id_ + "')"));
-  }
-
-  mscr_params_default(&params_);
-  params_.elements = design_->elements;
-  params_.max_field = design_->max_field;
-  char why[256];
-  if (mscr_params_check(&params_, why, sizeof why) != MSCR_OK)
-    throw ParameterError(std::string("mscr_planner: bad solver parameters: ") + why);
-  mscr_reach_spec_default(&reach_spec_);
-  reach_spec_.max_field = design_->max_field;
-
-  bool map_enabled = true;
-  XmlRpc::XmlRpcValue enabled;
-  if (nh_.getParam("workspace_map", enabled)) {
-    if (enabled.getType() != XmlRpc::XmlRpcValue::TypeBoolean)
-      throw ParameterError(badParameter("workspace_map", std::string("must be true or false, not ") + typeName(enabled)));
-    map_enabled = static_cast<bool>(enabled);
-  }
-  mscr_workspace_map_spec_default(&map_spec_);
-  map_spec_.max_field = design_->max_field;
-  map_spec_.force_min = design_->force_min;
+  NodeParameters parameters = readParameters(nh_);
+  design_ = std::move(parameters.design);
+  rod_ = std::move(parameters.rod);
+  params_ = parameters.params;
+  frame_id_ = parameters.frame_id;
+  const bool map_enabled = parameters.workspace_map;
+  map_spec_ = parameters.map;
   map_spec_.threads = kMapThreads;
   map_spec_.cancel = &map_cancel_;
-  readNumber(nh_, "workspace_field_step", &map_spec_.field_step);
-  readNumber(nh_, "workspace_angle_step", &map_spec_.angle_step);
-  // Checked even when the map is off, so that a bad value is found when it is written, not when the map is turned on.
-  if (mscr_workspace_map_spec_check(&map_spec_, &params_, why, sizeof why) != MSCR_OK) {
-    std::string text = replaceAll(replaceAll(why, "field_step", "~workspace_field_step"), "angle_step",
-                                  "~workspace_angle_step");
-    if (text.find("~workspace_") == std::string::npos)
-      text += format(" (~workspace_field_step %g T, ~workspace_angle_step %g rad)", map_spec_.field_step,
-                     map_spec_.angle_step);
-    throw ParameterError("mscr_planner: bad workspace map parameters: " + text);
-  }
-
-  mscr_rod* rod = nullptr;
-  if (mscr_rod_from_design(&design_->material, design_->phi, design_->n_voxels, &params_, &rod, why, sizeof why) !=
-      MSCR_OK)
-    throw ParameterError(std::string("mscr_planner: bad design parameters: ") + why);
-  rod_.reset(rod);
+  mscr_reach_spec_default(&reach_spec_);
+  reach_spec_.max_field = design_->max_field;
   if (map_enabled) {
     // The map's thread gets a rod of its own, so that it shares no core object with the services.
-    if (mscr_rod_from_design(&design_->material, design_->phi, design_->n_voxels, &params_, &rod, why, sizeof why) !=
-        MSCR_OK)
-      throw ParameterError(std::string("mscr_planner: bad design parameters: ") + why);
-    map_rod_.reset(rod);
+    map_rod_.reset(mscr_rod_clone(rod_.get()));
+    if (!map_rod_) throw std::bad_alloc();
   }
   const size_t k = rod_->n_elements;
   workspace_.reset(mscr_scratch_alloc(k));

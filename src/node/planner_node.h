@@ -22,6 +22,7 @@
 #include "mscr/mscr_scratch.h"
 #include "mscr/mscr_workspace_map.h"
 #include "master_watch.h"
+#include "parameters.h"
 #include "mscr_planner/Contact.h"
 #include "mscr_planner/Predict.h"
 #include "mscr_planner/Reach.h"
@@ -30,37 +31,11 @@
 namespace mscr_planner
 {
 
-// A private parameter that cannot be used; what() is the one line the node prints before it exits.
-class ParameterError : public std::runtime_error
-{
-public:
-  explicit ParameterError(const std::string& what) : std::runtime_error(what) {}
-};
-
-// Owners of the core objects, so that each is freed exactly once whatever path the constructor takes.
-struct CoreDeleter
-{
-  void operator()(mscr_design* d) const { mscr_design_free(d); }
-  void operator()(mscr_rod* r) const { mscr_rod_free(r); }
-  void operator()(mscr_scratch* w) const { mscr_scratch_free(w); }
-  void operator()(mscr_state* s) const { mscr_state_free(s); }
-  void operator()(mscr_workspace_map* m) const { mscr_workspace_map_free(m); }
-};
-using DesignPtr = std::unique_ptr<mscr_design, CoreDeleter>;
-using RodPtr = std::unique_ptr<mscr_rod, CoreDeleter>;
-using ScratchPtr = std::unique_ptr<mscr_scratch, CoreDeleter>;
-using StatePtr = std::unique_ptr<mscr_state, CoreDeleter>;
-
-// Read the design from the private parameters of private_nh (the keys of a design file: design is required, the
-// others default as in mscr_design_alloc; unknown keys are refused) and validate it with mscr_design_check, so that
-// the node accepts what `mscr --design-file` accepts. Throws ParameterError naming the bad parameter.
-DesignPtr readDesign(const ros::NodeHandle& private_nh);
-
 class PlannerNode
 {
 public:
-  // Reads and validates the parameters, allocates the core objects once, advertises, and starts the workspace map in
-  // a background thread. Throws ParameterError. The services may be called from several threads at once.
+  // Reads and validates the parameters (readParameters), allocates the core objects once, advertises, and starts the
+  // workspace map in a background thread. Throws ParameterError. The services may be called from several threads at once.
   explicit PlannerNode(const ros::NodeHandle& private_nh);
   // Cancels the workspace map when it is still being computed and waits for its thread (a few milliseconds).
   ~PlannerNode();

@@ -7,6 +7,7 @@ add_executable(${PROJECT_NAME}_node
   src/node/converter.cpp
   src/node/main.cpp
   src/node/master_watch.cpp
+  src/node/parameters.cpp
   src/node/planner_node.cpp)
 target_link_libraries(${PROJECT_NAME}_node mscr_core Threads::Threads ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_node ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
@@ -24,6 +25,11 @@ install(DIRECTORY config launch rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINAT
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   find_package(roslaunch REQUIRED)
+
+  # The parameter check alone, without a master.
+  catkin_add_gtest(test_node_parameters test/ros/test_parameters.cpp src/node/parameters.cpp)
+  target_include_directories(test_node_parameters PRIVATE ${PROJECT_SOURCE_DIR}/src/node)
+  target_link_libraries(test_node_parameters mscr_core ${catkin_LIBRARIES})
 
   # Services, topics and refusals through ROS, against the core called in the test itself.
   add_rostest_gtest(test_planner_services test/ros/services.test test/ros/test_services.cpp)

@@ -1,0 +1,253 @@
+#include "parameters.h"
+
+#include <cmath>
+#include <new>
+#include <vector>
+
+#include "format.h"
+#include "mscr/mscr_number.h"
+#include "mscr/mscr_status.h"
+
+namespace mscr_planner {
+
+namespace {
+
+// The node's own keys; those of the design are the core's table, mscr_design_keys, shared with the design files.
+const char *const kNodeKeys[] = {"frame_id", "workspace_map", "workspace_field_step", "workspace_angle_step"};
+const char *const kDefaultFrameId = "mscr_base";
+
+const char *typeName(const XmlRpc::XmlRpcValue &v)
+{
+  switch (v.getType()) {
+  case XmlRpc::XmlRpcValue::TypeBoolean:
+    return "a boolean";
+  case XmlRpc::XmlRpcValue::TypeInt:
+    return "an integer";
+  case XmlRpc::XmlRpcValue::TypeDouble:
+    return "a number";
+  case XmlRpc::XmlRpcValue::TypeString:
+    return "a string";
+  case XmlRpc::XmlRpcValue::TypeArray:
+    return "a list";
+  case XmlRpc::XmlRpcValue::TypeStruct:
+    return "a mapping";
+  default:
+    return "an unsupported value";
+  }
+}
+
+// A number from an integer, a double, or a string: YAML 1.1 (rosparam) reads an exponent without a decimal point
+// such as 3e-2 as a string, while the design file loader reads it as a number. The string is read in the loader's
+// grammar (mscr_number.h), so that text such as "nan" or "0x1p-5" is refused here as it is there.
+bool toDouble(XmlRpc::XmlRpcValue v, double *out)
+{
+  switch (v.getType()) {
+  case XmlRpc::XmlRpcValue::TypeInt:
+    *out = static_cast<int>(v);
+    return true;
+  case XmlRpc::XmlRpcValue::TypeDouble:
+    *out = static_cast<double>(v);
+    return true;
+  case XmlRpc::XmlRpcValue::TypeString: {
+    const std::string &text = static_cast<std::string &>(v);
+    return mscr_number_parse_span(text.data(), text.size(), out) == MSCR_OK;
+  }
+  default:
+    return false;
+  }
+}
+
+std::string badParameter(const std::string &key, const std::string &why)
+{
+  return "mscr_planner: bad parameter ~" + key + ": " + why;
+}
+
+// The parameters as a mapping, read-only: XmlRpcValue gives members only through a non-const operator[].
+class Values {
+public:
+  explicit Values(const XmlRpc::XmlRpcValue &values) : values_(values)
+  {
+    if (values_.getType() == XmlRpc::XmlRpcValue::TypeInvalid) return; // none at all
+    if (values_.getType() != XmlRpc::XmlRpcValue::TypeStruct)
+      throw ParameterError(std::string("mscr_planner: the private parameters must be a mapping, not ") +
+                           typeName(values_));
+  }
+  const XmlRpc::XmlRpcValue *find(const std::string &key)
+  {
+    if (values_.getType() != XmlRpc::XmlRpcValue::TypeStruct || !values_.hasMember(key)) return nullptr;
+    return &values_[key];
+  }
+  std::vector<std::string> keys() const
+  {
+    std::vector<std::string> out;
+    if (values_.getType() == XmlRpc::XmlRpcValue::TypeStruct)
+      for (const auto &member : values_)
+        out.push_back(member.first);
+    return out;
+  }
+
+private:
+  XmlRpc::XmlRpcValue values_;
+};
+
+void readNumber(Values &values, const char *key, double *value)
+{
+  const XmlRpc::XmlRpcValue *v = values.find(key);
+  if (!v) return; // keep the default
+  if (!toDouble(*v, value))
+    throw ParameterError(badParameter(key, std::string("must be a number, not ") + typeName(*v)));
+}
+
+void checkKnownKeys(const Values &values)
+{
+  for (const std::string &key : values.keys()) {
+    bool known = false;
+    std::string list;
+    auto consider = [&](const char *k) {
+      known = known || key == k;
+      list += (list.empty() ? "" : ", ") + std::string(k);
+    };
+    for (const mscr_design_key &k : mscr_design_keys)
+      consider(k.name);
+    for (const char *k : kNodeKeys)
+      consider(k);
+    if (!known) throw ParameterError("mscr_planner: unknown parameter ~" + key + " (known: " + list + ")");
+  }
+}
+
+// Replace each occurrence of from in text by to.
+std::string replaceAll(std::string text, const std::string &from, const std::string &to)
+{
+  for (size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size()))
+    text.replace(at, from.size(), to);
+  return text;
+}
+
+// The design's volume fractions (key, of kind MSCR_DESIGN_KEY_PHI_LIST) into a new design of that many voxels.
+DesignPtr readPhiList(Values &values, const mscr_design_key &key)
+{
+  const XmlRpc::XmlRpcValue *found = values.find(key.name);
+  if (!found) {
+    // Required, as in a design file: a node started without its design file must not run on a default.
+    throw ParameterError(std::string("mscr_planner: missing parameter ~") + key.name +
+                         ": load a design file (planner.launch design:=FILE)");
+  }
+  XmlRpc::XmlRpcValue phi = *found;
+  if (phi.getType() != XmlRpc::XmlRpcValue::TypeArray)
+    throw ParameterError(
+        badParameter(key.name, std::string("must be a list of volume fractions, not ") + typeName(phi)));
+  if (phi.size() == 0) throw ParameterError(badParameter(key.name, "must list at least one volume fraction"));
+  DesignPtr design(mscr_design_alloc(static_cast<size_t>(phi.size())));
+  if (!design) throw std::bad_alloc();
+  for (int i = 0; i < phi.size(); ++i)
+    if (!toDouble(phi[i], &design->phi[i]))
+      throw ParameterError(badParameter(key.name, format("item %d must be a number, not %s", i + 1, typeName(phi[i]))));
+  return design;
+}
+
+// One number or count key into design, when given (otherwise it keeps its default, as in a design file).
+void readDesignValue(Values &values, const mscr_design_key &key, mscr_design *design)
+{
+  const XmlRpc::XmlRpcValue *found = values.find(key.name);
+  if (!found) return;
+  XmlRpc::XmlRpcValue v = *found;
+  char why[256];
+  mscr_status st;
+  if (key.kind == MSCR_DESIGN_KEY_COUNT) {
+    // A design file takes digits only: 100.0 is not a count there, nor here.
+    if (v.getType() != XmlRpc::XmlRpcValue::TypeInt)
+      throw ParameterError(badParameter(key.name, std::string("must be an integer, not ") + typeName(v)));
+    st = mscr_design_set_number(design, key.name, static_cast<int>(v), why, sizeof why);
+  } else if (v.getType() == XmlRpc::XmlRpcValue::TypeString) {
+    const std::string &text = static_cast<std::string &>(v);
+    st = mscr_design_set_text(design, key.name, text.data(), text.size(), why, sizeof why);
+  } else {
+    double x;
+    if (!toDouble(v, &x))
+      throw ParameterError(badParameter(key.name, std::string("must be a number, not ") + typeName(v)));
+    st = mscr_design_set_number(design, key.name, x, why, sizeof why);
+  }
+  if (st != MSCR_OK) throw ParameterError(badParameter(key.name, why));
+}
+
+DesignPtr readDesign(Values &values)
+{
+  checkKnownKeys(values);
+  // The volume fractions first: their number is the voxel count of the design that the other keys fill.
+  DesignPtr design;
+  for (const mscr_design_key &key : mscr_design_keys)
+    if (key.kind == MSCR_DESIGN_KEY_PHI_LIST) design = readPhiList(values, key);
+  for (const mscr_design_key &key : mscr_design_keys)
+    if (key.kind != MSCR_DESIGN_KEY_PHI_LIST) readDesignValue(values, key, design.get());
+  char why[256];
+  if (mscr_design_check(design.get(), why, sizeof why) != MSCR_OK)
+    throw ParameterError(std::string("mscr_planner: bad design parameters: ") + why);
+  return design;
+}
+
+} // namespace
+
+NodeParameters checkParameters(const XmlRpc::XmlRpcValue &given)
+{
+  Values values(given);
+  NodeParameters out;
+  out.design = readDesign(values);
+  const mscr_design &design = *out.design;
+
+  out.frame_id = kDefaultFrameId;
+  if (const XmlRpc::XmlRpcValue *frame = values.find("frame_id")) {
+    if (frame->getType() != XmlRpc::XmlRpcValue::TypeString)
+      throw ParameterError(badParameter("frame_id", std::string("must be a string, not ") + typeName(*frame)));
+    XmlRpc::XmlRpcValue text = *frame;
+    out.frame_id = static_cast<std::string &>(text);
+    if (out.frame_id.empty() || out.frame_id[0] == '/')
+      throw ParameterError(badParameter("frame_id", "must be a non-empty frame name without a leading '/' (got '" +
+                                                        out.frame_id + "')"));
+  }
+
+  mscr_params_default(&out.params);
+  out.params.elements = design.elements;
+  out.params.max_field = design.max_field;
+  char why[256];
+  if (mscr_params_check(&out.params, why, sizeof why) != MSCR_OK)
+    throw ParameterError(std::string("mscr_planner: bad solver parameters: ") + why);
+
+  if (const XmlRpc::XmlRpcValue *enabled = values.find("workspace_map")) {
+    if (enabled->getType() != XmlRpc::XmlRpcValue::TypeBoolean)
+      throw ParameterError(
+          badParameter("workspace_map", std::string("must be true or false, not ") + typeName(*enabled)));
+    XmlRpc::XmlRpcValue flag = *enabled;
+    out.workspace_map = static_cast<bool>(flag);
+  }
+  mscr_workspace_map_spec_default(&out.map);
+  out.map.max_field = design.max_field;
+  out.map.force_min = design.force_min;
+  readNumber(values, "workspace_field_step", &out.map.field_step);
+  readNumber(values, "workspace_angle_step", &out.map.angle_step);
+  // Checked even when the map is off, so that a bad value is found when it is written, not when the map is turned on.
+  if (mscr_workspace_map_spec_check(&out.map, &out.params, why, sizeof why) != MSCR_OK) {
+    std::string text =
+        replaceAll(replaceAll(why, "field_step", "~workspace_field_step"), "angle_step", "~workspace_angle_step");
+    if (text.find("~workspace_") == std::string::npos)
+      text +=
+          format(" (~workspace_field_step %g T, ~workspace_angle_step %g rad)", out.map.field_step, out.map.angle_step);
+    throw ParameterError("mscr_planner: bad workspace map parameters: " + text);
+  }
+
+  mscr_rod *rod = nullptr;
+  if (mscr_rod_from_design(&design.material, design.phi, design.n_voxels, &out.params, &rod, why, sizeof why) !=
+      MSCR_OK)
+    throw ParameterError(std::string("mscr_planner: bad design parameters: ") + why);
+  out.rod.reset(rod);
+  return out;
+}
+
+NodeParameters readParameters(const ros::NodeHandle &private_nh)
+{
+  // One call for the whole namespace: the master answers with the mapping of every parameter below it.
+  XmlRpc::XmlRpcValue values;
+  if (!private_nh.getParam(private_nh.getNamespace(), values)) values = XmlRpc::XmlRpcValue();
+  return checkParameters(values);
+}
+
+} // namespace mscr_planner

@@ -1,0 +1,63 @@
+// The node's private parameters: read from the master once at startup and checked before anything is advertised.
+// The check works on the parameters as one XmlRpc mapping (what the master holds under the node's namespace), so that
+// it needs no running master and can be fed any value, as a fuzzer does; readParameters fetches that mapping.
+#ifndef MSCR_PLANNER_NODE_PARAMETERS_H
+#define MSCR_PLANNER_NODE_PARAMETERS_H
+
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include <ros/ros.h>
+
+#include "mscr/mscr_design.h"
+#include "mscr/mscr_params.h"
+#include "mscr/mscr_rod.h"
+#include "mscr/mscr_scratch.h"
+#include "mscr/mscr_state.h"
+#include "mscr/mscr_workspace_map.h"
+
+namespace mscr_planner {
+
+// A private parameter that cannot be used; what() is the one line the node prints before it exits.
+class ParameterError : public std::runtime_error {
+public:
+  explicit ParameterError(const std::string &what) : std::runtime_error(what) {}
+};
+
+// Owners of the core objects, so that each is freed exactly once whatever path the constructor takes.
+struct CoreDeleter {
+  void operator()(mscr_design *d) const { mscr_design_free(d); }
+  void operator()(mscr_rod *r) const { mscr_rod_free(r); }
+  void operator()(mscr_scratch *w) const { mscr_scratch_free(w); }
+  void operator()(mscr_state *s) const { mscr_state_free(s); }
+  void operator()(mscr_workspace_map *m) const { mscr_workspace_map_free(m); }
+};
+using DesignPtr = std::unique_ptr<mscr_design, CoreDeleter>;
+using RodPtr = std::unique_ptr<mscr_rod, CoreDeleter>;
+using ScratchPtr = std::unique_ptr<mscr_scratch, CoreDeleter>;
+using StatePtr = std::unique_ptr<mscr_state, CoreDeleter>;
+
+// Everything the parameters decide, checked.
+struct NodeParameters {
+  DesignPtr design;            // the design file's keys, as mscr_design_check accepts them
+  RodPtr rod;                  // built from design with params
+  mscr_params params;          // the core's defaults with the design's elements and max_field
+  std::string frame_id;        // ~frame_id, default "mscr_base"
+  bool workspace_map = true;   // ~workspace_map
+  mscr_workspace_map_spec map; // the core's defaults with the design's max_field and force_min and the ~workspace_*
+                               // steps; checked even when the map is off
+};
+
+// Check the private parameters given as a mapping from key to value (the keys of a design file: design is required,
+// the others default as in mscr_design_alloc; then the node's own keys; unknown keys are refused), so that the node
+// accepts what `mscr --design-file` accepts. Throws ParameterError naming the bad parameter, std::bad_alloc when
+// memory runs out; never needs a master.
+NodeParameters checkParameters(const XmlRpc::XmlRpcValue &values);
+
+// Fetch the private parameters of private_nh from the master and check them (checkParameters).
+NodeParameters readParameters(const ros::NodeHandle &private_nh);
+
+} // namespace mscr_planner
+
+#endif // MSCR_PLANNER_NODE_PARAMETERS_H

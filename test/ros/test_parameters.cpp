@@ -1,0 +1,150 @@
+// The node's parameter check without a master: checkParameters is given the mapping the master would hold under the
+// node's namespace. The default design file's values are accepted and give the core's design, rod and map spec;
+// each kind of bad value is refused with a ParameterError naming the key. The same files through a running node are
+// test/ros/bad_parameters.py's.
+#include <cmath>
+#include <string>
+
+#include <gsl/gsl_errno.h>
+#include <gtest/gtest.h>
+
+#include "mscr/mscr_design.h"
+#include "parameters.h"
+
+namespace {
+
+using mscr_planner::checkParameters;
+using mscr_planner::NodeParameters;
+using mscr_planner::ParameterError;
+
+// config/default.yaml, as rosparam uploads it.
+XmlRpc::XmlRpcValue defaults()
+{
+  XmlRpc::XmlRpcValue v;
+  XmlRpc::XmlRpcValue phi;
+  phi.setSize(MSCR_DESIGN_DEFAULT_VOXELS);
+  for (int i = 0; i < MSCR_DESIGN_DEFAULT_VOXELS; ++i) {
+    const double x = mscr_design_default_phi[i];
+    if (x == std::floor(x))
+      phi[i] = static_cast<int>(x); // YAML's 0 and 1 are integers
+    else
+      phi[i] = x;
+  }
+  v["design"] = phi;
+  v["length"] = 0.03;
+  v["diameter"] = 0.003;
+  v["matrix_shear_modulus"] = 400000.0;
+  v["particle_magnetization"] = 640000.0;
+  v["elements"] = 100;
+  v["max_field"] = 0.08;
+  v["force_min"] = 0.1;
+  v["force_max"] = 0.4;
+  return v;
+}
+
+// The one line of the refusal, or "" when the values are accepted.
+std::string refusal(const XmlRpc::XmlRpcValue &values)
+{
+  try {
+    checkParameters(values);
+  } catch (const ParameterError &e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(NodeParameters, TheDefaultFileIsAccepted)
+{
+  const NodeParameters p = checkParameters(defaults());
+  ASSERT_TRUE(p.design && p.rod);
+  ASSERT_EQ(p.design->n_voxels, static_cast<size_t>(MSCR_DESIGN_DEFAULT_VOXELS));
+  for (size_t i = 0; i < p.design->n_voxels; ++i)
+    EXPECT_EQ(p.design->phi[i], mscr_design_default_phi[i]);
+  EXPECT_EQ(p.design->material.length, 0.03);
+  EXPECT_EQ(p.design->elements, 100u);
+  EXPECT_EQ(p.rod->n_elements, 100u);
+  EXPECT_EQ(p.params.max_field, 0.08);
+  EXPECT_EQ(p.frame_id, "mscr_base");
+  EXPECT_TRUE(p.workspace_map);
+  mscr_workspace_map_spec spec;
+  mscr_workspace_map_spec_default(&spec);
+  EXPECT_EQ(p.map.field_step, spec.field_step);
+  EXPECT_EQ(p.map.max_field, 0.08);
+  EXPECT_EQ(p.map.force_min, 0.1);
+}
+
+TEST(NodeParameters, TheNodesOwnKeysAndTextNumbers)
+{
+  XmlRpc::XmlRpcValue v = defaults();
+  v["frame_id"] = std::string("base");
+  v["workspace_map"] = false;
+  v["workspace_field_step"] = std::string("2e-3"); // YAML 1.1 reads an exponent without a point as text
+  v["workspace_angle_step"] = 0.05;
+  v["length"] = std::string("3e-2");
+  const NodeParameters p = checkParameters(v);
+  EXPECT_EQ(p.frame_id, "base");
+  EXPECT_FALSE(p.workspace_map);
+  EXPECT_EQ(p.map.field_step, 2e-3);
+  EXPECT_EQ(p.map.angle_step, 0.05);
+  EXPECT_EQ(p.design->material.length, 0.03);
+}
+
+TEST(NodeParameters, BadValuesAreRefusedNamingTheKey)
+{
+  struct Case {
+    const char *key;
+    XmlRpc::XmlRpcValue value;
+    const char *word; // the refusal must contain this
+  };
+  XmlRpc::XmlRpcValue empty_list;
+  empty_list.setSize(0);
+  XmlRpc::XmlRpcValue not_allowed = defaults()["design"];
+  not_allowed[0] = 0.5;
+  const Case cases[] = {
+      {"length", XmlRpc::XmlRpcValue(-0.03), "length"},
+      {"length", XmlRpc::XmlRpcValue(std::string("nan")), "length"},
+      {"length", XmlRpc::XmlRpcValue(true), "length"},
+      {"design", XmlRpc::XmlRpcValue(0.2), "design"},
+      {"design", empty_list, "design"},
+      {"design", not_allowed, "0.5"},
+      {"elements", XmlRpc::XmlRpcValue(100.0), "elements"},
+      {"elements", XmlRpc::XmlRpcValue(105), "elements"},
+      {"force_min", XmlRpc::XmlRpcValue(0.5), "force_min"},
+      {"max_field", XmlRpc::XmlRpcValue(0.0), "max_field"},
+      {"lenght", XmlRpc::XmlRpcValue(0.03), "unknown parameter ~lenght"},
+      {"frame_id", XmlRpc::XmlRpcValue(std::string("/world")), "frame_id"},
+      {"frame_id", XmlRpc::XmlRpcValue(3), "frame_id"},
+      {"workspace_map", XmlRpc::XmlRpcValue(1), "workspace_map"},
+      {"workspace_field_step", XmlRpc::XmlRpcValue(-0.001), "workspace_field_step"},
+      {"workspace_angle_step", XmlRpc::XmlRpcValue(2.0), "workspace_angle_step"},
+      {"workspace_field_step", XmlRpc::XmlRpcValue(1e-6), "1000000"},
+  };
+  for (const Case &c : cases) {
+    XmlRpc::XmlRpcValue v = defaults();
+    v[c.key] = c.value;
+    const std::string line = refusal(v);
+    EXPECT_NE(line.find(c.word), std::string::npos) << c.key << ": '" << line << "'";
+    EXPECT_EQ(line.find('\n'), std::string::npos) << line;
+    EXPECT_EQ(line.compare(0, 13, "mscr_planner:"), 0) << line;
+  }
+}
+
+TEST(NodeParameters, NoParametersOrNoMapping)
+{
+  EXPECT_NE(refusal(XmlRpc::XmlRpcValue()).find("missing parameter ~design"), std::string::npos);
+  XmlRpc::XmlRpcValue v = defaults();
+  XmlRpc::XmlRpcValue without;
+  for (const auto &member : v)
+    if (member.first != "design") without[member.first] = member.second;
+  EXPECT_NE(refusal(without).find("missing parameter ~design"), std::string::npos);
+  EXPECT_NE(refusal(XmlRpc::XmlRpcValue(3)).find("mapping"), std::string::npos);
+}
+
+} // namespace
+
+int main(int argc, char **argv)
+{
+  ::testing::InitGoogleTest(&argc, argv);
+  gsl_set_error_handler_off();
+  return RUN_ALL_TESTS();
+}

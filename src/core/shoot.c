@@ -195,8 +195,7 @@ int mscr_solve3(const double a_in[9], const double rhs[3], double x[3])
 {
   double a[3][4];
   for (int i = 0; i < 3; i++) {
-    for (int j = 0; j < 3; j++)
-      a[i][j] = a_in[3 * i + j];
+    for (int j = 0; j < 3; j++) a[i][j] = a_in[3 * i + j];
     a[i][3] = rhs[i];
   }
   for (int col = 0; col < 3; col++) {
@@ -212,14 +211,12 @@ int mscr_solve3(const double a_in[9], const double rhs[3], double x[3])
       }
     for (int i = col + 1; i < 3; i++) {
       const double f = a[i][col] / a[col][col];
-      for (int j = col; j < 4; j++)
-        a[i][j] -= f * a[col][j];
+      for (int j = col; j < 4; j++) a[i][j] -= f * a[col][j];
     }
   }
   for (int i = 2; i >= 0; i--) {
     double s = a[i][3];
-    for (int j = i + 1; j < 3; j++)
-      s -= a[i][j] * x[j];
+    for (int j = i + 1; j < 3; j++) s -= a[i][j] * x[j];
     x[i] = s / a[i][i];
   }
   return isfinite(x[0]) && isfinite(x[1]) && isfinite(x[2]);

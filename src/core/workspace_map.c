@@ -771,7 +771,7 @@ mscr_status mscr_workspace_map_compute(const mscr_rod *rod, const mscr_workspace
         o->field = f == n_intervals ? spec->max_field : spec->max_field * (double)f / (double)n_intervals;
         o->field_angle = psi;
         o->mirrored = psi < 0.0;
-        o->tip_x = rod->length;
+        o->tip_x = mscr_rod_unloaded_tip(rod);
         o->tip_y = 0.0;
         o->tip_angle = 0.0;
         o->status = MSCR_OK;
@@ -785,7 +785,7 @@ mscr_status mscr_workspace_map_compute(const mscr_rod *rod, const mscr_workspace
     mscr_params planar = *p;
     planar.check_out_of_plane = 0;
     ok = compute_columns(rod, spec, &planar, map, curves, subs);
-    if (ok == 1) ok = trace_sets(spec, map, curves, subs, rod->length);
+    if (ok == 1) ok = trace_sets(spec, map, curves, subs, mscr_rod_unloaded_tip(rod));
   }
   for (size_t a = 0; curves && a < map->n_angles; a++)
     free(curves[a].p);

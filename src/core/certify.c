@@ -10,9 +10,9 @@
 #include <omp.h>
 #endif
 
-#include "certify_tally.h"
 #include "mscr/mscr_certify.h"
 #include "mscr/mscr_scratch.h"
+#include "certify_tally.h"
 #include "why.h"
 
 /* ----------------------------------------------------------------------------------------------------------------
@@ -224,16 +224,14 @@ mscr_status mscr_certify_tally_merge(mscr_certify_tally *dst, const mscr_certify
     const uint64_t *s = mscr_certify_counter_words_const(src, k);
     switch (mscr_certify_counters[k].merge) {
     case MSCR_CERTIFY_MERGE_SUM:
-      for (size_t i = 0; i < mscr_certify_counters[k].length; ++i)
-        d[i] += s[i];
+      for (size_t i = 0; i < mscr_certify_counters[k].length; ++i) d[i] += s[i];
       break;
     case MSCR_CERTIFY_MERGE_FIRST_FAILED:
       if (src->failed > 0 && (dst_failed == 0 || s[0] < d[0])) d[0] = s[0];
       break;
     }
   }
-  for (size_t k = 0; k < src->top_len; ++k)
-    top_insert(dst, &src->top[k]);
+  for (size_t k = 0; k < src->top_len; ++k) top_insert(dst, &src->top[k]);
   return MSCR_OK;
 }
 
@@ -242,8 +240,7 @@ mscr_status mscr_certify_tally_merge(mscr_certify_tally *dst, const mscr_certify
 size_t mscr_certify_tally_words(size_t top_n)
 {
   size_t n = 1 + 4 * top_n;
-  for (size_t k = 0; k < MSCR_CERTIFY_COUNTERS; ++k)
-    n += mscr_certify_counters[k].length;
+  for (size_t k = 0; k < MSCR_CERTIFY_COUNTERS; ++k) n += mscr_certify_counters[k].length;
   return n;
 }
 
@@ -269,8 +266,7 @@ mscr_status mscr_certify_tally_unpack(const uint64_t *words, size_t n_words, msc
 {
   if (!words || !t || n_words != mscr_certify_tally_words(t->top_capacity)) return MSCR_EINVAL;
   size_t w = 0;
-  for (size_t k = 0; k < MSCR_CERTIFY_COUNTERS; ++k)
-    w += mscr_certify_counters[k].length;
+  for (size_t k = 0; k < MSCR_CERTIFY_COUNTERS; ++k) w += mscr_certify_counters[k].length;
   if (words[w] > t->top_capacity) return MSCR_EINVAL;
   mscr_certify_tally_clear(t);
   w = 0;
@@ -385,11 +381,10 @@ mscr_status mscr_certify_run(const mscr_certify_space *s, mscr_certify_workers *
       ws->w[0].rod->n_voxels != s->n_voxels || ws->w[0].rod->n_elements != s->params.elements)
     return MSCR_EINVAL;
   const int64_t n = (int64_t)(hi - lo);
-  for (unsigned t = 0; t < ws->n_threads; ++t)
-    mscr_certify_tally_clear(ws->w[t].tally);
-    /* Designs differ in cost by an order of magnitude (an inert rod returns at once), so they are handed out one at a
-     * time. Each thread tallies its own designs; merging is exact and order-free, so the result does not depend on
-     * which thread scored what. */
+  for (unsigned t = 0; t < ws->n_threads; ++t) mscr_certify_tally_clear(ws->w[t].tally);
+  /* Designs differ in cost by an order of magnitude (an inert rod returns at once), so they are handed out one at a
+   * time. Each thread tallies its own designs; merging is exact and order-free, so the result does not depend on
+   * which thread scored what. */
 #ifdef _OPENMP
 #pragma omp parallel for schedule(dynamic, 1) num_threads((int)ws->n_threads) if (ws->n_threads > 1 && n > 1)
 #endif
@@ -402,8 +397,7 @@ mscr_status mscr_certify_run(const mscr_certify_space *s, mscr_certify_workers *
     mscr_score_result r;
     score_one(s, w, lo + (uint64_t)k, s->floor, &r);
   }
-  for (unsigned t = 0; t < ws->n_threads; ++t)
-    mscr_certify_tally_merge(tally, ws->w[t].tally);
+  for (unsigned t = 0; t < ws->n_threads; ++t) mscr_certify_tally_merge(tally, ws->w[t].tally);
   return MSCR_OK;
 }
 

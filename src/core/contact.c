@@ -43,8 +43,7 @@ static int newton3(const mscr_rod *rod, double z[3], double b, const mscr_direct
     const double rhs[3] = {-r[0], -r[1], -r[2]};
     if (!mscr_solve3(jac, rhs, dz)) return 0;
     if (fabs(dz[0]) > 0.5) return 0; /* a step this large has left the branch */
-    for (int j = 0; j < 3; j++)
-      z[j] += dz[j];
+    for (int j = 0; j < 3; j++) z[j] += dz[j];
     /* Under a large tension the shot from the tip amplifies rounding by exp(L sqrt(F / EI)) (1e9 at 2.6 N on the
      * soft matrix), and the clamp residual stalls above newton_tol while Newton's steps shrink to rounding: the
      * solution is then as accurate as the arithmetic allows, and accepted if the residual is still small. */
@@ -114,8 +113,7 @@ static mscr_status follow(const mscr_rod *rod, pinned_point *pt, double jac[9], 
     for (;;) {
       double z[3], jac1[9], rb1[3];
       const double b = pt->b + h;
-      for (int j = 0; j < 3; j++)
-        z[j] = pt->z[j] + h * dz[j];
+      for (int j = 0; j < 3; j++) z[j] = pt->z[j] + h * dz[j];
       unsigned it = 0;
       const int ok = newton3(rod, z, b, dir, px, py, p, w->theta, jac1, rb1, &it);
       *iterations += it;
@@ -186,8 +184,7 @@ mscr_status mscr_contact_continue(const mscr_rod *rod, const mscr_state *from, d
   if (!mscr_solve3(jac, rhs, dz)) return MSCR_EFOLD;
   const double h = field2 - from->field;
   double z[3];
-  for (int j = 0; j < 3; j++)
-    z[j] = pt.z[j] + h * dz[j];
+  for (int j = 0; j < 3; j++) z[j] = pt.z[j] + h * dz[j];
   unsigned it = 0;
   double jac1[9], rb1[3];
   if (!newton3(rod, z, field2, &dir, px, py, p, w->theta, jac1, rb1, &it) || (mscr_det3(jac1) > 0.0) != (det0 > 0.0))

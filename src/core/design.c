@@ -94,10 +94,8 @@ static int is_blank(char c) { return c == ' ' || c == '\t'; }
 /* Trim blanks around [*s, *s + *n). */
 static void trim(const char **s, size_t *n)
 {
-  while (*n > 0 && is_blank(**s))
-    ++*s, --*n;
-  while (*n > 0 && is_blank((*s)[*n - 1]))
-    --*n;
+  while (*n > 0 && is_blank(**s)) ++*s, --*n;
+  while (*n > 0 && is_blank((*s)[*n - 1])) --*n;
 }
 
 /* A growing array of volume fractions. */
@@ -194,17 +192,8 @@ const mscr_design_key mscr_design_keys[MSCR_DESIGN_KEYS] = {
 };
 
 /* The table's rows by name, in its order. */
-enum {
-  KEY_DESIGN,
-  KEY_LENGTH,
-  KEY_DIAMETER,
-  KEY_MATRIX_SHEAR_MODULUS,
-  KEY_PARTICLE_MAGNETIZATION,
-  KEY_ELEMENTS,
-  KEY_MAX_FIELD,
-  KEY_FORCE_MIN,
-  KEY_FORCE_MAX
-};
+enum { KEY_DESIGN, KEY_LENGTH, KEY_DIAMETER, KEY_MATRIX_SHEAR_MODULUS, KEY_PARTICLE_MAGNETIZATION, KEY_ELEMENTS,
+       KEY_MAX_FIELD, KEY_FORCE_MIN, KEY_FORCE_MAX };
 
 const mscr_design_key *mscr_design_key_find(const char *name, size_t n)
 {
@@ -407,8 +396,8 @@ static mscr_status parse_design_text(reader *r, char *text, mscr_design *d, phi_
 {
   int seen[MSCR_DESIGN_KEYS] = {0};
   size_t key_line[MSCR_DESIGN_KEYS] = {0};
-  int in_block = 0;        /* reading `  - x` items of design */
-  size_t block_indent = 0; /* their indentation, fixed by the first item */
+  int in_block = 0;           /* reading `  - x` items of design */
+  size_t block_indent = 0;    /* their indentation, fixed by the first item */
   int any_content = 0;
   size_t index = 0;
 
@@ -427,11 +416,9 @@ static mscr_status parse_design_text(reader *r, char *text, mscr_design *d, phi_
         n = i;
         break;
       }
-    while (n > 0 && is_blank(line[n - 1]))
-      line[--n] = '\0';
+    while (n > 0 && is_blank(line[n - 1])) line[--n] = '\0';
     size_t indent = 0;
-    while (indent < n && line[indent] == ' ')
-      ++indent;
+    while (indent < n && line[indent] == ' ') ++indent;
     if (indent == n) {
       line = next;
       continue;
@@ -468,8 +455,7 @@ static mscr_status parse_design_text(reader *r, char *text, mscr_design *d, phi_
     any_content = 1;
 
     size_t kn = 0;
-    while (kn < cn && content[kn] != ':' && !is_blank(content[kn]))
-      ++kn;
+    while (kn < cn && content[kn] != ':' && !is_blank(content[kn])) ++kn;
     if (kn == cn || content[kn] != ':' || kn == 0)
       return fail(r, MSCR_EFORMAT, "expected 'key: value' (got '%.*s')", QUOTE(cn), content);
     if (kn + 1 < cn && !is_blank(content[kn + 1]))
@@ -576,9 +562,7 @@ static int write_design(FILE *f, const mscr_design *d)
       }
       fputc(']', f);
       break;
-    case MSCR_DESIGN_KEY_COUNT:
-      fprintf(f, "%zu", d->elements);
-      break;
+    case MSCR_DESIGN_KEY_COUNT: fprintf(f, "%zu", d->elements); break;
     case MSCR_DESIGN_KEY_NUMBER:
       mscr_number_format_yaml(num, sizeof num, number_value(d, k));
       fputs(num, f);

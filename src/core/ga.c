@@ -10,10 +10,10 @@
 #include <omp.h>
 #endif
 
-#include "hash.h"
 #include "mscr/mscr_ga.h"
 #include "mscr/mscr_rod.h"
 #include "mscr/mscr_scratch.h"
+#include "hash.h"
 #include "why.h"
 
 /* Number of cache slots of a fresh run; the table doubles whenever it is half full. */
@@ -60,7 +60,8 @@ mscr_status mscr_ga_params_check(const mscr_ga_params *p, char *why, size_t why_
         return mscr_why(MSCR_EINVAL, why, why_size, "the allowed set lists %g twice", p->allowed[i]);
   }
   if (p->elites > p->population)
-    return mscr_why(MSCR_EINVAL, why, why_size, "elites (%zu) exceed the population (%zu)", p->elites, p->population);
+    return mscr_why(MSCR_EINVAL, why, why_size, "elites (%zu) exceed the population (%zu)", p->elites,
+                    p->population);
   if (p->elites + p->crossover + p->mutants != p->population)
     return mscr_why(MSCR_EINVAL, why, why_size,
                     "elites + crossover + mutants must equal the population (%zu + %zu + %zu != %zu)", p->elites,
@@ -82,16 +83,11 @@ mscr_status mscr_ga_params_check(const mscr_ga_params *p, char *why, size_t why_
 const char *mscr_ga_stop_name(mscr_ga_stop rule)
 {
   switch (rule) {
-  case MSCR_GA_STOP_NONE:
-    return "none";
-  case MSCR_GA_STOP_TOLERANCE:
-    return "tolerance";
-  case MSCR_GA_STOP_STALL:
-    return "stall";
-  case MSCR_GA_STOP_GENERATIONS:
-    return "generations";
-  case MSCR_GA_STOP_CALLBACK:
-    return "callback";
+  case MSCR_GA_STOP_NONE: return "none";
+  case MSCR_GA_STOP_TOLERANCE: return "tolerance";
+  case MSCR_GA_STOP_STALL: return "stall";
+  case MSCR_GA_STOP_GENERATIONS: return "generations";
+  case MSCR_GA_STOP_CALLBACK: return "callback";
   }
   return "unknown";
 }
@@ -132,11 +128,11 @@ typedef struct {
   size_t n_voxels;
   size_t n_entries;
   size_t entry_capacity;
-  unsigned char *keys; /* n_voxels bytes per entry */
-  double *value;       /* fitness of each entry */
-  mscr_status *status; /* status of its evaluation */
-  size_t n_slots;      /* a power of two */
-  size_t *slot;        /* entry + 1, or 0 for an empty slot */
+  unsigned char *keys;   /* n_voxels bytes per entry */
+  double *value;         /* fitness of each entry */
+  mscr_status *status;   /* status of its evaluation */
+  size_t n_slots;        /* a power of two */
+  size_t *slot;          /* entry + 1, or 0 for an empty slot */
 } design_cache;
 
 static void cache_free(design_cache *c)
@@ -191,8 +187,7 @@ static mscr_status cache_grow(design_cache *c)
   c->slot = slot;
   c->n_slots = n_slots;
   c->entry_capacity = capacity;
-  for (size_t e = 0; e < c->n_entries; ++e)
-    c->slot[cache_probe(c, c->keys + e * c->n_voxels)] = e + 1;
+  for (size_t e = 0; e < c->n_entries; ++e) c->slot[cache_probe(c, c->keys + e * c->n_voxels)] = e + 1;
   return MSCR_OK;
 }
 
@@ -244,15 +239,15 @@ typedef struct {
   gsl_rng *rng;
   size_t n_threads;
   void **thread_state;
-  double *thread_phi;   /* n_voxels scratch values per thread */
-  unsigned char *genes; /* population x n_voxels, the current generation */
-  unsigned char *next;  /* the generation being bred */
-  double *fitness;      /* of each design of the current generation */
-  size_t *entry;        /* its cache entry */
-  ranked *rank;         /* the current generation, best first */
-  double *weight;       /* sampling weight of each design */
-  size_t *selected;     /* parents drawn by stochastic universal sampling */
-  size_t *pending;      /* cache entries to evaluate in this generation */
+  double *thread_phi;        /* n_voxels scratch values per thread */
+  unsigned char *genes;      /* population x n_voxels, the current generation */
+  unsigned char *next;       /* the generation being bred */
+  double *fitness;           /* of each design of the current generation */
+  size_t *entry;             /* its cache entry */
+  ranked *rank;              /* the current generation, best first */
+  double *weight;            /* sampling weight of each design */
+  size_t *selected;          /* parents drawn by stochastic universal sampling */
+  size_t *pending;           /* cache entries to evaluate in this generation */
   design_cache cache;
 } ga_run;
 
@@ -300,8 +295,8 @@ static mscr_status run_alloc(ga_run *r, const mscr_ga_params *p, const mscr_ga_p
   r->weight = malloc(n * sizeof *r->weight);
   r->selected = malloc((n + 1) * sizeof *r->selected);
   r->pending = malloc(n * sizeof *r->pending);
-  if (!r->rng || !r->thread_state || !r->thread_phi || !r->genes || !r->next || !r->fitness || !r->entry || !r->rank ||
-      !r->weight || !r->selected || !r->pending)
+  if (!r->rng || !r->thread_state || !r->thread_phi || !r->genes || !r->next || !r->fitness || !r->entry ||
+      !r->rank || !r->weight || !r->selected || !r->pending)
     return MSCR_ENOMEM;
   gsl_rng_set(r->rng, p->seed);
   if (problem->thread_alloc) {
@@ -345,8 +340,7 @@ static mscr_status evaluate_generation(ga_run *r, mscr_ga_result *res)
     const size_t e = r->pending[k];
     const unsigned char *key = c->keys + e * v;
     double *phi = r->thread_phi + t * v;
-    for (size_t i = 0; i < v; ++i)
-      phi[i] = p->allowed[key[i]];
+    for (size_t i = 0; i < v; ++i) phi[i] = p->allowed[key[i]];
     double f = 0.0;
     mscr_status st = problem->fitness(phi, key, v, r->thread_state[t], problem->user, &f);
     if (st == MSCR_OK && !isfinite(f)) st = MSCR_EMAXITER;
@@ -362,8 +356,7 @@ static mscr_status evaluate_generation(ga_run *r, mscr_ga_result *res)
       res->failed_designs++;
     }
   }
-  for (size_t j = 0; j < n; ++j)
-    r->fitness[j] = c->value[r->entry[j]];
+  for (size_t j = 0; j < n; ++j) r->fitness[j] = c->value[r->entry[j]];
   res->unique_designs = c->n_entries;
   return MSCR_OK;
 }
@@ -375,19 +368,15 @@ static void sample_parents(ga_run *r, size_t count)
   const size_t n = p->population;
   double total = 0.0;
   if (p->scaling == MSCR_GA_SCALING_RANK) {
-    for (size_t k = 0; k < n; ++k)
-      r->weight[r->rank[k].index] = 1.0 / sqrt((double)(k + 1));
+    for (size_t k = 0; k < n; ++k) r->weight[r->rank[k].index] = 1.0 / sqrt((double)(k + 1));
   } else {
     double lowest = r->rank[n - 1].fitness;
     double shift = lowest < 0.0 ? -lowest : 0.0;
-    for (size_t j = 0; j < n; ++j)
-      r->weight[j] = r->fitness[j] + shift;
+    for (size_t j = 0; j < n; ++j) r->weight[j] = r->fitness[j] + shift;
   }
-  for (size_t j = 0; j < n; ++j)
-    total += r->weight[j];
+  for (size_t j = 0; j < n; ++j) total += r->weight[j];
   if (!(total > 0.0)) {
-    for (size_t j = 0; j < n; ++j)
-      r->weight[j] = 1.0;
+    for (size_t j = 0; j < n; ++j) r->weight[j] = 1.0;
     total = (double)n;
   }
   /* count equally spaced pointers with one random offset: each design is drawn floor or ceil of its expectation. */
@@ -395,8 +384,7 @@ static void sample_parents(ga_run *r, size_t count)
   double pointer = gsl_rng_uniform(r->rng) * spacing, cumulative = r->weight[0];
   size_t j = 0;
   for (size_t k = 0; k < count; ++k) {
-    while (cumulative <= pointer && j + 1 < n)
-      cumulative += r->weight[++j];
+    while (cumulative <= pointer && j + 1 < n) cumulative += r->weight[++j];
     r->selected[k] = j;
     pointer += spacing;
   }
@@ -416,8 +404,7 @@ static void breed(ga_run *r)
   const mscr_ga_params *p = r->p;
   const size_t v = p->n_voxels;
   size_t out = 0;
-  for (size_t k = 0; k < p->elites; ++k, ++out)
-    memcpy(r->next + out * v, r->genes + r->rank[k].index * v, v);
+  for (size_t k = 0; k < p->elites; ++k, ++out) memcpy(r->next + out * v, r->genes + r->rank[k].index * v, v);
 
   const size_t crossover_parents = p->crossover + (p->crossover % 2);
   const size_t count = crossover_parents + p->mutants;
@@ -459,8 +446,9 @@ mscr_status mscr_ga_run(const mscr_ga_params *p, const mscr_ga_problem *problem,
   if (st != MSCR_OK) return st;
   if (!problem || !problem->fitness) return mscr_why(MSCR_EINVAL, why, why_size, "no fitness function given");
   if (!result || result->n_voxels != p->n_voxels || result->capacity < p->generations_max)
-    return mscr_why(MSCR_EINVAL, why, why_size, "the result must be allocated for %zu voxels and %zu generations",
-                    p->n_voxels, p->generations_max);
+    return mscr_why(MSCR_EINVAL, why, why_size,
+                    "the result must be allocated for %zu voxels and %zu generations", p->n_voxels,
+                    p->generations_max);
 
   ga_run r;
   st = run_alloc(&r, p, problem);
@@ -479,8 +467,7 @@ mscr_status mscr_ga_run(const mscr_ga_params *p, const mscr_ga_problem *problem,
   result->first_failure = MSCR_OK;
   result->stop_rule = MSCR_GA_STOP_NONE;
 
-  for (size_t j = 0; j < n * v; ++j)
-    r.genes[j] = (unsigned char)gsl_rng_uniform_int(r.rng, p->n_allowed);
+  for (size_t j = 0; j < n * v; ++j) r.genes[j] = (unsigned char)gsl_rng_uniform_int(r.rng, p->n_allowed);
 
   size_t last_improvement = 0;
   for (size_t g = 1;; ++g) {
@@ -504,8 +491,7 @@ mscr_status mscr_ga_run(const mscr_ga_params *p, const mscr_ga_problem *problem,
       result->best_fitness = best;
       result->best_generation = g;
       memcpy(result->best_index, r.genes + r.rank[0].index * v, v);
-      for (size_t i = 0; i < v; ++i)
-        result->best_phi[i] = p->allowed[result->best_index[i]];
+      for (size_t i = 0; i < v; ++i) result->best_phi[i] = p->allowed[result->best_index[i]];
       last_improvement = g;
     }
 
@@ -572,8 +558,7 @@ static void *design_thread_alloc(void *user)
   /* The thread's rod is allocated once with the first allowed value; each design refills it. */
   double *phi = malloc(d->ga->n_voxels * sizeof *phi);
   if (phi) {
-    for (size_t i = 0; i < d->ga->n_voxels; ++i)
-      phi[i] = d->ga->allowed[0];
+    for (size_t i = 0; i < d->ga->n_voxels; ++i) phi[i] = d->ga->allowed[0];
     mscr_rod_from_design(d->material, phi, d->ga->n_voxels, d->params, &t->rod, NULL, 0);
     free(phi);
   }
@@ -602,8 +587,8 @@ static mscr_status design_fitness(const double *phi, const unsigned char *index,
 }
 
 mscr_status mscr_ga_optimize_design(const mscr_ga_params *ga, const mscr_material *m, const mscr_params *p,
-                                    const mscr_score_spec *s, mscr_ga_progress_fn progress, void *progress_user,
-                                    mscr_ga_result *result, mscr_score_result *best_score, char *why, size_t why_size)
+                                 const mscr_score_spec *s, mscr_ga_progress_fn progress, void *progress_user,
+                                 mscr_ga_result *result, mscr_score_result *best_score, char *why, size_t why_size)
 {
   mscr_status st = mscr_ga_params_check(ga, why, why_size);
   if (st != MSCR_OK) return st;

@@ -31,11 +31,10 @@ mscr_status mscr_params_check(const mscr_params *p, char *why, size_t why_size)
   if (!positive(p->newton_tol)) return mscr_why(MSCR_EINVAL, why, why_size, "newton_tol must be positive");
   if (!positive(p->position_tol)) return mscr_why(MSCR_EINVAL, why, why_size, "position_tol must be positive");
   if (p->newton_max_iter == 0) return mscr_why(MSCR_EINVAL, why, why_size, "newton_max_iter must be at least 1");
-  if (!positive(p->step_min) || !positive(p->step_initial) || !positive(p->step_max) || p->step_min > p->step_initial ||
-      p->step_initial > p->step_max)
-    return mscr_why(MSCR_EINVAL, why, why_size,
-                    "continuation steps must satisfy 0 < step_min <= step_initial <= "
-                    "step_max (got %g, %g, %g T)",
+  if (!positive(p->step_min) || !positive(p->step_initial) || !positive(p->step_max) ||
+      p->step_min > p->step_initial || p->step_initial > p->step_max)
+    return mscr_why(MSCR_EINVAL, why, why_size, "continuation steps must satisfy 0 < step_min <= step_initial <= "
+                                                "step_max (got %g, %g, %g T)",
                     p->step_min, p->step_initial, p->step_max);
   if (!positive(p->angle_step_max)) return mscr_why(MSCR_EINVAL, why, why_size, "angle_step_max must be positive");
   if (p->continuation_max_steps == 0)

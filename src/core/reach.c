@@ -49,14 +49,15 @@ static const double PSI_BELOW_AXIS_MAX = M_PI - 1e-7;
 enum { REACH_CHECK_STATE = 0, REACH_RETRY_STATE = 1 };
 
 typedef struct {
-  double b, psi, t;      /* field, field angle, tip angle of the tracked step-1 state */
-  double x, y;           /* tip */
-  double xb, xp, yb, yp; /* d(tip)/d(b, psi) along the equilibrium */
-  double dtb, dtp;       /* d(t)/d(b, psi) */
+  double b, psi, t;        /* field, field angle, tip angle of the tracked step-1 state */
+  double x, y;             /* tip */
+  double xb, xp, yb, yp;   /* d(tip)/d(b, psi) along the equilibrium */
+  double dtb, dtp;         /* d(t)/d(b, psi) */
 } reach_point;
 
 /* Solve step 1 at (b, psi) by Newton on the tip angle from *guess and fill the tip and its derivatives. */
-static int reach_eval(const mscr_rod *rod, double b, double psi, double guess, const mscr_params *p, reach_point *o)
+static int reach_eval(const mscr_rod *rod, double b, double psi, double guess, const mscr_params *p,
+                      reach_point *o)
 {
   mscr_direction dir;
   mscr_direction_set(&dir, psi);

@@ -29,7 +29,8 @@ mscr_status mscr_score_spec_check(const mscr_score_spec *s, const mscr_params *p
   if (s->field2 > p->max_field)
     return mscr_why(MSCR_EFIELD, why, why_size, "B2 = %g mT exceeds the field limit of %g mT", s->field2 * 1e3,
                     p->max_field * 1e3);
-  if (!isfinite(s->field_angle)) return mscr_why(MSCR_EINVAL, why, why_size, "the field angle must be finite");
+  if (!isfinite(s->field_angle))
+    return mscr_why(MSCR_EINVAL, why, why_size, "the field angle must be finite");
   if (!isfinite(s->force_min) || !(s->force_min > 0.0))
     return mscr_why(MSCR_EINVAL, why, why_size, "force_min must be positive and finite (got %g N)", s->force_min);
   if (!isfinite(s->force_max) || s->force_max < s->force_min)
@@ -78,8 +79,7 @@ static mscr_status contact_at_b2(scorer *sc)
     double z[3];
     const double b1 = sc->s1->field, db = sc->warm_b1[1] - sc->warm_b1[0];
     const double u = (sc->have_warm > 1 && db != 0.0) ? (b1 - sc->warm_b1[1]) / db : 0.0;
-    for (int j = 0; j < 3; j++)
-      z[j] = sc->warm_z[1][j] + u * (sc->warm_z[1][j] - sc->warm_z[0][j]);
+    for (int j = 0; j < 3; j++) z[j] = sc->warm_z[1][j] + u * (sc->warm_z[1][j] - sc->warm_z[0][j]);
     if (mscr_contact_repin(sc->rod, z, sc->s1, sc->spec->field2, sc->p, sc->w, sc->s2) == MSCR_OK) {
       sc->warm_used = 1;
       return MSCR_OK;

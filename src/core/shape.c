@@ -7,8 +7,7 @@
  *
  * At psi = pi exactly the straight rod solves the problem at every field. It stays the answer up to the buckling
  * field, found from the signature of the straight rod's Hessian (Sturm count); beyond it the bent branch with t > 0 is
- * traced on the deflated residual r / t, which does not vanish on the straight root, so Newton cannot fall back on it.
- */
+ * traced on the deflated residual r / t, which does not vanish on the straight root, so Newton cannot fall back on it. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -61,8 +60,8 @@ static void fixed_field_residual(const mscr_rod *rod, double t, double b, const 
   branch_residual_want(rod, t, b / FIELD_SCALE, dir, deflate, MSCR_SHOT_T, theta, e);
 }
 
-int mscr_newton1(const mscr_rod *rod, double *t, double b, const mscr_direction *dir, int deflate, const mscr_params *p,
-                 double *theta, unsigned *iterations)
+int mscr_newton1(const mscr_rod *rod, double *t, double b, const mscr_direction *dir, int deflate,
+                 const mscr_params *p, double *theta, unsigned *iterations)
 {
   double x = *t;
   for (unsigned it = 0; it <= p->newton_max_iter; it++) {

@@ -11,9 +11,9 @@
 
 #include "mscr/mscr_contact.h"
 #include "mscr/mscr_outline.h"
-#include "mscr/mscr_scratch.h"
 #include "mscr/mscr_shape.h"
 #include "mscr/mscr_state.h"
+#include "mscr/mscr_scratch.h"
 #include "mscr/mscr_workspace_map.h"
 #include "why.h"
 
@@ -46,10 +46,7 @@ void mscr_workspace_map_spec_default(mscr_workspace_map_spec *s)
 static int cancelled(const mscr_workspace_map_spec *s) { return s->cancel && *s->cancel != 0; }
 
 /* Grid counts of a checked spec. */
-static size_t field_intervals(const mscr_workspace_map_spec *s)
-{
-  return (size_t)ceil(s->max_field / s->field_step - 1e-9);
-}
+static size_t field_intervals(const mscr_workspace_map_spec *s) { return (size_t)ceil(s->max_field / s->field_step - 1e-9); }
 static size_t half_turn_steps(const mscr_workspace_map_spec *s) { return (size_t)ceil(M_PI / s->angle_step - 1e-9); }
 
 mscr_status mscr_workspace_map_spec_check(const mscr_workspace_map_spec *s, const mscr_params *p, char *why,
@@ -59,8 +56,8 @@ mscr_status mscr_workspace_map_spec_check(const mscr_workspace_map_spec *s, cons
   if (!isfinite(s->max_field) || !(s->max_field > 0.0))
     return mscr_why(MSCR_EINVAL, why, why_size, "max_field must be a positive field (got %g T)", s->max_field);
   if (s->max_field > p->max_field)
-    return mscr_why(MSCR_EINVAL, why, why_size, "max_field %g T is above the solver's maximum field %g T", s->max_field,
-                    p->max_field);
+    return mscr_why(MSCR_EINVAL, why, why_size, "max_field %g T is above the solver's maximum field %g T",
+                    s->max_field, p->max_field);
   if (!isfinite(s->field_step) || !(s->field_step > 0.0))
     return mscr_why(MSCR_EINVAL, why, why_size, "field_step must be positive (got %g T)", s->field_step);
   if (s->field_step > s->max_field)
@@ -151,8 +148,7 @@ static void worker_free(worker *k)
   mscr_state_free(k->pinned);
   mscr_state_free(k->check);
   if (k->column)
-    for (size_t f = 0; f < k->n_column; f++)
-      mscr_state_free(k->column[f]);
+    for (size_t f = 0; f < k->n_column; f++) mscr_state_free(k->column[f]);
   free(k->column);
   memset(k, 0, sizeof *k);
 }
@@ -211,8 +207,8 @@ static void sample_step1(mscr_workspace_map_sample *o, double field, double psi,
  * are farther apart than tip_spacing and the depth allows, pushing the points in field order. The state at b1 is
  * solved first so that its distance from b0's tip decides. 0 on failure (status in *st, MSCR_ENOMEM included). */
 static int refine_fresh(const mscr_rod *rod, double psi, double b0, double x0, double y0, double b1, unsigned depth,
-                        unsigned depth_max, const mscr_workspace_map_spec *s, const mscr_params *p, worker *k, curve *c,
-                        column_counts *cc, mscr_status *st)
+                        unsigned depth_max, const mscr_workspace_map_spec *s, const mscr_params *p, worker *k,
+                        curve *c, column_counts *cc, mscr_status *st)
 {
   if (cancelled(s)) {
     *st = MSCR_ECANCELED;
@@ -327,8 +323,7 @@ static int column_slow(const mscr_rod *rod, double psi, size_t n_intervals, cons
     const mscr_status st = mscr_shape_solve(rod, b, psi, p, k->w, k->column[f]);
     const int solved = st == MSCR_OK && k->column[f]->stable_in_plane;
     sample_step1(&col[f], b, psi, k->column[f], solved ? MSCR_OK : (st == MSCR_OK ? MSCR_EMAXITER : st));
-    const int joined =
-        solved && isfinite(prev_angle) && fabs(k->column[f]->tip_angle - prev_angle) <= s->continuity_angle;
+    const int joined = solved && isfinite(prev_angle) && fabs(k->column[f]->tip_angle - prev_angle) <= s->continuity_angle;
     col[f].snapped = solved && isfinite(prev_angle) && !joined;
     if (!curve_push(c, b, solved ? k->column[f] : NULL, NAN, joined)) return -2;
     prev_angle = solved ? k->column[f]->tip_angle : NAN;
@@ -378,7 +373,8 @@ static double column_force_at(const mscr_workspace_map_sample *col, size_t n_int
 
 /* The whole column psi: step 1, then step 2 at every sample, then the forces on the curve points. */
 static void column_compute(const mscr_rod *rod, double psi, size_t n_intervals, const mscr_workspace_map_spec *s,
-                           const mscr_params *p, worker *k, mscr_workspace_map_sample *col, curve *c, column_counts *cc)
+                           const mscr_params *p, worker *k, mscr_workspace_map_sample *col, curve *c,
+                           column_counts *cc)
 {
   const int r = column_step1(rod, psi, n_intervals, s, p, k, col, c, cc);
   if (r == -2) cc->nomem = 1;
@@ -405,8 +401,7 @@ static void column_compute(const mscr_rod *rod, double psi, size_t n_intervals, 
       cc->force_failures++;
     }
   }
-  for (size_t i = 0; i < c->n; i++)
-    c->p[i].force = column_force_at(col, n_intervals, c->p[i].field);
+  for (size_t i = 0; i < c->n; i++) c->p[i].force = column_force_at(col, n_intervals, c->p[i].field);
 }
 
 /* Columns between two neighbouring grid columns, in increasing psi, for the outline only. */
@@ -431,8 +426,7 @@ static curve *curve_set_add(curve_set *cs)
 
 static void curve_set_free(curve_set *cs)
 {
-  for (size_t i = 0; i < cs->n; i++)
-    free(cs->c[i].p);
+  for (size_t i = 0; i < cs->n; i++) free(cs->c[i].p);
   free(cs->c);
   memset(cs, 0, sizeof *cs);
 }
@@ -442,8 +436,7 @@ static double column_gap(const mscr_workspace_map_sample *u, const mscr_workspac
 {
   double gap = 0.0;
   for (size_t f = 0; f < n_fields; f++)
-    if (u[f].status == MSCR_OK && v[f].status == MSCR_OK)
-      gap = fmax(gap, hypot(u[f].tip_x - v[f].tip_x, u[f].tip_y - v[f].tip_y));
+    if (u[f].status == MSCR_OK && v[f].status == MSCR_OK) gap = fmax(gap, hypot(u[f].tip_x - v[f].tip_x, u[f].tip_y - v[f].tip_y));
   return gap;
 }
 
@@ -585,8 +578,7 @@ static int compute_columns(const mscr_rod *rod, const mscr_workspace_map_spec *s
   worker *workers = calloc((size_t)n_threads, sizeof *workers);
   column_counts *counts = calloc(2 * half + 1, sizeof *counts);
   int ok = workers && counts;
-  for (int t = 0; ok && t < n_threads; t++)
-    ok = worker_alloc(&workers[t], rod->n_elements, map->n_fields);
+  for (int t = 0; ok && t < n_threads; t++) ok = worker_alloc(&workers[t], rod->n_elements, map->n_fields);
   if (ok) {
     /* Columns are handed out one at a time: their costs differ a lot (folds, refinement), and each column is
      * computed by one thread alone, so the result does not depend on the schedule. */
@@ -616,11 +608,10 @@ static int compute_columns(const mscr_rod *rod, const mscr_workspace_map_spec *s
       t = omp_get_thread_num();
 #endif
       const size_t a = half + j;
-      const grid_interval gi = {M_PI * (double)j / (double)half,
-                                j + 1 == half ? M_PI : M_PI * (double)(j + 1) / (double)half,
+      const grid_interval gi = {M_PI * (double)j / (double)half, j + 1 == half ? M_PI : M_PI * (double)(j + 1) / (double)half,
                                 &map->samples[a * map->n_fields], &map->samples[(a + 1) * map->n_fields]};
-      if (!refine_interval(rod, spec, p, &workers[t], n_intervals, gi.psi0, gi.col0, gi.psi1, gi.col1, &gi, 0, &subs[a],
-                           &counts[half + 1 + j]))
+      if (!refine_interval(rod, spec, p, &workers[t], n_intervals, gi.psi0, gi.col0, gi.psi1, gi.col1, &gi, 0,
+                           &subs[a], &counts[half + 1 + j]))
         counts[half + 1 + j].nomem = 1;
     }
     for (size_t j = 0; j <= 2 * half; j++) {
@@ -644,8 +635,7 @@ static int compute_columns(const mscr_rod *rod, const mscr_workspace_map_spec *s
       map->columns_retraced += c->retraced;
     }
   }
-  for (int t = 0; workers && t < n_threads; t++)
-    worker_free(&workers[t]);
+  for (int t = 0; workers && t < n_threads; t++) worker_free(&workers[t]);
   free(workers);
   free(counts);
   if (cancelled(spec)) return -1;
@@ -673,16 +663,14 @@ static int trace_sets(const mscr_workspace_map_spec *spec, mscr_workspace_map *m
 {
   /* Every tip curve in increasing psi: the grid columns with the refinement columns between them. */
   size_t n_curves = map->n_angles;
-  for (size_t a = 0; a + 1 < map->n_angles; a++)
-    n_curves += subs[a].n;
+  for (size_t a = 0; a + 1 < map->n_angles; a++) n_curves += subs[a].n;
   const curve **order = malloc(n_curves * sizeof *order);
   if (!order) return 0;
   size_t n_order = 0;
   for (size_t a = 0; a < map->n_angles; a++) {
     order[n_order++] = &curves[a];
     if (a + 1 < map->n_angles)
-      for (size_t i = 0; i < subs[a].n; i++)
-        order[n_order++] = &subs[a].c[i];
+      for (size_t i = 0; i < subs[a].n; i++) order[n_order++] = &subs[a].c[i];
   }
   double xmin = INFINITY, xmax = -INFINITY, ymin = INFINITY, ymax = -INFINITY;
   for (size_t a = 0; a < n_order; a++)
@@ -712,8 +700,7 @@ static int trace_sets(const mscr_workspace_map_spec *spec, mscr_workspace_map *m
   map->cell = h;
   map->raster_nx = g->nx;
   map->raster_ny = g->ny;
-  for (size_t a = 0; a + 1 < n_order; a++)
-    raster_strip(g, order[a], order[a + 1], spec->continuity_angle);
+  for (size_t a = 0; a + 1 < n_order; a++) raster_strip(g, order[a], order[a + 1], spec->continuity_angle);
   /* Every solved tip is reachable, also one that no triangle joins (beside a snap). */
   for (size_t a = 0; a < n_order; a++)
     for (size_t i = 0; i < order[a]->n; i++)
@@ -728,11 +715,9 @@ static int trace_sets(const mscr_workspace_map_spec *spec, mscr_workspace_map *m
            mscr_outline_trace(g, 1, spec->force_min, tol, &map->force_capable, &map->n_force_capable) == MSCR_OK;
   mscr_outline_raster_free(g);
   if (!ok) return 0;
-  for (size_t i = 0; i < map->n_reachable; i++)
-    map->reachable_area += map->reachable[i].area;
+  for (size_t i = 0; i < map->n_reachable; i++) map->reachable_area += map->reachable[i].area;
   if (mscr_outline_join(map->reachable, map->n_reachable, rod_length, 0.0, &map->boundary) != MSCR_OK) return 0;
-  for (size_t i = 0; i < map->n_force_capable; i++)
-    map->force_capable_area += map->force_capable[i].area;
+  for (size_t i = 0; i < map->n_force_capable; i++) map->force_capable_area += map->force_capable[i].area;
   return 1;
 }
 
@@ -766,8 +751,7 @@ mscr_status mscr_workspace_map_compute(const mscr_rod *rod, const mscr_workspace
     for (size_t a = 0; a < map->n_angles; a++)
       for (size_t f = 0; f < map->n_fields; f++) {
         mscr_workspace_map_sample *o = &map->samples[a * map->n_fields + f];
-        const double psi =
-            a == 0 ? -M_PI : (a + 1 == map->n_angles ? M_PI : M_PI * ((double)a - (double)half) / (double)half);
+        const double psi = a == 0 ? -M_PI : (a + 1 == map->n_angles ? M_PI : M_PI * ((double)a - (double)half) / (double)half);
         o->field = f == n_intervals ? spec->max_field : spec->max_field * (double)f / (double)n_intervals;
         o->field_angle = psi;
         o->mirrored = psi < 0.0;
@@ -787,11 +771,9 @@ mscr_status mscr_workspace_map_compute(const mscr_rod *rod, const mscr_workspace
     ok = compute_columns(rod, spec, &planar, map, curves, subs);
     if (ok == 1) ok = trace_sets(spec, map, curves, subs, mscr_rod_unloaded_tip(rod));
   }
-  for (size_t a = 0; curves && a < map->n_angles; a++)
-    free(curves[a].p);
+  for (size_t a = 0; curves && a < map->n_angles; a++) free(curves[a].p);
   free(curves);
-  for (size_t a = 0; subs && a < map->n_angles; a++)
-    curve_set_free(&subs[a]);
+  for (size_t a = 0; subs && a < map->n_angles; a++) curve_set_free(&subs[a]);
   free(subs);
   if (ok != 1) {
     mscr_workspace_map_free(map);

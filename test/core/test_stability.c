@@ -40,8 +40,7 @@ static double energy(const mscr_rod *rod, const mscr_state *s, const double *dq)
 static size_t link_count(const mscr_rod *rod)
 {
   size_t n = 0;
-  for (size_t i = 0; i < rod->n_elements; i++)
-    n += !rod->rigid[i];
+  for (size_t i = 0; i < rod->n_elements; i++) n += !rod->rigid[i];
   return n;
 }
 

@@ -90,14 +90,14 @@ int main(int argc, char **argv)
     const int score_repeats = k > 100 ? repeats / 10 + 1 : repeats;
     for (int i = 0; i < score_repeats; i++) {
       const double t0 = mscr_clock_seconds();
-      mscr_score(rod, &spec, &p, w, &r);
+      mscr_score(rod, &spec, &p, w, &r, NULL, 0);
       t[i] = mscr_clock_seconds() - t0;
       sink += r.score;
     }
     report("design score, default design", k, t, score_repeats);
     for (int i = 0; i < score_repeats; i++) {
       const double t0 = mscr_clock_seconds();
-      mscr_score(soft, &spec, &p, w, &r);
+      mscr_score(soft, &spec, &p, w, &r, NULL, 0);
       t[i] = mscr_clock_seconds() - t0;
       sink += r.score;
     }

@@ -111,9 +111,9 @@ static void test_design(const double *phi, size_t k)
   mscr_score_spec ss;
   mscr_score_spec_default(&ss);
   mscr_score_result sr;
-  CHECK_NO_ALLOC(mscr_score(rod, &ss, &p, w, &sr), MSCR_OK);
-  CHECK_NO_ALLOC(mscr_score_above(rod, &ss, sr.score + 0.1, &p, w, &sr), MSCR_OK);
-  CHECK_NO_ALLOC(mscr_score_above(rod, &ss, -1.0, &p, w, &sr), MSCR_OK);
+  CHECK_NO_ALLOC(mscr_score(rod, &ss, &p, w, &sr, NULL, 0), MSCR_OK);
+  CHECK_NO_ALLOC(mscr_score_above(rod, &ss, sr.score + 0.1, &p, w, &sr, NULL, 0), MSCR_OK);
+  CHECK_NO_ALLOC(mscr_score_above(rod, &ss, -1.0, &p, w, &sr, NULL, 0), MSCR_OK);
   /* Reach: a forward solve's tip with the built-in first guesses and with a seed, the mirror image below the axis,
    * and a target out of reach. */
   mscr_reach_spec rs;

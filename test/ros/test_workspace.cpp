@@ -285,10 +285,8 @@ TEST_F(PlannerWorkspace, FirstReachDoesNotWaitForTheMap)
   EXPECT_FALSE(before.success);
   EXPECT_NE(before.message.find("being computed"), std::string::npos) << before.message;
 
-  // The paper's step-1 target.
-  const ros::WallTime start = ros::WallTime::now();
+  // The paper's step-1 target. How long the reach takes beside the map is measured in bench/ros_bench.py.
   Reach::Response r = reach(0.0192, 0.0212);
-  const double first_reach_s = (ros::WallTime::now() - start).toSec();
   ASSERT_TRUE(r.success) << r.message;
   EXPECT_LE(r.distance, kTipTolerance);
   EXPECT_NE(r.message.find("no workspace map yet"), std::string::npos) << r.message;
@@ -303,10 +301,6 @@ TEST_F(PlannerWorkspace, FirstReachDoesNotWaitForTheMap)
 
   const Workspace::Response done = finishedMap();
   ASSERT_EQ(done.status, Workspace::Response::OK) << done.message;
-  ::testing::Test::RecordProperty("first_reach_ms", std::to_string(1e3 * first_reach_s));
-  ::testing::Test::RecordProperty("map_compute_s", std::to_string(done.compute_time));
-  std::printf("first ~reach %.2f ms while the map was computed; the map took %.2f s\n", 1e3 * first_reach_s,
-              done.compute_time);
 }
 
 TEST_F(PlannerWorkspace, BoundaryAndAreasAreTheCoreMap)

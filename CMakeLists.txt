@@ -187,6 +187,17 @@ if(MSCR_FUZZ)
   mscr_fuzz_target(cli_numbers ${F}/fuzz_cli_numbers.c ${CMAKE_CURRENT_SOURCE_DIR}/src/tool/cli.c)
   mscr_fuzz_target(phi_list ${F}/fuzz_phi_list.c)
   mscr_fuzz_target(certify_checkpoint ${F}/fuzz_certify_checkpoint.c)
+  # The node's parameter check needs xmlrpcpp (part of the ROS packages), not roscpp nor catkin.
+  find_library(MSCR_XMLRPCPP_LIBRARY xmlrpcpp)
+  find_path(MSCR_XMLRPCPP_INCLUDE_DIR xmlrpcpp/XmlRpcValue.h)
+  if(MSCR_XMLRPCPP_LIBRARY AND MSCR_XMLRPCPP_INCLUDE_DIR)
+    mscr_fuzz_target(node_parameters ${F}/fuzz_node_parameters.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/node/parameters.cpp
+                     LIBS ${MSCR_XMLRPCPP_LIBRARY})
+    target_include_directories(fuzz_node_parameters PRIVATE ${MSCR_XMLRPCPP_INCLUDE_DIR} ${F}
+                               ${CMAKE_CURRENT_SOURCE_DIR}/src/node)
+  else()
+    message(STATUS "xmlrpcpp not found: no fuzz target for the node's parameters")
+  endif()
 endif()
 
 # ---------------------------------------------------------------------------------------------------------------

@@ -242,12 +242,4 @@ NodeParameters checkParameters(const XmlRpc::XmlRpcValue &given)
   return out;
 }
 
-NodeParameters readParameters(const ros::NodeHandle &private_nh)
-{
-  // One call for the whole namespace: the master answers with the mapping of every parameter below it.
-  XmlRpc::XmlRpcValue values;
-  if (!private_nh.getParam(private_nh.getNamespace(), values)) values = XmlRpc::XmlRpcValue();
-  return checkParameters(values);
-}
-
 } // namespace mscr_planner

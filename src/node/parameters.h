@@ -1,6 +1,6 @@
-// The node's private parameters: read from the master once at startup and checked before anything is advertised.
-// The check works on the parameters as one XmlRpc mapping (what the master holds under the node's namespace), so that
-// it needs no running master and can be fed any value, as a fuzzer does; readParameters fetches that mapping.
+// The node's private parameters, checked before anything is advertised. The check works on the parameters as one
+// XmlRpc mapping (what the master holds under the node's namespace, fetched by the node in one call), so that it needs
+// neither a running master nor roscpp, only xmlrpcpp, and can be fed any value, as its fuzz target does.
 #ifndef MSCR_PLANNER_NODE_PARAMETERS_H
 #define MSCR_PLANNER_NODE_PARAMETERS_H
 
@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <string>
 
-#include <ros/ros.h>
+#include <xmlrpcpp/XmlRpcValue.h>
 
 #include "mscr/mscr_design.h"
 #include "mscr/mscr_params.h"
@@ -19,10 +19,27 @@
 
 namespace mscr_planner {
 
-// A private parameter that cannot be used; what() is the one line the node prints before it exits.
+// A private parameter that cannot be used; what() is the one line the node prints before it exits. A value quoted in
+// it may hold control characters (a newline in a string parameter): they are written as \xNN, so that it stays one
+// line.
 class ParameterError : public std::runtime_error {
 public:
-  explicit ParameterError(const std::string &what) : std::runtime_error(what) {}
+  explicit ParameterError(const std::string &what) : std::runtime_error(oneLine(what)) {}
+
+private:
+  static std::string oneLine(const std::string &text)
+  {
+    static const char digits[] = "0123456789abcdef";
+    std::string out;
+    for (const char c : text) {
+      const unsigned char u = static_cast<unsigned char>(c);
+      if (u < 0x20 || u == 0x7f)
+        out += std::string("\\x") + digits[u >> 4] + digits[u & 15];
+      else
+        out += c;
+    }
+    return out;
+  }
 };
 
 // Owners of the core objects, so that each is freed exactly once whatever path the constructor takes.
@@ -54,9 +71,6 @@ struct NodeParameters {
 // accepts what `mscr --design-file` accepts. Throws ParameterError naming the bad parameter, std::bad_alloc when
 // memory runs out; never needs a master.
 NodeParameters checkParameters(const XmlRpc::XmlRpcValue &values);
-
-// Fetch the private parameters of private_nh from the master and check them (checkParameters).
-NodeParameters readParameters(const ros::NodeHandle &private_nh);
 
 } // namespace mscr_planner
 

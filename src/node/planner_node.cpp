@@ -39,7 +39,10 @@ bool finite(double x) { return std::isfinite(x); }
 
 PlannerNode::PlannerNode(const ros::NodeHandle& private_nh) : nh_(private_nh)
 {
-  NodeParameters parameters = readParameters(nh_);
+  // One call for the whole namespace: the master answers with the mapping of every parameter below it (none: invalid).
+  XmlRpc::XmlRpcValue values;
+  if (!nh_.getParam(nh_.getNamespace(), values)) values = XmlRpc::XmlRpcValue();
+  NodeParameters parameters = checkParameters(values);
   design_ = std::move(parameters.design);
   rod_ = std::move(parameters.rod);
   params_ = parameters.params;

@@ -34,7 +34,7 @@ namespace mscr_planner
 class PlannerNode
 {
 public:
-  // Reads and validates the parameters (readParameters), allocates the core objects once, advertises, and starts the
+  // Reads and validates the parameters (checkParameters), allocates the core objects once, advertises, and starts the
   // workspace map in a background thread. Throws ParameterError. The services may be called from several threads at once.
   explicit PlannerNode(const ros::NodeHandle& private_nh);
   // Cancels the workspace map when it is still being computed and waits for its thread (a few milliseconds).

@@ -40,7 +40,7 @@ static inline void fuzz_write_file(const char *path, const uint8_t *data, size_t
 /* The input as a NUL-terminated string (freed by the caller); an embedded NUL ends it early, as in argv. */
 static inline char *fuzz_string(const uint8_t *data, size_t n)
 {
-  char *s = malloc(n + 1);
+  char *s = (char *)malloc(n + 1); /* the cast for the C++ targets */
   FUZZ_REQUIRE(s != NULL);
   memcpy(s, data, n);
   s[n] = '\0';

@@ -129,6 +129,16 @@ TEST(NodeParameters, BadValuesAreRefusedNamingTheKey)
   }
 }
 
+// A newline in a string parameter quoted by the refusal is written as \x0a: the refusal stays one line.
+TEST(NodeParameters, TheRefusalStaysOneLine)
+{
+  XmlRpc::XmlRpcValue v = defaults();
+  v["frame_id"] = std::string("/a\nb");
+  const std::string line = refusal(v);
+  EXPECT_EQ(line.find('\n'), std::string::npos) << line;
+  EXPECT_NE(line.find("/a\\x0ab"), std::string::npos) << line;
+}
+
 TEST(NodeParameters, NoParametersOrNoMapping)
 {
   EXPECT_NE(refusal(XmlRpc::XmlRpcValue()).find("missing parameter ~design"), std::string::npos);

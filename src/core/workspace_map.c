@@ -608,8 +608,10 @@ static int compute_columns(const mscr_rod *rod, const mscr_workspace_map_spec *s
       t = omp_get_thread_num();
 #endif
       const size_t a = half + j;
-      const grid_interval gi = {M_PI * (double)j / (double)half, j + 1 == half ? M_PI : M_PI * (double)(j + 1) / (double)half,
-                                &map->samples[a * map->n_fields], &map->samples[(a + 1) * map->n_fields]};
+      const grid_interval gi = {.psi0 = M_PI * (double)j / (double)half,
+                                .psi1 = j + 1 == half ? M_PI : M_PI * (double)(j + 1) / (double)half,
+                                .col0 = &map->samples[a * map->n_fields],
+                                .col1 = &map->samples[(a + 1) * map->n_fields]};
       if (!refine_interval(rod, spec, p, &workers[t], n_intervals, gi.psi0, gi.col0, gi.psi1, gi.col1, &gi, 0,
                            &subs[a], &counts[half + 1 + j]))
         counts[half + 1 + j].nomem = 1;
@@ -729,9 +731,9 @@ mscr_status mscr_workspace_map_compute(const mscr_rod *rod, const mscr_workspace
   mscr_status st = mscr_params_check(p, why, why_size);
   if (st != MSCR_OK) return st;
   if ((st = mscr_workspace_map_spec_check(spec, p, why, why_size)) != MSCR_OK) return st;
-  if (rod->n_elements != p->elements)
+  if (rod->n_elements - rod->n_shaft != p->elements)
     return mscr_why(MSCR_EINVAL, why, why_size, "the rod has %zu elements but the parameters ask for %zu",
-                    rod->n_elements, p->elements);
+                    rod->n_elements - rod->n_shaft, p->elements);
 
   mscr_workspace_map *map = calloc(1, sizeof *map);
   if (!map) return mscr_why(MSCR_ENOMEM, why, why_size, "out of memory for the map");

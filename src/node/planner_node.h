@@ -21,6 +21,8 @@
 #include "mscr/mscr_state.h"
 #include "mscr/mscr_scratch.h"
 #include "mscr/mscr_workspace_map.h"
+#include "master_watch.h"
+#include "parameters.h"
 #include "mscr_planner/Contact.h"
 #include "mscr_planner/Predict.h"
 #include "mscr_planner/Reach.h"
@@ -29,39 +31,13 @@
 namespace mscr_planner
 {
 
-// A private parameter that cannot be used; what() is the one line the node prints before it exits.
-class ParameterError : public std::runtime_error
-{
-public:
-  explicit ParameterError(const std::string& what) : std::runtime_error(what) {}
-};
-
-// Owners of the core objects, so that each is freed exactly once whatever path the constructor takes.
-struct CoreDeleter
-{
-  void operator()(mscr_design* d) const { mscr_design_free(d); }
-  void operator()(mscr_rod* r) const { mscr_rod_free(r); }
-  void operator()(mscr_scratch* w) const { mscr_scratch_free(w); }
-  void operator()(mscr_state* s) const { mscr_state_free(s); }
-  void operator()(mscr_workspace_map* m) const { mscr_workspace_map_free(m); }
-};
-using DesignPtr = std::unique_ptr<mscr_design, CoreDeleter>;
-using RodPtr = std::unique_ptr<mscr_rod, CoreDeleter>;
-using ScratchPtr = std::unique_ptr<mscr_scratch, CoreDeleter>;
-using StatePtr = std::unique_ptr<mscr_state, CoreDeleter>;
-
-// Read the design from the private parameters of private_nh (the keys of a design file: design is required, the
-// others default as in mscr_design_alloc; unknown keys are refused) and validate it with mscr_design_check, so that
-// the node accepts what `mscr --design-file` accepts. Throws ParameterError naming the bad parameter.
-DesignPtr readDesign(const ros::NodeHandle& private_nh);
-
 class PlannerNode
 {
 public:
-  // Reads and validates the parameters, allocates the core objects once, advertises, and starts the workspace map in
-  // a background thread. Throws ParameterError.
+  // Reads and validates the parameters (checkParameters), allocates the core objects once, advertises, and starts the
+  // workspace map in a background thread. Throws ParameterError. The services may be called from several threads at once.
   explicit PlannerNode(const ros::NodeHandle& private_nh);
-  // Waits for the workspace map when it is still being computed: the core's computation cannot be interrupted.
+  // Cancels the workspace map when it is still being computed and waits for its thread (a few milliseconds).
   ~PlannerNode();
 
   PlannerNode(const PlannerNode&) = delete;
@@ -120,6 +96,8 @@ private:
   std::shared_ptr<const mscr_workspace_map> map_;
   Workspace::Response map_response_;  // the answer of ~workspace once the map is finished (or failed)
   ros::WallTime map_started_;
+  // Raised by the destructor: the map's computation reads it before every solve and stops (mscr_workspace_map_spec).
+  volatile int map_cancel_ = 0;
   std::thread map_thread_;
 
   ros::ServiceServer reach_server_;
@@ -130,6 +108,8 @@ private:
   ros::Publisher field_command_pub_;
   ros::Publisher markers_pub_;
   ros::Publisher workspace_markers_pub_;
+  // Registers the publishers and services again with a master that was restarted.
+  std::unique_ptr<MasterWatch> master_watch_;
 };
 
 }  // namespace mscr_planner

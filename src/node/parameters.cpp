@@ -182,6 +182,12 @@ DesignPtr readDesign(Values &values)
   char why[256];
   if (mscr_design_check(design.get(), why, sizeof why) != MSCR_OK)
     throw ParameterError(std::string("mscr_planner: bad design parameters: ") + why);
+  // The node plans for the rod at its clamp: it does not advance the catheter, so a design file that does must not
+  // be taken as if it did not.
+  if (design->advance != 0.0 || design->shaft_rigid || design->shaft_shear_modulus != 0.0 ||
+      design->shaft_diameter != 0.0)
+    throw ParameterError("mscr_planner: bad design parameters: the node does not advance the catheter; remove ~advance "
+                         "and the ~shaft_* parameters (the mscr tool takes them)");
   return design;
 }
 

@@ -118,6 +118,9 @@ TEST(NodeParameters, BadValuesAreRefusedNamingTheKey)
       {"workspace_field_step", XmlRpc::XmlRpcValue(-0.001), "workspace_field_step"},
       {"workspace_angle_step", XmlRpc::XmlRpcValue(2.0), "workspace_angle_step"},
       {"workspace_field_step", XmlRpc::XmlRpcValue(1e-6), "1000000"},
+      {"advance", XmlRpc::XmlRpcValue(0.01), "does not advance"},
+      {"shaft_diameter", XmlRpc::XmlRpcValue(0.002), "does not advance"},
+      {"advance", XmlRpc::XmlRpcValue(-0.01), "advance"},
   };
   for (const Case &c : cases) {
     XmlRpc::XmlRpcValue v = defaults();

@@ -6,6 +6,8 @@ include_directories(SYSTEM ${catkin_INCLUDE_DIRS})
 add_executable(${PROJECT_NAME}_node
   src/node/converter.cpp
   src/node/main.cpp
+  src/node/master_watch.cpp
+  src/node/parameters.cpp
   src/node/planner_node.cpp)
 target_link_libraries(${PROJECT_NAME}_node mscr_core Threads::Threads ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_node ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
@@ -24,6 +26,11 @@ if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   find_package(roslaunch REQUIRED)
 
+  # The parameter check alone, without a master.
+  catkin_add_gtest(test_node_parameters test/ros/test_parameters.cpp src/node/parameters.cpp)
+  target_include_directories(test_node_parameters PRIVATE ${PROJECT_SOURCE_DIR}/src/node)
+  target_link_libraries(test_node_parameters mscr_core ${catkin_LIBRARIES})
+
   # Services, topics and refusals through ROS, against the core called in the test itself.
   add_rostest_gtest(test_planner_services test/ros/services.test test/ros/test_services.cpp)
   target_link_libraries(test_planner_services mscr_core ${catkin_LIBRARIES})
@@ -34,14 +41,31 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_planner_workspace mscr_core ${catkin_LIBRARIES})
   add_dependencies(test_planner_workspace ${PROJECT_NAME}_node ${${PROJECT_NAME}_EXPORTED_TARGETS})
 
+  # Several clients at once get the answers they get alone, and nothing hangs.
+  add_rostest_gtest(test_planner_concurrency test/ros/concurrency.test test/ros/test_concurrency.cpp)
+  target_link_libraries(test_planner_concurrency ${catkin_LIBRARIES})
+  add_dependencies(test_planner_concurrency ${PROJECT_NAME}_node ${${PROJECT_NAME}_EXPORTED_TARGETS})
+
+  # Random valid, invalid and boundary requests: the node's promises hold and its memory stays flat.
+  add_rostest(test/ros/property.test DEPENDENCIES ${PROJECT_NAME}_node)
+
   # A bad parameter file stops the node at startup with one line and a non-zero exit.
   add_rostest(test/ros/bad_parameters.test DEPENDENCIES ${PROJECT_NAME}_node)
+
+  # The master killed and started again: the node is found again without a restart. The test starts its own master
+  # (rostest's would be the one killed), so it runs as a plain script in the devel environment.
+  add_test(NAME ros.master_restart
+    COMMAND ${CATKIN_ENV} /usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/ros/master_restart.py
+            $<TARGET_FILE:${PROJECT_NAME}_node> ${PROJECT_SOURCE_DIR}/config/default.yaml)
+  set_tests_properties(ros.master_restart PROPERTIES TIMEOUT 180)
 
   # Every launch file resolves (packages, nodes, args).
   roslaunch_add_file_check(launch DEPENDENCIES ${PROJECT_NAME}_node)
   roslaunch_add_file_check(test/ros/services.test USE_TEST_DEPENDENCIES)
   roslaunch_add_file_check(test/ros/bad_parameters.test USE_TEST_DEPENDENCIES)
   roslaunch_add_file_check(test/ros/workspace.test USE_TEST_DEPENDENCIES)
+  roslaunch_add_file_check(test/ros/concurrency.test USE_TEST_DEPENDENCIES)
+  roslaunch_add_file_check(test/ros/property.test USE_TEST_DEPENDENCIES)
 
   # catkin_lint reports nothing on the package, notices included.
   find_program(CATKIN_LINT catkin_lint)

@@ -74,6 +74,19 @@ for case in "40 120 60 0.01" "30 -90 -130 0.004" "55 170 20 0" "25 60 150 0.012 
   check again "again['stable']" "$case: the answer's state is stable in 3-D"
 done
 
+# --advance-m S is the range S,S, and so is a design file's advance.
+run shape --design "$OPT" --field-mT 40 --angle-deg 120 --azimuth-deg 60 --advance-m 0.01 --json
+save made
+T=$(target_of made)
+run reach --design "$OPT" --target-m "$T" --advance-range-m 0.01,0.01 --json
+save range
+run reach --design "$OPT" --target-m "$T" --advance-m 0.01 --json
+save flag
+printf 'design: [0.2, 0, 1, 1, 1, 0, 1, 0, 1, 1]\nadvance: 0.01\n' >"$WORK/advanced.yaml"
+run reach --design-file "$WORK/advanced.yaml" --target-m "$T" --json
+save file
+check range,flag,file "range == flag == file and range['reachable']" "--advance-m 0.01 and a design's advance are the range 0.01,0.01"
+
 # A range of advances: the answer's advance lies in it, shape there lands on the target, and no advance of the range
 # needs more field than the best one (the made advance, reached alone, is one of them).
 for case in "40 120 60 0.008" "35 -150 10 0.003"; do

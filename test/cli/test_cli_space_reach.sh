@@ -258,6 +258,28 @@ pappus range "abs(range['reachable_volume_mm3'] - 2 * math.pi * moments(range['s
   "the range's volume and area are its outlines'"
 pappus range "abs(range['force_capable_volume_mm3'] - 2 * math.pi * moments(range['section_force_capable'])[1] * 1e9) <= 1e-9 * range['force_capable_volume_mm3'] and 0 < range['section_force_capable_area_mm2'] <= range['section_reachable_area_mm2']" \
   "the range's force-capable section: Pappus's volume, inside the reachable area"
+# The map and the reach agree: points of the section with a 1 mm disc around them inside it, turned to spread azimuths,
+# are reached over the same range; points with such a disc outside it are not. The points are a low-discrepancy
+# sequence over the section's bounding box, eight of each.
+"$PY" -c 'import json, math, sys
+exec(open(sys.argv[1] + "/moment.py").read())
+polys = json.load(open(sys.argv[1] + "/range.json"))["section_reachable"]
+done = {True: 0, False: 0}
+for i in range(1, 2000):
+    x, y, a = -0.03 + 0.08 * (i * 0.618034 % 1), 0.045 * (i * 0.414214 % 1), 2 * math.pi * (i * 0.732051 % 1)
+    disc = [inside(polys, x, y)] + [inside(polys, x + 1e-3 * math.cos(k * math.pi / 4), y + 1e-3 * math.sin(k * math.pi / 4)) for k in range(8)]
+    want = all(disc) if all(disc) or not any(disc) else None
+    if want is None or done[want] == 8:
+        continue
+    done[want] += 1
+    print("%d %r,%r,%r" % (want, x, y * math.cos(a), y * math.sin(a)))' "$WORK" >"$WORK/targets.txt"
+if [ "$(grep -c '^1 ' "$WORK/targets.txt")" -eq 8 ] && [ "$(grep -c '^0 ' "$WORK/targets.txt")" -eq 8 ]; then pass
+else fail "the section gave no eight points inside and eight outside: $(cat "$WORK/targets.txt")"; fi
+while read -r want T; do
+  run reach --design "$OPT" --target-m "$T" --advance-range-m 0,0.006 --json
+  if [ "$want" = 1 ]; then expect_rc 0 "$T, 1 mm inside the section, is reached"
+  else expect_rc 1 "$T, 1 mm outside the section, is not reached"; fi
+done <"$WORK/targets.txt"
 if "$PY" -c 'import sys, xml.dom.minidom; xml.dom.minidom.parse(sys.argv[1])' "$WORK/section.svg" 2>/dev/null &&
   grep -q "Section over the advances 0-6 mm" "$WORK/section.svg"; then pass
 else fail "section.svg is not a well-formed drawing of the section"; fi

@@ -80,11 +80,17 @@ endif()
 # ---------------------------------------------------------------------------------------------------------------
 # Core library (no ROS)
 # ---------------------------------------------------------------------------------------------------------------
-file(GLOB MSCR_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/core/*.c)
+# The core in four wings: base (statuses, numbers, files, clock, hash), model (material, rod, shots, the two steps,
+# stability in and out of the plane, equilibria, 3-D geometry), planning (reach, force, maps, outlines, reach and
+# maps in space) and design (score, GA, design files, certify). Their private headers are seen by the core, its
+# tests, benchmarks and fuzz targets, never installed.
+file(GLOB MSCR_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/core/*/*.c)
+set(MSCR_CORE_PRIVATE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/src/core/base ${CMAKE_CURRENT_SOURCE_DIR}/src/core/model
+    ${CMAKE_CURRENT_SOURCE_DIR}/src/core/planning ${CMAKE_CURRENT_SOURCE_DIR}/src/core/design)
 add_library(mscr_core ${MSCR_CORE_SOURCES})
 target_include_directories(mscr_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/core)
+  PRIVATE ${MSCR_CORE_PRIVATE_DIRS})
 target_link_libraries(mscr_core PUBLIC GSL::gsl m ${MSCR_OPENMP_LIB})
 set_target_properties(mscr_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
@@ -126,7 +132,7 @@ foreach(src ${MSCR_BENCH_SOURCES})
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE mscr_core Threads::Threads)
   # Some benchmarks time private kernels, as the core tests check them.
-  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/core)
+  target_include_directories(${name} PRIVATE ${MSCR_CORE_PRIVATE_DIRS})
 endforeach()
 
 # ---------------------------------------------------------------------------------------------------------------
@@ -144,7 +150,7 @@ foreach(src ${MSCR_CORE_TESTS})
   # Threads: the cancellation test stops a computation from a second thread.
   target_link_libraries(${name} PRIVATE mscr_core Threads::Threads)
   # The core tests may check private kernels against brute force, as GSL's own tests do.
-  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/test/core ${CMAKE_CURRENT_SOURCE_DIR}/src/core)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/test/core ${MSCR_CORE_PRIVATE_DIRS})
   add_test(NAME core.${name} COMMAND ${name})
   add_dependencies(tests ${name})
 endforeach()
@@ -152,7 +158,7 @@ endforeach()
 # counters. --wrap only reaches the objects linked into the executable, so the test is built from the core's sources
 # itself: mscr_core is a shared library in a catkin build.
 add_executable(test_scratch ${CMAKE_CURRENT_SOURCE_DIR}/test/core/test_scratch.c ${MSCR_CORE_SOURCES})
-target_include_directories(test_scratch PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}/src/core
+target_include_directories(test_scratch PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include ${MSCR_CORE_PRIVATE_DIRS}
   ${CMAKE_CURRENT_SOURCE_DIR}/test/core)
 target_link_libraries(test_scratch PRIVATE GSL::gsl m ${MSCR_OPENMP_LIB} "-Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc")
 add_test(NAME core.test_scratch COMMAND test_scratch)
@@ -176,7 +182,7 @@ if(MSCR_FUZZ)
     cmake_parse_arguments(FUZZ "" "" "LIBS" ${ARGN})
     add_executable(fuzz_${name} ${FUZZ_UNPARSED_ARGUMENTS})
     target_link_libraries(fuzz_${name} PRIVATE mscr_core ${FUZZ_LIBS})
-    target_include_directories(fuzz_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/tool ${CMAKE_CURRENT_SOURCE_DIR}/src/core)
+    target_include_directories(fuzz_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/tool ${MSCR_CORE_PRIVATE_DIRS})
     set_property(TARGET fuzz_${name} APPEND_STRING PROPERTY LINK_FLAGS " -fsanitize=fuzzer")
     add_test(NAME fuzz.${name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/fuzz.sh --target
              $<TARGET_FILE:fuzz_${name}> ${CMAKE_CURRENT_SOURCE_DIR}/test/fuzz/${name} ${MSCR_FUZZ_SECONDS})

@@ -47,7 +47,7 @@ const double kTipTolerance = 1e-6;  // [m]
 // geometry_msgs/Polygon holds float32: a vertex of at most a few cm is rounded by less than this.
 const double kFloat32Rounding = 1e-8;  // [m]
 // The core locates the smallest field of a valley of near-equal tips after dropping the field by up to this much
-// (VALLEY_FIELD in src/core/inverse.c); two searches started from different guesses may stop anywhere within it.
+// (VALLEY_FIELD in src/core/planning/reach.c); two searches started from different guesses may stop anywhere within it.
 const double kValleyField = 1e-4;  // [T]
 // How long the node may take to finish the map on a busy machine.
 const double kMapTimeout = 240.0;  // [s]

@@ -126,6 +126,13 @@ static void test_axis_target(void)
   CHECK_STATUS(mscr_space_reach(f.rod, target, &spec, &f.p, &r, NULL, 0), MSCR_OK);
   CHECK(r.field == 0.0);
   CHECK_NEAR(r.advance, 0.0125, 1e-6);
+  /* Near the axis the tip moves with the advance one to one: a target made at 35.65 mT, -1.51 deg, azimuth -96.09 deg
+   * and 4.6173 mm is reachable over a range only when the advance is found to the reach's tolerance. */
+  const double near_axis[3] = {0.03461015847224709, 7.118526102038214e-05, 0.0006672437000249428};
+  CHECK_STATUS(mscr_space_reach(f.rod, near_axis, &spec, &f.p, &r, NULL, 0), MSCR_OK);
+  double again[3];
+  CHECK(forward(&f, &spec.shaft, r.advance, r.field, r.field_angle, r.azimuth, again, NULL, 0.0));
+  CHECK(dist3(again, near_axis) <= 1.01e-6);
   mscr_rod_free(f.rod);
 }
 

@@ -8,8 +8,8 @@
 #include "why.h"
 
 /* Golden-section steps refining the best advance between its neighbouring samples: each shrinks the bracket by
- * 0.618, so 10 steps leave 1 % of a sample spacing. */
-enum { GOLDEN_STEPS = 10 };
+ * 0.618, so 10 steps leave 1 % of a sample spacing; while no answer counts, up to 48 (a bracket of 1e-10 of it). */
+enum { GOLDEN_STEPS = 10, GOLDEN_STEPS_MAX = 48 };
 /* Local minima of the sampled objective refined at the most before the search gives up on a counted answer. */
 enum { REFINE_ROUNDS = 3 };
 /* Two fields closer than this [T] are a tie, which the smaller advance wins. */
@@ -134,7 +134,12 @@ static void refine(search *S, double lo, double hi, candidate *best)
   double a = lo, b = hi;
   double x1 = b - g * (b - a), x2 = a + g * (b - a);
   candidate c1 = evaluate(S, x1, best), c2 = evaluate(S, x2, best);
-  for (int i = 0; i < GOLDEN_STEPS; i++) {
+  /* While no answer counts yet, the search goes on until the bracket is as narrow as the reach's tolerance: near the
+   * axis the tip moves with the advance about one to one, so a target reachable in a narrow range of advances needs
+   * them to that precision. */
+  const double narrow = S->s->reach.tolerance;
+  for (int i = 0; i < GOLDEN_STEPS_MAX; i++) {
+    if (i >= GOLDEN_STEPS && ((best->reachable && best->pressable) || b - a < narrow)) break;
     if (better(&c1, best, press)) *best = c1;
     if (better(&c2, best, press)) *best = c2;
     /* Keep the half whose inner point is better. */

@@ -8,6 +8,7 @@
 #include "mscr/mscr_material.h"
 #include "mscr/mscr_number.h"
 #include "mscr/mscr_space.h"
+#include "svg.h"
 
 /* Longest error line; a longer message (a pasted file name, say) is cut, never split over lines. */
 #define MSCR_CLI_ERROR_MAX 1024
@@ -535,6 +536,23 @@ int mscr_cli_model_open(const char *cmd, const mscr_cli_model_args *args, mscr_c
   m->centerline = malloc(3 * mscr_space_centerline_points(m->rod) * sizeof *m->centerline);
   if (!m->workspace || !m->state || !m->state2 || !m->centerline) {
     int code = mscr_cli_error(cmd, "out of memory for %zu elements", k);
+    mscr_cli_model_close(m);
+    return code;
+  }
+  return 0;
+}
+
+int mscr_cli_field_open(const mscr_cli_command *c, const mscr_cli_model_args *margs, const mscr_cli_field_args *f,
+                        mscr_cli_model *m)
+{
+  static const char *const required[] = {"--field-mT", "--angle-deg"};
+  int code;
+  if ((code = mscr_cli_require(c, required, 2)) != 0) return code;
+  char why[512];
+  if (f->svg && mscr_check_writable(f->svg, why, sizeof why) != 0)
+    return mscr_cli_error(c->name, "--svg: %s", why);
+  if ((code = mscr_cli_model_open(c->name, margs, m)) != 0) return code;
+  if ((code = mscr_cli_check_field(c->name, "--field-mT", f->field_mT, m)) != 0) {
     mscr_cli_model_close(m);
     return code;
   }

@@ -233,6 +233,25 @@ void mscr_cli_model_close(mscr_cli_model *m);
  * `mscr <cmd>: <flag> <value> mT is above the maximum field <max> mT` and returns MSCR_EXIT_BAD_INPUT. */
 int mscr_cli_check_field(const char *cmd, const char *flag, double field_mT, const mscr_cli_model *m);
 
+/* A command that solves at one field and may draw it: --field-mT, --angle-deg, --azimuth-deg, --svg, --json. Put
+ * MSCR_CLI_FIELD_OPTIONS(&args) into its option table after the model's, then call mscr_cli_field_open. */
+typedef struct {
+  double field_mT, angle_deg, azimuth_deg; /* as given */
+  const char *svg;                         /* --svg FILE, or NULL */
+  int json;                                /* --json */
+} mscr_cli_field_args;
+
+#define MSCR_CLI_FIELD_OPTIONS(args)                                                                                 \
+  {"--field-mT", MSCR_CLI_NUMBER, &(args)->field_mT, 0.0, MSCR_CLI_FIELD_LIMIT_MT, 0},                               \
+      {"--angle-deg", MSCR_CLI_NUMBER, &(args)->angle_deg, -MSCR_CLI_ANGLE_LIMIT_DEG, MSCR_CLI_ANGLE_LIMIT_DEG, 0},  \
+      MSCR_CLI_AZIMUTH_OPTION(&(args)->azimuth_deg), {"--svg", MSCR_CLI_TEXT, &(args)->svg, 0, 0, 0},              \
+      {"--json", MSCR_CLI_SWITCH, &(args)->json, 0, 0, 0}
+
+/* After mscr_cli_parse: require --field-mT and --angle-deg, check that --svg can be written, open the model and
+ * check the field against its maximum. 0 with m open, or the exit code after one error line (m closed). */
+int mscr_cli_field_open(const mscr_cli_command *c, const mscr_cli_model_args *margs, const mscr_cli_field_args *f,
+                        mscr_cli_model *m);
+
 /* The flag every command that takes a field adds: --azimuth-deg ALPHA, the azimuth of the bending plane about +x
  * from the x-y plane [deg] (default 0, the planar answer), within [-360, 360]. */
 #define MSCR_CLI_AZIMUTH_OPTION(azimuth_deg)                                                           \

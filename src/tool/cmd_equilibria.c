@@ -34,31 +34,21 @@ int mscr_cmd_equilibria(int argc, char **argv)
 {
   const char *cmd = "equilibria";
   mscr_cli_model_args margs = {0};
-  double field_mT = 0.0, angle_deg = 0.0, azimuth_deg = 0.0;
-  const char *svg = NULL;
-  int json = 0;
+  mscr_cli_field_args fa = {0};
   mscr_cli_option options[] = {
       MSCR_CLI_MODEL_OPTIONS(&margs),
-      {"--field-mT", MSCR_CLI_NUMBER, &field_mT, 0.0, MSCR_CLI_FIELD_LIMIT_MT, 0},
-      {"--angle-deg", MSCR_CLI_NUMBER, &angle_deg, -MSCR_CLI_ANGLE_LIMIT_DEG, MSCR_CLI_ANGLE_LIMIT_DEG, 0},
-      MSCR_CLI_AZIMUTH_OPTION(&azimuth_deg),
-      {"--svg", MSCR_CLI_TEXT, &svg, 0, 0, 0},
-      {"--json", MSCR_CLI_SWITCH, &json, 0, 0, 0},
+      MSCR_CLI_FIELD_OPTIONS(&fa),
   };
-  mscr_cli_command c = {cmd, equilibria_help, options, sizeof options / sizeof options[0], NULL, 0, 0};
+  mscr_cli_command c = {
+      .name = cmd, .help = equilibria_help, .options = options, .n_options = sizeof options / sizeof options[0]};
   int code;
   if (mscr_cli_parse(&c, argc, argv, &code)) return code;
-  static const char *const required[] = {"--field-mT", "--angle-deg"};
-  if ((code = mscr_cli_require(&c, required, 2)) != 0) return code;
-  char why[512];
-  if (svg && mscr_check_writable(svg, why, sizeof why) != 0) return mscr_cli_error(cmd, "--svg: %s", why);
-
   mscr_cli_model m;
-  if ((code = mscr_cli_model_open(cmd, &margs, &m)) != 0) return code;
-  if ((code = mscr_cli_check_field(cmd, "--field-mT", field_mT, &m)) != 0) {
-    mscr_cli_model_close(&m);
-    return code;
-  }
+  if ((code = mscr_cli_field_open(&c, &margs, &fa, &m)) != 0) return code;
+  const double field_mT = fa.field_mT, angle_deg = fa.angle_deg, azimuth_deg = fa.azimuth_deg;
+  const char *svg = fa.svg;
+  const int json = fa.json;
+  char why[512];
 
   const double field = field_mT / MSCR_MT_PER_T, psi = mscr_cli_rad(angle_deg), alpha = mscr_cli_rad(azimuth_deg);
   mscr_equilibria_spec spec;

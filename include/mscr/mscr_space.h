@@ -151,6 +151,11 @@ void mscr_space_map_free(mscr_space_map *m);
  * the sum of their signed first moments integral rho dA. */
 double mscr_space_revolution_volume(const mscr_polygon *polygons, size_t n);
 
+/* [m^3] the volume that the part y >= 0 of the n planar outlines (in (x, y), a map's counter-clockwise outlines and
+ * clockwise holes) sweeps about the x-axis: the outlines cut at the axis, then mscr_space_revolution_volume. NAN when
+ * out of memory. */
+double mscr_space_upper_volume(const mscr_polygon *polygons, size_t n);
+
 #ifdef __cplusplus
 }
 #endif

@@ -183,42 +183,6 @@ static int draw_map(FILE *f, const mscr_workspace_map *map, mscr_cli_model *m, d
   return 0;
 }
 
-/* [m^3] The volume that the part y >= 0 of the set outlined by the n polygons sweeps about the x-axis: each polygon
- * is clipped to the half-plane y >= 0 (Sutherland-Hodgman, exact against a half-plane; a polygon cut in two keeps a
- * zero-width bridge along the axis, which adds no area and no moment) and mscr_space_revolution_volume takes the
- * result. NAN when out of memory. */
-static double upper_half_volume(const mscr_polygon *polygons, size_t n)
-{
-  double volume = 0.0;
-  for (size_t k = 0; k < n; k++) {
-    const mscr_polygon *p = &polygons[k];
-    const size_t corners = p->n_points > 0 ? p->n_points - 1 : 0; /* the first point is repeated as the last */
-    mscr_polygon half = {.n_points = 0, .xy = malloc((2 * corners + 1) * 2 * sizeof(double)), .area = 0.0};
-    if (!half.xy) return NAN;
-    for (size_t i = 0; i < corners; i++) {
-      const double *a = p->xy + 2 * i, *b = p->xy + 2 * i + 2;
-      if (a[1] >= 0.0) {
-        half.xy[2 * half.n_points] = a[0];
-        half.xy[2 * half.n_points + 1] = a[1];
-        half.n_points++;
-      }
-      if ((a[1] >= 0.0) != (b[1] >= 0.0)) {
-        half.xy[2 * half.n_points] = a[0] + a[1] / (a[1] - b[1]) * (b[0] - a[0]);
-        half.xy[2 * half.n_points + 1] = 0.0;
-        half.n_points++;
-      }
-    }
-    if (half.n_points > 0) {
-      half.xy[2 * half.n_points] = half.xy[0];
-      half.xy[2 * half.n_points + 1] = half.xy[1];
-      half.n_points++;
-    }
-    volume += mscr_space_revolution_volume(&half, 1);
-    free(half.xy);
-  }
-  return volume;
-}
-
 /* Draw the section of a map in space into f: both sets filled and outlined, the unloaded rod at the least advance and
  * the clamp. */
 static void draw_section(FILE *f, const mscr_space_map *map, const mscr_space_map_spec *sm, double length)
@@ -470,8 +434,8 @@ int mscr_cmd_workspace(int argc, char **argv)
   const double max_force = strongest ? strongest->force : 0.0;
   /* The solids that the sets' parts above the axis sweep about it: the sets are symmetric about the axis, and in
    * space every bending plane holds the same section. */
-  const double reachable_volume = upper_half_volume(map->reachable, map->n_reachable),
-               force_capable_volume = upper_half_volume(map->force_capable, map->n_force_capable);
+  const double reachable_volume = mscr_space_upper_volume(map->reachable, map->n_reachable),
+               force_capable_volume = mscr_space_upper_volume(map->force_capable, map->n_force_capable);
   if (isnan(reachable_volume) || isnan(force_capable_volume)) {
     mscr_workspace_map_free(map);
     mscr_cli_model_close(&m);

@@ -44,6 +44,16 @@ static void test_pappus_closed_forms(void)
   const double shrink = p.area / (M_PI * r * r); /* the inscribed polygon's area deficit, O(1/n^2) */
   CHECK_NEAR(mscr_space_revolution_volume(&p, 1) / shrink, 2.0 * M_PI * M_PI * R * r * r, 1e-15);
   free(p.xy);
+  /* A planar disc centred on the axis: its upper half sweeps the sphere 4/3 pi r^3, less the inscribed polygon's
+   * deficit, O(1/n^2). */
+  for (size_t i = 0; i < n; i++) {
+    xy[2 * i] = 0.02 + r * cos(2.0 * M_PI * ((double)i + 0.5) / (double)n);
+    xy[2 * i + 1] = r * sin(2.0 * M_PI * ((double)i + 0.5) / (double)n);
+  }
+  p = polygon(xy, n);
+  const double sphere = 4.0 / 3.0 * M_PI * r * r * r, deficit = 1.0 - p.area / (M_PI * r * r);
+  CHECK_NEAR(mscr_space_upper_volume(&p, 1), sphere, 2.0 * deficit * sphere);
+  free(p.xy);
   free(xy);
 }
 

@@ -33,17 +33,17 @@ double mscr_space_revolution_volume(const mscr_polygon *polygons, size_t n)
   return 2.0 * M_PI * moment / 6.0;
 }
 
-/* Clip a closed polygon to the half-plane y >= 0 (Sutherland-Hodgman: exact for any polygon against a half-plane; a
- * polygon cut in two keeps a zero-width bridge along y = 0, which adds no area and no moment). Returns 0 when out of
- * memory. */
-static int clip_upper(mscr_polygon *poly)
+/* src clipped to the half-plane y >= 0 into dst (Sutherland-Hodgman: exact for any polygon against a half-plane; a
+ * polygon cut in two keeps a zero-width bridge along y = 0, which adds no area and no moment). dst->xy is newly
+ * allocated (src and dst may be the same polygon: its old points are freed). Returns 0 when out of memory. */
+static int clip_upper(const mscr_polygon *src, mscr_polygon *dst)
 {
-  const size_t n = poly->n_points > 0 ? poly->n_points - 1 : 0; /* distinct vertices */
+  const size_t n = src->n_points > 0 ? src->n_points - 1 : 0; /* distinct vertices */
   double *out = malloc((2 * n + 2) * 2 * sizeof *out);
   if (!out) return 0;
   size_t m = 0;
   for (size_t i = 0; i < n; i++) {
-    const double *a = poly->xy + 2 * i, *b = poly->xy + 2 * ((i + 1) % n);
+    const double *a = src->xy + 2 * i, *b = src->xy + 2 * ((i + 1) % n);
     const int ina = a[1] >= 0.0, inb = b[1] >= 0.0;
     if (ina) {
       out[2 * m] = a[0];
@@ -62,19 +62,23 @@ static int clip_upper(mscr_polygon *poly)
     out[2 * m + 1] = out[1];
     m++;
   }
-  free(poly->xy);
-  poly->xy = out;
-  poly->n_points = m;
-  poly->area = m >= 4 ? mscr_outline_area(out, m) : 0.0;
+  if (src == dst) free(dst->xy);
+  dst->xy = out;
+  dst->n_points = m;
+  dst->area = m >= 4 ? mscr_outline_area(out, m) : 0.0;
   return 1;
 }
 
-/* clip_upper applied to a copy of src in dst (whose xy holds src's size). */
-static int clip_upper_copy(const mscr_polygon *src, mscr_polygon *dst)
+double mscr_space_upper_volume(const mscr_polygon *polygons, size_t n)
 {
-  memcpy(dst->xy, src->xy, 2 * src->n_points * sizeof *dst->xy);
-  dst->n_points = src->n_points;
-  return clip_upper(dst);
+  double volume = 0.0;
+  for (size_t k = 0; k < n; k++) {
+    mscr_polygon half;
+    if (!clip_upper(&polygons[k], &half)) return NAN;
+    volume += mscr_space_revolution_volume(&half, 1);
+    free(half.xy);
+  }
+  return volume;
 }
 
 /* A sample's tip as a raster vertex with its force as value; 0 when the sample is not part of the map. */
@@ -145,14 +149,11 @@ static int clipped_copy(const mscr_polygon *polys, size_t n, mscr_polygon **out,
   if (n == 0) return 1;
   mscr_polygon *c = calloc(n, sizeof *c);
   if (!c) return 0;
-  for (size_t k = 0; k < n; k++) {
-    c[k].n_points = polys[k].n_points;
-    c[k].xy = malloc(2 * polys[k].n_points * sizeof *c[k].xy);
-    if (!c[k].xy || !clip_upper_copy(&polys[k], &c[k])) {
+  for (size_t k = 0; k < n; k++)
+    if (!clip_upper(&polys[k], &c[k])) {
       mscr_outline_polygons_free(c, n);
       return 0;
     }
-  }
   *out = c;
   *n_out = n;
   return 1;
@@ -264,9 +265,9 @@ mscr_status mscr_space_map_compute(const mscr_rod *rod, const mscr_space_map_spe
     goto fail;
   }
   for (size_t k = 0; k < m->n_reachable; k++)
-    if (!clip_upper(&m->reachable[k])) goto nomem;
+    if (!clip_upper(&m->reachable[k], &m->reachable[k])) goto nomem;
   for (size_t k = 0; k < m->n_force_capable; k++)
-    if (!clip_upper(&m->force_capable[k])) goto nomem;
+    if (!clip_upper(&m->force_capable[k], &m->force_capable[k])) goto nomem;
 measure:
   for (size_t k = 0; k < m->n_reachable; k++)
     m->reachable_area += m->reachable[k].area;

@@ -10,6 +10,7 @@
 #include <gsl/gsl_errno.h>
 
 #include "mscr/mscr_contact.h"
+#include "mscr/mscr_equilibria.h"
 #include "mscr/mscr_force.h"
 #include "mscr/mscr_material.h"
 #include "mscr/mscr_reach.h"
@@ -103,6 +104,12 @@ static void test_design(const double *phi, size_t k)
   CHECK_NO_ALLOC(mscr_shape_solve(rod, 0.08, M_PI, &p, w, s1), MSCR_OK);
   CHECK_NO_ALLOC(mscr_shape_solve(rod, 0.05, 2.0, &p, w, s1), MSCR_OK);
   CHECK_NO_ALLOC(mscr_shape_continue(rod, s1, 0.0505, 2.0, &p, w, s2), MSCR_OK);
+  /* Every equilibrium at a field, the ramp's state into s2. */
+  mscr_equilibria_spec es;
+  mscr_equilibria_spec_default(&es);
+  mscr_equilibrium eq[MSCR_EQUILIBRIA_MAX];
+  size_t n_eq = 0;
+  CHECK_NO_ALLOC(mscr_equilibria(rod, 0.05, 2.5, &es, &p, w, eq, MSCR_EQUILIBRIA_MAX, &n_eq, s2), MSCR_OK);
   CHECK_NO_ALLOC(mscr_contact_solve(rod, s1, 0.07, &p, w, s2), MSCR_OK);
   /* Force: one attainable, one not. */
   CHECK_NO_ALLOC(mscr_force(rod, s1, 1e-3, 0.08, &p, w, &(mscr_force_result){0}, s2), MSCR_OK);

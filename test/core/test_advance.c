@@ -155,6 +155,44 @@ static void test_rigid_shaft_translates(void)
   mscr_rod_free(moved);
 }
 
+/* The ramp at a field just short of psi = pi on an advanced rod: the branch from zero turns sharply at the straight
+ * rod's buckling field, and the ramp must turn with it onto the state bent toward the field's side, which converges
+ * to the psi = pi answer (by convention the one bent upward) as the imperfection vanishes. A first continuation step
+ * past the buckling field once landed on the straight rod's unstable continuation instead. */
+static void test_ramp_near_symmetric_field(void)
+{
+  mscr_material m;
+  mscr_params p;
+  mscr_material_default(&m);
+  mscr_params_default(&p);
+  mscr_rod *rod = NULL;
+  CHECK_STATUS(mscr_rod_from_design(&m, OPTIMUM, 10, &p, &rod, NULL, 0), MSCR_OK);
+  mscr_shaft shaft;
+  mscr_shaft_default(&shaft, &m);
+  const double advances[] = {0.002, 0.00972, 0.014, 0.02};
+  for (size_t i = 0; i < sizeof advances / sizeof advances[0]; i++) {
+    mscr_rod *adv = NULL;
+    CHECK_STATUS(mscr_rod_advance(rod, &shaft, advances[i], &adv, NULL, 0), MSCR_OK);
+    mscr_scratch *w = mscr_scratch_alloc(adv->n_elements);
+    mscr_state *at_pi = mscr_state_alloc(adv->n_elements), *near = mscr_state_alloc(adv->n_elements);
+    for (double b = 0.004; b < 0.03; b += 0.004) {
+      CHECK_STATUS(mscr_shape_solve(adv, b, M_PI, &p, w, at_pi), MSCR_OK);
+      for (double d = 1e-7; d <= 1e-5; d *= 100.0) {
+        CHECK_STATUS(mscr_shape_solve(adv, b, M_PI - d, &p, w, near), MSCR_OK);
+        CHECK_MSG(near->stable_in_plane && near->tip_y >= 0.0, "s %g m, %g T, pi - %g: stable %d, tip y %g m",
+                  advances[i], b, d, near->stable_in_plane, near->tip_y);
+        const double gap = hypot(near->tip_x - at_pi->tip_x, near->tip_y - at_pi->tip_y);
+        CHECK_MSG(gap <= 1.0 * d, "s %g m, %g T, pi - %g: %g m from the psi = pi state", advances[i], b, d, gap);
+      }
+    }
+    mscr_state_free(near);
+    mscr_state_free(at_pi);
+    mscr_scratch_free(w);
+    mscr_rod_free(adv);
+  }
+  mscr_rod_free(rod);
+}
+
 static void test_errors(void)
 {
   mscr_material m;
@@ -196,6 +234,7 @@ int main(void)
   test_zero_advance();
   test_soft_shaft_is_a_longer_rod();
   test_rigid_shaft_translates();
+  test_ramp_near_symmetric_field();
   test_errors();
   return mscr_test_report("test_advance");
 }

@@ -217,6 +217,13 @@ mscr_status mscr_branch_trace(const mscr_rod *rod, double field_angle, double b_
       tt = -tt;
       tb = -tb;
     }
+    /* The orientation of the start itself: a first step that lands beyond a nearly symmetric bifurcation (psi
+     * close to pi, where the branch from zero turns sharply) on the straight rod's unstable continuation has the
+     * other sign, and is refused like any later one. */
+    if (orient == 0 && !deflate) {
+      const double det0 = e.f_t * tb - e.f_beta * tt;
+      if (det0 != 0.0) orient = det0 > 0.0 ? 1 : -1;
+    }
     double hmax = p->step_max / FIELD_SCALE;
     if (fabs(tt) * hmax > p->angle_step_max) hmax = p->angle_step_max / fabs(tt);
     if (h > hmax) h = hmax;

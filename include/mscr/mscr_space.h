@@ -62,8 +62,9 @@ typedef struct {
   double press_force;     /* [N] > 0: only answers from which raising the field in the same direction up to
                              reach.max_field presses on the target with this force count (reach to press); 0
                              (default): any answer. */
-  unsigned advance_samples; /* advances tried across a range before the best is refined, 2 to
-                               MSCR_SPACE_REACH_SAMPLES_MAX. Default 6. */
+  unsigned advance_samples; /* n, 2 to MSCR_SPACE_REACH_SAMPLES_MAX: across a range the coarse picture is taken at
+                               2 n - 1 advances, and the planar reach samples n of them when the curve of solutions
+                               gives no answer. Default 6. */
 } mscr_space_reach_spec;
 
 /* Fill s with the defaults documented above, for the rod material m. */
@@ -88,12 +89,18 @@ typedef struct {
 
 /* The field (|B1|, psi, alpha) and the advance s in [advance_min, advance_max] whose step-1 tip lands on the target
  * [m]: the target's bending plane has azimuth alpha (mscr_space_plane_of), where the planar reach of the advanced rod
- * solves it. Over a range of advances the smallest |B1| wins, ties to the smallest s: the range is sampled at
- * advance_samples advances and at the one that puts the unloaded tip at the target's x, and the local minima of the
- * sampled answers (by field; by the distance to the target where the tip does not reach it, so that a thin reachable
- * set passing between two samples is found) are refined by golden-section search between their neighbours, the best
- * first, until one reaches. With press_force, an answer counts only when mscr_force from it
- * reaches the force by reach.max_field; when none does, the best force available is reported (pressable = 0).
+ * solves it. Over a range of advances the smallest |B1| wins, ties to the smallest s. With s free the solutions
+ * (B1, psi, s) form curves, and a target is typically reachable only over a narrow window of advances (the reachable
+ * set of one advance is a thin crescent). The search takes the coarse picture of the workspace (the planar reach's
+ * first guesses) at 2 advance_samples - 1 advances, tracks the full rod from its nearest points onto the target with
+ * all three unknowns free, follows each curve of solutions toward smaller fields to its least (a minimum, or a bound
+ * of the range, of psi or of the field) and confirms the best by the planar reach at its advance (a fresh ramp from
+ * zero). When that gives no counted answer, or one whose field is well above the coarse picture's, the range is
+ * sampled at advance_samples advances and at the one that puts the unloaded tip at the target's x, and the local
+ * minima of the sampled answers (by field; by the distance to the target where the tip does not reach it) are
+ * refined by golden-section search between their neighbours, the best first, until one reaches; the best answer of
+ * both stands. With press_force, an answer counts only when mscr_force from it reaches the force by reach.max_field;
+ * when none does, the best force available is reported (pressable = 0).
  * rod is the design's plain rod (not advanced); the advanced rods and their scratch are allocated here.
  * MSCR_OK when reachable (and pressable, with press_force); MSCR_EUNREACHABLE with the nearest tip found;
  * MSCR_EUNATTAINABLE when reachable but no answer presses with the force; MSCR_EINVAL with a sentence for a

@@ -113,6 +113,45 @@ static void test_round_trips(void)
   mscr_rod_free(f.rod);
 }
 
+/* Over a range the answer is the smallest field of any advance in it: against a dense scan of the range, 0.1 mm apart,
+ * each advance solved alone by the planar reach. The scan can only miss the narrow windows of advances from which a
+ * target is reachable, never find a smaller field than the answer's. */
+static void test_range_against_scan(void)
+{
+  fixture f;
+  open_fixture(&f);
+  mscr_space_reach_spec spec, one;
+  mscr_space_reach_spec_default(&spec, &f.m);
+  spec.advance_max = 0.02;
+  gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+  gsl_rng_set(rng, 5);
+  int scanned = 0;
+  for (int n = 0; n < 4; n++) {
+    const double s = 0.02 * gsl_rng_uniform(rng), b = 0.01 + 0.05 * gsl_rng_uniform(rng),
+                 psi = M_PI * (0.2 + 0.7 * gsl_rng_uniform(rng)), alpha = M_PI * (2.0 * gsl_rng_uniform(rng) - 1.0);
+    double target[3];
+    if (!forward(&f, &spec.shaft, s, b, psi, alpha, target, NULL, 0.0)) continue;
+    mscr_space_reach_result r, e;
+    CHECK_STATUS(mscr_space_reach(f.rod, target, &spec, &f.p, &r, NULL, 0), MSCR_OK);
+    double least = INFINITY, at = NAN;
+    one = spec;
+    for (int k = 0; k <= 200; k++) {
+      one.advance_min = one.advance_max = 1e-4 * k;
+      if (mscr_space_reach(f.rod, target, &one, &f.p, &e, NULL, 0) == MSCR_OK && e.field < least) {
+        least = e.field;
+        at = e.advance;
+      }
+    }
+    CHECK(isfinite(least));
+    CHECK_MSG(r.field <= least * (1.0 + 1e-9) + 1e-9, "target %d: %.9g T at %.6g m, above the scan's %.9g T at %.6g m",
+              n, r.field, r.advance, least, at);
+    scanned++;
+  }
+  CHECK(scanned >= 3);
+  gsl_rng_free(rng);
+  mscr_rod_free(f.rod);
+}
+
 /* A target on the axis beyond the unloaded tip: advancing puts the tip there with no field. */
 static void test_axis_target(void)
 {
@@ -202,6 +241,7 @@ int main(void)
 {
   gsl_set_error_handler_off();
   test_round_trips();
+  test_range_against_scan();
   test_axis_target();
   test_press();
   test_errors();

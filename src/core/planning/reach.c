@@ -13,6 +13,7 @@
 #include "mscr/mscr_contact.h"
 #include "mscr/mscr_reach.h"
 #include "mscr/mscr_shape.h"
+#include "reach_point.h"
 #include "solver.h"
 
 void mscr_reach_spec_default(mscr_reach_spec *s)
@@ -26,8 +27,8 @@ void mscr_reach_spec_default(mscr_reach_spec *s)
   s->map_retry_margin = 2.0;
 }
 
-/* Field angles of the coarse workspace picture over [0, pi]. */
-enum { COARSE_ANGLES = 19, CANDIDATES_MAX = 4 };
+/* Separate candidates of the coarse picture searched at the most. */
+enum { CANDIDATES_MAX = 4 };
 /* A solution whose field can drop by this much with the tip still within tolerance lies in a valley of near-equal tips
  * [T], and the smallest field of that valley is located to VALLEY_FIELD_TOL. */
 static const double VALLEY_FIELD = 1e-4;
@@ -48,16 +49,8 @@ static const double PSI_BELOW_AXIS_MAX = M_PI - 1e-7;
  * retry with the built-in guesses. */
 enum { REACH_CHECK_STATE = 0, REACH_RETRY_STATE = 1 };
 
-typedef struct {
-  double b, psi, t;        /* field, field angle, tip angle of the tracked step-1 state */
-  double x, y;             /* tip */
-  double xb, xp, yb, yp;   /* d(tip)/d(b, psi) along the equilibrium */
-  double dtb, dtp;         /* d(t)/d(b, psi) */
-} reach_point;
-
-/* Solve step 1 at (b, psi) by Newton on the tip angle from *guess and fill the tip and its derivatives. */
-static int reach_eval(const mscr_rod *rod, double b, double psi, double guess, const mscr_params *p,
-                      reach_point *o)
+int mscr_reach_point_eval(const mscr_rod *rod, double b, double psi, double guess, const mscr_params *p,
+                          mscr_reach_point *o)
 {
   mscr_direction dir;
   mscr_direction_set(&dir, psi);
@@ -79,16 +72,20 @@ static int reach_eval(const mscr_rod *rod, double b, double psi, double guess, c
   o->yb = s.y_b + s.y_t * o->dtb;
   o->xp = s.x_psi + s.x_t * o->dtp;
   o->yp = s.y_psi + s.y_t * o->dtp;
+  o->r = s.r;
+  o->rt = s.r_t;
+  o->xt = s.x_t;
+  o->yt = s.y_t;
   return 1;
 }
 
 /* Levenberg-Marquardt on the tip residual over b in [0, b_max], psi in [0, psi_max], from a start whose tip angle
  * guess is t0. Ends at the target or at the nearest point it can find. */
 static int reach_search(const mscr_rod *rod, double tx, double ty, double b0, double psi0, double t0, double b_max,
-                        double psi_max, double tol, const mscr_params *p, reach_point *best)
+                        double psi_max, double tol, const mscr_params *p, mscr_reach_point *best)
 {
-  reach_point cur;
-  if (!reach_eval(rod, b0, psi0, t0, p, &cur)) return 0;
+  mscr_reach_point cur;
+  if (!mscr_reach_point_eval(rod, b0, psi0, t0, p, &cur)) return 0;
   double lambda = 1e-3;
   for (unsigned it = 0; it < LM_MAX_ITER; it++) {
     const double ex = cur.x - tx, ey = cur.y - ty, err = hypot(ex, ey);
@@ -114,8 +111,8 @@ static int reach_search(const mscr_rod *rod, double tx, double ty, double b0, do
       double b = fmin(fmax(cur.b + d1 * LM_FIELD_SCALE, 0.0), b_max);
       double psi = fmin(fmax(cur.psi + d2, 0.0), psi_max);
       const double t_guess = cur.t + cur.dtb * (b - cur.b) + cur.dtp * (psi - cur.psi);
-      reach_point trial;
-      if (reach_eval(rod, b, psi, t_guess, p, &trial) && hypot(trial.x - tx, trial.y - ty) < err) {
+      mscr_reach_point trial;
+      if (mscr_reach_point_eval(rod, b, psi, t_guess, p, &trial) && hypot(trial.x - tx, trial.y - ty) < err) {
         cur = trial;
         lambda = fmax(lambda / 3.0, 1e-9);
         improved = 1;
@@ -133,7 +130,7 @@ static int reach_search(const mscr_rod *rod, double tx, double ty, double b0, do
  * the target). Near the straight rod the map (B1, psi) -> tip is nearly degenerate, a curved valley in which a
  * damped search creeps; following the solution as the target moves keeps every Newton step short and accurate.
  * Returns 1 at the target, 0 when the path leaves the allowed fields (the caller then looks for the nearest tip). */
-static int reach_track(const mscr_rod *rod, double tx, double ty, reach_point *cur, double b_max, double psi_max,
+static int reach_track(const mscr_rod *rod, double tx, double ty, mscr_reach_point *cur, double b_max, double psi_max,
                        double tol, const mscr_params *p)
 {
   const double x0 = cur->x, y0 = cur->y;
@@ -144,7 +141,7 @@ static int reach_track(const mscr_rod *rod, double tx, double ty, reach_point *c
     const double ln = fmin(1.0, lambda + dl);
     const double gx = x0 + ln * (tx - x0), gy = y0 + ln * (ty - y0);
     const double goal_tol = ln == 1.0 ? 0.25 * tol : fmax(0.25 * tol, 1e-3 * dl * hypot(tx - x0, ty - y0));
-    reach_point pt = *cur;
+    mscr_reach_point pt = *cur;
     int converged = 0;
     for (unsigned it = 0; it < 8; it++) {
       const double ex = pt.x - gx, ey = pt.y - gy;
@@ -162,9 +159,9 @@ static int reach_track(const mscr_rod *rod, double tx, double ty, reach_point *c
       }
       const double b = pt.b + db, psi = pt.psi + dp;
       if (b < 0.0 || b > b_max || psi < 0.0 || psi > psi_max) break;
-      reach_point next;
+      mscr_reach_point next;
       evaluations++;
-      if (!reach_eval(rod, b, psi, pt.t + pt.dtb * db + pt.dtp * dp, p, &next)) break;
+      if (!mscr_reach_point_eval(rod, b, psi, pt.t + pt.dtb * db + pt.dtp * dp, p, &next)) break;
       pt = next;
     }
     if (converged) {
@@ -178,14 +175,14 @@ static int reach_track(const mscr_rod *rod, double tx, double ty, reach_point *c
   return 1;
 }
 
-static double best_distance(const reach_point *pt, double tx, double ty) { return hypot(pt->x - tx, pt->y - ty); }
+static double best_distance(const mscr_reach_point *pt, double tx, double ty) { return hypot(pt->x - tx, pt->y - ty); }
 
 /* The nearest tip to the target at a fixed field: Gauss-Newton on the field angle from pt (updated in place). */
 static double nearest_at_field(const mscr_rod *rod, double tx, double ty, double b, double psi_max,
-                               const mscr_params *p, reach_point *pt)
+                               const mscr_params *p, mscr_reach_point *pt)
 {
-  reach_point cur;
-  if (!reach_eval(rod, b, pt->psi, pt->t + pt->dtb * (b - pt->b), p, &cur)) return INFINITY;
+  mscr_reach_point cur;
+  if (!mscr_reach_point_eval(rod, b, pt->psi, pt->t + pt->dtb * (b - pt->b), p, &cur)) return INFINITY;
   double err = hypot(cur.x - tx, cur.y - ty);
   for (int it = 0; it < 12; it++) {
     const double g = (cur.x - tx) * cur.xp + (cur.y - ty) * cur.yp, h = cur.xp * cur.xp + cur.yp * cur.yp;
@@ -195,8 +192,8 @@ static double nearest_at_field(const mscr_rod *rod, double tx, double ty, double
     int moved = 0;
     for (int half = 0; half < 6 && !moved; half++, dp *= 0.5) {
       const double psi = fmin(fmax(cur.psi + dp, 0.0), psi_max);
-      reach_point next;
-      if (psi != cur.psi && reach_eval(rod, b, psi, cur.t + cur.dtp * (psi - cur.psi), p, &next) &&
+      mscr_reach_point next;
+      if (psi != cur.psi && mscr_reach_point_eval(rod, b, psi, cur.t + cur.dtp * (psi - cur.psi), p, &next) &&
           hypot(next.x - tx, next.y - ty) < err) {
         cur = next;
         err = hypot(cur.x - tx, cur.y - ty);
@@ -214,9 +211,9 @@ static double nearest_at_field(const mscr_rod *rod, double tx, double ty, double
  * may stop anywhere along it: walk along the valley (the nearest tip at each field) toward the target first, then
  * down to the smallest field that still lands within tol. Returns 1 with *pt at that field when one is found. */
 static int smallest_field(const mscr_rod *rod, double tx, double ty, double b_max, double psi_max, double tol,
-                          const mscr_params *p, reach_point *pt)
+                          const mscr_params *p, mscr_reach_point *pt)
 {
-  reach_point cur = *pt;
+  mscr_reach_point cur = *pt;
   double err = hypot(cur.x - tx, cur.y - ty);
   if (err > tol) {
     /* Walk in the field direction that brings the valley floor closer, with growing steps. */
@@ -227,7 +224,7 @@ static int smallest_field(const mscr_rod *rod, double tx, double ty, double b_ma
       for (int d = (dir ? dir : 1); !moved && d >= -1; d -= 2) {
         if (dir && d != dir) break;
         const double b = fmin(fmax(cur.b + d * step, 0.0), b_max);
-        reach_point next = cur;
+        mscr_reach_point next = cur;
         const double e = nearest_at_field(rod, tx, ty, b, psi_max, p, &next);
         if (e < err) {
           cur = next;
@@ -248,12 +245,12 @@ static int smallest_field(const mscr_rod *rod, double tx, double ty, double b_ma
   }
   /* An isolated solution stays: the tolerance only blurs its field by micro-teslas. In a valley, where a field
    * VALLEY_FIELD lower still lands, slide down by doubling steps and then bisect to VALLEY_FIELD_TOL. */
-  reach_point probe = cur;
+  mscr_reach_point probe = cur;
   if (cur.b < VALLEY_FIELD || nearest_at_field(rod, tx, ty, cur.b - VALLEY_FIELD, psi_max, p, &probe) > tol) {
     *pt = cur;
     return 1;
   }
-  reach_point best = probe;
+  mscr_reach_point best = probe;
   double step = 2.0 * VALLEY_FIELD, lo = 0.0;
   while (best.b > 0.0) {
     const double b = fmax(best.b - step, 0.0);
@@ -267,7 +264,7 @@ static int smallest_field(const mscr_rod *rod, double tx, double ty, double b_ma
   }
   /* Regula falsi (Illinois) on d(B) - tol, the nearest tip's distance along the valley floor. */
   double hi = best.b, f_hi = best_distance(&best, tx, ty) - tol;
-  reach_point at_lo = best;
+  mscr_reach_point at_lo = best;
   double f_lo = nearest_at_field(rod, tx, ty, lo, psi_max, p, &at_lo) - tol;
   int side = 0;
   while (hi - lo > VALLEY_FIELD_TOL && isfinite(f_lo)) {
@@ -302,15 +299,12 @@ static int seed_by_field(const void *a, const void *b)
   return (x->b > y->b) - (x->b < y->b);
 }
 
-/* Seeds from the coarse rod's branches: for each field angle, the point of its tip curve nearest the target. */
-static size_t coarse_seeds(const mscr_rod *rod, double tx, double ty, double b_max, double psi_max,
-                           const mscr_params *p, mscr_scratch *ws, seed *out)
+void mscr_reach_coarse_picture(const mscr_rod *rod, double tx, double ty, double b_max, double psi_max,
+                               const mscr_params *p, mscr_scratch *ws, mscr_reach_coarse *out)
 {
   mscr_params pc = *p;
   pc.elements = rod->n_voxels;
   const size_t nv = rod->n_voxels, ns = rod->n_shaft, per = (rod->n_elements - ns) / nv;
-  seed per_angle[COARSE_ANGLES];
-  size_t n = 0;
   /* The coarse rod has one element per voxel, with the voxels' stiffness and moment, behind a shaft of elements about
    * a voxel long; it and its scratch are the caller's scratch's, sized for as many elements as the rod has. */
   mscr_rod *c = ws->coarse_rod;
@@ -340,9 +334,9 @@ static size_t coarse_seeds(const mscr_rod *rod, double tx, double ty, double b_m
     c->rigid[ncs + v] = rod->rigid[e];
   }
   const double unloaded_x = mscr_rod_unloaded_tip(rod);
-  for (size_t j = 0; j < COARSE_ANGLES; j++) {
-    const double psi = psi_max * (double)j / (double)(COARSE_ANGLES - 1);
-    seed s = {.b = 0.0, .psi = psi, .t = 0.0, .distance = hypot(unloaded_x - tx, ty)};
+  for (size_t j = 0; j < MSCR_REACH_COARSE_ANGLES; j++) {
+    const double psi = psi_max * (double)j / (double)(MSCR_REACH_COARSE_ANGLES - 1);
+    mscr_reach_coarse s = {.b = 0.0, .psi = psi, .t = 0.0, .distance = hypot(unloaded_x - tx, ty)};
     if (mscr_branch_trace(c, psi, b_max, &pc, w) == MSCR_OK) {
       mscr_direction dir;
       mscr_direction_set(&dir, psi);
@@ -368,15 +362,25 @@ static size_t coarse_seeds(const mscr_rod *rod, double tx, double ty, double b_m
         pb = q.b;
       }
     }
-    per_angle[j] = s;
+    out[j] = s;
   }
-  /* Local minima of the distance over the field angle are the separate candidates; the search from each finds its
-   * own solution. */
-  for (size_t j = 0; j < COARSE_ANGLES && n < CANDIDATES_MAX; j++) {
+}
+
+/* Seeds from the coarse picture: the local minima of the distance over the field angle are the separate candidates;
+ * the search from each finds its own solution. */
+static size_t coarse_seeds(const mscr_rod *rod, double tx, double ty, double b_max, double psi_max,
+                           const mscr_params *p, mscr_scratch *ws, seed *out)
+{
+  mscr_reach_coarse per_angle[MSCR_REACH_COARSE_ANGLES];
+  mscr_reach_coarse_picture(rod, tx, ty, b_max, psi_max, p, ws, per_angle);
+  size_t n = 0;
+  for (size_t j = 0; j < MSCR_REACH_COARSE_ANGLES && n < CANDIDATES_MAX; j++) {
     const double d = per_angle[j].distance;
     const int left = j == 0 || per_angle[j - 1].distance >= d;
-    const int right = j + 1 == COARSE_ANGLES || per_angle[j + 1].distance > d;
-    if (left && right) out[n++] = per_angle[j];
+    const int right = j + 1 == MSCR_REACH_COARSE_ANGLES || per_angle[j + 1].distance > d;
+    if (left && right)
+      out[n++] = (seed){.b = per_angle[j].b, .psi = per_angle[j].psi, .t = per_angle[j].t,
+                        .distance = per_angle[j].distance};
   }
   qsort(out, n, sizeof *out, seed_by_field);
   return n;
@@ -431,8 +435,8 @@ mscr_status mscr_reach(const mscr_rod *rod, double target_x, double target_y, co
   /* Seeds are in increasing field; each may lead to its own solution, and the smallest field wins. */
   for (size_t c = 0; c < n; c++) {
     if (found && seeds[c].b >= result->field) break;
-    reach_point rp;
-    if (!reach_eval(rod, seeds[c].b, seeds[c].psi, seeds[c].t, p, &rp)) continue;
+    mscr_reach_point rp;
+    if (!mscr_reach_point_eval(rod, seeds[c].b, seeds[c].psi, seeds[c].t, p, &rp)) continue;
     if (!reach_track(rod, tx, ty, &rp, s->max_field, psi_max, s->tolerance, p) &&
         !reach_search(rod, tx, ty, rp.b, rp.psi, rp.t, s->max_field, psi_max, s->tolerance, p, &rp))
       continue;

@@ -55,6 +55,13 @@ mscr_status mscr_equilibria(const mscr_rod *rod, double field, double field_angl
                             const mscr_params *p, mscr_scratch *w, mscr_equilibrium *out, size_t capacity,
                             size_t *count, mscr_state *ramp_state);
 
+/* The whole state of the step-1 equilibrium of tip angle tip_angle [rad] at field [T] and field_angle [rad] (an
+ * equilibrium's tip_angle from mscr_equilibria): its angles by the shot from the tip, its tip and both verdicts, into
+ * state (a K-element state). Its clamp residual is not checked: a tip angle that is not a root gives the shot's state
+ * all the same. MSCR_EINVAL for a non-finite or negative field, non-finite angles, a state of another size. */
+mscr_status mscr_equilibrium_state(const mscr_rod *rod, double field, double field_angle, double tip_angle,
+                                   const mscr_params *p, mscr_scratch *w, mscr_state *state);
+
 #ifdef __cplusplus
 }
 #endif

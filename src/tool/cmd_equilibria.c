@@ -70,14 +70,25 @@ int mscr_cmd_equilibria(int argc, char **argv)
                                        : NULL;
 
   if (svg && s == MSCR_OK) {
+    /* Every equilibrium is drawn whole: its state from its tip angle. */
+    mscr_state *states[MSCR_EQUILIBRIA_MAX] = {NULL};
+    int drawn = 1;
+    for (size_t k = 0; k < shown && drawn; k++)
+      drawn = (states[k] = mscr_state_alloc(m.rod->n_elements)) != NULL &&
+              mscr_equilibrium_state(m.rod, field, psi, eq[k].tip_angle, &m.params, m.workspace, states[k]) == MSCR_OK;
     const mscr_fig_equilibria_input in = {.rod = m.rod,
                                           .field = field,
                                           .field_angle = psi,
                                           .azimuth = alpha,
                                           .equilibria = eq,
+                                          .states = (const mscr_state *const *)states,
                                           .n = shown,
                                           .ramp = m.state};
-    if (mscr_fig_space_equilibria_write(svg, &in, why, sizeof why) != 0) {
+    if (!drawn) snprintf(why, sizeof why, "out of memory for the equilibria's states");
+    drawn = drawn && mscr_fig_space_equilibria_write(svg, &in, why, sizeof why) == 0;
+    for (size_t k = 0; k < shown; k++)
+      mscr_state_free(states[k]);
+    if (!drawn) {
       mscr_cli_model_close(&m);
       fprintf(stderr, "mscr %s: --svg: %s\n", cmd, why);
       return MSCR_EXIT_NO_SOLUTION;

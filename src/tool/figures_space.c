@@ -220,8 +220,11 @@ static int draw_equilibria(FILE *out, const void *arg_, char *why, size_t why_si
     x0 = fmin(x0, x[i]), x1 = fmax(x1, x[i]), y0 = fmin(y0, y[i]), y1 = fmax(y1, y[i]);
   }
   for (size_t k = 0; k < in->n; k++) {
-    const double ex = in->equilibria[k].tip_x * M_TO_MM, ey = in->equilibria[k].tip_y * M_TO_MM;
-    x0 = fmin(x0, ex), x1 = fmax(x1, ex), y0 = fmin(y0, ey), y1 = fmax(y1, ey);
+    mscr_space_centerline(rod, in->states[k], 0.0, xyz);
+    for (size_t i = 0; i < n; i++) {
+      const double ex = xyz[3 * i] * M_TO_MM, ey = xyz[3 * i + 1] * M_TO_MM;
+      x0 = fmin(x0, ex), x1 = fmax(x1, ex), y0 = fmin(y0, ey), y1 = fmax(y1, ey);
+    }
   }
 
   mscr_svg s;
@@ -240,6 +243,23 @@ static int draw_equilibria(FILE *out, const void *arg_, char *why, size_t why_si
   const double straight_x[2] = {0.0, total}, straight_y[2] = {0.0, 0.0};
   mscr_svg_polyline(&a, straight_x, straight_y, 2, "#bbbbbb", 1.0, "4,3");
   const size_t base = rod->offset > 0.0 ? 1 : rod->n_shaft;
+  /* Every other equilibrium's centreline in its verdict's colour (dashed when unstable in the plane), then the ramp's
+   * on top. */
+  for (size_t k = 0; k < in->n; k++) {
+    if (in->equilibria[k].ramp) continue;
+    mscr_space_centerline(rod, in->states[k], 0.0, xyz);
+    for (size_t i = 0; i < n; i++) {
+      x[i] = xyz[3 * i] * M_TO_MM;
+      y[i] = xyz[3 * i + 1] * M_TO_MM;
+    }
+    mscr_svg_polyline(&a, x, y, n, verdict_color(&in->equilibria[k]), 1.2,
+                      in->equilibria[k].stable_in_plane ? NULL : "5,3");
+  }
+  mscr_space_centerline(rod, in->ramp, 0.0, xyz);
+  for (size_t i = 0; i < n; i++) {
+    x[i] = xyz[3 * i] * M_TO_MM;
+    y[i] = xyz[3 * i + 1] * M_TO_MM;
+  }
   if (base > 0) mscr_svg_polyline(&a, x, y, base + 1, COLOR_SHAFT, 2.5, NULL);
   mscr_svg_polyline(&a, x + base, y + base, n - base, "#333333", 1.8, NULL);
   for (size_t k = 0; k < in->n; k++) {
@@ -265,7 +285,7 @@ static int draw_equilibria(FILE *out, const void *arg_, char *why, size_t why_si
   const mscr_svg_legend_entry legend[] = {
       {"stable in 3-D", COLOR_STABLE, NULL, 1},
       {"stable in the plane only", COLOR_IN_PLANE_ONLY, NULL, 1},
-      {"unstable in the plane", COLOR_UNSTABLE, NULL, 1},
+      {"unstable (dashed)", COLOR_UNSTABLE, NULL, 1},
       {"ramp's state (ringed tip)", "#333333", NULL, 0},
       {"straight rod", "#bbbbbb", "4,3", 0},
   };

@@ -15,21 +15,22 @@
 int mscr_fig_space_shape_write(const char *path, const mscr_rod *rod, const mscr_state *state, double azimuth,
                                char *why, size_t why_size);
 
-/* What the equilibria figure shows: the field, the n equilibria found (sorted by tip angle) and the ramp's state,
- * whose centreline is drawn. */
+/* What the equilibria figure shows: the field, the n equilibria found (sorted by tip angle) with their states, and
+ * the ramp's state. */
 typedef struct {
   const mscr_rod *rod;
   double field;       /* [T] */
   double field_angle; /* [rad] psi, in the bending plane */
   double azimuth;     /* [rad] alpha of the bending plane */
   const mscr_equilibrium *equilibria;
+  const mscr_state *const *states; /* the state of each equilibrium, drawn whole */
   size_t n;
   const mscr_state *ramp; /* the state the ramp from zero reaches */
 } mscr_fig_equilibria_input;
 
-/* The tips of every equilibrium in the bending plane's own coordinates (x, y'), coloured by verdict (stable in 3-D,
- * stable in the plane only, unstable in the plane), the ramp's state drawn whole and ringed, and the field's
- * direction. Returns 0, or -1 with why. */
+/* Every equilibrium in the bending plane's own coordinates (x, y'), its centreline and tip coloured by verdict (stable
+ * in 3-D, stable in the plane only, unstable in the plane: dashed), the ramp's state drawn dark with its tip ringed,
+ * and the field's direction. Returns 0, or -1 with why. */
 int mscr_fig_space_equilibria_write(const char *path, const mscr_fig_equilibria_input *in, char *why, size_t why_size);
 
 #endif /* MSCR_TOOL_FIGURES_SPACE_H */

@@ -161,6 +161,8 @@ for f in shape eq; do
 done
 n=$(grep -c '<circle' "$WORK/eq.svg")
 if [ "$n" -ge 5 ]; then pass; else fail "eq.svg: $n circles for 3 equilibria, the ring and the clamp"; fi
+n=$(grep -c '<polyline' "$WORK/eq.svg")
+if [ "$n" -ge 4 ]; then pass; else fail "eq.svg: $n polylines for the 3 equilibria's centrelines and the straight rod"; fi
 run shape --design "$OPT" --field-mT 40 --angle-deg 120 --advance-m -1 --svg "$WORK/none.svg"
 expect_rc 2 "shape --svg with a negative advance"
 if [ ! -e "$WORK/none.svg" ]; then pass; else fail "a refused shape --svg wrote its file"; fi

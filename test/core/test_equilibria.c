@@ -181,6 +181,16 @@ static void test_far_side(void)
       far_side = 1;
       CHECK(!eq[e].ramp);
       CHECK(eq[e].stable_in_plane && !eq[e].stable_out_of_plane);
+      /* Its whole state, from its tip angle alone, is the state the continuation followed. */
+      mscr_state *whole = mscr_state_alloc(p.elements);
+      CHECK_STATUS(mscr_equilibrium_state(rod, 0.05, -170.0 * DEG, eq[e].tip_angle, &p, w, whole), MSCR_OK);
+      double gap = 0.0;
+      for (size_t i = 0; i < p.elements; i++)
+        gap = fmax(gap, fabs(whole->theta[i] - s->theta[i]));
+      CHECK_MSG(gap <= 1e-8, "the equilibrium's state is %g rad from the followed one", gap);
+      CHECK(whole->stable_in_plane == 1 && whole->stable_out_of_plane == 0 && !whole->stable);
+      CHECK(fabs(whole->tip_x - eq[e].tip_x) <= 1e-15 && fabs(whole->tip_y - eq[e].tip_y) <= 1e-15);
+      mscr_state_free(whole);
     }
   CHECK_MSG(far_side, "the followed state (tip angle %.6f) is among the %zu equilibria", s->tip_angle, n);
   mscr_rod_free(rod);
@@ -215,6 +225,9 @@ static void test_errors(void)
   mscr_equilibria_spec_default(&spec);
   CHECK_STATUS(mscr_equilibria(rod, 0.045, M_PI, &spec, &p, w, eq, 1, &n, ramp), MSCR_EINVAL);
   CHECK(n >= 3);
+  CHECK_STATUS(mscr_equilibrium_state(rod, 0.01, 0.0, NAN, &p, w, ramp), MSCR_EINVAL);
+  CHECK_STATUS(mscr_equilibrium_state(rod, -0.01, 0.0, 0.1, &p, w, ramp), MSCR_EINVAL);
+  CHECK_STATUS(mscr_equilibrium_state(rod, 0.01, 0.0, 0.1, &p, w, small), MSCR_EINVAL);
   mscr_rod_free(rod);
   mscr_state_free(ramp);
   mscr_state_free(small);

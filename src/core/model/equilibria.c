@@ -266,3 +266,19 @@ mscr_status mscr_equilibria(const mscr_rod *rod, double field, double field_angl
   }
   return found > capacity || found > MSCR_EQUILIBRIA_MAX ? MSCR_EINVAL : MSCR_OK;
 }
+
+mscr_status mscr_equilibrium_state(const mscr_rod *rod, double field, double field_angle, double tip_angle,
+                                   const mscr_params *p, mscr_scratch *w, mscr_state *state)
+{
+  if (!rod || !p || !w || !state || state->n_elements != rod->n_elements || w->capacity < rod->n_elements)
+    return MSCR_EINVAL;
+  if (!isfinite(field) || field < 0.0 || !isfinite(field_angle) || !isfinite(tip_angle)) return MSCR_EINVAL;
+  mscr_direction dir;
+  mscr_direction_set(&dir, field_angle);
+  mscr_shot1 shot;
+  mscr_shoot1(rod, tip_angle, field, &dir, 0, state->theta, &shot);
+  mscr_state_finish(rod, state, field, &dir, 0.0, 0.0, 0, p->check_out_of_plane, w);
+  state->iterations = 0;
+  state->steps = 0;
+  return MSCR_OK;
+}

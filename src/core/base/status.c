@@ -15,6 +15,7 @@ const char *mscr_strerror(mscr_status status)
   case MSCR_EIO: return "input/output error";
   case MSCR_EFORMAT: return "malformed file";
   case MSCR_ECANCELED: return "the computation was cancelled before it finished";
+  case MSCR_EUNSAFE: return "no path stays stable all along and arrives at the goal's equilibrium";
   }
   return "unknown status";
 }

@@ -13,5 +13,6 @@ int mscr_cmd_design(int argc, char **argv);
 int mscr_cmd_plot(int argc, char **argv);
 int mscr_cmd_workspace(int argc, char **argv);
 int mscr_cmd_certify(int argc, char **argv);
+int mscr_cmd_path(int argc, char **argv);
 
 #endif /* MSCR_TOOL_COMMANDS_H */

@@ -301,3 +301,173 @@ int mscr_fig_space_equilibria_write(const char *path, const mscr_fig_equilibria_
 {
   return write_figure(path, draw_equilibria, in, why, why_size);
 }
+
+/* ---------------------------------------------------------------------------------------------------------------- */
+/* A field path: its directions on the sphere and the tip's track. */
+
+#define PATH_FIG_WIDTH 1150.0
+#define PATH_FIG_HEIGHT 500.0
+#define PATH_PANEL 400.0
+#define COLOR_SNAP "#d7191c"
+#define COLOR_GOAL "#6a3d9a"
+
+/* A polyline of n 3-D points p (x, y, z each, scaled by scale), projected: 0, or -1 when out of memory. */
+static int polyline_projected(const mscr_svg_axes *a, const double *p, size_t n, double scale, const char *color,
+                              double width, const char *dash)
+{
+  double *u = malloc((n ? n : 1) * sizeof *u), *v = malloc((n ? n : 1) * sizeof *v);
+  if (!u || !v) {
+    free(u);
+    free(v);
+    return -1;
+  }
+  for (size_t i = 0; i < n; i++) {
+    const double q[3] = {p[3 * i] * scale, p[3 * i + 1] * scale, p[3 * i + 2] * scale};
+    project(q, &u[i], &v[i]);
+  }
+  mscr_svg_polyline(a, u, v, n, color, width, dash);
+  free(u);
+  free(v);
+  return 0;
+}
+
+static void marker_projected(const mscr_svg_axes *a, const double p[3], double scale, double r, const char *color,
+                             int ring)
+{
+  const double q[3] = {p[0] * scale, p[1] * scale, p[2] * scale};
+  double u, v;
+  project(q, &u, &v);
+  if (ring)
+    fprintf(a->svg->out, "<circle cx=\"%.2f\" cy=\"%.2f\" r=\"%g\" fill=\"none\" stroke=\"%s\" stroke-width=\"2\"/>\n",
+            mscr_svg_px(a, u), mscr_svg_py(a, v), r, color);
+  else
+    mscr_svg_marker(a, u, v, r, color);
+}
+
+static void unit(const double b[3], double d[3])
+{
+  const double n = sqrt(b[0] * b[0] + b[1] * b[1] + b[2] * b[2]);
+  for (int i = 0; i < 3; i++)
+    d[i] = n > 0.0 ? b[i] / n : 0.0;
+}
+
+static int draw_path(FILE *out, const void *arg_, char *why, size_t why_size)
+{
+  const mscr_fig_path_input *in = arg_;
+  const mscr_path_track *t = in->track;
+  const size_t n = t->n_waypoints;
+  double *dirs = malloc(3 * (n ? n : 1) * sizeof *dirs), *tips = malloc(3 * (n ? n : 1) * sizeof *tips);
+  if (!dirs || !tips) {
+    free(dirs);
+    free(tips);
+    snprintf(why, why_size, "out of memory drawing the path");
+    return -1;
+  }
+  /* Directions of the fields along the track; a zero field has none and breaks the line. */
+  for (size_t i = 0; i < n; i++) {
+    const mscr_path_waypoint *w = &t->waypoints[i];
+    unit(w->field_vector, dirs + 3 * i);
+    if (w->at.field == 0.0) dirs[3 * i] = dirs[3 * i + 1] = dirs[3 * i + 2] = NAN;
+    for (int c = 0; c < 3; c++)
+      tips[3 * i + c] = w->tip[c];
+  }
+  const char *color = in->safe ? COLOR_STABLE : COLOR_IN_PLANE_ONLY;
+  mscr_svg s;
+  mscr_svg_begin(&s, out, PATH_FIG_WIDTH, PATH_FIG_HEIGHT);
+  char title[240];
+  if (t->snap.kind != MSCR_SNAP_NONE)
+    snprintf(title, sizeof title, "Route %s: unsafe, snaps (%s) after %.3g s of %.3g s", in->route,
+             mscr_snap_kind_name(t->snap.kind), t->snap.time, t->duration);
+  else
+    snprintf(title, sizeof title, "Route %s: %s, %.3g s", in->route,
+             in->safe ? "safe" : "stable but does not arrive at the goal's equilibrium", t->duration);
+  mscr_svg_text(&s, PATH_FIG_WIDTH / 2.0, 24.0, 14.0, "middle", title);
+
+  /* Left: the sphere of directions, three great circles and the axis. */
+  mscr_svg_axes a;
+  frame_equal(&a, &s, SPACE_FIG_MARGIN, 50.0, PATH_PANEL, PATH_PANEL, -1.3, 1.3, -1.3, 1.3);
+  double circle[3 * 97];
+  for (int plane = 0; plane < 3; plane++) {
+    for (int j = 0; j <= 96; j++) {
+      const double phi = 2.0 * M_PI * j / 96.0, c = cos(phi), sn = sin(phi);
+      double *q = circle + 3 * j;
+      q[0] = plane == 2 ? 0.0 : c;
+      q[1] = plane == 0 ? sn : plane == 2 ? c : 0.0;
+      q[2] = plane == 0 ? 0.0 : sn;
+    }
+    if (polyline_projected(&a, circle, 97, 1.0, "#cccccc", 1.0, plane == 0 ? NULL : "3,3") != 0) goto oom;
+  }
+  const double axis[6] = {-1.25, 0.0, 0.0, 1.25, 0.0, 0.0};
+  if (polyline_projected(&a, axis, 2, 1.0, "black", 1.0, NULL) != 0) goto oom;
+  const double far[3] = {-1.0, 0.0, 0.0}, near[3] = {1.0, 0.0, 0.0};
+  marker_projected(&a, far, 1.0, 6.0, "black", 1);
+  marker_projected(&a, near, 1.0, 3.0, "black", 0);
+  mscr_svg_text(&s, mscr_svg_px(&a, -1.25), mscr_svg_py(&a, 0.0) - 8.0, 12.0, "start", "-x: the axis's far side");
+  mscr_svg_text(&s, mscr_svg_px(&a, 1.2), mscr_svg_py(&a, 0.0) - 8.0, 12.0, "end", "+x");
+  if (polyline_projected(&a, dirs, n, 1.0, color, 2.5, NULL) != 0) goto oom;
+  if (n > 0 && !isnan(dirs[0])) marker_projected(&a, dirs, 1.0, 4.0, "black", 0);
+  double goal_dir[3];
+  unit(in->goal_field, goal_dir);
+  marker_projected(&a, goal_dir, 1.0, 7.0, COLOR_GOAL, 1);
+  if (t->snap.kind != MSCR_SNAP_NONE) {
+    double d[3];
+    unit(t->snap.field_vector, d);
+    marker_projected(&a, d, 1.0, 5.0, COLOR_SNAP, 0);
+  }
+  mscr_svg_text(&s, SPACE_FIG_MARGIN + PATH_PANEL / 2.0, 50.0 + PATH_PANEL + 22.0, 12.0, "middle",
+                "field direction on the unit sphere");
+
+  /* Right: the tip's track [mm], the unloaded rod along +x and the goal's tip. */
+  const double rest = in->length * M_TO_MM;
+  double u0 = 0.0, u1 = rest, v0 = 0.0, v1 = 0.0;
+  for (size_t i = 0; i <= n; i++) {
+    const double *q = i < n ? tips + 3 * i : in->goal_tip;
+    const double m[3] = {q[0] * M_TO_MM, q[1] * M_TO_MM, q[2] * M_TO_MM};
+    double pu, pv;
+    project(m, &pu, &pv);
+    u0 = fmin(u0, pu), u1 = fmax(u1, pu), v0 = fmin(v0, pv), v1 = fmax(v1, pv);
+  }
+  mscr_svg_axes b;
+  const double right = SPACE_FIG_MARGIN + PATH_PANEL + 60.0;
+  frame_equal(&b, &s, right, 50.0, PATH_PANEL, PATH_PANEL, u0, u1, v0, v1);
+  const double unloaded[6] = {0.0, 0.0, 0.0, rest, 0.0, 0.0};
+  if (polyline_projected(&b, unloaded, 2, 1.0, "#bbbbbb", 1.5, "4,3") != 0) goto oom;
+  static const char *const names[3] = {"x", "y", "z"};
+  for (int k = 0; k < 3; k++) {
+    double e[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0}, pu, pv;
+    e[3 + k] = 0.25 * rest;
+    if (polyline_projected(&b, e, 2, 1.0, "black", 1.0, NULL) != 0) goto oom;
+    project(e + 3, &pu, &pv);
+    mscr_svg_text(&s, mscr_svg_px(&b, pu) + 4.0, mscr_svg_py(&b, pv) - 4.0, 12.0, "start", names[k]);
+  }
+  marker_projected(&b, unloaded, 1.0, 4.0, "#444444", 0);
+  if (polyline_projected(&b, tips, n, M_TO_MM, color, 2.0, NULL) != 0) goto oom;
+  if (n > 0) marker_projected(&b, tips, M_TO_MM, 4.0, "black", 0);
+  marker_projected(&b, in->goal_tip, M_TO_MM, 7.0, COLOR_GOAL, 1);
+  if (t->snap.kind != MSCR_SNAP_NONE) marker_projected(&b, t->snap.before.tip, M_TO_MM, 5.0, COLOR_SNAP, 0);
+  mscr_svg_text(&s, right + PATH_PANEL / 2.0, 50.0 + PATH_PANEL + 22.0, 12.0, "middle",
+                "tip track (oblique view: z at half length, 45 deg)");
+
+  const mscr_svg_legend_entry legend[] = {
+      {in->safe ? "followed: safe" : "followed: unsafe", color, NULL, 0},
+      {"start", "black", NULL, 1},
+      {"goal (ringed)", COLOR_GOAL, NULL, 1},
+      {"snap (tip: the one before)", COLOR_SNAP, NULL, 1},
+      {"unloaded rod", "#bbbbbb", "4,3", 0},
+  };
+  mscr_svg_legend_at(&s, right + PATH_PANEL + 16.0, 50.0, legend, sizeof legend / sizeof legend[0]);
+  mscr_svg_end(&s);
+  free(dirs);
+  free(tips);
+  return 0;
+oom:
+  free(dirs);
+  free(tips);
+  snprintf(why, why_size, "out of memory drawing the path");
+  return -1;
+}
+
+int mscr_fig_space_path_write(const char *path, const mscr_fig_path_input *in, char *why, size_t why_size)
+{
+  return write_figure(path, draw_path, in, why, why_size);
+}

@@ -6,6 +6,7 @@
 #include <stddef.h>
 
 #include "mscr/mscr_equilibria.h"
+#include "mscr/mscr_path.h"
 #include "mscr/mscr_rod.h"
 #include "mscr/mscr_state.h"
 
@@ -32,5 +33,20 @@ typedef struct {
  * in 3-D, stable in the plane only, unstable in the plane: dashed), the ramp's state drawn dark with its tip ringed,
  * and the field's direction. Returns 0, or -1 with why. */
 int mscr_fig_space_equilibria_write(const char *path, const mscr_fig_equilibria_input *in, char *why, size_t why_size);
+
+/* What the path figure shows: a followed track, where it was meant to end and whether it is safe. */
+typedef struct {
+  const mscr_path_track *track;
+  double goal_field[3]; /* [T] the goal's field vector */
+  double goal_tip[3];   /* [m] the tip of the goal's equilibrium */
+  double length;        /* [m] the unloaded tip's x (the magnetic portion behind the largest advance), for scale */
+  const char *route;    /* its name, for the title */
+  int safe;
+} mscr_fig_path_input;
+
+/* Two oblique views: the field's direction along the track on the sphere of directions (the axis's far side, -x,
+ * marked), and the tip's track in space with the clamp's axis; the start, the goal and, when the track snaps, the
+ * field and the tip where it does. Returns 0, or -1 with why. */
+int mscr_fig_space_path_write(const char *path, const mscr_fig_path_input *in, char *why, size_t why_size);
 
 #endif /* MSCR_TOOL_FIGURES_SPACE_H */

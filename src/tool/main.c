@@ -28,6 +28,7 @@ static const mscr_subcommand subcommands[] = {
     {"plot", mscr_cmd_plot, "SVG figures of a design: voxels, centerlines, contact force"},
     {"certify", mscr_cmd_certify, "the best design of a discrete space, certified by scoring every design"},
     {"workspace", mscr_cmd_workspace, "where the tip can reach, and where it can still press with the minimum force"},
+    {"path", mscr_cmd_path, "a path of fields from the current state to a goal that stays stable in 3-D"},
 };
 
 static const size_t n_subcommands = sizeof subcommands / sizeof subcommands[0];

@@ -235,6 +235,32 @@ bad equilibria nan "${S[@]}" --field-mT 45 --azimuth-deg nan --svg "$WORK/refuse
 bad equilibria "--svg" "${S[@]}" --field-mT 45 --svg "$WORK/no-such-dir/eq.svg"
 if [ ! -e "$WORK/refused.svg" ]; then pass; else fail "a refused command wrote its --svg file"; fi
 
+# mscr path: rates, routes, starts and goals.
+P=(--design "$OPT" --from-field-mT 50 --from-angle-deg 150)
+G=(--to-field-mT 50 --to-angle-deg -150)
+bad path "unknown route 'sideways'" "${P[@]}" "${G[@]}" --route sideways
+bad path --max-field-rate-mT-s "${P[@]}" "${G[@]}" --max-field-rate-mT-s 0
+bad path --max-field-rate-mT-s "${P[@]}" "${G[@]}" --max-field-rate-mT-s -5
+bad path --max-turn-rate-deg-s "${P[@]}" "${G[@]}" --max-turn-rate-deg-s nan
+bad path --max-turn-rate-deg-s "${P[@]}" "${G[@]}" --max-turn-rate-deg-s inf
+bad path --max-advance-rate-m-s "${P[@]}" "${G[@]}" --max-advance-rate-m-s 0
+bad path "--from-field-mT 90 mT is above the maximum field" --design "$OPT" --from-field-mT 90 --from-angle-deg 150 \
+  "${G[@]}"
+bad path "--to-field-mT 85 mT is above the maximum field" "${P[@]}" --to-field-mT 85 --to-angle-deg 0
+bad path "--from-advance-m must not be negative" "${P[@]}" "${G[@]}" --from-advance-m -0.01
+bad path "above the largest the rod takes" "${P[@]}" "${G[@]}" --from-advance-m 500
+bad path "--from-angle-deg is required" --design "$OPT" --from-field-mT 50 "${G[@]}"
+bad path "a goal is required" "${P[@]}"
+bad path "a goal is required" "${P[@]}" --to-field-mT 50
+bad path "not both" "${P[@]}" "${G[@]}" --to-target-m 0.01,0.02
+bad path "--press-N needs --to-target-m" "${P[@]}" "${G[@]}" --press-N 0.1
+bad path "--to-target-m must be" "${P[@]}" --to-target-m 0.01,nan
+# The equilibria at 50 mT and 150 deg: -70.7 deg is unstable in the plane, -191.0 deg out of it; 10 deg is none.
+bad path "not stable" "${P[@]}" "${G[@]}" --from-tip-angle-deg -70.728
+bad path "not stable" "${P[@]}" "${G[@]}" --from-tip-angle-deg -190.969
+bad path "not an equilibrium" "${P[@]}" "${G[@]}" --from-tip-angle-deg 10
+bad path "--svg" "${P[@]}" "${G[@]}" --svg "$WORK/no-such-dir/path.svg"
+
 # The tool itself.
 run bogus
 if [ "$RC" -eq 2 ] && [ "$(wc -l <"$WORK/err")" -eq 1 ] && grep -q "^mscr: .*'bogus'" "$WORK/err"; then pass

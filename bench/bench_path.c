@@ -1,0 +1,107 @@
+/* Benchmarks of field paths on one thread, default design: a plan with auto (every route tried, the fastest safe one
+ * kept) for the turn through the axis at 50 mT and for seeded random pairs of start and goal fields in space, and
+ * the direct route followed alone. Prints medians and 90th percentiles [ms].
+ * Usage: bench_path [repeats [K]] */
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_rng.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "mscr/mscr_clock.h"
+#include "mscr/mscr_design.h"
+#include "mscr/mscr_material.h"
+#include "mscr/mscr_path.h"
+#include "mscr/mscr_rod.h"
+
+#define DEG (M_PI / 180.0)
+
+static int ascending(const void *a, const void *b)
+{
+  const double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
+static void print_times(const char *what, size_t k, double *t, int n, int safe)
+{
+  qsort(t, (size_t)n, sizeof *t, ascending);
+  printf("  %-58s K=%-4zu median %8.3f ms   p90 %8.3f ms   (%d of %d safe)\n", what, k, 1e3 * t[n / 2],
+         1e3 * t[(9 * n) / 10], safe, n);
+}
+
+int main(int argc, char **argv)
+{
+  gsl_set_error_handler_off();
+  const int repeats = argc > 1 ? atoi(argv[1]) : 50;
+  const long k_arg = argc > 2 ? atol(argv[2]) : 100;
+  if (repeats < 1 || k_arg < 10 || k_arg % 10 != 0) {
+    fprintf(stderr, "bench_path: repeats must be positive and K a positive multiple of 10\n");
+    return 2;
+  }
+  const size_t k = (size_t)k_arg;
+  mscr_material m;
+  mscr_params p;
+  mscr_material_default(&m);
+  mscr_params_default(&p);
+  p.elements = k;
+  mscr_rod *rod = NULL;
+  if (mscr_rod_from_design(&m, mscr_design_default_phi, MSCR_DESIGN_DEFAULT_VOXELS, &p, &rod, NULL, 0) != MSCR_OK)
+    return 1;
+  mscr_path_spec s;
+  mscr_path_spec_default(&s, &m);
+  double *t = malloc((size_t)repeats * sizeof *t);
+  char why[256];
+
+  /* The turn through the axis: auto, and the direct route followed alone up to its snap. */
+  const mscr_path_start start = {.at = {.field = 0.05, .field_angle = 150.0 * DEG, .azimuth = 0.0, .advance = 0.0},
+                                 .tip_angle = NAN};
+  const mscr_path_goal goal = {.by_target = 0,
+                               .at = {.field = 0.05, .field_angle = -150.0 * DEG, .azimuth = 0.0, .advance = 0.0}};
+  int safe = 0;
+  for (int r = 0; r < repeats; r++) {
+    mscr_path_plan *plan = NULL;
+    const double t0 = mscr_clock_seconds();
+    const mscr_status st = mscr_path_plan_compute(rod, &start, &goal, MSCR_ROUTE_AUTO, &s, &p, &plan, why, sizeof why);
+    t[r] = mscr_clock_seconds() - t0;
+    safe += st == MSCR_OK;
+    mscr_path_plan_free(plan);
+  }
+  print_times("plan, auto: 50 mT, 150 -> -150 deg through the axis", k, t, repeats, safe);
+  const mscr_path_leg leg = {.kind = MSCR_LEG_LINE, .to = goal.at};
+  safe = 0;
+  for (int r = 0; r < repeats; r++) {
+    mscr_path_track *track = NULL;
+    const double t0 = mscr_clock_seconds();
+    mscr_path_follow(rod, &start, &leg, 1, &s, &p, &track, why, sizeof why);
+    t[r] = mscr_clock_seconds() - t0;
+    safe += track && track->snap.kind == MSCR_SNAP_NONE;
+    mscr_path_track_free(track);
+  }
+  print_times("follow the direct route to its snap at the axis", k, t, repeats, safe);
+
+  /* Random pairs of fields in space, 10 to 70 mT, any direction, at the paper's advance. */
+  gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+  gsl_rng_set(rng, 13);
+  safe = 0;
+  for (int r = 0; r < repeats; r++) {
+    mscr_path_point q[2];
+    for (int e = 0; e < 2; e++)
+      q[e] = (mscr_path_point){.field = 0.01 + 0.06 * gsl_rng_uniform(rng),
+                               .field_angle = (360.0 * gsl_rng_uniform(rng) - 180.0) * DEG,
+                               .azimuth = (180.0 * gsl_rng_uniform(rng) - 90.0) * DEG,
+                               .advance = 0.0};
+    const mscr_path_start a = {.at = q[0], .tip_angle = NAN};
+    const mscr_path_goal b = {.by_target = 0, .at = q[1]};
+    mscr_path_plan *plan = NULL;
+    const double t0 = mscr_clock_seconds();
+    const mscr_status st = mscr_path_plan_compute(rod, &a, &b, MSCR_ROUTE_AUTO, &s, &p, &plan, why, sizeof why);
+    t[r] = mscr_clock_seconds() - t0;
+    safe += st == MSCR_OK;
+    mscr_path_plan_free(plan);
+  }
+  print_times("plan, auto: random pairs of fields in space (seed 13)", k, t, repeats, safe);
+  gsl_rng_free(rng);
+  free(t);
+  mscr_rod_free(rod);
+  return 0;
+}

@@ -148,7 +148,7 @@ static void print_human(const mscr_path_plan *plan, const char *message)
   for (size_t k = 0; k < plan->n_candidates; k++) {
     const mscr_path_candidate *c = &plan->candidates[k];
     variant_text(c->route, c->variant, variant, sizeof variant);
-    printf("    %-12s %-34s %-7s %8.4g s%s%s\n", mscr_route_name(c->route), variant, c->safe ? "safe" : "unsafe",
+    printf("    %-12s %-48s %-7s %8.4g s%s%s\n", mscr_route_name(c->route), variant, c->safe ? "safe" : "unsafe",
            c->duration,
            c->snap != MSCR_SNAP_NONE ? "  snaps: "
            : c->arrived              ? ""

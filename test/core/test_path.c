@@ -551,6 +551,101 @@ static void test_errors(void)
   mscr_rod_free(f.rod);
 }
 
+/* Along -x (psi = 180 deg exactly) the straight rod stays straight until Euler's load of a clamped-free column,
+ * A M B L^2 / EI = pi^2 / 4, where it loses stability in the plane (the pitchfork: a fold of the follower, within
+ * O(1/K) of that field for a uniform rod); lowering the field from a buckled state passes the pitchfork the other way
+ * without a snap and ends straight. */
+static void test_buckling(void)
+{
+  fixture f;
+  mscr_material_default(&f.m);
+  mscr_params_default(&f.p);
+  mscr_path_spec_default(&f.s, &f.m);
+  const double uniform[10] = {0.2, 0.2, 0.2, 0.2, 0.2, 0.2, 0.2, 0.2, 0.2, 0.2};
+  if (mscr_rod_from_design(&f.m, uniform, 10, &f.p, &f.rod, NULL, 0) != MSCR_OK) exit(EXIT_FAILURE);
+  const double am = mscr_material_cross_section(&f.m) * mscr_material_magnetization(&f.m, 0.2);
+  const double ei = mscr_material_bending_stiffness(&f.m, mscr_material_shear_modulus(&f.m, 0.2));
+  const double bc = M_PI * M_PI / 4.0 * ei / (am * f.m.length * f.m.length);
+  CHECK(bc < 0.08);
+  char why[256];
+  const mscr_path_start straight = {.at = pt(0.0, M_PI, 0.0, 0.0), .tip_angle = NAN};
+  const mscr_path_leg up = {.kind = MSCR_LEG_COORDINATES, .to = pt(0.08, M_PI, 0.0, 0.0)};
+  mscr_path_track *t = NULL;
+  CHECK_STATUS(mscr_path_follow(f.rod, &straight, &up, 1, &f.s, &f.p, &t, why, sizeof why), MSCR_OK);
+  if (t) {
+    CHECK(t->snap.kind == MSCR_SNAP_FOLD);
+    CHECK_MSG(fabs(t->snap.at.field - bc) <= 2.0 / 100.0 * bc, "buckles at %g T, Euler's field %g T", t->snap.at.field,
+              bc);
+    CHECK(t->snap.before.tip_angle == 0.0 && t->snap.before.at.field < t->snap.at.field);
+    mscr_path_track_free(t);
+  }
+  const mscr_path_start buckled = {.at = pt(1.3 * bc, M_PI, 0.0, 0.0), .tip_angle = NAN};
+  const mscr_path_leg down = {.kind = MSCR_LEG_COORDINATES, .to = pt(0.5 * bc, M_PI, 0.0, 0.0)};
+  CHECK_STATUS(mscr_path_follow(f.rod, &buckled, &down, 1, &f.s, &f.p, &t, why, sizeof why), MSCR_OK);
+  if (t) {
+    CHECK(t->waypoints[0].tip_angle > 0.5);
+    CHECK_MSG(t->snap.kind == MSCR_SNAP_NONE, "lowering past the pitchfork snaps (%s at %g T)",
+              mscr_snap_kind_name(t->snap.kind), t->snap.at.field);
+    CHECK_MSG(fabs(t->waypoints[t->n_waypoints - 1].tip_angle) <= 1e-9, "ends at tip angle %g",
+              t->waypoints[t->n_waypoints - 1].tip_angle);
+    mscr_path_track_free(t);
+  }
+  mscr_rod_free(f.rod);
+}
+
+/* Seeded random plans in space, with advances: each safe one arrives at its goal's ramp tip (solved here), its steps
+ * keep the bound, and every third waypoint is a stable 3-D equilibrium of its field. */
+static void test_random_plans(void)
+{
+  fixture f;
+  open_fixture(&f);
+  char why[256];
+  unsigned long seed = 12345;
+  int safe = 0;
+  const int n = 8;
+  for (int c = 0; c < n; c++) {
+    double u[8];
+    for (int i = 0; i < 8; i++) {
+      seed = seed * 6364136223846793005ul + 1442695040888963407ul;
+      u[i] = (double)(seed >> 11) / 9007199254740992.0;
+    }
+    const mscr_path_start start = {.at = pt(0.01 + 0.06 * u[0], (360.0 * u[1] - 180.0) * DEG,
+                                            (180.0 * u[2] - 90.0) * DEG, c % 2 ? 0.004 * u[3] : 0.0),
+                                   .tip_angle = NAN};
+    const mscr_path_goal goal = {.by_target = 0,
+                                 .at = pt(0.01 + 0.06 * u[4], (360.0 * u[5] - 180.0) * DEG, (180.0 * u[6] - 90.0) * DEG,
+                                          c % 2 ? 0.004 * u[7] : 0.0)};
+    mscr_path_plan *plan = NULL;
+    const mscr_status st =
+        mscr_path_plan_compute(f.rod, &start, &goal, MSCR_ROUTE_AUTO, &f.s, &f.p, &plan, why, sizeof why);
+    CHECK_MSG(st == MSCR_OK || st == MSCR_EUNSAFE, "random plan %d: %s (%s)", c, mscr_strerror(st), why);
+    if (!plan) continue;
+    if (plan->safe) {
+      safe++;
+      double goal_tip[3];
+      CHECK(ramp_tip(&f, goal.at.advance, goal.at.field, goal.at.field_angle, goal.at.azimuth, 0, goal_tip));
+      CHECK_MSG(dist3(plan->arrival_tip, goal_tip) <= 20e-6, "random plan %d arrives %g m off", c,
+                dist3(plan->arrival_tip, goal_tip));
+      mscr_path_track every = *plan->track;
+      mscr_path_waypoint *some = malloc(plan->track->n_waypoints * sizeof *some);
+      size_t m = 0;
+      for (size_t k = 0; k < plan->track->n_waypoints; k++) {
+        if (k > 0) CHECK(dist3(plan->track->waypoints[k].tip, plan->track->waypoints[k - 1].tip) <= f.s.tip_step);
+        if (k % 3 == 0 || k + 1 == plan->track->n_waypoints) some[m++] = plan->track->waypoints[k];
+      }
+      every.waypoints = some;
+      every.n_waypoints = m;
+      check_waypoints_stable(&f, &every);
+      free(some);
+    }
+    mscr_path_plan_free(plan);
+  }
+  /* Each of these pairs has a safe route: turning the plane first reaches any field of the same |B| and psi up to
+   * the sign, and the low-field route any other. */
+  CHECK_MSG(safe == n, "%d of %d random plans are safe", safe, n);
+  mscr_rod_free(f.rod);
+}
+
 int main(void)
 {
   test_through_the_axis();
@@ -560,6 +655,8 @@ int main(void)
   test_advance();
   test_target();
   test_durations();
+  test_buckling();
+  test_random_plans();
   test_errors();
   return mscr_test_report("test_path");
 }

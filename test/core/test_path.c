@@ -463,6 +463,26 @@ static void test_durations(void)
     CHECK(t->snap.kind == MSCR_SNAP_NONE);
     mscr_path_track_free(t);
   }
+  /* A great circle that does not turn (the direction along an axis exactly) and one between opposite directions,
+   * which turns through +x: 180 deg. */
+  for (int opposite = 0; opposite <= 1; opposite++) {
+    const mscr_path_start on_y = {.at = pt(0.02, M_PI_2, 0.0, 0.0), .tip_angle = NAN};
+    const mscr_path_leg gc = {.kind = MSCR_LEG_GREAT_CIRCLE,
+                              .to = pt(opposite ? 0.02 : 0.05, opposite ? -M_PI_2 : M_PI_2, 0.0, 0.0)};
+    CHECK_STATUS(mscr_path_follow(f.rod, &on_y, &gc, 1, &f.s, &f.p, &t, why, sizeof why), MSCR_OK);
+    if (!t) continue;
+    double worst = 0.0;
+    for (size_t k = 0; k < t->n_waypoints; k++) {
+      const double *b = t->waypoints[k].field_vector;
+      worst = fmax(worst, isfinite(b[0] + b[1] + b[2]) ? 0.0 : INFINITY);
+      /* Through +x, never through -x. */
+      if (opposite) worst = fmax(worst, -b[0]);
+    }
+    CHECK(worst <= 1e-15);
+    CHECK_NEAR(t->duration, opposite ? M_PI / f.s.max_turn_rate : 0.03 / f.s.max_field_rate, 1e-9);
+    CHECK(t->snap.kind == MSCR_SNAP_NONE);
+    mscr_path_track_free(t);
+  }
   mscr_rod_free(f.rod);
 }
 

@@ -146,7 +146,12 @@ static void leg_setup(leg_geometry *g, const mscr_path_point *from, const mscr_p
   if (pn < 1e-12) {
     g->arc = c > 0.0 ? 0.0 : M_PI;
     if (c > 0.0) {
-      perp[0] = 0.0, perp[1] = 1.0, perp[2] = 0.0;
+      /* The same direction: no turn; any perpendicular completes the frame, the coordinate axis least along d0. */
+      int least = 0;
+      for (int i = 1; i < 3; i++)
+        if (fabs(d0[i]) < fabs(d0[least])) least = i;
+      perp[0] = perp[1] = perp[2] = 0.0;
+      perp[least] = 1.0;
     } else {
       /* Opposite directions: turn through +x, in the plane of the axis and the start, away from the axis's far
        * side (or in the start's bending plane when the start lies on the axis). */

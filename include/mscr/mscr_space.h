@@ -145,6 +145,12 @@ typedef struct {
 mscr_status mscr_space_map_compute(const mscr_rod *rod, const mscr_space_map_spec *s, const mscr_params *p,
                                    mscr_space_map **out, char *why, size_t why_size);
 
+/* The section of one advance from its planar map (what mscr_space_map_compute gives for advance_min = advance_max,
+ * without computing the map again): the map's outlines cut at the axis, their areas and volumes. On MSCR_OK *out is a
+ * new map (mscr_space_map_free); MSCR_ENOMEM. */
+mscr_status mscr_space_map_of_planar(const mscr_workspace_map *planar, mscr_space_map **out, char *why,
+                                     size_t why_size);
+
 void mscr_space_map_free(mscr_space_map *m);
 
 /* [m^3] the volume of the solid swept by rotating the n polygons (in (x, rho), rho >= 0) about the x-axis: 2 pi times

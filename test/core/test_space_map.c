@@ -100,6 +100,19 @@ static void test_single_advance(void)
   for (size_t k = 0; k < sm->n_reachable; k++)
     for (size_t i = 0; i < sm->reachable[k].n_points; i++)
       CHECK(sm->reachable[k].xy[2 * i + 1] >= 0.0);
+  /* The section taken from the planar map (the map is deterministic) is the same, outline for outline. */
+  mscr_space_map *of = NULL;
+  CHECK_STATUS(mscr_space_map_of_planar(planar, &of, NULL, 0), MSCR_OK);
+  CHECK(of && of->n_reachable == sm->n_reachable && of->n_force_capable == sm->n_force_capable);
+  if (of && of->n_reachable == sm->n_reachable && of->n_force_capable == sm->n_force_capable) {
+    CHECK(of->reachable_area == sm->reachable_area && of->force_capable_area == sm->force_capable_area);
+    CHECK(of->reachable_volume == sm->reachable_volume && of->force_capable_volume == sm->force_capable_volume);
+    CHECK(of->cell == sm->cell && of->n_advances == 1);
+    for (size_t k = 0; k < sm->n_reachable; k++)
+      CHECK(of->reachable[k].n_points == sm->reachable[k].n_points &&
+            memcmp(of->reachable[k].xy, sm->reachable[k].xy, 2 * sm->reachable[k].n_points * sizeof(double)) == 0);
+  }
+  mscr_space_map_free(of);
   mscr_workspace_map_free(planar);
   mscr_space_map_free(sm);
   mscr_rod_free(rod);

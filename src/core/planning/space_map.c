@@ -159,6 +159,42 @@ static int clipped_copy(const mscr_polygon *polys, size_t n, mscr_polygon **out,
   return 1;
 }
 
+/* The planar map's outlines cut at the axis into m, with its raster's accuracy; 0 when out of memory. */
+static int section_of_planar(const mscr_workspace_map *planar, mscr_space_map *m)
+{
+  m->cell = planar->cell;
+  return clipped_copy(planar->reachable, planar->n_reachable, &m->reachable, &m->n_reachable) &&
+         clipped_copy(planar->force_capable, planar->n_force_capable, &m->force_capable, &m->n_force_capable);
+}
+
+/* The areas and the volumes of m's outlines. */
+static void measure_section(mscr_space_map *m)
+{
+  for (size_t k = 0; k < m->n_reachable; k++)
+    m->reachable_area += m->reachable[k].area;
+  for (size_t k = 0; k < m->n_force_capable; k++)
+    m->force_capable_area += m->force_capable[k].area;
+  m->reachable_volume = mscr_space_revolution_volume(m->reachable, m->n_reachable);
+  m->force_capable_volume = mscr_space_revolution_volume(m->force_capable, m->n_force_capable);
+}
+
+mscr_status mscr_space_map_of_planar(const mscr_workspace_map *planar, mscr_space_map **out, char *why,
+                                     size_t why_size)
+{
+  if (!planar || !out) return mscr_why(MSCR_EINVAL, why, why_size, "a NULL argument");
+  *out = NULL;
+  mscr_space_map *m = calloc(1, sizeof *m);
+  if (!m || !section_of_planar(planar, m)) {
+    mscr_space_map_free(m);
+    return mscr_why(MSCR_ENOMEM, why, why_size, "out of memory for the outlines");
+  }
+  m->n_advances = 1;
+  m->step1_failures = planar->step1_failures;
+  measure_section(m);
+  *out = m;
+  return MSCR_OK;
+}
+
 void mscr_space_map_free(mscr_space_map *m)
 {
   if (!m) return;
@@ -199,10 +235,7 @@ mscr_status mscr_space_map_compute(const mscr_rod *rod, const mscr_space_map_spe
   }
   if (point) {
     /* One advance: the planar map's own outlines, cut at the axis. */
-    m->cell = maps[0]->cell;
-    if (!clipped_copy(maps[0]->reachable, maps[0]->n_reachable, &m->reachable, &m->n_reachable) ||
-        !clipped_copy(maps[0]->force_capable, maps[0]->n_force_capable, &m->force_capable, &m->n_force_capable))
-      goto nomem;
+    if (!section_of_planar(maps[0], m)) goto nomem;
     goto measure;
   }
   /* The raster spans the tips with y above -RASTER_PAD nodes; everything below is cut off at y = 0 afterwards. */
@@ -269,12 +302,7 @@ mscr_status mscr_space_map_compute(const mscr_rod *rod, const mscr_space_map_spe
   for (size_t k = 0; k < m->n_force_capable; k++)
     if (!clip_upper(&m->force_capable[k], &m->force_capable[k])) goto nomem;
 measure:
-  for (size_t k = 0; k < m->n_reachable; k++)
-    m->reachable_area += m->reachable[k].area;
-  for (size_t k = 0; k < m->n_force_capable; k++)
-    m->force_capable_area += m->force_capable[k].area;
-  m->reachable_volume = mscr_space_revolution_volume(m->reachable, m->n_reachable);
-  m->force_capable_volume = mscr_space_revolution_volume(m->force_capable, m->n_force_capable);
+  measure_section(m);
   mscr_outline_raster_free(r);
   for (size_t j = 0; j < n; j++)
     mscr_workspace_map_free(maps[j]);

@@ -47,7 +47,7 @@ if(MSCR_WITH_ROS)
   find_package(catkin QUIET)
   if(catkin_FOUND)
     find_package(catkin REQUIRED COMPONENTS
-      geometry_msgs message_generation nav_msgs roscpp std_msgs visualization_msgs)
+      geometry_msgs message_generation nav_msgs roscpp std_msgs tf2_geometry_msgs tf2_ros visualization_msgs)
     set(MSCR_ROS ON)
   else()
     message(STATUS "catkin not found: building the core, the mscr tool and the core tests without ROS")

@@ -20,6 +20,10 @@
   <depend>geometry_msgs</depend>
   <depend>nav_msgs</depend>
   <depend>visualization_msgs</depend>
+  <depend>tf2_ros</depend>
+  <depend>tf2_geometry_msgs</depend>
+  <!-- src/node/world_transform.py, which planner.launch starts to publish the world frame -->
+  <exec_depend>rospy</exec_depend>
   <depend>gsl</depend>
 
   <test_depend>roslaunch</test_depend>

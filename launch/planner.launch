@@ -2,9 +2,13 @@
   <!-- The field planner of a magnetic soft continuum robot, with its design and material from a design file. -->
   <arg name="design" default="$(find mscr_planner)/config/default.yaml"
        doc="design file (YAML: design, length, diameter, matrix_shear_modulus, particle_magnetization, elements,
-            max_field, force_min, force_max), e.g. one written by `mscr optimize`"/>
-  <arg name="frame_id" default="mscr_base" doc="frame of the clamp: x along the clamped rod, bending in the x-y plane"/>
-  <arg name="rviz" default="false" doc="also start rviz showing the centreline, the target, the field and the workspace map"/>
+            max_field, force_min, force_max, advance, shaft_*), e.g. one written by `mscr optimize`"/>
+  <arg name="frame_id" default="mscr_base" doc="frame of the clamp: x along the clamped rod"/>
+  <arg name="world_frame" default="world"
+       doc="a frame of the navigation system; a static transform from it to frame_id is published (empty: none)"/>
+  <arg name="xyz" default="0 0 0" doc="origin of frame_id in world_frame [m], 'X Y Z'"/>
+  <arg name="rpy" default="0 0 0" doc="orientation of frame_id in world_frame [rad], 'ROLL PITCH YAW' (fixed axes)"/>
+  <arg name="rviz" default="false" doc="also start rviz showing the centreline, the target, the field and the workspace"/>
   <arg name="workspace_map" default="true"
        doc="compute the workspace map at startup in the background (~workspace, ~workspace_markers, first guesses of ~reach)"/>
 
@@ -13,6 +17,9 @@
     <param name="frame_id" value="$(arg frame_id)"/>
     <param name="workspace_map" type="bool" value="$(arg workspace_map)"/>
   </node>
+
+  <node unless="$(eval world_frame == '')" name="world_transform" pkg="mscr_planner" type="world_transform.py"
+        args="$(arg world_frame) $(arg frame_id) '$(arg xyz)' '$(arg rpy)'"/>
 
   <!-- rviz is optional (rviz:=true): it is not a dependency of the package, which runs without Qt and OGRE. -->
   <!-- catkin_lint: ignore_once launch_depend -->

@@ -10,6 +10,7 @@ packages=(
   ros-std-msgs ros-geometry-msgs ros-nav-msgs libstd-msgs-dev libgeometry-msgs-dev libnav-msgs-dev
   python3-std-msgs python3-geometry-msgs python3-nav-msgs
   ros-visualization-msgs libvisualization-msgs-dev python3-visualization-msgs
+  libtf2-ros-dev libtf2-geometry-msgs-dev libtf2-msgs-dev ros-tf2-msgs python3-tf2-ros python3-tf2-msgs
   librostest-dev python3-rostest python3-roslaunch python3-rosservice python3-rostopic python3-rosnode
   python3-rosparam python3-rospy python3-roslib
   rosout rosbash rospack-tools libgsl-dev libgtest-dev catkin-lint libopenmpi-dev openmpi-bin

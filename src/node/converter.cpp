@@ -2,72 +2,83 @@
 
 #include <cmath>
 
+#include "mscr/mscr_space.h"
+
 namespace mscr_planner
 {
 
-geometry_msgs::Vector3 fieldVector(double strength, double angle)
+namespace
 {
-  geometry_msgs::Vector3 v;
-  v.x = strength * std::cos(angle);
-  v.y = strength * std::sin(angle);
-  v.z = 0.0;
-  return v;
+
+geometry_msgs::Vector3 vector3(const double v[3])
+{
+  geometry_msgs::Vector3 out;
+  out.x = v[0];
+  out.y = v[1];
+  out.z = v[2];
+  return out;
 }
 
-geometry_msgs::Vector3 contactForceVector(const mscr_state& state)
+}  // namespace
+
+geometry_msgs::Vector3 fieldVector(double strength, double angle, double azimuth)
 {
-  geometry_msgs::Vector3 v;
-  v.x = state.force_x;
-  v.y = state.force_y;
-  v.z = 0.0;
-  return v;
+  double b[3];
+  mscr_space_field_vector(strength, angle, azimuth, b);
+  return vector3(b);
 }
 
-geometry_msgs::Point tipPoint(const mscr_state& state)
+geometry_msgs::Vector3 contactForceVector(const mscr_state& state, double azimuth)
 {
-  geometry_msgs::Point p;
-  p.x = state.tip_x;
-  p.y = state.tip_y;
-  p.z = 0.0;
-  return p;
+  double f[3];
+  mscr_space_from_plane(state.force_x, state.force_y, azimuth, f);
+  return vector3(f);
 }
 
-geometry_msgs::Quaternion yawQuaternion(double angle)
+geometry_msgs::Quaternion tangentQuaternion(double theta, double azimuth)
 {
+  // q = q_x(azimuth) q_z(theta), written out; azimuth 0 gives the yaw quaternion exactly.
+  const double cx = std::cos(0.5 * azimuth), sx = std::sin(0.5 * azimuth);
+  const double cz = std::cos(0.5 * theta), sz = std::sin(0.5 * theta);
   geometry_msgs::Quaternion q;
-  q.x = 0.0;
-  q.y = 0.0;
-  q.z = std::sin(0.5 * angle);
-  q.w = std::cos(0.5 * angle);
+  q.w = cx * cz;
+  q.x = sx * cz;
+  q.y = -sx * sz;
+  q.z = cx * sz;
   return q;
 }
 
-void centerlineToPath(const mscr_state& state, double ds, const std_msgs::Header& header, std::vector<double>& xy,
-                      nav_msgs::Path& path)
+void centerlineToPath(const mscr_rod& rod, const mscr_state& state, double azimuth, const std_msgs::Header& header,
+                      std::vector<double>& xyz, nav_msgs::Path& path)
 {
-  const size_t points = state.n_elements + 1;
-  xy.resize(2 * points);
-  mscr_state_centerline(&state, ds, xy.data());
+  const size_t points = mscr_space_centerline_points(&rod);
+  // Points before the first element's end: the clamp, and the base of the magnetic portion behind a rigid shaft.
+  const size_t lead = points - state.n_elements;
+  xyz.resize(3 * points);
+  mscr_space_centerline(&rod, &state, azimuth, xyz.data());
   path.header = header;
   path.poses.resize(points);
   for (size_t j = 0; j < points; ++j) {
     geometry_msgs::PoseStamped& pose = path.poses[j];
     pose.header = header;
-    pose.pose.position.x = xy[2 * j];
-    pose.pose.position.y = xy[2 * j + 1];
-    pose.pose.position.z = 0.0;
-    // Point j ends element j - 1 (0-based); the clamp holds the rod along +x.
-    pose.pose.orientation = yawQuaternion(j == 0 ? 0.0 : state.theta[j - 1]);
+    pose.pose.position.x = xyz[3 * j];
+    pose.pose.position.y = xyz[3 * j + 1];
+    pose.pose.position.z = xyz[3 * j + 2];
+    // Point j ends element j - lead (0-based); the clamp holds the rod along +x.
+    pose.pose.orientation = tangentQuaternion(j < lead ? 0.0 : state.theta[j - lead], azimuth);
   }
 }
 
-FieldCommand fieldCommand(const std_msgs::Header& header, double strength, double angle)
+FieldCommand fieldCommand(const std_msgs::Header& header, double strength, double angle, double azimuth,
+                          double advance)
 {
   FieldCommand command;
   command.header = header;
-  command.field = fieldVector(strength, angle);
+  command.field = fieldVector(strength, angle, azimuth);
   command.strength = strength;
   command.angle = angle;
+  command.azimuth = azimuth;
+  command.advance = advance;
   return command;
 }
 
@@ -90,18 +101,27 @@ visualization_msgs::Marker targetMarker(const std_msgs::Header& header, const ge
   return m;
 }
 
-visualization_msgs::Marker fieldMarker(const std_msgs::Header& header, double strength, double angle, double length)
+visualization_msgs::Marker fieldMarker(const std_msgs::Header& header, const geometry_msgs::Vector3& field,
+                                       double length)
 {
   visualization_msgs::Marker m;
   m.header = header;
   m.ns = "field";
   m.id = 0;
   m.type = visualization_msgs::Marker::ARROW;
-  m.action = strength > 0.0 ? visualization_msgs::Marker::ADD : visualization_msgs::Marker::DELETE;
-  m.pose.orientation = yawQuaternion(angle);
-  m.scale.x = length;         // shaft length [m]
-  m.scale.y = 0.05 * length;  // shaft and head widths in proportion to the length
-  m.scale.z = 0.1 * length;
+  const double strength = std::sqrt(field.x * field.x + field.y * field.y + field.z * field.z);
+  m.action = strength > 0.0 && length > 0.0 ? visualization_msgs::Marker::ADD : visualization_msgs::Marker::DELETE;
+  m.pose.orientation.w = 1.0;
+  // An arrow given by its two points: from the clamp along the field. Shaft and head widths in proportion to the length.
+  m.points.resize(2);
+  if (strength > 0.0) {
+    m.points[1].x = length * field.x / strength;
+    m.points[1].y = length * field.y / strength;
+    m.points[1].z = length * field.z / strength;
+  }
+  m.scale.x = 0.05 * length;  // shaft diameter [m]
+  m.scale.y = 0.1 * length;   // head diameter [m]
+  m.scale.z = 0.2 * length;   // head length [m]
   m.color.r = 0.2f;
   m.color.g = 0.5f;
   m.color.b = 1.0f;
@@ -126,7 +146,8 @@ geometry_msgs::Polygon polygonMsg(const mscr_polygon& polygon)
 }
 
 visualization_msgs::Marker outlineMarker(const std_msgs::Header& header, const mscr_polygon& polygon,
-                                         const std::string& ns, int id, double width, float r, float g, float b)
+                                         const std::string& ns, int id, double width, float r, float g, float b,
+                                         float a, double azimuth)
 {
   visualization_msgs::Marker m;
   m.header = header;
@@ -139,12 +160,14 @@ visualization_msgs::Marker outlineMarker(const std_msgs::Header& header, const m
   m.color.r = r;
   m.color.g = g;
   m.color.b = b;
-  m.color.a = 1.0f;
+  m.color.a = a;
   m.points.resize(polygon.n_points);
   for (size_t i = 0; i < polygon.n_points; ++i) {
-    m.points[i].x = polygon.xy[2 * i];
-    m.points[i].y = polygon.xy[2 * i + 1];
-    m.points[i].z = 0.0;
+    double p[3];
+    mscr_space_from_plane(polygon.xy[2 * i], polygon.xy[2 * i + 1], azimuth, p);
+    m.points[i].x = p[0];
+    m.points[i].y = p[1];
+    m.points[i].z = p[2];
   }
   return m;
 }

@@ -13,6 +13,7 @@
 #include <std_msgs/Header.h>
 #include <visualization_msgs/Marker.h>
 
+#include "mscr/mscr_rod.h"
 #include "mscr/mscr_state.h"
 #include "mscr/mscr_workspace_map.h"
 #include "mscr_planner/FieldCommand.h"
@@ -20,41 +21,45 @@
 namespace mscr_planner
 {
 
-// [T] B = strength (cos angle, sin angle, 0): the planar field of the core as a 3-D vector in frame_id.
-geometry_msgs::Vector3 fieldVector(double strength, double angle);
+// [T] B = strength (cos angle, sin angle cos azimuth, sin angle sin azimuth) in frame_id (mscr_space_field_vector).
+geometry_msgs::Vector3 fieldVector(double strength, double angle, double azimuth);
 
-// [N] the contact force that the wall applies to the tip of a (pinned) state.
-geometry_msgs::Vector3 contactForceVector(const mscr_state& state);
+// [N] the contact force that the wall applies to the tip of a (pinned) state, rotated into the bending plane of
+// azimuth [rad].
+geometry_msgs::Vector3 contactForceVector(const mscr_state& state, double azimuth);
 
-// [m] the tip of a state, in the bending plane z = 0.
-geometry_msgs::Point tipPoint(const mscr_state& state);
+// The orientation of a centreline point whose tangent makes the angle theta [rad] with +x in the bending plane of
+// azimuth [rad]: a rotation by azimuth about +x, then by theta about the rotated +z (for azimuth 0, a yaw by theta).
+geometry_msgs::Quaternion tangentQuaternion(double theta, double azimuth);
 
-// A rotation by angle [rad] about +z.
-geometry_msgs::Quaternion yawQuaternion(double angle);
+// The centreline of a state of rod (mscr_space_centerline: from the clamp through the shaft to the tip) in the bending
+// plane of azimuth [rad], as a Path in header's frame. Each pose's orientation is the tangent of the element that ends
+// at that point (the clamp's +x for the clamp and for the base of a rigid shaft's magnetic portion). xyz is scratch
+// kept by the caller, resized here.
+void centerlineToPath(const mscr_rod& rod, const mscr_state& state, double azimuth, const std_msgs::Header& header,
+                      std::vector<double>& xyz, nav_msgs::Path& path);
 
-// The K + 1 centreline points of a state, from the clamp to the tip, as a Path in header's frame. Each pose's
-// orientation is the tangent of the element that ends at that point (the clamp's +x for the first one, the tip angle
-// for the last). xy is scratch of 2 (K + 1) doubles, kept by the caller so that no call allocates it.
-void centerlineToPath(const mscr_state& state, double ds, const std_msgs::Header& header, std::vector<double>& xy,
-                      nav_msgs::Path& path);
-
-FieldCommand fieldCommand(const std_msgs::Header& header, double strength, double angle);
+FieldCommand fieldCommand(const std_msgs::Header& header, double strength, double angle, double azimuth,
+                          double advance);
 
 // A sphere of the given diameter [m] at a target point, for rviz.
 visualization_msgs::Marker targetMarker(const std_msgs::Header& header, const geometry_msgs::Point& target,
                                         double diameter);
 
-// An arrow from the clamp along the field, length [m] proportional to the field strength, for rviz.
-visualization_msgs::Marker fieldMarker(const std_msgs::Header& header, double strength, double angle, double length);
+// An arrow from the clamp along the field vector [T], length [m] (proportional to the field strength), for rviz.
+visualization_msgs::Marker fieldMarker(const std_msgs::Header& header, const geometry_msgs::Vector3& field,
+                                       double length);
 
 // [m] a closed polygon of the core (first vertex repeated as the last) as a geometry_msgs Polygon, whose last point
 // connects to the first: the repeated vertex is left out. No points for an empty polygon.
 geometry_msgs::Polygon polygonMsg(const mscr_polygon& polygon);
 
 // A closed outline as a LINE_STRIP in header's frame (the first point repeated at the end, so that the strip closes),
-// line width [m], colour r, g, b in [0, 1], for rviz.
+// the outline's (x, y) taken in the plane through +x of the given azimuth [rad] (0: the x-y plane, as it is), line
+// width [m], colour r, g, b, a in [0, 1], for rviz.
 visualization_msgs::Marker outlineMarker(const std_msgs::Header& header, const mscr_polygon& polygon,
-                                         const std::string& ns, int id, double width, float r, float g, float b);
+                                         const std::string& ns, int id, double width, float r, float g, float b,
+                                         float a = 1.0f, double azimuth = 0.0);
 
 }  // namespace mscr_planner
 

@@ -13,8 +13,15 @@ namespace mscr_planner {
 namespace {
 
 // The node's own keys; those of the design are the core's table, mscr_design_keys, shared with the design files.
-const char *const kNodeKeys[] = {"frame_id", "workspace_map", "workspace_field_step", "workspace_angle_step"};
+const char *const kNodeKeys[] = {"frame_id",          "workspace_map",     "workspace_field_step",
+                                 "workspace_angle_step", "advance_min",      "advance_max",
+                                 "transform_timeout", "clicked_point_topic", "click_press_force",
+                                 "command_on_click"};
 const char *const kDefaultFrameId = "mscr_base";
+const char *const kDefaultClickedPointTopic = "/clicked_point";
+// [s] The longest wait for a transform the node accepts: a request waits this long at most, while other requests are
+// served beside it.
+const double kTransformTimeoutMax = 10.0;
 
 const char *typeName(const XmlRpc::XmlRpcValue &v)
 {
@@ -98,6 +105,28 @@ void readNumber(Values &values, const char *key, double *value)
     throw ParameterError(badParameter(key, std::string("must be a number, not ") + typeName(*v)));
 }
 
+// A string parameter, when given.
+void readString(Values &values, const char *key, std::string *value)
+{
+  const XmlRpc::XmlRpcValue *v = values.find(key);
+  if (!v) return;
+  if (v->getType() != XmlRpc::XmlRpcValue::TypeString)
+    throw ParameterError(badParameter(key, std::string("must be a string, not ") + typeName(*v)));
+  XmlRpc::XmlRpcValue text = *v;
+  *value = static_cast<std::string &>(text);
+}
+
+// A boolean parameter, when given.
+void readBool(Values &values, const char *key, bool *value)
+{
+  const XmlRpc::XmlRpcValue *v = values.find(key);
+  if (!v) return;
+  if (v->getType() != XmlRpc::XmlRpcValue::TypeBoolean)
+    throw ParameterError(badParameter(key, std::string("must be true or false, not ") + typeName(*v)));
+  XmlRpc::XmlRpcValue flag = *v;
+  *value = static_cast<bool>(flag);
+}
+
 void checkKnownKeys(const Values &values)
 {
   for (const std::string &key : values.keys()) {
@@ -158,6 +187,9 @@ void readDesignValue(Values &values, const mscr_design_key &key, mscr_design *de
     if (v.getType() != XmlRpc::XmlRpcValue::TypeInt)
       throw ParameterError(badParameter(key.name, std::string("must be an integer, not ") + typeName(v)));
     st = mscr_design_set_number(design, key.name, static_cast<int>(v), why, sizeof why);
+  } else if (key.kind == MSCR_DESIGN_KEY_SWITCH && v.getType() == XmlRpc::XmlRpcValue::TypeBoolean) {
+    // A design file's true or false, which rosparam hands over as a boolean.
+    st = mscr_design_set_number(design, key.name, static_cast<bool>(v) ? 1.0 : 0.0, why, sizeof why);
   } else if (v.getType() == XmlRpc::XmlRpcValue::TypeString) {
     const std::string &text = static_cast<std::string &>(v);
     st = mscr_design_set_text(design, key.name, text.data(), text.size(), why, sizeof why);
@@ -182,12 +214,6 @@ DesignPtr readDesign(Values &values)
   char why[256];
   if (mscr_design_check(design.get(), why, sizeof why) != MSCR_OK)
     throw ParameterError(std::string("mscr_planner: bad design parameters: ") + why);
-  // The node plans for the rod at its clamp: it does not advance the catheter, so a design file that does must not
-  // be taken as if it did not.
-  if (design->advance != 0.0 || design->shaft_rigid || design->shaft_shear_modulus != 0.0 ||
-      design->shaft_diameter != 0.0)
-    throw ParameterError("mscr_planner: bad design parameters: the node does not advance the catheter; remove ~advance "
-                         "and the ~shaft_* parameters (the mscr tool takes them)");
   return design;
 }
 
@@ -201,15 +227,24 @@ NodeParameters checkParameters(const XmlRpc::XmlRpcValue &given)
   const mscr_design &design = *out.design;
 
   out.frame_id = kDefaultFrameId;
-  if (const XmlRpc::XmlRpcValue *frame = values.find("frame_id")) {
-    if (frame->getType() != XmlRpc::XmlRpcValue::TypeString)
-      throw ParameterError(badParameter("frame_id", std::string("must be a string, not ") + typeName(*frame)));
-    XmlRpc::XmlRpcValue text = *frame;
-    out.frame_id = static_cast<std::string &>(text);
-    if (out.frame_id.empty() || out.frame_id[0] == '/')
-      throw ParameterError(badParameter("frame_id", "must be a non-empty frame name without a leading '/' (got '" +
-                                                        out.frame_id + "')"));
-  }
+  readString(values, "frame_id", &out.frame_id);
+  if (out.frame_id.empty() || out.frame_id[0] == '/')
+    throw ParameterError(
+        badParameter("frame_id", "must be a non-empty frame name without a leading '/' (got '" + out.frame_id + "')"));
+  out.clicked_point_topic = kDefaultClickedPointTopic;
+  readString(values, "clicked_point_topic", &out.clicked_point_topic);
+  readBool(values, "command_on_click", &out.command_on_click);
+  readNumber(values, "transform_timeout", &out.transform_timeout);
+  if (!(out.transform_timeout >= 0.0 && out.transform_timeout <= kTransformTimeoutMax))
+    throw ParameterError(badParameter("transform_timeout", format("must be in [0, %g] s (got %g s)",
+                                                                  kTransformTimeoutMax, out.transform_timeout)));
+  readNumber(values, "click_press_force", &out.click_press_force);
+  if (!(out.click_press_force == 0.0 ||
+        (out.click_press_force >= design.force_min && out.click_press_force <= design.force_max)))
+    throw ParameterError(badParameter("click_press_force", format("must be 0 (no press) or in the force band [%g, "
+                                                                  "%g] N (got %g N)",
+                                                                  design.force_min, design.force_max,
+                                                                  out.click_press_force)));
 
   mscr_params_default(&out.params);
   out.params.elements = design.elements;
@@ -218,13 +253,7 @@ NodeParameters checkParameters(const XmlRpc::XmlRpcValue &given)
   if (mscr_params_check(&out.params, why, sizeof why) != MSCR_OK)
     throw ParameterError(std::string("mscr_planner: bad solver parameters: ") + why);
 
-  if (const XmlRpc::XmlRpcValue *enabled = values.find("workspace_map")) {
-    if (enabled->getType() != XmlRpc::XmlRpcValue::TypeBoolean)
-      throw ParameterError(
-          badParameter("workspace_map", std::string("must be true or false, not ") + typeName(*enabled)));
-    XmlRpc::XmlRpcValue flag = *enabled;
-    out.workspace_map = static_cast<bool>(flag);
-  }
+  readBool(values, "workspace_map", &out.workspace_map);
   mscr_workspace_map_spec_default(&out.map);
   out.map.max_field = design.max_field;
   out.map.force_min = design.force_min;
@@ -245,6 +274,25 @@ NodeParameters checkParameters(const XmlRpc::XmlRpcValue &given)
       MSCR_OK)
     throw ParameterError(std::string("mscr_planner: bad design parameters: ") + why);
   out.rod.reset(rod);
+
+  // The range of advances: the design's advance unless given. The shaft was checked with the design
+  // (mscr_design_check, as for a design file); the longest advance must be one that mscr_rod_advance builds.
+  mscr_design_shaft(&design, &out.shaft);
+  out.advance_min = out.advance_max = design.advance;
+  readNumber(values, "advance_min", &out.advance_min);
+  readNumber(values, "advance_max", &out.advance_max);
+  for (const char *key : {"advance_min", "advance_max"}) {
+    const double a = std::string(key) == "advance_min" ? out.advance_min : out.advance_max;
+    if (!(std::isfinite(a) && a >= 0.0))
+      throw ParameterError(badParameter(key, format("must be a finite length >= 0 (got %g m)", a)));
+  }
+  if (out.advance_max < out.advance_min)
+    throw ParameterError(badParameter("advance_max", format("%g m is below ~advance_min %g m", out.advance_max,
+                                                            out.advance_min)));
+  mscr_rod *longest = nullptr;
+  if (mscr_rod_advance(out.rod.get(), &out.shaft, out.advance_max, &longest, why, sizeof why) != MSCR_OK)
+    throw ParameterError(badParameter("advance_max", why));
+  mscr_rod_free(longest);
   return out;
 }
 

@@ -14,6 +14,7 @@
 #include "mscr/mscr_params.h"
 #include "mscr/mscr_rod.h"
 #include "mscr/mscr_scratch.h"
+#include "mscr/mscr_space.h"
 #include "mscr/mscr_state.h"
 #include "mscr/mscr_workspace_map.h"
 
@@ -49,6 +50,7 @@ struct CoreDeleter {
   void operator()(mscr_scratch *w) const { mscr_scratch_free(w); }
   void operator()(mscr_state *s) const { mscr_state_free(s); }
   void operator()(mscr_workspace_map *m) const { mscr_workspace_map_free(m); }
+  void operator()(mscr_space_map *m) const { mscr_space_map_free(m); }
 };
 using DesignPtr = std::unique_ptr<mscr_design, CoreDeleter>;
 using RodPtr = std::unique_ptr<mscr_rod, CoreDeleter>;
@@ -64,6 +66,13 @@ struct NodeParameters {
   bool workspace_map = true;   // ~workspace_map
   mscr_workspace_map_spec map; // the core's defaults with the design's max_field and force_min and the ~workspace_*
                                // steps; checked even when the map is off
+  mscr_shaft shaft;            // the design's shaft (~shaft_*), its defaults resolved against the material
+  double advance_min = 0.0;    // [m] ~advance_min: the advances the node may plan with (default: the design's advance)
+  double advance_max = 0.0;    // [m] ~advance_max (default: the design's advance)
+  double transform_timeout = 0.2;  // [s] ~transform_timeout: longest wait for a target's transform
+  std::string clicked_point_topic; // ~clicked_point_topic, default "/clicked_point"; empty: no subscription
+  double click_press_force = 0.0;  // [N] ~click_press_force: the press force of a clicked target (0: none)
+  bool command_on_click = false;   // ~command_on_click: a clicked target also publishes ~field_command
 };
 
 // Check the private parameters given as a mapping from key to value (the keys of a design file: design is required,

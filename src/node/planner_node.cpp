@@ -4,11 +4,14 @@
 #include <new>
 #include <utility>
 
+#include <tf2_geometry_msgs/tf2_geometry_msgs.h>
+
 #include "converter.h"
 #include "format.h"
 #include "mscr/mscr_contact.h"
 #include "mscr/mscr_design.h"
 #include "mscr/mscr_shape.h"
+#include "mscr/mscr_space.h"
 #include "mscr/mscr_status.h"
 #include "mscr_planner/FieldCommand.h"
 
@@ -25,6 +28,8 @@ const double kFieldArrowScale = 0.5;
 // rviz only: the outlines of the workspace map are drawn this fraction of the rod length wide (0.09 mm for 30 mm),
 // thin beside the crescent of about 1 mm that the default design reaches.
 const double kOutlineWidthScale = 0.003;
+// rviz only: the solids of revolution are drawn as their section at this many azimuths, 30 degrees apart.
+const int kSolidOutlines = 12;
 
 // The workspace map runs on one thread (one core), so that the services keep the other core of a two-core machine
 // while it is computed.
@@ -47,30 +52,41 @@ PlannerNode::PlannerNode(const ros::NodeHandle& private_nh) : nh_(private_nh)
   rod_ = std::move(parameters.rod);
   params_ = parameters.params;
   frame_id_ = parameters.frame_id;
+  shaft_ = parameters.shaft;
+  advance_min_ = parameters.advance_min;
+  advance_max_ = parameters.advance_max;
+  transform_timeout_ = parameters.transform_timeout;
+  click_press_force_ = parameters.click_press_force;
+  command_on_click_ = parameters.command_on_click;
   const bool map_enabled = parameters.workspace_map;
   map_spec_ = parameters.map;
   map_spec_.threads = kMapThreads;
   map_spec_.cancel = &map_cancel_;
   mscr_reach_spec_default(&reach_spec_);
   reach_spec_.max_field = design_->max_field;
+  char why[256] = "";
   if (map_enabled) {
-    // The map's thread gets a rod of its own, so that it shares no core object with the services.
-    map_rod_.reset(mscr_rod_clone(rod_.get()));
-    if (!map_rod_) throw std::bad_alloc();
+    // The map's thread gets rods of its own, so that it shares no core object with the services.
+    mscr_rod* at_min = nullptr;
+    if (mscr_rod_advance(rod_.get(), &shaft_, advance_min_, &at_min, why, sizeof why) != MSCR_OK)
+      throw std::bad_alloc();  // the range was checked with the parameters: only memory can be missing
+    map_rod_.reset(at_min);
+    if (advance_max_ > advance_min_) {
+      map_base_rod_.reset(mscr_rod_clone(rod_.get()));
+      if (!map_base_rod_) throw std::bad_alloc();
+    }
   }
-  const size_t k = rod_->n_elements;
-  workspace_.reset(mscr_scratch_alloc(k));
-  for (StatePtr* s : {&predict_state_, &reach_state_, &last_reach_, &step1_state_, &contact_state_})
-    s->reset(mscr_state_alloc(k));
-  if (!workspace_ || !predict_state_ || !reach_state_ || !last_reach_ || !step1_state_ || !contact_state_)
-    throw std::bad_alloc();
-  scratch_xy_.resize(2 * (k + 1));
+  if (prepare(work_, advance_min_) != MSCR_OK) throw std::bad_alloc();
+  last_reach_.reset(mscr_state_alloc(work_.rod->n_elements));
+  if (!last_reach_) throw std::bad_alloc();
   markers_.markers.resize(kMarkerCount);
   for (size_t i = 0; i < markers_.markers.size(); ++i) {
     markers_.markers[i].header.frame_id = frame_id_;
     markers_.markers[i].ns = i == kTargetMarker ? "target" : "field";
     markers_.markers[i].action = visualization_msgs::Marker::DELETE;
   }
+  // The listener fills the buffer from its own thread, so that a request may wait for a transform.
+  tf_listener_.reset(new tf2_ros::TransformListener(tf_buffer_));
 
   centerline_pub_ = nh_.advertise<nav_msgs::Path>("centerline", 1, true);
   field_command_pub_ = nh_.advertise<FieldCommand>("field_command", 1, true);
@@ -80,6 +96,8 @@ PlannerNode::PlannerNode(const ros::NodeHandle& private_nh) : nh_(private_nh)
   predict_server_ = nh_.advertiseService("predict", &PlannerNode::predict, this);
   workspace_markers_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("workspace_markers", 1, true);
   workspace_server_ = nh_.advertiseService("workspace", &PlannerNode::workspace, this);
+  if (!parameters.clicked_point_topic.empty())
+    clicked_sub_ = ros::NodeHandle().subscribe(parameters.clicked_point_topic, 10, &PlannerNode::clicked, this);
   // The service asked about first is ~reach; roscpp's own services and /rosout are registered again with the rest.
   const std::string name = ros::this_node::getName();
   master_watch_.reset(new MasterWatch(
@@ -92,8 +110,13 @@ PlannerNode::PlannerNode(const ros::NodeHandle& private_nh) : nh_(private_nh)
       {reach_server_.getService(), contact_server_.getService(), predict_server_.getService(),
        workspace_server_.getService(), name + "/get_loggers", name + "/set_logger_level"},
       ros::WallDuration(kMasterCheckPeriod)));
-  ROS_INFO("mscr_planner: %zu voxels, K = %zu, max_field %g T, force band [%g, %g] N, frame '%s'",
-           design_->n_voxels, k, design_->max_field, design_->force_min, design_->force_max, frame_id_.c_str());
+  ROS_INFO("mscr_planner: %zu voxels, K = %zu, max_field %g T, force band [%g, %g] N, advances [%g, %g] m%s, "
+           "frame '%s', clicked points %s",
+           design_->n_voxels, rod_->n_elements, design_->max_field, design_->force_min, design_->force_max,
+           advance_min_, advance_max_, shaft_.rigid ? " (rigid shaft)" : "", frame_id_.c_str(),
+           parameters.clicked_point_topic.empty()
+               ? "ignored"
+               : ("on " + clicked_sub_.getTopic() + (command_on_click_ ? " (commanded)" : " (previewed)")).c_str());
   // Last, so that nothing can throw once the thread runs (a joinable thread must not be destroyed).
   if (map_enabled) {
     map_state_ = MapState::kComputing;
@@ -108,6 +131,35 @@ PlannerNode::~PlannerNode()
   if (map_thread_.joinable()) map_thread_.join();
 }
 
+mscr_status PlannerNode::prepare(AdvancedRod& a, double advance)
+{
+  if (a.rod && a.advance == advance) return MSCR_OK;
+  a.advance = -1.0;
+  mscr_rod* rod = nullptr;
+  const mscr_status st = mscr_rod_advance(rod_.get(), &shaft_, advance, &rod, nullptr, 0);
+  a.rod.reset(rod);
+  if (st != MSCR_OK) return st;
+  const size_t k = rod->n_elements;
+  a.scratch.reset(mscr_scratch_alloc(k));
+  a.step1.reset(mscr_state_alloc(k));
+  a.step2.reset(mscr_state_alloc(k));
+  if (!a.scratch || !a.step1 || !a.step2) {
+    a.rod.reset();
+    return MSCR_ENOMEM;
+  }
+  a.advance = advance;
+  return MSCR_OK;
+}
+
+std::string PlannerNode::checkAdvance(const char* what, double advance) const
+{
+  if (!finite(advance)) return format("%s must be finite (got %g m)", what, advance);
+  if (advance < advance_min_ || advance > advance_max_)
+    return format("%s %g m is outside the node's range of advances [%g, %g] m (~advance_min, ~advance_max)", what,
+                  advance, advance_min_, advance_max_);
+  return "";
+}
+
 void PlannerNode::computeWorkspaceMap()
 {
   Workspace::Response response;
@@ -116,14 +168,38 @@ void PlannerNode::computeWorkspaceMap()
   try {
     const ros::WallTime start = ros::WallTime::now();
     mscr_workspace_map* map = nullptr;
-    char why[256] = "";
+    char why[512] = "";
     const mscr_status st = mscr_workspace_map_compute(map_rod_.get(), &map_spec_, &params_, &map, why, sizeof why);
     if (st == MSCR_ECANCELED) return;  // the node is shutting down
     owned.reset(map, CoreDeleter());
+    // The solid in space: the planar map's section for a single advance, a map over the range otherwise.
+    std::unique_ptr<mscr_space_map, CoreDeleter> solid;
+    mscr_status space_st = MSCR_OK;
+    if (st == MSCR_OK) {
+      mscr_space_map* sm = nullptr;
+      if (map_base_rod_) {
+        mscr_space_map_spec ss;
+        mscr_space_map_spec_default(&ss, &design_->material);
+        ss.map = map_spec_;
+        ss.advance_min = advance_min_;
+        ss.advance_max = advance_max_;
+        ss.shaft = shaft_;
+        space_st = mscr_space_map_compute(map_base_rod_.get(), &ss, &params_, &sm, why, sizeof why);
+        if (space_st == MSCR_ECANCELED) return;
+      } else {
+        space_st = mscr_space_map_of_planar(map, &sm, why, sizeof why);
+      }
+      solid.reset(sm);
+    }
     response.compute_time = (ros::WallTime::now() - start).toSec();
     response.max_field = map_spec_.max_field;
     response.force_min = map_spec_.force_min;
-    if (st != MSCR_OK) {
+    response.advance_min = advance_min_;
+    response.advance_max = advance_max_;
+    if (st == MSCR_OK && space_st != MSCR_OK) {
+      response.status = Workspace::Response::SOLVER_FAILED;
+      response.message = std::string("the workspace map in space failed: ") + (why[0] ? why : mscr_strerror(space_st));
+    } else if (st != MSCR_OK) {
       response.status = Workspace::Response::SOLVER_FAILED;
       response.message = std::string("the workspace map failed: ") + (why[0] ? why : mscr_strerror(st));
     } else {
@@ -140,6 +216,14 @@ void PlannerNode::computeWorkspaceMap()
       response.angle_step = map->angle_step;
       response.outline_accuracy = map->cell;
       response.inert = map->inert != 0;
+      for (size_t i = 0; i < solid->n_reachable; ++i)
+        response.reachable_sections.push_back(polygonMsg(solid->reachable[i]));
+      for (size_t i = 0; i < solid->n_force_capable; ++i)
+        response.force_capable_sections.push_back(polygonMsg(solid->force_capable[i]));
+      response.reachable_section_area = solid->reachable_area;
+      response.force_capable_section_area = solid->force_capable_area;
+      response.reachable_volume = solid->reachable_volume;
+      response.force_capable_volume = solid->force_capable_volume;
       if (map->inert) {
         response.message = "the design cannot bend: the tip stays at the unloaded tip, a set of no area";
       } else {
@@ -149,12 +233,29 @@ void PlannerNode::computeWorkspaceMap()
                                   map->spec.force_min, 1e6 * map->force_capable_area, map->n_force_capable,
                                   1e3 * map->field_step, map->angle_step * 180.0 / M_PI, map->spec.max_field,
                                   response.compute_time);
+        response.message += format("; in space over the advances [%g, %g] m: %.6g mm^3 reachable, %.6g mm^3 "
+                                   "force-capable (sections %.6g and %.6g mm^2)",
+                                   advance_min_, advance_max_, 1e9 * solid->reachable_volume,
+                                   1e9 * solid->force_capable_volume, 1e6 * solid->reachable_area,
+                                   1e6 * solid->force_capable_area);
         const double width = kOutlineWidthScale * map_rod_->length;
         if (map->boundary.n_points > 0)
           markers.markers.push_back(outlineMarker(h, map->boundary, "reachable", 0, width, 0.9f, 0.9f, 0.9f));
         for (size_t i = 0; i < map->n_force_capable; ++i)
           markers.markers.push_back(
               outlineMarker(h, map->force_capable[i], "force_capable", static_cast<int>(i), width, 1.0f, 0.6f, 0.0f));
+        // The solids of revolution as their section turned about +x to kSolidOutlines azimuths.
+        for (int k = 0; k < kSolidOutlines; ++k) {
+          const double azimuth = 2.0 * M_PI * k / kSolidOutlines;
+          for (size_t i = 0; i < solid->n_reachable; ++i)
+            markers.markers.push_back(outlineMarker(h, solid->reachable[i], "reachable_solid",
+                                                    static_cast<int>(k * solid->n_reachable + i), width, 0.7f, 0.7f,
+                                                    0.75f, 0.5f, azimuth));
+          for (size_t i = 0; i < solid->n_force_capable; ++i)
+            markers.markers.push_back(outlineMarker(h, solid->force_capable[i], "force_capable_solid",
+                                                    static_cast<int>(k * solid->n_force_capable + i), width, 1.0f,
+                                                    0.6f, 0.0f, 0.5f, azimuth));
+        }
       }
     }
   } catch (const std::exception& e) {  // no memory for the messages: the map is reported as failed, not lost silently
@@ -217,28 +318,38 @@ std_msgs::Header PlannerNode::header() const
   return h;
 }
 
-void PlannerNode::publishCenterline(const mscr_state& state, const std_msgs::Header& header, nav_msgs::Path& path)
+void PlannerNode::publishCenterline(const mscr_rod& rod, const mscr_state& state, double azimuth,
+                                    const std_msgs::Header& header, nav_msgs::Path& path)
 {
-  centerlineToPath(state, rod_->ds, header, scratch_xy_, path);
+  centerlineToPath(rod, state, azimuth, header, scratch_xyz_, path);
   centerline_pub_.publish(path);
 }
 
-void PlannerNode::publishFieldCommand(const std_msgs::Header& header, double strength, double angle)
+void PlannerNode::publishField(const std_msgs::Header& header, double strength, double angle, double azimuth,
+                               double advance, bool command)
 {
-  field_command_pub_.publish(fieldCommand(header, strength, angle));
-  markers_.markers[kFieldMarker] =
-      fieldMarker(header, strength, angle, kFieldArrowScale * rod_->length * strength / design_->max_field);
+  if (command) field_command_pub_.publish(fieldCommand(header, strength, angle, azimuth, advance));
+  markers_.markers[kFieldMarker] = fieldMarker(header, fieldVector(strength, angle, azimuth),
+                                               kFieldArrowScale * rod_->length * strength / design_->max_field);
   markers_pub_.publish(markers_);
 }
 
 bool PlannerNode::predict(Predict::Request& request, Predict::Response& response)
 {
-  std::lock_guard<std::mutex> lock(core_mutex_);
-  const double b = request.field_strength, psi = request.field_angle;
+  const double b = request.field_strength, psi = request.field_angle, alpha = request.field_azimuth;
   response.success = false;
-  if (!finite(b) || !finite(psi)) {
+  response.field_azimuth = alpha;
+  response.advance = request.advance;
+  if (!finite(b) || !finite(psi) || !finite(alpha)) {
     response.status = Predict::Response::INVALID_REQUEST;
-    response.message = format("field_strength and field_angle must be finite (got %g T, %g rad)", b, psi);
+    response.message = format("field_strength, field_angle and field_azimuth must be finite (got %g T, %g rad, %g rad)",
+                              b, psi, alpha);
+    return true;
+  }
+  const std::string bad_advance = checkAdvance("advance", request.advance);
+  if (!bad_advance.empty()) {
+    response.status = Predict::Response::INVALID_REQUEST;
+    response.message = bad_advance;
     return true;
   }
   if (b < 0.0) {
@@ -251,7 +362,9 @@ bool PlannerNode::predict(Predict::Request& request, Predict::Response& response
     response.message = format("field_strength %g T is above max_field %g T", b, design_->max_field);
     return true;
   }
-  const mscr_status st = mscr_shape_solve(rod_.get(), b, psi, &params_, workspace_.get(), predict_state_.get());
+  std::lock_guard<std::mutex> lock(core_mutex_);
+  mscr_status st = prepare(work_, request.advance);
+  if (st == MSCR_OK) st = mscr_shape_solve(work_.rod.get(), b, psi, &params_, work_.scratch.get(), work_.step1.get());
   if (st != MSCR_OK) {
     response.status = st == MSCR_EINVAL ? Predict::Response::INVALID_REQUEST
                                         : st == MSCR_EFIELD ? Predict::Response::FIELD_LIMIT
@@ -259,112 +372,292 @@ bool PlannerNode::predict(Predict::Request& request, Predict::Response& response
     response.message = format("no equilibrium at %g T, %g rad: %s", b, psi, mscr_strerror(st));
     return true;
   }
-  const mscr_state& s = *predict_state_;
-  response.field = fieldVector(b, psi);
+  const mscr_state& s = *work_.step1;
+  response.field = fieldVector(b, psi, alpha);
   response.status = Predict::Response::OK;
   response.success = true;
   response.tip_angle = s.tip_angle;
-  response.tip = tipPoint(s);
   response.stable = s.stable != 0;
-  response.message = format("tip at (%.6g, %.6g) m, tip angle %.6g rad%s", s.tip_x, s.tip_y, s.tip_angle,
-                            s.stable ? "" : " (unstable equilibrium)");
-  publishCenterline(s, header(), response.centerline);
+  response.stable_in_plane = s.stable_in_plane != 0;
+  response.stable_out_of_plane = s.stable_out_of_plane == 1;
+  double tip[3];
+  mscr_space_from_plane(s.tip_x, s.tip_y, alpha, tip);
+  response.tip.x = tip[0];
+  response.tip.y = tip[1];
+  response.tip.z = tip[2];
+  publishCenterline(*work_.rod, s, alpha, header(), response.centerline);
+  const char* verdict = s.stable ? ""
+                        : !s.stable_in_plane ? " (unstable equilibrium)"
+                                             : " (unstable out of the plane: the rod would swing about the axis)";
+  if (alpha == 0.0 && request.advance == 0.0)
+    response.message = format("tip at (%.6g, %.6g) m, tip angle %.6g rad%s", response.tip.x, response.tip.y,
+                              s.tip_angle, verdict);
+  else
+    response.message = format("tip at (%.6g, %.6g, %.6g) m, tip angle %.6g rad in the plane of azimuth %.6g rad, "
+                              "advance %.6g m%s",
+                              response.tip.x, response.tip.y, response.tip.z, s.tip_angle, alpha, request.advance,
+                              verdict);
   return true;
+}
+
+bool PlannerNode::targetInFrame(const geometry_msgs::PointStamped& target, geometry_msgs::PointStamped* out,
+                                Reach::Response& response)
+{
+  const std::string& frame = target.header.frame_id;
+  if (frame.empty() || frame == frame_id_) {
+    *out = target;
+    out->header.frame_id = frame_id_;
+    return true;
+  }
+  response.status = Reach::Response::TRANSFORM_FAILED;
+  // tf2 waits for data at the stamp up to the timeout: a stamp farther ahead than that can never be had (a static
+  // transform would be had at any stamp, which would hide a client's clock error).
+  const ros::Time now = ros::Time::now();
+  if (!target.header.stamp.isZero() && target.header.stamp > now + ros::Duration(transform_timeout_)) {
+    response.message = format("target is stamped %.6g s ahead of the node's clock, beyond ~transform_timeout %g s: no "
+                              "transform from '%s' to '%s' can be had for it (stamp 0 means the latest)",
+                              (target.header.stamp - now).toSec(), transform_timeout_, frame.c_str(),
+                              frame_id_.c_str());
+    return false;
+  }
+  try {
+    tf_buffer_.transform(target, *out, frame_id_, ros::Duration(transform_timeout_));
+  } catch (const tf2::TransformException& e) {
+    std::string reason = e.what();
+    for (char& c : reason)
+      if (c == '\n') c = ' ';
+    response.message = format("no transform from '%s' to '%s' within ~transform_timeout %g s: %s", frame.c_str(),
+                              frame_id_.c_str(), transform_timeout_, reason.c_str());
+    return false;
+  }
+  return true;
+}
+
+void PlannerNode::plan(const Reach::Request& request, Reach::Response& response, bool command)
+{
+  const geometry_msgs::Point& given = request.target.point;
+  const double press = request.press_force;
+  response.success = false;
+  if (!finite(given.x) || !finite(given.y) || !finite(given.z)) {
+    response.status = Reach::Response::INVALID_REQUEST;
+    response.message = format("target must be finite (got %g, %g, %g m)", given.x, given.y, given.z);
+    return;
+  }
+  if (!finite(press) || press < 0.0) {
+    response.status = Reach::Response::INVALID_REQUEST;
+    response.message = format("press_force must be finite and not negative (got %g N; 0 means no press)", press);
+    return;
+  }
+  if (press > 0.0 && !(press >= design_->force_min && press <= design_->force_max)) {
+    response.status = Reach::Response::FORCE_OUT_OF_BAND;
+    response.message = format("press_force %g N is outside the safety band [%g, %g] N (perforation above, no lesion "
+                              "below; 0 means no press)",
+                              press, design_->force_min, design_->force_max);
+    return;
+  }
+  if (request.fix_advance) {
+    const std::string bad_advance = checkAdvance("advance", request.advance);
+    if (!bad_advance.empty()) {
+      response.status = Reach::Response::INVALID_REQUEST;
+      response.message = bad_advance;
+      return;
+    }
+  }
+  geometry_msgs::PointStamped in_frame;
+  if (!targetInFrame(request.target, &in_frame, response)) return;
+  response.target_in_frame = in_frame;
+  const geometry_msgs::Point& target = in_frame.point;
+  if (!finite(target.x) || !finite(target.y) || !finite(target.z)) {
+    response.status = Reach::Response::TRANSFORM_FAILED;
+    response.message = format("the transform into '%s' gave a target that is not finite (%g, %g, %g m)",
+                              frame_id_.c_str(), target.x, target.y, target.z);
+    return;
+  }
+  const double lo = request.fix_advance ? request.advance : advance_min_;
+  const double hi = request.fix_advance ? request.advance : advance_max_;
+
+  std::lock_guard<std::mutex> lock(core_mutex_);
+  // A target in the x-y plane at the map's advance, without a press, is the planar reach seeded by the workspace map
+  // (when it is finished); anything else is the reach in space, which takes no map.
+  MapState map_state;
+  const std::shared_ptr<const mscr_workspace_map> map = readyMap(&map_state);
+  const bool planar = target.z == 0.0 && press == 0.0 && lo == hi && lo == advance_min_;
+  const bool have_map = planar && map && !map->inert;
+  mscr_space_reach_result r = {};
+  mscr_reach_result planar_r = {};
+  char why[512] = "";
+  mscr_status st = MSCR_OK;
+  if (planar) {
+    st = prepare(work_, lo);
+    if (st == MSCR_OK)
+      st = mscr_reach_with_map(work_.rod.get(), have_map ? map.get() : nullptr, target.x, target.y, &reach_spec_,
+                               &params_, work_.scratch.get(), &planar_r, work_.step1.get());
+    r.reachable = st == MSCR_OK;
+    r.field = planar_r.field;
+    r.field_angle = planar_r.field_angle;
+    r.azimuth = 0.0;
+    r.advance = lo;
+    r.tip[0] = planar_r.tip_x;
+    r.tip[1] = planar_r.tip_y;
+    r.tip[2] = 0.0;
+    r.tip_angle = planar_r.tip_angle;
+    r.distance = planar_r.distance;
+  } else {
+    mscr_space_reach_spec spec;
+    mscr_space_reach_spec_default(&spec, &design_->material);
+    spec.reach = reach_spec_;
+    spec.advance_min = lo;
+    spec.advance_max = hi;
+    spec.shaft = shaft_;
+    spec.press_force = press;
+    const double xyz[3] = {target.x, target.y, target.z};
+    st = mscr_space_reach(rod_.get(), xyz, &spec, &params_, &r, why, sizeof why);
+  }
+  const char* guess = "reach in space";
+  if (planar) {
+    guess = "built-in first guesses";
+    if (planar_r.guess == MSCR_REACH_GUESS_MAP)
+      guess = "first guess from the workspace map";
+    else if (planar_r.guess == MSCR_REACH_GUESS_MAP_RETRIED)
+      guess = "built-in first guesses after the map's nearest sample missed";
+    else if (map_state == MapState::kComputing)
+      guess = "built-in first guesses, no workspace map yet";
+    else if (map_state == MapState::kOff)
+      guess = "built-in first guesses, the workspace map is off";
+    else if (map_state == MapState::kFailed)
+      guess = "built-in first guesses, the workspace map failed";
+  }
+  if (st != MSCR_OK && st != MSCR_EUNREACHABLE && st != MSCR_EUNATTAINABLE) {
+    response.status = st == MSCR_EINVAL ? Reach::Response::INVALID_REQUEST : Reach::Response::SOLVER_FAILED;
+    response.message = format("reach of (%g, %g, %g) m failed: %s", target.x, target.y, target.z,
+                              why[0] ? why : mscr_strerror(st));
+    return;
+  }
+  response.field_strength = r.field;
+  response.field_angle = r.field_angle;
+  response.field_azimuth = r.azimuth;
+  response.advance = r.advance;
+  response.field = fieldVector(r.field, r.field_angle, r.azimuth);
+  response.tip_angle = r.tip_angle;
+  response.tip.x = r.tip[0];
+  response.tip.y = r.tip[1];
+  response.tip.z = r.tip[2];
+  response.distance = r.distance;
+  response.press_field_strength = r.press_field;
+  response.press_force = r.press_force;
+  const std::string where = lo == hi ? format("at the advance %g m", lo) : format("over the advances [%g, %g] m", lo, hi);
+  if (st == MSCR_EUNREACHABLE) {
+    response.status = Reach::Response::UNREACHABLE;
+    std::string map_says;
+    if (have_map) {
+      const int inside = mscr_workspace_map_contains(map.get(), target.x, target.y);
+      const double outside_by = mscr_workspace_map_boundary_distance(map.get(), target.x, target.y);
+      if (!inside)
+        map_says = format("; the workspace map puts (%g, %g) m %.3g m outside its boundary", target.x, target.y,
+                          outside_by);
+      else
+        map_says = format("; the workspace map puts (%g, %g) m inside, %.3g m from its boundary (outlines accurate "
+                          "to %.3g m)",
+                          target.x, target.y, outside_by, map->cell);
+    }
+    response.message = format("target (%g, %g, %g) m is outside the workspace up to max_field %g T %s: the nearest "
+                              "reachable tip is (%.6g, %.6g, %.6g) m, %.3g m away, at %.6g T, %.6g rad, azimuth %.6g "
+                              "rad, advance %.6g m (%s)%s",
+                              target.x, target.y, target.z, reach_spec_.max_field, where.c_str(), r.tip[0], r.tip[1],
+                              r.tip[2], r.distance, r.field, r.field_angle, r.azimuth, r.advance, guess,
+                              map_says.c_str());
+    return;
+  }
+  if (st == MSCR_EUNATTAINABLE) {
+    response.status = Reach::Response::FORCE_UNATTAINABLE;
+    response.message = format("target (%g, %g, %g) m is reached %s but no answer presses with %g N up to max_field %g "
+                              "T: the largest force available is %.6g N at %.6g T (from %.6g T, %.6g rad, azimuth "
+                              "%.6g rad, advance %.6g m)",
+                              target.x, target.y, target.z, where.c_str(), press, reach_spec_.max_field,
+                              r.press_force, r.press_field, r.field, r.field_angle, r.azimuth, r.advance);
+    return;
+  }
+  // The state of the answer, for its centreline and for ~contact: the planar reach left it in work_.step1; the reach
+  // in space reports the field and the advance, whose ramp from zero is that state.
+  if (!planar) {
+    st = prepare(work_, r.advance);
+    if (st == MSCR_OK)
+      st = mscr_shape_solve(work_.rod.get(), r.field, r.field_angle, &params_, work_.scratch.get(), work_.step1.get());
+    if (st != MSCR_OK) {
+      response.status = Reach::Response::SOLVER_FAILED;
+      response.message = format("reach of (%g, %g, %g) m: the answer's shape at %g T, %g rad could not be solved: %s",
+                                target.x, target.y, target.z, r.field, r.field_angle, mscr_strerror(st));
+      return;
+    }
+  }
+  if (command) {
+    if (last_reach_->n_elements != work_.step1->n_elements) {
+      StatePtr resized(mscr_state_alloc(work_.step1->n_elements));
+      if (!resized) {
+        response.status = Reach::Response::SOLVER_FAILED;
+        response.message = "out of memory for the state of the reach";
+        return;
+      }
+      last_reach_ = std::move(resized);
+    }
+    mscr_state_copy(last_reach_.get(), work_.step1.get());
+    last_reach_advance_ = r.advance;
+    last_reach_azimuth_ = r.azimuth;
+    have_last_reach_ = true;
+  }
+  response.status = Reach::Response::OK;
+  response.success = true;
+  const std::string pressing =
+      press > 0.0 ? format("; ~contact presses with %g N at %.6g T", r.press_force, r.press_field) : std::string();
+  if (planar && lo == 0.0)
+    response.message = format("tip on (%.6g, %.6g) m within %.2g m at %.6g T, %.6g rad (%s)", r.tip[0], r.tip[1],
+                              r.distance, r.field, r.field_angle, guess);
+  else
+    response.message = format("tip on (%.6g, %.6g, %.6g) m within %.2g m at %.6g T, %.6g rad, azimuth %.6g rad, "
+                              "advance %.6g m (%s %s)%s",
+                              r.tip[0], r.tip[1], r.tip[2], r.distance, r.field, r.field_angle, r.azimuth, r.advance,
+                              guess, where.c_str(), pressing.c_str());
+  const std_msgs::Header h = header();
+  publishCenterline(*work_.rod, *work_.step1, r.azimuth, h, response.centerline);
+  markers_.markers[kTargetMarker] = targetMarker(h, target, kTargetMarkerScale * rod_->length);
+  publishField(h, r.field, r.field_angle, r.azimuth, r.advance, command);
 }
 
 bool PlannerNode::reach(Reach::Request& request, Reach::Response& response)
 {
-  std::lock_guard<std::mutex> lock(core_mutex_);
-  const geometry_msgs::Point& target = request.target.point;
-  response.success = false;
-  if (!finite(target.x) || !finite(target.y) || !finite(target.z)) {
-    response.status = Reach::Response::INVALID_REQUEST;
-    response.message = format("target must be finite (got %g, %g, %g m)", target.x, target.y, target.z);
-    return true;
-  }
-  const std::string& frame = request.target.header.frame_id;
-  if (!frame.empty() && frame != frame_id_) {
-    response.status = Reach::Response::FRAME_MISMATCH;
-    response.message = "target is in frame '" + frame + "' but the planner works in '" + frame_id_ +
-                       "': transform it first (or leave frame_id empty)";
-    return true;
-  }
-  // With the map, the core seeds the reach with the map's nearest sample (and its retry rule); without it (still
-  // computing, off, failed, or a rod that cannot bend) it uses its built-in first guesses.
-  MapState map_state;
-  const std::shared_ptr<const mscr_workspace_map> map = readyMap(&map_state);
-  const bool have_map = map && !map->inert;
-  mscr_reach_result r = {};
-  const mscr_status st = mscr_reach_with_map(rod_.get(), have_map ? map.get() : nullptr, target.x, target.y,
-                                             &reach_spec_, &params_, workspace_.get(), &r, reach_state_.get());
-  const char* guess = "built-in first guesses";
-  if (r.guess == MSCR_REACH_GUESS_MAP)
-    guess = "first guess from the workspace map";
-  else if (r.guess == MSCR_REACH_GUESS_MAP_RETRIED)
-    guess = "built-in first guesses after the map's nearest sample missed";
-  else if (map_state == MapState::kComputing)
-    guess = "built-in first guesses, no workspace map yet";
-  else if (map_state == MapState::kOff)
-    guess = "built-in first guesses, the workspace map is off";
-  else if (map_state == MapState::kFailed)
-    guess = "built-in first guesses, the workspace map failed";
-  if (st != MSCR_OK && st != MSCR_EUNREACHABLE) {
-    response.status = st == MSCR_EINVAL ? Reach::Response::INVALID_REQUEST : Reach::Response::SOLVER_FAILED;
-    response.message = format("reach of (%g, %g) m failed: %s", target.x, target.y, mscr_strerror(st));
-    return true;
-  }
-  response.field_strength = r.field;
-  response.field_angle = r.field_angle;
-  response.field = fieldVector(r.field, r.field_angle);
-  response.tip_angle = r.tip_angle;
-  response.tip.x = r.tip_x;
-  response.tip.y = r.tip_y;
-  response.tip.z = 0.0;
-  response.distance = std::hypot(r.distance, target.z);
-  if (st == MSCR_EUNREACHABLE || std::fabs(target.z) > reach_spec_.tolerance) {
-    response.status = Reach::Response::UNREACHABLE;
-    const int inside = have_map ? mscr_workspace_map_contains(map.get(), target.x, target.y) : 0;
-    const double outside_by = have_map ? mscr_workspace_map_boundary_distance(map.get(), target.x, target.y) : NAN;
-    std::string map_says;
-    if (have_map && !inside)
-      map_says = format("; the workspace map puts (%g, %g) m %.3g m outside its boundary", target.x, target.y,
-                        outside_by);
-    else if (have_map)
-      map_says = format("; the workspace map puts (%g, %g) m inside, %.3g m from its boundary (outlines accurate to "
-                        "%.3g m)",
-                        target.x, target.y, outside_by, map->cell);
-    response.message = format("target (%g, %g, %g) m is outside the workspace up to max_field %g T%s: the nearest "
-                              "reachable tip is (%.6g, %.6g) m, %.3g m away, at %.6g T, %.6g rad (%s)%s",
-                              target.x, target.y, target.z, reach_spec_.max_field,
-                              std::fabs(target.z) > reach_spec_.tolerance ? " (the rod bends in the plane z = 0)" : "",
-                              r.tip_x, r.tip_y, response.distance, r.field, r.field_angle, guess, map_says.c_str());
-    return true;
-  }
-  mscr_state_copy(last_reach_.get(), reach_state_.get());
-  have_last_reach_ = true;
-  response.status = Reach::Response::OK;
-  response.success = true;
-  response.message = format("tip on (%.6g, %.6g) m within %.2g m at %.6g T, %.6g rad (%s)", r.tip_x, r.tip_y,
-                            r.distance, r.field, r.field_angle, guess);
-  const std_msgs::Header h = header();
-  publishCenterline(*last_reach_, h, response.centerline);
-  markers_.markers[kTargetMarker] = targetMarker(h, target, kTargetMarkerScale * rod_->length);
-  publishFieldCommand(h, r.field, r.field_angle);
+  plan(request, response, true);
   return true;
+}
+
+void PlannerNode::clicked(const geometry_msgs::PointStamped::ConstPtr& point)
+{
+  Reach::Request request;
+  request.target = *point;
+  request.press_force = click_press_force_;
+  Reach::Response response;
+  plan(request, response, command_on_click_);
+  if (response.success)
+    ROS_INFO("mscr_planner: clicked point%s: %s", command_on_click_ ? " (commanded)" : " (preview, not commanded)",
+             response.message.c_str());
+  else
+    ROS_WARN("mscr_planner: clicked point: %s", response.message.c_str());
 }
 
 bool PlannerNode::contact(Contact::Request& request, Contact::Response& response)
 {
-  std::lock_guard<std::mutex> lock(core_mutex_);
   const double force = request.force;
   // The step-1 field is not used, and so not checked, when the contact starts from the last reach.
-  const double b1 = request.from_last_reach ? 0.0 : request.field_strength;
-  const double psi = request.from_last_reach ? 0.0 : request.field_angle;
+  const bool own = !request.from_last_reach;
+  const double b1 = own ? request.field_strength : 0.0;
+  const double psi = own ? request.field_angle : 0.0;
+  const double alpha = own ? request.field_azimuth : 0.0;
+  const double advance = own ? request.advance : advance_min_;
   response.success = false;
-  if (!finite(force) || !finite(b1) || !finite(psi)) {
+  if (!finite(force) || !finite(b1) || !finite(psi) || !finite(alpha)) {
     response.status = Contact::Response::INVALID_REQUEST;
-    response.message = format("force, field_strength and field_angle must be finite (got %g N, %g T, %g rad)", force,
-                              b1, psi);
+    response.message = format("force, field_strength, field_angle and field_azimuth must be finite (got %g N, %g T, "
+                              "%g rad, %g rad)",
+                              force, b1, psi, alpha);
     return true;
   }
   if (!(force >= design_->force_min && force <= design_->force_max)) {
@@ -373,14 +666,28 @@ bool PlannerNode::contact(Contact::Request& request, Contact::Response& response
                               force, design_->force_min, design_->force_max);
     return true;
   }
+  const std::string bad_advance = checkAdvance("advance", advance);
+  if (own && !bad_advance.empty()) {
+    response.status = Contact::Response::INVALID_REQUEST;
+    response.message = bad_advance;
+    return true;
+  }
+  std::lock_guard<std::mutex> lock(core_mutex_);
   const mscr_state* start = nullptr;
+  double azimuth = alpha;
   if (request.from_last_reach) {
     if (!have_last_reach_) {
       response.status = Contact::Response::NO_REACH_STATE;
       response.message = "no successful reach yet: call ~reach first or give the step-1 field (from_last_reach false)";
       return true;
     }
+    if (prepare(work_, last_reach_advance_) != MSCR_OK) {
+      response.status = Contact::Response::SOLVER_FAILED;
+      response.message = "out of memory for the rod of the last reach";
+      return true;
+    }
     start = last_reach_.get();
+    azimuth = last_reach_azimuth_;
   } else {
     if (b1 < 0.0) {
       response.status = Contact::Response::INVALID_REQUEST;
@@ -392,19 +699,22 @@ bool PlannerNode::contact(Contact::Request& request, Contact::Response& response
       response.message = format("field_strength %g T is above max_field %g T", b1, design_->max_field);
       return true;
     }
-    const mscr_status st = mscr_shape_solve(rod_.get(), b1, psi, &params_, workspace_.get(), step1_state_.get());
+    mscr_status st = prepare(work_, advance);
+    if (st == MSCR_OK) st = mscr_shape_solve(work_.rod.get(), b1, psi, &params_, work_.scratch.get(), work_.step1.get());
     if (st != MSCR_OK) {
       response.status = st == MSCR_EFIELD ? Contact::Response::FIELD_LIMIT : Contact::Response::SOLVER_FAILED;
       response.message = format("no step-1 equilibrium at %g T, %g rad: %s", b1, psi, mscr_strerror(st));
       return true;
     }
-    start = step1_state_.get();
+    start = work_.step1.get();
   }
   response.step1_field_strength = start->field;
   response.field_angle = start->field_angle;
+  response.field_azimuth = azimuth;
+  response.advance = work_.advance;
   mscr_force_result r;
-  const mscr_status st = mscr_force(rod_.get(), start, force, design_->max_field, &params_, workspace_.get(), &r,
-                                    contact_state_.get());
+  const mscr_status st = mscr_force(work_.rod.get(), start, force, design_->max_field, &params_, work_.scratch.get(),
+                                    &r, work_.step2.get());
   if (st != MSCR_OK && st != MSCR_EUNATTAINABLE) {
     // A straight step-1 rod (no field, or a field along the rod) cannot be pressed sideways: a request outside the
     // domain of ~contact, not a failure of the solver.
@@ -415,14 +725,17 @@ bool PlannerNode::contact(Contact::Request& request, Contact::Response& response
     return true;
   }
   response.field_strength = r.field2;
-  response.field = fieldVector(r.field2, start->field_angle);
-  response.contact_force.x = r.force_x;
-  response.contact_force.y = r.force_y;
-  response.contact_force.z = 0.0;
+  response.field = fieldVector(r.field2, start->field_angle, azimuth);
+  double f[3], tip[3];
+  mscr_space_from_plane(r.force_x, r.force_y, azimuth, f);
+  mscr_space_from_plane(start->tip_x, start->tip_y, azimuth, tip);
+  response.contact_force.x = f[0];
+  response.contact_force.y = f[1];
+  response.contact_force.z = f[2];
   response.force = r.force;
-  response.tip.x = start->tip_x;
-  response.tip.y = start->tip_y;
-  response.tip.z = 0.0;
+  response.tip.x = tip[0];
+  response.tip.y = tip[1];
+  response.tip.z = tip[2];
   if (st == MSCR_EUNATTAINABLE) {
     response.status = Contact::Response::FORCE_UNATTAINABLE;
     response.message = format("force %g N is not attainable from %g T up to max_field %g T: the largest available is "
@@ -432,11 +745,15 @@ bool PlannerNode::contact(Contact::Request& request, Contact::Response& response
   }
   response.status = Contact::Response::OK;
   response.success = true;
-  response.message = format("%.6g N on the tip at %.6g T, %.6g rad (from %.6g T)", r.force, r.field2,
-                            start->field_angle, start->field);
+  if (azimuth == 0.0 && work_.advance == 0.0)
+    response.message = format("%.6g N on the tip at %.6g T, %.6g rad (from %.6g T)", r.force, r.field2,
+                              start->field_angle, start->field);
+  else
+    response.message = format("%.6g N on the tip at %.6g T, %.6g rad, azimuth %.6g rad, advance %.6g m (from %.6g T)",
+                              r.force, r.field2, start->field_angle, azimuth, work_.advance, start->field);
   const std_msgs::Header h = header();
-  publishCenterline(*contact_state_, h, response.centerline);
-  publishFieldCommand(h, r.field2, start->field_angle);
+  publishCenterline(*work_.rod, *work_.step2, azimuth, h, response.centerline);
+  publishField(h, r.field2, start->field_angle, azimuth, work_.advance, true);
   return true;
 }
 

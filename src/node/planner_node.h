@@ -10,7 +10,10 @@
 #include <thread>
 #include <vector>
 
+#include <geometry_msgs/PointStamped.h>
 #include <ros/ros.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
 #include <visualization_msgs/MarkerArray.h>
 
 #include "mscr/mscr_design.h"
@@ -20,6 +23,7 @@
 #include "mscr/mscr_rod.h"
 #include "mscr/mscr_state.h"
 #include "mscr/mscr_scratch.h"
+#include "mscr/mscr_space.h"
 #include "mscr/mscr_workspace_map.h"
 #include "master_watch.h"
 #include "parameters.h"
@@ -44,19 +48,47 @@ public:
   PlannerNode& operator=(const PlannerNode&) = delete;
 
 private:
+  // A rod advanced by `advance` [m] with its solver scratch and states, rebuilt only when the advance changes.
+  struct AdvancedRod {
+    double advance = -1.0;  // [m] the advance of rod; negative before the first build
+    RodPtr rod;
+    ScratchPtr scratch;
+    StatePtr step1;  // a free-tip state of rod
+    StatePtr step2;  // a pinned state of rod
+  };
+  // Make a hold the rod at advance (checked against the range by the caller); MSCR_ENOMEM when memory runs out.
+  mscr_status prepare(AdvancedRod& a, double advance);
+
   bool reach(Reach::Request& request, Reach::Response& response);
   bool contact(Contact::Request& request, Contact::Response& response);
   bool predict(Predict::Request& request, Predict::Response& response);
   bool workspace(Workspace::Request& request, Workspace::Response& response);
+  // A point published by rviz's Publish Point tool: planned like a ~reach with ~click_press_force; its centreline and
+  // markers are published, and its field only with ~command_on_click.
+  void clicked(const geometry_msgs::PointStamped::ConstPtr& point);
 
-  // The body of the background thread: computes the map with map_rod_ and its own solver objects, then makes it
-  // available to ~reach and ~workspace and publishes it on ~workspace_markers. Touches no other core object.
+  // ~reach and the clicks: plan the request; command: publish the field on ~field_command and make the answer the
+  // start of ~contact from_last_reach.
+  void plan(const Reach::Request& request, Reach::Response& response, bool command);
+  // The target in frame_id_ (tf2 when stamped in another frame, waiting up to transform_timeout_); false with the
+  // status and message set in response when it cannot be had. Called without core_mutex_.
+  bool targetInFrame(const geometry_msgs::PointStamped& target, geometry_msgs::PointStamped* out,
+                     Reach::Response& response);
+  // "" when advance [m] lies in the node's range, else the sentence that says why not (what names it).
+  std::string checkAdvance(const char* what, double advance) const;
+
+  // The body of the background thread: computes the map with map_rod_ and its own solver objects, then the section in
+  // space over the range of advances, makes them available to ~reach and ~workspace and publishes them on
+  // ~workspace_markers. Touches no other core object.
   void computeWorkspaceMap();
 
-  // Fill a Path with the shape of state and publish it on ~centerline; called with core_mutex_ held.
-  void publishCenterline(const mscr_state& state, const std_msgs::Header& header, nav_msgs::Path& path);
-  // Publish the commanded field on ~field_command and as an arrow on ~markers.
-  void publishFieldCommand(const std_msgs::Header& header, double strength, double angle);
+  // Fill a Path with the shape of state of rod in the plane of azimuth and publish it on ~centerline; called with
+  // core_mutex_ held.
+  void publishCenterline(const mscr_rod& rod, const mscr_state& state, double azimuth, const std_msgs::Header& header,
+                         nav_msgs::Path& path);
+  // Publish the commanded field on ~field_command (when command) and as an arrow on ~markers.
+  void publishField(const std_msgs::Header& header, double strength, double angle, double azimuth, double advance,
+                    bool command);
   std_msgs::Header header() const;
 
   ros::NodeHandle nh_;
@@ -69,15 +101,22 @@ private:
   DesignPtr design_;
   mscr_params params_;
   mscr_reach_spec reach_spec_;
-  RodPtr rod_;
-  ScratchPtr workspace_;
-  StatePtr predict_state_;  // step-1 answer of ~predict
-  StatePtr reach_state_;    // step-1 answer of ~reach being computed
-  StatePtr last_reach_;     // step-1 state of the last successful ~reach, the default start of ~contact
+  RodPtr rod_;  // the design's rod, not advanced
+  mscr_shaft shaft_;
+  double advance_min_ = 0.0, advance_max_ = 0.0;  // [m] the advances the node plans with
+  AdvancedRod work_;                              // the rod of the request being answered
+  StatePtr last_reach_;  // step-1 state of the last commanded reach, the default start of ~contact
+  double last_reach_advance_ = 0.0;  // [m] its advance
+  double last_reach_azimuth_ = 0.0;  // [rad] its bending plane
   bool have_last_reach_ = false;
-  StatePtr step1_state_;    // step-1 state of a ~contact given its own field
-  StatePtr contact_state_;  // step-2 answer of ~contact
-  std::vector<double> scratch_xy_;
+  std::vector<double> scratch_xyz_;
+
+  tf2_ros::Buffer tf_buffer_;
+  std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
+  double transform_timeout_ = 0.2;  // [s]
+  double click_press_force_ = 0.0;  // [N]
+  bool command_on_click_ = false;
+  ros::Subscriber clicked_sub_;
 
   // What rviz shows besides the centreline: the last reached target and the commanded field. The whole array is
   // republished (latched) on every change, so a late subscriber gets both.
@@ -90,7 +129,8 @@ private:
   // The finished map, or null while it is computed, when it failed or when it is off; *state says which.
   std::shared_ptr<const mscr_workspace_map> readyMap(MapState* state);
   mscr_workspace_map_spec map_spec_;
-  RodPtr map_rod_;
+  RodPtr map_rod_;       // the rod at advance_min_, of the planar map
+  RodPtr map_base_rod_;  // the plain rod, for the section over a range of advances (null for a single advance)
   std::mutex map_mutex_;
   MapState map_state_ = MapState::kOff;
   std::shared_ptr<const mscr_workspace_map> map_;

@@ -21,6 +21,8 @@ install(TARGETS mscr_core
 install(DIRECTORY include/mscr/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION}/mscr)
 install(TARGETS mscr ${PROJECT_NAME}_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY config launch rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+# The static transform from the world frame that planner.launch publishes (Debian has no static_transform_publisher).
+catkin_install_python(PROGRAMS src/node/world_transform.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)

@@ -89,6 +89,52 @@ TEST(NodeParameters, TheNodesOwnKeysAndTextNumbers)
   EXPECT_EQ(p.design->material.length, 0.03);
 }
 
+// The shaft and the range of advances: the design's advance is the range unless ~advance_min and ~advance_max say
+// otherwise; the shaft's defaults are the design's (mscr_design_shaft); an inverted range is refused.
+TEST(NodeParameters, AdvancesAndShaft)
+{
+  XmlRpc::XmlRpcValue v = defaults();
+  NodeParameters p = checkParameters(v);
+  EXPECT_EQ(p.advance_min, 0.0);
+  EXPECT_EQ(p.advance_max, 0.0);
+  EXPECT_EQ(p.shaft.shear_modulus, 400000.0);
+  EXPECT_EQ(p.shaft.diameter, 0.003);
+  EXPECT_EQ(p.shaft.rigid, 0);
+  EXPECT_EQ(p.transform_timeout, 0.2);
+  EXPECT_EQ(p.clicked_point_topic, "/clicked_point");
+  EXPECT_EQ(p.click_press_force, 0.0);
+  EXPECT_FALSE(p.command_on_click);
+
+  v["advance"] = 0.005;
+  v["shaft_diameter"] = 0.002;
+  v["shaft_rigid"] = true;
+  p = checkParameters(v);
+  EXPECT_EQ(p.advance_min, 0.005);
+  EXPECT_EQ(p.advance_max, 0.005);
+  EXPECT_EQ(p.shaft.diameter, 0.002);
+  EXPECT_EQ(p.shaft.rigid, 1);
+  EXPECT_EQ(p.rod->advance, 0.0); // the node's rod is the plain one; it advances it per request
+
+  v = defaults();
+  v["advance_max"] = std::string("2e-2");
+  v["transform_timeout"] = 1;
+  v["clicked_point_topic"] = std::string("");
+  v["click_press_force"] = 0.2;
+  v["command_on_click"] = true;
+  p = checkParameters(v);
+  EXPECT_EQ(p.advance_min, 0.0);
+  EXPECT_EQ(p.advance_max, 0.02);
+  EXPECT_EQ(p.transform_timeout, 1.0);
+  EXPECT_EQ(p.clicked_point_topic, "");
+  EXPECT_EQ(p.click_press_force, 0.2);
+  EXPECT_TRUE(p.command_on_click);
+
+  v["advance_min"] = 0.03;
+  const std::string line = refusal(v);
+  EXPECT_NE(line.find("advance_max"), std::string::npos) << line;
+  EXPECT_NE(line.find("below"), std::string::npos) << line;
+}
+
 TEST(NodeParameters, BadValuesAreRefusedNamingTheKey)
 {
   struct Case {
@@ -118,9 +164,20 @@ TEST(NodeParameters, BadValuesAreRefusedNamingTheKey)
       {"workspace_field_step", XmlRpc::XmlRpcValue(-0.001), "workspace_field_step"},
       {"workspace_angle_step", XmlRpc::XmlRpcValue(2.0), "workspace_angle_step"},
       {"workspace_field_step", XmlRpc::XmlRpcValue(1e-6), "1000000"},
-      {"advance", XmlRpc::XmlRpcValue(0.01), "does not advance"},
-      {"shaft_diameter", XmlRpc::XmlRpcValue(0.002), "does not advance"},
       {"advance", XmlRpc::XmlRpcValue(-0.01), "advance"},
+      {"shaft_diameter", XmlRpc::XmlRpcValue(-0.002), "shaft_diameter"},
+      {"shaft_shear_modulus", XmlRpc::XmlRpcValue(std::string("inf")), "shaft_shear_modulus"},
+      {"shaft_rigid", XmlRpc::XmlRpcValue(2), "shaft_rigid"},
+      {"advance_min", XmlRpc::XmlRpcValue(-0.01), "advance_min"},
+      {"advance_max", XmlRpc::XmlRpcValue(std::string("nan")), "advance_max"},
+      {"advance_max", XmlRpc::XmlRpcValue(true), "advance_max"},
+      {"advance_max", XmlRpc::XmlRpcValue(3.5), "advance_max"}, // above 100 rod lengths
+      {"transform_timeout", XmlRpc::XmlRpcValue(-0.1), "transform_timeout"},
+      {"transform_timeout", XmlRpc::XmlRpcValue(1e9), "transform_timeout"},
+      {"click_press_force", XmlRpc::XmlRpcValue(0.5), "click_press_force"},
+      {"click_press_force", XmlRpc::XmlRpcValue(-0.2), "click_press_force"},
+      {"command_on_click", XmlRpc::XmlRpcValue(1), "command_on_click"},
+      {"clicked_point_topic", XmlRpc::XmlRpcValue(3), "clicked_point_topic"},
   };
   for (const Case &c : cases) {
     XmlRpc::XmlRpcValue v = defaults();

@@ -311,10 +311,17 @@ TEST_F(PlannerServices, BadReachRequestsAreRefused)
   EXPECT_EQ(r.status, Reach::Response::INVALID_REQUEST) << r.message;
   expectStillServing();
 
-  r = reach(0.01, 0.02, 0.0, "world");
+  r = reach(0.01, 0.02, std::nan(""));
+  EXPECT_EQ(r.status, Reach::Response::INVALID_REQUEST) << r.message;
+  expectStillServing();
+
+  // A frame that tf does not know: refused after ~transform_timeout, with the reason.
+  const ros::WallTime asked = ros::WallTime::now();
+  r = reach(0.01, 0.02, 0.0, "no_such_frame");
   EXPECT_FALSE(r.success);
-  EXPECT_EQ(r.status, Reach::Response::FRAME_MISMATCH) << r.message;
-  EXPECT_NE(r.message.find("world"), std::string::npos) << r.message;
+  EXPECT_EQ(r.status, Reach::Response::TRANSFORM_FAILED) << r.message;
+  EXPECT_NE(r.message.find("no_such_frame"), std::string::npos) << r.message;
+  EXPECT_LT((ros::WallTime::now() - asked).toSec(), 5.0);
   expectStillServing();
 
   // The rod is design_->material.length long: a target farther than that from the clamp cannot be reached.
@@ -327,13 +334,6 @@ TEST_F(PlannerServices, BadReachRequestsAreRefused)
   EXPECT_TRUE(r.centerline.poses.empty());
   expectStillServing();
 
-  // Off the bending plane.
-  const Predict::Response p = predict(0.03, 2.0);
-  ASSERT_TRUE(p.success);
-  r = reach(p.tip.x, p.tip.y, 0.005);
-  EXPECT_EQ(r.status, Reach::Response::UNREACHABLE) << r.message;
-  EXPECT_NEAR(r.distance, 0.005, kTipTolerance);
-  expectStillServing();
 }
 
 TEST_F(PlannerServices, BadContactRequestsAreRefused)

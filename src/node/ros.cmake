@@ -43,6 +43,12 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_planner_workspace mscr_core ${catkin_LIBRARIES})
   add_dependencies(test_planner_workspace ${PROJECT_NAME}_node ${${PROJECT_NAME}_EXPORTED_TARGETS})
 
+  # The node in space: targets in another tf frame, 3-D round trips with the advance, reach to press, clicked points,
+  # bad requests of space and the workspace's solid.
+  add_rostest_gtest(test_planner_space test/ros/space.test test/ros/test_space.cpp)
+  target_link_libraries(test_planner_space GSL::gsl ${catkin_LIBRARIES})
+  add_dependencies(test_planner_space ${PROJECT_NAME}_node ${${PROJECT_NAME}_EXPORTED_TARGETS})
+
   # Several clients at once get the answers they get alone, and nothing hangs.
   add_rostest_gtest(test_planner_concurrency test/ros/concurrency.test test/ros/test_concurrency.cpp)
   target_link_libraries(test_planner_concurrency ${catkin_LIBRARIES})
@@ -68,6 +74,7 @@ if(CATKIN_ENABLE_TESTING)
   roslaunch_add_file_check(test/ros/workspace.test USE_TEST_DEPENDENCIES)
   roslaunch_add_file_check(test/ros/concurrency.test USE_TEST_DEPENDENCIES)
   roslaunch_add_file_check(test/ros/property.test USE_TEST_DEPENDENCIES)
+  roslaunch_add_file_check(test/ros/space.test USE_TEST_DEPENDENCIES)
 
   # catkin_lint reports nothing on the package, notices included.
   find_program(CATKIN_LINT catkin_lint)

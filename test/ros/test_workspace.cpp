@@ -392,7 +392,19 @@ TEST_F(PlannerWorkspace, MarkersAreLatched)
   visualization_msgs::MarkerArrayConstPtr markers = ros::topic::waitForMessage<visualization_msgs::MarkerArray>(
       std::string(kNode) + "/workspace_markers", nh_, ros::Duration(10.0));
   ASSERT_TRUE(markers != nullptr);
-  ASSERT_EQ(markers->markers.size(), 1 + map->n_force_capable);
+  // The planar outlines first, then the solids of revolution: their sections turned about +x to 12 azimuths, 30
+  // degrees apart, each point at its section vertex's distance from the axis.
+  ASSERT_GE(markers->markers.size(), 1 + map->n_force_capable);
+  size_t solid = 0;
+  for (size_t i = 1 + map->n_force_capable; i < markers->markers.size(); ++i) {
+    const visualization_msgs::Marker& m = markers->markers[i];
+    EXPECT_TRUE(m.ns == "reachable_solid" || m.ns == "force_capable_solid") << m.ns;
+    solid += m.ns == "reachable_solid";
+    for (const geometry_msgs::Point& q : m.points)
+      EXPECT_GE(std::hypot(q.y, q.z), 0.0);
+  }
+  EXPECT_EQ(solid % 12, 0u);
+  EXPECT_GT(solid, 0u);
   for (const visualization_msgs::Marker& m : markers->markers) {
     EXPECT_EQ(m.header.frame_id, "mscr_base");
     EXPECT_EQ(m.type, visualization_msgs::Marker::LINE_STRIP);

@@ -10,9 +10,15 @@ Starts its own master (on a free port) and `roslaunch mscr_planner planner.launc
      1000 ~contact calls from such reaches at seeded random forces that each can attain: median and 99th percentile;
   3. the node's resident memory (VmRSS) before and after 10,000 further calls (reach, contact, predict in turn);
   4. the same 1000 reach targets sent to a node started with workspace_map:=false (the core's built-in first
-     guesses instead of the map's nearest sample).
+     guesses instead of the map's nearest sample);
+  5. in space, on a node with a range of advances of 20 mm (advance_max:=0.02, workspace_map:=false) and a world
+     frame rotated and translated against its own: ~reach to 1000 tips of ~predict at seeded random fields up to
+     50 mT, azimuths and advances, each sent in the world frame (so that tf transforms it); reach to press with
+     0.2 N to the same targets; and the node's memory before and after 10,000 further calls (3-D reach, reach to
+     press, contact from it, predict in turn).
 Run it after scripts/build.sh, with the devel space sourced:
     source build/devel/setup.bash && python3 bench/ros_bench.py [--calls 1000] [--memory-calls 10000] [--startups 5]
+        [--space-only]
 """
 import argparse
 import math
@@ -231,12 +237,90 @@ def with_map(planner, args):
     return reach_targets
 
 
+# The world frame of part 5: mscr_base at WORLD_XYZ [m], turned by WORLD_RPY [rad] (fixed axes x, y, z) in it.
+WORLD_FRAME = 'bench_world'
+WORLD_XYZ = (0.01, -0.02, 0.03)
+WORLD_RPY = (0.3, -0.2, 0.7)
+ADVANCE_MAX = 0.02  # [m]
+
+
+def to_world(p):
+    """p [m] in mscr_base as a point of WORLD_FRAME: Rz(yaw) Ry(pitch) Rx(roll) p + t."""
+    (cr, sr), (cp, sp), (cy, sy) = [(math.cos(a), math.sin(a)) for a in WORLD_RPY]
+    rows = ((cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr),
+            (sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr),
+            (-sp, cp * sr, cp * cr))
+    return tuple(sum(r[j] * p[j] for j in range(3)) + t for r, t in zip(rows, WORLD_XYZ))
+
+
+def in_space(env, args):
+    """Part 5: 3-D reaches over 20 mm of advance with a tf transform, reach to press, and memory."""
+    launch = ['advance_max:=%g' % ADVANCE_MAX, 'workspace_map:=false', 'world_frame:=' + WORLD_FRAME,
+              'xyz:=%g %g %g' % WORLD_XYZ, 'rpy:=%g %g %g' % WORLD_RPY]
+    planner = Planner(env, launch)
+    rng = random.Random(args.seed)
+    targets = []
+    while len(targets) < args.calls:
+        p = planner.predict(PredictRequest(field_strength=rng.uniform(0.0, 0.05), field_angle=rng.uniform(-math.pi, math.pi),
+                                           field_azimuth=rng.uniform(-math.pi, math.pi),
+                                           advance=rng.uniform(0.0, ADVANCE_MAX)))
+        if p.success and p.stable:
+            targets.append(to_world((p.tip.x, p.tip.y, p.tip.z)))
+
+    def request(target, press=0.0):
+        r = ReachRequest(press_force=press)
+        r.target.header.frame_id = WORLD_FRAME
+        r.target.point.x, r.target.point.y, r.target.point.z = target
+        return r
+
+    # The first call waits for the listener to hear the static transform; it is not timed.
+    first = planner.reach(request(targets[0]))
+    if first.status == first.TRANSFORM_FAILED:
+        time.sleep(1.0)
+    reach_s, reach_ok, press_s, press_ok, unattainable, advanced = [], 0, [], 0, 0, 0
+    for t in targets:
+        t0 = time.perf_counter()
+        r = planner.reach(request(t))
+        reach_s.append(time.perf_counter() - t0)
+        reach_ok += r.success
+        advanced += r.success and r.advance > 0.0
+    for t in targets:
+        t0 = time.perf_counter()
+        r = planner.reach(request(t, 0.2))
+        press_s.append(time.perf_counter() - t0)
+        press_ok += r.success
+        unattainable += r.status == r.FORCE_UNATTAINABLE
+    summary('~reach in space + tf', reach_s, reach_ok)
+    print('  %d of the %d answers advance the catheter' % (advanced, reach_ok))
+    summary('~reach to press 0.2 N', press_s, press_ok)
+    print('  %d FORCE_UNATTAINABLE (reached, but no answer presses with 0.2 N within max_field)' % unattainable)
+
+    pid = planner.pid()
+    rss0 = node_rss_kib(pid)
+    for i in range(args.memory_calls):
+        t = targets[i % len(targets)]
+        kind = i % 4
+        if kind == 0:
+            planner.reach(request(t))
+        elif kind == 1:
+            planner.reach(request(t, 0.2))
+        elif kind == 2:
+            planner.contact(ContactRequest(force=0.2, from_last_reach=True))
+        else:
+            planner.predict(PredictRequest(field_strength=0.03, field_angle=2.0, field_azimuth=0.5, advance=0.01))
+    rss1 = node_rss_kib(pid)
+    print('node RSS in space: %d KiB after the timed calls, %d KiB after %d more calls (%+d KiB)'
+          % (rss0, rss1, args.memory_calls, rss1 - rss0))
+    planner.stop()
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument('--calls', type=int, default=1000, help='timed reach and contact calls (default 1000)')
     parser.add_argument('--memory-calls', type=int, default=10000, help='calls between the RSS readings')
     parser.add_argument('--startups', type=int, default=5, help='fresh nodes whose first reach is timed (default 5)')
     parser.add_argument('--seed', type=int, default=1, help='seed of the random fields and forces')
+    parser.add_argument('--space-only', action='store_true', help='part 5 only (in space)')
     args = parser.parse_args()
 
     port = free_port()
@@ -248,6 +332,9 @@ def main():
     try:
         wait_for('the ROS master', lambda: rosgraph.Master('/ros_bench').is_online(), 30)
         rospy.init_node('ros_bench', anonymous=True, disable_signals=True)
+        if args.space_only:
+            in_space(env, args)
+            return
         startup(env, args.startups)
         startup(env, args.startups, ['workspace_map:=false'])
         planner = Planner(env)
@@ -256,6 +343,9 @@ def main():
         planner = Planner(env, ['workspace_map:=false'])
         seconds, ok = timed_reaches(planner, targets)
         summary('~reach (no map)', seconds, ok)
+        planner.stop()
+        planner = None
+        in_space(env, args)
     finally:
         if planner is not None and planner.proc.poll() is None:
             planner.proc.send_signal(signal.SIGINT)

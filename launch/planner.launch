@@ -8,6 +8,8 @@
        doc="a frame of the navigation system; a static transform from it to frame_id is published (empty: none)"/>
   <arg name="xyz" default="0 0 0" doc="origin of frame_id in world_frame [m], 'X Y Z'"/>
   <arg name="rpy" default="0 0 0" doc="orientation of frame_id in world_frame [rad], 'ROLL PITCH YAW' (fixed axes)"/>
+  <arg name="advance_min" default="" doc="sets ~advance_min [m] when given (default: the design's advance)"/>
+  <arg name="advance_max" default="" doc="sets ~advance_max [m] when given (default: the design's advance)"/>
   <arg name="rviz" default="false" doc="also start rviz showing the centreline, the target, the field and the workspace"/>
   <arg name="workspace_map" default="true"
        doc="compute the workspace map at startup in the background (~workspace, ~workspace_markers, first guesses of ~reach)"/>
@@ -16,6 +18,8 @@
     <rosparam command="load" file="$(arg design)"/>
     <param name="frame_id" value="$(arg frame_id)"/>
     <param name="workspace_map" type="bool" value="$(arg workspace_map)"/>
+    <param if="$(eval advance_min != '')" name="advance_min" type="double" value="$(arg advance_min)"/>
+    <param if="$(eval advance_max != '')" name="advance_max" type="double" value="$(arg advance_max)"/>
   </node>
 
   <node unless="$(eval world_frame == '')" name="world_transform" pkg="mscr_planner" type="world_transform.py"

@@ -1,6 +1,8 @@
-# The main job: install what is missing, build, start a ROS master and the planner with the default design, call its
-# services (a prediction, a reach, a contact at 0.2 N from that reach, two refused requests, the workspace map once it
-# is finished, a reach outside it), print the answers and shut everything down. Exits non-zero when anything did not answer as expected.
+# The main job: install what is missing, build, start a ROS master and the planner with the default design, a range of
+# advances of 20 mm and a world frame turned by 45 degrees about x and shifted by 50 mm, call its services (a
+# prediction, a reach, a contact at 0.2 N from that reach, the same target sent in the world frame, a reach to press
+# in space, two refused requests, the workspace map once it is finished, a reach outside it), print the answers and
+# shut everything down. Exits non-zero when anything did not answer as expected.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/env.sh"
 cd "$MSCR_ROOT"
@@ -31,7 +33,7 @@ wait_for() {  # seconds, description, command...
 roscore -p "$port" </dev/null >"$ROS_LOG_DIR/demo_roscore.log" 2>&1 &
 core_pid=$!
 wait_for 30 "the ROS master on port $port" rosparam get /rosdistro || { cat "$ROS_LOG_DIR/demo_roscore.log" >&2; exit 1; }
-roslaunch mscr_planner planner.launch </dev/null >"$ROS_LOG_DIR/demo_roslaunch.log" 2>&1 &
+roslaunch mscr_planner planner.launch advance_max:=0.02 xyz:="-0.05 0 0" rpy:="0.7853981633974483 0 0" </dev/null >"$ROS_LOG_DIR/demo_roslaunch.log" 2>&1 &
 launch_pid=$!
 wait_for 60 "the planner's services" rosservice info /mscr_planner/contact \
   || { cat "$ROS_LOG_DIR/demo_roslaunch.log" >&2; exit 1; }
@@ -45,7 +47,8 @@ if path is not None:
     poses = path["poses"]
     if poses:
         first, last = poses[0]["pose"]["position"], poses[-1]["pose"]["position"]
-        path["poses"] = "%d poses, (%.6g, %.6g) -> (%.6g, %.6g) m" % (len(poses), first["x"], first["y"], last["x"], last["y"])
+        path["poses"] = "%d poses, (%.6g, %.6g, %.6g) -> (%.6g, %.6g, %.6g) m" % (
+            len(poses), first["x"], first["y"], first["z"], last["x"], last["y"], last["z"])
     else:
         path["poses"] = "[]"
     path["header"] = "frame_id %r" % path["header"]["frame_id"]
@@ -54,7 +57,8 @@ if boundary is not None:
     points = boundary["polygon"]["points"]
     boundary["polygon"]["points"] = "%d points%s" % (len(points), ", first (%.6g, %.6g) m" % (points[0]["x"], points[0]["y"]) if points else "")
     boundary["header"] = "frame_id %r, stamp %d.%09d" % (boundary["header"]["frame_id"], boundary["header"]["stamp"]["secs"], boundary["header"]["stamp"]["nsecs"])
-    answer["force_capable_boundaries"] = ["%d points" % len(p["points"]) for p in answer["force_capable_boundaries"]]
+    for key in ("force_capable_boundaries", "reachable_sections", "force_capable_sections"):
+        answer[key] = ["%d points" % len(p["points"]) for p in answer[key]]
 print(yaml.safe_dump(answer, sort_keys=False, width=120).rstrip())
 expected_success, expected_status = sys.argv[1] == "true", int(sys.argv[2])
 if answer["success"] != expected_success or answer["status"] != expected_status:
@@ -79,11 +83,18 @@ call /mscr_planner/contact "{force: 0.2, from_last_reach: true}" true 0
 echo
 echo "\$ rostopic echo -n 1 /mscr_planner/field_command"
 timeout 30 rostopic echo -n 1 /mscr_planner/field_command || failures=$((failures + 1))
-# Refused: a force above the clinical band, and a target in another frame.
+# The same target in the world frame (mscr_base is turned by 45 deg about x and its origin is at x = -50 mm there):
+# the node transforms it with tf and answers in mscr_base, as above.
+call /mscr_planner/reach "{target: {header: {frame_id: world}, point: {x: -0.0308, y: 0.014990663761154806, z: 0.014990663761154806}}}" true 0
+# Reach to press, in space: a field from which ~contact presses on the target with 0.2 N, then that contact.
+call /mscr_planner/reach "{target: {header: {frame_id: world}, point: {x: -0.0308, y: 0.0, z: 0.0212}}, press_force: 0.2}" true 0
+call /mscr_planner/contact "{force: 0.2, from_last_reach: true}" true 0
+# Refused: a force above the clinical band, and a target in a frame that tf does not know.
 call /mscr_planner/contact "{force: 0.5, from_last_reach: true}" false 4
-call /mscr_planner/reach "{target: {header: {frame_id: world}, point: {x: 0.0192, y: 0.0212, z: 0.0}}}" false 2
-# The workspace map, computed in the background since startup (about a second), and a reach outside it.
-wait_for 120 "the workspace map" sh -c 'rosservice call /mscr_planner/workspace | grep -q "^status: 0"' \
+call /mscr_planner/reach "{target: {header: {frame_id: catheter_lab}, point: {x: 0.0192, y: 0.0212, z: 0.0}}}" false 10
+# The workspace map, computed in the background since startup (about 20 s over the range of advances on one core),
+# and a reach outside it.
+wait_for 240 "the workspace map" sh -c 'rosservice call /mscr_planner/workspace | grep -q "^status: 0"' \
   || failures=$((failures + 1))
 call /mscr_planner/workspace "{}" true 0
 call /mscr_planner/reach "{target: {header: {frame_id: mscr_base}, point: {x: 0.0, y: 0.025, z: 0.0}}}" false 3

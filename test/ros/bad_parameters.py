@@ -47,6 +47,7 @@ CASES = [
     ('bad_max_field_zero.yaml', 'max_field'),
     ('bad_unknown_key.yaml', 'lenght'),
     ('bad_missing_design.yaml', 'design'),
+    ('bad_shaft_diameter_negative.yaml', 'shaft_diameter'),
 ]
 # The node's own keys, which a design file for `mscr` does not have (the file loader refuses them as unknown keys, so
 # they are not part of the loader's agreement below).
@@ -55,6 +56,9 @@ NODE_CASES = [
     ('bad_workspace_angle_step_too_large.yaml', 'workspace_angle_step'),
     ('bad_workspace_grid_too_fine.yaml', '1000000'),
     ('bad_workspace_map_not_bool.yaml', 'workspace_map'),
+    ('bad_advance_range_inverted.yaml', 'advance_max'),
+    ('bad_transform_timeout_negative.yaml', 'transform_timeout'),
+    ('bad_click_press_force_out_of_band.yaml', 'click_press_force'),
 ]
 # Good files: the default, and the same values written with exponents and integers.
 GOOD = [DEFAULT, os.path.join(CONFIG, 'exponent_numbers.yaml')]

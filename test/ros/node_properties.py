@@ -191,7 +191,8 @@ def run(count, seed=1, warmup=TEST_WARMUP, node=NODE, log=None):
         proxy.close()
     for c in commands:
         assert field_ok(c.strength), 'a field command above max_field: %s' % c
-        assert math.hypot(c.field.x, c.field.y) <= MAX_FIELD * (1.0 + 1e-12) and c.field.z == 0.0, c
+        magnitude = math.sqrt(c.field.x ** 2 + c.field.y ** 2 + c.field.z ** 2)
+        assert magnitude <= MAX_FIELD * (1.0 + 1e-12) and abs(magnitude - c.strength) <= 1e-12 * MAX_FIELD, c
     assert len(commands) - before <= published, '%d field commands for %d successful calls' % (
         len(commands) - before, published)
     if published:

@@ -13,10 +13,9 @@ namespace mscr_planner {
 namespace {
 
 // The node's own keys; those of the design are the core's table, mscr_design_keys, shared with the design files.
-const char *const kNodeKeys[] = {"frame_id",          "workspace_map",     "workspace_field_step",
-                                 "workspace_angle_step", "advance_min",      "advance_max",
-                                 "transform_timeout", "clicked_point_topic", "click_press_force",
-                                 "command_on_click"};
+const char *const kNodeKeys[] = {"frame_id",          "workspace_map",   "workspace_field_step", "workspace_angle_step",
+                                 "advance_min",       "advance_max",     "transform_timeout",    "clicked_point_topic",
+                                 "click_press_force", "command_on_click"};
 const char *const kDefaultFrameId = "mscr_base";
 const char *const kDefaultClickedPointTopic = "/clicked_point";
 // [s] The longest wait for a transform the node accepts: a request waits this long at most, while other requests are
@@ -236,15 +235,15 @@ NodeParameters checkParameters(const XmlRpc::XmlRpcValue &given)
   readBool(values, "command_on_click", &out.command_on_click);
   readNumber(values, "transform_timeout", &out.transform_timeout);
   if (!(out.transform_timeout >= 0.0 && out.transform_timeout <= kTransformTimeoutMax))
-    throw ParameterError(badParameter("transform_timeout", format("must be in [0, %g] s (got %g s)",
-                                                                  kTransformTimeoutMax, out.transform_timeout)));
+    throw ParameterError(badParameter(
+        "transform_timeout", format("must be in [0, %g] s (got %g s)", kTransformTimeoutMax, out.transform_timeout)));
   readNumber(values, "click_press_force", &out.click_press_force);
   if (!(out.click_press_force == 0.0 ||
         (out.click_press_force >= design.force_min && out.click_press_force <= design.force_max)))
-    throw ParameterError(badParameter("click_press_force", format("must be 0 (no press) or in the force band [%g, "
-                                                                  "%g] N (got %g N)",
-                                                                  design.force_min, design.force_max,
-                                                                  out.click_press_force)));
+    throw ParameterError(
+        badParameter("click_press_force", format("must be 0 (no press) or in the force band [%g, "
+                                                 "%g] N (got %g N)",
+                                                 design.force_min, design.force_max, out.click_press_force)));
 
   mscr_params_default(&out.params);
   out.params.elements = design.elements;
@@ -287,8 +286,8 @@ NodeParameters checkParameters(const XmlRpc::XmlRpcValue &given)
       throw ParameterError(badParameter(key, format("must be a finite length >= 0 (got %g m)", a)));
   }
   if (out.advance_max < out.advance_min)
-    throw ParameterError(badParameter("advance_max", format("%g m is below ~advance_min %g m", out.advance_max,
-                                                            out.advance_min)));
+    throw ParameterError(
+        badParameter("advance_max", format("%g m is below ~advance_min %g m", out.advance_max, out.advance_min)));
   mscr_rod *longest = nullptr;
   if (mscr_rod_advance(out.rod.get(), &out.shaft, out.advance_max, &longest, why, sizeof why) != MSCR_OK)
     throw ParameterError(badParameter("advance_max", why));

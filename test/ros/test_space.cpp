@@ -25,8 +25,7 @@
 #include "mscr_planner/Reach.h"
 #include "mscr_planner/Workspace.h"
 
-namespace
-{
+namespace {
 
 using mscr_planner::Contact;
 using mscr_planner::FieldCommand;
@@ -34,23 +33,22 @@ using mscr_planner::Predict;
 using mscr_planner::Reach;
 using mscr_planner::Workspace;
 
-double g_world[6];  // the launch file's x, y, z [m], roll, pitch, yaw [rad] of mscr_base in test_world
+double g_world[6]; // the launch file's x, y, z [m], roll, pitch, yaw [rad] of mscr_base in test_world
 
-const double kTipTolerance = 1e-6;    // [m] the core's reach tolerance
-const double kForceTolerance = 1e-6;  // [N]
-const double kAdvanceMax = 0.02;      // [m] space.test's ~advance_max
-const double kMaxField = 0.08;        // [T] config/default.yaml
-const char* const kCommanding = "/mscr_planner_commanding";
+const double kTipTolerance = 1e-6;   // [m] the core's reach tolerance
+const double kForceTolerance = 1e-6; // [N]
+const double kAdvanceMax = 0.02;     // [m] space.test's ~advance_max
+const double kMaxField = 0.08;       // [T] config/default.yaml
+const char *const kCommanding = "/mscr_planner_commanding";
 
 double norm(double x, double y, double z) { return std::sqrt(x * x + y * y + z * z); }
 
-class PlannerSpace : public ::testing::Test
-{
+class PlannerSpace : public ::testing::Test {
 protected:
   static void SetUpTestCase()
   {
-    for (const char* name : {"/mscr_planner/reach", "/mscr_planner/contact", "/mscr_planner/predict",
-                             "/mscr_planner_commanding/reach"})
+    for (const char *name :
+         {"/mscr_planner/reach", "/mscr_planner/contact", "/mscr_planner/predict", "/mscr_planner_commanding/reach"})
       ASSERT_TRUE(ros::service::waitForService(name, ros::Duration(60.0))) << name << " never appeared";
   }
 
@@ -72,8 +70,8 @@ protected:
     return srv.response;
   }
 
-  Reach::Response reach(const geometry_msgs::PointStamped& target, double press = 0.0, bool fix = false,
-                        double advance = 0.0, const std::string& node = "/mscr_planner")
+  Reach::Response reach(const geometry_msgs::PointStamped &target, double press = 0.0, bool fix = false,
+                        double advance = 0.0, const std::string &node = "/mscr_planner")
   {
     Reach srv;
     srv.request.target = target;
@@ -85,7 +83,7 @@ protected:
     return srv.response;
   }
 
-  static geometry_msgs::PointStamped point(double x, double y, double z, const std::string& frame = "mscr_base")
+  static geometry_msgs::PointStamped point(double x, double y, double z, const std::string &frame = "mscr_base")
   {
     geometry_msgs::PointStamped p;
     p.header.frame_id = frame;
@@ -105,10 +103,10 @@ protected:
   }
 
   // Every point of a centreline lies in the bending plane of azimuth (spanned by +x and (0, cos a, sin a)).
-  static void expectInPlane(const nav_msgs::Path& path, double azimuth)
+  static void expectInPlane(const nav_msgs::Path &path, double azimuth)
   {
-    for (const auto& pose : path.poses) {
-      const geometry_msgs::Point& q = pose.pose.position;
+    for (const auto &pose : path.poses) {
+      const geometry_msgs::Point &q = pose.pose.position;
       EXPECT_NEAR(-q.y * std::sin(azimuth) + q.z * std::cos(azimuth), 0.0, 1e-12);
     }
   }
@@ -161,7 +159,7 @@ TEST_F(PlannerSpace, TargetInAnotherFrameIsTransformed)
   back.header.frame_id = "mscr_base";
   const Reach::Response b = reach(back);
   ASSERT_TRUE(b.success) << b.message;
-  for (const Reach::Response* r : {&a, &a0}) {
+  for (const Reach::Response *r : {&a, &a0}) {
     EXPECT_EQ(r->target_in_frame.header.frame_id, "mscr_base");
     EXPECT_EQ(r->target_in_frame.point.x, back.point.x);
     EXPECT_EQ(r->target_in_frame.point.y, back.point.y);
@@ -174,7 +172,7 @@ TEST_F(PlannerSpace, TargetInAnotherFrameIsTransformed)
     EXPECT_EQ(r->tip.y, b.tip.y);
     EXPECT_EQ(r->tip.z, b.tip.z);
     EXPECT_EQ(r->distance, b.distance);
-    EXPECT_EQ(r->centerline.header.frame_id, "mscr_base");  // answers stay in frame_id
+    EXPECT_EQ(r->centerline.header.frame_id, "mscr_base"); // answers stay in frame_id
     ASSERT_EQ(r->centerline.poses.size(), b.centerline.poses.size());
     EXPECT_EQ(r->centerline.poses.back().pose.position.z, b.centerline.poses.back().pose.position.z);
   }
@@ -188,7 +186,7 @@ TEST_F(PlannerSpace, TargetInAnotherFrameIsTransformed)
 // answer's field, azimuth and advance lands on the target; at a fixed advance the reach finds no larger field.
 TEST_F(PlannerSpace, RoundTripsInSpace)
 {
-  gsl_rng* rng = gsl_rng_alloc(gsl_rng_mt19937);
+  gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
   gsl_rng_set(rng, 12);
   int reached = 0;
   for (int i = 0; i < 12; ++i) {
@@ -197,13 +195,13 @@ TEST_F(PlannerSpace, RoundTripsInSpace)
     const double b = 0.005 + 0.045 * gsl_rng_uniform(rng), psi = M_PI * (2.0 * gsl_rng_uniform(rng) - 1.0);
     const double alpha = M_PI * (2.0 * gsl_rng_uniform(rng) - 1.0), s = kAdvanceMax * gsl_rng_uniform(rng);
     const Predict::Response p = predict(b, psi, alpha, s);
-    if (p.status == Predict::Response::SOLVER_FAILED) continue;  // no ramp to that field
+    if (p.status == Predict::Response::SOLVER_FAILED) continue; // no ramp to that field
     ASSERT_TRUE(p.success) << p.message;
-    if (!p.stable) continue;  // an unstable state is no target a ramp reaches
+    if (!p.stable) continue; // an unstable state is no target a ramp reaches
     EXPECT_NEAR(norm(p.field.x, p.field.y, p.field.z), b, 1e-15);
     EXPECT_NEAR(p.field.y * std::sin(alpha) - p.field.z * std::cos(alpha), 0.0, 1e-15);
     expectInPlane(p.centerline, alpha);
-    const geometry_msgs::Point& end = p.centerline.poses.back().pose.position;
+    const geometry_msgs::Point &end = p.centerline.poses.back().pose.position;
     EXPECT_NEAR(norm(end.x - p.tip.x, end.y - p.tip.y, end.z - p.tip.z), 0.0, 1e-12);
 
     const Reach::Response r = reach(point(p.tip.x, p.tip.y, p.tip.z));
@@ -214,7 +212,7 @@ TEST_F(PlannerSpace, RoundTripsInSpace)
     EXPECT_LE(r.field_strength, kMaxField);
     EXPECT_LE(r.distance, kTipTolerance);
     expectInPlane(r.centerline, r.field_azimuth);
-    const geometry_msgs::Point& tip = r.centerline.poses.back().pose.position;
+    const geometry_msgs::Point &tip = r.centerline.poses.back().pose.position;
     EXPECT_LE(norm(tip.x - p.tip.x, tip.y - p.tip.y, tip.z - p.tip.z), 2.0 * kTipTolerance) << r.message;
     const Predict::Response check = predict(r.field_strength, r.field_angle, r.field_azimuth, r.advance);
     ASSERT_TRUE(check.success) << check.message;
@@ -247,7 +245,7 @@ TEST_F(PlannerSpace, ReachToPressThenContact)
   srv.request.force = force;
   srv.request.from_last_reach = true;
   ASSERT_TRUE(contact_.call(srv));
-  const Contact::Response& c = srv.response;
+  const Contact::Response &c = srv.response;
   ASSERT_TRUE(c.success) << c.message;
   EXPECT_NEAR(c.force, force, kForceTolerance);
   EXPECT_NEAR(c.field_strength, r.press_field_strength, 1e-9);
@@ -337,7 +335,7 @@ TEST_F(PlannerSpace, BadRequestsInSpaceAreRefused)
     EXPECT_EQ(r.status, Reach::Response::INVALID_REQUEST) << press << ": " << r.message;
     expectStillServing();
   }
-  r = reach(t, 0.05);  // below the band
+  r = reach(t, 0.05); // below the band
   EXPECT_EQ(r.status, Reach::Response::FORCE_OUT_OF_BAND) << r.message;
   const Predict::Response p = predict(0.02, 1.0, INFINITY, 0.0);
   EXPECT_EQ(p.status, Predict::Response::INVALID_REQUEST) << p.message;
@@ -345,11 +343,10 @@ TEST_F(PlannerSpace, BadRequestsInSpaceAreRefused)
 }
 
 // Collects the messages of a latched topic.
-template <class M>
-struct Collector {
+template <class M> struct Collector {
   std::mutex mutex;
   std::vector<typename M::ConstPtr> got;
-  void take(const typename M::ConstPtr& m)
+  void take(const typename M::ConstPtr &m)
   {
     std::lock_guard<std::mutex> lock(mutex);
     got.push_back(m);
@@ -363,8 +360,8 @@ struct Collector {
 
 // Publish p on topic once its subscriber (the node) is connected, then wait until the node's centreline ends within
 // the reach tolerance of the point; returns that centreline.
-nav_msgs::Path::ConstPtr clickAndWait(ros::NodeHandle& nh, const std::string& topic, const std::string& node,
-                                      const geometry_msgs::PointStamped& p, const geometry_msgs::Point& in_base)
+nav_msgs::Path::ConstPtr clickAndWait(ros::NodeHandle &nh, const std::string &topic, const std::string &node,
+                                      const geometry_msgs::PointStamped &p, const geometry_msgs::Point &in_base)
 {
   Collector<nav_msgs::Path> paths;
   ros::Subscriber s = nh.subscribe<nav_msgs::Path>(node + "/centerline", 10, &Collector<nav_msgs::Path>::take, &paths);
@@ -376,9 +373,9 @@ nav_msgs::Path::ConstPtr clickAndWait(ros::NodeHandle& nh, const std::string& to
   for (int i = 0; i < 200; ++i) {
     ros::WallDuration(0.05).sleep();
     std::lock_guard<std::mutex> lock(paths.mutex);
-    for (const auto& path : paths.got) {
+    for (const auto &path : paths.got) {
       if (path->poses.empty()) continue;
-      const geometry_msgs::Point& e = path->poses.back().pose.position;
+      const geometry_msgs::Point &e = path->poses.back().pose.position;
       if (norm(e.x - in_base.x, e.y - in_base.y, e.z - in_base.z) <= 2.0 * kTipTolerance) return path;
     }
   }
@@ -402,12 +399,12 @@ TEST_F(PlannerSpace, ClickedPointsPreviewAndCommand)
   click.header.frame_id = "test_world";
   click.header.stamp = ros::Time(0);
 
-  for (const std::string& node : {std::string("/mscr_planner"), std::string(kCommanding)}) {
+  for (const std::string &node : {std::string("/mscr_planner"), std::string(kCommanding)}) {
     const bool commanding = node == kCommanding;
     Collector<FieldCommand> commands;
     ros::Subscriber s =
         nh_.subscribe<FieldCommand>(node + "/field_command", 10, &Collector<FieldCommand>::take, &commands);
-    ros::WallDuration(1.0).sleep();  // a latched command, if any, arrives now
+    ros::WallDuration(1.0).sleep(); // a latched command, if any, arrives now
     const size_t before = commands.size();
     const nav_msgs::Path::ConstPtr path =
         clickAndWait(nh_, commanding ? "/clicked_point_commanded" : "/clicked_point", node, click, p.tip);
@@ -426,16 +423,16 @@ TEST_F(PlannerSpace, ClickedPointsPreviewAndCommand)
     EXPECT_EQ(command->angle, r.field_angle);
     EXPECT_EQ(command->azimuth, r.field_azimuth);
     EXPECT_EQ(command->advance, r.advance);
-    EXPECT_GT(r.advance, 0.0);  // reached with the catheter advanced
+    EXPECT_GT(r.advance, 0.0); // reached with the catheter advanced
   }
 }
 
 // Twice the signed first moment integral y dA of the polygons, times pi: the volume of their solid of revolution
 // about x (Pappus), computed here from the float32 vertices.
-double revolutionVolume(const std::vector<geometry_msgs::Polygon>& polygons)
+double revolutionVolume(const std::vector<geometry_msgs::Polygon> &polygons)
 {
   double moment = 0.0;
-  for (const auto& poly : polygons) {
+  for (const auto &poly : polygons) {
     const size_t n = poly.points.size();
     for (size_t i = 0; i < n; ++i) {
       const geometry_msgs::Point32 &a = poly.points[i], &b = poly.points[(i + 1) % n];
@@ -446,11 +443,11 @@ double revolutionVolume(const std::vector<geometry_msgs::Polygon>& polygons)
 }
 
 // Inside the polygons (even-odd) and the distance to their nearest edge [m].
-void locate(const std::vector<geometry_msgs::Polygon>& polygons, double x, double y, bool* inside, double* distance)
+void locate(const std::vector<geometry_msgs::Polygon> &polygons, double x, double y, bool *inside, double *distance)
 {
   *inside = false;
   *distance = INFINITY;
-  for (const auto& poly : polygons) {
+  for (const auto &poly : polygons) {
     const size_t n = poly.points.size();
     for (size_t i = 0; i < n; ++i) {
       const double ax = poly.points[i].x, ay = poly.points[i].y;
@@ -474,13 +471,13 @@ TEST_F(PlannerSpace, WorkspaceReportsTheSolid)
     ASSERT_TRUE(client.call(w));
     if (w.response.status == Workspace::Response::NOT_READY) ros::WallDuration(0.5).sleep();
   } while (w.response.status == Workspace::Response::NOT_READY && (ros::WallTime::now() - start).toSec() < 200.0);
-  const Workspace::Response& a = w.response;
+  const Workspace::Response &a = w.response;
   ASSERT_TRUE(a.success) << a.message;
   EXPECT_EQ(a.advance_min, 0.0);
   EXPECT_EQ(a.advance_max, kAdvanceMax);
   ASSERT_FALSE(a.reachable_sections.empty());
-  for (const auto& poly : a.reachable_sections)
-    for (const auto& q : poly.points) {
+  for (const auto &poly : a.reachable_sections)
+    for (const auto &q : poly.points) {
       EXPECT_GE(q.y, 0.0f);
       EXPECT_EQ(q.z, 0.0f);
     }
@@ -492,7 +489,7 @@ TEST_F(PlannerSpace, WorkspaceReportsTheSolid)
   EXPECT_GE(a.reachable_section_area, 0.99 * 0.5 * a.reachable_area);
   EXPECT_NE(a.message.find("mm^3"), std::string::npos) << a.message;
 
-  gsl_rng* rng = gsl_rng_alloc(gsl_rng_mt19937);
+  gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
   gsl_rng_set(rng, 5);
   for (int i = 0; i < 30; ++i) {
     const double b = kMaxField * gsl_rng_uniform(rng), psi = M_PI * (2.0 * gsl_rng_uniform(rng) - 1.0);
@@ -516,14 +513,14 @@ TEST_F(PlannerSpace, WorkspaceReportsTheSolid)
       "/mscr_planner/workspace_markers", nh_, ros::Duration(10.0));
   ASSERT_TRUE(markers != nullptr);
   size_t solid = 0;
-  for (const auto& m : markers->markers)
+  for (const auto &m : markers->markers)
     if (m.ns == "reachable_solid") ++solid;
   EXPECT_EQ(solid, 12 * a.reachable_sections.size());
 }
 
-}  // namespace
+} // namespace
 
-int main(int argc, char** argv)
+int main(int argc, char **argv)
 {
   ::testing::InitGoogleTest(&argc, argv);
   ros::init(argc, argv, "test_planner_space");

@@ -178,8 +178,7 @@ static void measure_section(mscr_space_map *m)
   m->force_capable_volume = mscr_space_revolution_volume(m->force_capable, m->n_force_capable);
 }
 
-mscr_status mscr_space_map_of_planar(const mscr_workspace_map *planar, mscr_space_map **out, char *why,
-                                     size_t why_size)
+mscr_status mscr_space_map_of_planar(const mscr_workspace_map *planar, mscr_space_map **out, char *why, size_t why_size)
 {
   if (!planar || !out) return mscr_why(MSCR_EINVAL, why, why_size, "a NULL argument");
   *out = NULL;

@@ -119,7 +119,7 @@ visualization_msgs::Marker fieldMarker(const std_msgs::Header& header, const geo
     m.points[1].y = length * field.y / strength;
     m.points[1].z = length * field.z / strength;
   }
-  m.scale.x = 0.05 * length;  // shaft diameter [m]
+  m.scale.x = 0.08 * length;  // shaft diameter [m]
   m.scale.y = 0.1 * length;   // head diameter [m]
   m.scale.z = 0.2 * length;   // head length [m]
   m.color.r = 0.2f;

@@ -22,7 +22,8 @@ namespace
 {
 
 // rviz only: the target sphere is this fraction of the rod length across, and the field arrow is this fraction of
-// the rod length long at max_field.
+// the rod length long at max_field; its length grows with the square root of the strength, so that the direction of
+// a weak field (a few mT, as most reaches need) still shows beside the clamp.
 const double kTargetMarkerScale = 0.05;
 const double kFieldArrowScale = 0.5;
 // rviz only: the outlines of the workspace map are drawn this fraction of the rod length wide (0.09 mm for 30 mm),
@@ -216,10 +217,16 @@ void PlannerNode::computeWorkspaceMap()
       response.angle_step = map->angle_step;
       response.outline_accuracy = map->cell;
       response.inert = map->inert != 0;
+      // An outline that lies below the axis is cut away whole: it leaves no section (and no marker).
+      std::vector<const mscr_polygon*> reachable_sections, force_capable_sections;
       for (size_t i = 0; i < solid->n_reachable; ++i)
-        response.reachable_sections.push_back(polygonMsg(solid->reachable[i]));
+        if (solid->reachable[i].n_points >= 4) reachable_sections.push_back(&solid->reachable[i]);
       for (size_t i = 0; i < solid->n_force_capable; ++i)
-        response.force_capable_sections.push_back(polygonMsg(solid->force_capable[i]));
+        if (solid->force_capable[i].n_points >= 4) force_capable_sections.push_back(&solid->force_capable[i]);
+      for (const mscr_polygon* section : reachable_sections)
+        response.reachable_sections.push_back(polygonMsg(*section));
+      for (const mscr_polygon* section : force_capable_sections)
+        response.force_capable_sections.push_back(polygonMsg(*section));
       response.reachable_section_area = solid->reachable_area;
       response.force_capable_section_area = solid->force_capable_area;
       response.reachable_volume = solid->reachable_volume;
@@ -247,14 +254,15 @@ void PlannerNode::computeWorkspaceMap()
         // The solids of revolution as their section turned about +x to kSolidOutlines azimuths.
         for (int k = 0; k < kSolidOutlines; ++k) {
           const double azimuth = 2.0 * M_PI * k / kSolidOutlines;
-          for (size_t i = 0; i < solid->n_reachable; ++i)
-            markers.markers.push_back(outlineMarker(h, solid->reachable[i], "reachable_solid",
-                                                    static_cast<int>(k * solid->n_reachable + i), width, 0.7f, 0.7f,
-                                                    0.75f, 0.5f, azimuth));
-          for (size_t i = 0; i < solid->n_force_capable; ++i)
-            markers.markers.push_back(outlineMarker(h, solid->force_capable[i], "force_capable_solid",
-                                                    static_cast<int>(k * solid->n_force_capable + i), width, 1.0f,
-                                                    0.6f, 0.0f, 0.5f, azimuth));
+          const size_t nr = reachable_sections.size(), nf = force_capable_sections.size();
+          for (size_t i = 0; i < nr; ++i)
+            markers.markers.push_back(outlineMarker(h, *reachable_sections[i], "reachable_solid",
+                                                    static_cast<int>(k * nr + i), width, 0.7f, 0.7f, 0.75f, 0.5f,
+                                                    azimuth));
+          for (size_t i = 0; i < nf; ++i)
+            markers.markers.push_back(outlineMarker(h, *force_capable_sections[i], "force_capable_solid",
+                                                    static_cast<int>(k * nf + i), width, 1.0f, 0.6f, 0.0f, 0.5f,
+                                                    azimuth));
         }
       }
     }
@@ -330,7 +338,7 @@ void PlannerNode::publishField(const std_msgs::Header& header, double strength, 
 {
   if (command) field_command_pub_.publish(fieldCommand(header, strength, angle, azimuth, advance));
   markers_.markers[kFieldMarker] = fieldMarker(header, fieldVector(strength, angle, azimuth),
-                                               kFieldArrowScale * rod_->length * strength / design_->max_field);
+                                               kFieldArrowScale * rod_->length * std::sqrt(strength / design_->max_field));
   markers_pub_.publish(markers_);
 }
 

@@ -163,8 +163,10 @@ TEST(PlannerConcurrency, ClientsAtOnceGetTheAnswersTheyGetAlone)
   calls.push_back({Call::kPredict, 0.0, 0.0, 0.0, ""});
   calls.push_back({Call::kReach, 0.06, 0.0, 0.0, ""});           // farther than the rod is long
   calls.push_back({Call::kReach, 0.015, 0.0, 0.0, ""});          // inside the circle, outside the crescent
-  calls.push_back({Call::kReach, 0.0192, 0.0212, 0.005, ""});    // off the plane
-  calls.push_back({Call::kReach, 0.0192, 0.0212, 0.0, "world"}); // another frame
+  calls.push_back({Call::kReach, 0.0192, 0.0212, 0.005, ""});    // out of the plane: the reach in space
+  // A frame tf does not know (the launch file's world frame is left out: whether its transform has arrived when the
+  // answers alone are taken depends on the start of the transform's publisher).
+  calls.push_back({Call::kReach, 0.0192, 0.0212, 0.0, "no_such_frame"});
   calls.push_back({Call::kReach, INFINITY, 0.0, 0.0, ""});
   calls.push_back({Call::kContact, 0.4, kMaxField - 0.002, M_PI - 0.5, ""}); // unattainable
   calls.push_back({Call::kContact, 0.5, 0.01, 2.6, ""});                     // above the band

@@ -104,7 +104,8 @@ class Planner:
         self.master = master
 
     def pid(self):
-        uri = rosnode.get_api_uri(self.master, NODE)
+        # rosnode caches the URI by name: the node of an earlier launch had the same name.
+        uri = rosnode.get_api_uri(self.master, NODE, skip_cache=True)
         return xmlrpc.client.ServerProxy(uri).getPid('/ros_bench')[2]
 
     def wait_for_map(self):

@@ -259,6 +259,13 @@ def in_space(env, args):
     launch = ['advance_max:=%g' % ADVANCE_MAX, 'workspace_map:=false', 'world_frame:=' + WORLD_FRAME,
               'xyz:=%g %g %g' % WORLD_XYZ, 'rpy:=%g %g %g' % WORLD_RPY]
     planner = Planner(env, launch)
+    try:
+        measure_in_space(planner, args)
+    finally:
+        planner.stop()
+
+
+def measure_in_space(planner, args):
     rng = random.Random(args.seed)
     targets = []
     while len(targets) < args.calls:
@@ -312,7 +319,6 @@ def in_space(env, args):
     rss1 = node_rss_kib(pid)
     print('node RSS in space: %d KiB after the timed calls, %d KiB after %d more calls (%+d KiB)'
           % (rss0, rss1, args.memory_calls, rss1 - rss0))
-    planner.stop()
 
 
 def main():

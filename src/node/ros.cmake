@@ -21,6 +21,8 @@ install(TARGETS mscr_core
 install(DIRECTORY include/mscr/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION}/mscr)
 install(TARGETS mscr ${PROJECT_NAME}_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY config launch rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+# The static transform from the world frame that planner.launch publishes (Debian has no static_transform_publisher).
+catkin_install_python(PROGRAMS src/node/world_transform.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
@@ -40,6 +42,12 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest_gtest(test_planner_workspace test/ros/workspace.test test/ros/test_workspace.cpp)
   target_link_libraries(test_planner_workspace mscr_core ${catkin_LIBRARIES})
   add_dependencies(test_planner_workspace ${PROJECT_NAME}_node ${${PROJECT_NAME}_EXPORTED_TARGETS})
+
+  # The node in space: targets in another tf frame, 3-D round trips with the advance, reach to press, clicked points,
+  # bad requests of space and the workspace's solid.
+  add_rostest_gtest(test_planner_space test/ros/space.test test/ros/test_space.cpp)
+  target_link_libraries(test_planner_space GSL::gsl ${catkin_LIBRARIES})
+  add_dependencies(test_planner_space ${PROJECT_NAME}_node ${${PROJECT_NAME}_EXPORTED_TARGETS})
 
   # Several clients at once get the answers they get alone, and nothing hangs.
   add_rostest_gtest(test_planner_concurrency test/ros/concurrency.test test/ros/test_concurrency.cpp)
@@ -66,6 +74,7 @@ if(CATKIN_ENABLE_TESTING)
   roslaunch_add_file_check(test/ros/workspace.test USE_TEST_DEPENDENCIES)
   roslaunch_add_file_check(test/ros/concurrency.test USE_TEST_DEPENDENCIES)
   roslaunch_add_file_check(test/ros/property.test USE_TEST_DEPENDENCIES)
+  roslaunch_add_file_check(test/ros/space.test USE_TEST_DEPENDENCIES)
 
   # catkin_lint reports nothing on the package, notices included.
   find_program(CATKIN_LINT catkin_lint)

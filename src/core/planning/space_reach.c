@@ -385,9 +385,11 @@ static void curve_walk(curve *C, curve_point *c, double tol)
 }
 
 /* The curve's answer is suspect, and the samples of the range are searched as well, when its field exceeds the
- * smallest field of the coarse picture's starts by more than this ratio and margin [T]: the curve from a start at an
- * end of the range can be held there by the bound while the solutions of small field lie just inside it. */
+ * smallest field of the coarse picture's starts by more than this ratio and margin [T]: the curve may have been
+ * pulled onto other solutions than the ones the coarse picture saw. */
 static const double CURVE_SUSPECT_RATIO = 1.5, CURVE_SUSPECT_FIELD = 1e-3;
+/* [1] how far a start at an end of the range moves inward, in sample spacings. */
+static const double CURVE_END_SHIFT = 0.25;
 /* Starts of the curve tried at the most, and the coarse picture's distance [m] beyond which a start is not tried. */
 enum { CURVE_STARTS_MAX = 3 };
 static const double CURVE_START_DISTANCE = 0.003;
@@ -440,7 +442,16 @@ static candidate curve_search(search *S, double lo, double hi, unsigned n, doubl
       const int minimum = (i == 0 || q[-A].distance >= d) && (i + 1 == n || q[A].distance > d) &&
                           (j == 0 || q[-1].distance >= d) && (j + 1 == A || q[1].distance > d);
       if (minimum)
-        starts[n_starts++] = (curve_start){.s = lo + (hi - lo) * (double)i / (double)(n - 1), .c = *q};
+      {
+        /* A start at an end of the range moves a quarter of the spacing inward: there the bound would hold the
+         * advance while the track pulls the tip onto the target, and the field and angle alone would make up for
+         * it, far from the solutions of small field just inside the range. */
+        const double spacing = (hi - lo) / (double)(n - 1);
+        const double a = i == 0 ? lo + CURVE_END_SHIFT * spacing
+                         : i + 1 == n ? hi - CURVE_END_SHIFT * spacing
+                                      : lo + spacing * (double)i;
+        starts[n_starts++] = (curve_start){.s = a, .c = *q};
+      }
     }
   qsort(starts, n_starts, sizeof *starts, start_by_distance);
   const double tol = 0.1 * S->s->reach.tolerance;

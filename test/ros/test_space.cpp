@@ -190,9 +190,9 @@ TEST_F(PlannerSpace, RoundTripsInSpace)
   gsl_rng_set(rng, 12);
   int reached = 0;
   for (int i = 0; i < 12; ++i) {
-    // Fields up to 50 mT: a tip that only fields near max_field reach at one advance is a thin target over the range,
-    // which the core's sampled search over the advances can miss (docs/node.md).
-    const double b = 0.005 + 0.045 * gsl_rng_uniform(rng), psi = M_PI * (2.0 * gsl_rng_uniform(rng) - 1.0);
+    // Fields up to 75 mT: a tip that only fields near max_field reach, at one advance, is a thin target over the range
+    // (the sampled search over the advances missed one of these; the curve of solutions finds it).
+    const double b = 0.005 + 0.070 * gsl_rng_uniform(rng), psi = M_PI * (2.0 * gsl_rng_uniform(rng) - 1.0);
     const double alpha = M_PI * (2.0 * gsl_rng_uniform(rng) - 1.0), s = kAdvanceMax * gsl_rng_uniform(rng);
     const Predict::Response p = predict(b, psi, alpha, s);
     if (p.status == Predict::Response::SOLVER_FAILED) continue; // no ramp to that field

@@ -142,6 +142,7 @@ void mscr_shoot2(const mscr_rod *rod, const double z[3], double b, const mscr_di
   double dth[4] = {1.0, 0.0, 0.0, 0.0}, dsum[4] = {0}, dx[4] = {0}, dy[4] = {0};
   const int nt = rb ? 4 : 3;
   double c = cos(th), s = sin(th);
+  unsigned run = 0;
   /* The elements of the magnetic portion are ds long, those of the shaft (n < ns, no moment) shaft_ds. */
   double len = ds;
   for (size_t n = k; n-- > 0;) {
@@ -167,10 +168,7 @@ void mscr_shoot2(const mscr_rod *rod, const double z[3], double b, const mscr_di
       dth[1] -= beta * (-ys * inv_ds);
       dth[2] -= beta * (xs * inv_ds);
       if (rb) dth[3] -= beta * sum;
-      if (n > 0) {
-        c = cos(th);
-        s = sin(th);
-      }
+      if (n > 0) mscr_turn_to(th, delta, &c, &s, &run);
     }
   }
   r[0] = th;

@@ -7,23 +7,6 @@ MSCR=$1
 SRC=$2
 source "$(dirname "$0")/cli_lib.sh"
 
-save() { cp "$WORK/out" "$WORK/$1.json"; }
-
-# check NAMES EXPRESSION DESCRIPTION: a python expression on the answers saved under NAMES (comma-separated).
-check() {
-  local v
-  v=$("$PY" -c 'import json, math, sys
-def dist(p, q):
-    return math.sqrt(sum((a - b) ** 2 for a, b in zip(p, q)))
-def tip(j):
-    return (j["tip_x_m"], j["tip_y_m"], j["tip_z_m"])
-env = {"dist": dist, "tip": tip, "math": math}
-for name in sys.argv[2].split(","):
-    env[name] = json.load(open(sys.argv[1] + "/" + name + ".json"))
-print(eval(sys.argv[3], env))' "$WORK" "$1" "$2" 2>&1)
-  if [ "$v" = "True" ]; then pass; else fail "$3: '$2' is '$v'"; fi
-}
-
 P=(--design "$OPT" --from-field-mT 50 --from-angle-deg 150 --to-field-mT 50 --to-angle-deg -150)
 
 # Direct: unsafe, an out-of-plane snap where the field (in the x-y plane) crosses the axis, within 1 deg of it.

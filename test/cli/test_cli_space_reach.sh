@@ -7,26 +7,6 @@ MSCR=$1
 SRC=$2
 source "$(dirname "$0")/cli_lib.sh"
 
-save() { cp "$WORK/out" "$WORK/$1.json"; }
-
-# check NAMES EXPRESSION DESCRIPTION: a python expression on the answers saved under NAMES (comma-separated), each
-# bound to its name; dist is the distance of two points, tip(j) and target(j) an answer's points.
-check() {
-  local v
-  v=$("$PY" -c 'import json, math, sys
-def dist(p, q):
-    return math.sqrt(sum((a - b) ** 2 for a, b in zip(p, q)))
-def tip(j):
-    return (j["tip_x_m"], j["tip_y_m"], j["tip_z_m"])
-def target(j):
-    return (j["target_x_m"], j["target_y_m"], j["target_z_m"])
-env = {"dist": dist, "tip": tip, "target": target, "math": math}
-for name in sys.argv[2].split(","):
-    env[name] = json.load(open(sys.argv[1] + "/" + name + ".json"))
-print(eval(sys.argv[3], env))' "$WORK" "$1" "$2" 2>&1)
-  if [ "$v" = "True" ]; then pass; else fail "$3: '$2' is '$v'"; fi
-}
-
 # shape_at ANSWER [FLAGS...]: the shape at a reach answer's field, azimuth and advance, saved as "again".
 shape_at() {
   local a=$1

@@ -21,7 +21,6 @@ print(eval(sys.argv[3]))' "$WORK/$1.json" "$WORK/$2.json" "$3" 2>&1)
   if [ "$v" = "True" ]; then pass; else fail "$4: '$3' is '$v'"; fi
 }
 
-
 # Azimuth 90 deg puts the planar y into z: the same shape, turned about x.
 for fa in "45 180" "30 120" "60 -45"; do
   set -- $fa

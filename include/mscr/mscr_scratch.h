@@ -5,7 +5,8 @@
  * and mscr_reach_with_map call no malloc, calloc or realloc (test/core/test_scratch.c counts them). The one exception
  * is the storage of a traced branch: it holds 512 continuation points and doubles, once and for later calls too, when
  * a branch is longer (a branch over 0..80 mT takes about 20). mscr_workspace_map_compute, the optimizer and the
- * functions in space (mscr_space_reach, mscr_space_map_compute: a rod for each advance) allocate their own. */
+ * functions in space (mscr_space_reach, mscr_space_map_compute: a rod for each advance) and the field paths
+ * (mscr_path_follow, mscr_path_plan_compute: their rods, scratch and tracks) allocate their own. */
 #ifndef MSCR_SCRATCH_H
 #define MSCR_SCRATCH_H
 

@@ -1,8 +1,8 @@
 /* Scratch memory of the solvers, allocated once per rod size so that no solve allocates.
  *
  * With a scratch and the caller's states allocated beforehand, mscr_shape_solve, mscr_shape_continue,
- * mscr_contact_solve, mscr_contact_continue, mscr_equilibria, mscr_force, mscr_score, mscr_score_above, mscr_reach
- * and mscr_reach_with_map call no malloc, calloc or realloc (test/core/test_scratch.c counts them). The one exception
+ * mscr_contact_solve, mscr_contact_continue, mscr_equilibria, mscr_equilibrium_state, mscr_force, mscr_score,
+ * mscr_score_above, mscr_reach and mscr_reach_with_map call no malloc, calloc or realloc (test/core/test_scratch.c counts them). The one exception
  * is the storage of a traced branch: it holds 512 continuation points and doubles, once and for later calls too, when
  * a branch is longer (a branch over 0..80 mT takes about 20). mscr_workspace_map_compute, the optimizer and the
  * functions in space (mscr_space_reach, mscr_space_map_compute: a rod for each advance) and the field paths

@@ -110,6 +110,7 @@ static void test_design(const double *phi, size_t k)
   mscr_equilibrium eq[MSCR_EQUILIBRIA_MAX];
   size_t n_eq = 0;
   CHECK_NO_ALLOC(mscr_equilibria(rod, 0.05, 2.5, &es, &p, w, eq, MSCR_EQUILIBRIA_MAX, &n_eq, s2), MSCR_OK);
+  CHECK_NO_ALLOC(mscr_equilibrium_state(rod, 0.05, 2.5, eq[0].tip_angle, &p, w, s2), MSCR_OK);
   CHECK_NO_ALLOC(mscr_contact_solve(rod, s1, 0.07, &p, w, s2), MSCR_OK);
   /* Force: one attainable, one not. */
   CHECK_NO_ALLOC(mscr_force(rod, s1, 1e-3, 0.08, &p, w, &(mscr_force_result){0}, s2), MSCR_OK);

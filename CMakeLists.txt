@@ -67,8 +67,8 @@ if(MSCR_WITH_OPENMP)
 endif()
 
 if(MSCR_ROS)
-  add_message_files(DIRECTORY msg FILES FieldCommand.msg)
-  add_service_files(DIRECTORY srv FILES Contact.srv Predict.srv Reach.srv Workspace.srv)
+  add_message_files(DIRECTORY msg FILES FieldCommand.msg FieldTrajectory.msg FieldWaypoint.msg)
+  add_service_files(DIRECTORY srv FILES Contact.srv Plan.srv Predict.srv Reach.srv Workspace.srv)
   generate_messages(DEPENDENCIES geometry_msgs nav_msgs std_msgs)
   catkin_package(
     INCLUDE_DIRS include

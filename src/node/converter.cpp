@@ -19,6 +19,15 @@ geometry_msgs::Vector3 vector3(const double v[3])
   return out;
 }
 
+geometry_msgs::Point point(const double p[3])
+{
+  geometry_msgs::Point out;
+  out.x = p[0];
+  out.y = p[1];
+  out.z = p[2];
+  return out;
+}
+
 }  // namespace
 
 geometry_msgs::Vector3 fieldVector(double strength, double angle, double azimuth)
@@ -101,31 +110,89 @@ visualization_msgs::Marker targetMarker(const std_msgs::Header& header, const ge
   return m;
 }
 
-visualization_msgs::Marker fieldMarker(const std_msgs::Header& header, const geometry_msgs::Vector3& field,
-                                       double length)
+visualization_msgs::Marker arrowMarker(const std_msgs::Header& header, const std::string& ns, int id,
+                                       const geometry_msgs::Point& from, const geometry_msgs::Vector3& direction,
+                                       double length, float r, float g, float b, float a)
 {
   visualization_msgs::Marker m;
   m.header = header;
-  m.ns = "field";
-  m.id = 0;
+  m.ns = ns;
+  m.id = id;
   m.type = visualization_msgs::Marker::ARROW;
-  const double strength = std::sqrt(field.x * field.x + field.y * field.y + field.z * field.z);
-  m.action = strength > 0.0 && length > 0.0 ? visualization_msgs::Marker::ADD : visualization_msgs::Marker::DELETE;
+  const double size = std::sqrt(direction.x * direction.x + direction.y * direction.y + direction.z * direction.z);
+  m.action = size > 0.0 && length > 0.0 ? visualization_msgs::Marker::ADD : visualization_msgs::Marker::DELETE;
   m.pose.orientation.w = 1.0;
-  // An arrow given by its two points: from the clamp along the field. Shaft and head widths in proportion to the length.
-  m.points.resize(2);
-  if (strength > 0.0) {
-    m.points[1].x = length * field.x / strength;
-    m.points[1].y = length * field.y / strength;
-    m.points[1].z = length * field.z / strength;
+  // An arrow given by its two points. Shaft and head widths in proportion to the length.
+  m.points.assign(2, from);
+  if (size > 0.0) {
+    m.points[1].x += length * direction.x / size;
+    m.points[1].y += length * direction.y / size;
+    m.points[1].z += length * direction.z / size;
   }
   m.scale.x = 0.08 * length;  // shaft diameter [m]
   m.scale.y = 0.1 * length;   // head diameter [m]
   m.scale.z = 0.2 * length;   // head length [m]
-  m.color.r = 0.2f;
-  m.color.g = 0.5f;
-  m.color.b = 1.0f;
-  m.color.a = 0.8f;
+  m.color.r = r;
+  m.color.g = g;
+  m.color.b = b;
+  m.color.a = a;
+  return m;
+}
+
+visualization_msgs::Marker fieldMarker(const std_msgs::Header& header, const geometry_msgs::Vector3& field,
+                                       double length)
+{
+  return arrowMarker(header, "field", 0, geometry_msgs::Point(), field, length, 0.2f, 0.5f, 1.0f, 0.8f);
+}
+
+FieldTrajectory fieldTrajectory(const std_msgs::Header& header, const mscr_path_track& track)
+{
+  FieldTrajectory out;
+  out.header = header;
+  out.waypoints.resize(track.n_waypoints);
+  for (size_t k = 0; k < track.n_waypoints; ++k) {
+    const mscr_path_waypoint& w = track.waypoints[k];
+    out.waypoints[k].time_from_start = ros::Duration(w.time);
+    out.waypoints[k].field = vector3(w.field_vector);
+    out.waypoints[k].advance = w.at.advance;
+  }
+  return out;
+}
+
+nav_msgs::Path tipTrack(const std_msgs::Header& header, const mscr_path_track& track)
+{
+  nav_msgs::Path out;
+  out.header = header;
+  out.poses.resize(track.n_waypoints);
+  for (size_t k = 0; k < track.n_waypoints; ++k) {
+    const mscr_path_waypoint& w = track.waypoints[k];
+    geometry_msgs::PoseStamped& pose = out.poses[k];
+    pose.header = header;
+    pose.header.stamp = header.stamp + ros::Duration(w.time);
+    pose.pose.position = point(w.tip);
+    pose.pose.orientation = tangentQuaternion(w.tip_angle, w.at.azimuth);
+  }
+  return out;
+}
+
+visualization_msgs::Marker lineMarker(const std_msgs::Header& header, const std::string& ns, int id,
+                                      const nav_msgs::Path& path, double width, float r, float g, float b, float a)
+{
+  visualization_msgs::Marker m;
+  m.header = header;
+  m.ns = ns;
+  m.id = id;
+  m.type = visualization_msgs::Marker::LINE_STRIP;
+  m.action = path.poses.size() > 1 ? visualization_msgs::Marker::ADD : visualization_msgs::Marker::DELETE;
+  m.pose.orientation.w = 1.0;
+  m.scale.x = width;
+  m.color.r = r;
+  m.color.g = g;
+  m.color.b = b;
+  m.color.a = a;
+  m.points.reserve(path.poses.size());
+  for (const geometry_msgs::PoseStamped& pose : path.poses)
+    m.points.push_back(pose.pose.position);
   return m;
 }
 

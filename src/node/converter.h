@@ -13,10 +13,12 @@
 #include <std_msgs/Header.h>
 #include <visualization_msgs/Marker.h>
 
+#include "mscr/mscr_path.h"
 #include "mscr/mscr_rod.h"
 #include "mscr/mscr_state.h"
 #include "mscr/mscr_workspace_map.h"
 #include "mscr_planner/FieldCommand.h"
+#include "mscr_planner/FieldTrajectory.h"
 
 namespace mscr_planner
 {
@@ -46,9 +48,27 @@ FieldCommand fieldCommand(const std_msgs::Header& header, double strength, doubl
 visualization_msgs::Marker targetMarker(const std_msgs::Header& header, const geometry_msgs::Point& target,
                                         double diameter);
 
+// An arrow of length [m] from a point along a vector (any length; a zero vector or length deletes the marker), colour
+// r, g, b, a in [0, 1], for rviz.
+visualization_msgs::Marker arrowMarker(const std_msgs::Header& header, const std::string& ns, int id,
+                                       const geometry_msgs::Point& from, const geometry_msgs::Vector3& direction,
+                                       double length, float r, float g, float b, float a);
+
 // An arrow from the clamp along the field vector [T], length [m] (proportional to the field strength), for rviz.
 visualization_msgs::Marker fieldMarker(const std_msgs::Header& header, const geometry_msgs::Vector3& field,
                                        double length);
+
+// The waypoints of a track as a FieldTrajectory in header's frame: time_from_start, field vector [T], advance [m].
+FieldTrajectory fieldTrajectory(const std_msgs::Header& header, const mscr_path_track& track);
+
+// The tip at each waypoint of a track as a Path in header's frame, each pose stamped header.stamp + its time and
+// oriented along the tip's tangent (in the waypoint's bending plane).
+nav_msgs::Path tipTrack(const std_msgs::Header& header, const mscr_path_track& track);
+
+// The positions of a Path as a LINE_STRIP of the given width [m] and colour (deleted when it has fewer than two
+// points), for rviz.
+visualization_msgs::Marker lineMarker(const std_msgs::Header& header, const std::string& ns, int id,
+                                      const nav_msgs::Path& path, double width, float r, float g, float b, float a);
 
 // [m] a closed polygon of the core (first vertex repeated as the last) as a geometry_msgs Polygon, whose last point
 // connects to the first: the repeated vertex is left out. No points for an empty polygon.

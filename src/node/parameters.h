@@ -12,6 +12,7 @@
 
 #include "mscr/mscr_design.h"
 #include "mscr/mscr_params.h"
+#include "mscr/mscr_path.h"
 #include "mscr/mscr_rod.h"
 #include "mscr/mscr_scratch.h"
 #include "mscr/mscr_space.h"
@@ -51,11 +52,15 @@ struct CoreDeleter {
   void operator()(mscr_state *s) const { mscr_state_free(s); }
   void operator()(mscr_workspace_map *m) const { mscr_workspace_map_free(m); }
   void operator()(mscr_space_map *m) const { mscr_space_map_free(m); }
+  void operator()(mscr_path_plan *p) const { mscr_path_plan_free(p); }
+  void operator()(mscr_path_track *t) const { mscr_path_track_free(t); }
 };
 using DesignPtr = std::unique_ptr<mscr_design, CoreDeleter>;
 using RodPtr = std::unique_ptr<mscr_rod, CoreDeleter>;
 using ScratchPtr = std::unique_ptr<mscr_scratch, CoreDeleter>;
 using StatePtr = std::unique_ptr<mscr_state, CoreDeleter>;
+using PlanPtr = std::unique_ptr<mscr_path_plan, CoreDeleter>;
+using TrackPtr = std::unique_ptr<mscr_path_track, CoreDeleter>;
 
 // Everything the parameters decide, checked.
 struct NodeParameters {
@@ -73,6 +78,8 @@ struct NodeParameters {
   std::string clicked_point_topic; // ~clicked_point_topic, default "/clicked_point"; empty: no subscription
   double click_press_force = 0.0;  // [N] ~click_press_force: the press force of a clicked target (0: none)
   bool command_on_click = false;   // ~command_on_click: a clicked target also publishes ~field_command
+  mscr_path_spec path;             // the core's defaults with the shaft and ~max_field_rate [T/s], ~max_turn_rate
+                                   // [rad/s], ~max_advance_rate [m/s]
 };
 
 // Check the private parameters given as a mapping from key to value (the keys of a design file: design is required,

@@ -1,5 +1,6 @@
 #include "planner_node.h"
 
+#include <algorithm>
 #include <cmath>
 #include <new>
 #include <utility>
@@ -14,6 +15,7 @@
 #include "mscr/mscr_space.h"
 #include "mscr/mscr_status.h"
 #include "mscr_planner/FieldCommand.h"
+#include "mscr_planner/FieldTrajectory.h"
 
 namespace mscr_planner
 {
@@ -31,6 +33,8 @@ const double kFieldArrowScale = 0.5;
 const double kOutlineWidthScale = 0.003;
 // rviz only: the solids of revolution are drawn as their section at this many azimuths, 30 degrees apart.
 const int kSolidOutlines = 12;
+// rviz only: a planned path shows the field at this many of its waypoints at most.
+const size_t kPathArrows = 16;
 
 // The workspace map runs on one thread (one core), so that the services keep the other core of a two-core machine
 // while it is computed.
@@ -40,6 +44,25 @@ const unsigned kMapThreads = 1;
 const double kMasterCheckPeriod = 1.0;
 
 bool finite(double x) { return std::isfinite(x); }
+
+mscr_path_point pathPoint(double field, double field_angle, double azimuth, double advance)
+{
+  mscr_path_point p;
+  p.field = field;
+  p.field_angle = field_angle;
+  p.azimuth = azimuth;
+  p.advance = advance;
+  return p;
+}
+
+// From `at` in the equilibrium of this tip angle (NAN: the ramp state).
+mscr_path_start pathStart(const mscr_path_point& at, double tip_angle)
+{
+  mscr_path_start s;
+  s.at = at;
+  s.tip_angle = tip_angle;
+  return s;
+}
 
 }  // namespace
 
@@ -59,6 +82,9 @@ PlannerNode::PlannerNode(const ros::NodeHandle& private_nh) : nh_(private_nh)
   transform_timeout_ = parameters.transform_timeout;
   click_press_force_ = parameters.click_press_force;
   command_on_click_ = parameters.command_on_click;
+  path_spec_ = parameters.path;
+  current_ = pathPoint(0.0, 0.0, 0.0, advance_min_);
+  current_tip_angle_ = NAN;  // the straight rod of no field, its ramp state
   const bool map_enabled = parameters.workspace_map;
   map_spec_ = parameters.map;
   map_spec_.threads = kMapThreads;
@@ -97,6 +123,13 @@ PlannerNode::PlannerNode(const ros::NodeHandle& private_nh) : nh_(private_nh)
   predict_server_ = nh_.advertiseService("predict", &PlannerNode::predict, this);
   workspace_markers_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("workspace_markers", 1, true);
   workspace_server_ = nh_.advertiseService("workspace", &PlannerNode::workspace, this);
+  field_trajectory_pub_ = nh_.advertise<FieldTrajectory>("field_trajectory", 1, true);
+  tip_track_pub_ = nh_.advertise<nav_msgs::Path>("tip_track", 1, true);
+  current_state_pub_ = nh_.advertise<FieldCommand>("current_state", 1, true);
+  path_markers_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("path_markers", 1, true);
+  current_state_pub_.publish(currentState(header()));
+  plan_server_ = nh_.advertiseService("plan", &PlannerNode::planPath, this);
+  field_state_sub_ = nh_.subscribe("field_state", 10, &PlannerNode::fieldState, this);
   if (!parameters.clicked_point_topic.empty())
     clicked_sub_ = ros::NodeHandle().subscribe(parameters.clicked_point_topic, 10, &PlannerNode::clicked, this);
   // The service asked about first is ~reach; roscpp's own services and /rosout are registered again with the rest.
@@ -107,9 +140,13 @@ PlannerNode::PlannerNode(const ros::NodeHandle& private_nh) : nh_(private_nh)
        {field_command_pub_.getTopic(), ros::message_traits::datatype<FieldCommand>()},
        {markers_pub_.getTopic(), ros::message_traits::datatype<visualization_msgs::MarkerArray>()},
        {workspace_markers_pub_.getTopic(), ros::message_traits::datatype<visualization_msgs::MarkerArray>()},
+       {field_trajectory_pub_.getTopic(), ros::message_traits::datatype<FieldTrajectory>()},
+       {tip_track_pub_.getTopic(), ros::message_traits::datatype<nav_msgs::Path>()},
+       {current_state_pub_.getTopic(), ros::message_traits::datatype<FieldCommand>()},
+       {path_markers_pub_.getTopic(), ros::message_traits::datatype<visualization_msgs::MarkerArray>()},
        {"/rosout", "rosgraph_msgs/Log"}},
       {reach_server_.getService(), contact_server_.getService(), predict_server_.getService(),
-       workspace_server_.getService(), name + "/get_loggers", name + "/set_logger_level"},
+       workspace_server_.getService(), plan_server_.getService(), name + "/get_loggers", name + "/set_logger_level"},
       ros::WallDuration(kMasterCheckPeriod)));
   ROS_INFO("mscr_planner: %zu voxels, K = %zu, max_field %g T, force band [%g, %g] N, advances [%g, %g] m%s, "
            "frame '%s', clicked points %s",
@@ -409,7 +446,7 @@ bool PlannerNode::predict(Predict::Request& request, Predict::Response& response
 }
 
 bool PlannerNode::targetInFrame(const geometry_msgs::PointStamped& target, geometry_msgs::PointStamped* out,
-                                Reach::Response& response)
+                                std::string* why)
 {
   const std::string& frame = target.header.frame_id;
   if (frame.empty() || frame == frame_id_) {
@@ -417,15 +454,13 @@ bool PlannerNode::targetInFrame(const geometry_msgs::PointStamped& target, geome
     out->header.frame_id = frame_id_;
     return true;
   }
-  response.status = Reach::Response::TRANSFORM_FAILED;
   // tf2 waits for data at the stamp up to the timeout: a stamp farther ahead than that can never be had (a static
   // transform would be had at any stamp, which would hide a client's clock error).
   const ros::Time now = ros::Time::now();
   if (!target.header.stamp.isZero() && target.header.stamp > now + ros::Duration(transform_timeout_)) {
-    response.message = format("target is stamped %.6g s ahead of the node's clock, beyond ~transform_timeout %g s: no "
-                              "transform from '%s' to '%s' can be had for it (stamp 0 means the latest)",
-                              (target.header.stamp - now).toSec(), transform_timeout_, frame.c_str(),
-                              frame_id_.c_str());
+    *why = format("target is stamped %.6g s ahead of the node's clock, beyond ~transform_timeout %g s: no transform "
+                  "from '%s' to '%s' can be had for it (stamp 0 means the latest)",
+                  (target.header.stamp - now).toSec(), transform_timeout_, frame.c_str(), frame_id_.c_str());
     return false;
   }
   try {
@@ -434,53 +469,58 @@ bool PlannerNode::targetInFrame(const geometry_msgs::PointStamped& target, geome
     std::string reason = e.what();
     for (char& c : reason)
       if (c == '\n') c = ' ';
-    response.message = format("no transform from '%s' to '%s' within ~transform_timeout %g s: %s", frame.c_str(),
-                              frame_id_.c_str(), transform_timeout_, reason.c_str());
+    *why = format("no transform from '%s' to '%s' within ~transform_timeout %g s: %s", frame.c_str(),
+                  frame_id_.c_str(), transform_timeout_, reason.c_str());
+    return false;
+  }
+  const geometry_msgs::Point& p = out->point;
+  if (!finite(p.x) || !finite(p.y) || !finite(p.z)) {
+    *why = format("the transform into '%s' gave a target that is not finite (%g, %g, %g m)", frame_id_.c_str(), p.x,
+                  p.y, p.z);
     return false;
   }
   return true;
 }
 
+std::string PlannerNode::checkGoal(const geometry_msgs::Point& given, double press, bool fix_advance, double advance,
+                                   uint8_t* status) const
+{
+  *status = Reach::Response::INVALID_REQUEST;
+  if (!finite(given.x) || !finite(given.y) || !finite(given.z))
+    return format("target must be finite (got %g, %g, %g m)", given.x, given.y, given.z);
+  if (!finite(press) || press < 0.0)
+    return format("press_force must be finite and not negative (got %g N; 0 means no press)", press);
+  if (press > 0.0 && !(press >= design_->force_min && press <= design_->force_max)) {
+    *status = Reach::Response::FORCE_OUT_OF_BAND;
+    return format("press_force %g N is outside the safety band [%g, %g] N (perforation above, no lesion below; 0 "
+                  "means no press)",
+                  press, design_->force_min, design_->force_max);
+  }
+  if (fix_advance) return checkAdvance("advance", advance);
+  return std::string();
+}
+
 void PlannerNode::plan(const Reach::Request& request, Reach::Response& response, bool command)
 {
-  const geometry_msgs::Point& given = request.target.point;
   const double press = request.press_force;
   response.success = false;
-  if (!finite(given.x) || !finite(given.y) || !finite(given.z)) {
-    response.status = Reach::Response::INVALID_REQUEST;
-    response.message = format("target must be finite (got %g, %g, %g m)", given.x, given.y, given.z);
+  uint8_t bad_status;
+  const std::string bad =
+      checkGoal(request.target.point, press, request.fix_advance, request.advance, &bad_status);
+  if (!bad.empty()) {
+    response.status = bad_status;
+    response.message = bad;
     return;
-  }
-  if (!finite(press) || press < 0.0) {
-    response.status = Reach::Response::INVALID_REQUEST;
-    response.message = format("press_force must be finite and not negative (got %g N; 0 means no press)", press);
-    return;
-  }
-  if (press > 0.0 && !(press >= design_->force_min && press <= design_->force_max)) {
-    response.status = Reach::Response::FORCE_OUT_OF_BAND;
-    response.message = format("press_force %g N is outside the safety band [%g, %g] N (perforation above, no lesion "
-                              "below; 0 means no press)",
-                              press, design_->force_min, design_->force_max);
-    return;
-  }
-  if (request.fix_advance) {
-    const std::string bad_advance = checkAdvance("advance", request.advance);
-    if (!bad_advance.empty()) {
-      response.status = Reach::Response::INVALID_REQUEST;
-      response.message = bad_advance;
-      return;
-    }
   }
   geometry_msgs::PointStamped in_frame;
-  if (!targetInFrame(request.target, &in_frame, response)) return;
-  response.target_in_frame = in_frame;
-  const geometry_msgs::Point& target = in_frame.point;
-  if (!finite(target.x) || !finite(target.y) || !finite(target.z)) {
+  std::string why_not;
+  if (!targetInFrame(request.target, &in_frame, &why_not)) {
     response.status = Reach::Response::TRANSFORM_FAILED;
-    response.message = format("the transform into '%s' gave a target that is not finite (%g, %g, %g m)",
-                              frame_id_.c_str(), target.x, target.y, target.z);
+    response.message = why_not;
     return;
   }
+  response.target_in_frame = in_frame;
+  const geometry_msgs::Point& target = in_frame.point;
   const double lo = request.fix_advance ? request.advance : advance_min_;
   const double hi = request.fix_advance ? request.advance : advance_max_;
 
@@ -629,6 +669,7 @@ void PlannerNode::plan(const Reach::Request& request, Reach::Response& response,
   publishCenterline(*work_.rod, *work_.step1, r.azimuth, h, response.centerline);
   markers_.markers[kTargetMarker] = targetMarker(h, target, kTargetMarkerScale * rod_->length);
   publishField(h, r.field, r.field_angle, r.azimuth, r.advance, command);
+  directMove(pathPoint(r.field, r.field_angle, r.azimuth, r.advance), response);
 }
 
 bool PlannerNode::reach(Reach::Request& request, Reach::Response& response)
@@ -762,6 +803,293 @@ bool PlannerNode::contact(Contact::Request& request, Contact::Response& response
   const std_msgs::Header h = header();
   publishCenterline(*work_.rod, *work_.step2, azimuth, h, response.centerline);
   publishField(h, r.field2, start->field_angle, azimuth, work_.advance, true);
+  return true;
+}
+
+namespace
+{
+
+// The variant of a route in words ("" for the plain one), as `mscr path` writes it.
+std::string variantText(mscr_route route, unsigned v)
+{
+  std::string out;
+  if (v & 1) out = route == MSCR_ROUTE_AZIMUTH ? "goal as (-psi, alpha + pi)" : "to zero field";
+  if (v & 6) out += std::string(out.empty() ? "" : ", ") + (v & 2 ? "advance first" : "advance last");
+  return out;
+}
+
+// What happened to a route that is not safe, as a clause: where and how it snaps, or where it arrives instead.
+std::string unsafeText(const mscr_path_plan& plan)
+{
+  const mscr_path_snap& s = plan.track->snap;
+  if (s.kind != MSCR_SNAP_NONE)
+    return format("it snaps (%s) at %.4g s, at the field (%.6g, %.6g, %.6g) T, from the tip (%.6g, %.6g, %.6g) m",
+                  mscr_snap_kind_name(s.kind), s.time, s.field_vector[0], s.field_vector[1], s.field_vector[2],
+                  s.before.tip[0], s.before.tip[1], s.before.tip[2]);
+  const double* a = plan.arrival_tip;
+  const double* g = plan.goal_tip;
+  return format("it arrives on another equilibrium, the tip at (%.6g, %.6g, %.6g) m, %.3g m from the goal's",
+                a[0], a[1], a[2], std::sqrt((a[0] - g[0]) * (a[0] - g[0]) + (a[1] - g[1]) * (a[1] - g[1]) +
+                                            (a[2] - g[2]) * (a[2] - g[2])));
+}
+
+// The status of a path request that gave no plan.
+uint8_t pathFailure(mscr_status st)
+{
+  switch (st) {
+    case MSCR_EUNREACHABLE:
+      return Plan::Response::UNREACHABLE;
+    case MSCR_EUNATTAINABLE:
+      return Plan::Response::FORCE_UNATTAINABLE;
+    case MSCR_EINVAL:
+      return Plan::Response::INVALID_REQUEST;
+    case MSCR_EFIELD:
+      return Plan::Response::FIELD_LIMIT;
+    default:
+      return Plan::Response::SOLVER_FAILED;
+  }
+}
+
+geometry_msgs::Point pointMsg(const double p[3])
+{
+  geometry_msgs::Point out;
+  out.x = p[0];
+  out.y = p[1];
+  out.z = p[2];
+  return out;
+}
+
+}  // namespace
+
+FieldCommand PlannerNode::currentState(const std_msgs::Header& header) const
+{
+  return fieldCommand(header, current_.field, current_.field_angle, current_.azimuth, current_.advance);
+}
+
+void PlannerNode::setCurrentState(const mscr_path_point& at, double tip_angle)
+{
+  current_ = at;
+  current_tip_angle_ = tip_angle;
+  current_state_pub_.publish(currentState(header()));
+}
+
+void PlannerNode::directMove(const mscr_path_point& to, Reach::Response& response)
+{
+  const mscr_path_start start = pathStart(current_, current_tip_angle_);
+  mscr_path_goal goal = {};
+  goal.by_target = 0;
+  goal.at = to;
+  mscr_path_plan* raw = nullptr;
+  char why[512] = "";
+  const mscr_status st =
+      mscr_path_plan_compute(rod_.get(), &start, &goal, MSCR_ROUTE_DIRECT, &path_spec_, &params_, &raw, why, sizeof why);
+  const PlanPtr plan(raw);
+  response.direct_safe = st == MSCR_OK;
+  const std::string from = format("from the current state (%.6g T, %.6g rad, azimuth %.6g rad, advance %.6g m)",
+                                  current_.field, current_.field_angle, current_.azimuth, current_.advance);
+  if (!plan)
+    response.direct_message = format("the direct move %s could not be followed: %s", from.c_str(),
+                                     why[0] ? why : mscr_strerror(st));
+  else if (st == MSCR_OK)
+    response.direct_message = format("the direct move %s is safe: %.4g s under the rate limits", from.c_str(),
+                                     plan->track->duration);
+  else
+    response.direct_message = format("the direct move %s is not safe: %s (~plan finds a safe route)", from.c_str(),
+                                     unsafeText(*plan).c_str());
+}
+
+void PlannerNode::fieldState(const FieldCommand::ConstPtr& applied)
+{
+  const geometry_msgs::Vector3& f = applied->field;
+  const double b[3] = {f.x, f.y, f.z};
+  const double strength = std::sqrt(b[0] * b[0] + b[1] * b[1] + b[2] * b[2]);
+  std::string bad;
+  if (!finite(b[0]) || !finite(b[1]) || !finite(b[2]))
+    bad = format("its field must be finite (got %g, %g, %g T)", b[0], b[1], b[2]);
+  else if (strength > design_->max_field)
+    bad = format("its field of %g T is above max_field %g T", strength, design_->max_field);
+  else
+    bad = checkAdvance("its advance", applied->advance);
+  if (!bad.empty()) {
+    ROS_WARN("mscr_planner: ~field_state ignored, the current state is kept: %s", bad.c_str());
+    return;
+  }
+  mscr_path_point to = pathPoint(0.0, 0.0, 0.0, applied->advance);
+  mscr_space_field_of_vector(b, &to.field, &to.field_angle, &to.azimuth);
+  std::lock_guard<std::mutex> lock(core_mutex_);
+  // Which equilibrium the rod is in: the one followed from the previous state along the straight line to the field
+  // applied (what a controller that steps the field does), when it stays stable all the way; otherwise the rod
+  // snapped, or the way there is unknown, and the ramp state of the field is the best guess.
+  const mscr_path_start start = pathStart(current_, current_tip_angle_);
+  mscr_path_leg leg;
+  leg.kind = MSCR_LEG_LINE;
+  leg.to = to;
+  mscr_path_track* raw = nullptr;
+  char why[512] = "";
+  const mscr_status st = mscr_path_follow(rod_.get(), &start, &leg, 1, &path_spec_, &params_, &raw, why, sizeof why);
+  const TrackPtr track(raw);
+  unsafe_markers_.clear();
+  if (st == MSCR_OK && track->snap.kind == MSCR_SNAP_NONE && track->n_waypoints > 0) {
+    const mscr_path_waypoint& end = track->waypoints[track->n_waypoints - 1];
+    setCurrentState(end.at, end.tip_angle);
+    return;
+  }
+  setCurrentState(to, NAN);
+  if (st != MSCR_OK)
+    ROS_WARN("mscr_planner: ~field_state: the state could not be followed from the previous one (%s): taken as the "
+             "ramp state of %g T, %g rad, azimuth %g rad",
+             why[0] ? why : mscr_strerror(st), to.field, to.field_angle, to.azimuth);
+  else
+    ROS_WARN("mscr_planner: ~field_state: the rod snapped (%s) on the straight way from the previous state at %g T: "
+             "taken as the ramp state of %g T, %g rad, azimuth %g rad",
+             mscr_snap_kind_name(track->snap.kind), track->snap.at.field, to.field, to.field_angle, to.azimuth);
+}
+
+void PlannerNode::publishPathMarkers(const std_msgs::Header& h, const mscr_path_plan& plan,
+                                     const nav_msgs::Path& tip_track)
+{
+  const double length = rod_->length;
+  std::vector<visualization_msgs::Marker>& out = plan.safe ? safe_markers_ : unsafe_markers_;
+  out.clear();
+  if (plan.safe) {
+    out.push_back(lineMarker(h, "tip_track", 0, tip_track, kOutlineWidthScale * 2.0 * length, 0.1f, 0.8f, 0.2f, 1.0f));
+    // The field along the way: an arrow at the tip of evenly spaced waypoints (the first and the last included),
+    // its length as the field arrow's of ~markers at a third of the scale.
+    const mscr_path_track& t = *plan.track;
+    const size_t n = t.n_waypoints;
+    const size_t arrows = std::min<size_t>(n, kPathArrows);
+    for (size_t i = 0; i < arrows; ++i) {
+      const size_t k = arrows > 1 ? i * (n - 1) / (arrows - 1) : 0;
+      const mscr_path_waypoint& w = t.waypoints[k];
+      const geometry_msgs::Vector3 field = fieldVector(w.at.field, w.at.field_angle, w.at.azimuth);
+      out.push_back(arrowMarker(h, "field_waypoints", static_cast<int>(i), pointMsg(w.tip), field,
+                                kFieldArrowScale / 3.0 * length * std::sqrt(w.at.field / design_->max_field), 0.2f,
+                                0.5f, 1.0f, 0.8f));
+    }
+  } else {
+    out.push_back(lineMarker(h, "unsafe_track", 0, tip_track, kOutlineWidthScale * 2.0 * length, 0.9f, 0.1f, 0.1f, 1.0f));
+    if (plan.track->snap.kind != MSCR_SNAP_NONE) {
+      geometry_msgs::Point at = pointMsg(plan.track->snap.before.tip);
+      visualization_msgs::Marker snap = targetMarker(h, at, kTargetMarkerScale * length);
+      snap.ns = "snap";
+      snap.color.r = 0.9f;
+      snap.color.g = 0.1f;
+      snap.color.b = 0.1f;
+      out.push_back(snap);
+    }
+  }
+  visualization_msgs::MarkerArray all;
+  visualization_msgs::Marker clear;
+  clear.header = h;
+  clear.action = visualization_msgs::Marker::DELETEALL;
+  all.markers.push_back(clear);
+  all.markers.insert(all.markers.end(), safe_markers_.begin(), safe_markers_.end());
+  all.markers.insert(all.markers.end(), unsafe_markers_.begin(), unsafe_markers_.end());
+  path_markers_pub_.publish(all);
+}
+
+bool PlannerNode::planPath(Plan::Request& request, Plan::Response& response)
+{
+  response.success = false;
+  response.safe = false;
+  response.start_tip_angle = NAN;
+  uint8_t bad_status;
+  const std::string bad =
+      checkGoal(request.target.point, request.press_force, request.fix_advance, request.advance, &bad_status);
+  if (!bad.empty()) {
+    response.status = bad_status;
+    response.message = bad;
+    return true;
+  }
+  mscr_route route = MSCR_ROUTE_AUTO;
+  char why[512] = "";
+  if (!request.route.empty() && mscr_route_parse(request.route.c_str(), &route, why, sizeof why) != MSCR_OK) {
+    response.status = Plan::Response::INVALID_REQUEST;
+    response.message = format("route: %s", why);
+    return true;
+  }
+  geometry_msgs::PointStamped in_frame;
+  std::string why_not;
+  if (!targetInFrame(request.target, &in_frame, &why_not)) {
+    response.status = Plan::Response::TRANSFORM_FAILED;
+    response.message = why_not;
+    return true;
+  }
+  response.target_in_frame = in_frame;
+  const geometry_msgs::Point& target = in_frame.point;
+
+  std::lock_guard<std::mutex> lock(core_mutex_);
+  const std_msgs::Header h = header();
+  response.start = currentState(h);
+  response.start_tip_angle = current_tip_angle_;
+  const mscr_path_start start = pathStart(current_, current_tip_angle_);
+  mscr_path_goal goal = {};
+  goal.by_target = 1;
+  goal.target[0] = target.x;
+  goal.target[1] = target.y;
+  goal.target[2] = target.z;
+  goal.press_force = request.press_force;
+  goal.advance_min = request.fix_advance ? request.advance : advance_min_;
+  goal.advance_max = request.fix_advance ? request.advance : advance_max_;
+  mscr_path_plan* raw = nullptr;
+  const mscr_status st =
+      mscr_path_plan_compute(rod_.get(), &start, &goal, route, &path_spec_, &params_, &raw, why, sizeof why);
+  const PlanPtr plan(raw);
+  if (!plan || (st != MSCR_OK && st != MSCR_EUNSAFE)) {
+    response.status = pathFailure(st);
+    response.message = format("no path to (%g, %g, %g) m: %s", target.x, target.y, target.z,
+                              why[0] ? why : mscr_strerror(st));
+    return true;
+  }
+  const mscr_path_track& track = *plan->track;
+  response.route = mscr_route_name(plan->route);
+  response.variant = variantText(plan->route, plan->variant);
+  response.safe = plan->safe != 0;
+  response.duration = track.duration;
+  response.trajectory = fieldTrajectory(h, track);
+  response.tip_track = tipTrack(h, track);
+  response.goal_field_strength = plan->goal.field;
+  response.goal_field_angle = plan->goal.field_angle;
+  response.goal_field_azimuth = plan->goal.azimuth;
+  response.goal_advance = plan->goal.advance;
+  response.goal_field = fieldVector(plan->goal.field, plan->goal.field_angle, plan->goal.azimuth);
+  response.goal_tip = pointMsg(plan->goal_tip);
+  response.arrival_tip = pointMsg(plan->arrival_tip);
+  response.distance = plan->reach_distance;
+  response.has_snap = track.snap.kind != MSCR_SNAP_NONE;
+  response.snap_time = response.has_snap ? track.snap.time : NAN;
+  response.snap_kind = response.has_snap ? mscr_snap_kind_name(track.snap.kind) : "";
+  if (response.has_snap) {
+    response.snap_field.x = track.snap.field_vector[0];
+    response.snap_field.y = track.snap.field_vector[1];
+    response.snap_field.z = track.snap.field_vector[2];
+    response.snap_tip = pointMsg(track.snap.before.tip);
+  }
+  const std::string variant = response.variant.empty() ? "" : " (" + response.variant + ")";
+  const std::string goal_text =
+      format("to %.6g T, %.6g rad, azimuth %.6g rad, advance %.6g m", plan->goal.field, plan->goal.field_angle,
+             plan->goal.azimuth, plan->goal.advance);
+  publishPathMarkers(h, *plan, response.tip_track);
+  if (st != MSCR_OK) {
+    response.status = Plan::Response::UNSAFE_PATH;
+    response.message =
+        route == MSCR_ROUTE_AUTO
+            ? format("no route %s is safe; the best, %s%s: %s", goal_text.c_str(), response.route.c_str(),
+                     variant.c_str(), unsafeText(*plan).c_str())
+            : format("the route %s%s %s is not safe: %s", response.route.c_str(), variant.c_str(), goal_text.c_str(),
+                     unsafeText(*plan).c_str());
+    return true;
+  }
+  response.status = Plan::Response::OK;
+  response.success = true;
+  response.message = format("safe path by the %s route%s %s: %.4g s, %zu waypoints, the tip arriving at (%.6g, %.6g, "
+                            "%.6g) m",
+                            response.route.c_str(), variant.c_str(), goal_text.c_str(), track.duration,
+                            track.n_waypoints, plan->arrival_tip[0], plan->arrival_tip[1], plan->arrival_tip[2]);
+  field_trajectory_pub_.publish(response.trajectory);
+  tip_track_pub_.publish(response.tip_track);
+  const mscr_path_waypoint& end = track.waypoints[track.n_waypoints - 1];
+  setCurrentState(end.at, end.tip_angle);
   return true;
 }
 

@@ -20,6 +20,7 @@
 #include "mscr/mscr_force.h"
 #include "mscr/mscr_reach.h"
 #include "mscr/mscr_params.h"
+#include "mscr/mscr_path.h"
 #include "mscr/mscr_rod.h"
 #include "mscr/mscr_state.h"
 #include "mscr/mscr_scratch.h"
@@ -28,6 +29,8 @@
 #include "master_watch.h"
 #include "parameters.h"
 #include "mscr_planner/Contact.h"
+#include "mscr_planner/FieldCommand.h"
+#include "mscr_planner/Plan.h"
 #include "mscr_planner/Predict.h"
 #include "mscr_planner/Reach.h"
 #include "mscr_planner/Workspace.h"
@@ -63,6 +66,11 @@ private:
   bool contact(Contact::Request& request, Contact::Response& response);
   bool predict(Predict::Request& request, Predict::Response& response);
   bool workspace(Workspace::Request& request, Workspace::Response& response);
+  // ~plan: a path of fields from the current state to reach's answer for the target; a safe one is published on
+  // ~field_trajectory and ~tip_track and its end becomes the current state.
+  bool planPath(Plan::Request& request, Plan::Response& response);
+  // ~field_state: the field and advance the field controller applied become the current state (see current_).
+  void fieldState(const FieldCommand::ConstPtr& applied);
   // A point published by rviz's Publish Point tool: planned like a ~reach with ~click_press_force; its centreline and
   // markers are published, and its field only with ~command_on_click.
   void clicked(const geometry_msgs::PointStamped::ConstPtr& point);
@@ -70,10 +78,25 @@ private:
   // ~reach and the clicks: plan the request; command: publish the field on ~field_command and make the answer the
   // start of ~contact from_last_reach.
   void plan(const Reach::Request& request, Reach::Response& response, bool command);
-  // The target in frame_id_ (tf2 when stamped in another frame, waiting up to transform_timeout_); false with the
-  // status and message set in response when it cannot be had. Called without core_mutex_.
-  bool targetInFrame(const geometry_msgs::PointStamped& target, geometry_msgs::PointStamped* out,
-                     Reach::Response& response);
+  // "" when a goal of ~reach or ~plan may be planned (a finite target, a press force of 0 or in the band, a fixed
+  // advance in the range), else the sentence that says why not, with *status (the values are the same in every
+  // service).
+  std::string checkGoal(const geometry_msgs::Point& target, double press, bool fix_advance, double advance,
+                        uint8_t* status) const;
+  // The target in frame_id_ (tf2 when stamped in another frame, waiting up to transform_timeout_), finite; false with
+  // the reason in *why (status TRANSFORM_FAILED) when it cannot be had. Called without core_mutex_.
+  bool targetInFrame(const geometry_msgs::PointStamped& target, geometry_msgs::PointStamped* out, std::string* why);
+  // Whether the direct move from the current state to the field and advance `to` (reach's answer) is safe, in
+  // response's direct_safe and direct_message; called with core_mutex_ held.
+  void directMove(const mscr_path_point& to, Reach::Response& response);
+  // The current state as a FieldCommand (~current_state, the start of ~plan); called with core_mutex_ held.
+  FieldCommand currentState(const std_msgs::Header& header) const;
+  // Make the end of a track the current state and publish it; called with core_mutex_ held.
+  void setCurrentState(const mscr_path_point& at, double tip_angle);
+  // Replace the markers of the safe (or unsafe) plan on ~path_markers and publish them all; called with core_mutex_
+  // held.
+  void publishPathMarkers(const std_msgs::Header& header, const mscr_path_plan& plan,
+                          const nav_msgs::Path& tip_track);
   // "" when advance [m] lies in the node's range, else the sentence that says why not (what names it).
   std::string checkAdvance(const char* what, double advance) const;
 
@@ -111,6 +134,17 @@ private:
   bool have_last_reach_ = false;
   std::vector<double> scratch_xyz_;
 
+  // The current state of the catheter, the start of ~plan and of the direct move of ~reach: at startup zero field at
+  // ~advance_min; then the end of the last trajectory published on ~field_trajectory, or the field the controller
+  // reported on ~field_state. Which equilibrium: the tip angle in the bending plane of current_.azimuth of the state
+  // followed there continuously (the end of the trajectory, or the state followed from the previous one along the
+  // straight line to the reported field); NAN when that is unknown (the followed state snapped), meaning the ramp
+  // state of the field. Guarded by core_mutex_.
+  mscr_path_point current_ = {};
+  double current_tip_angle_ = 0.0;  // [rad]
+  mscr_path_spec path_spec_;        // the rate limits (~max_*_rate) and the core's other defaults
+  // The markers of ~path_markers: the last safe plan's, the last unsafe plan's (until ~field_state reports a state).
+  std::vector<visualization_msgs::Marker> safe_markers_, unsafe_markers_;
   tf2_ros::Buffer tf_buffer_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
   double transform_timeout_ = 0.2;  // [s]
@@ -144,6 +178,12 @@ private:
   ros::ServiceServer contact_server_;
   ros::ServiceServer predict_server_;
   ros::ServiceServer workspace_server_;
+  ros::ServiceServer plan_server_;
+  ros::Publisher field_trajectory_pub_;
+  ros::Publisher tip_track_pub_;
+  ros::Publisher current_state_pub_;
+  ros::Publisher path_markers_pub_;
+  ros::Subscriber field_state_sub_;
   ros::Publisher centerline_pub_;
   ros::Publisher field_command_pub_;
   ros::Publisher markers_pub_;

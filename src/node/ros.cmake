@@ -49,6 +49,12 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_planner_space GSL::gsl ${catkin_LIBRARIES})
   add_dependencies(test_planner_space ${PROJECT_NAME}_node ${${PROJECT_NAME}_EXPORTED_TARGETS})
 
+  # Field paths: the turn through the axis from the state ~field_state reports, safe on auto and snapping on direct,
+  # a plan in another frame, the published trajectory, ~reach's direct move, bad input.
+  add_rostest_gtest(test_planner_paths test/ros/paths.test test/ros/test_paths.cpp)
+  target_link_libraries(test_planner_paths mscr_core ${catkin_LIBRARIES})
+  add_dependencies(test_planner_paths ${PROJECT_NAME}_node ${${PROJECT_NAME}_EXPORTED_TARGETS})
+
   # Several clients at once get the answers they get alone, and nothing hangs.
   add_rostest_gtest(test_planner_concurrency test/ros/concurrency.test test/ros/test_concurrency.cpp)
   target_link_libraries(test_planner_concurrency ${catkin_LIBRARIES})
@@ -75,6 +81,7 @@ if(CATKIN_ENABLE_TESTING)
   roslaunch_add_file_check(test/ros/concurrency.test USE_TEST_DEPENDENCIES)
   roslaunch_add_file_check(test/ros/property.test USE_TEST_DEPENDENCIES)
   roslaunch_add_file_check(test/ros/space.test USE_TEST_DEPENDENCIES)
+  roslaunch_add_file_check(test/ros/paths.test USE_TEST_DEPENDENCIES)
 
   # catkin_lint reports nothing on the package, notices included.
   find_program(CATKIN_LINT catkin_lint)

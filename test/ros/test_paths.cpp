@@ -164,6 +164,15 @@ protected:
     return c;
   }
 
+  // The tip angle of a state is that of the ramp state of its field, in the state's own bending plane (its psi and
+  // azimuth: (psi, alpha) and (-psi, alpha + pi) are the same field, with the tip angle mirrored).
+  void expectRampState(const FieldCommand &start, double tip_angle)
+  {
+    ASSERT_EQ(mscr_shape_solve(rod_, start.strength, start.angle, &params_, scratch_, state_), MSCR_OK);
+    EXPECT_NEAR(std::remainder(tip_angle - state_->tip_angle, 2 * kPi), 0.0, 1e-6)
+        << "at " << start.strength << " T, " << start.angle << " rad, azimuth " << start.azimuth << " rad";
+  }
+
   Plan::Response plan(const geometry_msgs::PointStamped &target, const std::string &route = "", double press = 0.0)
   {
     Plan srv;
@@ -209,6 +218,7 @@ TEST_F(PlannerPaths, AutoTurnsThroughTheAxisSafely)
   ros::Subscriber tracks =
       nh_.subscribe<nav_msgs::Path>("/mscr_planner/tip_track", 10, &Collector<nav_msgs::Path>::take, &tracks_);
   const geometry_msgs::Vector3 from = fieldVector(kField, 150 * kDeg, 0.0);
+  applied(fieldVector(0.0, 0.0, 0.0)); // then the field ramped from zero at 150 deg: its ramp state, followed
   applied(from);
   const geometry_msgs::PointStamped goal = rampTip(kField, -150 * kDeg);
   const size_t published = trajectories_.size(), states = current_.size();
@@ -223,9 +233,7 @@ TEST_F(PlannerPaths, AutoTurnsThroughTheAxisSafely)
   EXPECT_LT(distance(r.goal_field, fieldVector(kField, -150 * kDeg, 0.0)), 1e-5);
   EXPECT_LT(distance(r.start.field, from), 1e-15);
   // The ramp state of the field reported: the tip angle the core gives for it.
-  double ramp_angle = 0.0;
-  rampTip(kField, 150 * kDeg, &ramp_angle);
-  EXPECT_NEAR(std::remainder(r.start_tip_angle - ramp_angle, 2 * kPi), 0.0, 1e-6);
+  expectRampState(r.start, r.start_tip_angle);
 
   const std::vector<mscr_planner::FieldWaypoint> &w = r.trajectory.waypoints;
   ASSERT_GE(w.size(), 2u);
@@ -377,14 +385,16 @@ TEST_F(PlannerPaths, FieldStateSetsTheCurrentState)
   EXPECT_LT(distance(r.start.field, b), 1e-15);
   ASSERT_FALSE(r.trajectory.waypoints.empty()) << r.message;
   EXPECT_LT(distance(r.trajectory.waypoints.front().field, b), 1e-12);
-  double ramp_angle = 0.0;
-  EXPECT_EQ(mscr_shape_solve(rod_, 0.03, psi, &params_, scratch_, state_), MSCR_OK);
-  ramp_angle = state_->tip_angle;
-  // In the bending plane of the state's azimuth: the tip angle of psi's plane, or its mirror in the flipped one.
-  const double a = r.start_tip_angle;
-  EXPECT_TRUE(std::fabs(std::remainder(a - ramp_angle, 2 * kPi)) < 1e-6 ||
-              std::fabs(std::remainder(a + ramp_angle, 2 * kPi)) < 1e-6)
-      << a << " vs " << ramp_angle;
+  expectRampState(r.start, r.start_tip_angle);
+
+  // A field reported across the axis from the last one: the state followed along the straight line snaps on the way,
+  // so the node cannot tell where the rod went and takes the ramp state of the field (tip angle NaN).
+  applied(fieldVector(kField, 150 * kDeg, 0.0));
+  applied(fieldVector(kField, -150 * kDeg, 0.0));
+  const Plan::Response across = plan(rampTip(kField, -150 * kDeg));
+  EXPECT_TRUE(std::isnan(across.start_tip_angle)) << across.start_tip_angle;
+  EXPECT_EQ(across.status, Plan::Response::OK) << across.message;
+  EXPECT_LT(distance(across.arrival_tip, rampTip(kField, -150 * kDeg).point), kArrivalTolerance);
 }
 
 // Bad requests get a status and a message, and the node keeps serving; a bad ~field_state is ignored (the current
@@ -418,7 +428,9 @@ TEST_F(PlannerPaths, BadInputIsRefused)
   EXPECT_NE(r.message.find("no_such_frame"), std::string::npos) << r.message;
   expectStillServing();
 
-  // Bad states, then a good one: only the good one becomes the current state.
+  // Bad states, then a good one: only the good one becomes the current state. The messages of ~current_state come in
+  // order: once the state applied first is reported, none of the earlier plans' is still on its way.
+  applied(fieldVector(0.01, 90 * kDeg, 0.0));
   const size_t before = current_.size();
   geometry_msgs::Vector3 nan_field = fieldVector(kField, 150 * kDeg, 0.0);
   nan_field.x = std::nan("");

@@ -59,6 +59,9 @@ NODE_CASES = [
     ('bad_advance_range_inverted.yaml', 'advance_max'),
     ('bad_transform_timeout_negative.yaml', 'transform_timeout'),
     ('bad_click_press_force_out_of_band.yaml', 'click_press_force'),
+    ('bad_max_field_rate_zero.yaml', 'max_field_rate'),
+    ('bad_max_turn_rate_negative.yaml', 'max_turn_rate'),
+    ('bad_max_advance_rate_nan.yaml', 'max_advance_rate'),
 ]
 # Good files: the default, and the same values written with exponents and integers.
 GOOD = [DEFAULT, os.path.join(CONFIG, 'exponent_numbers.yaml')]

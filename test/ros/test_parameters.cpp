@@ -104,6 +104,10 @@ TEST(NodeParameters, AdvancesAndShaft)
   EXPECT_EQ(p.clicked_point_topic, "/clicked_point");
   EXPECT_EQ(p.click_press_force, 0.0);
   EXPECT_FALSE(p.command_on_click);
+  // The rate limits of ~plan: the core's defaults, 20 mT/s, 45 deg/s, 5 mm/s.
+  EXPECT_EQ(p.path.max_field_rate, 0.02);
+  EXPECT_DOUBLE_EQ(p.path.max_turn_rate, std::atan(1.0));
+  EXPECT_EQ(p.path.max_advance_rate, 0.005);
 
   v["advance"] = 0.005;
   v["shaft_diameter"] = 0.002;
@@ -121,7 +125,13 @@ TEST(NodeParameters, AdvancesAndShaft)
   v["clicked_point_topic"] = std::string("");
   v["click_press_force"] = 0.2;
   v["command_on_click"] = true;
+  v["max_field_rate"] = 0.05;
+  v["max_turn_rate"] = 1;
+  v["max_advance_rate"] = std::string("2e-3");
   p = checkParameters(v);
+  EXPECT_EQ(p.path.max_field_rate, 0.05);
+  EXPECT_EQ(p.path.max_turn_rate, 1.0);
+  EXPECT_EQ(p.path.max_advance_rate, 0.002);
   EXPECT_EQ(p.advance_min, 0.0);
   EXPECT_EQ(p.advance_max, 0.02);
   EXPECT_EQ(p.transform_timeout, 1.0);
@@ -178,6 +188,12 @@ TEST(NodeParameters, BadValuesAreRefusedNamingTheKey)
       {"click_press_force", XmlRpc::XmlRpcValue(-0.2), "click_press_force"},
       {"command_on_click", XmlRpc::XmlRpcValue(1), "command_on_click"},
       {"clicked_point_topic", XmlRpc::XmlRpcValue(3), "clicked_point_topic"},
+      {"max_field_rate", XmlRpc::XmlRpcValue(0.0), "max_field_rate"},
+      {"max_field_rate", XmlRpc::XmlRpcValue(std::string("inf")), "max_field_rate"},
+      {"max_turn_rate", XmlRpc::XmlRpcValue(-0.5), "max_turn_rate"},
+      {"max_turn_rate", XmlRpc::XmlRpcValue(std::string("x")), "max_turn_rate"},
+      {"max_advance_rate", XmlRpc::XmlRpcValue(std::nan("")), "max_advance_rate"},
+      {"max_advance_rate", XmlRpc::XmlRpcValue(0), "max_advance_rate"},
   };
   for (const Case &c : cases) {
     XmlRpc::XmlRpcValue v = defaults();

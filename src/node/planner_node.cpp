@@ -33,8 +33,10 @@ const double kFieldArrowScale = 0.5;
 const double kOutlineWidthScale = 0.003;
 // rviz only: the solids of revolution are drawn as their section at this many azimuths, 30 degrees apart.
 const int kSolidOutlines = 12;
-// rviz only: a planned path shows the field at this many of its waypoints at most.
+// rviz only: a planned path shows the field at this many of its waypoints at most, and its tip track is drawn this
+// fraction of the rod length wide (0.3 mm for 30 mm).
 const size_t kPathArrows = 16;
+const double kTrackWidthScale = 0.01;
 
 // The workspace map runs on one thread (one core), so that the services keep the other core of a two-core machine
 // while it is computed.
@@ -952,7 +954,7 @@ void PlannerNode::publishPathMarkers(const std_msgs::Header& h, const mscr_path_
   std::vector<visualization_msgs::Marker>& out = plan.safe ? safe_markers_ : unsafe_markers_;
   out.clear();
   if (plan.safe) {
-    out.push_back(lineMarker(h, "tip_track", 0, tip_track, kOutlineWidthScale * 2.0 * length, 0.1f, 0.8f, 0.2f, 1.0f));
+    out.push_back(lineMarker(h, "tip_track", 0, tip_track, kTrackWidthScale * length, 1.0f, 0.8f, 0.1f, 1.0f));
     // The field along the way: an arrow at the tip of evenly spaced waypoints (the first and the last included),
     // its length as the field arrow's of ~markers at a third of the scale.
     const mscr_path_track& t = *plan.track;
@@ -967,14 +969,14 @@ void PlannerNode::publishPathMarkers(const std_msgs::Header& h, const mscr_path_
                                 0.5f, 1.0f, 0.8f));
     }
   } else {
-    out.push_back(lineMarker(h, "unsafe_track", 0, tip_track, kOutlineWidthScale * 2.0 * length, 0.9f, 0.1f, 0.1f, 1.0f));
+    out.push_back(lineMarker(h, "unsafe_track", 0, tip_track, kTrackWidthScale * length, 0.9f, 0.1f, 0.1f, 1.0f));
     if (plan.track->snap.kind != MSCR_SNAP_NONE) {
       geometry_msgs::Point at = pointMsg(plan.track->snap.before.tip);
       visualization_msgs::Marker snap = targetMarker(h, at, kTargetMarkerScale * length);
       snap.ns = "snap";
       snap.color.r = 0.9f;
-      snap.color.g = 0.1f;
-      snap.color.b = 0.1f;
+      snap.color.g = 0.0f;
+      snap.color.b = 0.6f;
       out.push_back(snap);
     }
   }

@@ -15,10 +15,15 @@ Starts its own master (on a free port) and `roslaunch mscr_planner planner.launc
      frame rotated and translated against its own: ~reach to 1000 tips of ~predict at seeded random fields up to
      50 mT, azimuths and advances, each sent in the world frame (so that tf transforms it); reach to press with
      0.2 N to the same targets; and the node's memory before and after 10,000 further calls (3-D reach, reach to
-     press, contact from it, predict in turn).
+     press, contact from it, predict in turn);
+  6. field paths, on a node as in part 5 (advance_max:=0.02, workspace_map:=false, the world frame): ~plan round
+     trips on auto, each from where the last one ended: the turn through the rod's axis (50 mT from 150 deg to the
+     ramp state of 50 mT at -150 deg and back, alternately), then to tips of ~predict at seeded random fields up to
+     50 mT, azimuths and advances, sent in the world frame; the statuses, and the node's memory before and after
+     --memory-calls / 10 further plans.
 Run it after scripts/build.sh, with the devel space sourced:
     source build/devel/setup.bash && python3 bench/ros_bench.py [--calls 1000] [--memory-calls 10000] [--startups 5]
-        [--space-only]
+        [--space-only] [--paths-only] [--path-calls 300]
 """
 import argparse
 import math
@@ -34,8 +39,9 @@ import xmlrpc.client
 import rosgraph
 import rosnode
 import rospy
-from mscr_planner.srv import (Contact, ContactRequest, Predict, PredictRequest, Reach, ReachRequest, Workspace,
-                              WorkspaceRequest)
+from mscr_planner.msg import FieldCommand
+from mscr_planner.srv import (Contact, ContactRequest, Plan, PlanRequest, Predict, PredictRequest, Reach, ReachRequest,
+                              Workspace, WorkspaceRequest)
 
 NODE = '/mscr_planner'
 MAX_FIELD = 0.08  # [T] the default design file's max_field; the targets are drawn below it
@@ -321,6 +327,83 @@ def measure_in_space(planner, args):
           % (rss0, rss1, args.memory_calls, rss1 - rss0))
 
 
+def paths(env, args):
+    """Part 6: ~plan round trips on auto through the axis and to random targets, with tf, and memory."""
+    launch = ['advance_max:=%g' % ADVANCE_MAX, 'workspace_map:=false', 'world_frame:=' + WORLD_FRAME,
+              'xyz:=%g %g %g' % WORLD_XYZ, 'rpy:=%g %g %g' % WORLD_RPY]
+    planner = Planner(env, launch)
+    plan = rospy.ServiceProxy(NODE + '/plan', Plan, persistent=True)
+    try:
+        measure_paths(planner, plan, args)
+    finally:
+        plan.close()
+        planner.stop()
+
+
+def measure_paths(planner, plan, args):
+    rng = random.Random(args.seed)
+
+    def request(target, frame=WORLD_FRAME):
+        r = PlanRequest()
+        r.target.header.frame_id = frame
+        r.target.point.x, r.target.point.y, r.target.point.z = target
+        return r
+
+    # The start: 50 mT at 150 deg, as the field controller reports it; then the goals alternate across the axis.
+    state = rospy.Publisher(NODE + '/field_state', FieldCommand, queue_size=1, latch=True)
+    wait_for('the node to subscribe to ~field_state', lambda: state.get_num_connections() > 0, 30, poll=0.01)
+    b = 0.05
+    applied = FieldCommand(strength=b, angle=math.radians(150))
+    applied.field.x, applied.field.y = b * math.cos(applied.angle), b * math.sin(applied.angle)
+    state.publish(applied)
+    time.sleep(0.5)
+    ends = []
+    for psi in (math.radians(-150), math.radians(150)):
+        p = planner.predict(PredictRequest(field_strength=b, field_angle=psi))
+        ends.append(to_world((p.tip.x, p.tip.y, p.tip.z)))
+    # The first call waits for the listener to hear the static transform; it is not timed.
+    first = plan(request(ends[0]))
+    if first.status == first.TRANSFORM_FAILED:
+        time.sleep(1.0)
+    axis_s, axis_ok, routes = [], 0, {}
+    for i in range(args.path_calls):
+        t0 = time.perf_counter()
+        r = plan(request(ends[(i + 1) % 2]))
+        axis_s.append(time.perf_counter() - t0)
+        axis_ok += r.success
+        routes[r.route] = routes.get(r.route, 0) + 1
+    summary('~plan through the axis', axis_s, axis_ok)
+    print('  routes: %s' % ', '.join('%s %d' % kv for kv in sorted(routes.items())))
+
+    targets = []
+    while len(targets) < args.path_calls:
+        p = planner.predict(PredictRequest(field_strength=rng.uniform(0.0, 0.05), field_angle=rng.uniform(-math.pi, math.pi),
+                                           field_azimuth=rng.uniform(-math.pi, math.pi),
+                                           advance=rng.uniform(0.0, ADVANCE_MAX)))
+        if p.success and p.stable:
+            targets.append(to_world((p.tip.x, p.tip.y, p.tip.z)))
+    random_s, statuses, routes = [], {}, {}
+    for t in targets:
+        t0 = time.perf_counter()
+        r = plan(request(t))
+        random_s.append(time.perf_counter() - t0)
+        statuses[r.status] = statuses.get(r.status, 0) + 1
+        if r.success:
+            routes[r.route] = routes.get(r.route, 0) + 1
+    summary('~plan random + tf', random_s, statuses.get(0, 0))
+    print('  statuses: %s; safe routes: %s' % (', '.join('%d: %d' % kv for kv in sorted(statuses.items())),
+                                               ', '.join('%s %d' % kv for kv in sorted(routes.items()))))
+
+    pid = planner.pid()
+    rss0 = node_rss_kib(pid)
+    extra = max(1, args.memory_calls // 10)
+    for i in range(extra):
+        plan(request(targets[i % len(targets)] if i % 2 else ends[i // 2 % 2]))
+    rss1 = node_rss_kib(pid)
+    print('node RSS with paths: %d KiB after the timed plans, %d KiB after %d more (%+d KiB)'
+          % (rss0, rss1, extra, rss1 - rss0))
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument('--calls', type=int, default=1000, help='timed reach and contact calls (default 1000)')
@@ -328,6 +411,8 @@ def main():
     parser.add_argument('--startups', type=int, default=5, help='fresh nodes whose first reach is timed (default 5)')
     parser.add_argument('--seed', type=int, default=1, help='seed of the random fields and forces')
     parser.add_argument('--space-only', action='store_true', help='part 5 only (in space)')
+    parser.add_argument('--paths-only', action='store_true', help='part 6 only (field paths)')
+    parser.add_argument('--path-calls', type=int, default=300, help='timed ~plan calls of each kind (default 300)')
     args = parser.parse_args()
 
     port = free_port()
@@ -342,6 +427,9 @@ def main():
         if args.space_only:
             in_space(env, args)
             return
+        if args.paths_only:
+            paths(env, args)
+            return
         startup(env, args.startups)
         startup(env, args.startups, ['workspace_map:=false'])
         planner = Planner(env)
@@ -353,6 +441,7 @@ def main():
         planner.stop()
         planner = None
         in_space(env, args)
+        paths(env, args)
     finally:
         if planner is not None and planner.proc.poll() is None:
             planner.proc.send_signal(signal.SIGINT)

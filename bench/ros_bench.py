@@ -377,7 +377,8 @@ def measure_paths(planner, plan, args):
 
     targets = []
     while len(targets) < args.path_calls:
-        p = planner.predict(PredictRequest(field_strength=rng.uniform(0.0, 0.05), field_angle=rng.uniform(-math.pi, math.pi),
+        p = planner.predict(PredictRequest(field_strength=rng.uniform(0.0, 0.05),
+                                           field_angle=rng.uniform(-math.pi, math.pi),
                                            field_azimuth=rng.uniform(-math.pi, math.pi),
                                            advance=rng.uniform(0.0, ADVANCE_MAX)))
         if p.success and p.stable:

@@ -13,10 +13,10 @@ namespace mscr_planner {
 namespace {
 
 // The node's own keys; those of the design are the core's table, mscr_design_keys, shared with the design files.
-const char *const kNodeKeys[] = {"frame_id",          "workspace_map",   "workspace_field_step", "workspace_angle_step",
-                                 "advance_min",       "advance_max",     "transform_timeout",    "clicked_point_topic",
-                                 "click_press_force", "command_on_click",     "max_field_rate",       "max_turn_rate",
-                                 "max_advance_rate"};
+const char *const kNodeKeys[] = {
+    "frame_id",       "workspace_map",     "workspace_field_step", "workspace_angle_step", "advance_min",
+    "advance_max",    "transform_timeout", "clicked_point_topic",  "click_press_force",    "command_on_click",
+    "max_field_rate", "max_turn_rate",     "max_advance_rate"};
 const char *const kDefaultFrameId = "mscr_base";
 const char *const kDefaultClickedPointTopic = "/clicked_point";
 // [s] The longest wait for a transform the node accepts: a request waits this long at most, while other requests are
@@ -307,8 +307,8 @@ NodeParameters checkParameters(const XmlRpc::XmlRpcValue &given)
   for (const auto &rate : rates) {
     readNumber(values, rate.key, rate.value);
     if (!(std::isfinite(*rate.value) && *rate.value > 0.0))
-      throw ParameterError(badParameter(rate.key, format("must be a positive finite rate (got %g %s)", *rate.value,
-                                                         rate.unit)));
+      throw ParameterError(
+          badParameter(rate.key, format("must be a positive finite rate (got %g %s)", *rate.value, rate.unit)));
   }
   if (mscr_path_spec_check(&out.path, why, sizeof why) != MSCR_OK)
     throw ParameterError(std::string("mscr_planner: bad path parameters: ") + why);

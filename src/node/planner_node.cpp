@@ -883,8 +883,8 @@ void PlannerNode::directMove(const mscr_path_point& to, Reach::Response& respons
   goal.at = to;
   mscr_path_plan* raw = nullptr;
   char why[512] = "";
-  const mscr_status st =
-      mscr_path_plan_compute(rod_.get(), &start, &goal, MSCR_ROUTE_DIRECT, &path_spec_, &params_, &raw, why, sizeof why);
+  const mscr_status st = mscr_path_plan_compute(rod_.get(), &start, &goal, MSCR_ROUTE_DIRECT, &path_spec_, &params_,
+                                                &raw, why, sizeof why);
   const PlanPtr plan(raw);
   response.direct_safe = st == MSCR_OK;
   const std::string from = format("from the current state (%.6g T, %.6g rad, azimuth %.6g rad, advance %.6g m)",

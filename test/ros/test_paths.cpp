@@ -100,9 +100,9 @@ protected:
     mscr_params_default(&params_);
     params_.elements = design_->elements;
     params_.max_field = design_->max_field;
-    ASSERT_EQ(mscr_rod_from_design(&design_->material, design_->phi, design_->n_voxels, &params_, &rod_, why,
-                                   sizeof why),
-              MSCR_OK)
+    ASSERT_EQ(
+        mscr_rod_from_design(&design_->material, design_->phi, design_->n_voxels, &params_, &rod_, why, sizeof why),
+        MSCR_OK)
         << why;
     scratch_ = mscr_scratch_alloc(rod_->n_elements);
     state_ = mscr_state_alloc(rod_->n_elements);
@@ -111,8 +111,8 @@ protected:
     reach_ = nh_.serviceClient<Reach>("/mscr_planner/reach", true);
     // Latched, so that the node gets the last state as soon as it is connected.
     field_state_ = nh_.advertise<FieldCommand>("/mscr_planner/field_state", 1, true);
-    current_sub_ = nh_.subscribe<FieldCommand>("/mscr_planner/current_state", 100, &Collector<FieldCommand>::take,
-                                              &current_);
+    current_sub_ =
+        nh_.subscribe<FieldCommand>("/mscr_planner/current_state", 100, &Collector<FieldCommand>::take, &current_);
     for (int i = 0; i < 200 && field_state_.getNumSubscribers() == 0; ++i)
       ros::WallDuration(0.05).sleep();
     ASSERT_GT(field_state_.getNumSubscribers(), 0u) << "the node does not subscribe to ~field_state";
@@ -212,9 +212,8 @@ protected:
 // goal's field, and it is published, its end becoming the current state.
 TEST_F(PlannerPaths, AutoTurnsThroughTheAxisSafely)
 {
-  ros::Subscriber trajectories =
-      nh_.subscribe<FieldTrajectory>("/mscr_planner/field_trajectory", 10, &Collector<FieldTrajectory>::take,
-                                     &trajectories_);
+  ros::Subscriber trajectories = nh_.subscribe<FieldTrajectory>("/mscr_planner/field_trajectory", 10,
+                                                                &Collector<FieldTrajectory>::take, &trajectories_);
   ros::Subscriber tracks =
       nh_.subscribe<nav_msgs::Path>("/mscr_planner/tip_track", 10, &Collector<nav_msgs::Path>::take, &tracks_);
   const geometry_msgs::Vector3 from = fieldVector(kField, 150 * kDeg, 0.0);
@@ -297,8 +296,8 @@ TEST_F(PlannerPaths, DirectSnapsOutOfThePlaneAtTheAxis)
   EXPECT_EQ(r.route, "direct");
   ASSERT_TRUE(r.has_snap) << r.message;
   EXPECT_EQ(r.snap_kind, "out_of_plane");
-  const double b = std::sqrt(r.snap_field.x * r.snap_field.x + r.snap_field.y * r.snap_field.y +
-                             r.snap_field.z * r.snap_field.z);
+  const double b =
+      std::sqrt(r.snap_field.x * r.snap_field.x + r.snap_field.y * r.snap_field.y + r.snap_field.z * r.snap_field.z);
   ASSERT_GT(b, 0.0);
   EXPECT_LT(std::acos(-r.snap_field.x / b), 1.0 * kDeg) << "the snap is not where the field crosses the axis";
   EXPECT_GT(r.snap_time, 0.0);
@@ -359,8 +358,7 @@ TEST_F(PlannerPaths, ReachJudgesTheDirectMove)
   ASSERT_TRUE(reach_.call(across));
   ASSERT_TRUE(across.response.success) << across.response.message;
   EXPECT_FALSE(across.response.direct_safe) << across.response.direct_message;
-  EXPECT_NE(across.response.direct_message.find("out_of_plane"), std::string::npos)
-      << across.response.direct_message;
+  EXPECT_NE(across.response.direct_message.find("out_of_plane"), std::string::npos) << across.response.direct_message;
 
   applied(fieldVector(kField, 150 * kDeg, 0.0));
   Reach small;

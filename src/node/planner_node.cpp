@@ -1058,6 +1058,7 @@ bool PlannerNode::planPath(Plan::Request& request, Plan::Response& response)
   response.goal_tip = pointMsg(plan->goal_tip);
   response.arrival_tip = pointMsg(plan->arrival_tip);
   response.distance = plan->reach_distance;
+  response.press_field_strength = plan->press_field;
   response.has_snap = track.snap.kind != MSCR_SNAP_NONE;
   response.snap_time = response.has_snap ? track.snap.time : NAN;
   response.snap_kind = response.has_snap ? mscr_snap_kind_name(track.snap.kind) : "";
@@ -1090,8 +1091,10 @@ bool PlannerNode::planPath(Plan::Request& request, Plan::Response& response)
                             track.n_waypoints, plan->arrival_tip[0], plan->arrival_tip[1], plan->arrival_tip[2]);
   field_trajectory_pub_.publish(response.trajectory);
   tip_track_pub_.publish(response.tip_track);
-  const mscr_path_waypoint& end = track.waypoints[track.n_waypoints - 1];
-  setCurrentState(end.at, end.tip_angle);
+  if (track.n_waypoints > 0) {
+    const mscr_path_waypoint& end = track.waypoints[track.n_waypoints - 1];
+    setCurrentState(end.at, end.tip_angle);
+  }
   return true;
 }
 

@@ -24,6 +24,7 @@
 #include "mscr/mscr_scratch.h"
 #include "mscr/mscr_shape.h"
 #include "mscr/mscr_state.h"
+#include "mscr_planner/Contact.h"
 #include "mscr_planner/FieldCommand.h"
 #include "mscr_planner/FieldTrajectory.h"
 #include "mscr_planner/Plan.h"
@@ -328,15 +329,21 @@ TEST_F(PlannerPaths, TargetInAnotherFrame)
   in_world.header.stamp = ros::Time(0);
   ASSERT_GT(distance(in_world.point, goal.point), 1e-3);
 
+  // Both plans start from the same state, the ramp state of 50 mT at 150 deg: reported across the axis from -150 deg,
+  // the followed state snaps and the node takes the ramp state (NaN), whatever the state before.
+  applied(fieldVector(kField, -150 * kDeg, 0.0));
   applied(fieldVector(kField, 150 * kDeg, 0.0));
   const Plan::Response w = plan(in_world);
+  EXPECT_TRUE(std::isnan(w.start_tip_angle));
   ASSERT_EQ(w.status, Plan::Response::OK) << w.message;
   EXPECT_EQ(w.target_in_frame.header.frame_id, "mscr_base");
   EXPECT_LT(distance(w.target_in_frame.point, goal.point), 1e-12);
   EXPECT_LT(distance(w.arrival_tip, goal.point), kArrivalTolerance);
 
+  applied(fieldVector(kField, -150 * kDeg, 0.0));
   applied(fieldVector(kField, 150 * kDeg, 0.0));
   const Plan::Response b = plan(w.target_in_frame);
+  EXPECT_TRUE(std::isnan(b.start_tip_angle));
   ASSERT_EQ(b.status, Plan::Response::OK) << b.message;
   EXPECT_EQ(b.route, w.route);
   EXPECT_EQ(b.variant, w.variant);
@@ -393,6 +400,32 @@ TEST_F(PlannerPaths, FieldStateSetsTheCurrentState)
   EXPECT_TRUE(std::isnan(across.start_tip_angle)) << across.start_tip_angle;
   EXPECT_EQ(across.status, Plan::Response::OK) << across.message;
   EXPECT_LT(distance(across.arrival_tip, rampTip(kField, -150 * kDeg).point), kArrivalTolerance);
+}
+
+// A plan to press: the goal is reach's answer to press with 0.2 N, and ~contact from the goal's field (the end of the
+// trajectory) presses with 0.2 N at the B2 the plan gave.
+TEST_F(PlannerPaths, PlanToPress)
+{
+  applied(fieldVector(0.0, 0.0, 0.0));
+  geometry_msgs::PointStamped target;
+  target.header.frame_id = "mscr_base";
+  target.point.x = 0.0192; // [m] the paper's step-1 target
+  target.point.y = 0.0212;
+  const Plan::Response r = plan(target, "", 0.2);
+  ASSERT_EQ(r.status, Plan::Response::OK) << r.message;
+  ASSERT_TRUE(std::isfinite(r.press_field_strength));
+  EXPECT_LT(r.distance, 1e-6);
+  EXPECT_LT(distance(r.trajectory.waypoints.back().field, r.goal_field), 1e-9);
+  mscr_planner::Contact c;
+  c.request.force = 0.2;
+  c.request.field_strength = r.goal_field_strength;
+  c.request.field_angle = r.goal_field_angle;
+  c.request.field_azimuth = r.goal_field_azimuth;
+  c.request.advance = r.goal_advance;
+  ASSERT_TRUE(ros::service::call("/mscr_planner/contact", c));
+  ASSERT_TRUE(c.response.success) << c.response.message;
+  EXPECT_NEAR(c.response.force, 0.2, 1e-6);
+  EXPECT_NEAR(c.response.field_strength, r.press_field_strength, 1e-6);
 }
 
 // Bad requests get a status and a message, and the node keeps serving; a bad ~field_state is ignored (the current

@@ -7,8 +7,9 @@
 namespace mscr_planner {
 
 MasterWatch::MasterWatch(ros::NodeHandle &nh, std::vector<std::pair<std::string, std::string>> topics,
+                         std::vector<std::pair<std::string, std::string>> subscriptions,
                          std::vector<std::string> services, ros::WallDuration period)
-    : topics_(std::move(topics)), services_(std::move(services))
+    : topics_(std::move(topics)), subscriptions_(std::move(subscriptions)), services_(std::move(services))
 {
   timer_ = nh.createWallTimer(period, &MasterWatch::check, this);
 }
@@ -24,8 +25,9 @@ void MasterWatch::check(const ros::WallTimerEvent &)
   if (!ros::master::check()) return; // no master yet: ask again at the next period
   if (reRegister()) {
     ++re_registrations_;
-    ROS_INFO("mscr_planner: the ROS master at %s did not know this node: registered %zu topics and %zu services again",
-             ros::master::getURI().c_str(), topics_.size(), services_.size());
+    ROS_INFO("mscr_planner: the ROS master at %s did not know this node: registered %zu topics, %zu subscriptions and "
+             "%zu services again",
+             ros::master::getURI().c_str(), topics_.size(), subscriptions_.size(), services_.size());
   }
 }
 
@@ -42,6 +44,16 @@ bool MasterWatch::reRegister()
     args[2] = topic.second;
     args[3] = caller_api;
     ok = ros::master::execute("registerPublisher", args, result, payload, false) && ok;
+  }
+  // The master answers with the publishers it knows, who were connected before the restart (roscpp keeps their
+  // connections); the ones that start later are announced to the node by the master (publisherUpdate).
+  for (const auto &topic : subscriptions_) {
+    XmlRpc::XmlRpcValue args, result, payload;
+    args[0] = ros::this_node::getName();
+    args[1] = topic.first;
+    args[2] = topic.second;
+    args[3] = caller_api;
+    ok = ros::master::execute("registerSubscriber", args, result, payload, false) && ok;
   }
   // The service asked about goes last and only when everything else is registered, so that a master that knows it
   // knows the rest.

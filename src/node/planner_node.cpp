@@ -136,6 +136,10 @@ PlannerNode::PlannerNode(const ros::NodeHandle& private_nh) : nh_(private_nh)
     clicked_sub_ = ros::NodeHandle().subscribe(parameters.clicked_point_topic, 10, &PlannerNode::clicked, this);
   // The service asked about first is ~reach; roscpp's own services and /rosout are registered again with the rest.
   const std::string name = ros::this_node::getName();
+  std::vector<std::pair<std::string, std::string>> subscriptions = {
+      {field_state_sub_.getTopic(), ros::message_traits::datatype<FieldCommand>()}};
+  if (clicked_sub_)
+    subscriptions.push_back({clicked_sub_.getTopic(), ros::message_traits::datatype<geometry_msgs::PointStamped>()});
   master_watch_.reset(new MasterWatch(
       nh_,
       {{centerline_pub_.getTopic(), ros::message_traits::datatype<nav_msgs::Path>()},
@@ -147,6 +151,7 @@ PlannerNode::PlannerNode(const ros::NodeHandle& private_nh) : nh_(private_nh)
        {current_state_pub_.getTopic(), ros::message_traits::datatype<FieldCommand>()},
        {path_markers_pub_.getTopic(), ros::message_traits::datatype<visualization_msgs::MarkerArray>()},
        {"/rosout", "rosgraph_msgs/Log"}},
+      subscriptions,
       {reach_server_.getService(), contact_server_.getService(), predict_server_.getService(),
        workspace_server_.getService(), plan_server_.getService(), name + "/get_loggers", name + "/set_logger_level"},
       ros::WallDuration(kMasterCheckPeriod)));

@@ -6,11 +6,13 @@ Starts its own master (rosmaster --core on a free port; no rostest, whose master
 the node publish on every latched topic (~predict, ~reach, and the workspace map), then kills the master with SIGKILL
 (a crash: rosmaster is one process with no children, so nothing is left behind) and starts a new one. Checked, each
 within 10 s of the new master's start: the services are registered again; a new subscriber receives the latched
-message each topic had before the crash (no request is made in between); new clients get the same answers as before.
+message each topic had before the crash (no request is made in between); new clients get the same answers as before;
+a publisher started after the restart on ~field_state is connected to the node (its field becomes ~current_state).
 Prints how long each took. Every process it starts is stopped by SIGINT and waited for, whatever happens.
 
 Usage: master_restart.py NODE_EXECUTABLE DESIGN_FILE (ctest passes both).
 """
+import math
 import os
 import signal
 import socket
@@ -106,7 +108,7 @@ def main():
         lookup = rosgraph.Master('/master_restart')
         wait_for('~reach registered again', lambda: lookup.lookupService(service('reach')), BUDGET, poll=0.01)
         services_s = time.time() - restarted
-        for name in ('predict', 'contact', 'workspace'):
+        for name in ('predict', 'contact', 'workspace', 'plan'):
             assert lookup.lookupService(service(name)), name
 
         # New subscribers, before any request: each gets the message latched before the crash.
@@ -129,8 +131,21 @@ def main():
         assert again.success and again.field_strength == reached.field_strength, again.message
         answered_s = time.time() - restarted
         assert answered_s <= BUDGET, 'answered %.2f s after the master restarted' % answered_s
+
+        # A field controller that starts now: the new master connects it to the node's subscription.
+        states = []
+        rospy.Subscriber(service('current_state'), FieldCommand, states.append)
+        applied = FieldCommand(strength=0.02, angle=1.0)
+        applied.field.x, applied.field.y = 0.02 * math.cos(1.0), 0.02 * math.sin(1.0)
+        controller = rospy.Publisher(service('field_state'), FieldCommand, queue_size=1, latch=True)
+        controller.publish(applied)
+        wait_for('~field_state connected after the restart', lambda: any(
+            abs(s.field.x - applied.field.x) < 1e-12 and abs(s.field.y - applied.field.y) < 1e-12 for s in states),
+            BUDGET - (time.time() - restarted))
+        subscribed_s = time.time() - restarted
         print('new master up after %.2f s; ~reach registered again after %.2f s, latched topics received after %.2f s, '
-              'services answered after %.2f s (budget %g s)' % (up, services_s, topics_s, answered_s, BUDGET))
+              'services answered after %.2f s, a new publisher on ~field_state taken after %.2f s (budget %g s)'
+              % (up, services_s, topics_s, answered_s, subscribed_s, BUDGET))
     finally:
         stop(node)
         stop(master)

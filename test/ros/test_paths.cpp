@@ -452,6 +452,15 @@ TEST_F(PlannerPaths, BadInputIsRefused)
   EXPECT_EQ(r.status, Plan::Response::FORCE_OUT_OF_BAND) << r.message;
   expectStillServing();
 
+  // Beyond the workspace (0.6 mm outside the default design's crescent, as in the workspace test): no goal, no route.
+  geometry_msgs::PointStamped outside = goal;
+  outside.point.x = 0.0;
+  outside.point.y = 0.025;
+  r = plan(outside);
+  EXPECT_EQ(r.status, Plan::Response::UNREACHABLE) << r.message;
+  EXPECT_TRUE(r.trajectory.waypoints.empty());
+  expectStillServing();
+
   geometry_msgs::PointStamped elsewhere = goal;
   elsewhere.header.frame_id = "no_such_frame";
   r = plan(elsewhere);

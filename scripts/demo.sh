@@ -52,6 +52,23 @@ if path is not None:
     else:
         path["poses"] = "[]"
     path["header"] = "frame_id %r" % path["header"]["frame_id"]
+track = answer.get("tip_track")
+if track is not None:
+    poses = track["poses"]
+    track["poses"] = "%d poses%s" % (len(poses), ", (%.6g, %.6g, %.6g) -> (%.6g, %.6g, %.6g) m" % (
+        poses[0]["pose"]["position"]["x"], poses[0]["pose"]["position"]["y"], poses[0]["pose"]["position"]["z"],
+        poses[-1]["pose"]["position"]["x"], poses[-1]["pose"]["position"]["y"], poses[-1]["pose"]["position"]["z"])
+        if poses else "")
+    track["header"] = "frame_id %r" % track["header"]["frame_id"]
+trajectory = answer.get("trajectory")
+if trajectory is not None:
+    points = trajectory["waypoints"]
+    def field(w):
+        return "(%.6g, %.6g, %.6g) T" % (w["field"]["x"], w["field"]["y"], w["field"]["z"])
+    trajectory["waypoints"] = "%d waypoints%s" % (len(points), ", %s at 0 s -> %s at %.6g s" % (
+        field(points[0]), field(points[-1]),
+        points[-1]["time_from_start"]["secs"] + 1e-9 * points[-1]["time_from_start"]["nsecs"]) if points else "")
+    trajectory["header"] = "frame_id %r" % trajectory["header"]["frame_id"]
 boundary = answer.get("reachable_boundary")
 if boundary is not None:
     points = boundary["polygon"]["points"]
@@ -89,6 +106,17 @@ call /mscr_planner/reach "{target: {header: {frame_id: world}, point: {x: -0.030
 # Reach to press, in space: a field from which ~contact presses on the target with 0.2 N, then that contact.
 call /mscr_planner/reach "{target: {header: {frame_id: world}, point: {x: -0.0308, y: 0.0, z: 0.0212}}, press_force: 0.2}" true 0
 call /mscr_planner/contact "{force: 0.2, from_last_reach: true}" true 0
+# Field paths. The field controller reports the field it applied, 50 mT at 150 deg in the x-y plane, and the node plans
+# the move to the tip that 50 mT at -150 deg reaches, at the advance 0. Straight through the rod's axis (route direct) the state, still
+# bent up, would snap out of its plane: UNSAFE_PATH, with the snap. The plan (auto) turns the bending plane instead,
+# and is published on ~field_trajectory.
+echo
+echo "\$ rostopic pub -1 /mscr_planner/field_state mscr_planner/FieldCommand \"{field: {x: -0.0433013, y: 0.025, z: 0.0}, strength: 0.05, angle: 2.6179939, azimuth: 0.0, advance: 0.0}\""
+timeout 30 rostopic pub -1 /mscr_planner/field_state mscr_planner/FieldCommand \
+  "{field: {x: -0.04330127018922193, y: 0.025, z: 0.0}, strength: 0.05, angle: 2.6179938779914944, azimuth: 0.0, advance: 0.0}" \
+  || failures=$((failures + 1))
+call /mscr_planner/plan "{target: {header: {frame_id: mscr_base}, point: {x: -0.00878091, y: -0.0236442, z: 0.0}}, fix_advance: true, advance: 0.0, route: direct}" false 11
+call /mscr_planner/plan "{target: {header: {frame_id: mscr_base}, point: {x: -0.00878091, y: -0.0236442, z: 0.0}}, fix_advance: true, advance: 0.0}" true 0
 # Refused: a force above the clinical band, and a target in a frame that tf does not know.
 call /mscr_planner/contact "{force: 0.5, from_last_reach: true}" false 4
 call /mscr_planner/reach "{target: {header: {frame_id: catheter_lab}, point: {x: 0.0192, y: 0.0212, z: 0.0}}}" false 10

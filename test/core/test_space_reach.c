@@ -148,6 +148,20 @@ static void test_range_against_scan(void)
     scanned++;
   }
   CHECK(scanned >= 3);
+  /* A target whose smallest field lies 10 um from the end of the range (the field falls by 0.2 % over it, then rises
+   * steeply): against a scan of the first 0.1 mm, 1 um apart. The walk along the curve must not step over it onto the
+   * range's end. */
+  const double near_end[3] = {0.0192, 0.0212, 0.0};
+  mscr_space_reach_result r, e;
+  CHECK_STATUS(mscr_space_reach(f.rod, near_end, &spec, &f.p, &r, NULL, 0), MSCR_OK);
+  double least = INFINITY;
+  one = spec;
+  for (int k = 0; k <= 100; k++) {
+    one.advance_min = one.advance_max = 1e-6 * k;
+    if (mscr_space_reach(f.rod, near_end, &one, &f.p, &e, NULL, 0) == MSCR_OK) least = fmin(least, e.field);
+  }
+  CHECK_MSG(r.field <= least * (1.0 + 1e-9) + 1e-9, "near the end: %.9g T at %.6g m, above the scan's %.9g T", r.field,
+            r.advance, least);
   gsl_rng_free(rng);
   mscr_rod_free(f.rod);
 }

@@ -223,11 +223,13 @@ static int curve_eval(curve *C, double b, double psi, double s, double guess, cu
   search *S = C->S;
   const mscr_shaft *shaft = &S->s->shaft;
   double h = CURVE_ADVANCE_STEP;
-  if (s + h > C->hi || shaft_count(S->base, shaft, s + h) != shaft_count(S->base, shaft, s)) h = -h;
+  /* At s = 0 the derivative is the one from the right (a first shaft element of length h); elsewhere the step stays
+   * within the range and within one count of shaft elements. */
+  if (s > 0.0 && (s + h > C->hi || shaft_count(S->base, shaft, s + h) != shaft_count(S->base, shaft, s))) h = -h;
   mscr_rod *rod = NULL, *near = NULL;
   int ok = 0;
   if (mscr_rod_advance(S->base, shaft, s, &rod, NULL, 0) != MSCR_OK ||
-      mscr_rod_advance(S->base, shaft, fmax(s + h, 0.0), &near, NULL, 0) != MSCR_OK) {
+      mscr_rod_advance(S->base, shaft, s + h, &near, NULL, 0) != MSCR_OK) {
     if (S->failure == MSCR_OK) S->failure = MSCR_ENOMEM;
     goto done;
   }
@@ -341,20 +343,29 @@ static int curve_track(curve *C, curve_point *c, double tol)
 
 /* Along the curve through the solution c, toward smaller fields, to the smallest one this branch of it reaches (see
  * above). c is updated in place. */
+/* The unit tangent n of the curve at c (scaled unknowns) in the direction in which the field falls; 0 where the
+ * tangent is not defined or the field does not change along it. */
+static int curve_descent(const curve_point *c, double n[3])
+{
+  double j[2][3];
+  curve_jacobian(c, 0, j);
+  n[0] = j[0][1] * j[1][2] - j[0][2] * j[1][1];
+  n[1] = j[0][2] * j[1][0] - j[0][0] * j[1][2];
+  n[2] = j[0][0] * j[1][1] - j[0][1] * j[1][0];
+  const double norm = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+  if (!(norm > 0.0) || !isfinite(norm) || n[0] == 0.0) return 0;
+  const double sign = n[0] > 0.0 ? -1.0 : 1.0;
+  for (int k = 0; k < 3; k++)
+    n[k] *= sign / norm;
+  return 1;
+}
+
 static void curve_walk(curve *C, curve_point *c, double tol)
 {
   double h = CURVE_STEP_FIRST;
   for (int it = 0; it < CURVE_WALK_MAX && h >= CURVE_STEP_MIN; it++) {
-    double j[2][3];
-    curve_jacobian(c, 0, j);
-    double n[3] = {j[0][1] * j[1][2] - j[0][2] * j[1][1], j[0][2] * j[1][0] - j[0][0] * j[1][2],
-                   j[0][0] * j[1][1] - j[0][1] * j[1][0]};
-    const double norm = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-    if (!(norm > 0.0) || !isfinite(norm)) return;
-    const double sign = n[0] > 0.0 ? -1.0 : 1.0;
-    for (int k = 0; k < 3; k++)
-      n[k] *= sign / norm;
-    if (c->pt.b == 0.0 || n[0] == 0.0) return;
+    double n[3];
+    if (c->pt.b == 0.0 || !curve_descent(c, n)) return;
     /* The step, shortened to the first bound it would cross; that unknown is then held at the bound. */
     const double u[3] = {c->pt.b / CURVE_FIELD_SCALE, c->pt.psi, c->s / CURVE_ADVANCE_SCALE};
     const double lower[3] = {0.0, 0.0, C->lo / CURVE_ADVANCE_SCALE};
@@ -378,8 +389,21 @@ static void curve_walk(curve *C, curve_point *c, double tol)
       h = 0.5 * step; /* a failed correction, or past the minimum */
       continue;
     }
+    if (held) {
+      /* The curve meets a bound here. Where the field still falls beyond it, this is the end (with one unknown fixed
+       * the solution is isolated); where it falls back inside, the step has passed a minimum on the way. */
+      double m[3];
+      unsigned k = 0;
+      while (held != 1u << k) k++;
+      const int inward = curve_descent(&next, m) && (n[k] < 0.0 ? m[k] > 0.0 : m[k] < 0.0);
+      if (inward) {
+        h = 0.5 * step;
+        continue;
+      }
+      *c = next;
+      return;
+    }
     *c = next;
-    if (held) return; /* the curve meets a bound here: with one unknown fixed the solution is isolated */
     h = fmin(2.0 * h, CURVE_STEP_MAX);
   }
 }

@@ -7,10 +7,7 @@
 namespace mscr_planner
 {
 
-namespace
-{
-
-geometry_msgs::Vector3 vector3(const double v[3])
+geometry_msgs::Vector3 vector3Msg(const double v[3])
 {
   geometry_msgs::Vector3 out;
   out.x = v[0];
@@ -19,7 +16,7 @@ geometry_msgs::Vector3 vector3(const double v[3])
   return out;
 }
 
-geometry_msgs::Point point(const double p[3])
+geometry_msgs::Point pointMsg(const double p[3])
 {
   geometry_msgs::Point out;
   out.x = p[0];
@@ -28,20 +25,18 @@ geometry_msgs::Point point(const double p[3])
   return out;
 }
 
-}  // namespace
-
 geometry_msgs::Vector3 fieldVector(double strength, double angle, double azimuth)
 {
   double b[3];
   mscr_space_field_vector(strength, angle, azimuth, b);
-  return vector3(b);
+  return vector3Msg(b);
 }
 
 geometry_msgs::Vector3 contactForceVector(const mscr_state& state, double azimuth)
 {
   double f[3];
   mscr_space_from_plane(state.force_x, state.force_y, azimuth, f);
-  return vector3(f);
+  return vector3Msg(f);
 }
 
 geometry_msgs::Quaternion tangentQuaternion(double theta, double azimuth)
@@ -153,7 +148,7 @@ FieldTrajectory fieldTrajectory(const std_msgs::Header& header, const mscr_path_
   for (size_t k = 0; k < track.n_waypoints; ++k) {
     const mscr_path_waypoint& w = track.waypoints[k];
     out.waypoints[k].time_from_start = ros::Duration(w.time);
-    out.waypoints[k].field = vector3(w.field_vector);
+    out.waypoints[k].field = vector3Msg(w.field_vector);
     out.waypoints[k].advance = w.at.advance;
   }
   return out;
@@ -169,7 +164,7 @@ nav_msgs::Path tipTrack(const std_msgs::Header& header, const mscr_path_track& t
     geometry_msgs::PoseStamped& pose = out.poses[k];
     pose.header = header;
     pose.header.stamp = header.stamp + ros::Duration(w.time);
-    pose.pose.position = point(w.tip);
+    pose.pose.position = pointMsg(w.tip);
     pose.pose.orientation = tangentQuaternion(w.tip_angle, w.at.azimuth);
   }
   return out;

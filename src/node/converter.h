@@ -23,6 +23,10 @@
 namespace mscr_planner
 {
 
+// The message of a core 3-vector (x, y, z), in the units it has.
+geometry_msgs::Vector3 vector3Msg(const double v[3]);
+geometry_msgs::Point pointMsg(const double p[3]);
+
 // [T] B = strength (cos angle, sin angle cos azimuth, sin angle sin azimuth) in frame_id (mscr_space_field_vector).
 geometry_msgs::Vector3 fieldVector(double strength, double angle, double azimuth);
 

@@ -434,9 +434,7 @@ bool PlannerNode::predict(Predict::Request& request, Predict::Response& response
   response.stable_out_of_plane = s.stable_out_of_plane == 1;
   double tip[3];
   mscr_space_from_plane(s.tip_x, s.tip_y, alpha, tip);
-  response.tip.x = tip[0];
-  response.tip.y = tip[1];
-  response.tip.z = tip[2];
+  response.tip = pointMsg(tip);
   publishCenterline(*work_.rod, s, alpha, header(), response.centerline);
   const char* verdict = s.stable ? ""
                         : !s.stable_in_plane ? " (unstable equilibrium)"
@@ -594,9 +592,7 @@ void PlannerNode::plan(const Reach::Request& request, Reach::Response& response,
   response.advance = r.advance;
   response.field = fieldVector(r.field, r.field_angle, r.azimuth);
   response.tip_angle = r.tip_angle;
-  response.tip.x = r.tip[0];
-  response.tip.y = r.tip[1];
-  response.tip.z = r.tip[2];
+  response.tip = pointMsg(r.tip);
   response.distance = r.distance;
   response.press_field_strength = r.press_field;
   response.press_force = r.press_force;
@@ -785,13 +781,9 @@ bool PlannerNode::contact(Contact::Request& request, Contact::Response& response
   double f[3], tip[3];
   mscr_space_from_plane(r.force_x, r.force_y, azimuth, f);
   mscr_space_from_plane(start->tip_x, start->tip_y, azimuth, tip);
-  response.contact_force.x = f[0];
-  response.contact_force.y = f[1];
-  response.contact_force.z = f[2];
+  response.contact_force = vector3Msg(f);
   response.force = r.force;
-  response.tip.x = tip[0];
-  response.tip.y = tip[1];
-  response.tip.z = tip[2];
+  response.tip = pointMsg(tip);
   if (st == MSCR_EUNATTAINABLE) {
     response.status = Contact::Response::FORCE_UNATTAINABLE;
     response.message = format("force %g N is not attainable from %g T up to max_field %g T: the largest available is "
@@ -855,15 +847,6 @@ uint8_t pathFailure(mscr_status st)
     default:
       return Plan::Response::SOLVER_FAILED;
   }
-}
-
-geometry_msgs::Point pointMsg(const double p[3])
-{
-  geometry_msgs::Point out;
-  out.x = p[0];
-  out.y = p[1];
-  out.z = p[2];
-  return out;
 }
 
 }  // namespace
@@ -1068,9 +1051,7 @@ bool PlannerNode::planPath(Plan::Request& request, Plan::Response& response)
   response.snap_time = response.has_snap ? track.snap.time : NAN;
   response.snap_kind = response.has_snap ? mscr_snap_kind_name(track.snap.kind) : "";
   if (response.has_snap) {
-    response.snap_field.x = track.snap.field_vector[0];
-    response.snap_field.y = track.snap.field_vector[1];
-    response.snap_field.z = track.snap.field_vector[2];
+    response.snap_field = vector3Msg(track.snap.field_vector);
     response.snap_tip = pointMsg(track.snap.before.tip);
   }
   const std::string variant = response.variant.empty() ? "" : " (" + response.variant + ")";

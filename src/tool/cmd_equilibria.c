@@ -22,7 +22,8 @@ static const char equilibria_help[] =
     "  --field-mT B           field strength [mT], 0 to the maximum field\n"
     "  --angle-deg PSI        field direction [deg] from +x in the bending plane, "
     "counter-clockwise\n" MSCR_CLI_AZIMUTH_HELP MSCR_CLI_MODEL_HELP
-    "  --svg FILE             draw the equilibria in their bending plane, coloured by verdict, the ramp's ringed\n"
+    "  --svg FILE             draw every equilibrium whole in its bending plane, coloured by verdict (the\n"
+    "                         unstable ones dashed), the ramp's tip ringed\n"
     "  --json                 print one JSON object: equilibria (a list sorted by tip angle of {tip_angle_deg,\n"
     "                         tip_x_m, tip_y_m, tip_z_m, stable_in_plane, stable_out_of_plane, ramp}), count,\n"
     "                         field_mT, angle_deg, azimuth_deg, field_vector_mT ([x, y, z]), advance_m, elements\n"

@@ -1,7 +1,9 @@
-/* Private: formatting the one-sentence reason that accompanies MSCR_EINVAL and friends. */
+/* Private: formatting the one-sentence reason that accompanies MSCR_EINVAL and friends, and the test the checks
+ * share. */
 #ifndef MSCR_CORE_WHY_H
 #define MSCR_CORE_WHY_H
 
+#include <math.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdio.h>
@@ -26,5 +28,8 @@ static inline mscr_status mscr_why(mscr_status status, char *why, size_t why_siz
   }
   return status;
 }
+
+/* 1 when x is finite and positive: the domain of most lengths, moduli and steps. */
+static inline int mscr_positive(double x) { return isfinite(x) && x > 0.0; }
 
 #endif /* MSCR_CORE_WHY_H */

@@ -63,8 +63,6 @@ void mscr_design_free(mscr_design *d)
   free(d);
 }
 
-static int positive(double x) { return isfinite(x) && x > 0.0; }
-
 static const char *phi_rule = "0 to 0.4, or 1 for a rigid magnet";
 
 mscr_status mscr_design_check(const mscr_design *d, char *why, size_t why_size)
@@ -81,18 +79,18 @@ mscr_status mscr_design_check(const mscr_design *d, char *why, size_t why_size)
   if (d->elements % d->n_voxels != 0)
     return mscr_why(MSCR_EINVAL, why, why_size, "elements %zu is not a multiple of the voxel count %zu", d->elements,
                     d->n_voxels);
-  if (!positive(d->max_field))
+  if (!mscr_positive(d->max_field))
     return mscr_why(MSCR_EINVAL, why, why_size, "max_field must be positive and finite (got %g T)", d->max_field);
-  if (!positive(d->force_min))
+  if (!mscr_positive(d->force_min))
     return mscr_why(MSCR_EINVAL, why, why_size, "force_min must be positive and finite (got %g N)", d->force_min);
   if (!isfinite(d->force_max) || d->force_max < d->force_min)
     return mscr_why(MSCR_EINVAL, why, why_size, "force_max must be finite and at least force_min %g N (got %g N)",
                     d->force_min, d->force_max);
   /* 0 is the default of the shaft's modulus and diameter; anything else must be a valid value. */
-  if (d->shaft_shear_modulus != 0.0 && !positive(d->shaft_shear_modulus))
+  if (d->shaft_shear_modulus != 0.0 && !mscr_positive(d->shaft_shear_modulus))
     return mscr_why(MSCR_EINVAL, why, why_size, "shaft_shear_modulus must be positive and finite (got %g Pa)",
                     d->shaft_shear_modulus);
-  if (d->shaft_diameter != 0.0 && !positive(d->shaft_diameter))
+  if (d->shaft_diameter != 0.0 && !mscr_positive(d->shaft_diameter))
     return mscr_why(MSCR_EINVAL, why, why_size, "shaft_diameter must be positive and finite (got %g m)",
                     d->shaft_diameter);
   if (d->shaft_rigid != 0 && d->shaft_rigid != 1)

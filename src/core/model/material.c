@@ -13,19 +13,17 @@ void mscr_material_default(mscr_material *m)
   m->particle_magnetization = 640e3;
 }
 
-static int positive(double x) { return isfinite(x) && x > 0.0; }
-
 mscr_status mscr_material_check(const mscr_material *m, char *why, size_t why_size)
 {
   if (!m) return mscr_why(MSCR_EINVAL, why, why_size, "no material given");
-  if (!positive(m->length))
+  if (!mscr_positive(m->length))
     return mscr_why(MSCR_EINVAL, why, why_size, "length must be positive and finite (got %g m)", m->length);
-  if (!positive(m->diameter))
+  if (!mscr_positive(m->diameter))
     return mscr_why(MSCR_EINVAL, why, why_size, "diameter must be positive and finite (got %g m)", m->diameter);
-  if (!positive(m->matrix_shear_modulus))
+  if (!mscr_positive(m->matrix_shear_modulus))
     return mscr_why(MSCR_EINVAL, why, why_size, "matrix_shear_modulus must be positive and finite (got %g Pa)",
                     m->matrix_shear_modulus);
-  if (!positive(m->particle_magnetization))
+  if (!mscr_positive(m->particle_magnetization))
     return mscr_why(MSCR_EINVAL, why, why_size, "particle_magnetization must be positive and finite (got %g A/m)",
                     m->particle_magnetization);
   return MSCR_OK;

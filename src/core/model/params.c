@@ -19,8 +19,6 @@ void mscr_params_default(mscr_params *p)
   p->check_out_of_plane = 1;
 }
 
-static int positive(double x) { return isfinite(x) && x > 0.0; }
-
 mscr_status mscr_params_check(const mscr_params *p, char *why, size_t why_size)
 {
   if (!p) return mscr_why(MSCR_EINVAL, why, why_size, "no solver parameters given");
@@ -28,18 +26,18 @@ mscr_status mscr_params_check(const mscr_params *p, char *why, size_t why_size)
   if (!isfinite(p->rigid_modulus_ratio) || p->rigid_modulus_ratio < 0.0)
     return mscr_why(MSCR_EINVAL, why, why_size, "rigid_modulus_ratio must be 0 (exact) or positive (got %g)",
                     p->rigid_modulus_ratio);
-  if (!positive(p->newton_tol)) return mscr_why(MSCR_EINVAL, why, why_size, "newton_tol must be positive");
-  if (!positive(p->position_tol)) return mscr_why(MSCR_EINVAL, why, why_size, "position_tol must be positive");
+  if (!mscr_positive(p->newton_tol)) return mscr_why(MSCR_EINVAL, why, why_size, "newton_tol must be positive");
+  if (!mscr_positive(p->position_tol)) return mscr_why(MSCR_EINVAL, why, why_size, "position_tol must be positive");
   if (p->newton_max_iter == 0) return mscr_why(MSCR_EINVAL, why, why_size, "newton_max_iter must be at least 1");
-  if (!positive(p->step_min) || !positive(p->step_initial) || !positive(p->step_max) ||
+  if (!mscr_positive(p->step_min) || !mscr_positive(p->step_initial) || !mscr_positive(p->step_max) ||
       p->step_min > p->step_initial || p->step_initial > p->step_max)
     return mscr_why(MSCR_EINVAL, why, why_size, "continuation steps must satisfy 0 < step_min <= step_initial <= "
                                                 "step_max (got %g, %g, %g T)",
                     p->step_min, p->step_initial, p->step_max);
-  if (!positive(p->angle_step_max)) return mscr_why(MSCR_EINVAL, why, why_size, "angle_step_max must be positive");
+  if (!mscr_positive(p->angle_step_max)) return mscr_why(MSCR_EINVAL, why, why_size, "angle_step_max must be positive");
   if (p->continuation_max_steps == 0)
     return mscr_why(MSCR_EINVAL, why, why_size, "continuation_max_steps must be at least 1");
-  if (!positive(p->max_field))
+  if (!mscr_positive(p->max_field))
     return mscr_why(MSCR_EINVAL, why, why_size, "max_field must be positive and finite (got %g T)", p->max_field);
   if (p->check_out_of_plane != 0 && p->check_out_of_plane != 1)
     return mscr_why(MSCR_EINVAL, why, why_size, "check_out_of_plane must be 0 or 1 (got %d)", p->check_out_of_plane);

@@ -116,10 +116,10 @@ void mscr_shaft_default(mscr_shaft *s, const mscr_material *m)
 mscr_status mscr_shaft_check(const mscr_shaft *s, char *why, size_t why_size)
 {
   if (!s) return mscr_why(MSCR_EINVAL, why, why_size, "no shaft given");
-  if (!(isfinite(s->shear_modulus) && s->shear_modulus > 0.0))
+  if (!mscr_positive(s->shear_modulus))
     return mscr_why(MSCR_EINVAL, why, why_size, "shaft shear modulus must be positive and finite (got %g Pa)",
                     s->shear_modulus);
-  if (!(isfinite(s->diameter) && s->diameter > 0.0))
+  if (!mscr_positive(s->diameter))
     return mscr_why(MSCR_EINVAL, why, why_size, "shaft diameter must be positive and finite (got %g m)", s->diameter);
   return MSCR_OK;
 }

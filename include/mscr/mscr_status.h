@@ -28,8 +28,9 @@ typedef enum {
   MSCR_EIO,           /* a file could not be read or written */
   MSCR_EFORMAT,       /* a file is not in the expected format */
   MSCR_ECANCELED,     /* the caller asked a long computation to stop before it finished (no result) */
-  MSCR_EUNSAFE        /* no path found stays stable all along and arrives at the goal's equilibrium (the best one
+  MSCR_EUNSAFE,       /* no path found stays stable all along and arrives at the goal's equilibrium (the best one
                          tried is the answer, with its snap) */
+  MSCR_ECURRENT       /* the navigation system cannot make the field within its current (or power) limits */
 } mscr_status;
 
 /* A static, human-readable sentence for a status code; never NULL. */

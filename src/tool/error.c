@@ -46,10 +46,11 @@ static const struct {
     [MSCR_EFORMAT] = {.exit_code = EXIT_NO_SOLUTION},
     [MSCR_ECANCELED] = {.exit_code = EXIT_NO_SOLUTION},
     [MSCR_EUNSAFE] = {.exit_code = EXIT_NO_SOLUTION},
+    [MSCR_ECURRENT] = {.exit_code = EXIT_NO_SOLUTION},
 };
 
-/* A status added to mscr_status.h after MSCR_EUNSAFE needs its row here. */
-_Static_assert(sizeof status_table / sizeof status_table[0] == MSCR_EUNSAFE + 1, "a status without a row");
+/* A status added to mscr_status.h after MSCR_ECURRENT needs its row here. */
+_Static_assert(sizeof status_table / sizeof status_table[0] == MSCR_ECURRENT + 1, "a status without a row");
 
 /* A status outside the table (a value no function returns) is a failure without an answer. */
 static int in_table(mscr_status status) { return (unsigned)status < sizeof status_table / sizeof status_table[0]; }

@@ -16,6 +16,7 @@ const char *mscr_strerror(mscr_status status)
   case MSCR_EFORMAT: return "malformed file";
   case MSCR_ECANCELED: return "the computation was cancelled before it finished";
   case MSCR_EUNSAFE: return "no path stays stable all along and arrives at the goal's equilibrium";
+  case MSCR_ECURRENT: return "the navigation system cannot make the field within its current limits";
   }
   return "unknown status";
 }

@@ -14,9 +14,35 @@ extern "C" {
  * limits and B2 that the specs of reach, the score and the maps take from it. */
 #define MSCR_MAX_FIELD_DEFAULT 0.08
 
+/* The finite-difference scheme (docs/model.md, "Two discretisations"). Both have the same unknowns (an angle per
+ * element), the same magnetic and positional sums, and the same cost; they differ in the joints' springs.
+ *  - MSCR_SCHEME_PAPER: the paper's Eq. 9, joint i a spring EI_i / ds between element i - 1 (the clamp for i = 0)
+ *    and element i. First order in 1/K: at K = 100 the default rod's tip is 0.2 to 0.7 mm from the continuum limit.
+ *  - MSCR_SCHEME_SECOND_ORDER: the element angles are those of the elements' midpoints, so the spring between two
+ *    midpoints is the series of the two half elements, l_{i-1} / (2 EI_{i-1}) + l_i / (2 EI_i), and the clamp's is
+ *    half an element, l_0 / (2 EI_0). Second order in 1/K for the tip, the tip angle, the contact force and the
+ *    buckling field, with voxel jumps and rigid magnets. */
+typedef enum { MSCR_SCHEME_PAPER = 0, MSCR_SCHEME_SECOND_ORDER = 1 } mscr_scheme;
+
+/* The scheme of each use, the one rule the tool and the node follow when neither the user nor the design file names
+ * one: navigation answers (shape, contact, equilibria, reach, force, paths, maps and every service of the node) are
+ * as near the real rod as the cost allows; the paper's objective (score, design, certify, the GA) keeps the paper's
+ * scheme, so that its figures (161.6 deg) stay reproducible. */
+#define MSCR_SCHEME_NAVIGATION MSCR_SCHEME_SECOND_ORDER
+#define MSCR_SCHEME_DESIGN MSCR_SCHEME_PAPER
+
+/* "paper" or "second-order"; NULL for a value that is not a scheme. */
+const char *mscr_scheme_name(mscr_scheme scheme);
+
+/* The scheme named by the n characters at text ("paper" or "second-order"): MSCR_OK, or MSCR_EINVAL with a
+ * sentence quoting the text. */
+mscr_status mscr_scheme_parse(const char *text, size_t n, mscr_scheme *scheme, char *why, size_t why_size);
+
 typedef struct {
   size_t elements;             /* K, finite-difference elements along the rod; a multiple of the voxel count.
                                   Default 100 (the paper's choice). */
+  mscr_scheme scheme;          /* the discretisation. Default MSCR_SCHEME_PAPER (the library's answers stay the
+                                  paper's unless asked); the tool and the node choose by use (see above). */
   double rigid_modulus_ratio;  /* Shear modulus of a rigid-magnet voxel (phi = 1) as a multiple of the matrix modulus.
                                   0 (default) treats those voxels as exactly rigid: zero curvature as a constraint. */
   double newton_tol;           /* [rad] Newton stops when the clamp residual is below this (scaled by the rod's

@@ -23,14 +23,20 @@ typedef struct {
   double advance;       /* [m] s: how far the shaft reaches beyond the clamp (0: the paper's rod) */
   double offset;        /* [m] x of the magnetic portion's base when a rigid shaft is advanced (= advance);
                            0 otherwise */
+  mscr_scheme scheme;   /* the discretisation the joints below follow (mscr_params.scheme of the design) */
   double *phi;          /* [1] volume fraction of each voxel, n_voxels values */
-  double *stiffness;    /* [N m^2] EI_i of element i (0-based, element i + 1 of the paper); it sets the joint
-                           between element i - 1 (the clamp for i = 0) and element i. INFINITY when rigid. */
-  double *compliance;   /* [1/N] l_i ds / EI_i, l_i the element's length (ds, or shaft_ds on the shaft): the change
-                           of angle at joint i per newton of shear load carried there, times ds (0 at a rigid
-                           joint). Derived from stiffness and the lengths by mscr_rod_set_design. */
+  double *stiffness;    /* [N m^2] EI_i of element i (0-based, element i + 1 of the paper); INFINITY when rigid */
+  double *bending;      /* [N m^2] joint i's spring, between element i - 1 (the clamp for i = 0) and element i, as
+                           the EI of element i: the spring constant is bending[i] / l_i, l_i the element's length
+                           (ds, or shaft_ds on the shaft). The paper's scheme: EI_i. The second-order scheme: the two
+                           half elements in series, l_i / (l_{i-1} / (2 EI_{i-1}) + l_i / (2 EI_i)), and 2 EI_0 at
+                           the clamp. INFINITY at a rigid joint. */
+  double *compliance;   /* [1/N] l_i ds / bending[i]: the change of angle at joint i per newton of shear load carried
+                           there, times ds (0 at a rigid joint). */
   double *moment;       /* [N/T] AM_i = A M_i of element i: magnetic moment per unit length */
-  unsigned char *rigid; /* 1 where joint i is rigid: theta_i = theta_{i-1} exactly */
+  unsigned char *rigid; /* 1 where joint i is rigid: theta_i = theta_{i-1} exactly. The paper's scheme: element i is
+                           a rigid magnet. The second-order scheme: elements i - 1 and i both are (element 0 alone at
+                           the clamp). */
 } mscr_rod;
 
 /* A rod of n_voxels voxels and n_elements elements, every element unmagnetised and of zero stiffness until

@@ -20,6 +20,10 @@ mscr_rod *mscr_rod_alloc_room(size_t n_voxels, size_t capacity);
  * them. */
 void mscr_rod_fill_advanced(mscr_rod *r, const mscr_rod *rod, const mscr_shaft *shaft, double s);
 
+/* Joints from .. to - 1 of r (bending, compliance, rigid) from its elements' stiffness and lengths, by its scheme:
+ * joint i needs elements i - 1 and i. The one place the schemes' springs are written. */
+void mscr_rod_joints(mscr_rod *r, size_t from, size_t to);
+
 /* Slot i (< MSCR_CATHETER_SLOTS) of the kit's spare rods filled in place with the rod at advance (in [0, the kit's
  * advance_max]); the kit's own rod and states are left alone. */
 mscr_rod *mscr_catheter_slot_rod(mscr_catheter *c, unsigned i, double advance);

@@ -29,7 +29,7 @@ size_t mscr_out_of_plane_hessian(const mscr_rod *rod, const double *theta, doubl
     mscr_turn_to(th, prev - th, &ct, &st, &run);
     if (!rod->rigid[i]) {
       const double d = th - prev, c = ct * pc + st * ps, s = st * pc - ct * ps, g = half_cot(d, c, s);
-      const double ei = rod->stiffness[i], gj = (2.0 / 3.0) * ei;
+      const double ei = rod->bending[i], gj = (2.0 / 3.0) * ei;
       /* Linear forms of p, q and k_x in (u_{i-1}, v_{i-1}, u_i, v_i). */
       const double lp[4] = {-1.0, 0.0, c, -s};
       const double lq[4] = {0.0, -1.0, s, c};

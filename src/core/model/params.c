@@ -1,4 +1,5 @@
 #include <math.h>
+#include <string.h>
 
 #include "mscr/mscr_params.h"
 #include "why.h"
@@ -6,6 +7,7 @@
 void mscr_params_default(mscr_params *p)
 {
   p->elements = 100;
+  p->scheme = MSCR_SCHEME_PAPER;
   p->rigid_modulus_ratio = 0.0;
   p->newton_tol = 1e-12;
   p->position_tol = 1e-13;
@@ -23,6 +25,8 @@ mscr_status mscr_params_check(const mscr_params *p, char *why, size_t why_size)
 {
   if (!p) return mscr_why(MSCR_EINVAL, why, why_size, "no solver parameters given");
   if (p->elements == 0) return mscr_why(MSCR_EINVAL, why, why_size, "elements must be at least 1");
+  if (!mscr_scheme_name(p->scheme))
+    return mscr_why(MSCR_EINVAL, why, why_size, "scheme must be paper or second-order (got %d)", (int)p->scheme);
   if (!isfinite(p->rigid_modulus_ratio) || p->rigid_modulus_ratio < 0.0)
     return mscr_why(MSCR_EINVAL, why, why_size, "rigid_modulus_ratio must be 0 (exact) or positive (got %g)",
                     p->rigid_modulus_ratio);
@@ -42,4 +46,28 @@ mscr_status mscr_params_check(const mscr_params *p, char *why, size_t why_size)
   if (p->check_out_of_plane != 0 && p->check_out_of_plane != 1)
     return mscr_why(MSCR_EINVAL, why, why_size, "check_out_of_plane must be 0 or 1 (got %d)", p->check_out_of_plane);
   return MSCR_OK;
+}
+
+const char *mscr_scheme_name(mscr_scheme scheme)
+{
+  switch (scheme) {
+  case MSCR_SCHEME_PAPER: return "paper";
+  case MSCR_SCHEME_SECOND_ORDER: return "second-order";
+  }
+  return NULL;
+}
+
+mscr_status mscr_scheme_parse(const char *text, size_t n, mscr_scheme *scheme, char *why, size_t why_size)
+{
+  static const mscr_scheme all[] = {MSCR_SCHEME_PAPER, MSCR_SCHEME_SECOND_ORDER};
+  if (!text || !scheme) return mscr_why(MSCR_EINVAL, why, why_size, "no scheme given");
+  for (size_t i = 0; i < sizeof all / sizeof all[0]; i++) {
+    const char *name = mscr_scheme_name(all[i]);
+    if (strlen(name) == n && strncmp(name, text, n) == 0) {
+      *scheme = all[i];
+      return MSCR_OK;
+    }
+  }
+  return mscr_why(MSCR_EINVAL, why, why_size, "scheme '%.*s' is not one of paper, second-order",
+                  (int)(n > 40 ? 40 : n), text);
 }

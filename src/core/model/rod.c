@@ -14,10 +14,11 @@ static mscr_rod *rod_arrays(size_t n_voxels, size_t n_elements)
   if (!r) return NULL;
   r->phi = calloc(n_voxels, sizeof *r->phi);
   r->stiffness = calloc(n_elements, sizeof *r->stiffness);
+  r->bending = calloc(n_elements, sizeof *r->bending);
   r->compliance = calloc(n_elements, sizeof *r->compliance);
   r->moment = calloc(n_elements, sizeof *r->moment);
   r->rigid = calloc(n_elements, sizeof *r->rigid);
-  if (!r->phi || !r->stiffness || !r->compliance || !r->moment || !r->rigid) {
+  if (!r->phi || !r->stiffness || !r->bending || !r->compliance || !r->moment || !r->rigid) {
     mscr_rod_free(r);
     return NULL;
   }
@@ -70,8 +71,10 @@ mscr_rod *mscr_rod_clone(const mscr_rod *rod)
   r->shaft_ds = rod->shaft_ds;
   r->advance = rod->advance;
   r->offset = rod->offset;
+  r->scheme = rod->scheme;
   memcpy(r->phi, rod->phi, rod->n_voxels * sizeof *r->phi);
   memcpy(r->stiffness, rod->stiffness, k * sizeof *r->stiffness);
+  memcpy(r->bending, rod->bending, k * sizeof *r->bending);
   memcpy(r->compliance, rod->compliance, k * sizeof *r->compliance);
   memcpy(r->moment, rod->moment, k * sizeof *r->moment);
   memcpy(r->rigid, rod->rigid, k * sizeof *r->rigid);
@@ -93,19 +96,33 @@ mscr_status mscr_rod_set_design(mscr_rod *rod, const mscr_material *material, co
   for (size_t i = first; i < rod->n_elements; i++) {
     const double f = phi[(i - first) / per_voxel];
     double g = mscr_material_shear_modulus(material, f);
-    int rigid = 0;
-    if (isinf(g)) {
-      if (p->rigid_modulus_ratio > 0.0)
-        g = p->rigid_modulus_ratio * material->matrix_shear_modulus;
-      else
-        rigid = 1;
-    }
-    rod->rigid[i] = (unsigned char)rigid;
-    rod->stiffness[i] = rigid ? INFINITY : mscr_material_bending_stiffness(material, g);
-    rod->compliance[i] = rigid ? 0.0 : rod->ds * rod->ds / rod->stiffness[i];
+    if (isinf(g) && p->rigid_modulus_ratio > 0.0) g = p->rigid_modulus_ratio * material->matrix_shear_modulus;
+    rod->stiffness[i] = isinf(g) ? INFINITY : mscr_material_bending_stiffness(material, g);
     rod->moment[i] = area * mscr_material_magnetization(material, f);
   }
+  rod->scheme = p->scheme;
+  mscr_rod_joints(rod, first, rod->n_elements);
   return MSCR_OK;
+}
+
+void mscr_rod_joints(mscr_rod *r, size_t from, size_t to)
+{
+  for (size_t i = from; i < to; i++) {
+    const double ei = r->stiffness[i], len = mscr_rod_element_length(r, i);
+    if (r->scheme == MSCR_SCHEME_PAPER) {
+      r->rigid[i] = isinf(ei);
+      r->bending[i] = ei;
+      r->compliance[i] = r->rigid[i] ? 0.0 : len * r->ds / ei;
+      continue;
+    }
+    /* The two half elements between the midpoints of elements i - 1 and i in series (a rigid one adds nothing);
+     * at the clamp, the half element between it and element 0's midpoint. */
+    double series = 0.5 * len / ei;
+    if (i > 0) series += 0.5 * mscr_rod_element_length(r, i - 1) / r->stiffness[i - 1];
+    r->rigid[i] = series == 0.0;
+    r->bending[i] = r->rigid[i] ? INFINITY : len / series;
+    r->compliance[i] = series * r->ds;
+  }
 }
 
 void mscr_shaft_default(mscr_shaft *s, const mscr_material *m)
@@ -178,20 +195,21 @@ void mscr_rod_fill_advanced(mscr_rod *r, const mscr_rod *rod, const mscr_shaft *
   r->advance = n > 0 || shaft->rigid ? s : 0.0;
   r->offset = shaft->rigid ? s : 0.0;
   if (r->phi != rod->phi) memcpy(r->phi, rod->phi, rod->n_voxels * sizeof *r->phi);
-  if (n > 0) {
-    /* E = 3 G of the incompressible matrix, as for the voxels. */
-    const double ei = 3.0 * shaft->shear_modulus * M_PI * pow(shaft->diameter, 4) / 64.0;
-    for (size_t i = 0; i < n; i++) {
-      r->stiffness[i] = ei;
-      r->compliance[i] = r->shaft_ds * rod->ds / ei;
-      r->moment[i] = 0.0;
-      r->rigid[i] = 0;
-    }
+  r->scheme = rod->scheme;
+  /* E = 3 G of the incompressible matrix, as for the voxels. */
+  const double ei = n > 0 ? 3.0 * shaft->shear_modulus * M_PI * pow(shaft->diameter, 4) / 64.0 : 0.0;
+  for (size_t i = 0; i < n; i++) {
+    r->stiffness[i] = ei;
+    r->moment[i] = 0.0;
   }
   memcpy(r->stiffness + n, rod->stiffness, k * sizeof *r->stiffness);
+  memcpy(r->bending + n, rod->bending, k * sizeof *r->bending);
   memcpy(r->compliance + n, rod->compliance, k * sizeof *r->compliance);
   memcpy(r->moment + n, rod->moment, k * sizeof *r->moment);
   memcpy(r->rigid + n, rod->rigid, k * sizeof *r->rigid);
+  /* The shaft's joints, and the one between it and the magnetic portion, which is the plain rod's clamp joint no
+   * more. */
+  if (n > 0) mscr_rod_joints(r, 0, n + 1);
 }
 
 mscr_rod *mscr_rod_alloc_room(size_t n_voxels, size_t capacity)
@@ -219,6 +237,7 @@ void mscr_rod_free(mscr_rod *rod)
   if (!rod) return;
   free(rod->phi);
   free(rod->stiffness);
+  free(rod->bending);
   free(rod->compliance);
   free(rod->moment);
   free(rod->rigid);

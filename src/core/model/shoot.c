@@ -243,7 +243,7 @@ static size_t assemble_hessian(const mscr_rod *rod, const double *theta, double 
     if (theta) mscr_turn_to(theta[i], i > 0 ? theta[i - 1] - theta[i] : 0.0, &c, &s, &run);
     if (!rod->rigid[i]) {
       /* A flexible joint starts a new link; it couples to the previous link, or only to the clamp. */
-      const double kj = rod->stiffness[i] / len;
+      const double kj = rod->bending[i] / len;
       const int coupled = cur >= 0;
       if (coupled) diag[cur] += kj;
       cur = (long)n++;

@@ -13,6 +13,7 @@
 #include "mscr/mscr_contact.h"
 #include "mscr/mscr_reach.h"
 #include "mscr/mscr_shape.h"
+#include "advance.h"
 #include "reach_point.h"
 #include "solver.h"
 #include "why.h"
@@ -346,19 +347,17 @@ void mscr_reach_coarse_picture(const mscr_rod *rod, double tx, double ty, double
   c->advance = rod->advance;
   c->offset = rod->offset;
   memcpy(c->phi, rod->phi, nv * sizeof *c->phi);
+  c->scheme = rod->scheme;
   for (size_t i = 0; i < ncs; i++) {
     c->stiffness[i] = rod->stiffness[0];
-    c->compliance[i] = c->shaft_ds * c->ds / c->stiffness[i];
     c->moment[i] = 0.0;
-    c->rigid[i] = 0;
   }
   for (size_t v = 0; v < nv; v++) {
     const size_t e = ns + v * per;
     c->stiffness[ncs + v] = rod->stiffness[e];
-    c->compliance[ncs + v] = rod->rigid[e] ? 0.0 : c->ds * c->ds / rod->stiffness[e];
     c->moment[ncs + v] = rod->moment[e];
-    c->rigid[ncs + v] = rod->rigid[e];
   }
+  mscr_rod_joints(c, 0, c->n_elements);
   const double unloaded_x = mscr_rod_unloaded_tip(rod);
   for (size_t j = 0; j < MSCR_REACH_COARSE_ANGLES; j++) {
     const double psi = psi_max * (double)j / (double)(MSCR_REACH_COARSE_ANGLES - 1);

@@ -29,10 +29,19 @@ typedef struct {
   double shaft_shear_modulus; /* [Pa] G_s of a soft shaft; 0 for the default, the matrix's G0 */
   double shaft_diameter;      /* [m] D_s of a soft shaft; 0 for the default, the rod's diameter */
   int shaft_rigid;            /* 1: the shaft does not bend (advancing translates the magnetic portion); default 0 */
+  int scheme;                 /* the finite-difference scheme, an mscr_scheme, or MSCR_DESIGN_SCHEME_BY_USE (the
+                                 default): each use's own, MSCR_SCHEME_NAVIGATION or MSCR_SCHEME_DESIGN */
 } mscr_design;
 
-/* A design of n_voxels voxels, all phi = 0, with the default material, K = 100, 0.08 T, 0.1 N and 0.4 N, no advance
- * and the default soft shaft; NULL when out of memory or n_voxels = 0. */
+/* The scheme of a design that names none: each use takes its own (mscr_design_scheme). */
+#define MSCR_DESIGN_SCHEME_BY_USE (-1)
+
+/* The scheme a use of the design solves with: the design's when it names one, else by_use (MSCR_SCHEME_NAVIGATION
+ * or MSCR_SCHEME_DESIGN). */
+mscr_scheme mscr_design_scheme(const mscr_design *d, mscr_scheme by_use);
+
+/* A design of n_voxels voxels, all phi = 0, with the default material, K = 100, 0.08 T, 0.1 N and 0.4 N, no advance,
+ * the default soft shaft and no scheme of its own; NULL when out of memory or n_voxels = 0. */
 mscr_design *mscr_design_alloc(size_t n_voxels);
 
 /* The built-in default design (the paper's optimum). */
@@ -62,7 +71,8 @@ typedef enum {
   MSCR_DESIGN_KEY_NUMBER,   /* a positive finite number */
   MSCR_DESIGN_KEY_COUNT,    /* a positive whole number */
   MSCR_DESIGN_KEY_LENGTH,   /* a finite number >= 0 (advance) */
-  MSCR_DESIGN_KEY_SWITCH    /* true or false in a file; 1 or 0 as a number */
+  MSCR_DESIGN_KEY_SWITCH,   /* true or false in a file; 1 or 0 as a number */
+  MSCR_DESIGN_KEY_SCHEME    /* a scheme's name, paper or second-order (mscr_scheme_parse); never a number */
 } mscr_design_key_kind;
 
 typedef struct {
@@ -76,19 +86,19 @@ typedef struct {
 } mscr_design_key;
 
 /* Every key, in the order a design file lists them. */
-#define MSCR_DESIGN_KEYS 13
+#define MSCR_DESIGN_KEYS 14
 extern const mscr_design_key mscr_design_keys[MSCR_DESIGN_KEYS];
 
 /* The key named by the n characters at name (not NUL-terminated), or NULL when there is none. */
 const mscr_design_key *mscr_design_key_find(const char *name, size_t n);
 
 /* Set the value of a number, count, length or switch key (not design) from a number. MSCR_EINVAL with a sentence
- * naming the key when it is unknown or the phi list, the value is not positive and finite (a length: negative or not
+ * naming the key when it is unknown, the phi list or the scheme, the value is not positive and finite (a length: negative or not
  * finite; a switch: neither 0 nor 1), or a count's value is not whole. */
 mscr_status mscr_design_set_number(mscr_design *d, const char *key, double value, char *why, size_t why_size);
 
 /* The same from the n characters at text, read strictly (mscr_number.h: a count's text is digits only, a switch's
- * is true or false): MSCR_EFORMAT with a sentence when the text is not a value of that kind, MSCR_EINVAL as above. */
+ * is true or false, a scheme's one of its names): MSCR_EFORMAT with a sentence when the text is not a value of that kind, MSCR_EINVAL as above. */
 mscr_status mscr_design_set_text(mscr_design *d, const char *key, const char *text, size_t n, char *why,
                                  size_t why_size);
 

@@ -45,6 +45,7 @@ mscr_design *mscr_design_alloc(size_t n_voxels)
   d->shaft_shear_modulus = 0.0;
   d->shaft_diameter = 0.0;
   d->shaft_rigid = 0;
+  d->scheme = MSCR_DESIGN_SCHEME_BY_USE;
   return d;
 }
 
@@ -53,6 +54,11 @@ mscr_design *mscr_design_alloc_default(void)
   mscr_design *d = mscr_design_alloc(MSCR_DESIGN_DEFAULT_VOXELS);
   if (d) memcpy(d->phi, mscr_design_default_phi, sizeof mscr_design_default_phi);
   return d;
+}
+
+mscr_scheme mscr_design_scheme(const mscr_design *d, mscr_scheme by_use)
+{
+  return d->scheme == MSCR_DESIGN_SCHEME_BY_USE ? by_use : (mscr_scheme)d->scheme;
 }
 
 void mscr_design_free(mscr_design *d)
@@ -92,6 +98,8 @@ mscr_status mscr_design_check(const mscr_design *d, char *why, size_t why_size)
     return s;
   if (d->shaft_rigid != 0 && d->shaft_rigid != 1)
     return mscr_why(MSCR_EINVAL, why, why_size, "shaft_rigid must be true or false (got %d)", d->shaft_rigid);
+  if (d->scheme != MSCR_DESIGN_SCHEME_BY_USE && !mscr_scheme_name((mscr_scheme)d->scheme))
+    return mscr_why(MSCR_EINVAL, why, why_size, "scheme must be paper or second-order (got %d)", d->scheme);
   mscr_shaft shaft;
   mscr_design_shaft(d, &shaft);
   s = mscr_shaft_check(&shaft, why, why_size);
@@ -216,12 +224,14 @@ const mscr_design_key mscr_design_keys[MSCR_DESIGN_KEYS] = {
     {"shaft_diameter", MSCR_DESIGN_KEY_NUMBER, "m", "diameter of the soft shaft (default: the rod's)", 0, 1},
     {"shaft_rigid", MSCR_DESIGN_KEY_SWITCH, "", "true: the shaft does not bend and only moves the magnetic portion",
      0, 1},
+    {"scheme", MSCR_DESIGN_KEY_SCHEME, "",
+     "finite differences: paper or second-order (default: second-order to navigate, paper to design)", 0, 1},
 };
 
 /* The table's rows by name, in its order. */
 enum { KEY_DESIGN, KEY_LENGTH, KEY_DIAMETER, KEY_MATRIX_SHEAR_MODULUS, KEY_PARTICLE_MAGNETIZATION, KEY_ELEMENTS,
        KEY_MAX_FIELD, KEY_FORCE_MIN, KEY_FORCE_MAX, KEY_ADVANCE, KEY_SHAFT_SHEAR_MODULUS, KEY_SHAFT_DIAMETER,
-       KEY_SHAFT_RIGID };
+       KEY_SHAFT_RIGID, KEY_SCHEME };
 
 const mscr_design_key *mscr_design_key_find(const char *name, size_t n)
 {
@@ -232,8 +242,8 @@ const mscr_design_key *mscr_design_key_find(const char *name, size_t n)
   return NULL;
 }
 
-/* Where each number and length key lives in a design; 0 for the phi list, the count and the switch, which are not
- * doubles. */
+/* Where each number and length key lives in a design; 0 for the phi list, the count, the switch and the scheme, which
+ * are not doubles. */
 static const size_t number_offset[MSCR_DESIGN_KEYS] = {
     [KEY_LENGTH] = offsetof(mscr_design, material.length),
     [KEY_DIAMETER] = offsetof(mscr_design, material.diameter),
@@ -274,6 +284,8 @@ mscr_status mscr_design_set_number(mscr_design *d, const char *key, double value
   mscr_status st = scalar_key(key, &k, why, why_size);
   if (st != MSCR_OK) return st;
   const char *name = mscr_design_keys[k].name;
+  if (mscr_design_keys[k].kind == MSCR_DESIGN_KEY_SCHEME)
+    return mscr_why(MSCR_EINVAL, why, why_size, "%s is paper or second-order, not a number (got %g)", name, value);
   if (mscr_design_keys[k].kind == MSCR_DESIGN_KEY_COUNT) {
     if (!(value >= 1.0)) return mscr_why(MSCR_EINVAL, why, why_size, "%s must be at least 1 (got %g)", name, value);
     if (value != floor(value) || value > COUNT_EXACT_MAX)
@@ -309,6 +321,13 @@ mscr_status mscr_design_set_text(mscr_design *d, const char *key, const char *te
   mscr_status st = scalar_key(key, &k, why, why_size);
   if (st != MSCR_OK) return st;
   const char *name = mscr_design_keys[k].name;
+  if (mscr_design_keys[k].kind == MSCR_DESIGN_KEY_SCHEME) {
+    mscr_scheme scheme;
+    if (mscr_scheme_parse(text, n, &scheme, NULL, 0) != MSCR_OK)
+      return mscr_why(MSCR_EFORMAT, why, why_size, "%s ('%.*s') must be paper or second-order", name, QUOTE(n), text);
+    d->scheme = (int)scheme;
+    return MSCR_OK;
+  }
   if (mscr_design_keys[k].kind == MSCR_DESIGN_KEY_COUNT) {
     size_t e;
     if (mscr_number_parse_count_span(text, n, &e) != MSCR_OK)
@@ -609,7 +628,9 @@ static int write_design(FILE *f, const mscr_design *d)
   fputs("# mscr_planner design file. SI units.\n", f);
   for (size_t k = 0; k < MSCR_DESIGN_KEYS; ++k) {
     const mscr_design_key *row = &mscr_design_keys[k];
-    if (row->optional && (row->kind == MSCR_DESIGN_KEY_SWITCH ? d->shaft_rigid == 0 : number_value(d, k) == 0.0))
+    if (row->optional && (row->kind == MSCR_DESIGN_KEY_SWITCH   ? d->shaft_rigid == 0
+                          : row->kind == MSCR_DESIGN_KEY_SCHEME ? d->scheme == MSCR_DESIGN_SCHEME_BY_USE
+                                                                : number_value(d, k) == 0.0))
       continue;
     fprintf(f, "%s: ", row->name);
     switch (row->kind) {
@@ -623,6 +644,7 @@ static int write_design(FILE *f, const mscr_design *d)
       break;
     case MSCR_DESIGN_KEY_COUNT: fprintf(f, "%zu", d->elements); break;
     case MSCR_DESIGN_KEY_SWITCH: fputs(d->shaft_rigid ? "true" : "false", f); break;
+    case MSCR_DESIGN_KEY_SCHEME: fputs(mscr_scheme_name((mscr_scheme)d->scheme), f); break;
     case MSCR_DESIGN_KEY_LENGTH:
     case MSCR_DESIGN_KEY_NUMBER:
       mscr_number_format_yaml(num, sizeof num, number_value(d, k));

@@ -6,6 +6,8 @@ static const option shared[FLAG_COUNT] = {
     [FLAG_DESIGN] = {.name = "--design", .kind = TEXT},
     [FLAG_DESIGN_FILE] = {.name = "--design-file", .kind = TEXT},
     [FLAG_ELEMENTS] = {.name = "--elements", .kind = COUNT, .min = 1, .max = MSCR_ELEMENTS_MAX},
+    /* paper or second-order, read by scheme_parse. */
+    [FLAG_SCHEME] = {.name = "--scheme", .kind = TEXT},
     [FLAG_MAX_FIELD_MT] = {.name = "--max-field-mT", .kind = NUMBER, .min = 1e-9, .max = FIELD_LIMIT_MT},
     /* The shaft's flags are read as text by model_open, so that a value given as 0 is told from one not given. */
     [FLAG_ADVANCE_M] = {.name = "--advance-m", .kind = TEXT},
@@ -22,6 +24,10 @@ static const option shared[FLAG_COUNT] = {
     [FLAG_PRESS_N] = {.name = "--press-N", .kind = POSITIVE, .max = FORCE_LIMIT_N},
     /* MIN,MAX [m], read by advance_range_parse. */
     [FLAG_ADVANCE_RANGE_M] = {.name = "--advance-range-m", .kind = TEXT},
+    /* A calibration file, its limits file and a point X,Y,Z [m], read by navigation.h. */
+    [FLAG_SYSTEM] = {.name = "--system", .kind = TEXT},
+    [FLAG_LIMITS] = {.name = "--limits", .kind = TEXT},
+    [FLAG_AT_M] = {.name = "--at-m", .kind = TEXT},
     /* The voxels divide the elements (at most MSCR_ELEMENTS_MAX); a design space may allow fewer (its check says so).
      */
     [FLAG_VOXELS] = {.name = "--voxels", .kind = COUNT, .min = 1, .max = MSCR_ELEMENTS_MAX},

@@ -44,6 +44,7 @@ typedef enum {
   FLAG_DESIGN,
   FLAG_DESIGN_FILE,
   FLAG_ELEMENTS,
+  FLAG_SCHEME,
   FLAG_MAX_FIELD_MT,
   FLAG_ADVANCE_M,
   FLAG_SHAFT_SHEAR_MODULUS_PA,
@@ -59,6 +60,10 @@ typedef enum {
   FLAG_FORCE_MAX_N,
   FLAG_PRESS_N,
   FLAG_ADVANCE_RANGE_M,
+  /* the navigation system (navigation.h) */
+  FLAG_SYSTEM,
+  FLAG_LIMITS,
+  FLAG_AT_M,
   /* design spaces */
   FLAG_VOXELS,
   FLAG_PHI_SET,

@@ -123,6 +123,12 @@ void json_value_number(json_writer *j, double x)
   put_number(j->out, x);
 }
 
+void json_value_string(json_writer *j, const char *s)
+{
+  put_separator(j);
+  put_string(j->out, s);
+}
+
 void json_numbers(json_writer *j, const char *key, const double *x, size_t n)
 {
   put_key(j, key);

@@ -45,6 +45,7 @@ void json_polygons(json_writer *j, const char *key, const mscr_polygon *p, size_
 void json_open_list(json_writer *j, const char *key);
 void json_open_object(json_writer *j, const char *key);
 void json_value_number(json_writer *j, double x);
+void json_value_string(json_writer *j, const char *s);
 void json_close(json_writer *j);
 
 /* x as mscr_number_format writes it, and non-finite x as JSON's null. buf needs MSCR_NUMBER_TEXT_MAX bytes. */

@@ -12,19 +12,34 @@ int parse_number(const char *text, double *out) { return mscr_number_parse(text,
 
 int parse_count(const char *text, size_t *out) { return mscr_number_parse_count(text, out) == MSCR_OK ? 0 : -1; }
 
-int parse_list(const char *text, double *out, size_t n_min, size_t n_max, size_t *n)
+int parse_numbers(const char *text, double *out, size_t n_max, size_t *n)
 {
   if (!text) return -1;
-  double x[LIST_MAX];
   size_t k = 0;
   for (const char *start = text;; k++) {
     const char *comma = strchr(start, ',');
     const size_t len = comma ? (size_t)(comma - start) : strlen(start);
-    if (k == n_max || k == LIST_MAX || mscr_number_parse_span(start, len, &x[k]) != MSCR_OK) return -1;
+    if (k == n_max || mscr_number_parse_span(start, len, &out[k]) != MSCR_OK) return -1;
     if (!comma) break;
     start = comma + 1;
   }
-  if (++k < n_min) return -1;
+  *n = k + 1;
+  return 0;
+}
+
+size_t list_items(const char *text)
+{
+  size_t n = 1;
+  for (const char *p = text; *p; ++p)
+    n += *p == ',';
+  return n;
+}
+
+int parse_list(const char *text, double *out, size_t n_min, size_t n_max, size_t *n)
+{
+  double x[LIST_MAX];
+  size_t k;
+  if (parse_numbers(text, x, n_max < LIST_MAX ? n_max : LIST_MAX, &k) != 0 || k < n_min) return -1;
   memcpy(out, x, k * sizeof *x);
   *n = k;
   return 0;

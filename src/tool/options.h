@@ -23,6 +23,13 @@ int parse_pair(const char *text, double out[2]);
 #define LIST_MAX 16
 int parse_list(const char *text, double *out, size_t n_min, size_t n_max, size_t *n);
 
+/* The same without the bound LIST_MAX: at most n_max numbers straight into out (which has room for n_max; on failure
+ * its first items may have been written), their count into *n. */
+int parse_numbers(const char *text, double *out, size_t n_max, size_t *n);
+
+/* The items of a comma-separated list: one more than its commas. */
+size_t list_items(const char *text);
+
 /* ----------------------------------------------------------------------------------------------------------------
  * Option tables
  * ---------------------------------------------------------------------------------------------------------------- */

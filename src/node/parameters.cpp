@@ -242,6 +242,8 @@ NodeParameters checkParameters(const XmlRpc::XmlRpcValue &given)
 
   mscr_params_default(&out.params);
   out.params.elements = design.elements;
+  // The design's key scheme (which is also ~scheme), else the navigation answers' default.
+  out.params.scheme = mscr_design_scheme(&design, MSCR_SCHEME_NAVIGATION);
   out.params.max_field = design.max_field;
   char why[256];
   if (mscr_params_check(&out.params, why, sizeof why) != MSCR_OK)

@@ -37,9 +37,10 @@ PlannerNode::PlannerNode(const ros::NodeHandle& private_nh)
   for (const auto& topic : registry_.subscriptions())
     if (topic.second == ros::message_traits::datatype<geometry_msgs::PointStamped>())
       clicks = "on " + topic.first + (command_on_click ? " (commanded)" : " (previewed)");
-  ROS_INFO("mscr_planner: %zu voxels, K = %zu, max_field %g T, force band [%g, %g] N, advances [%g, %g] m%s, "
-           "frame '%s', clicked points %s",
-           c.design->n_voxels, c.rod->n_elements, c.design->max_field, c.design->force_min, c.design->force_max,
+  ROS_INFO("mscr_planner: %zu voxels, K = %zu (%s scheme), max_field %g T, force band [%g, %g] N, advances [%g, %g] "
+           "m%s, frame '%s', clicked points %s",
+           c.design->n_voxels, c.rod->n_elements, mscr_scheme_name(c.rod->scheme), c.design->max_field,
+           c.design->force_min, c.design->force_max,
            c.advance_min, c.advance_max, c.shaft.rigid ? " (rigid shaft)" : "", c.frame_id.c_str(),
            clicked_point_topic.empty() ? "ignored" : clicks.c_str());
   // Last, so that nothing can throw once the thread runs (a joinable thread must not be destroyed).

@@ -45,6 +45,7 @@ static const char *const certify_help[] = {
     "  --phi-set PHI,...      allowed volume fractions of a voxel (default 0,0.1,0.2,0.3,0.4,1; 1 = rigid magnet)\n"
     "  --voxels N             voxels per design (default 10)\n"
     "  --elements K           finite-difference elements, a multiple of --voxels (default 100)\n"
+    SCHEME_HELP
     "  --b2-mT B2             step-2 field [mT] (default 80)\n"
     "  --angle-deg PSI        field direction of both steps [deg] (default 180)\n"
     "  --force-min-N F        lower edge of the force band [N] (default 0.1)\n"
@@ -136,6 +137,7 @@ static void print_json(const mscr_certify_space *s, const mscr_certify_tally *t,
   json_numbers(&j, "phi_set", s->values, s->n_values);
   json_integer(&j, "voxels", (long long)s->n_voxels);
   json_integer(&j, "elements", (long long)s->params.elements);
+  json_string(&j, "scheme", mscr_scheme_name(s->params.scheme));
   json_number(&j, "b2_mT", s->spec.field2 * MT_PER_T);
   json_number(&j, "angle_deg", degrees(s->spec.field_angle));
   json_number(&j, "force_min_N", s->spec.force_min);
@@ -182,7 +184,7 @@ static void print_human(const mscr_certify_space *s, const mscr_certify_tally *t
  * ---------------------------------------------------------------------------------------------------------------- */
 
 typedef struct {
-  const char *phi_set, *checkpoint, *resume, *schedule;
+  const char *phi_set, *checkpoint, *resume, *schedule, *scheme;
   size_t voxels, elements, top, threads, block, prune_seed;
   score_args score;
   double checkpoint_s, floor_deg;
@@ -210,6 +212,7 @@ static int parse(int argc, char **argv, certify_args *a, mscr_certify_space *s, 
       flag(FLAG_PHI_SET, &a->phi_set),
       flag(FLAG_VOXELS, &a->voxels),
       flag(FLAG_ELEMENTS, &a->elements),
+      flag(FLAG_SCHEME, &a->scheme),
       SCORE_OPTIONS(&a->score),
       {.name = "--top", .kind = COUNT, .value = &a->top, .min = 1, .max = MSCR_CERTIFY_TOP_MAX},
       {.name = "--prune", .kind = SWITCH, .value = &a->prune},
@@ -248,6 +251,8 @@ static int parse(int argc, char **argv, certify_args *a, mscr_certify_space *s, 
   free(phi);
   if (st != MSCR_OK) return cli_error(cmd, "%s", why);
   s->params.elements = a->elements;
+  s->params.scheme = MSCR_SCHEME_DESIGN;
+  if (a->scheme && scheme_parse(cmd, a->scheme, &s->params.scheme) != 0) return 1;
   s->top_n = a->top;
   if (score_spec_from(cmd, &a->score, NULL, &s->params, &s->spec) != 0) return 1;
   if (floor_given) s->floor = radians(a->floor_deg);

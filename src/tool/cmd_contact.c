@@ -80,6 +80,7 @@ int cmd_contact(const char *cmd, int argc, char **argv)
     json_number(&j, "angle_deg", fa.angle_deg);
     json_field_vector(&j, b2_mT / MT_PER_T, fa.field_angle, fa.azimuth);
     json_integer(&j, "elements", (long long)m.kit->rod->n_elements);
+    json_string(&j, "scheme", mscr_scheme_name(m.kit->rod->scheme));
     if (s != MSCR_OK) {
       json_number(&j, "b2_reached_mT", pinned ? st->field * MT_PER_T : NAN);
       json_string(&j, "message", status_message(s));

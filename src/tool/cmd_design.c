@@ -52,6 +52,7 @@ static const char *const design_help[] = {
     "  --force-min-N F        lower edge of the contact force band [N] (default 0.1)\n"
     "  --force-max-N F        upper edge of the contact force band [N] (default 0.4)\n"
     "  --elements K           finite-difference elements, a multiple of --voxels (default 100)\n"
+    SCHEME_HELP
     "  --max-field-mT B       largest field the navigation system may command [mT] (default 80)\n"
     "  --out FILE.yaml        write the best design as a design file (read by the node and --design-file); not\n"
     "                         written when no design of the run is feasible\n"
@@ -155,6 +156,7 @@ int cmd_design(const char *cmd, int argc, char **argv)
   score_args_default(&sa);
   double max_field_mT = params.max_field * MT_PER_T;
   const char *phi_set = NULL, *scaling = NULL, *out_path = NULL, *history_path = NULL, *plot_dir = NULL;
+  const char *scheme = NULL;
   int json = 0, quiet = 0;
   option options[] = {
       {.name = "--population", .kind = COUNT, .value = &population, .min = 0, .max = DESIGN_POPULATION_MAX},
@@ -173,6 +175,7 @@ int cmd_design(const char *cmd, int argc, char **argv)
       flag(FLAG_PHI_SET, &phi_set),
       SCORE_OPTIONS(&sa),
       flag(FLAG_ELEMENTS, &elements),
+      flag(FLAG_SCHEME, &scheme),
       flag(FLAG_MAX_FIELD_MT, &max_field_mT),
       flag(FLAG_OUT, &out_path),
       {.name = "--history", .kind = TEXT, .value = &history_path},
@@ -218,6 +221,8 @@ int cmd_design(const char *cmd, int argc, char **argv)
     return cli_error(cmd, "--voxels %zu does not divide the %zu elements (--elements must be a multiple of it)", voxels,
                      elements);
   params.elements = elements;
+  params.scheme = MSCR_SCHEME_DESIGN;
+  if (scheme && scheme_parse(cmd, scheme, &params.scheme) != 0) return EXIT_BAD_INPUT;
   params.max_field = max_field_mT / MT_PER_T;
   if (mscr_params_check(&params, why, sizeof why) != MSCR_OK) return cli_error(cmd, "%s", why);
   if ((code = score_spec_from(cmd, &sa, NULL, &params, &spec)) != 0) return code;
@@ -256,6 +261,8 @@ int cmd_design(const char *cmd, int argc, char **argv)
       memcpy(d->phi, result->best_phi, ga.n_voxels * sizeof *d->phi);
       d->material = material;
       d->elements = params.elements;
+      /* A scheme asked for is the design's: its score is that scheme's. */
+      if (scheme) d->scheme = (int)params.scheme;
       d->max_field = params.max_field;
       d->force_min = spec.force_min;
       d->force_max = spec.force_max;
@@ -298,6 +305,7 @@ int cmd_design(const char *cmd, int argc, char **argv)
     json_integer(&j, "generations", (long long)result->generations);
     json_string(&j, "stop_rule", mscr_ga_stop_name(result->stop_rule));
     json_integer(&j, "unique_designs", (long long)result->unique_designs);
+    json_string(&j, "scheme", mscr_scheme_name(params.scheme));
     json_bool(&j, "feasible", best.feasible);
     json_integer(&j, "best_generation", (long long)result->best_generation);
     json_integer(&j, "cache_hits", (long long)result->cache_hits);

@@ -111,6 +111,7 @@ int cmd_equilibria(const char *cmd, int argc, char **argv)
     json_field_vector(&j, fa.field, fa.field_angle, fa.azimuth);
     json_number(&j, "advance_m", m.kit->rod->advance);
     json_integer(&j, "elements", (long long)m.kit->rod->n_elements);
+    json_string(&j, "scheme", mscr_scheme_name(m.kit->rod->scheme));
     if (message) json_string(&j, "message", message);
     json_end(&j);
   } else {

@@ -80,6 +80,7 @@ int cmd_force(const char *cmd, int argc, char **argv)
     json_number(&j, "tip_z_m", tip[2]);
     json_number(&j, "advance_m", m.kit->rod->advance);
     json_integer(&j, "elements", (long long)m.kit->rod->n_elements);
+    json_string(&j, "scheme", mscr_scheme_name(m.kit->rod->scheme));
     if (s != MSCR_OK)
       json_string(&j, "message",
                   step1_ok ? status_message(s)

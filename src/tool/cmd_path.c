@@ -59,7 +59,7 @@ static void json_mT(json_writer *j, const char *key, const double b[3])
   json_numbers(j, key, mT, 3);
 }
 
-static void print_json(const mscr_path_plan *plan, const char *message)
+static void print_json(const mscr_path_plan *plan, mscr_scheme scheme, const char *message)
 {
   const mscr_path_track *t = plan->track;
   char variant[96];
@@ -70,6 +70,7 @@ static void print_json(const mscr_path_plan *plan, const char *message)
   mscr_route_variant_name(plan->route, plan->variant, variant, sizeof variant);
   json_string(&j, "variant", variant);
   json_number(&j, "duration_s", t->duration);
+  json_string(&j, "scheme", mscr_scheme_name(scheme));
   json_open_list(&j, "waypoints");
   for (size_t k = 0; k < t->n_waypoints; k++) {
     const mscr_path_waypoint *w = &t->waypoints[k];
@@ -303,7 +304,7 @@ int cmd_path(const char *cmd, int argc, char **argv)
     }
   }
   if (json)
-    print_json(plan, message);
+    print_json(plan, m.params.scheme, message);
   else {
     print_human(plan, message);
     if (svg) printf("wrote %s\n", svg);

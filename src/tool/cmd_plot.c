@@ -26,7 +26,7 @@ static const char *const plot_help[] = {
 
 int cmd_plot(const char *cmd, int argc, char **argv)
 {
-  model_args margs = {0};
+  model_args margs = {.design_use = 1};
   score_args sa;
   score_args_default(&sa);
   const char *dir = NULL;

@@ -80,6 +80,7 @@ static void print_planar(const model *m, const double target[3], const mscr_goal
     json_number(&j, "target_y_m", target[1]);
     json_number(&j, "max_field_mT", g->space.reach.max_field * MT_PER_T);
     json_integer(&j, "elements", (long long)elements);
+    json_string(&j, "scheme", mscr_scheme_name(m->plain->scheme));
     json_string(&j, "first_guess", mscr_reach_guess_name(out->guess));
     if (map) {
       json_number(&j, "map_field_step_mT", map->field_step * MT_PER_T);
@@ -134,6 +135,7 @@ static void print_space(const model *m, const double target[3], const mscr_goal_
     json_numbers(&j, "advance_range_m", range, 2);
     json_number(&j, "max_field_mT", g->space.reach.max_field * MT_PER_T);
     json_integer(&j, "elements", (long long)elements);
+    json_string(&j, "scheme", mscr_scheme_name(m->plain->scheme));
     json_integer(&j, "reaches", (long long)r->reaches);
     if (press > 0.0) {
       json_bool(&j, "pressable", r->pressable);

@@ -52,6 +52,7 @@ static void print_json(const mscr_design *d, const mscr_score_spec *spec, mscr_s
   json_number(&j, "force_min_N", spec->force_min);
   json_number(&j, "force_max_N", spec->force_max);
   json_integer(&j, "elements", (long long)d->elements);
+  json_string(&j, "scheme", mscr_scheme_name(mscr_design_scheme(d, MSCR_SCHEME_DESIGN)));
   json_number(&j, "advance_m", d->advance);
   if (s == MSCR_OK) {
     json_integer(&j, "contact_solves", r->contact_solves);
@@ -223,7 +224,7 @@ static int score_designs(const char *cmd, const char *path, model *base, const m
 
 int cmd_score(const char *cmd, int argc, char **argv)
 {
-  model_args margs = {0};
+  model_args margs = {.design_use = 1};
   score_args sa;
   score_args_default(&sa);
   const char *designs = NULL;

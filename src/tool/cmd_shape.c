@@ -55,6 +55,7 @@ int cmd_shape(const char *cmd, int argc, char **argv)
     json_number(&j, "angle_deg", fa.angle_deg);
     json_field_vector(&j, fa.field, fa.field_angle, fa.azimuth);
     json_integer(&j, "elements", (long long)m.kit->rod->n_elements);
+    json_string(&j, "scheme", mscr_scheme_name(m.kit->rod->scheme));
     json_number(&j, "min_pivot_Nm", st->min_pivot);
     json_integer(&j, "steps", st->steps);
     json_integer(&j, "iterations", st->iterations);

@@ -333,6 +333,7 @@ static int workspace_space(const char *cmd, model *m, const mscr_workspace_map_s
     json_integer(&j, "fields", (long long)n_fields);
     json_integer(&j, "angles", (long long)(2.0 * half_turn + 1.0));
     json_integer(&j, "elements", (long long)elements);
+    json_string(&j, "scheme", mscr_scheme_name(m->plain->scheme));
     json_bool(&j, "inert", inert);
     json_numbers(&j, "advance_range_m", range, 2);
     json_integer(&j, "advances", (long long)map->n_advances);
@@ -496,6 +497,7 @@ int cmd_workspace(const char *cmd, int argc, char **argv)
     json_integer(&j, "fields", (long long)map->n_fields);
     json_integer(&j, "angles", (long long)map->n_angles);
     json_integer(&j, "elements", (long long)m.kit->rod->n_elements);
+    json_string(&j, "scheme", mscr_scheme_name(m.kit->rod->scheme));
     json_bool(&j, "inert", map->inert);
     json_points(&j, "reachable_boundary", map->boundary.xy, map->boundary.n_points);
     json_number(&j, "reachable_area_mm2", map->reachable_area * M2_TO_MM2);

@@ -103,6 +103,14 @@ static int load_design(const char *cmd, const model_args *args, model *m)
   return m->design ? 0 : cli_error(cmd, "out of memory for a design of %zu voxels", n);
 }
 
+int scheme_parse(const char *cmd, const char *text, mscr_scheme *scheme)
+{
+  char why[WHY_MAX];
+  if (mscr_scheme_parse(text, strlen(text), scheme, why, sizeof why) != MSCR_OK)
+    return cli_error(cmd, "--scheme: %s", why);
+  return 0;
+}
+
 /* The flags that override the design's discretisation, field limit and shaft, into d: 0, or the exit code after one
  * error line. */
 static int override_design(const char *cmd, const model_args *args, mscr_design *d)
@@ -114,6 +122,11 @@ static int override_design(const char *cmd, const model_args *args, mscr_design 
   } else if (d->elements > MSCR_ELEMENTS_MAX) {
     return cli_error(cmd, "elements %zu of the design is above the bound of %d elements", d->elements,
                      MSCR_ELEMENTS_MAX);
+  }
+  if (args->scheme) {
+    mscr_scheme scheme;
+    if (scheme_parse(cmd, args->scheme, &scheme) != 0) return EXIT_BAD_INPUT;
+    d->scheme = (int)scheme;
   }
   if (args->max_field_mT > 0.0)
     d->max_field = args->max_field_mT / MT_PER_T;
@@ -162,6 +175,7 @@ int model_open(const char *cmd, const model_args *args, model *m)
   }
   mscr_params_default(&m->params);
   m->params.elements = d->elements;
+  m->params.scheme = mscr_design_scheme(d, args->design_use ? MSCR_SCHEME_DESIGN : MSCR_SCHEME_NAVIGATION);
   m->params.max_field = d->max_field;
   if (mscr_params_check(&m->params, why, sizeof why) != MSCR_OK ||
       mscr_rod_from_design(&d->material, d->phi, d->n_voxels, &m->params, &m->plain, why, sizeof why) != MSCR_OK) {

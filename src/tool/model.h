@@ -39,6 +39,7 @@ typedef struct {
   const char *design;      /* --design 0.2,0,1,...  (volume fractions, clamp first); NULL when not given */
   const char *design_file; /* --design-file FILE.yaml; NULL when not given */
   size_t elements;         /* --elements K (overrides the design's K); 0 when not given */
+  const char *scheme;      /* --scheme paper|second-order (overrides the design's); NULL when not given */
   double max_field_mT;     /* --max-field-mT (overrides the design's max_field); 0 when not given */
   /* The shaft (overriding the design's): each text is read by model_open, so that a value given as 0 is
    * told from one not given; NULL when not given. */
@@ -50,19 +51,33 @@ typedef struct {
    * that asked for it, which a refusal names. */
   double advance_max;
   const char *advance_max_flag;
+  /* Set by the command, not a flag: 1 for the paper's objective (score, plot), whose scheme is MSCR_SCHEME_DESIGN
+   * unless the flag or the design names one; 0 for the navigation answers, MSCR_SCHEME_NAVIGATION. */
+  int design_use;
 } model_args;
 
 #define MODEL_OPTIONS(args)                                                                                            \
   flag(FLAG_DESIGN, &(args)->design), flag(FLAG_DESIGN_FILE, &(args)->design_file),                                    \
-      flag(FLAG_ELEMENTS, &(args)->elements), flag(FLAG_MAX_FIELD_MT, &(args)->max_field_mT),                          \
+      flag(FLAG_ELEMENTS, &(args)->elements), flag(FLAG_SCHEME, &(args)->scheme),                                      \
+      flag(FLAG_MAX_FIELD_MT, &(args)->max_field_mT),                                                                  \
       flag(FLAG_ADVANCE_M, &(args)->advance_m), flag(FLAG_SHAFT_SHEAR_MODULUS_PA, &(args)->shaft_shear_modulus_Pa),    \
       flag(FLAG_SHAFT_DIAMETER_M, &(args)->shaft_diameter_m), flag(FLAG_SHAFT_RIGID, &(args)->shaft_rigid)
+
+/* The help line of --scheme, for every command that solves. */
+#define SCHEME_HELP                                                                                                    \
+  "  --scheme S             finite differences: second-order (default to navigate: shape, contact, equilibria,\n"     \
+  "                         reach, force, path, workspace) or paper (default to design: score, plot, design,\n"       \
+  "                         certify); the design file's key scheme overrides the default, this flag both\n"
+
+/* --scheme's text into *scheme: 0, or prints the one-line error and returns EXIT_BAD_INPUT. */
+int scheme_parse(const char *cmd, const char *text, mscr_scheme *scheme);
 
 /* The help lines of those flags, to paste into a command's help text. */
 #define MODEL_HELP                                                                                                     \
   "  --design PHI,PHI,...   volume fraction of each voxel from the clamp: 0 to 0.4, or 1 for a rigid magnet\n"         \
   "  --design-file FILE     a design file (YAML, see config/default.yaml) instead of --design\n"                       \
   "  --elements K           finite-difference elements, a multiple of the voxel count (default: the design's, 100)\n"  \
+  SCHEME_HELP                                                                                                          \
   "  --max-field-mT B       largest field the navigation system may command [mT] (default: the design's, 80)\n"        \
   "  --advance-m S          advance of the catheter [m]: a shaft of length S between the clamp and the magnetic\n"     \
   "                         portion (default: the design's, 0);\n" BOUND_ELEMENTS_HELP                                 \
@@ -72,7 +87,7 @@ typedef struct {
 
 typedef struct {
   mscr_design *design;
-  mscr_params params; /* defaults, with elements and max_field from the design and the flags */
+  mscr_params params; /* defaults, with elements, scheme and max_field from the design and the flags */
   mscr_rod *plain;    /* the design's rod without its advance, which the answers in space take */
   mscr_shaft shaft;   /* the design's shaft, the flags overriding it */
   mscr_catheter *kit; /* the rod at the design's advance (kit->rod) with the solvers' scratch and states, for every

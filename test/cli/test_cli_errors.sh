@@ -225,9 +225,10 @@ bad path "a goal is required" "${P[@]}" --to-field-mT 50
 bad path "not both" "${P[@]}" "${G[@]}" --to-target-m 0.01,0.02
 bad path "--press-N needs --to-target-m" "${P[@]}" "${G[@]}" --press-N 0.1
 bad path "--to-target-m must be" "${P[@]}" --to-target-m 0.01,nan
-# The equilibria at 50 mT and 150 deg: -70.7 deg is unstable in the plane, -191.0 deg out of it; 10 deg is none.
-bad path "not stable" "${P[@]}" "${G[@]}" --from-tip-angle-deg -70.728
-bad path "not stable" "${P[@]}" "${G[@]}" --from-tip-angle-deg -190.969
+# The equilibria at 50 mT and 150 deg in the paper's scheme: -70.7 deg is unstable in the plane, -191.0 deg out of
+# it; 10 deg is none.
+bad path "not stable" "${P[@]}" "${G[@]}" --scheme paper --from-tip-angle-deg -70.728
+bad path "not stable" "${P[@]}" "${G[@]}" --scheme paper --from-tip-angle-deg -190.969
 bad path "not an equilibrium" "${P[@]}" "${G[@]}" --from-tip-angle-deg 10
 bad path "--svg" "${P[@]}" "${G[@]}" --svg "$WORK/no-such-dir/path.svg"
 

@@ -96,17 +96,24 @@ expect_rc 1 "reach --map of a point 50 mm from the clamp"
 check_py "j['reachable'] is False and j['first_guess'] == 'map' and abs(j['distance_m'] - math.hypot(j['tip_x_m'] - 0.04, j['tip_y_m'] - 0.03)) <= 1e-12 and j['distance_m'] >= 0.05 - 0.03 - 1e-12" \
   "reach --map unreachable: the nearest tip from the map, at least 50 mm - L away"
 
-# The score's B1 reproduces the score through shape and contact.
+# The score's B1 reproduces the score through shape and contact in the score's scheme, the paper's. The navigation
+# commands' own default, the second-order scheme, is nearer the continuum: the paper's scheme over-bends, by about
+# 1 % of the tip angle at K = 100.
 run score --design "$OPT" --json
 expect_rc 0 "score of the optimum"
+check_py "j['scheme'] == 'paper'" "score: the paper's scheme by default"
 s=$(py "repr(j['score_deg'])")
 b1=$(py "repr(j['b1_mT'])")
 f=$(py "repr(j['force_N'])")
 check_py "j['feasible'] is True and 0.1 <= j['force_N'] <= 0.4" "score of the optimum: a force in the band"
-run shape --design "$OPT" --field-mT "$b1" --angle-deg 180 --json
-check_py "abs(j['tip_angle_deg'] - $s) < 1e-6" "shape at the score's B1 = $b1 mT gives its angle $s deg"
-run contact --design "$OPT" --b1-mT "$b1" --b2-mT 80 --angle-deg 180 --json
+run shape --design "$OPT" --field-mT "$b1" --angle-deg 180 --scheme paper --json
+check_py "abs(j['tip_angle_deg'] - $s) < 1e-6 and j['scheme'] == 'paper'" \
+  "shape at the score's B1 = $b1 mT gives its angle $s deg"
+run contact --design "$OPT" --b1-mT "$b1" --b2-mT 80 --angle-deg 180 --scheme paper --json
 check_py "abs(j['force_N'] - $f) < 1e-9" "contact at the score's B1 gives its force $f N"
+run shape --design "$OPT" --field-mT "$b1" --angle-deg 180 --json
+check_py "j['scheme'] == 'second-order' and 0 < $s - j['tip_angle_deg'] < 0.02 * $s" \
+  "shape at the score's B1, second order by default: less bent than the paper's scheme, by under 2 %"
 # A uniform 0.2 rod presses with at most A M B2 = 0.072 N < 0.1 N: infeasible, score 0.
 run score --design 0.2,0.2,0.2,0.2,0.2,0.2,0.2,0.2,0.2,0.2 --json
 expect_rc 0 "score of uniform 0.2"

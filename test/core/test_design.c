@@ -298,6 +298,7 @@ static void test_save(void)
   d->max_field = 0.1;
   d->force_min = 5e-324; /* the smallest subnormal */
   d->force_max = 1.0;
+  d->scheme = MSCR_SCHEME_SECOND_ORDER;
   snprintf(path, sizeof path, "%s/saved.yaml", tmpdir);
   const int files_before = count_files();
   CHECK_MSG(mscr_design_save(path, d, why, sizeof why) == MSCR_OK, "%s", why);
@@ -310,8 +311,8 @@ static void test_save(void)
       CHECK_MSG(e->phi[v] == d->phi[v], "voxel %zu: %.17g != %.17g", v + 1, e->phi[v], d->phi[v]);
     CHECK_MSG(memcmp(&e->material, &d->material, sizeof d->material) == 0, "material changed in the round trip");
     CHECK_MSG(e->elements == 40 && e->max_field == d->max_field && e->force_min == d->force_min &&
-                  e->force_max == d->force_max,
-              "limits changed in the round trip");
+                  e->force_max == d->force_max && e->scheme == MSCR_SCHEME_SECOND_ORDER,
+              "limits or scheme changed in the round trip");
   }
   mscr_design_free(e);
 
@@ -319,7 +320,9 @@ static void test_save(void)
   FILE *f = fopen(path, "r");
   char line[512];
   while (f && fgets(line, sizeof line, f)) {
-    if (line[0] == '#' || strncmp(line, "elements:", 9) == 0 || strncmp(line, "shaft_rigid:", 12) == 0) continue;
+    if (line[0] == '#' || strncmp(line, "elements:", 9) == 0 || strncmp(line, "shaft_rigid:", 12) == 0 ||
+        strncmp(line, "scheme:", 7) == 0)
+      continue;
     char *value = strchr(line, ':');
     CHECK_MSG(value != NULL, "line '%s'", line);
     if (!value) continue;
@@ -370,7 +373,8 @@ static void test_keys(void)
 {
   static const char *const names[] = {
       "design",    "length",    "diameter", "matrix_shear_modulus", "particle_magnetization", "elements",
-      "max_field", "force_min", "force_max", "advance",  "shaft_shear_modulus", "shaft_diameter", "shaft_rigid"};
+      "max_field", "force_min", "force_max", "advance",  "shaft_shear_modulus", "shaft_diameter", "shaft_rigid",
+      "scheme"};
   CHECK(sizeof names / sizeof names[0] == MSCR_DESIGN_KEYS);
   for (size_t k = 0; k < MSCR_DESIGN_KEYS; ++k) {
     CHECK_MSG(strcmp(mscr_design_keys[k].name, names[k]) == 0, "key %zu is '%s'", k, mscr_design_keys[k].name);
@@ -399,6 +403,21 @@ static void test_keys(void)
   CHECK(mscr_design_set_number(d, "elements", 60.0, why, sizeof why) == MSCR_OK && d->elements == 60);
   CHECK(mscr_design_set_text(d, "max_field", "3e-2", 4, why, sizeof why) == MSCR_OK && d->max_field == 0.03);
   CHECK(mscr_design_set_text(d, "elements", "40]", 2, why, sizeof why) == MSCR_OK && d->elements == 40);
+  /* The scheme: by use until a file names one, then that one; never a number. */
+  CHECK(d->scheme == MSCR_DESIGN_SCHEME_BY_USE && mscr_design_scheme(d, MSCR_SCHEME_NAVIGATION) == MSCR_SCHEME_NAVIGATION &&
+        mscr_design_scheme(d, MSCR_SCHEME_DESIGN) == MSCR_SCHEME_DESIGN);
+  CHECK(mscr_design_set_text(d, "scheme", "paper", 5, why, sizeof why) == MSCR_OK &&
+        mscr_design_scheme(d, MSCR_SCHEME_NAVIGATION) == MSCR_SCHEME_PAPER);
+  CHECK(mscr_design_set_text(d, "scheme", "second-order", 12, why, sizeof why) == MSCR_OK &&
+        mscr_design_scheme(d, MSCR_SCHEME_DESIGN) == MSCR_SCHEME_SECOND_ORDER);
+  CHECK_MSG(mscr_design_set_text(d, "scheme", "second", 6, why, sizeof why) == MSCR_EFORMAT && strstr(why, "scheme") &&
+                d->scheme == MSCR_SCHEME_SECOND_ORDER,
+            "%s", why);
+  CHECK_MSG(mscr_design_set_number(d, "scheme", 1.0, why, sizeof why) == MSCR_EINVAL && strstr(why, "not a number"),
+            "%s", why);
+  d->scheme = 7;
+  CHECK_MSG(mscr_design_check(d, why, sizeof why) == MSCR_EINVAL && strstr(why, "scheme"), "%s", why);
+  d->scheme = MSCR_DESIGN_SCHEME_BY_USE;
 
   /* Refusals, each naming the key; the design keeps its values. */
   CHECK_MSG(mscr_design_set_number(d, "length", -1.0, why, sizeof why) == MSCR_EINVAL && strstr(why, "length"), "%s",

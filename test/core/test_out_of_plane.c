@@ -2,7 +2,8 @@
  * rotation matrices (each element's orientation Rz(theta_i) exp([w_i]), the joints' rotation vectors by the matrix
  * logarithm), its Hessian in all 3 K rotation variables by finite differences, and its eigenvalues by GSL. Nothing of
  * the solver's expansion is used: the analytic out-of-plane blocks, the decoupling from the in-plane block, the
- * neutral rotation about the axis and the verdicts are all checked against it. */
+ * neutral rotation about the axis and the verdicts are all checked against it, for both schemes. The joints' springs
+ * are written here from the elements' EI by each scheme's definition, not taken from the rod's joints. */
 #include <math.h>
 #include <string.h>
 
@@ -71,6 +72,18 @@ static void rot_log(mat3 r, double k[3])
 
 /* ---- the lifted energy -------------------------------------------------------------------------------------- */
 
+/* The scheme under test, and the spring [N m] of joint i (between element i - 1, or the clamp, and element i) by its
+ * definition: the paper's EI_i / ds; the second order's two half elements in series; INFINITY when rigid. */
+static mscr_scheme scheme_under_test = MSCR_SCHEME_PAPER;
+
+static double joint_spring(const mscr_rod *rod, size_t i)
+{
+  const double ds = rod->ds;
+  if (scheme_under_test == MSCR_SCHEME_PAPER) return rod->stiffness[i] / ds;
+  const double series = 0.5 * ds / rod->stiffness[i] + (i > 0 ? 0.5 * ds / rod->stiffness[i - 1] : 0.0);
+  return series == 0.0 ? INFINITY : 1.0 / series;
+}
+
 typedef struct {
   const mscr_rod *rod;
   const double *theta;
@@ -90,7 +103,7 @@ static void lifted_init(lifted *e, const mscr_rod *rod, const mscr_state *s)
   e->link = malloc(rod->n_elements * sizeof *e->link);
   long l = -1;
   for (size_t i = 0; i < rod->n_elements; i++) {
-    if (!rod->rigid[i]) l++;
+    if (isfinite(joint_spring(rod, i))) l++;
     e->link[i] = l;
   }
   e->n = (size_t)(l + 1);
@@ -111,13 +124,14 @@ static double lifted_energy(const lifted *e, const double *x, double *tip_z)
     const double zero[3] = {0, 0, 0};
     rot_exp(e->link[i] >= 0 ? x + 3 * e->link[i] : zero, pert);
     mat_mul(rz, pert, r);
-    if (!rod->rigid[i]) {
+    const double spring = joint_spring(rod, i);
+    if (isfinite(spring)) {
       mat3 q;
       double k[3];
       mat_mul_tn(prev, r, q);
       rot_log(q, k);
-      const double ei = rod->stiffness[i], gj = 2.0 / 3.0 * ei;
-      energy += (ei * (k[1] * k[1] + k[2] * k[2]) + gj * k[0] * k[0]) / (2.0 * ds);
+      const double gj = 2.0 / 3.0 * spring;
+      energy += (spring * (k[1] * k[1] + k[2] * k[2]) + gj * k[0] * k[0]) / 2.0;
     }
     /* The tangent R e_x is the first column. */
     const double t[3] = {r[0][0], r[1][0], r[2][0]};
@@ -309,6 +323,7 @@ static mscr_rod *make_rod(const double *phi, size_t n_voxels, size_t elements)
   mscr_material_default(&m);
   mscr_params_default(&p);
   p.elements = elements;
+  p.scheme = scheme_under_test;
   mscr_rod *rod = NULL;
   if (mscr_rod_from_design(&m, phi, n_voxels, &p, &rod, NULL, 0) != MSCR_OK) exit(EXIT_FAILURE);
   return rod;
@@ -318,6 +333,7 @@ static void params_for(mscr_params *p, size_t elements)
 {
   mscr_params_default(p);
   p->elements = elements;
+  p->scheme = scheme_under_test;
 }
 
 static const double OPTIMUM[10] = MSCR_TEST_DEFAULT_DESIGN;
@@ -484,9 +500,13 @@ static void test_pinned_to_the_fold(void)
 int main(void)
 {
   gsl_set_error_handler_off();
-  test_ramp_states();
-  test_neutral_mode();
-  test_far_side();
-  test_pinned_to_the_fold();
+  const mscr_scheme schemes[] = {MSCR_SCHEME_PAPER, MSCR_SCHEME_SECOND_ORDER};
+  for (size_t i = 0; i < sizeof schemes / sizeof schemes[0]; i++) {
+    scheme_under_test = schemes[i];
+    test_ramp_states();
+    test_neutral_mode();
+    test_far_side();
+    test_pinned_to_the_fold();
+  }
   return mscr_test_report("test_out_of_plane");
 }

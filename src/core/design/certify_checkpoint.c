@@ -55,6 +55,11 @@ static void settings_line(const mscr_certify_space *s, int which, char *buf, siz
     snprintf(buf, size, "params %zu %.17g %.17g %.17g %u %.17g %.17g %.17g %.17g %u %.17g", p->elements,
              p->rigid_modulus_ratio, p->newton_tol, p->position_tol, p->newton_max_iter, p->step_initial, p->step_min,
              p->step_max, p->angle_step_max, p->continuation_max_steps, p->max_field);
+    /* The paper's scheme writes nothing more, so that its checkpoints stay what they were and resume. */
+    if (p->scheme != MSCR_SCHEME_PAPER) {
+      const size_t used = strlen(buf);
+      if (used < size) snprintf(buf + used, size - used, " scheme %s", mscr_scheme_name(p->scheme));
+    }
     break;
   case SET_SPEC:
     snprintf(buf, size, "spec %.17g %.17g %.17g %.17g %.17g %.17g", q->field2, q->field_angle, q->force_min,

@@ -58,6 +58,9 @@ endif()
 #catkin_lint: ignore_once missing_cmake_modules
 find_package(GSL REQUIRED)
 find_package(Threads REQUIRED)
+# The navigation system's calibration and limits files are read with libyaml (Debian libyaml-dev, rosdep key yaml).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
 set(MSCR_OPENMP_LIB "")
 if(MSCR_WITH_OPENMP)
   find_package(OpenMP COMPONENTS C)
@@ -68,6 +71,7 @@ endif()
 
 if(MSCR_ROS)
   add_message_files(DIRECTORY msg FILES FieldCommand.msg FieldTrajectory.msg FieldWaypoint.msg)
+  add_message_files(DIRECTORY msg FILES CoilCurrents.msg)
   add_service_files(DIRECTORY srv FILES Contact.srv Plan.srv Predict.srv Reach.srv Workspace.srv)
   generate_messages(DEPENDENCIES geometry_msgs nav_msgs std_msgs)
   catkin_package(
@@ -87,11 +91,14 @@ endif()
 file(GLOB MSCR_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/core/*/*.c)
 set(MSCR_CORE_PRIVATE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/src/core/base ${CMAKE_CURRENT_SOURCE_DIR}/src/core/model
     ${CMAKE_CURRENT_SOURCE_DIR}/src/core/planning ${CMAKE_CURRENT_SOURCE_DIR}/src/core/design)
+# The fifth wing, system: the navigation system's coils, its forward and backward models and its feasible fields.
+list(APPEND MSCR_CORE_PRIVATE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/src/core/system)
 add_library(mscr_core ${MSCR_CORE_SOURCES})
 target_include_directories(mscr_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   PRIVATE ${MSCR_CORE_PRIVATE_DIRS})
 target_link_libraries(mscr_core PUBLIC GSL::gsl m ${MSCR_OPENMP_LIB})
+target_link_libraries(mscr_core PRIVATE PkgConfig::YAML)
 set_target_properties(mscr_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # ---------------------------------------------------------------------------------------------------------------
@@ -161,6 +168,7 @@ add_executable(test_scratch ${CMAKE_CURRENT_SOURCE_DIR}/test/core/test_scratch.c
 target_include_directories(test_scratch PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include ${MSCR_CORE_PRIVATE_DIRS}
   ${CMAKE_CURRENT_SOURCE_DIR}/test/core)
 target_link_libraries(test_scratch PRIVATE GSL::gsl m ${MSCR_OPENMP_LIB} "-Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc")
+target_link_libraries(test_scratch PRIVATE PkgConfig::YAML)
 add_test(NAME core.test_scratch COMMAND test_scratch)
 add_dependencies(tests test_scratch)
 # Tests of the command-line tool: exit codes, JSON contract, error lines.

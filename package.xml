@@ -25,6 +25,8 @@
   <!-- src/node/world_transform.py, which planner.launch starts to publish the world frame -->
   <exec_depend>rospy</exec_depend>
   <depend>gsl</depend>
+  <!-- libyaml (Debian libyaml-dev): the navigation system's calibration and limits files -->
+  <depend>yaml</depend>
 
   <test_depend>roslaunch</test_depend>
   <test_depend>rostest</test_depend>

@@ -15,6 +15,7 @@ packages=(
   python3-rosparam python3-rospy python3-roslib
   rosout rosbash rospack-tools libgsl-dev libgtest-dev catkin-lint libopenmpi-dev openmpi-bin
   clang libclang-rt-14-dev libomp-dev
+  libyaml-dev
 )
 
 missing=()

@@ -1,0 +1,429 @@
+/* The backward model and the feasible field set: the currents that make a field at a point within the limits, and
+ * the largest field along a direction (docs/system.md).
+ *
+ * Everything works on the actuation frozen at the point: m rows (the field, or the field and the gradient) of N
+ * columns, the offsets' values, and the limits. The currents of least norm come from the SVD when they keep the
+ * limits, and otherwise from an active-set quadratic programme started at a feasible vertex of the current box found
+ * by the simplex; the box alone makes the largest field a linear programme, and the power limit makes it convex,
+ * solved by bisection on the field with the least power as the test. */
+#include <float.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "lp.h"
+#include "system_private.h"
+#include "why.h"
+
+/* Singular values below this times the largest make the rows rank-deficient: the coils cannot make every field (and
+ * gradient) there, and the minimum-norm currents would be the noise of the calibration. */
+#define CURRENTS_RANK_TOL 1e-10
+/* The power bisections stop when the bracket is this narrow relative to its upper end. */
+#define POWER_BISECTION_TOL 1e-12
+/* Iterations of each power bisection (the bracket halves each time, so 200 is far beyond the tolerance). */
+#define POWER_BISECTION_MAX 200
+
+/* The actuation frozen at one point. */
+typedef struct {
+  size_t m, n;                                      /* rows (3 or 8), coils */
+  double a[MSCR_SYSTEM_ROWS * MSCR_SYSTEM_COILS_MAX]; /* m x n row-major [T/A], [T/(m A)] */
+  double off[MSCR_SYSTEM_ROWS];                     /* the offsets' field (and gradient) */
+  int has_limits;
+  mscr_system_limits limits;
+} frozen;
+
+struct mscr_field_limit {
+  int ideal;
+  double max_field; /* [T] for the ideal system */
+  int undefined;    /* the field is undefined at the point */
+  frozen f;
+};
+
+/* Freeze the first m rows of the actuation at p; -1 when the field is undefined there. */
+static int freeze(const mscr_system *s, const double p[3], size_t m, frozen *f)
+{
+  double a8[MSCR_SYSTEM_ROWS * MSCR_SYSTEM_COILS_MAX];
+  const size_t n = s->n_coils;
+  const int st = mscr_system_actuation8(s, p, a8, f->off);
+  f->m = m;
+  f->n = n;
+  memcpy(f->a, a8, m * n * sizeof *a8);
+  f->has_limits = s->has_limits;
+  mscr_system_limits_of(s, &f->limits);
+  return st;
+}
+
+static double power_of(const frozen *f, const double *currents)
+{
+  double p = 0.0;
+  for (size_t k = 0; k < f->n; k++) p += f->limits.resistance[k] * currents[k] * currents[k];
+  return p;
+}
+
+/* 1 when the currents keep every limit of f. Strictly: the programmes below put a current on its limit exactly. */
+static int within_limits(const frozen *f, const double *currents)
+{
+  if (!f->has_limits) return 1;
+  for (size_t k = 0; k < f->n; k++)
+    if (!(fabs(currents[k]) <= f->limits.max_current[k])) return 0;
+  return !f->limits.has_power || power_of(f, currents) <= f->limits.max_power;
+}
+
+/* The largest |coefficient| of row i, over the currents' columns scaled by their limits, and extra: the scale that
+ * brings the row to order one. */
+static double row_scale(const frozen *f, size_t i, double extra)
+{
+  double scale = fabs(extra);
+  for (size_t k = 0; k < f->n; k++) scale = fmax(scale, fabs(f->a[i * f->n + k] * f->limits.max_current[k]));
+  return scale > 0.0 ? scale : 1.0;
+}
+
+/* Currents I within the box with A I = c, from the simplex's phase one in currents scaled to [-1, 1]; at_bound marks
+ * the currents held at a limit. 0, or -1 when no currents in the box make c. */
+static int feasible_start(const frozen *f, const double *c, double *currents, unsigned char *at_bound)
+{
+  mscr_lp lp;
+  lp.m = f->m;
+  lp.n = f->n;
+  for (size_t i = 0; i < f->m; i++) {
+    const double scale = row_scale(f, i, 0.0);
+    for (size_t k = 0; k < f->n; k++) lp.e[i][k] = f->a[i * f->n + k] * f->limits.max_current[k] / scale;
+    lp.f[i] = c[i] / scale;
+  }
+  for (size_t k = 0; k < f->n; k++) {
+    lp.lo[k] = -1.0;
+    lp.hi[k] = 1.0;
+    lp.c[k] = 0.0;
+  }
+  double x[MSCR_LP_COLS];
+  if (mscr_lp_solve(&lp, x, at_bound) != MSCR_LP_OPTIMAL) return -1;
+  for (size_t k = 0; k < f->n; k++) currents[k] = x[k] * f->limits.max_current[k];
+  return 0;
+}
+
+/* The currents of least weighted norm sum w_k I_k^2 (w NULL: all 1) with A I = c in the box, from the feasible
+ * currents given (overwritten) with their at_bound flags. The weights are taken into the variables, J = sqrt(w) I,
+ * so that the programme is the plain least-norm one. */
+static void least_norm(const frozen *f, const double *c, const double *w, double *currents,
+                       const unsigned char *at_bound)
+{
+  const size_t m = f->m, n = f->n;
+  /* Zeroed: the compiler cannot see that every used entry is set below. */
+  double a[MSCR_SYSTEM_ROWS * MSCR_SYSTEM_COILS_MAX] = {0}, cs[MSCR_SYSTEM_ROWS] = {0};
+  double lo[MSCR_LP_COLS] = {0}, hi[MSCR_LP_COLS] = {0}, x[MSCR_LP_COLS] = {0}, root[MSCR_LP_COLS];
+  for (size_t k = 0; k < n; k++) {
+    root[k] = w ? sqrt(w[k]) : 1.0;
+    hi[k] = f->limits.max_current[k] * root[k];
+    lo[k] = -hi[k];
+    x[k] = currents[k] * root[k];
+  }
+  for (size_t i = 0; i < m; i++) {
+    const double scale = row_scale(f, i, 0.0);
+    for (size_t k = 0; k < n; k++) a[i * n + k] = f->a[i * n + k] / (scale * root[k]);
+    cs[i] = c[i] / scale;
+  }
+  mscr_lp_least_norm(m, n, a, cs, lo, hi, x, at_bound);
+  for (size_t k = 0; k < n; k++) currents[k] = x[k] / root[k];
+}
+
+/* The flags of the currents at a limit. */
+static void flags_at_limits(const frozen *f, const double *currents, unsigned char *at_bound)
+{
+  for (size_t k = 0; k < f->n; k++) at_bound[k] = fabs(currents[k]) == f->limits.max_current[k];
+}
+
+/* The least power that makes c within the box, with its currents, from feasible ones (overwritten). */
+static double least_power(const frozen *f, const double *c, double *currents)
+{
+  unsigned char at_bound[MSCR_LP_COLS];
+  flags_at_limits(f, currents, at_bound);
+  least_norm(f, c, f->limits.resistance, currents, at_bound);
+  return power_of(f, currents);
+}
+
+/* The currents that make c within every limit, of least norm: 0, or -1 when there are none. currents holds feasible
+ * currents of the box on entry (from feasible_start) and the answer on return. */
+static int within_power(const frozen *f, const double *c, double *currents, const unsigned char *box_at_bound)
+{
+  least_norm(f, c, NULL, currents, box_at_bound);
+  if (!f->limits.has_power || power_of(f, currents) <= f->limits.max_power) return 0;
+  /* The least power first: when even it is above the limit, nothing is feasible. */
+  double best[MSCR_LP_COLS];
+  memcpy(best, currents, f->n * sizeof *currents);
+  if (least_power(f, c, best) > f->limits.max_power) return -1;
+  /* The least norm with the power limit binding is the least of |I|^2 + mu sum R I^2 for the mu where the power
+   * meets the limit; the power falls as mu grows (the parametric programme's monotony), so mu is bisected, keeping
+   * the feasible end. */
+  double w[MSCR_LP_COLS], trial[MSCR_LP_COLS];
+  double r_max = 0.0;
+  for (size_t k = 0; k < f->n; k++) r_max = fmax(r_max, f->limits.resistance[k]);
+  double mu_lo = 0.0, mu_hi = 1.0 / r_max;
+  for (int i = 0; i < POWER_BISECTION_MAX; i++) {
+    for (size_t k = 0; k < f->n; k++) w[k] = 1.0 + mu_hi * f->limits.resistance[k];
+    memcpy(trial, best, f->n * sizeof *trial);
+    unsigned char at_bound[MSCR_LP_COLS];
+    flags_at_limits(f, trial, at_bound);
+    least_norm(f, c, w, trial, at_bound);
+    if (power_of(f, trial) <= f->limits.max_power) {
+      memcpy(best, trial, f->n * sizeof *best);
+      break;
+    }
+    mu_lo = mu_hi;
+    mu_hi *= 4.0;
+  }
+  for (int i = 0; i < POWER_BISECTION_MAX && mu_hi - mu_lo > POWER_BISECTION_TOL * mu_hi; i++) {
+    const double mu = 0.5 * (mu_lo + mu_hi);
+    for (size_t k = 0; k < f->n; k++) w[k] = 1.0 + mu * f->limits.resistance[k];
+    memcpy(trial, best, f->n * sizeof *trial);
+    unsigned char at_bound[MSCR_LP_COLS];
+    flags_at_limits(f, trial, at_bound);
+    least_norm(f, c, w, trial, at_bound);
+    if (power_of(f, trial) <= f->limits.max_power) {
+      memcpy(best, trial, f->n * sizeof *best);
+      mu_hi = mu;
+    } else {
+      mu_lo = mu;
+    }
+  }
+  memcpy(currents, best, f->n * sizeof *currents);
+  return 0;
+}
+
+/* The least power at t d (the rows' target t d - off): INFINITY when the box cannot make it. */
+static double least_power_at(const frozen *f, const double *d, double t)
+{
+  double c[MSCR_SYSTEM_ROWS], currents[MSCR_LP_COLS];
+  unsigned char at_bound[MSCR_LP_COLS];
+  for (size_t i = 0; i < f->m; i++) c[i] = t * d[i] - f->off[i];
+  if (feasible_start(f, c, currents, at_bound) != 0) return INFINITY;
+  return least_power(f, c, currents);
+}
+
+/* The largest (sign +1) or smallest (-1) t >= 0 with t d feasible in the box, by the simplex in currents scaled to
+ * [-1, 1] and t scaled by the largest field a row can make; NaN when no t >= 0 is. */
+static double box_extreme(const frozen *f, const double *d, double sign)
+{
+  double t_scale = 0.0;
+  for (size_t i = 0; i < f->m; i++) {
+    double row = 0.0;
+    for (size_t k = 0; k < f->n; k++) row += fabs(f->a[i * f->n + k]) * f->limits.max_current[k];
+    row += fabs(f->off[i]);
+    t_scale = fmax(t_scale, row);
+  }
+  if (!(t_scale > 0.0)) t_scale = 1.0;
+  mscr_lp lp;
+  const size_t n = f->n;
+  lp.m = f->m;
+  lp.n = n + 1;
+  for (size_t i = 0; i < f->m; i++) {
+    const double scale = row_scale(f, i, d[i] * t_scale);
+    for (size_t k = 0; k < n; k++) lp.e[i][k] = f->a[i * n + k] * f->limits.max_current[k] / scale;
+    lp.e[i][n] = -d[i] * t_scale / scale;
+    lp.f[i] = -f->off[i] / scale;
+  }
+  for (size_t k = 0; k < n; k++) {
+    lp.lo[k] = -1.0;
+    lp.hi[k] = 1.0;
+    lp.c[k] = 0.0;
+  }
+  lp.lo[n] = 0.0;
+  lp.hi[n] = INFINITY;
+  lp.c[n] = sign;
+  double x[MSCR_LP_COLS];
+  if (mscr_lp_solve(&lp, x, NULL) != MSCR_LP_OPTIMAL) return NAN;
+  return x[n] * t_scale;
+}
+
+/* The largest t >= 0 with t d feasible without limits: every t when the rows span d and the offset, one t when the
+ * line meets their span once, none otherwise. */
+static double unlimited_extreme(const frozen *f, const double *d)
+{
+  const size_t m = f->m, n = f->n;
+  double y[MSCR_LP_COLS], pd[MSCR_SYSTEM_ROWS], po[MSCR_SYSTEM_ROWS];
+  const size_t rank = mscr_lp_min_norm(m, n, f->a, d, y, CURRENTS_RANK_TOL);
+  if (rank == m) return INFINITY;
+  /* The parts of d and of the offset outside the rows' span. */
+  double rd[MSCR_SYSTEM_ROWS], ro[MSCR_SYSTEM_ROWS], dd = 0.0, scale = 0.0;
+  for (size_t i = 0; i < m; i++) {
+    pd[i] = 0.0;
+    for (size_t k = 0; k < n; k++) pd[i] += f->a[i * n + k] * y[k];
+  }
+  mscr_lp_min_norm(m, n, f->a, f->off, y, CURRENTS_RANK_TOL);
+  for (size_t i = 0; i < m; i++) {
+    po[i] = 0.0;
+    for (size_t k = 0; k < n; k++) po[i] += f->a[i * n + k] * y[k];
+    rd[i] = d[i] - pd[i];
+    ro[i] = f->off[i] - po[i];
+    dd += rd[i] * rd[i];
+    scale = fmax(scale, fmax(fabs(d[i]), fabs(f->off[i])));
+  }
+  const double tol = 1e-9 * (scale > 0.0 ? scale : 1.0);
+  double ro_norm = 0.0;
+  for (size_t i = 0; i < m; i++) ro_norm = fmax(ro_norm, fabs(ro[i]));
+  if (sqrt(dd) <= tol) return ro_norm <= tol ? INFINITY : 0.0;
+  double t = 0.0;
+  for (size_t i = 0; i < m; i++) t += rd[i] * ro[i];
+  t /= dd;
+  double miss = 0.0;
+  for (size_t i = 0; i < m; i++) miss = fmax(miss, fabs(t * rd[i] - ro[i]));
+  return t >= 0.0 && miss <= tol ? t : 0.0;
+}
+
+/* The largest t >= 0 with t d (m values, unit field part) feasible within every limit of f; 0 when none is. */
+static double extreme_along(const frozen *f, const double *d)
+{
+  if (!f->has_limits) return unlimited_extreme(f, d);
+  const double t_hi = box_extreme(f, d, 1.0);
+  if (isnan(t_hi)) return 0.0;
+  if (!f->limits.has_power || least_power_at(f, d, t_hi) <= f->limits.max_power) return t_hi;
+  /* The least power at t d is convex in t on the box's interval [t_lo, t_hi]: the feasible t are an interval, found
+   * from a feasible point by bisection towards t_hi. */
+  double t_lo = box_extreme(f, d, -1.0);
+  if (isnan(t_lo)) t_lo = 0.0;
+  double feasible = NAN;
+  if (least_power_at(f, d, t_lo) <= f->limits.max_power) {
+    feasible = t_lo;
+  } else {
+    /* Golden-section search for the least power's minimum over [t_lo, t_hi] (convex, hence unimodal). */
+    const double ratio = 0.5 * (sqrt(5.0) - 1.0);
+    double a = t_lo, b = t_hi;
+    double x1 = b - ratio * (b - a), x2 = a + ratio * (b - a);
+    double f1 = least_power_at(f, d, x1), f2 = least_power_at(f, d, x2);
+    for (int i = 0; i < POWER_BISECTION_MAX && b - a > POWER_BISECTION_TOL * t_hi; i++) {
+      if (f1 <= f->limits.max_power) {
+        feasible = x1;
+        break;
+      }
+      if (f2 <= f->limits.max_power) {
+        feasible = x2;
+        break;
+      }
+      if (f1 < f2) {
+        b = x2, x2 = x1, f2 = f1;
+        x1 = b - ratio * (b - a);
+        f1 = least_power_at(f, d, x1);
+      } else {
+        a = x1, x1 = x2, f1 = f2;
+        x2 = a + ratio * (b - a);
+        f2 = least_power_at(f, d, x2);
+      }
+    }
+    if (isnan(feasible)) return 0.0;
+  }
+  double lo = feasible, hi = t_hi;
+  for (int i = 0; i < POWER_BISECTION_MAX && hi - lo > POWER_BISECTION_TOL * t_hi; i++) {
+    const double t = 0.5 * (lo + hi);
+    if (least_power_at(f, d, t) <= f->limits.max_power)
+      lo = t;
+    else
+      hi = t;
+  }
+  return lo;
+}
+
+/* d as a unit vector in u (m values, the gradient part zero); 0, or -1 for a d that is zero or not finite. */
+static int unit_direction(const double d[3], size_t m, double *u)
+{
+  const double norm = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+  if (!(norm > 0.0) || !isfinite(norm)) return -1;
+  for (size_t i = 0; i < m; i++) u[i] = i < 3 ? d[i] / norm : 0.0;
+  return 0;
+}
+
+static int finite3(const double v[3]) { return isfinite(v[0]) && isfinite(v[1]) && isfinite(v[2]); }
+
+double mscr_system_max_field_along(const mscr_system *s, const double p[3], const double d[3])
+{
+  double u[MSCR_SYSTEM_ROWS];
+  if (!finite3(p) || unit_direction(d, 3, u) != 0) return NAN;
+  if (s->ideal) return s->max_field;
+  frozen f;
+  if (freeze(s, p, 3, &f) != 0) return NAN;
+  return extreme_along(&f, u);
+}
+
+mscr_status mscr_system_currents(const mscr_system *s, const double p[3], const double b[3], int zero_gradient,
+                                 double *currents, double *max_field, char *why, size_t why_size)
+{
+  if (!p || !finite3(p)) return mscr_why(MSCR_EINVAL, why, why_size, "the point must be finite");
+  if (!b || !finite3(b)) return mscr_why(MSCR_EINVAL, why, why_size, "the field must be finite");
+  const double magnitude = sqrt(b[0] * b[0] + b[1] * b[1] + b[2] * b[2]);
+  if (s->ideal) {
+    if (zero_gradient)
+      return mscr_why(MSCR_EINVAL, why, why_size, "the ideal system has no coils to set a zero gradient with");
+    if (max_field) *max_field = s->max_field;
+    if (magnitude > s->max_field)
+      return mscr_why(MSCR_EFIELD, why, why_size, "the field %g mT is above the ideal system's max_field %g mT",
+                      magnitude * 1e3, s->max_field * 1e3);
+    return MSCR_OK;
+  }
+  if (zero_gradient && s->n_coils < 8)
+    return mscr_why(MSCR_EINVAL, why, why_size,
+                    "a zero gradient needs at least 8 coils (the field and five gradient rows); %s has %zu",
+                    s->name, s->n_coils);
+  const size_t m = zero_gradient ? 8 : 3;
+  frozen f;
+  if (freeze(s, p, m, &f) != 0)
+    return mscr_why(MSCR_EINVAL, why, why_size,
+                    "the field of %s is undefined at (%g, %g, %g) m: a source of the calibration lies there", s->name,
+                    p[0], p[1], p[2]);
+  double c[MSCR_SYSTEM_ROWS];
+  for (size_t i = 0; i < m; i++) c[i] = (i < 3 ? b[i] : 0.0) - f.off[i];
+  double i0[MSCR_LP_COLS];
+  const size_t rank = mscr_lp_min_norm(m, f.n, f.a, c, i0, CURRENTS_RANK_TOL);
+  if (rank < m)
+    return mscr_why(MSCR_EINVAL, why, why_size,
+                    "the coils of %s cannot make every field%s at (%g, %g, %g) m: their %zu rows have rank %zu",
+                    s->name, zero_gradient ? " and gradient" : "", p[0], p[1], p[2], m, rank);
+  /* The largest field along b's direction (0 for b = 0: the direction is then the question itself). */
+  double u[MSCR_SYSTEM_ROWS];
+  double limit = 0.0;
+  if (magnitude > 0.0) {
+    unit_direction(b, m, u);
+    if (max_field || !within_limits(&f, i0)) limit = extreme_along(&f, u);
+  }
+  if (within_limits(&f, i0)) {
+    memcpy(currents, i0, f.n * sizeof *currents);
+    if (max_field) *max_field = limit;
+    return MSCR_OK;
+  }
+  double start[MSCR_LP_COLS];
+  unsigned char at_bound[MSCR_LP_COLS];
+  if (feasible_start(&f, c, start, at_bound) == 0 && within_power(&f, c, start, at_bound) == 0) {
+    memcpy(currents, start, f.n * sizeof *currents);
+    if (max_field) *max_field = limit;
+    return MSCR_OK;
+  }
+  if (max_field) *max_field = limit;
+  if (magnitude == 0.0)
+    return mscr_why(MSCR_ECURRENT, why, why_size,
+                    "%s cannot cancel its offset field at (%g, %g, %g) m within its current limits", s->name, p[0],
+                    p[1], p[2]);
+  return mscr_why(MSCR_ECURRENT, why, why_size,
+                  "the field %g mT along (%.4f, %.4f, %.4f)%s at (%g, %g, %g) m is beyond the current limits of %s: "
+                  "at most %g mT in that direction",
+                  magnitude * 1e3, u[0], u[1], u[2], zero_gradient ? " with zero gradient" : "", p[0], p[1], p[2],
+                  s->name, limit * 1e3);
+}
+
+mscr_field_limit *mscr_field_limit_at(const mscr_system *s, const double p[3])
+{
+  if (!p || !finite3(p)) return NULL;
+  mscr_field_limit *l = calloc(1, sizeof *l);
+  if (!l) return NULL;
+  l->ideal = s->ideal;
+  l->max_field = s->max_field;
+  if (!s->ideal) l->undefined = freeze(s, p, 3, &l->f) != 0;
+  return l;
+}
+
+void mscr_field_limit_free(mscr_field_limit *l) { free(l); }
+
+double mscr_field_limit_along(const mscr_field_limit *l, const double d[3])
+{
+  double u[MSCR_SYSTEM_ROWS];
+  if (unit_direction(d, 3, u) != 0) return NAN;
+  if (l->ideal) return l->max_field;
+  if (l->undefined) return NAN;
+  return extreme_along(&l->f, u);
+}

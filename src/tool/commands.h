@@ -15,5 +15,7 @@ int cmd_plot(const char *cmd, int argc, char **argv);
 int cmd_workspace(const char *cmd, int argc, char **argv);
 int cmd_certify(const char *cmd, int argc, char **argv);
 int cmd_path(const char *cmd, int argc, char **argv);
+int cmd_currents(const char *cmd, int argc, char **argv);
+int cmd_field(const char *cmd, int argc, char **argv);
 
 #endif /* TOOL_COMMANDS_H */

@@ -35,6 +35,8 @@ static const subcommand subcommands[] = {
     SUBCOMMAND(certify, "the best design of a discrete space, certified by scoring every design"),
     SUBCOMMAND(workspace, "where the tip can reach, and where it can still press with the minimum force"),
     SUBCOMMAND(path, "a path of fields from the current state to a goal that stays stable in 3-D"),
+    SUBCOMMAND(currents, "the coil currents of a navigation system that make a field at a point"),
+    SUBCOMMAND(field, "the field and gradient at a point that a navigation system's coil currents make"),
 };
 
 static const size_t n_subcommands = sizeof subcommands / sizeof subcommands[0];
@@ -45,7 +47,8 @@ static void usage(FILE *out)
         "\n"
         "Field planning of magnetic soft continuum robots (magnetic catheters): the rod's shape in a uniform field,\n"
         "its contact force on a wall, the design score, and the fields that reach a target or press with a force.\n"
-        "Fields on the command line are in mT, angles in degrees, lengths in m, forces in N.\n"
+        "The coil currents of an electromagnetic navigation system that make a field, and the field of currents.\n"
+        "Fields on the command line are in mT, angles in degrees, lengths in m, forces in N, currents in A.\n"
         "\n"
         "commands:\n",
         out);

@@ -1,0 +1,123 @@
+#include "navigation.h"
+
+#include <math.h>
+#include <stdio.h>
+
+#include "error.h"
+#include "flags.h"
+#include "model.h"
+#include "options.h"
+
+/* Room for one reason sentence from the library. */
+#define WHY_MAX 1024
+
+int system_open(const char *cmd, const char *calibration, const char *limits, mscr_system **out)
+{
+  char why[WHY_MAX] = "";
+  *out = NULL;
+  if (mscr_system_load(calibration, limits, out, why, sizeof why) != MSCR_OK) {
+    mscr_system_free(*out);
+    *out = NULL;
+    return cli_error(cmd, "%s", why[0] ? why : "the navigation system could not be loaded");
+  }
+  return 0;
+}
+
+/* Exactly three finite numbers within +-limit. */
+static int triple_parse(const char *cmd, const char *flag, const char *text, double limit, const char *unit,
+                        double out[3])
+{
+  double x[3];
+  size_t n;
+  if (parse_list(text, x, 3, 3, &n) != 0)
+    return cli_error(cmd, "%s must be three finite decimal numbers X,Y,Z [%s] (got '%s')", flag, unit, text);
+  for (int k = 0; k < 3; ++k)
+    if (fabs(x[k]) > limit)
+      return cli_error(cmd, "%s %s is out of range (allowed: each of X,Y,Z within -%g to %g %s)", flag, text, limit,
+                       limit, unit);
+  out[0] = x[0];
+  out[1] = x[1];
+  out[2] = x[2];
+  return 0;
+}
+
+int point_parse(const char *cmd, const char *flag, const char *text, double p[3])
+{
+  return triple_parse(cmd, flag, text, POINT_LIMIT_M, "m", p);
+}
+
+int field_vector_parse(const char *cmd, const char *flag, const char *text, double b[3])
+{
+  double mT[3] = {0.0, 0.0, 0.0};
+  const int code = triple_parse(cmd, flag, text, FIELD_LIMIT_MT, "mT", mT);
+  if (code) return code;
+  for (int k = 0; k < 3; ++k)
+    b[k] = mT[k] / MT_PER_T;
+  return 0;
+}
+
+int currents_parse(const char *cmd, const char *flag, const char *text, const mscr_system *s, double *currents)
+{
+  const size_t n = mscr_system_coil_count(s);
+  const size_t given = list_items(text);
+  if (given != n) {
+    char coils[256] = "";
+    size_t used = 0;
+    for (size_t k = 0; k < n && used < sizeof coils; ++k) {
+      const int w = snprintf(coils + used, sizeof coils - used, "%s%s", k ? ", " : "", mscr_system_coil_name(s, k));
+      if (w < 0) break;
+      used += (size_t)w;
+    }
+    return cli_error(cmd, "%s has %zu value%s but '%s' has %zu coil%s (%s): give one current [A] per coil", flag,
+                     given, given == 1 ? "" : "s", mscr_system_name(s), n, n == 1 ? "" : "s", coils);
+  }
+  size_t parsed;
+  if (parse_numbers(text, currents, n, &parsed) != 0 || parsed != n)
+    return cli_error(cmd, "%s must be %zu finite decimal numbers [A] separated by commas (got '%s')", flag, n, text);
+  for (size_t k = 0; k < n; ++k)
+    if (fabs(currents[k]) > CURRENT_LIMIT_A)
+      return cli_error(cmd, "%s: the current %g A of %s is above the tool's limit %g A", flag, currents[k],
+                       mscr_system_coil_name(s, k), CURRENT_LIMIT_A);
+  return 0;
+}
+
+int workspace_warning(const mscr_system *s, const double p[3], char *buf, size_t size)
+{
+  if (size) buf[0] = '\0';
+  if (mscr_system_in_workspace(s, p)) return 0;
+  double lo[3], hi[3];
+  mscr_system_workspace(s, lo, hi);
+  snprintf(buf, size,
+           "the point (%g, %g, %g) m is outside the workspace of '%s', [%g, %g] x [%g, %g] x [%g, %g] m: the "
+           "calibration is extrapolated there",
+           p[0], p[1], p[2], mscr_system_name(s), lo[0], hi[0], lo[1], hi[1], lo[2], hi[2]);
+  return 1;
+}
+
+void json_system(json_writer *j, const mscr_system *s)
+{
+  json_string(j, "system", mscr_system_name(s));
+  json_open_list(j, "coil_names");
+  for (size_t k = 0; k < mscr_system_coil_count(s); ++k)
+    json_value_string(j, mscr_system_coil_name(s, k));
+  json_close(j);
+}
+
+void json_field_and_gradient(json_writer *j, const double b[3], const double g[5])
+{
+  double b_mT[3], g_mT[5];
+  for (int k = 0; k < 3; ++k)
+    b_mT[k] = b[k] * MT_PER_T;
+  for (int k = 0; k < 5; ++k)
+    g_mT[k] = g[k] * MT_PER_T;
+  json_numbers(j, "field_vector_mT", b_mT, 3);
+  json_numbers(j, "gradient_mT_per_m", g_mT, 5);
+}
+
+void print_field_and_gradient(const double b[3], const double g[5])
+{
+  printf("  field      (%.6g, %.6g, %.6g) mT, |B| = %.6g mT\n", b[0] * MT_PER_T, b[1] * MT_PER_T, b[2] * MT_PER_T,
+         sqrt(b[0] * b[0] + b[1] * b[1] + b[2] * b[2]) * MT_PER_T);
+  printf("  gradient   dBx/dx %.6g, dBx/dy %.6g, dBx/dz %.6g, dBy/dy %.6g, dBy/dz %.6g mT/m\n", g[0] * MT_PER_T,
+         g[1] * MT_PER_T, g[2] * MT_PER_T, g[3] * MT_PER_T, g[4] * MT_PER_T);
+}

@@ -43,6 +43,12 @@ bool EquilibriumServices::serveContact(Contact::Request& request, Contact::Respo
       response.message = bad_advance;
       return;
     }
+    // The commanded field needs its coil currents at the clamp: placed before the solve, outside the mutex.
+    ClampPlacement clamp;
+    if (!core_.system->place(&clamp, &response.message)) {
+      response.status = Contact::Response::TRANSFORM_FAILED;
+      return;
+    }
     std::lock_guard<std::mutex> lock(core_.mutex);
     mscr_catheter& kit = *core_.kit;
     const mscr_state* start = nullptr;
@@ -111,6 +117,11 @@ bool EquilibriumServices::serveContact(Contact::Request& request, Contact::Respo
                                 force, start->field, design.max_field, r.force, r.field2);
       return;
     }
+    CoilCurrents currents;
+    std::string warning;
+    if (!core_.fieldCurrents(clamp, r.field2, start->field_angle, azimuth, &currents, &response.status,
+                             &response.message, &warning))
+      return;
     response.status = Contact::Response::OK;
     response.success = true;
     if (azimuth == 0.0 && kit.advance == 0.0)
@@ -120,9 +131,10 @@ bool EquilibriumServices::serveContact(Contact::Request& request, Contact::Respo
       response.message = format("%.6g N on the tip at %.6g T, %.6g rad, azimuth %.6g rad, advance %.6g m (from %.6g "
                                 "T)",
                                 r.force, r.field2, start->field_angle, azimuth, kit.advance, start->field);
+    if (!warning.empty()) response.message += "; warning: " + warning;
     const std_msgs::Header h = core_.header();
     core_.publishCenterline(*kit.rod, *kit.pinned_state, azimuth, h, response.centerline);
-    core_.publishField(h, r.field2, start->field_angle, azimuth, kit.advance, true);
+    core_.publishField(h, r.field2, start->field_angle, azimuth, kit.advance, true, &currents);
   });
 }
 

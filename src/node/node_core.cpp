@@ -35,6 +35,8 @@ NodeCore::NodeCore(ros::NodeHandle& nh, Registry& registry, NodeParameters& p)
   tf_listener_.reset(new tf2_ros::TransformListener(tf_buffer_));
   centerline_pub_ = registry.advertise<nav_msgs::Path>(nh, "centerline", 1, true);
   field_command_pub_ = registry.advertise<FieldCommand>(nh, "field_command", 1, true);
+  system.reset(new NavigationSystem(nh, registry, std::move(p.system), p.system_frame, frame_id, transform_timeout,
+                                    tf_buffer_));
 }
 
 std_msgs::Header NodeCore::header() const
@@ -136,10 +138,21 @@ void NodeCore::publishCenterline(const mscr_rod& rod, const mscr_state& state, d
 }
 
 void NodeCore::publishField(const std_msgs::Header& header, double strength, double angle, double azimuth,
-                            double advance, bool command)
+                            double advance, bool command, CoilCurrents* currents)
 {
-  if (command) field_command_pub_.publish(fieldCommand(header, strength, angle, azimuth, advance));
+  if (command) {
+    field_command_pub_.publish(fieldCommand(header, strength, angle, azimuth, advance));
+    if (currents) system->publish(header, *currents);
+  }
   markers.showField(header, strength, angle, azimuth);
+}
+
+bool NodeCore::fieldCurrents(const ClampPlacement& clamp, double strength, double angle, double azimuth,
+                             CoilCurrents* currents, uint8_t* status, std::string* why, std::string* warning) const
+{
+  const geometry_msgs::Vector3 v = fieldVector(strength, angle, azimuth);
+  const double b[3] = {v.x, v.y, v.z};
+  return system->currents(clamp, b, currents, status, why, warning);
 }
 
 }  // namespace mscr_planner

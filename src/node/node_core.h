@@ -23,6 +23,7 @@
 #include "mscr/mscr_reach.h"
 #include "parameters.h"
 #include "state_tracker.h"
+#include "system.h"
 
 namespace mscr_planner
 {
@@ -30,8 +31,9 @@ namespace mscr_planner
 class NodeCore
 {
 public:
-  // Takes the checked parameters, allocates the kit at ~advance_min and advertises ~centerline, ~field_command and
-  // the markers through registry. Throws std::bad_alloc.
+  // Takes the checked parameters and their system (loadSystem), allocates the kit at ~advance_min and advertises
+  // ~centerline, ~field_command, the markers and, with a system of coils, ~coil_currents through registry. Throws
+  // std::bad_alloc.
   NodeCore(ros::NodeHandle& nh, Registry& registry, NodeParameters& parameters);
 
   const std::string frame_id;
@@ -56,6 +58,9 @@ public:
   } last_reach;
   StateTracker tracker;
   Markers markers;
+  // The coils that make the field (the ideal system when ~system_calibration is empty) and ~coil_currents. Read only
+  // after the constructor: its calls need no mutex.
+  std::unique_ptr<NavigationSystem> system;
 
   std_msgs::Header header() const;
   // "" when advance [m] lies in the node's range, else the sentence that says why not (what names it).
@@ -72,9 +77,14 @@ public:
   // The shape of state of rod in the plane of azimuth, in path and on ~centerline.
   void publishCenterline(const mscr_rod& rod, const mscr_state& state, double azimuth, const std_msgs::Header& header,
                          nav_msgs::Path& path);
-  // The field on ~field_command (when command) and as the arrow of ~markers.
+  // The field on ~field_command (when command) and as the arrow of ~markers; with command and currents (the
+  // system's currents of that field, NavigationSystem::currents), the currents on ~coil_currents with the same header.
   void publishField(const std_msgs::Header& header, double strength, double angle, double azimuth, double advance,
-                    bool command);
+                    bool command, CoilCurrents* currents = nullptr);
+  // The coil currents of the field (strength [T], angle, azimuth [rad] in frame_id) at the clamp, placed by clamp
+  // (system->place): NavigationSystem::currents, whose *status, *why and *warning it passes on.
+  bool fieldCurrents(const ClampPlacement& clamp, double strength, double angle, double azimuth,
+                     CoilCurrents* currents, uint8_t* status, std::string* why, std::string* warning) const;
 
 private:
   std::string checkGoal(const geometry_msgs::PointStamped& target, double press, bool fix_advance, double advance,

@@ -17,9 +17,11 @@ namespace {
 const char *const kNodeKeys[] = {
     "frame_id",       "workspace_map",     "workspace_field_step", "workspace_angle_step", "advance_min",
     "advance_max",    "transform_timeout", "clicked_point_topic",  "click_press_force",    "command_on_click",
-    "max_field_rate", "max_turn_rate",     "max_advance_rate"};
+    "max_field_rate", "max_turn_rate",     "max_advance_rate",
+    "system_calibration", "system_limits", "system_frame"};
 const char *const kDefaultFrameId = "mscr_base";
 const char *const kDefaultClickedPointTopic = "/clicked_point";
+const char *const kDefaultSystemFrame = "mns";
 // [s] The longest wait for a transform the node accepts: a request waits this long at most, while other requests are
 // served beside it.
 const double kTransformTimeoutMax = 10.0;
@@ -321,6 +323,19 @@ NodeParameters checkParameters(const XmlRpc::XmlRpcValue &given)
   }
   if (mscr_path_spec_check(&out.path, why, sizeof why) != MSCR_OK)
     throw ParameterError(std::string("mscr_planner: bad path parameters: ") + why);
+
+  // The navigation system's files, read by loadSystem (system.h); here only their names and its frame.
+  readString(values, "system_calibration", &out.system_calibration);
+  readString(values, "system_limits", &out.system_limits);
+  if (out.system_calibration.empty() && !out.system_limits.empty())
+    throw ParameterError(badParameter("system_limits", "'" + out.system_limits +
+                                                           "' needs ~system_calibration, the calibration of the coils "
+                                                           "it limits (empty: the ideal system, which has no coils)"));
+  out.system_frame = kDefaultSystemFrame;
+  readString(values, "system_frame", &out.system_frame);
+  if (out.system_frame.empty() || out.system_frame[0] == '/')
+    throw ParameterError(badParameter(
+        "system_frame", "must be a non-empty frame name without a leading '/' (got '" + out.system_frame + "')"));
   return out;
 }
 

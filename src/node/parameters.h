@@ -18,6 +18,7 @@
 #include "mscr/mscr_scratch.h"
 #include "mscr/mscr_space.h"
 #include "mscr/mscr_state.h"
+#include "mscr/mscr_system.h"
 #include "mscr/mscr_workspace_map.h"
 
 namespace mscr_planner {
@@ -56,6 +57,7 @@ struct CoreDeleter {
   void operator()(mscr_space_map *m) const { mscr_space_map_free(m); }
   void operator()(mscr_path_plan *p) const { mscr_path_plan_free(p); }
   void operator()(mscr_path_track *t) const { mscr_path_track_free(t); }
+  void operator()(mscr_system *s) const { mscr_system_free(s); }
 };
 using CatheterPtr = std::unique_ptr<mscr_catheter, CoreDeleter>;
 using DesignPtr = std::unique_ptr<mscr_design, CoreDeleter>;
@@ -64,6 +66,7 @@ using ScratchPtr = std::unique_ptr<mscr_scratch, CoreDeleter>;
 using StatePtr = std::unique_ptr<mscr_state, CoreDeleter>;
 using PlanPtr = std::unique_ptr<mscr_path_plan, CoreDeleter>;
 using TrackPtr = std::unique_ptr<mscr_path_track, CoreDeleter>;
+using SystemPtr = std::unique_ptr<mscr_system, CoreDeleter>;
 
 // Everything the parameters decide, checked.
 struct NodeParameters {
@@ -85,6 +88,11 @@ struct NodeParameters {
   bool command_on_click = false;   // ~command_on_click: a clicked target also publishes ~field_command
   mscr_path_spec path;             // the core's defaults with the shaft and ~max_field_rate [T/s], ~max_turn_rate
                                    // [rad/s], ~max_advance_rate [m/s]
+  std::string system_calibration;  // ~system_calibration: the navigation system's calibration file (empty: ideal)
+  std::string system_limits;       // ~system_limits: its limits file (empty: no limits; needs system_calibration)
+  std::string system_frame;        // ~system_frame, default "mns": the frame of the calibration
+  SystemPtr system;                // the system those files make, or the ideal one (loadSystem, system.h); not set
+                                   // by checkParameters, which reads no file
 };
 
 // Check the private parameters given as a mapping from key to value (the keys of a design file: design is required,

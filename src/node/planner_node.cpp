@@ -23,6 +23,8 @@ XmlRpc::XmlRpcValue readValues(ros::NodeHandle& nh)
 PlannerNode::PlannerNode(const ros::NodeHandle& private_nh)
     : nh_(private_nh), values_(readValues(nh_)), parameters_(checkParameters(values_))
 {
+  // The navigation system's files, read before anything is advertised: a bad one stops the node like a bad parameter.
+  parameters_.system = loadSystem(parameters_);
   const std::string clicked_point_topic = parameters_.clicked_point_topic;
   const bool command_on_click = parameters_.command_on_click;
   core_.reset(new NodeCore(nh_, registry_, parameters_));
@@ -38,11 +40,11 @@ PlannerNode::PlannerNode(const ros::NodeHandle& private_nh)
     if (topic.second == ros::message_traits::datatype<geometry_msgs::PointStamped>())
       clicks = "on " + topic.first + (command_on_click ? " (commanded)" : " (previewed)");
   ROS_INFO("mscr_planner: %zu voxels, K = %zu (%s scheme), max_field %g T, force band [%g, %g] N, advances [%g, %g] "
-           "m%s, frame '%s', clicked points %s",
+           "m%s, frame '%s', clicked points %s, navigation system %s",
            c.design->n_voxels, c.rod->n_elements, mscr_scheme_name(c.rod->scheme), c.design->max_field,
            c.design->force_min, c.design->force_max,
            c.advance_min, c.advance_max, c.shaft.rigid ? " (rigid shaft)" : "", c.frame_id.c_str(),
-           clicked_point_topic.empty() ? "ignored" : clicks.c_str());
+           clicked_point_topic.empty() ? "ignored" : clicks.c_str(), c.system->describe().c_str());
   // Last, so that nothing can throw once the thread runs (a joinable thread must not be destroyed).
   workspace_->start();
 }

@@ -68,6 +68,12 @@ void ReachService::reach(const Reach::Request& request, Reach::Response& respons
     return;
   response.target_in_frame = in_frame;
   const geometry_msgs::Point& target = in_frame.point;
+  // A commanded field needs its coil currents at the clamp: placed before the solve, outside the mutex.
+  ClampPlacement clamp;
+  if (command && !core_.system->place(&clamp, &response.message)) {
+    response.status = Reach::Response::TRANSFORM_FAILED;
+    return;
+  }
   const double lo = request.fix_advance ? request.advance : core_.advance_min;
   const double hi = request.fix_advance ? request.advance : core_.advance_max;
 
@@ -159,6 +165,12 @@ void ReachService::reach(const Reach::Request& request, Reach::Response& respons
   }
   // The answer's state is the kit's free state, at the answer's advance: for the centreline and for ~contact.
   const mscr_state& answer = *kit->free_state;
+  // A field the coils cannot make is not commanded, and the answer is not the start of ~contact.
+  CoilCurrents currents;
+  std::string warning;
+  if (command && !core_.fieldCurrents(clamp, r.field, r.field_angle, r.azimuth, &currents, &response.status,
+                                      &response.message, &warning))
+    return;
   if (command) {
     NodeCore::LastReach& last = core_.last_reach;
     if (last.state->n_elements != answer.n_elements) {
@@ -187,10 +199,11 @@ void ReachService::reach(const Reach::Request& request, Reach::Response& respons
                               "advance %.6g m (%s %s)%s",
                               r.tip[0], r.tip[1], r.tip[2], r.distance, r.field, r.field_angle, r.azimuth, r.advance,
                               guess, where.c_str(), pressing.c_str());
+  if (!warning.empty()) response.message += "; warning: " + warning;
   const std_msgs::Header h = core_.header();
   core_.publishCenterline(*kit->rod, answer, r.azimuth, h, response.centerline);
   core_.markers.showTarget(h, target);
-  core_.publishField(h, r.field, r.field_angle, r.azimuth, r.advance, command);
+  core_.publishField(h, r.field, r.field_angle, r.azimuth, r.advance, command, &currents);
   response.direct_safe = core_.tracker.directMove(pathPoint(r.field, r.field_angle, r.azimuth, r.advance),
                                                   &response.direct_message);
 }

@@ -17,6 +17,7 @@ add_executable(${PROJECT_NAME}_node
   src/node/reach_service.cpp
   src/node/state_tracker.cpp
   src/node/status_table.cpp
+  src/node/system.cpp
   src/node/workspace_service.cpp)
 target_link_libraries(${PROJECT_NAME}_node mscr_core Threads::Threads ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_node ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
@@ -38,9 +39,11 @@ if(CATKIN_ENABLE_TESTING)
   find_package(roslaunch REQUIRED)
 
   # The parameter check alone, without a master.
-  catkin_add_gtest(test_node_parameters test/ros/test_parameters.cpp src/node/parameters.cpp)
+  catkin_add_gtest(test_node_parameters test/ros/test_parameters.cpp src/node/parameters.cpp src/node/system.cpp
+                   src/node/status_table.cpp)
   target_include_directories(test_node_parameters PRIVATE ${PROJECT_SOURCE_DIR}/src/node)
   target_link_libraries(test_node_parameters mscr_core ${catkin_LIBRARIES})
+  add_dependencies(test_node_parameters ${${PROJECT_NAME}_EXPORTED_TARGETS})
 
   # The current-state tracker and the status table, without a master.
   catkin_add_gtest(test_node_state_tracker test/ros/test_state_tracker.cpp src/node/state_tracker.cpp)
@@ -91,6 +94,10 @@ if(CATKIN_ENABLE_TESTING)
   # A bad parameter file stops the node at startup with one line and a non-zero exit.
   add_rostest(test/ros/bad_parameters.test DEPENDENCIES ${PROJECT_NAME}_node)
 
+  # A navigation system of coils: the currents beside every commanded field make it at the clamp placed by tf, the
+  # refusals without a transform or beyond the coils, the ideal system's silence, bad calibration and limits files.
+  add_rostest(test/ros/system.test DEPENDENCIES ${PROJECT_NAME}_node mscr)
+
   # The master killed and started again: the node is found again without a restart. The test starts its own master
   # (rostest's would be the one killed), so it runs as a plain script in the devel environment.
   add_test(NAME ros.master_restart
@@ -108,6 +115,7 @@ if(CATKIN_ENABLE_TESTING)
   roslaunch_add_file_check(test/ros/space.test USE_TEST_DEPENDENCIES)
   roslaunch_add_file_check(test/ros/paths.test USE_TEST_DEPENDENCIES)
   roslaunch_add_file_check(test/ros/hostile.test USE_TEST_DEPENDENCIES)
+  roslaunch_add_file_check(test/ros/system.test USE_TEST_DEPENDENCIES)
 
   # catkin_lint reports nothing on the package, notices included.
   find_program(CATKIN_LINT catkin_lint)

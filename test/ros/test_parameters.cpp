@@ -10,6 +10,7 @@
 
 #include "mscr/mscr_design.h"
 #include "parameters.h"
+#include "system.h"
 
 namespace {
 
@@ -226,6 +227,72 @@ TEST(NodeParameters, WorkBeyondTheBoundsIsRefused)
   EXPECT_NE(line.find("1767 elements"), std::string::npos) << line;
   v["workspace_map"] = false;
   EXPECT_EQ(refusal(v), "");
+}
+
+// The navigation system's parameters: file names and a frame, read here; the files are read by loadSystem.
+TEST(NodeParameters, TheNavigationSystemsFilesAndFrame)
+{
+  XmlRpc::XmlRpcValue v = defaults();
+  NodeParameters p = checkParameters(v);
+  EXPECT_EQ(p.system_calibration, "");
+  EXPECT_EQ(p.system_limits, "");
+  EXPECT_EQ(p.system_frame, "mns");
+  EXPECT_FALSE(p.system);  // checkParameters reads no file
+  v["system_calibration"] = std::string("/no/such/calibration.yaml");
+  v["system_limits"] = std::string("/no/such/limits.yaml");
+  v["system_frame"] = std::string("octomag");
+  p = checkParameters(v);
+  EXPECT_EQ(p.system_calibration, "/no/such/calibration.yaml");
+  EXPECT_EQ(p.system_limits, "/no/such/limits.yaml");
+  EXPECT_EQ(p.system_frame, "octomag");
+
+  struct Case {
+    const char *key;
+    XmlRpc::XmlRpcValue value;
+    const char *word;
+  };
+  const Case cases[] = {
+      {"system_calibration", XmlRpc::XmlRpcValue(3), "~system_calibration: must be a string"},
+      {"system_limits", XmlRpc::XmlRpcValue(true), "~system_limits: must be a string"},
+      {"system_frame", XmlRpc::XmlRpcValue(std::string("")), "~system_frame"},
+      {"system_frame", XmlRpc::XmlRpcValue(std::string("/mns")), "~system_frame"},
+  };
+  for (const Case &c : cases) {
+    XmlRpc::XmlRpcValue bad = defaults();
+    bad[c.key] = c.value;
+    const std::string line = refusal(bad);
+    EXPECT_NE(line.find(c.word), std::string::npos) << c.key << ": '" << line << "'";
+  }
+  // Limits without the coils they limit.
+  XmlRpc::XmlRpcValue limits_alone = defaults();
+  limits_alone["system_limits"] = std::string("limits.yaml");
+  const std::string line = refusal(limits_alone);
+  EXPECT_NE(line.find("~system_limits"), std::string::npos) << line;
+  EXPECT_NE(line.find("~system_calibration"), std::string::npos) << line;
+}
+
+// loadSystem: no calibration is the ideal system of the design's max_field; a file that cannot be read stops the
+// node with the core's sentence, which names the file, under the parameter that named it.
+TEST(NodeParameters, LoadSystem)
+{
+  XmlRpc::XmlRpcValue v = defaults();
+  NodeParameters p = checkParameters(v);
+  mscr_planner::SystemPtr ideal = mscr_planner::loadSystem(p);
+  ASSERT_TRUE(ideal);
+  EXPECT_TRUE(mscr_system_is_ideal(ideal.get()));
+  EXPECT_EQ(mscr_system_ideal_max_field(ideal.get()), 0.08);
+
+  v["system_calibration"] = std::string("/no/such/calibration.yaml");
+  p = checkParameters(v);
+  std::string line;
+  try {
+    mscr_planner::loadSystem(p);
+  } catch (const ParameterError &e) {
+    line = e.what();
+  }
+  EXPECT_EQ(line.compare(0, 42, "mscr_planner: bad parameter ~system_calibr"), 0) << line;
+  EXPECT_NE(line.find("/no/such/calibration.yaml"), std::string::npos) << line;
+  EXPECT_EQ(line.find('\n'), std::string::npos) << line;
 }
 
 // A newline in a string parameter quoted by the refusal is written as \x0a: the refusal stays one line.

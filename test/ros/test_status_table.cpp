@@ -30,6 +30,8 @@ TEST(StatusTable, EveryCoreStatusHasItsServiceStatus)
       {MSCR_EFORMAT, Reach::Response::SOLVER_FAILED},
       {MSCR_ECANCELED, Reach::Response::SOLVER_FAILED},
       {MSCR_EUNSAFE, Reach::Response::UNSAFE_PATH},
+      // The navigation system's coils cannot make the field.
+      {MSCR_ECURRENT, Reach::Response::CURRENT_LIMIT},
   };
   // Every status of the enum, in order, is in the list above.
   int next = MSCR_OK;
@@ -37,12 +39,12 @@ TEST(StatusTable, EveryCoreStatusHasItsServiceStatus)
     EXPECT_EQ(static_cast<int>(row.core), next++);
     EXPECT_EQ(serviceStatus(row.core), row.service) << mscr_strerror(row.core);
   }
-  EXPECT_EQ(next, static_cast<int>(MSCR_EUNSAFE) + 1);
+  EXPECT_EQ(next, static_cast<int>(MSCR_ECURRENT) + 1);
 }
 
 TEST(StatusTable, AValueOutsideTheEnumIsASolverFailure)
 {
-  EXPECT_EQ(serviceStatus(static_cast<mscr_status>(MSCR_EUNSAFE + 1)), Reach::Response::SOLVER_FAILED);
+  EXPECT_EQ(serviceStatus(static_cast<mscr_status>(MSCR_ECURRENT + 1)), Reach::Response::SOLVER_FAILED);
   EXPECT_EQ(serviceStatus(static_cast<mscr_status>(-1)), Reach::Response::SOLVER_FAILED);
 }
 

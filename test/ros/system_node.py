@@ -1,0 +1,299 @@
+#!/usr/bin/python3
+"""The node with a navigation system of coils (the 8-coil example of config/systems/): every field it commands on
+~field_command comes with its coil currents on ~coil_currents, under the same header, and those currents make that
+field at the clamp, placed in the system's frame by tf (checked with `mscr field`, the core's forward model, and the
+rotation written out here). Without the clamp's transform the answer says so and nothing is commanded; a field beyond
+the coils is refused with CURRENT_LIMIT and the largest feasible field; the node keeps serving after bad requests. The
+ideal system (no calibration) publishes no currents. A bad calibration or limits file stops the node at startup with
+the file's error.
+"""
+import json
+import math
+import os
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+import unittest
+
+import roslib.packages
+import rosgraph
+import rosparam
+import rospy
+import rostest
+import tf2_ros
+from geometry_msgs.msg import TransformStamped
+from mscr_planner.msg import CoilCurrents, FieldCommand
+from mscr_planner.srv import Contact, ContactRequest, Predict, Reach, ReachRequest
+
+PKG = 'mscr_planner'
+SYSTEM_NODE = '/mscr_planner_system'
+IDEAL_NODE = '/mscr_planner_ideal'
+HERE = os.path.dirname(os.path.abspath(__file__))
+DEFAULT = os.path.join(os.path.dirname(os.path.dirname(HERE)), 'config', 'default.yaml')
+STARTUP_TIMEOUT = 60.0  # [s]
+MESSAGE_TIMEOUT = 5.0  # [s] for a message that must come
+QUIET_TIME = 1.0  # [s] for a message that must not come
+# Where the clamp sits in the system's frame: a translation inside the workspace and a rotation of no symmetry.
+CLAMP_XYZ = (0.004, -0.006, 0.005)
+CLAMP_RPY = (0.3, -0.2, 0.7)
+# Far from every coil, where the coils make only a fraction of a millitesla.
+FAR_XYZ = (0.0, 0.0, 2.0)
+# The forward model agrees with the field asked for to 1e-12 T (the core's backward model), 1e-9 mT.
+FIELD_TOLERANCE_MT = 1e-9
+
+
+def executable(name):
+    found = roslib.packages.find_node(PKG, name)
+    if not found:
+        raise RuntimeError('%s not found: build the package first' % name)
+    return found[0]
+
+
+def quaternion(roll, pitch, yaw):
+    """(x, y, z, w) of Rz(yaw) Ry(pitch) Rx(roll)."""
+    cr, sr = math.cos(0.5 * roll), math.sin(0.5 * roll)
+    cp, sp = math.cos(0.5 * pitch), math.sin(0.5 * pitch)
+    cy, sy = math.cos(0.5 * yaw), math.sin(0.5 * yaw)
+    return (sr * cp * cy - cr * sp * sy, cr * sp * cy + sr * cp * sy, cr * cp * sy - sr * sp * cy,
+            cr * cp * cy + sr * sp * sy)
+
+
+def rotation(roll, pitch, yaw):
+    """Rz(yaw) Ry(pitch) Rx(roll) as rows, written from the elementary rotations (not from the quaternion)."""
+    def mul(a, b):
+        return [[sum(a[i][k] * b[k][j] for k in range(3)) for j in range(3)] for i in range(3)]
+    c, s = math.cos, math.sin
+    rx = [[1, 0, 0], [0, c(roll), -s(roll)], [0, s(roll), c(roll)]]
+    ry = [[c(pitch), 0, s(pitch)], [0, 1, 0], [-s(pitch), 0, c(pitch)]]
+    rz = [[c(yaw), -s(yaw), 0], [s(yaw), c(yaw), 0], [0, 0, 1]]
+    return mul(rz, mul(ry, rx))
+
+
+class Latest(object):
+    """The messages of a topic, as they come."""
+
+    def __init__(self, topic, kind):
+        self.lock = threading.Lock()
+        self.messages = []
+        self.sub = rospy.Subscriber(topic, kind, self.take)
+
+    def take(self, msg):
+        with self.lock:
+            self.messages.append(msg)
+
+    def count(self):
+        with self.lock:
+            return len(self.messages)
+
+    def wait_beyond(self, count, timeout):
+        """The first message after the first count ones, or None after timeout."""
+        deadline = time.time() + timeout
+        while time.time() < deadline:
+            with self.lock:
+                if len(self.messages) > count:
+                    return self.messages[count]
+            time.sleep(0.02)
+        return None
+
+
+class SystemNode(unittest.TestCase):
+
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node('system_node_test', anonymous=True)
+        cls.tool = executable('mscr')
+        cls.node = executable('mscr_planner_node')
+        cls.calibration = rospy.get_param(SYSTEM_NODE + '/system_calibration')
+        cls.limits = rospy.get_param(SYSTEM_NODE + '/system_limits')
+        cls.frame_id = rospy.get_param(SYSTEM_NODE + '/frame_id', 'mscr_base')
+        cls.system_frame = rospy.get_param(SYSTEM_NODE + '/system_frame', 'mns')
+        for node in (SYSTEM_NODE, IDEAL_NODE):
+            for service in ('reach', 'contact', 'predict'):
+                rospy.wait_for_service(node + '/' + service, timeout=STARTUP_TIMEOUT)
+        cls.reach = rospy.ServiceProxy(SYSTEM_NODE + '/reach', Reach)
+        cls.contact = rospy.ServiceProxy(SYSTEM_NODE + '/contact', Contact)
+        cls.predict = rospy.ServiceProxy(SYSTEM_NODE + '/predict', Predict)
+        cls.commands = Latest(SYSTEM_NODE + '/field_command', FieldCommand)
+        cls.currents = Latest(SYSTEM_NODE + '/coil_currents', CoilCurrents)
+        cls.broadcaster = tf2_ros.StaticTransformBroadcaster()
+        # A target the rod reaches: the tip of the step-1 equilibrium at 20 mT, 150 degrees.
+        tip = cls.predict(field_strength=0.020, field_angle=math.radians(150.0)).tip
+        cls.target = (tip.x, tip.y, tip.z)
+
+    def place_clamp(self, xyz, rpy):
+        t = TransformStamped()
+        t.header.stamp = rospy.Time.now()
+        t.header.frame_id = self.system_frame
+        t.child_frame_id = self.frame_id
+        t.transform.translation.x, t.transform.translation.y, t.transform.translation.z = xyz
+        q = quaternion(*rpy)
+        t.transform.rotation.x, t.transform.rotation.y, t.transform.rotation.z, t.transform.rotation.w = q
+        self.broadcaster.sendTransform(t)
+
+    def reach_target(self, x=None):
+        request = ReachRequest()
+        request.target.point.x, request.target.point.y, request.target.point.z = self.target
+        if x is not None:
+            request.target.point.x = x
+        return self.reach(request)
+
+    def field_of(self, names, currents, at):
+        """`mscr field` of the currents at the point [m]: the field [mT] in the system's frame."""
+        self.assertEqual(len(names), len(currents))
+        run = subprocess.run([self.tool, 'field', '--system', self.calibration, '--currents-A',
+                              ','.join(repr(c) for c in currents), '--at-m', ','.join(repr(v) for v in at),
+                              '--json'], stdin=subprocess.DEVNULL, capture_output=True, text=True, timeout=60)
+        self.assertEqual(run.returncode, 0, run.stderr)
+        answer = json.loads(run.stdout)
+        self.assertEqual(answer['coil_names'], list(names))
+        return answer['field_vector_mT']
+
+    def check_commanded(self, before_commands, before_currents, what):
+        """The next FieldCommand and CoilCurrents: same header, and the currents make the command's field, turned
+        into the system's frame, at the clamp."""
+        command = self.commands.wait_beyond(before_commands, MESSAGE_TIMEOUT)
+        currents = self.currents.wait_beyond(before_currents, MESSAGE_TIMEOUT)
+        self.assertIsNotNone(command, what + ': no FieldCommand')
+        self.assertIsNotNone(currents, what + ': no CoilCurrents beside the FieldCommand')
+        self.assertEqual(currents.header.stamp, command.header.stamp, what)
+        self.assertEqual(currents.header.frame_id, command.header.frame_id, what)
+        self.assertEqual(len(currents.coil_names), 8, what)
+        self.assertEqual(len(currents.currents), 8, what)
+        r = rotation(*CLAMP_RPY)
+        b = (command.field.x, command.field.y, command.field.z)
+        wanted = [1000.0 * sum(r[i][k] * b[k] for k in range(3)) for i in range(3)]
+        made = self.field_of(currents.coil_names, currents.currents, CLAMP_XYZ)
+        for m, w in zip(made, wanted):
+            self.assertAlmostEqual(m, w, delta=FIELD_TOLERANCE_MT, msg='%s: %r made, %r wanted' % (what, made, wanted))
+        self.assertGreater(math.sqrt(sum(w * w for w in wanted)), 1.0, what + ': a field of some mT')
+        return currents
+
+    def test_1_no_transform_no_command(self):
+        """Before the clamp is placed in the system's frame: the answer says so, and nothing is commanded."""
+        commands, currents = self.commands.count(), self.currents.count()
+        r = self.reach_target()
+        self.assertFalse(r.success)
+        self.assertEqual(r.status, r.TRANSFORM_FAILED, r.message)
+        self.assertIn("'%s' to '%s'" % (self.frame_id, self.system_frame), r.message)
+        c = self.contact(force=0.1, from_last_reach=False, field_strength=0.02, field_angle=math.radians(150.0))
+        self.assertEqual(c.status, c.TRANSFORM_FAILED, c.message)
+        self.assertIsNone(self.commands.wait_beyond(commands, QUIET_TIME), 'a field was commanded without currents')
+        self.assertEqual(self.currents.count(), currents)
+
+    def test_2_currents_beside_every_command(self):
+        self.place_clamp(CLAMP_XYZ, CLAMP_RPY)
+        commands, currents = self.commands.count(), self.currents.count()
+        r = self.reach_target()
+        self.assertTrue(r.success, r.message)
+        self.check_commanded(commands, currents, '~reach')
+        commands, currents = self.commands.count(), self.currents.count()
+        c = self.contact(force=0.1, from_last_reach=True)
+        self.assertTrue(c.success, c.message)
+        self.check_commanded(commands, currents, '~contact from the last reach')
+
+    def test_3_beyond_the_coils_and_bad_requests(self):
+        """Far from the coils the field is beyond them: CURRENT_LIMIT with the largest feasible field, nothing
+        commanded; bad requests are refused; then the node serves as before."""
+        self.place_clamp(FAR_XYZ, CLAMP_RPY)
+        # The static transform replaces the former one once the node's listener has it.
+        deadline = time.time() + MESSAGE_TIMEOUT
+        commands, currents = self.commands.count(), self.currents.count()
+        while True:
+            r = self.reach_target()
+            if r.status != r.OK or time.time() > deadline:
+                break
+            time.sleep(0.1)
+        self.assertFalse(r.success)
+        self.assertEqual(r.status, r.CURRENT_LIMIT, r.message)
+        self.assertIn('largest feasible field', r.message)
+        self.assertGreater(r.field_strength, 0.0, 'the planned field is in the answer')
+        c = self.contact(force=0.1, from_last_reach=False, field_strength=0.02, field_angle=math.radians(150.0))
+        self.assertEqual(c.status, c.CURRENT_LIMIT, c.message)
+        self.place_clamp(CLAMP_XYZ, CLAMP_RPY)
+        time.sleep(0.5)
+        for bad in (float('nan'), float('inf')):
+            r = self.reach_target(x=bad)
+            self.assertEqual(r.status, r.INVALID_REQUEST, r.message)
+        c = self.contact(force=float('nan'), from_last_reach=True)
+        self.assertEqual(c.status, c.INVALID_REQUEST, c.message)
+        c = self.contact(force=50.0, from_last_reach=True)
+        self.assertEqual(c.status, c.FORCE_OUT_OF_BAND, c.message)
+        # Only the far reach before the transform came back may have been commanded.
+        while self.commands.wait_beyond(commands, QUIET_TIME) is not None:
+            commands += 1
+        currents = self.currents.count()
+        r = self.reach_target()
+        self.assertTrue(r.success, r.message)
+        self.check_commanded(commands, currents, '~reach after the bad requests')
+
+    def test_4_ideal_publishes_no_currents(self):
+        ideal_commands = Latest(IDEAL_NODE + '/field_command', FieldCommand)
+        ideal_currents = Latest(IDEAL_NODE + '/coil_currents', CoilCurrents)
+        time.sleep(0.5)
+        before = ideal_commands.count()
+        request = ReachRequest()
+        request.target.point.x, request.target.point.y, request.target.point.z = self.target
+        r = rospy.ServiceProxy(IDEAL_NODE + '/reach', Reach)(request)
+        self.assertTrue(r.success, r.message)
+        self.assertIsNotNone(ideal_commands.wait_beyond(before, MESSAGE_TIMEOUT), 'the ideal node commands its field')
+        self.assertIsNone(ideal_currents.wait_beyond(0, QUIET_TIME), 'the ideal system published currents')
+        published = [t for t, _ in rosgraph.Master('/system_node_test').getPublishedTopics('')]
+        self.assertNotIn(IDEAL_NODE + '/coil_currents', published)
+        self.assertIn(SYSTEM_NODE + '/coil_currents', published)
+
+    def start_node(self, name, params):
+        for loaded, ns in rosparam.load_file(DEFAULT, default_namespace='/' + name):
+            rosparam.upload_params(ns, loaded)
+        rospy.set_param('/%s/workspace_map' % name, False)
+        for key, value in params.items():
+            rospy.set_param('/%s/%s' % (name, key), value)
+        env = dict(os.environ, ROS_MASTER_URI=rosgraph.get_master_uri())
+        return subprocess.Popen([self.node, '__name:=' + name], stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
+                                stderr=subprocess.PIPE, text=True, env=env)
+
+    def test_5_bad_files_stop_the_node(self):
+        failures = []
+        with tempfile.TemporaryDirectory() as tmp:
+            both = os.path.join(tmp, 'both_coefficients.yaml')
+            with open(self.calibration) as f:
+                text = f.read()
+            # Every source given both coefficients: the reader refuses the first.
+            with open(both, 'w') as f:
+                f.write(text.replace('A_Coeff: ~', 'A_Coeff:\n      - 1.0e-6'))
+            short_limits = os.path.join(tmp, 'three_limits.yaml')
+            with open(short_limits, 'w') as f:
+                f.write('max_currents:\n  - 35\n  - 35\n  - 35\n')
+            missing = os.path.join(tmp, 'missing.yaml')
+            cases = [
+                ({'system_calibration': missing}, ['system_calibration', 'missing.yaml']),
+                ({'system_calibration': both}, ['system_calibration', 'both_coefficients.yaml']),
+                ({'system_calibration': self.calibration, 'system_limits': short_limits},
+                 ['system_limits', 'three_limits.yaml']),
+                ({'system_calibration': self.calibration, 'system_limits': missing}, ['system_limits', 'missing.yaml']),
+                ({'system_limits': self.limits}, ['system_limits', 'system_calibration']),
+                ({'system_calibration': self.calibration, 'system_frame': '/mns'}, ['system_frame']),
+                ({'system_calibration': 3}, ['system_calibration', 'string']),
+            ]
+            for i, (params, words) in enumerate(cases):
+                proc = self.start_node('bad_system_%d' % i, params)
+                try:
+                    _, err = proc.communicate(timeout=STARTUP_TIMEOUT)
+                except subprocess.TimeoutExpired:
+                    proc.kill()
+                    proc.communicate()
+                    failures.append('%r: the node kept running' % params)
+                    continue
+                lines = [line for line in err.splitlines() if line.strip()]
+                if proc.returncode == 0:
+                    failures.append('%r: exit status 0' % params)
+                elif len(lines) != 1:
+                    failures.append('%r: expected one line on stderr, got %r' % (params, lines))
+                elif not all(w in lines[0] for w in words + ['mscr_planner']):
+                    failures.append('%r: %r does not name %r' % (params, lines[0], words))
+        self.assertEqual(failures, [], '\n'.join(failures))
+
+
+if __name__ == '__main__':
+    rostest.rosrun(PKG, 'system_node', SystemNode, sys.argv)

@@ -1,5 +1,7 @@
 /* Benchmarks of the solver core on one thread: a step-1 continuation step, a whole step-1 ramp, a step-2 ramp, a
- * design score and a reach, for K = 100, 400 and 1600. Prints the median (and the 90th percentile) of repeated runs.
+ * design score and a reach, for K = 100, 400 and 1600, in both schemes side by side (paper, then second-order, runs
+ * alternated so that a drift of the machine shows in both). Prints the median (and the 90th percentile) of repeated
+ * runs.
  * Usage: bench_core [repeats [out_of_plane]]: out_of_plane 1 adds the out-of-plane verdict to every returned state,
  * as the solvers do by default (0, the default here, times the planar work alone, comparable with earlier versions). */
 #include <gsl/gsl_errno.h>
@@ -23,10 +25,13 @@ static int by_value(const void *a, const void *b)
   return (x > y) - (x < y);
 }
 
+static const char *scheme_now = "";
+
 static void report(const char *what, size_t k, double *t, int n)
 {
   qsort(t, (size_t)n, sizeof *t, by_value);
-  printf("  %-44s K=%-5zu median %9.2f us   p90 %9.2f us\n", what, k, 1e6 * t[n / 2], 1e6 * t[(9 * n) / 10]);
+  printf("  %-40s K=%-5zu %-12s median %9.2f us   p90 %9.2f us\n", what, k, scheme_now, 1e6 * t[n / 2],
+         1e6 * t[(9 * n) / 10]);
 }
 
 int main(int argc, char **argv)
@@ -43,10 +48,14 @@ int main(int argc, char **argv)
   mscr_material m;
   mscr_material_default(&m);
   printf("mscr core benchmarks, one thread, %d repeats each (default design [0.2,0,1,1,1,0,1,0,1,1])\n", repeats);
-  for (size_t k = 100; k <= 1600; k *= 4) {
+  const mscr_scheme schemes[2] = {MSCR_SCHEME_PAPER, MSCR_SCHEME_SECOND_ORDER};
+  for (size_t run = 0; run < 6; run++) {
+    const size_t k = (size_t)100 << (2 * (run / 2));
     mscr_params p;
     mscr_params_default(&p);
     p.elements = k;
+    p.scheme = schemes[run % 2];
+    scheme_now = mscr_scheme_name(p.scheme);
     /* The planar solvers' own work, comparable across versions: the out-of-plane verdict that every returned state
      * now carries (about 2.5 us at K = 100, bench_space) is left out unless asked for. */
     p.check_out_of_plane = with_out_of_plane;

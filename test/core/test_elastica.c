@@ -63,11 +63,24 @@ typedef struct {
   mscr_state *s1, *s2;
 } fixture;
 
+/* The scheme of the rods the tests build, and its order: the error of every answer falls as (1/K)^order. */
+static mscr_scheme scheme_under_test = MSCR_SCHEME_PAPER;
+
+static double order_of(mscr_scheme scheme) { return scheme == MSCR_SCHEME_PAPER ? 1.0 : 2.0; }
+
+/* 1 when an error ratio from K to 2K is that of the scheme's order, 2^order, within the fraction tol of it. */
+static int ratio_of_order(double ratio, double tol)
+{
+  const double want = pow(2.0, order_of(scheme_under_test));
+  return ratio > want * (1.0 - tol) && ratio < want * (1.0 + tol);
+}
+
 static void fixture_open(fixture *f, const double *phi, size_t n_voxels, size_t k)
 {
   mscr_material_default(&f->m);
   mscr_params_default(&f->p);
   f->p.elements = k;
+  f->p.scheme = scheme_under_test;
   char why[256];
   if (mscr_rod_from_design(&f->m, phi, n_voxels, &f->p, &f->rod, why, sizeof why) != MSCR_OK) {
     fprintf(stderr, "rod: %s\n", why);
@@ -95,8 +108,9 @@ static double load_of(const fixture *f, double phi, double field)
   return am * field * f->m.length * f->m.length / ei;
 }
 
-/* The tip angle of the finite-difference rod converges to the continuum one at first order in 1/K: halving the
- * element length halves the error, for bending toward either side of the rod and at psi = pi past buckling. */
+/* The tip angle of the finite-difference rod converges to the continuum one at the scheme's order in 1/K: halving the
+ * element length halves the paper's error and quarters the second order's, for bending toward either side of the rod
+ * and at psi = pi past buckling. */
 static void test_uniform_convergence(void)
 {
   const double cases[][2] = {{60.0, 0.03}, {120.0, 0.05}, {150.0, 0.02}, {180.0, 0.05}, {-90.0, 0.07}};
@@ -125,23 +139,28 @@ static void test_uniform_convergence(void)
       err_y[j] = f.s1->tip_y - y_exact;
       fixture_close(&f);
     }
-    /* First order: each halving of the element length halves the error of the tip angle and of the tip position. */
+    /* Each halving of the element length divides the error of the tip angle and of the tip position by 2^order. */
     for (int j = 0; j < 3; j++) {
       const double ratio = err[j] / err[j + 1];
       const double rx = err_x[j] / err_x[j + 1], ry = err_y[j] / err_y[j + 1];
-      CHECK(ratio > 1.9 && ratio < 2.1);
-      CHECK(rx > 1.8 && rx < 2.2);
-      CHECK(ry > 1.8 && ry < 2.2);
+      CHECK_MSG(ratio_of_order(ratio, 0.05), "%s, psi %g deg, K %d: tip angle error ratio %g",
+                mscr_scheme_name(scheme_under_test), cases[c][0], 100 << j, ratio);
+      CHECK_MSG(ratio_of_order(rx, 0.1) && ratio_of_order(ry, 0.1), "%s, psi %g deg, K %d: tip error ratios %g, %g",
+                mscr_scheme_name(scheme_under_test), cases[c][0], 100 << j, rx, ry);
     }
-    CHECK(fabs(err[3]) < 2e-3);
-    CHECK(hypot(err_x[3], err_y[3]) < 1e-4);
+    /* At K = 800: the paper's error is below 2e-3 rad and 0.1 mm, the second order's below 1e-6 rad and 0.1 um. */
+    const int paper = scheme_under_test == MSCR_SCHEME_PAPER;
+    CHECK(fabs(err[3]) < (paper ? 2e-3 : 1e-6));
+    CHECK(hypot(err_x[3], err_y[3]) < (paper ? 1e-4 : 1e-7));
   }
 }
 
-/* The field at which the rod at psi = pi leaves the straight state, by bisection on the tip angle. */
+/* The field at which the rod at psi = pi leaves the straight state, by bisection on the tip angle, to 1e-11 of it:
+ * far finer than the discretisation's error, and short of the last 1e-13, where the bent state's stability is
+ * rounding and the solver may refuse it (MSCR_EMAXITER; seen for the second-order scheme at K = 100). */
 static double buckling_onset(fixture *f, double lo, double hi)
 {
-  for (int i = 0; i < 60; i++) {
+  while (hi - lo > 1e-11 * hi) {
     const double mid = 0.5 * (lo + hi);
     if (mscr_shape_solve(f->rod, mid, M_PI, &f->p, f->w, f->s1) != MSCR_OK) return NAN;
     if (f->s1->tip_angle > 0.0)
@@ -153,7 +172,7 @@ static double buckling_onset(fixture *f, double lo, double hi)
 }
 
 /* At psi = pi a uniform rod stays straight until A M B L^2 / EI = pi^2 / 4 (Euler's load of a clamped-free column),
- * then bends to theta > 0. The discrete rod buckles within O(1/K) of that field. */
+ * then bends to theta > 0. The discrete rod buckles within O((1/K)^order) of that field. */
 static void test_buckling(void)
 {
   double rel[3];
@@ -164,7 +183,7 @@ static void test_buckling(void)
     const double bc = M_PI * M_PI / 4.0 / load_of(&f, 0.2, 1.0);
     const double onset = buckling_onset(&f, 0.5 * bc, 1.5 * bc);
     rel[j] = (onset - bc) / bc;
-    CHECK(fabs(rel[j]) < 2.0 / (double)k);
+    CHECK(fabs(rel[j]) < 2.0 / pow((double)k, order_of(scheme_under_test)));
     /* Below the onset the rod is straight and stable, above it bent upward and stable. */
     CHECK_STATUS(mscr_shape_solve(f.rod, onset * (1.0 - 1e-6), M_PI, &f.p, f.w, f.s1), MSCR_OK);
     CHECK(f.s1->tip_angle == 0.0 && f.s1->stable);
@@ -184,9 +203,52 @@ static void test_buckling(void)
     CHECK_NEAR(f.s1->tip_angle, f.s2->tip_angle, 1e-12);
     fixture_close(&f);
   }
-  /* First order in 1/K. */
-  CHECK(rel[0] / rel[1] > 1.9 && rel[0] / rel[1] < 2.1);
-  CHECK(rel[1] / rel[2] > 1.9 && rel[1] / rel[2] < 2.1);
+  /* The scheme's order in 1/K. */
+  CHECK_MSG(ratio_of_order(rel[0] / rel[1], 0.05) && ratio_of_order(rel[1] / rel[2], 0.05),
+            "%s: buckling field error ratios %g, %g", mscr_scheme_name(scheme_under_test), rel[0] / rel[1],
+            rel[1] / rel[2]);
+}
+
+/* The small-deflection shape of a uniform rod in a field across it (psi = 90 deg): EI theta'' = -A M B gives
+ * theta(s) = q (L s - s^2 / 2), q = A M B / EI, the tip angle q L^2 / 2 and the tip's height q L^3 / 3. At 1 uT the
+ * nonlinear terms are (q L^2)^2 ~ 1e-8 of these and far below the discretisation's error at the K used. The
+ * element angles are the shape's at the elements' midpoints in the second-order scheme (their ends in the paper's):
+ * the largest error over the rod falls at the scheme's order, as do those of the tip. One voxel, so that K = 25. */
+static void test_small_deflection(void)
+{
+  const double phi[1] = {0.2}, field = 1e-6;
+  const size_t ks[] = {25, 50, 100, 200};
+  const size_t nk = sizeof ks / sizeof ks[0];
+  double err_shape[4], err_angle[4], err_y[4];
+  for (size_t j = 0; j < nk; j++) {
+    fixture f;
+    fixture_open(&f, phi, 1, ks[j]);
+    CHECK_STATUS(mscr_shape_solve(f.rod, field, 0.5 * M_PI, &f.p, f.w, f.s1), MSCR_OK);
+    const double l = f.m.length, q = load_of(&f, 0.2, field) / (l * l), ds = f.rod->ds;
+    const double at = scheme_under_test == MSCR_SCHEME_PAPER ? 1.0 : 0.5;
+    double worst = 0.0;
+    for (size_t i = 0; i < ks[j]; i++) {
+      const double s = ((double)i + at) * ds;
+      worst = fmax(worst, fabs(f.s1->theta[i] - q * (l * s - 0.5 * s * s)) / (0.5 * q * l * l));
+    }
+    err_shape[j] = worst;
+    err_angle[j] = (f.s1->tip_angle - 0.5 * q * l * l) / (0.5 * q * l * l);
+    err_y[j] = (f.s1->tip_y - q * l * l * l / 3.0) / (q * l * l * l / 3.0);
+    fixture_close(&f);
+  }
+  for (size_t j = 0; j + 1 < nk; j++) {
+    CHECK_MSG(ratio_of_order(err_shape[j] / err_shape[j + 1], 0.05) && ratio_of_order(err_y[j] / err_y[j + 1], 0.05),
+              "%s, K %zu: small-deflection error ratios: shape %g, tip height %g", mscr_scheme_name(scheme_under_test),
+              ks[j], err_shape[j] / err_shape[j + 1], err_y[j] / err_y[j + 1]);
+    /* The paper's tip angle converges at first order. The second order's is exact here: the tip angle is the sum of
+     * the joints' compliances times the moments they carry, and the midpoints' sum integrates the linear moment of
+     * the small deflection exactly; what is left is the nonlinear term, (q L^2)^2 ~ 1e-9. */
+    if (scheme_under_test == MSCR_SCHEME_PAPER)
+      CHECK_MSG(ratio_of_order(err_angle[j] / err_angle[j + 1], 0.05), "paper, K %zu: tip angle error ratio %g",
+                ks[j], err_angle[j] / err_angle[j + 1]);
+    else
+      CHECK_MSG(fabs(err_angle[j]) < 1e-8, "second order, K %zu: tip angle error %g", ks[j], err_angle[j]);
+  }
 }
 
 /* Step 2 of a uniform rod: the distributed torque equals a tip force A M B, so raising the field to B2 with the tip
@@ -270,11 +332,16 @@ static void test_continuation_step(void)
 int main(void)
 {
   gsl_set_error_handler_off();
-  test_uniform_convergence();
-  test_buckling();
-  test_uniform_contact_force();
-  test_zero_field();
-  test_mirror_symmetry();
-  test_continuation_step();
+  const mscr_scheme schemes[] = {MSCR_SCHEME_PAPER, MSCR_SCHEME_SECOND_ORDER};
+  for (size_t i = 0; i < sizeof schemes / sizeof schemes[0]; i++) {
+    scheme_under_test = schemes[i];
+    test_uniform_convergence();
+    test_buckling();
+    test_small_deflection();
+    test_uniform_contact_force();
+    test_zero_field();
+    test_mirror_symmetry();
+    test_continuation_step();
+  }
   return mscr_test_report("test_elastica");
 }

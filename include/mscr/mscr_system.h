@@ -7,8 +7,7 @@
  * B_off the field of the calibration's offset coils [T]. docs/system.md gives the model, the formats and the limits.
  *
  * A system is read only after it is made: every function below may be called from several threads at once on one
- * system. No function allocates except mscr_system_ideal, mscr_system_load, mscr_system_parse and
- * mscr_field_limit_at. */
+ * system (and on one field limit). */
 #ifndef MSCR_SYSTEM_H
 #define MSCR_SYSTEM_H
 
@@ -21,7 +20,7 @@ extern "C" {
 #endif
 
 /* The most coils a calibration may name (offsets excluded): the backward model and the linear programmes work in
- * arrays of this size on the stack, so that they allocate nothing. Real systems have 3 to 8. */
+ * arrays of this size on the stack. Real systems have 3 to 8. */
 #define MSCR_SYSTEM_COILS_MAX 32
 
 /* An electromagnetic navigation system, or the ideal one. Opaque. */

@@ -16,6 +16,7 @@
 
 #include "mscr/mscr_system.h"
 #include "mscr_test.h"
+#include "system_private.h"
 
 #define CHECK_WHY(text, needle)                                                                                       \
   do {                                                                                                                \
@@ -374,6 +375,36 @@ static void test_every_order(void)
             CHECK_MSG(fabs(full[i][j] - full[j][i]) <= 1e-6 * scale, "order %d: curl %g", n, full[i][j] - full[j][i]);
       }
       mscr_system_free(s);
+    }
+}
+
+/* The model's own 3 x 3 gradient of one source (before the five rows are packed, which assumes what is tested here):
+ * symmetric (curl-free) with zero trace (divergence-free) at every order, interior and exterior. */
+static void test_gradient_symmetric(void)
+{
+  for (int exterior = 0; exterior <= 1; exterior++)
+    for (size_t order = 1; order <= 7; order++) {
+      double coeff[7];
+      for (size_t n = 0; n < order; n++) coeff[n] = uniform(-1.0, 1.0) * (exterior ? 1e-6 : 1e-2);
+      mscr_system_source src = {.position = {0.01, 0.02, -0.03}, .exterior = exterior, .order = order,
+                                .coeff = coeff};
+      random_unit(src.direction);
+      for (int trial = 0; trial < 50; trial++) {
+        double p[3], b[3] = {0, 0, 0}, g[3][3] = {{0}};
+        random_unit(p);
+        const double dist = uniform(0.02, 0.3);
+        for (int i = 0; i < 3; i++) p[i] = src.position[i] + dist * p[i];
+        mscr_system_source_add(&src, p, 1.0, b, g);
+        double scale = 0.0;
+        for (int i = 0; i < 3; i++)
+          for (int j = 0; j < 3; j++) scale = fmax(scale, fabs(g[i][j]));
+        CHECK_MSG(fabs(g[0][0] + g[1][1] + g[2][2]) <= 1e-13 * scale, "order %zu: trace %g of %g", order,
+                  g[0][0] + g[1][1] + g[2][2], scale);
+        for (int i = 0; i < 3; i++)
+          for (int j = 0; j < i; j++)
+            CHECK_MSG(fabs(g[i][j] - g[j][i]) <= 1e-13 * scale, "order %zu: G_%d%d - G_%d%d = %g of %g", order, i, j, j,
+                      i, g[i][j] - g[j][i], scale);
+      }
     }
 }
 
@@ -1287,6 +1318,7 @@ int main(void)
   test_dipole_closed_form();
   test_interior_and_quadrupole();
   test_every_order();
+  test_gradient_symmetric();
   test_superposition();
   test_reader_good();
   test_reader_bad();

@@ -155,9 +155,10 @@ static void print_design_at(const mscr_certify_space *s, uint64_t index)
 
 static void print_human(const mscr_certify_space *s, const mscr_certify_tally *t)
 {
-  printf("certified over %" PRIu64 " designs (%zu values over %zu voxels, K = %zu, B2 = %g mT, %g deg, force %g to "
-         "%g N)\n",
-         mscr_certify_total(s), s->n_values, s->n_voxels, s->params.elements, s->spec.field2 * MT_PER_T,
+  printf("certified over %" PRIu64 " designs (%zu values over %zu voxels, K = %zu, %s, B2 = %g mT, %g deg, force %g "
+         "to %g N)\n",
+         mscr_certify_total(s), s->n_values, s->n_voxels, s->params.elements, mscr_scheme_name(s->params.scheme),
+         s->spec.field2 * MT_PER_T,
          degrees(s->spec.field_angle), s->spec.force_min, s->spec.force_max);
   printf("  evaluated %" PRIu64 ", feasible %" PRIu64 ", failed %" PRIu64 "\n", t->evaluated, t->feasible, t->failed);
   if (s->floor > -INFINITY) {

@@ -87,8 +87,9 @@ int cmd_contact(const char *cmd, int argc, char **argv)
     }
     json_end(&j);
   } else {
-    printf("contact at B1 = %g mT, B2 = %g mT, %g deg, azimuth %g deg, advance %g m (K = %zu)\n", fa.field_mT, b2_mT,
-           fa.angle_deg, fa.azimuth_deg, m.kit->rod->advance, m.kit->rod->n_elements);
+    printf("contact at B1 = %g mT, B2 = %g mT, %g deg, azimuth %g deg, advance %g m (K = %zu, %s)\n", fa.field_mT,
+           b2_mT, fa.angle_deg, fa.azimuth_deg, m.kit->rod->advance, m.kit->rod->n_elements,
+           mscr_scheme_name(m.kit->rod->scheme));
     if (s == MSCR_EFOLD)
       printf("  no answer at B2: the pinned branch folds at %g mT; the last equilibrium before the fold follows\n",
              st->field * MT_PER_T);

@@ -115,8 +115,9 @@ int cmd_equilibria(const char *cmd, int argc, char **argv)
     if (message) json_string(&j, "message", message);
     json_end(&j);
   } else {
-    printf("equilibria at %g mT, %g deg, azimuth %g deg, advance %g m (K = %zu): %zu\n", fa.field_mT, fa.angle_deg,
-           fa.azimuth_deg, m.kit->rod->advance, m.kit->rod->n_elements, count);
+    printf("equilibria at %g mT, %g deg, azimuth %g deg, advance %g m (K = %zu, %s): %zu\n", fa.field_mT,
+           fa.angle_deg, fa.azimuth_deg, m.kit->rod->advance, m.kit->rod->n_elements,
+           mscr_scheme_name(m.kit->rod->scheme), count);
     if (message) printf("  %s\n", message);
     printf("  %12s  %12s  %12s  %12s  %8s  %12s\n", "tip angle", "tip x [m]", "tip y [m]", "tip z [m]", "in plane",
            "out of plane");

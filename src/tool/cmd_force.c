@@ -88,8 +88,9 @@ int cmd_force(const char *cmd, int argc, char **argv)
                              "not converge");
     json_end(&j);
   } else {
-    printf("force %g N from B1 = %g mT at %g deg, azimuth %g deg, B2 at most %g mT (K = %zu)\n", force, fa.field_mT,
-           fa.angle_deg, fa.azimuth_deg, m.params.max_field * MT_PER_T, m.kit->rod->n_elements);
+    printf("force %g N from B1 = %g mT at %g deg, azimuth %g deg, B2 at most %g mT (K = %zu, %s)\n", force,
+           fa.field_mT, fa.angle_deg, fa.azimuth_deg, m.params.max_field * MT_PER_T, m.kit->rod->n_elements,
+           mscr_scheme_name(m.kit->rod->scheme));
     if (!step1_ok) {
       printf("  no answer: step 1 failed: %s\n", status_message(s));
     } else {

@@ -90,8 +90,8 @@ static void print_planar(const model *m, const double target[3], const mscr_goal
     json_end(&j);
     return;
   }
-  printf("reach (%g, %g) m with at most %g mT (K = %zu)\n", target[0], target[1], g->space.reach.max_field * MT_PER_T,
-         elements);
+  printf("reach (%g, %g) m with at most %g mT (K = %zu, %s)\n", target[0], target[1],
+         g->space.reach.max_field * MT_PER_T, elements, mscr_scheme_name(m->plain->scheme));
   if (s == MSCR_OK)
     printf("  field      %.6g mT at %.4f deg\n", r->field * MT_PER_T, degrees(r->field_angle));
   else
@@ -152,7 +152,8 @@ static void print_space(const model *m, const double target[3], const mscr_goal_
     printf("over the advances %g to %g m", range[0], range[1]);
   else
     printf("at the advance %g m", range[0]);
-  printf(" with at most %g mT (K = %zu)\n", g->space.reach.max_field * MT_PER_T, m->plain->n_elements);
+  printf(" with at most %g mT (K = %zu, %s)\n", g->space.reach.max_field * MT_PER_T, m->plain->n_elements,
+         mscr_scheme_name(m->plain->scheme));
   if (!answered) {
     printf("  no answer: %s\n", why);
     return;

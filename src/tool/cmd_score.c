@@ -66,8 +66,9 @@ static void print_human(const mscr_design *d, const mscr_score_spec *spec, mscr_
 {
   printf("score of ");
   print_phi(d->phi, d->n_voxels);
-  printf(" at B2 = %g mT, %g deg, force band %g to %g N (K = %zu)\n", spec->field2 * MT_PER_T,
-         degrees(spec->field_angle), spec->force_min, spec->force_max, d->elements);
+  printf(" at B2 = %g mT, %g deg, force band %g to %g N (K = %zu, %s)\n", spec->field2 * MT_PER_T,
+         degrees(spec->field_angle), spec->force_min, spec->force_max, d->elements,
+         mscr_scheme_name(mscr_design_scheme(d, MSCR_SCHEME_DESIGN)));
   if (s != MSCR_OK)
     printf("  no score: %s\n", status_message(s));
   else if (!r->feasible)

@@ -67,8 +67,8 @@ int cmd_shape(const char *cmd, int argc, char **argv)
   } else {
     double tip[3];
     mscr_space_from_plane(st->tip_x, st->tip_y, fa.azimuth, tip);
-    printf("shape at %g mT, %g deg, azimuth %g deg, advance %g m (K = %zu)\n", fa.field_mT, fa.angle_deg,
-           fa.azimuth_deg, m.kit->rod->advance, m.kit->rod->n_elements);
+    printf("shape at %g mT, %g deg, azimuth %g deg, advance %g m (K = %zu, %s)\n", fa.field_mT, fa.angle_deg,
+           fa.azimuth_deg, m.kit->rod->advance, m.kit->rod->n_elements, mscr_scheme_name(m.kit->rod->scheme));
     if (s != MSCR_OK)
       printf("  no equilibrium: %s; the last one reached, at %g mT, follows\n", status_message(s),
              st->field * MT_PER_T);

@@ -349,8 +349,9 @@ static int workspace_space(const char *cmd, model *m, const mscr_workspace_map_s
   } else {
     printf("workspace of ");
     print_phi(m->design->phi, m->design->n_voxels);
-    printf(" up to %g mT (K = %zu) over the advances %g to %g m (%zu maps), grid %g mT x %g deg\n",
-           spec->max_field * MT_PER_T, elements, range[0], range[1], map->n_advances,
+    printf(" up to %g mT (K = %zu, %s) over the advances %g to %g m (%zu maps), grid %g mT x %g deg\n",
+           spec->max_field * MT_PER_T, elements, mscr_scheme_name(m->plain->scheme), range[0], range[1],
+           map->n_advances,
            spec->max_field / (n_fields - 1.0) * MT_PER_T, 180.0 / half_turn);
     if (message) printf("  %s\n", message);
     printf("  reachable        section %.2f mm^2 (%zu outline%s), solid of revolution %.1f mm^3\n",
@@ -518,8 +519,8 @@ int cmd_workspace(const char *cmd, int argc, char **argv)
   } else {
     printf("workspace of ");
     print_phi(m.design->phi, m.design->n_voxels);
-    printf(" up to %g mT (K = %zu), grid %g mT x %g deg (%zu x %zu samples)\n", spec.max_field * MT_PER_T,
-           m.kit->rod->n_elements, map->field_step * MT_PER_T, degrees(map->angle_step), map->n_fields, map->n_angles);
+    printf(" up to %g mT (K = %zu, %s), grid %g mT x %g deg (%zu x %zu samples)\n", spec.max_field * MT_PER_T,
+           m.kit->rod->n_elements, mscr_scheme_name(m.kit->rod->scheme), map->field_step * MT_PER_T, degrees(map->angle_step), map->n_fields, map->n_angles);
     if (message) printf("  %s\n", message);
     printf("  reachable        %.2f mm^2 (%zu outline%s, boundary of %zu points)\n", map->reachable_area * M2_TO_MM2,
            map->n_reachable, map->n_reachable == 1 ? "" : "s", map->boundary.n_points);

@@ -202,6 +202,7 @@ if(MSCR_FUZZ)
                    ${CMAKE_CURRENT_SOURCE_DIR}/src/tool/error.c)
   mscr_fuzz_target(phi_list ${F}/fuzz_phi_list.c)
   mscr_fuzz_target(certify_checkpoint ${F}/fuzz_certify_checkpoint.c)
+  mscr_fuzz_target(system ${F}/fuzz_system.c)
   # The node's parameter check needs xmlrpcpp (part of the ROS packages), not roscpp nor catkin.
   find_library(MSCR_XMLRPCPP_LIBRARY xmlrpcpp)
   find_path(MSCR_XMLRPCPP_INCLUDE_DIR xmlrpcpp/XmlRpcValue.h)

@@ -612,6 +612,10 @@ mscr_status mscr_system_parse(const char *calibration, size_t calibration_size, 
   if (st == MSCR_OK && limits) st = read_document(limits, limits_size, limits_name, read_limits, s, why, why_size);
   if (st != MSCR_OK) {
     mscr_system_free(s);
+    /* Names quoted from the file may hold line breaks or other controls: the sentence stays one line. */
+    if (why)
+      for (char *c = why; why_size > 0 && *c; c++)
+        if ((unsigned char)*c < 0x20 || *c == 0x7f) *c = ' ';
     return st;
   }
   *out = s;

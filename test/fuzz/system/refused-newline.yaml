@@ -1,0 +1,2 @@
+System_Name: "a\nb"
+Coil_List: ["c\nd"]

@@ -10,6 +10,9 @@
   <arg name="rpy" default="0 0 0" doc="orientation of frame_id in world_frame [rad], 'ROLL PITCH YAW' (fixed axes)"/>
   <arg name="advance_min" default="" doc="sets ~advance_min [m] when given (default: the design's advance)"/>
   <arg name="advance_max" default="" doc="sets ~advance_max [m] when given (default: the design's advance)"/>
+  <arg name="system_calibration" default=""
+       doc="the navigation system's calibration file, e.g. the package's config/systems/eight_coils.yaml (its frame: ~system_frame, mns; world_frame:=mns places the clamp in it); empty: the ideal system"/>
+  <arg name="system_limits" default="" doc="its limits file (empty: no limits)"/>
   <arg name="rviz" default="false" doc="also start rviz showing the centreline, the target, the field and the workspace"/>
   <arg name="workspace_map" default="true"
        doc="compute the workspace map at startup in the background (~workspace, ~workspace_markers, first guesses of ~reach)"/>
@@ -20,6 +23,8 @@
     <param name="workspace_map" type="bool" value="$(arg workspace_map)"/>
     <param if="$(eval advance_min != '')" name="advance_min" type="double" value="$(arg advance_min)"/>
     <param if="$(eval advance_max != '')" name="advance_max" type="double" value="$(arg advance_max)"/>
+    <param if="$(eval system_calibration != '')" name="system_calibration" value="$(arg system_calibration)"/>
+    <param if="$(eval system_limits != '')" name="system_limits" value="$(arg system_limits)"/>
   </node>
 
   <node unless="$(eval world_frame == '')" name="world_transform" pkg="mscr_planner" type="world_transform.py"

@@ -19,9 +19,16 @@ eight_coils (the OctoMag / CardioMag class): eight coils 45 degrees apart in azi
 
 Run from the repository root: python3 scripts/make_systems.py (it rewrites the four files; the output is
 deterministic). Only the standard library is used.
+
+python3 scripts/make_systems.py --figure MSCR draws docs/system_max_field.svg instead: the largest field at the
+centre of each example along the directions of the x-y and x-z planes, as `MSCR currents` (the built tool, e.g.
+build/mscr) computes it from the files.
 """
+import json
 import math
 import os
+import subprocess
+import sys
 
 HEADER = """# {title}
 # An example navigation system of the mscr_planner project (BSD-3-Clause), in the multipole (MPEM) calibration
@@ -145,5 +152,55 @@ def main():
     report("eight_coils", eight)
 
 
+def max_field(mscr, name, direction):
+    """The largest field [mT] along direction at the centre of config/systems/<name>, by the tool."""
+    root = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
+    system = os.path.join(root, "config", "systems", name + ".yaml")
+    limits = os.path.join(root, "config", "systems", name + "_limits.yaml")
+    field = ",".join("%.9f" % (1000.0 * x) for x in direction)
+    out = subprocess.run([mscr, "currents", "--system", system, "--limits", limits, "--at-m", "0,0,0",
+                          "--field-mT", field, "--json"], capture_output=True, text=True)
+    return json.loads(out.stdout)["max_field_mT"]
+
+
+def figure(mscr):
+    """docs/system_max_field.svg: one polar panel per example, the x-y plane solid and the x-z plane dashed."""
+    size, radius, top, steps = 340, 140.0, 80.0, 120
+    panels = []
+    for index, (name, title) in enumerate([("three_coils", "three_coils (35 A)"), ("eight_coils", "eight_coils (16 A)")]):
+        cx, cy = size * index + size / 2, size / 2 + 20
+        parts = ['<text x="%g" y="24" text-anchor="middle" font-size="15">%s</text>' % (cx, title)]
+        for ring in (20, 40, 60, 80):
+            parts.append('<circle cx="%g" cy="%g" r="%.1f" fill="none" stroke="#ccc"/>' % (cx, cy, radius * ring / top))
+            parts.append('<text x="%g" y="%.1f" font-size="10" fill="#888">%d mT</text>' % (
+                cx + 3, cy - radius * ring / top - 2, ring))
+        parts.append('<line x1="%g" y1="%g" x2="%g" y2="%g" stroke="#ccc"/>' % (cx - radius, cy, cx + radius, cy))
+        parts.append('<line x1="%g" y1="%g" x2="%g" y2="%g" stroke="#ccc"/>' % (cx, cy - radius, cx, cy + radius))
+        parts.append('<text x="%g" y="%g" font-size="11">x</text>' % (cx + radius + 4, cy + 4))
+        for plane, style, label in (((0, 1), "", "y"), ((0, 2), ' stroke-dasharray="5,3"', "z")):
+            points = []
+            for k in range(steps + 1):
+                a = 2.0 * math.pi * k / steps
+                d = [0.0, 0.0, 0.0]
+                d[plane[0]], d[plane[1]] = math.cos(a), math.sin(a)
+                t = max_field(mscr, name, d)
+                points.append("%.1f,%.1f" % (cx + radius * t / top * math.cos(a), cy - radius * t / top * math.sin(a)))
+            parts.append('<polyline points="%s" fill="none" stroke="#1f5fa8" stroke-width="1.6"%s/>' % (
+                " ".join(points), style))
+        parts.append('<text x="%g" y="%g" font-size="11">y (solid), z (dashed)</text>' % (cx - 50, cy - radius - 6))
+        panels.append("\n".join(parts))
+    svg = ('<svg xmlns="http://www.w3.org/2000/svg" width="%d" height="%d" font-family="sans-serif">\n'
+           '<rect width="100%%" height="100%%" fill="white"/>\n%s\n</svg>\n') % (2 * size, size + 40, "\n".join(panels))
+    path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "docs", "system_max_field.svg")
+    with open(path, "w") as f:
+        f.write(svg)
+    print("wrote", os.path.normpath(path))
+
+
 if __name__ == "__main__":
-    main()
+    if len(sys.argv) == 3 and sys.argv[1] == "--figure":
+        figure(sys.argv[2])
+    elif len(sys.argv) == 1:
+        main()
+    else:
+        sys.exit("usage: make_systems.py [--figure MSCR]")

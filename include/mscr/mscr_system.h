@@ -110,7 +110,7 @@ mscr_status mscr_system_currents(const mscr_system *s, const double p[3], const 
 
 /* [T] the largest t >= 0 such that the field t d can be made at p [m] within the limits (d need not be unit; it is
  * normalised): the linear programme max t s.t. A(p) I + B_off = t d, |I_k| <= I_max,k, and with a power limit the
- * convex programme with sum R_k I_k^2 <= P_max (solved by bisection on t, see docs/system.md). INFINITY without limits
+ * convex programme with sum R_k I_k^2 <= P_max (a search on t, see docs/system.md). INFINITY without limits
  * on a system whose coils span every direction at p; 0 when no t >= 0 is feasible (an offset that the currents cannot
  * cancel within the limits); NaN for a d that is zero or not finite, a p not finite, or a field undefined at p. For
  * the ideal system: its max_field. */

@@ -5,7 +5,7 @@
  * columns, the offsets' values, and the limits. The currents of least norm come from the SVD when they keep the
  * limits, and otherwise from an active-set quadratic programme started at a feasible vertex of the current box found
  * by the simplex; the box alone makes the largest field a linear programme, and the power limit makes it convex,
- * solved by bisection on the field with the least power as the test. */
+ * solved by a search on the field (regula falsi) with the least power as the test. */
 #include <float.h>
 #include <math.h>
 #include <stdlib.h>
@@ -18,10 +18,11 @@
 /* Singular values below this times the largest make the rows rank-deficient: the coils cannot make every field (and
  * gradient) there, and the minimum-norm currents would be the noise of the calibration. */
 #define CURRENTS_RANK_TOL 1e-10
-/* The power bisections stop when the bracket is this narrow relative to its upper end. */
-#define POWER_BISECTION_TOL 1e-12
-/* Iterations of each power bisection (the bracket halves each time, so 200 is far beyond the tolerance). */
-#define POWER_BISECTION_MAX 200
+/* The searches of the power limit stop when their bracket is this narrow relative to its scale, or the power this
+ * near its limit (relative). */
+#define POWER_SEARCH_TOL 1e-12
+/* Iterations of each search of the power limit (a bisection would reach the tolerance in some 40). */
+#define POWER_SEARCH_MAX 200
 
 /* The actuation frozen at one point. */
 typedef struct {
@@ -141,51 +142,88 @@ static double least_power(const frozen *f, const double *c, double *currents)
   return power_of(f, currents);
 }
 
+/* f(x) <= 0 where x is feasible: the excess of the power over its limit, as a function of a parameter. */
+typedef double (*excess_fn)(void *ctx, double x);
+
+/* The feasible end of a bracket [x_ok, x_bad] (f(x_ok) <= 0 < f(x_bad), in either order) narrowed onto the root of
+ * the monotone f by the Illinois variant of regula falsi (superlinear, and never losing the bracket), until it is
+ * narrower than x_tol or f(x_ok) is within f_tol of zero. An infinite f(x_bad) (a point the box cannot make) takes a
+ * bisection step. */
+static double illinois(excess_fn fn, void *ctx, double x_ok, double f_ok, double x_bad, double f_bad, double x_tol,
+                       double f_tol)
+{
+  int side = 0;
+  for (int i = 0; i < POWER_SEARCH_MAX && fabs(x_bad - x_ok) > x_tol && f_ok < -f_tol; i++) {
+    double x = 0.5 * (x_ok + x_bad);
+    if (isfinite(f_bad) && f_bad > f_ok) {
+      const double secant = x_ok - f_ok * (x_bad - x_ok) / (f_bad - f_ok);
+      if ((secant - x_ok) * (secant - x_bad) < 0.0) x = secant;
+    }
+    const double fx = fn(ctx, x);
+    if (fx <= 0.0) {
+      x_ok = x, f_ok = fx;
+      if (side < 0) f_bad *= 0.5;
+      side = -1;
+    } else {
+      x_bad = x, f_bad = fx;
+      if (side > 0) f_ok *= 0.5;
+      side = 1;
+    }
+  }
+  return x_ok;
+}
+
+/* The least-norm search with the power binding: the currents of |I|^2 + mu sum R I^2 within the box for one mu. */
+typedef struct {
+  const frozen *f;
+  const double *c;
+  double best[MSCR_LP_COLS]; /* the feasible currents of the feasible end so far */
+} mu_search;
+
+static double power_excess_at_mu(void *ctx, double mu)
+{
+  mu_search *m = ctx;
+  const frozen *f = m->f;
+  double w[MSCR_LP_COLS], trial[MSCR_LP_COLS];
+  unsigned char at_bound[MSCR_LP_COLS];
+  for (size_t k = 0; k < f->n; k++) w[k] = 1.0 + mu * f->limits.resistance[k];
+  memcpy(trial, m->best, f->n * sizeof *trial);
+  flags_at_limits(f, trial, at_bound);
+  least_norm(f, m->c, w, trial, at_bound);
+  const double excess = power_of(f, trial) - f->limits.max_power;
+  if (excess <= 0.0) memcpy(m->best, trial, f->n * sizeof *trial);
+  return excess;
+}
+
 /* The currents that make c within every limit, of least norm: 0, or -1 when there are none. currents holds feasible
  * currents of the box on entry (from feasible_start) and the answer on return. */
 static int within_power(const frozen *f, const double *c, double *currents, const unsigned char *box_at_bound)
 {
   least_norm(f, c, NULL, currents, box_at_bound);
-  if (!f->limits.has_power || power_of(f, currents) <= f->limits.max_power) return 0;
+  const double p_max = f->limits.max_power;
+  if (!f->limits.has_power || power_of(f, currents) <= p_max) return 0;
+  const double excess_at_zero = power_of(f, currents) - p_max;
   /* The least power first: when even it is above the limit, nothing is feasible. */
-  double best[MSCR_LP_COLS];
-  memcpy(best, currents, f->n * sizeof *currents);
-  if (least_power(f, c, best) > f->limits.max_power) return -1;
+  mu_search m = {f, c, {0}};
+  memcpy(m.best, currents, f->n * sizeof *currents);
+  if (least_power(f, c, m.best) > p_max) return -1;
   /* The least norm with the power limit binding is the least of |I|^2 + mu sum R I^2 for the mu where the power
-   * meets the limit; the power falls as mu grows (the parametric programme's monotony), so mu is bisected, keeping
-   * the feasible end. */
-  double w[MSCR_LP_COLS], trial[MSCR_LP_COLS];
+   * meets the limit; the power falls as mu grows (the parametric programme's monotony): mu is bracketed from
+   * 1 / max R up by factors of 4 (the least-power currents stand for mu = infinity), then narrowed. */
   double r_max = 0.0;
   for (size_t k = 0; k < f->n; k++) r_max = fmax(r_max, f->limits.resistance[k]);
-  double mu_lo = 0.0, mu_hi = 1.0 / r_max;
-  for (int i = 0; i < POWER_BISECTION_MAX; i++) {
-    for (size_t k = 0; k < f->n; k++) w[k] = 1.0 + mu_hi * f->limits.resistance[k];
-    memcpy(trial, best, f->n * sizeof *trial);
-    unsigned char at_bound[MSCR_LP_COLS];
-    flags_at_limits(f, trial, at_bound);
-    least_norm(f, c, w, trial, at_bound);
-    if (power_of(f, trial) <= f->limits.max_power) {
-      memcpy(best, trial, f->n * sizeof *best);
-      break;
-    }
-    mu_lo = mu_hi;
-    mu_hi *= 4.0;
+  double mu_bad = 0.0, f_bad = excess_at_zero, mu_ok = 1.0 / r_max, f_ok = 0.0;
+  int bracketed = 0;
+  for (int i = 0; i < POWER_SEARCH_MAX && !bracketed; i++) {
+    f_ok = power_excess_at_mu(&m, mu_ok);
+    if (f_ok <= 0.0)
+      bracketed = 1;
+    else
+      mu_bad = mu_ok, f_bad = f_ok, mu_ok *= 4.0;
   }
-  for (int i = 0; i < POWER_BISECTION_MAX && mu_hi - mu_lo > POWER_BISECTION_TOL * mu_hi; i++) {
-    const double mu = 0.5 * (mu_lo + mu_hi);
-    for (size_t k = 0; k < f->n; k++) w[k] = 1.0 + mu * f->limits.resistance[k];
-    memcpy(trial, best, f->n * sizeof *trial);
-    unsigned char at_bound[MSCR_LP_COLS];
-    flags_at_limits(f, trial, at_bound);
-    least_norm(f, c, w, trial, at_bound);
-    if (power_of(f, trial) <= f->limits.max_power) {
-      memcpy(best, trial, f->n * sizeof *best);
-      mu_hi = mu;
-    } else {
-      mu_lo = mu;
-    }
-  }
-  memcpy(currents, best, f->n * sizeof *currents);
+  if (bracketed)
+    illinois(power_excess_at_mu, &m, mu_ok, f_ok, mu_bad, f_bad, POWER_SEARCH_TOL * mu_ok, POWER_SEARCH_TOL * p_max);
+  memcpy(currents, m.best, f->n * sizeof *currents);
   return 0;
 }
 
@@ -269,56 +307,60 @@ static double unlimited_extreme(const frozen *f, const double *d)
   return t >= 0.0 && miss <= tol ? t : 0.0;
 }
 
+/* The excess of the least power over its limit at t d. */
+typedef struct {
+  const frozen *f;
+  const double *d;
+} along_search;
+
+static double power_excess_at_t(void *ctx, double t)
+{
+  const along_search *a = ctx;
+  return least_power_at(a->f, a->d, t) - a->f->limits.max_power;
+}
+
 /* The largest t >= 0 with t d (m values, unit field part) feasible within every limit of f; 0 when none is. */
 static double extreme_along(const frozen *f, const double *d)
 {
   if (!f->has_limits) return unlimited_extreme(f, d);
   const double t_hi = box_extreme(f, d, 1.0);
   if (isnan(t_hi)) return 0.0;
-  if (!f->limits.has_power || least_power_at(f, d, t_hi) <= f->limits.max_power) return t_hi;
-  /* The least power at t d is convex in t on the box's interval [t_lo, t_hi]: the feasible t are an interval, found
-   * from a feasible point by bisection towards t_hi. */
+  if (!f->limits.has_power) return t_hi;
+  const double p_max = f->limits.max_power;
+  const double excess_hi = least_power_at(f, d, t_hi) - p_max;
+  if (excess_hi <= 0.0) return t_hi;
+  /* The least power at t d is convex in t on the box's interval [t_lo, t_hi]: the feasible t are an interval, whose
+   * upper end is narrowed onto from a feasible point. */
   double t_lo = box_extreme(f, d, -1.0);
   if (isnan(t_lo)) t_lo = 0.0;
-  double feasible = NAN;
-  if (least_power_at(f, d, t_lo) <= f->limits.max_power) {
-    feasible = t_lo;
-  } else {
-    /* Golden-section search for the least power's minimum over [t_lo, t_hi] (convex, hence unimodal). */
+  double feasible = t_lo, excess = least_power_at(f, d, t_lo) - p_max;
+  if (excess > 0.0) {
+    /* Golden-section search for the least power's minimum over [t_lo, t_hi] (convex, hence unimodal), stopped at
+     * the first feasible point. */
     const double ratio = 0.5 * (sqrt(5.0) - 1.0);
     double a = t_lo, b = t_hi;
     double x1 = b - ratio * (b - a), x2 = a + ratio * (b - a);
-    double f1 = least_power_at(f, d, x1), f2 = least_power_at(f, d, x2);
-    for (int i = 0; i < POWER_BISECTION_MAX && b - a > POWER_BISECTION_TOL * t_hi; i++) {
-      if (f1 <= f->limits.max_power) {
-        feasible = x1;
-        break;
-      }
-      if (f2 <= f->limits.max_power) {
-        feasible = x2;
-        break;
-      }
-      if (f1 < f2) {
+    double f1 = least_power_at(f, d, x1) - p_max, f2 = least_power_at(f, d, x2) - p_max;
+    for (int i = 0; i < POWER_SEARCH_MAX && b - a > POWER_SEARCH_TOL * t_hi && excess > 0.0; i++) {
+      if (f1 <= 0.0) {
+        feasible = x1, excess = f1;
+      } else if (f2 <= 0.0) {
+        feasible = x2, excess = f2;
+      } else if (f1 < f2) {
         b = x2, x2 = x1, f2 = f1;
         x1 = b - ratio * (b - a);
-        f1 = least_power_at(f, d, x1);
+        f1 = least_power_at(f, d, x1) - p_max;
       } else {
         a = x1, x1 = x2, f1 = f2;
         x2 = a + ratio * (b - a);
-        f2 = least_power_at(f, d, x2);
+        f2 = least_power_at(f, d, x2) - p_max;
       }
     }
-    if (isnan(feasible)) return 0.0;
+    if (excess > 0.0) return 0.0;
   }
-  double lo = feasible, hi = t_hi;
-  for (int i = 0; i < POWER_BISECTION_MAX && hi - lo > POWER_BISECTION_TOL * t_hi; i++) {
-    const double t = 0.5 * (lo + hi);
-    if (least_power_at(f, d, t) <= f->limits.max_power)
-      lo = t;
-    else
-      hi = t;
-  }
-  return lo;
+  along_search s = {f, d};
+  return illinois(power_excess_at_t, &s, feasible, excess, t_hi, excess_hi, POWER_SEARCH_TOL * t_hi,
+                  POWER_SEARCH_TOL * p_max);
 }
 
 /* d as a unit vector in u (m values, the gradient part zero); 0, or -1 for a d that is zero or not finite. */

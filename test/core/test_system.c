@@ -1267,6 +1267,7 @@ static void test_backward_errors(void)
   if (!s) return;
   CHECK_STATUS(mscr_system_currents(s, p, zero, 0, cur, &max_field, why, sizeof why), MSCR_ECURRENT);
   CHECK_WHY(why, "offset");
+  CHECK_WHY(mscr_strerror(MSCR_ECURRENT), "current limits");
   CHECK(max_field == 0.0);
   const double up[3] = {0, 0, 1}, down[3] = {0, 0, -1};
   CHECK(mscr_system_max_field_along(s, p, up) == 0.0);

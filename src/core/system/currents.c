@@ -18,6 +18,9 @@
 /* Singular values below this times the largest make the rows rank-deficient: the coils cannot make every field (and
  * gradient) there, and the minimum-norm currents would be the noise of the calibration. */
 #define CURRENTS_RANK_TOL 1e-10
+/* A part of a direction or of the offset outside the coils' span below this (relative to their size) is rounding:
+ * without limits, the field along it is then as feasible as the span. */
+#define UNLIMITED_SPAN_TOL 1e-9
 /* The searches of the power limit stop when their bracket is this narrow relative to its scale, or the power this
  * near its limit (relative). */
 #define POWER_SEARCH_TOL 1e-12
@@ -124,7 +127,12 @@ static void least_norm(const frozen *f, const double *c, const double *w, double
     cs[i] = c[i] / scale;
   }
   mscr_lp_least_norm(m, n, a, cs, lo, hi, x, at_bound);
-  for (size_t k = 0; k < n; k++) currents[k] = x[k] / root[k];
+  /* Back from the scaled variables; a current the programme put on its limit stays on it exactly (the division
+   * may land an ulp beyond). */
+  for (size_t k = 0; k < n; k++) {
+    const double limit = f->limits.max_current[k];
+    currents[k] = fmin(fmax(x[k] / root[k], -limit), limit);
+  }
 }
 
 /* The flags of the currents at a limit. */
@@ -295,7 +303,7 @@ static double unlimited_extreme(const frozen *f, const double *d)
     dd += rd[i] * rd[i];
     scale = fmax(scale, fmax(fabs(d[i]), fabs(f->off[i])));
   }
-  const double tol = 1e-9 * (scale > 0.0 ? scale : 1.0);
+  const double tol = UNLIMITED_SPAN_TOL * (scale > 0.0 ? scale : 1.0);
   double ro_norm = 0.0;
   for (size_t i = 0; i < m; i++) ro_norm = fmax(ro_norm, fabs(ro[i]));
   if (sqrt(dd) <= tol) return ro_norm <= tol ? INFINITY : 0.0;

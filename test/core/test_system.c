@@ -1311,7 +1311,13 @@ static void test_threads(void)
   thread_job alone = {s, {0}};
   thread_run(&alone);
   for (int i = 0; i < 4; i++) CHECK(memcmp(jobs[i].result, alone.result, sizeof alone.result) == 0);
+  /* A frozen limit outlives its system. */
+  const double p[3] = {0.01, 0.0, -0.01}, d[3] = {0.3, -0.2, 0.9};
+  mscr_field_limit *l = mscr_field_limit_at(s, p);
+  const double before = mscr_system_max_field_along(s, p, d);
   mscr_system_free(s);
+  CHECK(l && mscr_field_limit_along(l, d) == before);
+  mscr_field_limit_free(l);
 }
 
 int main(void)

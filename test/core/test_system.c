@@ -1172,6 +1172,43 @@ static void test_power(void)
     if (free_power > p_max) power_cases++;
   }
   CHECK_MSG(power_cases >= 5, "only %d targets where the power binds", power_cases);
+  /* The largest field along d with four coils and the power: at each t of a grid the feasible currents are a
+   * segment of the null-space line, scanned for the least power; the largest t whose least power keeps the limit
+   * (and whose segment is not empty) is the truth, to the grid's step. */
+  int bound_by_power = 0;
+  for (int trial = 0; trial < 6; trial++) {
+    double d[3], unit_cur[4];
+    char why[512] = "";
+    random_unit(d);
+    mscr_system_currents(free_s, p, d, 0, unit_cur, NULL, why, sizeof why); /* the currents of 1 T along d */
+    const double t = mscr_system_max_field_along(s, p, d);
+    const int t_steps = 4000, s_steps = 4000;
+    const double t_top = 0.1, span = 120.0 / zn;
+    double best = 0.0;
+    int box_ok_beyond = 0;
+    for (int q = 0; q <= t_steps; q++) {
+      const double tq = t_top * q / t_steps;
+      double least = INFINITY;
+      for (int r = 0; r <= s_steps; r++) {
+        const double sv = -span + 2.0 * span * r / s_steps;
+        double pw = 0.0;
+        int ok = 1;
+        for (int k = 0; k < 4; k++) {
+          const double c = tq * unit_cur[k] + sv * z[k];
+          ok &= fabs(c) <= imax[k];
+          pw += res[k] * c * c;
+        }
+        if (ok && pw < least) least = pw;
+      }
+      if (least <= p_max) best = tq;
+      if (isfinite(least) && least > p_max) box_ok_beyond = 1;
+    }
+    if (box_ok_beyond) bound_by_power++;
+    /* The scan's least power is above the true one by its s step at most, so it may place the limit a t step or
+     * two early; never later. */
+    CHECK_MSG(t >= best - 1e-12 && t <= best + 3.0 * t_top / t_steps, "power LP %.9g, scan %.9g", t, best);
+  }
+  CHECK(bound_by_power >= 3);
   mscr_system_free(s);
   mscr_system_free(free_s);
 }

@@ -40,6 +40,7 @@ struct mscr_field_limit {
   int ideal;
   double max_field; /* [T] for the ideal system */
   int undefined;    /* the field is undefined at the point */
+  double rotation[9]; /* the limit's frame to the system's, row-major (the identity for mscr_field_limit_at) */
   frozen f;
 };
 
@@ -235,16 +236,6 @@ static int within_power(const frozen *f, const double *c, double *currents, cons
   return 0;
 }
 
-/* The least power at t d (the rows' target t d - off): INFINITY when the box cannot make it. */
-static double least_power_at(const frozen *f, const double *d, double t)
-{
-  double c[MSCR_SYSTEM_ROWS], currents[MSCR_LP_COLS];
-  unsigned char at_bound[MSCR_LP_COLS];
-  for (size_t i = 0; i < f->m; i++) c[i] = t * d[i] - f->off[i];
-  if (feasible_start(f, c, currents, at_bound) != 0) return INFINITY;
-  return least_power(f, c, currents);
-}
-
 /* The largest (sign +1) or smallest (-1) t >= 0 with t d feasible in the box, by the simplex in currents scaled to
  * [-1, 1] and t scaled by the largest field a row can make; NaN when no t >= 0 is. */
 static double box_extreme(const frozen *f, const double *d, double sign)
@@ -315,16 +306,58 @@ static double unlimited_extreme(const frozen *f, const double *d)
   return t >= 0.0 && miss <= tol ? t : 0.0;
 }
 
-/* The excess of the least power over its limit at t d. */
+/* The least power along a direction, one t after another: the answer at one t starts the next. */
 typedef struct {
   const frozen *f;
   const double *d;
+  int have;                 /* cur holds the least-power currents at t */
+  double t;
+  double cur[MSCR_LP_COLS];
 } along_search;
+
+/* The least power that makes t d within the box (INFINITY when the box cannot make it), with its currents kept. The
+ * start: the last answer with its limits held and its free currents moved by the minimum-norm change that makes
+ * t d, when that stays in the box (the searches move t a little at a time); otherwise a vertex from the simplex. */
+static double least_power_at(along_search *a, double t)
+{
+  const frozen *f = a->f;
+  const size_t m = f->m, n = f->n;
+  double c[MSCR_SYSTEM_ROWS], start[MSCR_LP_COLS];
+  unsigned char at_bound[MSCR_LP_COLS];
+  for (size_t i = 0; i < m; i++) c[i] = t * a->d[i] - f->off[i];
+  int warm = 0;
+  if (a->have) {
+    double af[MSCR_SYSTEM_ROWS * MSCR_SYSTEM_COILS_MAX] = {0}, shift[MSCR_SYSTEM_ROWS] = {0}, delta[MSCR_LP_COLS];
+    size_t free_index[MSCR_LP_COLS], nf = 0;
+    flags_at_limits(f, a->cur, at_bound);
+    for (size_t k = 0; k < n; k++)
+      if (!at_bound[k]) free_index[nf++] = k;
+    for (size_t i = 0; i < m; i++) {
+      shift[i] = (t - a->t) * a->d[i];
+      for (size_t q = 0; q < nf; q++) af[i * nf + q] = f->a[i * n + free_index[q]];
+    }
+    if (mscr_lp_min_norm(m, nf, af, shift, delta, CURRENTS_RANK_TOL) == m) {
+      memcpy(start, a->cur, n * sizeof *start);
+      warm = 1;
+      for (size_t q = 0; q < nf; q++) {
+        const size_t k = free_index[q];
+        start[k] += delta[q];
+        warm &= fabs(start[k]) <= f->limits.max_current[k];
+      }
+    }
+  }
+  if (!warm && feasible_start(f, c, start, at_bound) != 0) return INFINITY;
+  least_norm(f, c, f->limits.resistance, start, at_bound);
+  memcpy(a->cur, start, n * sizeof *start);
+  a->t = t;
+  a->have = 1;
+  return power_of(f, start);
+}
 
 static double power_excess_at_t(void *ctx, double t)
 {
-  const along_search *a = ctx;
-  return least_power_at(a->f, a->d, t) - a->f->limits.max_power;
+  along_search *a = ctx;
+  return least_power_at(a, t) - a->f->limits.max_power;
 }
 
 /* The largest t >= 0 with t d (m values, unit field part) feasible within every limit of f; 0 when none is. */
@@ -335,20 +368,21 @@ static double extreme_along(const frozen *f, const double *d)
   if (isnan(t_hi)) return 0.0;
   if (!f->limits.has_power) return t_hi;
   const double p_max = f->limits.max_power;
-  const double excess_hi = least_power_at(f, d, t_hi) - p_max;
+  along_search s = {f, d, 0, 0.0, {0}};
+  const double excess_hi = least_power_at(&s, t_hi) - p_max;
   if (excess_hi <= 0.0) return t_hi;
   /* The least power at t d is convex in t on the box's interval [t_lo, t_hi]: the feasible t are an interval, whose
    * upper end is narrowed onto from a feasible point. */
   double t_lo = box_extreme(f, d, -1.0);
   if (isnan(t_lo)) t_lo = 0.0;
-  double feasible = t_lo, excess = least_power_at(f, d, t_lo) - p_max;
+  double feasible = t_lo, excess = least_power_at(&s, t_lo) - p_max;
   if (excess > 0.0) {
     /* Golden-section search for the least power's minimum over [t_lo, t_hi] (convex, hence unimodal), stopped at
      * the first feasible point. */
     const double ratio = 0.5 * (sqrt(5.0) - 1.0);
     double a = t_lo, b = t_hi;
     double x1 = b - ratio * (b - a), x2 = a + ratio * (b - a);
-    double f1 = least_power_at(f, d, x1) - p_max, f2 = least_power_at(f, d, x2) - p_max;
+    double f1 = least_power_at(&s, x1) - p_max, f2 = least_power_at(&s, x2) - p_max;
     for (int i = 0; i < POWER_SEARCH_MAX && b - a > POWER_SEARCH_TOL * t_hi && excess > 0.0; i++) {
       if (f1 <= 0.0) {
         feasible = x1, excess = f1;
@@ -357,16 +391,15 @@ static double extreme_along(const frozen *f, const double *d)
       } else if (f1 < f2) {
         b = x2, x2 = x1, f2 = f1;
         x1 = b - ratio * (b - a);
-        f1 = least_power_at(f, d, x1) - p_max;
+        f1 = least_power_at(&s, x1) - p_max;
       } else {
         a = x1, x1 = x2, f1 = f2;
         x2 = a + ratio * (b - a);
-        f2 = least_power_at(f, d, x2) - p_max;
+        f2 = least_power_at(&s, x2) - p_max;
       }
     }
     if (excess > 0.0) return 0.0;
   }
-  along_search s = {f, d};
   return illinois(power_excess_at_t, &s, feasible, excess, t_hi, excess_hi, POWER_SEARCH_TOL * t_hi,
                   POWER_SEARCH_TOL * p_max);
 }
@@ -458,11 +491,20 @@ mscr_status mscr_system_currents(const mscr_system *s, const double p[3], const 
 
 mscr_field_limit *mscr_field_limit_at(const mscr_system *s, const double p[3])
 {
-  if (!p || !finite3(p)) return NULL;
+  static const double identity[9] = {1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0};
+  return mscr_field_limit_at_pose(s, p, identity);
+}
+
+mscr_field_limit *mscr_field_limit_at_pose(const mscr_system *s, const double p[3], const double rotation[9])
+{
+  if (!p || !finite3(p) || !rotation) return NULL;
+  for (int k = 0; k < 9; k++)
+    if (!isfinite(rotation[k])) return NULL;
   mscr_field_limit *l = calloc(1, sizeof *l);
   if (!l) return NULL;
   l->ideal = s->ideal;
   l->max_field = s->max_field;
+  memcpy(l->rotation, rotation, sizeof l->rotation);
   if (!s->ideal) l->undefined = freeze(s, p, 3, &l->f) != 0;
   return l;
 }
@@ -472,8 +514,16 @@ void mscr_field_limit_free(mscr_field_limit *l) { free(l); }
 double mscr_field_limit_along(const mscr_field_limit *l, const double d[3])
 {
   double u[MSCR_SYSTEM_ROWS];
-  if (unit_direction(d, 3, u) != 0) return NAN;
+  if (!d || unit_direction(d, 3, u) != 0) return NAN;
   if (l->ideal) return l->max_field;
   if (l->undefined) return NAN;
+  /* The direction in the system's frame: a rotation keeps it a unit vector to rounding, and the identity leaves it
+   * exactly as it is (the same value as mscr_system_max_field_along). */
+  const double *r = l->rotation;
+  const double v[3] = {r[0] * u[0] + r[1] * u[1] + r[2] * u[2], r[3] * u[0] + r[4] * u[1] + r[5] * u[2],
+                       r[6] * u[0] + r[7] * u[1] + r[8] * u[2]};
+  u[0] = v[0];
+  u[1] = v[1];
+  u[2] = v[2];
   return extreme_along(&l->f, u);
 }

@@ -73,7 +73,17 @@ static void fill_inputs(void)
 }
 
 /* What each benchmark does per call; the sink keeps the compiler from dropping the work. */
-typedef enum { FIELD, FIELD_GRADIENT, ACTUATION, CURRENTS, CURRENTS_MAX, CURRENTS_SEARCH, ZERO_GRADIENT, ALONG, FROZEN } job;
+typedef enum {
+  FIELD,
+  FIELD_GRADIENT,
+  ACTUATION,
+  CURRENTS,
+  CURRENTS_MAX,
+  CURRENTS_SEARCH,
+  ZERO_GRADIENT,
+  ALONG,
+  FROZEN
+} job;
 
 static double sink;
 

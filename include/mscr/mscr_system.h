@@ -125,9 +125,14 @@ typedef struct mscr_field_limit mscr_field_limit;
 
 /* The limit of s at p [m]. NULL when out of memory, or for a p not finite. */
 mscr_field_limit *mscr_field_limit_at(const mscr_system *s, const double p[3]);
+/* The limit of s at p [m] for directions given in another frame, the clamp's: rotation (row-major 3 x 3, a rotation
+ * matrix) turns a vector of that frame into the system's frame, and mscr_field_limit_along then takes its d in that
+ * frame. mscr_field_limit_at is this with the identity. NULL when out of memory, or for a p or rotation not finite. */
+mscr_field_limit *mscr_field_limit_at_pose(const mscr_system *s, const double p[3], const double rotation[9]);
 /* Free a limit; NULL is a no-op. */
 void mscr_field_limit_free(mscr_field_limit *l);
-/* [T] as mscr_system_max_field_along at the limit's point (the same value for the same d). */
+/* [T] as mscr_system_max_field_along at the limit's point (the same value for the same d), d in the limit's frame
+ * (the system's for mscr_field_limit_at). */
 double mscr_field_limit_along(const mscr_field_limit *l, const double d[3]);
 
 #ifdef __cplusplus

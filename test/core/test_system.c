@@ -178,7 +178,8 @@ static void unpack(const double g5[5], double g[3][3])
 static void test_dipole_closed_form(void)
 {
   /* An axis given unnormalised: the reader normalises it. */
-  tsrc src = {.coil = 0, .exterior = 1, .order = 1, .coeff = {2.5e-6}, .dir = {1.0, 2.0, 2.0}, .pos = {0.1, -0.2, 0.05}};
+  tsrc src = {.coil = 0, .exterior = 1, .order = 1, .coeff = {2.5e-6}, .dir = {1.0, 2.0, 2.0},
+              .pos = {0.1, -0.2, 0.05}};
   char *cal = calibration_text(COILS, 1, &src, 1, 0.05);
   mscr_system *s = parse(cal, NULL);
   free(cal);
@@ -556,7 +557,8 @@ static void test_reader_bad(void)
                              "Source_Direction: [1,0,0], Source_Position: [0,0,0]}}\n",
        NULL, {"cal.yaml:2:", "'b'", "no block"}},
       {"coil named twice", "System_Name: x\nCoil_List: [a, a]\n", NULL, {"cal.yaml:2:", "'a' twice", NULL}},
-      {"no Source_List", "System_Name: x\nCoil_List: [a]\na: {S: {}}\n", NULL, {"cal.yaml:3:", "Source_List", "missing"}},
+      {"no Source_List", "System_Name: x\nCoil_List: [a]\na: {S: {}}\n", NULL,
+       {"cal.yaml:3:", "Source_List", "missing"}},
       {"empty Source_List", "System_Name: x\nCoil_List: [a]\na: {Source_List: []}\n", NULL,
        {"cal.yaml:3:", "Source_List", "empty"}},
       {"source without block", "System_Name: x\nCoil_List: [a]\na: {Source_List: [S, T], S: {B_Coeff: [1], "
@@ -634,8 +636,8 @@ static void test_reader_bad(void)
                                        "lim.yaml", &s, why, sizeof why);
     CHECK_MSG(st == MSCR_EFORMAT, "%s: status %d (%s)", k->name, st, why);
     CHECK_MSG(s == NULL, "%s: a partial model", k->name);
-    for (int n = 0; n < 3 && k->needles[n]; n++) CHECK_MSG(strstr(why, k->needles[n]) != NULL, "%s: \"%s\" lacks \"%s\"",
-                                                        k->name, why, k->needles[n]);
+    for (int n = 0; n < 3 && k->needles[n]; n++)
+      CHECK_MSG(strstr(why, k->needles[n]) != NULL, "%s: \"%s\" lacks \"%s\"", k->name, why, k->needles[n]);
     CHECK_MSG(strchr(why, '\n') == NULL, "%s: one line", k->name);
   }
   /* More coils than the core takes. */
@@ -1348,6 +1350,22 @@ static void test_threads(void)
   thread_job alone = {s, {0}};
   thread_run(&alone);
   for (int i = 0; i < 4; i++) CHECK(memcmp(jobs[i].result, alone.result, sizeof alone.result) == 0);
+  /* A limit at a pose takes its directions in the pose's frame: the system's limit along R d. */
+  {
+    const double q[3] = {0.0, 0.01, 0.0}, c = cos(0.7), sn = sin(0.7);
+    const double rotation[9] = {c, -sn, 0.0, sn, c, 0.0, 0.0, 0.0, 1.0}, nan9[9] = {NAN};
+    mscr_field_limit *posed = mscr_field_limit_at_pose(s, q, rotation);
+    CHECK(mscr_field_limit_at_pose(s, q, nan9) == NULL);
+    for (int k = 0; k < 20 && posed; k++) {
+      double d[3], rd[3];
+      random_unit(d);
+      for (int i = 0; i < 3; i++)
+        rd[i] = rotation[3 * i] * d[0] + rotation[3 * i + 1] * d[1] + rotation[3 * i + 2] * d[2];
+      const double expected = mscr_system_max_field_along(s, q, rd);
+      CHECK_NEAR(mscr_field_limit_along(posed, d), expected, 1e-12 * expected);
+    }
+    mscr_field_limit_free(posed);
+  }
   /* A frozen limit outlives its system. */
   const double p[3] = {0.01, 0.0, -0.01}, d[3] = {0.3, -0.2, 0.9};
   mscr_field_limit *l = mscr_field_limit_at(s, p);

@@ -512,8 +512,9 @@ static mscr_status read_limits(const reader *r, mscr_system *s)
   if ((st = read_numbers(r, currents->value, "max_currents", n, s->max_current)) != MSCR_OK) goto done;
   for (size_t k = 0; k < n; k++)
     if (!(s->max_current[k] > 0.0)) {
-      st = fail(r, node_at(r, items[k]), MSCR_EFORMAT, "item %zu of max_currents (coil '%s') must be positive (got %g A)",
-                k + 1, s->coils[k].name, s->max_current[k]);
+      st = fail(r, node_at(r, items[k]), MSCR_EFORMAT,
+                "item %zu of max_currents (coil '%s') must be positive (got %g A)", k + 1, s->coils[k].name,
+                s->max_current[k]);
       goto done;
     }
   const entry *resistances = mapping_get(&m, "coil_resistances");

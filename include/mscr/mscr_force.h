@@ -7,6 +7,7 @@
 #include "mscr/mscr_scratch.h"
 #include "mscr/mscr_state.h"
 #include "mscr/mscr_status.h"
+#include "mscr/mscr_system.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -27,6 +28,16 @@ typedef struct {
  * for non-finite input, force <= 0, max_field below B1, or a state of another size. */
 mscr_status mscr_force(const mscr_rod *rod, const mscr_state *start, double force, double max_field,
                        const mscr_params *p, mscr_scratch *w, mscr_force_result *result, mscr_state *state);
+
+/* mscr_force within the navigation system's field limit at the clamp: B2 in [B1, cap] with cap = mscr_field_cap(limit,
+ * max_field, start->field_angle, azimuth), azimuth [rad] the bending plane's (the step-2 field keeps the step-1
+ * direction, so the limit is one number). limit NULL: mscr_force itself. MSCR_ECURRENT when the force is not
+ * attained by cap but is by max_field (result and state hold the capped answer: the largest force within the limit),
+ * or when B1 itself is above the cap (result zero but field2 = cap); otherwise mscr_force's statuses with the cap for
+ * max_field. */
+mscr_status mscr_force_within(const mscr_rod *rod, const mscr_state *start, double force, double max_field,
+                              const mscr_field_limit *limit, double azimuth, const mscr_params *p, mscr_scratch *w,
+                              mscr_force_result *result, mscr_state *state);
 
 #ifdef __cplusplus
 }

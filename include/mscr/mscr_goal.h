@@ -59,7 +59,9 @@ int mscr_goal_is_planar(const double target[3], const mscr_goal_spec *s);
  * On MSCR_OK the kit is at out->reach.advance and c->free_state holds the answer's step-1 state (from the planar
  * reach, or a fresh ramp at the answer's field in its bending plane). Statuses as mscr_reach_with_map's and
  * mscr_space_reach's: MSCR_EUNREACHABLE with the nearest tip found, MSCR_EUNATTAINABLE (reached, but no answer
- * presses with the force) with the largest force available; MSCR_EINVAL or MSCR_EFIELD with a sentence for what
+ * presses with the force) with the largest force available, MSCR_ECURRENT (with s->space.reach.field_limit: reached
+ * or pressing only beyond the navigation system's limit) with the nearest feasible tip or the largest force within
+ * the limit; MSCR_EINVAL or MSCR_EFIELD with a sentence for what
  * mscr_goal_spec_check refuses, a non-finite target, a shaft that is not the kit's, an advance beyond the kit's
  * longest (refused before any search), and what mscr_space_reach refuses (a target on the clamp, in space); the
  * solvers' statuses with a sentence when a search or the answer's state fails. */

@@ -7,6 +7,7 @@
 #include "mscr/mscr_scratch.h"
 #include "mscr/mscr_state.h"
 #include "mscr/mscr_status.h"
+#include "mscr/mscr_system.h"
 #include "mscr/mscr_workspace_map.h"
 
 #ifdef __cplusplus
@@ -51,7 +52,19 @@ typedef struct {
                               or within this many raster node spacings (map->cell) of its boundary, where that sample
                               may lie on the wrong side of an edge of the set. Default 2: the outline's accuracy
                               (mscr_workspace_map.h) is about 1.5 node spacings. At least 0. */
+  const mscr_field_limit *field_limit; /* the navigation system's field limit at the clamp (mscr_field_limit_at_pose,
+                              its directions in the clamp's frame), or NULL (default): |B1| <= max_field alone. With
+                              a limit a field also keeps B1 <= the limit along its direction (mscr_field_cap): an
+                              answer beyond it is no answer. Not copied. */
+  double limit_azimuth;    /* [rad] the azimuth of the bending plane in which the planar reach works, for the limit's
+                              direction (cos psi, sin psi cos alpha, sin psi sin alpha). Default 0 (the x-y plane);
+                              the reach in space sets it to the target's. Finite. */
 } mscr_reach_spec;
+
+/* [T] the largest field the planner may use along the field angle psi [rad] in the bending plane of azimuth alpha
+ * [rad]: max_field without a limit (limit NULL), else min(max_field, mscr_field_limit_along(limit, direction)), 0
+ * where the limit is undefined (NaN). The one rule of every planning function that takes a field limit. */
+double mscr_field_cap(const mscr_field_limit *limit, double max_field, double field_angle, double azimuth);
 
 void mscr_reach_spec_default(mscr_reach_spec *s);
 
@@ -63,7 +76,13 @@ mscr_status mscr_reach_spec_check(const mscr_reach_spec *s, const mscr_params *p
 
 /* Find (B1, psi) with B1 <= s->max_field whose step-1 tip lands on (target_x, target_y) [m]; among several, the one
  * with the smallest B1. The state of the answer goes to `state` when not NULL.
+ * With s->field_limit, a solution whose B1 is above mscr_field_cap along its direction is no answer: the smallest
+ * feasible one among the candidates stands (the search itself runs up to max_field, and each candidate's solution is
+ * then held to the limit); a candidate beyond it offers, as its nearest feasible tip, the tip of its field cut to the
+ * cap along its direction.
  * MSCR_OK when reachable; MSCR_EUNREACHABLE when not, with result holding the nearest reachable tip and its field;
+ * MSCR_ECURRENT when the target is reached only by fields beyond the limit, with result holding the nearest feasible
+ * tip found (reachable 0), as for MSCR_EUNREACHABLE;
  * MSCR_EINVAL or MSCR_EFIELD for a spec that mscr_reach_spec_check refuses; MSCR_EINVAL for a non-finite target, a
  * NULL argument, a scratch too small or a state of another size. */
 mscr_status mscr_reach(const mscr_rod *rod, double target_x, double target_y, const mscr_reach_spec *s,

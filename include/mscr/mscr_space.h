@@ -61,7 +61,8 @@ typedef struct {
   double advance_max;     /* [m] Default 0: the paper's fixed free length. */
   mscr_shaft shaft;       /* the shaft that advances (default: mscr_shaft_default of the material given) */
   double press_force;     /* [N] > 0: only answers from which raising the field in the same direction up to
-                             reach.max_field presses on the target with this force count (reach to press); 0
+                             reach.max_field (and the reach's field limit along it) presses on the target with this
+                             force count (reach to press); 0
                              (default): any answer. */
   unsigned advance_samples; /* n, 2 to MSCR_SPACE_REACH_SAMPLES_MAX: across a range the coarse picture is taken at
                                2 n - 1 advances, and the planar reach samples n of them when the curve of solutions
@@ -112,7 +113,10 @@ typedef struct {
  * when none does, the best force available is reported (pressable = 0).
  * rod is the design's plain rod (not advanced); one catheter kit for the range (mscr_catheter.h) is allocated here
  * and serves every advance tried. MSCR_OK when reachable (and pressable, with press_force); MSCR_EUNREACHABLE with
- * the nearest tip found; MSCR_EUNATTAINABLE when reachable but no answer presses with the force; what
+ * the nearest tip found; MSCR_EUNATTAINABLE when reachable but no answer presses with the force; with
+ * s->reach.field_limit (each advance's planar reach held to it in the target's bending plane, and the press by
+ * mscr_force_within), MSCR_ECURRENT instead of these two when some advance reached the target, or some answer pressed
+ * with the force, only beyond the limit (the nearest feasible tip, or the largest force within the limit); what
  * mscr_space_reach_spec_check refuses, with its status and sentence; MSCR_EINVAL with a sentence for a non-finite
  * target, a target on the clamp, an advanced rod, or a range that ends above MSCR_ADVANCE_MAX_LENGTHS rod lengths or
  * makes more than MSCR_ELEMENTS_MAX elements; MSCR_ENOMEM. */

@@ -6,6 +6,7 @@
 
 #include "mscr/mscr_contact.h"
 #include "mscr/mscr_force.h"
+#include "mscr/mscr_reach.h"
 #include "solver.h"
 
 /* Carry the pinned state `from` to field b by continuation steps that halve where a step does not converge.
@@ -109,4 +110,24 @@ mscr_status mscr_force(const mscr_rod *rod, const mscr_state *start, double forc
   st = bracketed ? MSCR_OK : MSCR_EUNATTAINABLE;
 done:
   return st;
+}
+
+mscr_status mscr_force_within(const mscr_rod *rod, const mscr_state *start, double force, double max_field,
+                              const mscr_field_limit *limit, double azimuth, const mscr_params *p, mscr_scratch *w,
+                              mscr_force_result *result, mscr_state *state)
+{
+  if (!limit) return mscr_force(rod, start, force, max_field, p, w, result, state);
+  if (!start || !result || !isfinite(azimuth) || !isfinite(start->field) || !isfinite(start->field_angle))
+    return MSCR_EINVAL;
+  const double cap = mscr_field_cap(limit, max_field, start->field_angle, azimuth);
+  if (isfinite(max_field) && max_field >= start->field && cap < start->field) {
+    memset(result, 0, sizeof *result);
+    result->field2 = cap;
+    return MSCR_ECURRENT;
+  }
+  const mscr_status st = mscr_force(rod, start, force, cap, p, w, result, state);
+  if (st != MSCR_EUNATTAINABLE || !(cap < max_field)) return st;
+  /* Short of the force within the limit: the coils' fault when the field up to max_field attains it. */
+  mscr_force_result full;
+  return mscr_force(rod, start, force, max_field, p, w, &full, NULL) == MSCR_OK ? MSCR_ECURRENT : st;
 }

@@ -38,7 +38,7 @@ static mscr_status reach_planar(mscr_catheter *c, const double target[3], const 
   const mscr_workspace_map *map = s->map && !s->map->inert ? s->map : NULL;
   mscr_reach_result r;
   st = mscr_reach_with_map(c->rod, map, target[0], target[1], &s->space.reach, p, c->scratch, &r, c->free_state);
-  if (st != MSCR_OK && st != MSCR_EUNREACHABLE)
+  if (st != MSCR_OK && st != MSCR_EUNREACHABLE && st != MSCR_ECURRENT)
     return mscr_why(st, why, why_size, "the planar reach of (%g, %g) m failed: %s", target[0], target[1],
                     mscr_strerror(st));
   mscr_space_reach_result *a = &out->reach;

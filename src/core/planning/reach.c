@@ -13,6 +13,7 @@
 #include "mscr/mscr_contact.h"
 #include "mscr/mscr_reach.h"
 #include "mscr/mscr_shape.h"
+#include "mscr/mscr_space.h"
 #include "advance.h"
 #include "reach_point.h"
 #include "solver.h"
@@ -25,6 +26,17 @@ void mscr_reach_spec_default(mscr_reach_spec *s)
   s->seeds = NULL;
   s->n_seeds = 0;
   s->map_retry_margin = 2.0;
+  s->field_limit = NULL;
+  s->limit_azimuth = 0.0;
+}
+
+double mscr_field_cap(const mscr_field_limit *limit, double max_field, double field_angle, double azimuth)
+{
+  if (!limit) return max_field;
+  double d[3];
+  mscr_space_field_vector(1.0, field_angle, azimuth, d);
+  const double t = mscr_field_limit_along(limit, d);
+  return isnan(t) ? 0.0 : fmin(max_field, t);
 }
 
 mscr_status mscr_reach_spec_check(const mscr_reach_spec *s, const mscr_params *p, char *why, size_t why_size)
@@ -39,6 +51,9 @@ mscr_status mscr_reach_spec_check(const mscr_reach_spec *s, const mscr_params *p
   if (!isfinite(s->map_retry_margin) || !(s->map_retry_margin >= 0.0))
     return mscr_why(MSCR_EINVAL, why, why_size, "the reach map_retry_margin must be finite and >= 0 (got %g)",
                     s->map_retry_margin);
+  if (!isfinite(s->limit_azimuth))
+    return mscr_why(MSCR_EINVAL, why, why_size, "the reach limit_azimuth must be finite (got %g rad)",
+                    s->limit_azimuth);
   if (s->n_seeds > 0 && !s->seeds)
     return mscr_why(MSCR_EINVAL, why, why_size, "the reach seeds are NULL with n_seeds %zu", s->n_seeds);
   for (size_t i = 0; i < s->n_seeds; i++) {
@@ -446,7 +461,7 @@ mscr_status mscr_reach(const mscr_rod *rod, double target_x, double target_y, co
   } else {
     n = coarse_seeds(rod, tx, ty, s->max_field, psi_max, p, w, seeds);
   }
-  int found = 0;
+  int found = 0, beyond = 0;
   /* The unloaded tip is always reachable; it is the answer for an inert rod and the fallback nearest point. */
   result->field = 0.0;
   result->field_angle = 0.0;
@@ -469,8 +484,19 @@ mscr_status mscr_reach(const mscr_rod *rod, double target_x, double target_y, co
     if (mscr_shape_solve(rod, rp.b, psi, p, w, check) != MSCR_OK) continue;
     const double cy = check->tip_y * (below ? -1.0 : 1.0);
     if (hypot(check->tip_x - rp.x, cy - rp.y) > fmax(s->tolerance, 1e-9) * 0.5) continue;
-    const double d = hypot(check->tip_x - target_x, check->tip_y - target_y);
-    const int hit = d <= s->tolerance;
+    double d = hypot(check->tip_x - target_x, check->tip_y - target_y);
+    int hit = d <= s->tolerance;
+    if (s->field_limit) {
+      const double cap = mscr_field_cap(s->field_limit, s->max_field, psi, s->limit_azimuth);
+      if (rp.b > cap) {
+        /* Beyond the coils: this candidate's feasible tip is that of its field cut to the cap. */
+        beyond = beyond || hit;
+        if (mscr_shape_solve(rod, cap, psi, p, w, check) != MSCR_OK) continue;
+        rp.b = cap;
+        d = hypot(check->tip_x - target_x, check->tip_y - target_y);
+        hit = d <= s->tolerance;
+      }
+    }
     if ((hit && (!found || rp.b < result->field)) || (!found && !hit && d < result->distance)) {
       found = found || hit;
       result->field = rp.b;
@@ -488,7 +514,7 @@ mscr_status mscr_reach(const mscr_rod *rod, double target_x, double target_y, co
     mscr_shape_solve(rod, 0.0, 0.0, p, w, state);
   }
   result->reachable = found;
-  return found ? MSCR_OK : MSCR_EUNREACHABLE;
+  return found ? MSCR_OK : beyond ? MSCR_ECURRENT : MSCR_EUNREACHABLE;
 }
 
 mscr_status mscr_reach_with_map(const mscr_rod *rod, const mscr_workspace_map *map, double target_x, double target_y,
@@ -511,17 +537,21 @@ mscr_status mscr_reach_with_map(const mscr_rod *rod, const mscr_workspace_map *m
   seeded.seeds = &seed;
   seeded.n_seeds = 1;
   const mscr_status st = mscr_reach(rod, target_x, target_y, &seeded, p, w, result, state);
-  if (st != MSCR_OK && st != MSCR_EUNREACHABLE) return st;
+  if (st != MSCR_OK && st != MSCR_EUNREACHABLE && st != MSCR_ECURRENT) return st;
   result->guess = MSCR_REACH_GUESS_MAP;
   if (st == MSCR_OK) return st;
-  const int inside = mscr_workspace_map_contains(map, target_x, target_y);
+  /* A target reached beyond the limit is inside the set: the built-in guesses may find a feasible answer. */
+  const int inside = st == MSCR_ECURRENT || mscr_workspace_map_contains(map, target_x, target_y);
   if (!inside && !(mscr_workspace_map_boundary_distance(map, target_x, target_y) <= s->map_retry_margin * map->cell))
     return st;
   /* The retry's state goes to the scratch, so that the seeded answer's stays in `state` should it be kept. */
   mscr_state *retry_state = state ? mscr_scratch_state(w, REACH_RETRY_STATE, rod->n_elements) : NULL;
   mscr_reach_result retry;
   const mscr_status rst = mscr_reach(rod, target_x, target_y, &builtin, p, w, &retry, retry_state);
-  if (rst != MSCR_OK && !(rst == MSCR_EUNREACHABLE && retry.distance < result->distance)) return st;
+  /* A hit over a miss; reached beyond the limit over not reached; else the nearer tip of the same status. */
+  const int better = rst == MSCR_OK || (rst == MSCR_ECURRENT && st == MSCR_EUNREACHABLE) ||
+                     (rst == st && retry.distance < result->distance);
+  if (!better) return st;
   *result = retry;
   result->guess = MSCR_REACH_GUESS_MAP_RETRIED;
   if (state) mscr_state_copy(state, retry_state);

@@ -45,6 +45,9 @@ typedef struct {
   const mscr_space_reach_spec *s;
   const mscr_params *p;
   double x, y; /* the target in its bending plane */
+  double azimuth; /* [rad] of that plane */
+  int beyond;   /* some advance reached the target only beyond the navigation system's field limit */
+  int press_beyond; /* some answer pressed with the force only beyond that limit */
   unsigned reaches;
   mscr_status failure; /* the first status other than OK, unreachable or unattainable */
 } search;
@@ -86,6 +89,7 @@ static candidate evaluate(search *S, double a, const candidate *from)
   mscr_reach_seed seed;
   spec.seeds = NULL;
   spec.n_seeds = 0;
+  spec.limit_azimuth = S->azimuth;
   if (from && from->valid && from->reachable) {
     seed = (mscr_reach_seed){.field = from->field, .field_angle = from->field_angle, .tip_angle = from->tip_angle};
     spec.seeds = &seed;
@@ -101,10 +105,11 @@ static candidate evaluate(search *S, double a, const candidate *from)
     st = mscr_reach(rod, S->x, S->y, &spec, S->p, w, &r, state);
     S->reaches++;
   }
-  if (st != MSCR_OK && st != MSCR_EUNREACHABLE) {
+  if (st != MSCR_OK && st != MSCR_EUNREACHABLE && st != MSCR_ECURRENT) {
     if (S->failure == MSCR_OK) S->failure = st;
     return c;
   }
+  if (st == MSCR_ECURRENT) S->beyond = 1;
   c.valid = 1;
   c.reachable = st == MSCR_OK;
   c.field = r.field;
@@ -116,11 +121,14 @@ static candidate evaluate(search *S, double a, const candidate *from)
   c.pressable = 1;
   if (S->s->press_force > 0.0 && c.reachable) {
     mscr_force_result fr;
-    const mscr_status fs = mscr_force(rod, state, S->s->press_force, S->s->reach.max_field, S->p, w, &fr, NULL);
+    const mscr_status fs = mscr_force_within(rod, state, S->s->press_force, S->s->reach.max_field,
+                                             S->s->reach.field_limit, S->azimuth, S->p, w, &fr, NULL);
+    const int answered = fs == MSCR_OK || fs == MSCR_EUNATTAINABLE || fs == MSCR_ECURRENT;
+    if (fs == MSCR_ECURRENT) S->press_beyond = 1;
     c.pressable = fs == MSCR_OK;
     c.press_field = fr.field2;
-    c.press_force = fs == MSCR_OK || fs == MSCR_EUNATTAINABLE ? fr.force : 0.0;
-    if (fs != MSCR_OK && fs != MSCR_EUNATTAINABLE) c.press_field = NAN;
+    c.press_force = answered ? fr.force : 0.0;
+    if (!answered) c.press_field = NAN;
   }
   return c;
 }
@@ -509,6 +517,7 @@ static mscr_status space_reach(const mscr_rod *rod, mscr_catheter *kit, const do
   double azimuth;
   search S = {.base = rod, .kit = kit, .s = s, .p = p, .reaches = 0, .failure = MSCR_OK};
   mscr_space_plane_of(target, &S.x, &S.y, &azimuth);
+  S.azimuth = azimuth;
   candidate best = {.valid = 0};
   int suspect = 0;
   const double lo = s->advance_min, hi = s->advance_max;
@@ -571,8 +580,8 @@ static mscr_status space_reach(const mscr_rod *rod, mscr_catheter *kit, const do
   result->distance = best.distance;
   result->press_field = s->press_force > 0.0 ? best.press_field : 0.0;
   result->press_force = s->press_force > 0.0 ? best.press_force : 0.0;
-  if (!best.reachable) return MSCR_EUNREACHABLE;
-  if (s->press_force > 0.0 && !best.pressable) return MSCR_EUNATTAINABLE;
+  if (!best.reachable) return S.beyond ? MSCR_ECURRENT : MSCR_EUNREACHABLE;
+  if (s->press_force > 0.0 && !best.pressable) return S.press_beyond ? MSCR_ECURRENT : MSCR_EUNATTAINABLE;
   return MSCR_OK;
 }
 

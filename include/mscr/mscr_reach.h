@@ -61,9 +61,15 @@ typedef struct {
                               the reach in space sets it to the target's. Finite. */
 } mscr_reach_spec;
 
+/* [1] the planner keeps this relative margin below the navigation system's largest field along a direction: the
+ * backward model (mscr_system_currents) holds the current limits strictly, and a field exactly on the linear
+ * programme's bound may lie a rounding error beyond them. */
+#define MSCR_FIELD_CAP_MARGIN 1e-9
+
 /* [T] the largest field the planner may use along the field angle psi [rad] in the bending plane of azimuth alpha
- * [rad]: max_field without a limit (limit NULL), else min(max_field, mscr_field_limit_along(limit, direction)), 0
- * where the limit is undefined (NaN). The one rule of every planning function that takes a field limit. */
+ * [rad]: max_field without a limit (limit NULL), else min(max_field, (1 - MSCR_FIELD_CAP_MARGIN)
+ * mscr_field_limit_along(limit, direction)), 0 where the limit is undefined (NaN). The one rule of every planning
+ * function that takes a field limit. */
 double mscr_field_cap(const mscr_field_limit *limit, double max_field, double field_angle, double azimuth);
 
 void mscr_reach_spec_default(mscr_reach_spec *s);

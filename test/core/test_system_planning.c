@@ -59,7 +59,7 @@ static double box_limit(const double i[3], double psi, double alpha)
   double t = INFINITY;
   for (int k = 0; k < 3; k++)
     if (d[k] != 0.0) t = fmin(t, GAIN * i[k] / fabs(d[k]));
-  return t;
+  return (1.0 - MSCR_FIELD_CAP_MARGIN) * t;
 }
 
 static const double CENTRE[3] = {0.0, 0.0, 0.0};
@@ -84,7 +84,7 @@ static void test_limit_at_pose(void)
   CHECK(mscr_field_limit_at_pose(s, CENTRE, bad) == NULL);
   /* The cap: max_field without a limit, the smaller of both with one. */
   CHECK(same(mscr_field_cap(NULL, 0.08, 0.3, 0.2), 0.08));
-  CHECK_NEAR(mscr_field_cap(plain, 0.08, 0.0, 0.0), 0.02, 1e-15);
+  CHECK_NEAR(mscr_field_cap(plain, 0.08, 0.0, 0.0), 0.02 * (1.0 - MSCR_FIELD_CAP_MARGIN), 1e-17);
   CHECK_NEAR(mscr_field_cap(plain, 0.01, 0.0, 0.0), 0.01, 0.0);
   const double ii[3] = {10.0, 20.0, 30.0};
   CHECK_NEAR(mscr_field_cap(plain, 0.08, 1.0, 0.7), box_limit(ii, 1.0, 0.7), 1e-15);
@@ -187,7 +187,7 @@ static void test_reach(fixture *f)
   mscr_system *flat = axes(box[0], box[1], box[2]);
   l = mscr_field_limit_at(flat, CENTRE);
   spec.field_limit = l;
-  CHECK_NEAR(box_limit(box, psi_star, 0.0), 0.9 * b_star, 1e-15);
+  CHECK_NEAR(box_limit(box, psi_star, 0.0), 0.9 * b_star * (1.0 - MSCR_FIELD_CAP_MARGIN), 1e-15);
   const mscr_status s = mscr_reach(f->rod, tx, ty, &spec, &f->p, f->w, &r, NULL);
   CHECK(s == MSCR_OK || s == MSCR_ECURRENT);
   CHECK_MSG(r.field <= box_limit(box, r.field_angle, 0.0) * (1.0 + 1e-12), "%g T above the limit %g T", r.field,
@@ -211,7 +211,7 @@ static void test_force(fixture *f)
   mscr_system *cube = axes(10.0, 10.0, 10.0);
   mscr_field_limit *l = mscr_field_limit_at(cube, CENTRE);
   const double ten[3] = {10.0, 10.0, 10.0}, cap = box_limit(ten, 45.0 * DEG, 0.0);
-  CHECK_NEAR(cap, 0.02 * sqrt(2.0), 1e-15);
+  CHECK_NEAR(cap, 0.02 * sqrt(2.0) * (1.0 - MSCR_FIELD_CAP_MARGIN), 1e-16);
   mscr_force_result at_cap, full, r;
   /* The forces available up to the cap and up to 80 mT, with a force no field makes. */
   CHECK_STATUS(mscr_force(f->rod, start, 100.0, cap, &f->p, f->w, &at_cap, NULL), MSCR_EUNATTAINABLE);
@@ -223,6 +223,13 @@ static void test_force(fixture *f)
   CHECK_NEAR(r.field2, cap, 1e-15);
   CHECK(same(r.field2, mscr_field_cap(l, 0.08, 45.0 * DEG, 0.0)));
   CHECK(same(r.force, at_cap.force) && !r.attainable);
+  /* The coils make that B2: the backward model's currents, which reproduce it through the forward model. */
+  double b2[3], currents[3], made[3];
+  mscr_space_field_vector(r.field2, 45.0 * DEG, 0.0, b2);
+  CHECK_STATUS(mscr_system_currents(cube, CENTRE, b2, 0, currents, NULL, NULL, 0), MSCR_OK);
+  mscr_system_field(cube, CENTRE, currents, made, NULL);
+  for (int k = 0; k < 3; k++) CHECK_NEAR(made[k], b2[k], 1e-15);
+  CHECK(fabs(currents[0]) <= 10.0 && fabs(currents[1]) <= 10.0 && fabs(currents[0]) > 10.0 * (1.0 - 1e-8));
   /* Within the limit: mscr_force's answer to the bit. */
   mscr_force_result plain;
   CHECK_STATUS(mscr_force_within(f->rod, start, 0.5 * at_cap.force, 0.08, l, 0.0, &f->p, f->w, &r, NULL), MSCR_OK);

@@ -36,7 +36,7 @@ double mscr_field_cap(const mscr_field_limit *limit, double max_field, double fi
   double d[3];
   mscr_space_field_vector(1.0, field_angle, azimuth, d);
   const double t = mscr_field_limit_along(limit, d);
-  return isnan(t) ? 0.0 : fmin(max_field, t);
+  return isnan(t) ? 0.0 : fmin(max_field, (1.0 - MSCR_FIELD_CAP_MARGIN) * t);
 }
 
 mscr_status mscr_reach_spec_check(const mscr_reach_spec *s, const mscr_params *p, char *why, size_t why_size)

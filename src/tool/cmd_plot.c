@@ -77,6 +77,7 @@ int cmd_plot(const char *cmd, int argc, char **argv)
     json_number(&j, "b1_mT", score.field1 * MT_PER_T);
     json_number(&j, "force_N", score.force);
     json_bool(&j, "feasible", score.feasible);
+    json_string(&j, "scheme", mscr_scheme_name(m.params.scheme));
     json_open_list(&j, "files");
     for (size_t k = 0; k < sizeof files / sizeof files[0]; ++k) {
       char path[4096];

@@ -5,6 +5,7 @@
 
 #include "cli.h"
 #include "commands.h"
+#include "navigation.h"
 #include "mscr/mscr_goal.h"
 #include "mscr/mscr_reach.h"
 #include "mscr/mscr_space.h"
@@ -27,6 +28,7 @@ static const char *const reach_help[] = {
     "  --press-N R            reach to press: only answers from which raising the field in the same direction up\n"
     "                         to the maximum presses on the target with the force R [N] (positive) count\n",
     MODEL_HELP,
+    PLAN_SYSTEM_HELP,
     "  --map                  compute the design's workspace map first (as mscr workspace does) and start from its\n"
     "                         sample nearest the target; when that misses a target the map contains (or has within\n"
     "                         two outline accuracies), the built-in first guesses are tried too and the better\n"
@@ -45,11 +47,15 @@ static const char *const reach_help[] = {
     "                         ([x, y, z]), advance_m, tip_z_m, target_z_m, advance_range_m ([MIN, MAX]),\n"
     "                         reaches, and with --press-N pressable, requested_force_N, press_field_mT (B2)\n"
     "                         and press_force_N (the force at B2; the largest available when it falls short;\n"
-    "                         null when the target is not reached); elements counts the answer's rod\n"
+    "                         null when the target is not reached); elements counts the answer's rod. With\n"
+    "                         --system: the coils' members (system, coil_names, currents_A of the field vector,\n"
+    "                         clamp_at_m) and max_feasible_field_mT, the largest field along the answer's\n"
+    "                         direction within the coils and the maximum field\n"
     "\n"
     "exit status: 0 reached (and pressing with --press-N); 1 unreachable within the maximum field (the nearest\n"
     "reachable tip and its field are printed), or reached but unable to press with R (the largest force available\n"
-    "is printed), or the map could not be computed; 2 bad input\n",
+    "is printed), or with --system reached (or pressing) only beyond the coils' limits (the nearest feasible tip and\n"
+    "the largest feasible field along its direction are printed), or the map could not be computed; 2 bad input\n",
     NULL};
 
 /* Begin the JSON answer on stdout with the members both forms start with: reachable, the field and its angle. */
@@ -61,10 +67,28 @@ static void json_reach_begin(json_writer *j, int reachable, const mscr_space_rea
   json_number(j, "angle_deg", degrees(r->field_angle));
 }
 
+/* With a system: the currents of the answer's field and the largest field along its direction. */
+static void json_reach_currents(json_writer *j, const plan_system *ps, const mscr_goal_spec *g,
+                                const mscr_space_reach_result *r)
+{
+  if (!ps->system) return;
+  json_plan_currents(j, ps, r->field_vector);
+  json_number(j, "max_feasible_field_mT",
+              mscr_field_cap(ps->limit, g->space.reach.max_field, r->field_angle, r->azimuth) * MT_PER_T);
+}
+
+static void print_reach_currents(const plan_system *ps, const mscr_goal_spec *g, const mscr_space_reach_result *r)
+{
+  if (!ps->system) return;
+  print_plan_currents(ps, r->field_vector);
+  printf("  feasible   at most %.6g mT along the answer's direction\n",
+         mscr_field_cap(ps->limit, g->space.reach.max_field, r->field_angle, r->azimuth) * MT_PER_T);
+}
+
 /* The answer in the planar form (a target X,Y without a range or a press, as the user asked): the planar reach's
  * members. */
 static void print_planar(const model *m, const double target[3], const mscr_goal_spec *g, mscr_status s,
-                         const mscr_goal_result *out, int json)
+                         const mscr_goal_result *out, const plan_system *ps, int json)
 {
   const mscr_space_reach_result *r = &out->reach;
   const mscr_workspace_map *map = g->map;
@@ -86,6 +110,7 @@ static void print_planar(const model *m, const double target[3], const mscr_goal
       json_number(&j, "map_field_step_mT", map->field_step * MT_PER_T);
       json_number(&j, "map_angle_step_deg", degrees(map->angle_step));
     }
+    json_reach_currents(&j, ps, g, r);
     if (s != MSCR_OK) json_string(&j, "message", status_message(s));
     json_end(&j);
     return;
@@ -102,17 +127,18 @@ static void print_planar(const model *m, const double target[3], const mscr_goal
   if (map)
     printf("  guess      %s (workspace map of %g mT x %g deg)\n", mscr_reach_guess_name(out->guess),
            map->field_step * MT_PER_T, degrees(map->angle_step));
+  print_reach_currents(ps, g, r);
 }
 
 /* The answer in the form in space (a target X,Y,Z, a range of advances or a press): the azimuth, the field vector,
  * the advance and the press besides. why is the sentence of a search that failed. */
 static void print_space(const model *m, const double target[3], const mscr_goal_spec *g, mscr_status s,
-                        const mscr_goal_result *out, const char *why, int json)
+                        const mscr_goal_result *out, const char *why, const plan_system *ps, int json)
 {
   const mscr_space_reach_result *r = &out->reach;
   const double range[2] = {g->space.advance_min, g->space.advance_max}, press = g->space.press_force;
   /* The unreachable and unattainable answers carry no sentence; a failed search does. */
-  const int answered = s == MSCR_OK || s == MSCR_EUNREACHABLE || s == MSCR_EUNATTAINABLE;
+  const int answered = s == MSCR_OK || s == MSCR_EUNREACHABLE || s == MSCR_EUNATTAINABLE || s == MSCR_ECURRENT;
   const char *message = s == MSCR_OK ? NULL : answered ? status_message(s) : why;
   /* The answer's rod, for its element count. */
   const size_t elements = answered ? mscr_rod_elements_at(m->plain, &m->shaft, r->advance) : 0;
@@ -143,6 +169,7 @@ static void print_space(const model *m, const double target[3], const mscr_goal_
       json_number(&j, "press_field_mT", press_field * MT_PER_T);
       json_number(&j, "press_force_N", press_force);
     }
+    if (answered) json_reach_currents(&j, ps, g, r);
     if (message) json_string(&j, "message", message);
     json_end(&j);
     return;
@@ -175,6 +202,7 @@ static void print_space(const model *m, const double target[3], const mscr_goal_
       printf("  press      cannot press with %g N (%s); at most %.4g N with B2 = %.6g mT\n", press, message,
              press_force, press_field * MT_PER_T);
   }
+  print_reach_currents(ps, g, r);
 }
 
 /* The design's planar workspace map at its advance for --map, into *map: 0, or the exit code after one error line. */
@@ -200,6 +228,7 @@ static int compute_map(const char *cmd, model *m, mscr_workspace_map_spec *ms, d
 int cmd_reach(const char *cmd, int argc, char **argv)
 {
   model_args margs = {0};
+  plan_system_args sargs = {0};
   const char *target_text = NULL, *range_text = NULL;
   int json = 0, use_map = 0;
   double press = 0.0;
@@ -212,6 +241,7 @@ int cmd_reach(const char *cmd, int argc, char **argv)
       {.name = "--target-m", .kind = TEXT, .value = &target_text},
       flag(FLAG_ADVANCE_RANGE_M, &range_text),
       flag(FLAG_PRESS_N, &press),
+      PLAN_SYSTEM_OPTIONS(&sargs),
       {.name = "--map", .kind = SWITCH, .value = &use_map},
       {.name = "--map-field-step-mT", .kind = NUMBER, .value = &map_field_step_mT, .min = 1e-9, .max = FIELD_LIMIT_MT},
       {.name = "--map-angle-step-deg", .kind = NUMBER, .value = &map_angle_step_deg, .min = 1e-9, .max = 90.0},
@@ -249,11 +279,17 @@ int cmd_reach(const char *cmd, int argc, char **argv)
     margs.advance_max_flag = "--advance-range-m";
   }
 
+  plan_system ps;
+  if ((code = plan_system_open(cmd, &sargs, &ps)) != 0) return code;
   model m;
-  if ((code = model_open(cmd, &margs, &m)) != 0) return code;
+  if ((code = model_open(cmd, &margs, &m)) != 0) {
+    plan_system_close(&ps);
+    return code;
+  }
   if (!range_text) range[0] = range[1] = m.design->advance;
   mscr_workspace_map *map = NULL;
   if (use_map && (code = compute_map(cmd, &m, &ms, map_field_step_mT, map_angle_step_deg, map_threads, &map)) != 0) {
+    plan_system_close(&ps);
     model_close(&m);
     return code;
   }
@@ -264,6 +300,7 @@ int cmd_reach(const char *cmd, int argc, char **argv)
   g.space.advance_min = range[0];
   g.space.advance_max = range[1];
   g.space.press_force = press;
+  g.space.reach.field_limit = ps.limit;
   g.map = map;
   g.map_advance = m.design->advance;
   mscr_goal_result out;
@@ -273,14 +310,16 @@ int cmd_reach(const char *cmd, int argc, char **argv)
   code = status_exit_code(s);
   if (code == EXIT_BAD_INPUT) {
     mscr_workspace_map_free(map);
+    plan_system_close(&ps);
     model_close(&m);
     return cli_error(cmd, "%s (--target-m %s)", why, target_text);
   }
   if (space_form)
-    print_space(&m, target, &g, s, &out, why, json);
+    print_space(&m, target, &g, s, &out, why, &ps, json);
   else
-    print_planar(&m, target, &g, s, &out, json);
+    print_planar(&m, target, &g, s, &out, &ps, json);
   mscr_workspace_map_free(map);
+  plan_system_close(&ps);
   model_close(&m);
   return code;
 }

@@ -28,6 +28,7 @@ static const option shared[FLAG_COUNT] = {
     [FLAG_SYSTEM] = {.name = "--system", .kind = TEXT},
     [FLAG_LIMITS] = {.name = "--limits", .kind = TEXT},
     [FLAG_AT_M] = {.name = "--at-m", .kind = TEXT},
+    [FLAG_CLAMP_AT_M] = {.name = "--clamp-at-m", .kind = TEXT},
     /* The voxels divide the elements (at most MSCR_ELEMENTS_MAX); a design space may allow fewer (its check says so).
      */
     [FLAG_VOXELS] = {.name = "--voxels", .kind = COUNT, .min = 1, .max = MSCR_ELEMENTS_MAX},

@@ -64,6 +64,7 @@ typedef enum {
   FLAG_SYSTEM,
   FLAG_LIMITS,
   FLAG_AT_M,
+  FLAG_CLAMP_AT_M,
   /* design spaces */
   FLAG_VOXELS,
   FLAG_PHI_SET,

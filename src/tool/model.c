@@ -215,8 +215,8 @@ int field_command_open(const field_command *fc, int argc, char **argv, field_arg
   const char *field_flag = flag(fc->field, NULL).name;
   const option common[] = {MODEL_OPTIONS(&f->model), flag(fc->field, &f->field_mT), flag(FLAG_ANGLE_DEG, &f->angle_deg),
                            flag(FLAG_AZIMUTH_DEG, &f->azimuth_deg), flag(FLAG_JSON, &f->json)};
-  enum { N_COMMON = sizeof common / sizeof common[0], N_EXTRA_MAX = 4 };
-  option options[N_COMMON + 1 + N_EXTRA_MAX];
+  enum { N_COMMON = sizeof common / sizeof common[0], N_EXTRA_MAX = 4, N_OPTIONAL_MAX = 4 };
+  option options[N_COMMON + 1 + N_EXTRA_MAX + N_OPTIONAL_MAX];
   const char *required[2 + N_EXTRA_MAX + 1] = {field_flag, "--angle-deg"};
   size_t n = 0, n_required = 2;
   for (size_t i = 0; i < N_COMMON; i++)
@@ -226,6 +226,8 @@ int field_command_open(const field_command *fc, int argc, char **argv, field_arg
     options[n++] = fc->extra[i];
     required[n_required++] = fc->extra[i].name;
   }
+  for (size_t i = 0; i < fc->n_optional && i < N_OPTIONAL_MAX; i++)
+    options[n++] = fc->optional[i];
   command c = {.name = fc->name, .help = fc->help, .options = options, .n_options = n, .required = required};
   if (options_parse(&c, argc, argv, exit_code)) return 1;
   char why[WHY_MAX];

@@ -149,6 +149,8 @@ typedef struct {
   int draws;           /* takes --svg FILE */
   const option *extra; /* n_extra more flags, each required (--b2-mT, --force-N) */
   size_t n_extra;
+  const option *optional; /* n_optional more flags, none required (the navigation system's of force) */
+  size_t n_optional;
 } field_command;
 
 /* Parse argv against the flags of fc, require the field, --angle-deg and the extra flags, check that --svg can be

@@ -2,6 +2,10 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
+
+#include "mscr/mscr_reach.h"
+#include "mscr/mscr_space.h"
 
 #include "error.h"
 #include "flags.h"
@@ -120,4 +124,73 @@ void print_field_and_gradient(const double b[3], const double g[5])
          sqrt(b[0] * b[0] + b[1] * b[1] + b[2] * b[2]) * MT_PER_T);
   printf("  gradient   dBx/dx %.6g, dBx/dy %.6g, dBx/dz %.6g, dBy/dy %.6g, dBy/dz %.6g mT/m\n", g[0] * MT_PER_T,
          g[1] * MT_PER_T, g[2] * MT_PER_T, g[3] * MT_PER_T, g[4] * MT_PER_T);
+}
+
+int plan_system_open(const char *cmd, const plan_system_args *a, plan_system *ps)
+{
+  memset(ps, 0, sizeof *ps);
+  if (!a->system) {
+    if (a->limits) return cli_error(cmd, "--limits needs --system");
+    if (a->clamp) return cli_error(cmd, "--clamp-at-m needs --system");
+    return 0;
+  }
+  int code;
+  if (a->clamp && (code = point_parse(cmd, "--clamp-at-m", a->clamp, ps->clamp)) != 0) return code;
+  if ((code = system_open(cmd, a->system, a->limits, &ps->system)) != 0) return code;
+  ps->limit = mscr_field_limit_at(ps->system, ps->clamp);
+  if (!ps->limit) {
+    plan_system_close(ps);
+    return cli_error(cmd, "out of memory");
+  }
+  workspace_warning(ps->system, ps->clamp, ps->warning, sizeof ps->warning);
+  return 0;
+}
+
+void plan_system_close(plan_system *ps)
+{
+  mscr_field_limit_free(ps->limit);
+  mscr_system_free(ps->system);
+  memset(ps, 0, sizeof *ps);
+}
+
+int plan_system_currents(const plan_system *ps, const double b[3], double *currents)
+{
+  if (!ps->system) return 1;
+  const size_t n = mscr_system_coil_count(ps->system);
+  if (mscr_system_currents(ps->system, ps->clamp, b, 0, currents, NULL, NULL, 0) == MSCR_OK) return 1;
+  for (size_t k = 0; k < n; ++k)
+    currents[k] = NAN;
+  return 0;
+}
+
+void json_plan_currents(json_writer *j, const plan_system *ps, const double b[3])
+{
+  if (!ps->system) return;
+  double currents[MSCR_SYSTEM_COILS_MAX];
+  plan_system_currents(ps, b, currents);
+  json_system(j, ps->system);
+  json_numbers(j, "currents_A", currents, mscr_system_coil_count(ps->system));
+  json_numbers(j, "clamp_at_m", ps->clamp, 3);
+  if (ps->warning[0]) json_string(j, "system_warning", ps->warning);
+}
+
+void print_plan_currents(const plan_system *ps, const double b[3])
+{
+  if (!ps->system) return;
+  double currents[MSCR_SYSTEM_COILS_MAX];
+  const int made = plan_system_currents(ps, b, currents);
+  printf("  currents   ");
+  if (!made) printf("none within the limits");
+  for (size_t k = 0; made && k < mscr_system_coil_count(ps->system); ++k)
+    printf("%s%s %.6g A", k ? ", " : "", mscr_system_coil_name(ps->system, k), currents[k]);
+  printf(" ('%s', clamp at (%g, %g, %g) m)\n", mscr_system_name(ps->system), ps->clamp[0], ps->clamp[1],
+         ps->clamp[2]);
+  if (ps->warning[0]) printf("  warning    %s\n", ps->warning);
+}
+
+double plan_system_cap_mT(const plan_system *ps, double max_field, const double b[3])
+{
+  double strength, angle, azimuth;
+  mscr_space_field_of_vector(b, &strength, &angle, &azimuth);
+  return mscr_field_cap(ps->limit, max_field, angle, azimuth) * MT_PER_T;
 }

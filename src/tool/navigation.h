@@ -55,4 +55,58 @@ void json_field_and_gradient(json_writer *j, const double b[3], const double g[5
 /* The same for people: "  field      (x, y, z) mT, |B| = ... mT" and "  gradient   [...] mT/m". */
 void print_field_and_gradient(const double b[3], const double g[5]);
 
+/* ----------------------------------------------------------------------------------------------------------------
+ * Planning within a navigation system (reach, force, path, workspace): --system FILE [--limits FILE]
+ * [--clamp-at-m X,Y,Z]. The catheter's clamp sits at X,Y,Z in the system's frame with the system's axes (the clamp's
+ * frame is the system's, moved); the field is taken there, uniform over the catheter.
+ * ---------------------------------------------------------------------------------------------------------------- */
+
+typedef struct {
+  const char *system; /* --system FILE, or NULL */
+  const char *limits; /* --limits FILE, or NULL */
+  const char *clamp;  /* --clamp-at-m X,Y,Z, or NULL (the origin) */
+} plan_system_args;
+
+#define PLAN_SYSTEM_OPTIONS(args)                                                                                      \
+  flag(FLAG_SYSTEM, &(args)->system), flag(FLAG_LIMITS, &(args)->limits), flag(FLAG_CLAMP_AT_M, &(args)->clamp)
+
+#define PLAN_SYSTEM_HELP                                                                                               \
+  SYSTEM_HELP LIMITS_HELP                                                                                              \
+  "  --clamp-at-m X,Y,Z     where the catheter's clamp sits in the system's frame [m] (default 0,0,0; needs\n"       \
+  "                         --system), the clamp's axes the system's. With --system the fields planned keep within\n" \
+  "                         the coils' limits there (the largest feasible field along each direction, and at most\n"  \
+  "                         the maximum field), and the answers carry the coil currents (system, coil_names,\n"       \
+  "                         currents_A, clamp_at_m in JSON)\n"
+
+typedef struct {
+  mscr_system *system;     /* NULL without --system: the ideal system of max_field */
+  mscr_field_limit *limit; /* the system's limit at the clamp; NULL without --system */
+  double clamp[3];         /* [m] */
+  char warning[512];       /* the clamp outside the calibration's Workspace_Dimensions, or "" */
+} plan_system;
+
+/* Read the flags (--limits and --clamp-at-m need --system), load the system and freeze its limit at the clamp. 0 with
+ * ps filled (system and limit NULL without --system), or the exit code after one error line (ps empty). */
+int plan_system_open(const char *cmd, const plan_system_args *a, plan_system *ps);
+
+/* Free everything in ps; an empty or zeroed one is a no-op. */
+void plan_system_close(plan_system *ps);
+
+/* The coil currents of the field b [T] (in the clamp's frame) at the clamp: 1 with currents written (N values), 0
+ * when the backward model has none (currents NaN). Always 1 without a system (no currents). */
+int plan_system_currents(const plan_system *ps, const double b[3], double *currents);
+
+/* The members an answer with the field b [T] writes with a system: system, coil_names, currents_A (null each when
+ * the coils cannot make b), clamp_at_m and, for a clamp outside the calibration's workspace, system_warning. Nothing
+ * without a system. */
+void json_plan_currents(json_writer *j, const plan_system *ps, const double b[3]);
+
+/* The same for people: "  currents   coil_1 1.2 A, ... ('name' at the clamp (x, y, z) m)"; nothing without a
+ * system. */
+void print_plan_currents(const plan_system *ps, const double b[3]);
+
+/* [mT] the largest field the planner may use along b's direction (mscr_field_cap in the system's frame), for the
+ * answers beyond the coils; max_field [T] without a system. */
+double plan_system_cap_mT(const plan_system *ps, double max_field, const double b[3]);
+
 #endif /* TOOL_NAVIGATION_H */

@@ -12,6 +12,11 @@ S=(--design "$OPT" --angle-deg 180)
 bad shape --bogus "${S[@]}" --field-mT 45 --bogus 1
 bad shape --bogus "${S[@]}" --field-mT 45 --bogus=1
 bad shape --field-mT "${S[@]}" --field-mT
+bad shape "--scheme: scheme 'third-order' is not one of paper, second-order" "${S[@]}" --field-mT 10 --scheme third-order
+bad design "--scheme: scheme 'second order' is not one of paper, second-order" --scheme "second order"
+printf 'design: [0.2, 0, 1, 1, 1, 0, 1, 0, 1, 1]\nscheme: first-order\n' >"$WORK/bad_scheme.yaml"
+bad shape "scheme ('first-order') must be paper or second-order" --design-file "$WORK/bad_scheme.yaml" --field-mT 10 \
+  --angle-deg 90
 bad shape --field-mT "${S[@]}" --field-mT --json
 bad shape --field-mT "${S[@]}" --field-mT 45 --field-mT 46
 bad shape "'extra'" "${S[@]}" --field-mT 45 extra

@@ -114,6 +114,25 @@ check_py "abs(j['force_N'] - $f) < 1e-9" "contact at the score's B1 gives its fo
 run shape --design "$OPT" --field-mT "$b1" --angle-deg 180 --json
 check_py "j['scheme'] == 'second-order' and 0 < $s - j['tip_angle_deg'] < 0.02 * $s" \
   "shape at the score's B1, second order by default: less bent than the paper's scheme, by under 2 %"
+# The scheme: a design file's key is the default of every command, the flag overrides it; the two schemes' tips
+# differ by the paper's first-order error (0.1 to 0.5 mm here), the second order's own being below 4 um.
+printf 'design: [0.2, 0, 1, 1, 1, 0, 1, 0, 1, 1]\nscheme: paper\n' >"$WORK/paper.yaml"
+run shape --design-file "$WORK/paper.yaml" --field-mT 30 --angle-deg 120 --json
+check_py "j['scheme'] == 'paper'" "shape: the design file's scheme"
+paper_x=$(py "repr(j['tip_x_m'])")
+paper_y=$(py "repr(j['tip_y_m'])")
+run shape --design-file "$WORK/paper.yaml" --field-mT 30 --angle-deg 120 --scheme second-order --json
+check_py "j['scheme'] == 'second-order' and 1e-4 < math.hypot(j['tip_x_m'] - $paper_x, j['tip_y_m'] - $paper_y) < 5e-4" \
+  "shape: --scheme overrides the design file's, and moves the tip by the paper's first-order error"
+run shape --design "$OPT" --field-mT 30 --angle-deg 120 --elements 400 --json
+check_py "j['scheme'] == 'second-order'" "shape: second order by default"
+x400=$(py "repr(j['tip_x_m'])")
+y400=$(py "repr(j['tip_y_m'])")
+run shape --design "$OPT" --field-mT 30 --angle-deg 120 --json
+check_py "math.hypot(j['tip_x_m'] - $x400, j['tip_y_m'] - $y400) < 4e-6" "shape: K = 100 within 4 um of K = 400 in the second-order scheme"
+run design --seed 1 --generations-max 1 --population 10 --elites 1 --crossover 8 --mutants 1 --quiet --json
+check_py "j['scheme'] == 'paper'" "design: the paper's scheme by default"
+
 # A uniform 0.2 rod presses with at most A M B2 = 0.072 N < 0.1 N: infeasible, score 0.
 run score --design 0.2,0.2,0.2,0.2,0.2,0.2,0.2,0.2,0.2,0.2 --json
 expect_rc 0 "score of uniform 0.2"

@@ -594,6 +594,10 @@ static void test_reader_bad(void)
       {"unknown source key", "System_Name: x\nCoil_List: [a]\na:\n  Source_List: [S]\n  S:\n    B_Coeff: [1]\n"
                              "    Source_Direction: [1, 0, 0]\n    Source Position: [0,0,0]\n",
        NULL, {"cal.yaml:8:", "unknown key 'Source Position'", NULL}},
+      {"control character in a name", "System_Name: \"a\\nb\"\nCoil_List: [a]\n", NULL,
+       {"cal.yaml:1:", "System_Name", "control character"}},
+      {"control character in a coil", "System_Name: x\nCoil_List: [\"a\\tb\"]\n", NULL,
+       {"cal.yaml:2:", "item 1 of Coil_List", "control character"}},
       {"repeated key", "System_Name: x\nSystem_Name: y\nCoil_List: [a]\n", NULL,
        {"cal.yaml:2:", "'System_Name'", "repeated"}},
       {"no workspace", "System_Name: x\nCoil_List: [a]\na: {Source_List: [S], S: {B_Coeff: [1], "

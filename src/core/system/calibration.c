@@ -196,8 +196,12 @@ static mscr_status read_name(const reader *r, const yaml_node_t *n, const char *
   *length = 0;
   if (!n || n->type != YAML_SCALAR_NODE || n->data.scalar.length == 0 || is_null(n))
     return fail(r, n, MSCR_EFORMAT, "%s must be a name", what);
-  if (memchr(scalar_text(n), '\0', n->data.scalar.length))
-    return fail(r, n, MSCR_EFORMAT, "%s contains a NUL character", what);
+  /* Names go into the sentences and answers of every front end: one printable line. */
+  for (size_t i = 0; i < n->data.scalar.length; i++) {
+    const unsigned char ch = (unsigned char)scalar_text(n)[i];
+    if (ch < 0x20 || ch == 0x7f)
+      return fail(r, n, MSCR_EFORMAT, "%s contains a control character (code %u)", what, (unsigned)ch);
+  }
   *name = scalar_text(n);
   *length = n->data.scalar.length;
   return MSCR_OK;
@@ -419,7 +423,7 @@ static mscr_status read_calibration(const reader *r, mscr_system *s)
       }
     }
     /* The format's reader looks for "Offset" anywhere in the name (a scalar of libyaml ends with a NUL, and
-     * read_name saw no other). */
+     * read_name saw no other: a NUL is a control character). */
     n_offsets += strstr(text, "Offset") != NULL;
   }
   const size_t n_coils = n - n_offsets;

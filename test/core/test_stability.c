@@ -18,6 +18,19 @@
 #include "mscr_test.h"
 #include "solver.h"
 
+/* The scheme of the rods under test, and the spring [N m] of joint i by its definition, from the elements' EI: the
+ * paper's EI_i / ds, the second order's two half elements in series (half an element at the clamp); INFINITY when
+ * rigid. Not the rod's own joints: the solver's are checked against these. */
+static mscr_scheme scheme_under_test = MSCR_SCHEME_PAPER;
+
+static double joint_spring(const mscr_rod *rod, size_t i)
+{
+  const double ds = rod->ds;
+  if (scheme_under_test == MSCR_SCHEME_PAPER) return rod->stiffness[i] / ds;
+  const double series = 0.5 * ds / rod->stiffness[i] + (i > 0 ? 0.5 * ds / rod->stiffness[i - 1] : 0.0);
+  return series == 0.0 ? INFINITY : 1.0 / series;
+}
+
 /* The discrete energy of a state whose flexible-link angles are perturbed by dq (one value per link; elements joined
  * rigidly move together, elements attached rigidly to the clamp do not move). */
 static double energy(const mscr_rod *rod, const mscr_state *s, const double *dq)
@@ -26,9 +39,10 @@ static double energy(const mscr_rod *rod, const mscr_state *s, const double *dq)
   double e = 0.0, x = 0.0, y = 0.0, prev = 0.0;
   long link = -1;
   for (size_t i = 0; i < k; i++) {
-    if (!rod->rigid[i]) link++;
+    const double spring = joint_spring(rod, i);
+    if (isfinite(spring)) link++;
     const double th = s->theta[i] + (link >= 0 ? dq[link] : 0.0);
-    if (!rod->rigid[i]) e += rod->stiffness[i] / (2.0 * rod->ds) * (th - prev) * (th - prev);
+    if (isfinite(spring)) e += spring / 2.0 * (th - prev) * (th - prev);
     e -= rod->moment[i] * s->field * rod->ds * cos(s->field_angle - th);
     x += cos(th) * rod->ds;
     y += sin(th) * rod->ds;
@@ -40,7 +54,7 @@ static double energy(const mscr_rod *rod, const mscr_state *s, const double *dq)
 static size_t link_count(const mscr_rod *rod)
 {
   size_t n = 0;
-  for (size_t i = 0; i < rod->n_elements; i++) n += !rod->rigid[i];
+  for (size_t i = 0; i < rod->n_elements; i++) n += isfinite(joint_spring(rod, i));
   return n;
 }
 
@@ -84,7 +98,7 @@ static double brute_force_min_eigenvalue(const mscr_rod *rod, const mscr_state *
     gsl_matrix *ct = gsl_matrix_calloc(n, 2);
     long link = -1;
     for (size_t i = 0; i < rod->n_elements; i++) {
-      if (!rod->rigid[i]) link++;
+      if (isfinite(joint_spring(rod, i))) link++;
       if (link < 0) continue;
       *gsl_matrix_ptr(ct, (size_t)link, 0) -= sin(s->theta[i]) * rod->ds;
       *gsl_matrix_ptr(ct, (size_t)link, 1) += cos(s->theta[i]) * rod->ds;
@@ -131,6 +145,7 @@ static void open_fixture(fixture *f, const double *phi, size_t k)
   mscr_material_default(&m);
   mscr_params_default(&f->p);
   f->p.elements = k;
+  f->p.scheme = scheme_under_test;
   if (mscr_rod_from_design(&m, phi, 10, &f->p, &f->rod, NULL, 0) != MSCR_OK) exit(EXIT_FAILURE);
   f->w = mscr_scratch_alloc(k);
   f->s1 = mscr_state_alloc(k);
@@ -272,7 +287,11 @@ int main(void)
 {
   gsl_set_error_handler_off();
   test_turn();
-  test_stability_verdicts();
-  test_fold();
+  const mscr_scheme schemes[] = {MSCR_SCHEME_PAPER, MSCR_SCHEME_SECOND_ORDER};
+  for (size_t i = 0; i < sizeof schemes / sizeof schemes[0]; i++) {
+    scheme_under_test = schemes[i];
+    test_stability_verdicts();
+    test_fold();
+  }
   return mscr_test_report("test_stability");
 }

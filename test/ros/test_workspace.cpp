@@ -128,6 +128,8 @@ protected:
     ASSERT_EQ(mscr_design_load(g_design_file.c_str(), &design_, why, sizeof why), MSCR_OK) << why;
     mscr_params_default(&params_);
     params_.elements = design_->elements;
+    // The node's scheme, by the same rule (the design's key, else the navigation answers' default).
+    params_.scheme = mscr_design_scheme(design_, MSCR_SCHEME_NAVIGATION);
     params_.max_field = design_->max_field;
     ASSERT_EQ(mscr_rod_from_design(&design_->material, design_->phi, design_->n_voxels, &params_, &rod_, why, sizeof why),
               MSCR_OK)

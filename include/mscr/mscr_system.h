@@ -42,10 +42,10 @@ mscr_system *mscr_system_ideal(double max_field);
  * MSCR_OK with *out the system; otherwise *out is NULL (never a partial model) and why holds one line naming the
  * file and the key, with the line where one is known: MSCR_EIO when a file cannot be read, MSCR_EFORMAT when its
  * text is not YAML (or is larger than 4 MiB, or holds two documents), a key is missing, unknown or repeated, or a
- * value is not what the key takes (a number that is NaN, a zero direction, both or neither coefficient, an empty
- * source or coefficient list, a coil of Coil_List without a block or named twice, a limit that is not positive, a
- * limits file whose coil count differs from the calibration's, more than MSCR_SYSTEM_COILS_MAX coils),
- * MSCR_EINVAL for a NULL calibration_path or out, MSCR_ENOMEM. */
+ * value is not what the key takes (a number that is NaN, a name with a control character, a zero direction, both
+ * or neither coefficient, an empty source or coefficient list, a coil of Coil_List without a block or named twice, a
+ * limit that is not positive, a limits file whose coil count differs from the calibration's, more than
+ * MSCR_SYSTEM_COILS_MAX coils), MSCR_EINVAL for a NULL calibration_path or out, MSCR_ENOMEM. */
 mscr_status mscr_system_load(const char *calibration_path, const char *limits_path, mscr_system **out, char *why,
                              size_t why_size);
 

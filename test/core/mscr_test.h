@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "mscr/mscr_rod.h"
 #include "mscr/mscr_status.h"
 
 static int mscr_test_checks, mscr_test_failures;
@@ -83,5 +84,17 @@ static inline int mscr_test_count_files(const char *dir)
 
 /* One degree in radians: 30.0 * DEG is 30 degrees. */
 #define DEG (M_PI / 180.0)
+
+/* The spring [N m] of joint i of a plain rod (between element i - 1, or the clamp, and element i) in the scheme, by
+ * the scheme's definition and from the elements' EI alone, for the brute-force energies of the tests: the paper's
+ * EI_i / ds; the second order's two half elements in series, half an element at the clamp; INFINITY when rigid. Not
+ * the rod's own joints (mscr_rod.bending), which the tests check against it. */
+static inline double mscr_test_joint_spring(const mscr_rod *rod, size_t i, mscr_scheme scheme)
+{
+  const double ds = rod->ds;
+  if (scheme == MSCR_SCHEME_PAPER) return rod->stiffness[i] / ds;
+  const double series = 0.5 * ds / rod->stiffness[i] + (i > 0 ? 0.5 * ds / rod->stiffness[i - 1] : 0.0);
+  return series == 0.0 ? INFINITY : 1.0 / series;
+}
 
 #endif /* MSCR_TEST_H */

@@ -72,17 +72,10 @@ static void rot_log(mat3 r, double k[3])
 
 /* ---- the lifted energy -------------------------------------------------------------------------------------- */
 
-/* The scheme under test, and the spring [N m] of joint i (between element i - 1, or the clamp, and element i) by its
- * definition: the paper's EI_i / ds; the second order's two half elements in series; INFINITY when rigid. */
+/* The scheme of the rods under test; the brute-force energy's springs are mscr_test_joint_spring's. */
 static mscr_scheme scheme_under_test = MSCR_SCHEME_PAPER;
 
-static double joint_spring(const mscr_rod *rod, size_t i)
-{
-  const double ds = rod->ds;
-  if (scheme_under_test == MSCR_SCHEME_PAPER) return rod->stiffness[i] / ds;
-  const double series = 0.5 * ds / rod->stiffness[i] + (i > 0 ? 0.5 * ds / rod->stiffness[i - 1] : 0.0);
-  return series == 0.0 ? INFINITY : 1.0 / series;
-}
+static double joint_spring(const mscr_rod *rod, size_t i) { return mscr_test_joint_spring(rod, i, scheme_under_test); }
 
 typedef struct {
   const mscr_rod *rod;

@@ -18,18 +18,10 @@
 #include "mscr_test.h"
 #include "solver.h"
 
-/* The scheme of the rods under test, and the spring [N m] of joint i by its definition, from the elements' EI: the
- * paper's EI_i / ds, the second order's two half elements in series (half an element at the clamp); INFINITY when
- * rigid. Not the rod's own joints: the solver's are checked against these. */
+/* The scheme of the rods under test; the brute-force energy's springs are mscr_test_joint_spring's. */
 static mscr_scheme scheme_under_test = MSCR_SCHEME_PAPER;
 
-static double joint_spring(const mscr_rod *rod, size_t i)
-{
-  const double ds = rod->ds;
-  if (scheme_under_test == MSCR_SCHEME_PAPER) return rod->stiffness[i] / ds;
-  const double series = 0.5 * ds / rod->stiffness[i] + (i > 0 ? 0.5 * ds / rod->stiffness[i - 1] : 0.0);
-  return series == 0.0 ? INFINITY : 1.0 / series;
-}
+static double joint_spring(const mscr_rod *rod, size_t i) { return mscr_test_joint_spring(rod, i, scheme_under_test); }
 
 /* The discrete energy of a state whose flexible-link angles are perturbed by dq (one value per link; elements joined
  * rigidly move together, elements attached rigidly to the clamp do not move). */

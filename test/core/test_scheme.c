@@ -56,11 +56,11 @@ static void test_joints(void)
       CHECK(paper->rigid[i] == (unsigned char)isinf(ei));
       CHECK(paper->rigid[i] ? paper->compliance[i] == 0.0 : paper->compliance[i] == ds * ds / ei);
       CHECK(paper->bending[i] == ei);
-      const double series = 0.5 * ds / ei + (i > 0 ? 0.5 * ds / paper->stiffness[i - 1] : 0.0);
-      CHECK(second->rigid[i] == (series == 0.0));
-      if (series > 0.0) {
-        CHECK_NEAR(second->compliance[i], series * ds, 1e-15 * series * ds);
-        CHECK_NEAR(second->bending[i], ds / series, 1e-15 * ds / series);
+      const double spring = mscr_test_joint_spring(paper, i, MSCR_SCHEME_SECOND_ORDER);
+      CHECK(second->rigid[i] == (unsigned char)isinf(spring));
+      if (isfinite(spring)) {
+        CHECK_NEAR(second->compliance[i], ds * ds / spring, 1e-15 * ds * ds / spring);
+        CHECK_NEAR(second->bending[i], spring * ds, 1e-15 * spring * ds);
       }
       /* Inside a voxel of finite stiffness the two schemes' springs are the same. */
       if (i > 0 && i % 10 != 0 && isfinite(ei)) CHECK_NEAR(second->bending[i], ei, 1e-15 * ei);

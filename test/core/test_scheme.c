@@ -59,7 +59,7 @@ static void test_joints(void)
       const double spring = mscr_test_joint_spring(paper, i, MSCR_SCHEME_SECOND_ORDER);
       CHECK(second->rigid[i] == (unsigned char)isinf(spring));
       if (isfinite(spring)) {
-        CHECK_NEAR(second->compliance[i], ds * ds / spring, 1e-15 * ds * ds / spring);
+        CHECK_NEAR(second->compliance[i], ds / spring, 1e-15 * ds / spring);
         CHECK_NEAR(second->bending[i], spring * ds, 1e-15 * spring * ds);
       }
       /* Inside a voxel of finite stiffness the two schemes' springs are the same. */

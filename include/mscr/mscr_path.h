@@ -25,6 +25,7 @@
 #include "mscr/mscr_params.h"
 #include "mscr/mscr_rod.h"
 #include "mscr/mscr_status.h"
+#include "mscr/mscr_system.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -66,13 +67,24 @@ typedef struct {
   double arrival_tol;        /* [m] a path arrives when its end tip is this close to the goal's. Default 20e-6. */
   double low_field_fraction; /* the low-field route lowers |B| to this fraction of the straight rod's buckling field
                                 (and, as a second candidate, to zero), in (0, 1). Default 0.8. */
+  /* The navigation system (docs/paths.md, "Coil currents"): NULL (default) or the ideal system, |B| <= max_field
+   * alone. With electromagnets the field is taken at the clamp, uniform over the rod: every waypoint's field keeps
+   * within the system's limit there (mscr_field_cap), the waypoints carry their currents (mscr_path_track.currents),
+   * and max_current_rate joins the rate limits. Not copied. */
+  const mscr_system *system;
+  double clamp[3];           /* [m] the clamp in the system's frame. Default 0. */
+  double clamp_rotation[9];  /* the clamp's frame (the planner's) to the system's, row-major. Default the identity. */
+  double max_current_rate;   /* [A/s] largest rate of change of each coil's current; INFINITY (default): none. With
+                                a system, each piece of a leg takes also max_k |dI_k| / max_current_rate, dI the
+                                change of the backward model's currents over the piece. */
 } mscr_path_spec;
 
 /* Fill s with the defaults documented above, for the rod material m. */
 void mscr_path_spec_default(mscr_path_spec *s, const mscr_material *m);
 
 /* MSCR_OK when every member is finite and in range (rates, steps and tolerances positive, the resolution and the
- * fraction in (0, 1), the shaft as mscr_shaft_check wants it); otherwise MSCR_EINVAL with a sentence. */
+ * fraction in (0, 1), the shaft as mscr_shaft_check wants it, the clamp and its rotation finite, max_current_rate
+ * positive, INFINITY allowed); otherwise MSCR_EINVAL with a sentence. */
 mscr_status mscr_path_spec_check(const mscr_path_spec *s, char *why, size_t why_size);
 
 /* The state to start from: a field, an advance and which equilibrium there. */
@@ -116,6 +128,10 @@ typedef struct {
   mscr_path_snap snap; /* kind MSCR_SNAP_NONE when the path is stable all along */
   double duration;     /* [s] of the whole path under the rate limits (also when it snaps) */
   unsigned solves;     /* continuation steps tried, bisection included */
+  size_t n_coils;      /* with a system of coils (mscr_path_spec.system): its N; 0 otherwise */
+  double *currents;    /* n_waypoints x n_coils [A], row per waypoint: the backward model's currents of its field at
+                          the clamp (mscr_system_currents, the field turned into the system's frame); NULL without
+                          coils */
 } mscr_path_track;
 
 /* Follow the equilibrium from start along the n_legs legs (1 to MSCR_PATH_LEGS_MAX), each step bounded by the spec's
@@ -125,7 +141,9 @@ typedef struct {
  * track (mscr_path_track_free), a snap included. MSCR_EINVAL with a sentence for a bad spec, a field or advance that
  * is negative or not finite (start or legs), an unknown leg kind, a start tip angle that is not an equilibrium or not
  * stable in 3-D (with p->check_out_of_plane = 0: in the plane), an advance that makes more than MSCR_ELEMENTS_MAX
- * elements; MSCR_EFIELD above p->max_field; MSCR_ENOMEM; the statuses of mscr_shape_solve for a start ramp state. */
+ * elements; MSCR_EFIELD above p->max_field; MSCR_ENOMEM; the statuses of mscr_shape_solve for a start ramp state;
+ * with coils (s->system), MSCR_ECURRENT with a sentence for the first waypoint whose field is beyond the limit at the
+ * clamp (no track), else the track carries the waypoints' currents. */
 mscr_status mscr_path_follow(const mscr_rod *rod, const mscr_path_start *start, const mscr_path_leg *legs,
                              size_t n_legs, const mscr_path_spec *s, const mscr_params *p, mscr_path_track **out,
                              char *why, size_t why_size);
@@ -186,6 +204,8 @@ typedef struct {
   double duration;  /* [s] */
   mscr_snap_kind snap;
   double snap_time; /* [s] (NAN without a snap) */
+  int within_limits; /* every waypoint's field within the navigation system's limit (1 without coils); a route
+                        that leaves it is not safe, and ranks below every route that keeps within it */
 } mscr_path_candidate;
 
 #define MSCR_PATH_CANDIDATES_MAX 24
@@ -209,12 +229,17 @@ typedef struct {
 } mscr_path_plan;
 
 /* Plan a path from start to goal on `route` (MSCR_ROUTE_AUTO: every route, the fastest safe one; when none is
- * safe, the one that gets furthest before its snap, ties to the faster). The goal's intended equilibrium is the ramp
+ * safe, the one that gets furthest before its snap, ties to the faster). With coils (s->system), the routes within
+ * the system's limit at the clamp rank first (a route with a waypoint beyond it is not safe): the feasible fields
+ * form a convex set, so the direct route between a feasible start and goal keeps within it; a target's goal is
+ * reach's within the limit; the plan's track carries the waypoints' currents. The goal's intended equilibrium is the ramp
  * state of its field (for a target: reach's answer, a ramp state too), and a route arrives when its end tip is within
  * arrival_tol of that state's tip: the check is made, not assumed. A forced route is followed even when it is unsafe
  * and reports its snap. rod is the design's plain rod. On MSCR_OK (safe) and MSCR_EUNSAFE (no safe route: the plan
  * holds the best one) *out is a new plan (mscr_path_plan_free). MSCR_EUNREACHABLE or MSCR_EUNATTAINABLE when reach
- * finds no goal for the target (a sentence says how near it came; *out NULL); MSCR_EINVAL with a sentence for a bad
+ * finds no goal for the target (a sentence says how near it came; *out NULL); with coils MSCR_ECURRENT (*out NULL)
+ * with a sentence when the start, the goal or reach's answer lies only beyond the limit, or when the route chosen
+ * (a forced one) leaves it: its first waypoint beyond it; MSCR_EINVAL with a sentence for a bad
  * route, spec, start, goal or target; MSCR_EFIELD for a field above p->max_field; the statuses of mscr_path_follow. */
 mscr_status mscr_path_plan_compute(const mscr_rod *rod, const mscr_path_start *start, const mscr_path_goal *goal,
                                    mscr_route route, const mscr_path_spec *s, const mscr_params *p,

@@ -4,7 +4,11 @@
  * reach without a limit and with one that never binds is the ideal reach to the bit; a target reached only above the
  * limit in every direction is refused with MSCR_ECURRENT and the nearest feasible tip of the field cut to the limit;
  * a limit that binds along the answer's direction only gives a feasible answer (checked by a fresh forward solve) or
- * MSCR_ECURRENT; force's B2 stops exactly at the limit along its direction; the reach in space the same. */
+ * MSCR_ECURRENT; force's B2 stops exactly at the limit along its direction; the reach in space the same. Paths,
+ * with the clamp turned 45 degrees about x so that the box is diagonal in its frame: the great circle between two
+ * feasible fields leaves it and is refused at its first field beyond it, the plan routes within it, every waypoint's
+ * currents make its field through the forward model (1e-12 T) within the limits, and a current slew limit slows each
+ * step to it. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -14,6 +18,7 @@
 #include "mscr/mscr_force.h"
 #include "mscr/mscr_goal.h"
 #include "mscr/mscr_material.h"
+#include "mscr/mscr_path.h"
 #include "mscr/mscr_reach.h"
 #include "mscr/mscr_rod.h"
 #include "mscr/mscr_shape.h"
@@ -283,6 +288,128 @@ static void test_space_reach(fixture *f)
   mscr_system_free(cube);
 }
 
+static const mscr_path_point *path_point(mscr_path_point *q, double b, double psi, double alpha)
+{
+  *q = (mscr_path_point){.field = b, .field_angle = psi, .azimuth = alpha, .advance = 0.0};
+  return q;
+}
+
+/* Every waypoint's currents make its field at the clamp (turned by r into the system's frame) within the limits. */
+static void check_track_currents(const mscr_system *sys, const double r[9], const mscr_path_track *t,
+                                 const double limits[3])
+{
+  CHECK(t->currents != NULL && t->n_coils == 3);
+  if (!t->currents) return;
+  double worst = 0.0, over = 0.0;
+  for (size_t i = 0; i < t->n_waypoints; i++) {
+    const double *b = t->waypoints[i].field_vector, *c = t->currents + 3 * i;
+    const double in_system[3] = {r[0] * b[0] + r[1] * b[1] + r[2] * b[2], r[3] * b[0] + r[4] * b[1] + r[5] * b[2],
+                                 r[6] * b[0] + r[7] * b[1] + r[8] * b[2]};
+    double made[3];
+    mscr_system_field(sys, CENTRE, c, made, NULL);
+    for (int k = 0; k < 3; k++) {
+      worst = fmax(worst, fabs(made[k] - in_system[k]));
+      over = fmax(over, fabs(c[k]) - limits[k]);
+    }
+  }
+  CHECK_MSG(worst <= 1e-12, "a waypoint's currents make its field to %g T", worst);
+  CHECK_MSG(over <= 0.0, "a current %g A beyond its limit", over);
+}
+
+static void test_paths(fixture *f)
+{
+  /* The clamp turned 45 degrees about x: the system's y and z are the clamp's diagonals y +- z. */
+  const double c = sqrt(0.5);
+  const double r[9] = {1, 0, 0, 0, c, -c, 0, c, c};
+  const double limits[3] = {45.0, 3.5, 3.5};
+  mscr_system *sys = axes(limits[0], limits[1], limits[2]);
+  mscr_path_spec spec;
+  mscr_path_spec_default(&spec, &f->m);
+  spec.system = sys;
+  memcpy(spec.clamp_rotation, r, sizeof r);
+  /* From 10 mT at 60 degrees in the x-y plane to the same in the x-z plane: both feasible (6.1 mT along y and z of
+   * the system, 7 mT allowed); the great circle between them passes (5, 6.1, 6.1) mT, 8.7 mT along the system's z. */
+  const mscr_path_start start = {.at = {.field = 0.01, .field_angle = 60.0 * DEG, .azimuth = 0.0}, .tip_angle = NAN};
+  mscr_path_goal goal = {.by_target = 0};
+  path_point(&goal.at, 0.01, 60.0 * DEG, 90.0 * DEG);
+  mscr_path_plan *plan = NULL;
+  char why[512] = "";
+  CHECK_STATUS(mscr_path_plan_compute(f->rod, &start, &goal, MSCR_ROUTE_GREAT_CIRCLE, &spec, &f->p, &plan, why,
+                                      sizeof why),
+               MSCR_ECURRENT);
+  CHECK(plan == NULL && strstr(why, "beyond the coils of Axes") != NULL);
+  printf("great circle: %s\n", why);
+  /* Without the system the same route is a plan. */
+  mscr_path_spec ideal = spec;
+  ideal.system = NULL;
+  CHECK_STATUS(mscr_path_plan_compute(f->rod, &start, &goal, MSCR_ROUTE_GREAT_CIRCLE, &ideal, &f->p, &plan, why,
+                                      sizeof why),
+               MSCR_OK);
+  CHECK(plan && plan->track->currents == NULL && plan->track->n_coils == 0);
+  mscr_path_plan_free(plan);
+  plan = NULL;
+  /* Auto routes within the coils. */
+  const mscr_status st =
+      mscr_path_plan_compute(f->rod, &start, &goal, MSCR_ROUTE_AUTO, &spec, &f->p, &plan, why, sizeof why);
+  CHECK_MSG(st == MSCR_OK && plan, "%s: %s", mscr_strerror(st), why);
+  if (plan) {
+    CHECK(plan->route != MSCR_ROUTE_GREAT_CIRCLE && plan->safe);
+    check_track_currents(sys, r, plan->track, limits);
+    for (size_t i = 0; i < plan->n_candidates; i++)
+      if (plan->candidates[i].route == MSCR_ROUTE_GREAT_CIRCLE) CHECK(!plan->candidates[i].within_limits);
+    printf("auto: %s, %zu waypoints, %.4g s\n", mscr_route_name(plan->route), plan->track->n_waypoints,
+           plan->track->duration);
+  }
+  mscr_path_plan_free(plan);
+  plan = NULL;
+
+  /* The current slew: on the direct route each step's largest current change is at most rate x its time (the
+   * currents of three coils are linear in the field, and the time of a piece too), and the path is slower. */
+  CHECK_STATUS(mscr_path_plan_compute(f->rod, &start, &goal, MSCR_ROUTE_DIRECT, &spec, &f->p, &plan, why, sizeof why),
+               MSCR_OK);
+  const double fast = plan ? plan->track->duration : NAN;
+  mscr_path_plan_free(plan);
+  plan = NULL;
+  spec.max_current_rate = 2.0;
+  CHECK_STATUS(mscr_path_plan_compute(f->rod, &start, &goal, MSCR_ROUTE_DIRECT, &spec, &f->p, &plan, why, sizeof why),
+               MSCR_OK);
+  if (plan) {
+    const mscr_path_track *t = plan->track;
+    check_track_currents(sys, r, t, limits);
+    double worst = 0.0, total = 0.0;
+    for (size_t i = 1; i < t->n_waypoints; i++) {
+      double di = 0.0;
+      for (int k = 0; k < 3; k++) di = fmax(di, fabs(t->currents[3 * i + k] - t->currents[3 * (i - 1) + k]));
+      worst = fmax(worst, di - spec.max_current_rate * (t->waypoints[i].time - t->waypoints[i - 1].time));
+    }
+    /* The whole change of the slowest coil at 2 A/s bounds the duration from below. */
+    for (int k = 0; k < 3; k++)
+      total = fmax(total, fabs(t->currents[3 * (t->n_waypoints - 1) + k] - t->currents[k]));
+    CHECK_MSG(worst <= 1e-9, "a step changes a current %g A faster than the slew allows", worst);
+    CHECK(t->duration >= total / spec.max_current_rate * (1.0 - 1e-12) && t->duration > fast);
+    printf("slew: direct %.4g s without, %.4g s at 2 A/s (the largest coil's change %.4g A)\n", fast, t->duration,
+           total);
+  }
+  mscr_path_plan_free(plan);
+  plan = NULL;
+  /* A start beyond the coils: refused. */
+  const mscr_path_start beyond = {.at = {.field = 0.02, .field_angle = 60.0 * DEG, .azimuth = 0.0},
+                                  .tip_angle = NAN};
+  CHECK_STATUS(mscr_path_plan_compute(f->rod, &beyond, &goal, MSCR_ROUTE_AUTO, &spec, &f->p, &plan, why, sizeof why),
+               MSCR_ECURRENT);
+  CHECK(plan == NULL && strstr(why, "start field") != NULL);
+  /* The follower refuses legs that leave the coils at their first field beyond them. */
+  mscr_path_leg leg = {.kind = MSCR_LEG_GREAT_CIRCLE, .to = goal.at};
+  mscr_path_track *t = NULL;
+  CHECK_STATUS(mscr_path_follow(f->rod, &start, &leg, 1, &spec, &f->p, &t, why, sizeof why), MSCR_ECURRENT);
+  CHECK(t == NULL);
+  leg.kind = MSCR_LEG_LINE;
+  CHECK_STATUS(mscr_path_follow(f->rod, &start, &leg, 1, &spec, &f->p, &t, why, sizeof why), MSCR_OK);
+  if (t) check_track_currents(sys, r, t, limits);
+  mscr_path_track_free(t);
+  mscr_system_free(sys);
+}
+
 int main(void)
 {
   test_limit_at_pose();
@@ -291,6 +418,7 @@ int main(void)
   test_reach(&f);
   test_force(&f);
   test_space_reach(&f);
+  test_paths(&f);
   close_fixture(&f);
   return mscr_test_report("test_system_planning");
 }

@@ -7,6 +7,7 @@
 #include "advance.h"
 #include "grow.h"
 #include "mscr/mscr_path.h"
+#include "mscr/mscr_reach.h"
 #include "mscr/mscr_shape.h"
 #include "mscr/mscr_space.h"
 #include "out_of_plane.h"
@@ -55,6 +56,12 @@ void mscr_path_spec_default(mscr_path_spec *s, const mscr_material *m)
   s->max_advance_rate = 0.005;
   s->arrival_tol = 20e-6;
   s->low_field_fraction = 0.8;
+  s->system = NULL;
+  for (int k = 0; k < 3; k++)
+    s->clamp[k] = 0.0;
+  for (int k = 0; k < 9; k++)
+    s->clamp_rotation[k] = k % 4 == 0 ? 1.0 : 0.0;
+  s->max_current_rate = INFINITY;
 }
 
 mscr_status mscr_path_spec_check(const mscr_path_spec *s, char *why, size_t why_size)
@@ -80,6 +87,12 @@ mscr_status mscr_path_spec_check(const mscr_path_spec *s, char *why, size_t why_
   if (!(s->low_field_fraction > 0.0 && s->low_field_fraction < 1.0))
     return mscr_why(MSCR_EINVAL, why, why_size, "the low-field fraction must lie in (0, 1) (got %g)",
                     s->low_field_fraction);
+  if (!(s->max_current_rate > 0.0))
+    return mscr_why(MSCR_EINVAL, why, why_size, "the maximum current rate must be positive (got %g A/s)",
+                    s->max_current_rate);
+  for (int k = 0; k < 9; k++)
+    if (!isfinite(s->clamp_rotation[k]) || (k < 3 && !isfinite(s->clamp[k])))
+      return mscr_why(MSCR_EINVAL, why, why_size, "the clamp's position and rotation must be finite");
   return mscr_shaft_check(&s->shaft, why, why_size);
 }
 
@@ -219,6 +232,18 @@ static void leg_at(const leg_geometry *g, double u, double b[3], double *s)
   if (u == 1.0 && g->kind != MSCR_LEG_GREAT_CIRCLE) memcpy(b, g->b1, sizeof g->b1);
 }
 
+/* 1 when the spec has a navigation system of coils. */
+static int has_coils(const mscr_path_spec *s) { return s->system && !mscr_system_is_ideal(s->system); }
+
+/* The backward model's currents of the field b [T] (in the clamp's frame) at the clamp; 1 when it has them. */
+static int path_currents(const mscr_path_spec *s, const double b[3], double *currents)
+{
+  const double *r = s->clamp_rotation;
+  const double in_system[3] = {r[0] * b[0] + r[1] * b[1] + r[2] * b[2], r[3] * b[0] + r[4] * b[1] + r[5] * b[2],
+                               r[6] * b[0] + r[7] * b[1] + r[8] * b[2]};
+  return mscr_system_currents(s->system, s->clamp, in_system, 0, currents, NULL, NULL, 0) == MSCR_OK;
+}
+
 /* [s] The least time from the field a to b and the advance sa to sb under the rate limits. */
 static double piece_time(const mscr_path_spec *s, const double a[3], const double b[3], double sa, double sb)
 {
@@ -228,7 +253,19 @@ static double piece_time(const mscr_path_spec *s, const double a[3], const doubl
     double cr[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
     turn = atan2(norm3(cr), dot3(a, b));
   }
-  return fmax(fmax(fabs(nb - na) / s->max_field_rate, turn / s->max_turn_rate), fabs(sb - sa) / s->max_advance_rate);
+  double t =
+      fmax(fmax(fabs(nb - na) / s->max_field_rate, turn / s->max_turn_rate), fabs(sb - sa) / s->max_advance_rate);
+  if (isfinite(s->max_current_rate) && has_coils(s)) {
+    /* The coils' slew: the largest change of a current over the piece (where the coils make both ends). */
+    double ia[MSCR_SYSTEM_COILS_MAX], ib[MSCR_SYSTEM_COILS_MAX];
+    if (path_currents(s, a, ia) && path_currents(s, b, ib)) {
+      double di = 0.0;
+      for (size_t k = 0; k < mscr_system_coil_count(s->system); k++)
+        di = fmax(di, fabs(ib[k] - ia[k]));
+      t = fmax(t, di / s->max_current_rate);
+    }
+  }
+  return t;
 }
 
 static void leg_timing(leg_geometry *g, const mscr_path_spec *s, double t0)
@@ -471,6 +508,7 @@ static int track_push(track_builder *tb, const followed *x, double time)
 void mscr_path_track_free(mscr_path_track *t)
 {
   if (!t) return;
+  free(t->currents);
   free(t->waypoints);
   free(t);
 }
@@ -646,6 +684,45 @@ static mscr_status follow_into(follower *f, leg_geometry *g, size_t n_legs, trac
   return st;
 }
 
+/* The first waypoint of t whose field is beyond the limit (mscr_field_cap), or t->n_waypoints when none is. */
+static size_t first_violation(const mscr_path_track *t, const mscr_field_limit *limit, double max_field)
+{
+  for (size_t i = 0; limit && i < t->n_waypoints; i++) {
+    const mscr_path_waypoint *w = &t->waypoints[i];
+    if (w->at.field > mscr_field_cap(limit, max_field, w->at.field_angle, w->at.azimuth)) return i;
+  }
+  return t->n_waypoints;
+}
+
+/* The sentence of waypoint i of t beyond the coils; returns MSCR_ECURRENT. */
+static mscr_status violation_why(const mscr_path_track *t, size_t i, const mscr_path_spec *s,
+                                 const mscr_field_limit *limit, double max_field, char *why, size_t why_size)
+{
+  const mscr_path_waypoint *w = &t->waypoints[i];
+  return mscr_why(MSCR_ECURRENT, why, why_size,
+                  "the field (%g, %g, %g) T at %g s is beyond the coils of %s at the clamp: at most %g T along it",
+                  w->field_vector[0], w->field_vector[1], w->field_vector[2], w->time, mscr_system_name(s->system),
+                  mscr_field_cap(limit, max_field, w->at.field_angle, w->at.azimuth));
+}
+
+/* With coils: the currents of every waypoint of t into t->currents; MSCR_ECURRENT with a sentence for the first
+ * waypoint beyond the limit, or whose field the backward model cannot make. */
+static mscr_status track_currents(mscr_path_track *t, const mscr_path_spec *s, const mscr_field_limit *limit,
+                                  double max_field, char *why, size_t why_size)
+{
+  if (!has_coils(s)) return MSCR_OK;
+  const size_t v = first_violation(t, limit, max_field);
+  if (v < t->n_waypoints) return violation_why(t, v, s, limit, max_field, why, why_size);
+  const size_t n = mscr_system_coil_count(s->system);
+  t->currents = malloc((t->n_waypoints > 0 ? t->n_waypoints : 1) * n * sizeof *t->currents);
+  if (!t->currents) return mscr_why(MSCR_ENOMEM, why, why_size, "out of memory");
+  t->n_coils = n;
+  for (size_t i = 0; i < t->n_waypoints; i++)
+    if (!path_currents(s, t->waypoints[i].field_vector, t->currents + i * n))
+      return violation_why(t, i, s, limit, max_field, why, why_size);
+  return MSCR_OK;
+}
+
 /* Follow f->start along the legs into a new track (*out); MSCR_OK also when it snaps. */
 static mscr_status follow_legs(follower *f, leg_geometry *g, size_t n_legs, mscr_path_track **out)
 {
@@ -782,6 +859,17 @@ mscr_status mscr_path_follow(const mscr_rod *rod, const mscr_path_start *start, 
     if (st != MSCR_OK) mscr_why(st, why, why_size, "the path could not be followed: %s", mscr_strerror(st));
   }
   mscr_catheter_free(kit);
+  if (st == MSCR_OK && has_coils(s)) {
+    /* The legs as given: refused at their first field beyond the coils. */
+    mscr_field_limit *limit = mscr_field_limit_at_pose(s->system, s->clamp, s->clamp_rotation);
+    st = limit ? track_currents(*out, s, limit, p->max_field, why, why_size)
+               : mscr_why(MSCR_ENOMEM, why, why_size, "out of memory");
+    mscr_field_limit_free(limit);
+    if (st != MSCR_OK) {
+      mscr_path_track_free(*out);
+      *out = NULL;
+    }
+  }
   return st;
 }
 
@@ -860,10 +948,13 @@ static double progress(const mscr_path_track *t)
   return t->duration > 0.0 ? t->snap.time / t->duration : 0.0;
 }
 
-/* 1 when candidate (safe a, track ta) beats (b, tb): safe first, then the further before a snap, then the faster. */
-static int candidate_better(int a_safe, const mscr_path_track *ta, int b_safe, const mscr_path_track *tb)
+/* 1 when candidate (within the coils a_within, safe a, track ta) beats (b, tb): within the coils first, safe next,
+ * then the further before a snap, then the faster. */
+static int candidate_better(int a_within, int a_safe, const mscr_path_track *ta, int b_within, int b_safe,
+                            const mscr_path_track *tb)
 {
   if (!tb) return 1;
+  if (a_within != b_within) return a_within;
   if (a_safe != b_safe) return a_safe;
   if (!a_safe) {
     const double pa = progress(ta), pb = progress(tb);
@@ -874,7 +965,8 @@ static int candidate_better(int a_safe, const mscr_path_track *ta, int b_safe, c
 
 /* The goal field of a target: mscr_space_reach with the path's shaft and the goal's range and force. */
 static mscr_status goal_of_target(const mscr_rod *rod, const mscr_path_goal *goal, const mscr_path_spec *s,
-                                  const mscr_params *p, mscr_path_plan *plan, char *why, size_t why_size)
+                                  const mscr_field_limit *limit, const mscr_params *p, mscr_path_plan *plan, char *why,
+                                  size_t why_size)
 {
   mscr_space_reach_spec rs;
   mscr_material m;
@@ -886,8 +978,18 @@ static mscr_status goal_of_target(const mscr_rod *rod, const mscr_path_goal *goa
   rs.advance_min = goal->advance_min;
   rs.advance_max = goal->advance_max;
   rs.press_force = goal->press_force;
+  rs.reach.field_limit = limit;
   mscr_space_reach_result r;
   const mscr_status st = mscr_space_reach(rod, goal->target, &rs, p, &r, why, why_size);
+  if (st == MSCR_ECURRENT && !r.reachable)
+    return mscr_why(st, why, why_size,
+                    "the target is reached only beyond the coils of %s at the clamp: the nearest feasible tip is %g m "
+                    "from it",
+                    mscr_system_name(s->system), r.distance);
+  if (st == MSCR_ECURRENT)
+    return mscr_why(st, why, why_size,
+                    "the target presses with %g N only beyond the coils of %s at the clamp: at most %g N within them",
+                    rs.press_force, mscr_system_name(s->system), r.press_force);
   if (st == MSCR_EUNREACHABLE)
     return mscr_why(st, why, why_size, "the target is not reachable within %g T: the nearest tip is %g m from it",
                     p->max_field, r.distance);
@@ -912,15 +1014,35 @@ mscr_status mscr_path_plan_compute(const mscr_rod *rod, const mscr_path_start *s
   if (!goal) return mscr_why(MSCR_EINVAL, why, why_size, "no goal given");
   if ((unsigned)route >= MSCR_ROUTE_COUNT)
     return mscr_why(MSCR_EINVAL, why, why_size, "unknown route (%d)", (int)route);
+  /* The coils' limit at the clamp: the start, the goal and every waypoint keep within it. */
+  mscr_field_limit *limit = NULL;
+  if (has_coils(s) && !(limit = mscr_field_limit_at_pose(s->system, s->clamp, s->clamp_rotation)))
+    return mscr_why(MSCR_ENOMEM, why, why_size, "out of memory");
+  const mscr_path_point *q = &start->at;
+  if (limit && q->field > mscr_field_cap(limit, p->max_field, q->field_angle, q->azimuth)) {
+    mscr_field_limit_free(limit);
+    return mscr_why(MSCR_ECURRENT, why, why_size,
+                    "the start field %g T is beyond the coils of %s at the clamp: at most %g T along it", q->field,
+                    mscr_system_name(s->system), mscr_field_cap(limit, p->max_field, q->field_angle, q->azimuth));
+  }
   mscr_path_plan *plan = calloc(1, sizeof *plan);
-  if (!plan) return mscr_why(MSCR_ENOMEM, why, why_size, "out of memory");
+  if (!plan) {
+    mscr_field_limit_free(limit);
+    return mscr_why(MSCR_ENOMEM, why, why_size, "out of memory");
+  }
   plan->press_field = NAN;
   if (goal->by_target)
-    st = goal_of_target(rod, goal, s, p, plan, why, why_size);
+    st = goal_of_target(rod, goal, s, limit, p, plan, why, why_size);
   else
     plan->goal = goal->at;
   if (st == MSCR_OK) st = check_point(rod, &plan->goal, "goal", s, p, why, why_size);
+  const mscr_path_point *g1 = &plan->goal;
+  if (st == MSCR_OK && limit && g1->field > mscr_field_cap(limit, p->max_field, g1->field_angle, g1->azimuth))
+    st = mscr_why(MSCR_ECURRENT, why, why_size,
+                  "the goal field %g T is beyond the coils of %s at the clamp: at most %g T along it", g1->field,
+                  mscr_system_name(s->system), mscr_field_cap(limit, p->max_field, g1->field_angle, g1->azimuth));
   if (st != MSCR_OK) {
+    mscr_field_limit_free(limit);
     free(plan);
     return st;
   }
@@ -931,9 +1053,11 @@ mscr_status mscr_path_plan_compute(const mscr_rod *rod, const mscr_path_start *s
   const mscr_path_point p0 = from.at, p1 = plan->goal;
   mscr_catheter *kit = mscr_catheter_alloc(rod, &s->shaft, fmax(p0.advance, p1.advance));
   if (!kit) {
+    mscr_field_limit_free(limit);
     free(plan);
     return mscr_why(MSCR_ENOMEM, why, why_size, "out of memory");
   }
+  int best_within = 0;
   follower f;
   follower_init(&f, kit, s, p);
   if ((st = start_state(&f, &from, why, why_size)) != MSCR_OK) goto fail;
@@ -989,7 +1113,8 @@ mscr_status mscr_path_plan_compute(const mscr_rod *rod, const mscr_path_start *s
         const double d[3] = {end->tip[0] - plan->goal_tip[0], end->tip[1] - plan->goal_tip[1],
                              end->tip[2] - plan->goal_tip[2]};
         const int arrived = t->snap.kind == MSCR_SNAP_NONE && norm3(d) <= s->arrival_tol;
-        const int safe = arrived;
+        const int within = first_violation(t, limit, p->max_field) == t->n_waypoints;
+        const int safe = arrived && within;
         if (plan->n_candidates < MSCR_PATH_CANDIDATES_MAX)
           plan->candidates[plan->n_candidates++] = (mscr_path_candidate){.route = (mscr_route)r,
                                                                          .variant = v,
@@ -997,10 +1122,12 @@ mscr_status mscr_path_plan_compute(const mscr_rod *rod, const mscr_path_start *s
                                                                          .arrived = arrived,
                                                                          .duration = t->duration,
                                                                          .snap = t->snap.kind,
-                                                                         .snap_time = t->snap.time};
-        if (candidate_better(safe, t, plan->safe, best)) {
+                                                                         .snap_time = t->snap.time,
+                                                                         .within_limits = within};
+        if (candidate_better(within, safe, t, best_within, plan->safe, best)) {
           mscr_path_track_free(best);
           best = t;
+          best_within = within;
           plan->route = (mscr_route)r;
           plan->variant = v;
           plan->safe = safe;
@@ -1018,11 +1145,19 @@ mscr_status mscr_path_plan_compute(const mscr_rod *rod, const mscr_path_start *s
     goto fail;
   }
   plan->track = best;
+  /* No route within the coils (a forced one that leaves them): refused at its first field beyond them. */
+  if ((st = track_currents(best, s, limit, p->max_field, why, why_size)) != MSCR_OK) {
+    mscr_path_plan_free(plan);
+    plan = NULL;
+    goto fail;
+  }
+  mscr_field_limit_free(limit);
   mscr_catheter_free(kit);
   *out = plan;
   return plan->safe ? MSCR_OK : MSCR_EUNSAFE;
 
 fail:
+  mscr_field_limit_free(limit);
   mscr_catheter_free(kit);
   free(plan);
   return st;
@@ -1122,7 +1257,7 @@ mscr_status mscr_path_direct_check(mscr_catheter *c, const mscr_path_start *star
   size_t best = n_variants;
   for (size_t a = 0; a < n_variants; a++)
     if (cand[a].followed &&
-        (best == n_variants || candidate_better(cand[a].safe, &cand[a].t, cand[best].safe, &cand[best].t)))
+        (best == n_variants || candidate_better(1, cand[a].safe, &cand[a].t, 1, cand[best].safe, &cand[best].t)))
       best = a;
   out->safe = cand[best].safe;
   out->arrived = cand[best].arrived;

@@ -5,6 +5,7 @@
 
 #include "cli.h"
 #include "commands.h"
+#include "navigation.h"
 #include "figures_space.h"
 #include "mscr/mscr_path.h"
 #include "mscr/mscr_space.h"
@@ -42,15 +43,21 @@ static const char *const path_help[] = {
     "  --max-advance-rate-m-s U   largest advance speed [m/s] (default 0.005)\n"
     "  --tip-step-m H         largest movement of the tip between waypoints [m] (default 0.0005)\n",
     MODEL_HELP,
+    PLAN_SYSTEM_HELP,
+    "  --max-current-rate-A-s R   with --system: largest rate of change of each coil's current [A/s] (default:\n"
+    "                         none); a step whose currents change faster takes longer\n",
     "  --svg FILE             draw the field's directions on the sphere and the tip's track\n"
     "  --json                 print one JSON object: safe, route, variant, duration_s, waypoints (a list of {t_s,\n"
     "                         field_vector_mT, advance_m, tip_m}), arrival_tip_m, goal_tip_m, arrived, goal\n"
     "                         ({field_mT, angle_deg, azimuth_deg, advance_m}), snap ({t_s, kind (\"fold\" or\n"
     "                         \"out_of_plane\"), field_vector_mT, tip_m}, null without one), candidates (every\n"
-    "                         route tried: {route, variant, safe, arrived, duration_s, snap}), message when unsafe\n"
+    "                         route tried: {route, variant, safe, arrived, duration_s, snap}), message when unsafe;\n"
+    "                         with --system the coils' members (system, coil_names, clamp_at_m), each waypoint's\n"
+    "                         currents_A, and each candidate's within_limits\n"
     "\n"
     "exit status: 0 a safe path; 1 no safe path (the best one tried, or the forced route, is printed with its snap),\n"
-    "or the target cannot be reached or pressed; 2 bad input\n",
+    "or the target cannot be reached or pressed, or with --system the start, the goal or the forced route lies\n"
+    "beyond the coils' limits (its first field beyond them is printed); 2 bad input\n",
     NULL};
 
 static void json_mT(json_writer *j, const char *key, const double b[3])
@@ -59,7 +66,7 @@ static void json_mT(json_writer *j, const char *key, const double b[3])
   json_numbers(j, key, mT, 3);
 }
 
-static void print_json(const mscr_path_plan *plan, mscr_scheme scheme, const char *message)
+static void print_json(const mscr_path_plan *plan, mscr_scheme scheme, const plan_system *ps, const char *message)
 {
   const mscr_path_track *t = plan->track;
   char variant[96];
@@ -79,6 +86,7 @@ static void print_json(const mscr_path_plan *plan, mscr_scheme scheme, const cha
     json_mT(&j, "field_vector_mT", w->field_vector);
     json_number(&j, "advance_m", w->at.advance);
     json_numbers(&j, "tip_m", w->tip, 3);
+    if (t->currents) json_numbers(&j, "currents_A", t->currents + k * t->n_coils, t->n_coils);
     json_close(&j);
   }
   json_close(&j);
@@ -112,14 +120,20 @@ static void print_json(const mscr_path_plan *plan, mscr_scheme scheme, const cha
     json_bool(&j, "arrived", c->arrived);
     json_number(&j, "duration_s", c->duration);
     json_string(&j, "snap", mscr_snap_kind_name(c->snap));
+    if (ps->system) json_bool(&j, "within_limits", c->within_limits);
     json_close(&j);
   }
   json_close(&j);
+  if (ps->system) {
+    json_system(&j, ps->system);
+    json_numbers(&j, "clamp_at_m", ps->clamp, 3);
+    if (ps->warning[0]) json_string(&j, "system_warning", ps->warning);
+  }
   if (message) json_string(&j, "message", message);
   json_end(&j);
 }
 
-static void print_human(const mscr_path_plan *plan, const char *message)
+static void print_human(const mscr_path_plan *plan, const plan_system *ps, const char *message)
 {
   const mscr_path_track *t = plan->track;
   char variant[96];
@@ -133,6 +147,10 @@ static void print_human(const mscr_path_plan *plan, const char *message)
   printf("  goal tip   (%.6g, %.6g, %.6g) m\n", plan->goal_tip[0], plan->goal_tip[1], plan->goal_tip[2]);
   printf("  arrival    (%.6g, %.6g, %.6g) m%s\n", plan->arrival_tip[0], plan->arrival_tip[1], plan->arrival_tip[2],
          plan->arrived ? "" : " (not the goal's equilibrium)");
+  if (ps->system && t->n_waypoints > 0) {
+    /* The coils' currents at the goal: the last waypoint's. */
+    print_plan_currents(ps, t->waypoints[t->n_waypoints - 1].field_vector);
+  }
   if (t->snap.kind != MSCR_SNAP_NONE) {
     const double *b = t->snap.field_vector;
     printf("  snap       %s at %.4g s, field (%.4g, %.4g, %.4g) mT, tip before (%.6g, %.6g, %.6g) m\n",
@@ -143,18 +161,21 @@ static void print_human(const mscr_path_plan *plan, const char *message)
   for (size_t k = 0; k < plan->n_candidates; k++) {
     const mscr_path_candidate *c = &plan->candidates[k];
     mscr_route_variant_name(c->route, c->variant, variant, sizeof variant);
-    printf("    %-12s %-48s %-7s %8.4g s%s%s\n", mscr_route_name(c->route), variant, c->safe ? "safe" : "unsafe",
+    printf("    %-12s %-48s %-7s %8.4g s%s%s%s\n", mscr_route_name(c->route), variant, c->safe ? "safe" : "unsafe",
            c->duration,
            c->snap != MSCR_SNAP_NONE ? "  snaps: "
            : c->arrived              ? ""
                                      : "  arrives elsewhere",
-           c->snap != MSCR_SNAP_NONE ? mscr_snap_kind_name(c->snap) : "");
+           c->snap != MSCR_SNAP_NONE ? mscr_snap_kind_name(c->snap) : "",
+           c->within_limits ? "" : "  beyond the coils");
   }
 }
 
 int cmd_path(const char *cmd, int argc, char **argv)
 {
   model_args margs = {0};
+  plan_system_args sargs = {0};
+  double current_rate = INFINITY;
   double from_field_mT = 0.0, from_angle_deg = 0.0, from_azimuth_deg = 0.0, from_advance = 0.0, from_tip_deg = 0.0;
   double to_field_mT = 0.0, to_angle_deg = 0.0, to_azimuth_deg = 0.0, to_advance = 0.0, press = 0.0;
   double field_rate = 0.0, turn_rate = 0.0, advance_rate = 0.0, tip_step = 0.0;
@@ -183,6 +204,8 @@ int cmd_path(const char *cmd, int argc, char **argv)
       {.name = "--max-turn-rate-deg-s", .kind = NUMBER, .value = &turn_rate, .min = 1e-9, .max = 1e9},
       {.name = "--max-advance-rate-m-s", .kind = NUMBER, .value = &advance_rate, .min = 1e-12, .max = 1e3},
       {.name = "--tip-step-m", .kind = NUMBER, .value = &tip_step, .min = 1e-9, .max = 1.0},
+      PLAN_SYSTEM_OPTIONS(&sargs),
+      {.name = "--max-current-rate-A-s", .kind = NUMBER, .value = &current_rate, .min = 1e-9, .max = 1e9},
       flag(FLAG_SVG, &svg),
       flag(FLAG_JSON, &json),
   };
@@ -232,10 +255,17 @@ int cmd_path(const char *cmd, int argc, char **argv)
       margs.advance_max_flag = advances[i].flag;
     }
 
+  if (GIVEN("--max-current-rate-A-s") && !sargs.system) return cli_error(cmd, "--max-current-rate-A-s needs --system");
+  plan_system ps;
+  if ((code = plan_system_open(cmd, &sargs, &ps)) != 0) return code;
   model m;
-  if ((code = model_open(cmd, &margs, &m)) != 0) return code;
+  if ((code = model_open(cmd, &margs, &m)) != 0) {
+    plan_system_close(&ps);
+    return code;
+  }
   if ((code = model_check_field(cmd, "--from-field-mT", from_field_mT, &m)) != 0 ||
       (!by_target && (code = model_check_field(cmd, "--to-field-mT", to_field_mT, &m)) != 0)) {
+    plan_system_close(&ps);
     model_close(&m);
     return code;
   }
@@ -250,6 +280,10 @@ int cmd_path(const char *cmd, int argc, char **argv)
   if (GIVEN("--max-turn-rate-deg-s")) spec.max_turn_rate = radians(turn_rate);
   if (GIVEN("--max-advance-rate-m-s")) spec.max_advance_rate = advance_rate;
   if (GIVEN("--tip-step-m")) spec.tip_step = tip_step;
+  /* The tool's clamp has the system's axes (the identity rotation of the default). */
+  spec.system = ps.system;
+  memcpy(spec.clamp, ps.clamp, sizeof spec.clamp);
+  spec.max_current_rate = current_rate;
 
   const mscr_path_start start = {.at = {.field = from_field_mT / MT_PER_T,
                                         .field_angle = radians(from_angle_deg),
@@ -270,6 +304,7 @@ int cmd_path(const char *cmd, int argc, char **argv)
   const mscr_status s = mscr_path_plan_compute(m.plain, &start, &goal, route, &spec, &m.params, &plan, why, sizeof why);
   code = status_exit_code(s);
   if (code == EXIT_BAD_INPUT) {
+    plan_system_close(&ps);
     model_close(&m);
     return cli_error(cmd, "%s", why);
   }
@@ -284,6 +319,7 @@ int cmd_path(const char *cmd, int argc, char **argv)
     } else {
       printf("no path: %s\n", why);
     }
+    plan_system_close(&ps);
     model_close(&m);
     return code;
   }
@@ -299,17 +335,19 @@ int cmd_path(const char *cmd, int argc, char **argv)
     memcpy(in.goal_tip, plan->goal_tip, sizeof in.goal_tip);
     if (fig_space_path_write(svg, &in, why, sizeof why) != 0) {
       mscr_path_plan_free(plan);
+      plan_system_close(&ps);
       model_close(&m);
       return output_error(cmd, "--svg", why);
     }
   }
   if (json)
-    print_json(plan, m.params.scheme, message);
+    print_json(plan, m.params.scheme, &ps, message);
   else {
-    print_human(plan, message);
+    print_human(plan, &ps, message);
     if (svg) printf("wrote %s\n", svg);
   }
   mscr_path_plan_free(plan);
+  plan_system_close(&ps);
   model_close(&m);
   return code;
 }

@@ -104,6 +104,30 @@ expect_rc 0 "a force within the coils"
 save f2_wide
 check f2_ideal,f2_wide "all(f2_wide[k] == f2_ideal[k] for k in f2_ideal)" "limits that never bind: the ideal force answer"
 
+# Paths: from 10 mT at -30 degrees to 10 mT at 30 degrees with Coil_x at 4.5 A (9 mT along x): the great circle
+# passes 10 mT along x, beyond the coils; the direct line keeps Bx = 8.66 mT.
+printf 'max_currents: [4.5, 45, 45]\n' >"$WORK/box.yaml"
+PATH_ARGS=(path "${D[@]}" --from-field-mT 10 --from-angle-deg -30 --to-field-mT 10 --to-angle-deg 30 --system "$AXES"
+  --limits "$WORK/box.yaml")
+run "${PATH_ARGS[@]}" --route great-circle --json
+expect_rc 1 "the great circle beyond the coils"
+check_py "not j['safe'] and 'beyond the coils of Axes' in j['message'] and 'at most' in j['message']" \
+  "refused with its first field beyond the coils and the largest field along it"
+run "${PATH_ARGS[@]}" --json
+expect_rc 0 "auto routes within the coils"
+check_py "j['safe'] and j['route'] != 'great-circle' and [c['within_limits'] for c in j['candidates'] if c['route'] == 'great-circle'] == [False]" \
+  "a route within the coils, the great circle marked beyond them"
+check_py "all(all(abs(i - b / 2) <= 1e-9 for i, b in zip(w['currents_A'], w['field_vector_mT'])) and abs(w['currents_A'][0]) <= 4.5 for w in j['waypoints'])" \
+  "every waypoint's currents are its field / (2 mT/A), within the limits"
+run "${PATH_ARGS[@]}" --json --max-current-rate-A-s 1
+expect_rc 0 "a path under a current slew limit"
+check_py "all(max(abs(a - b) for a, b in zip(w['currents_A'], v['currents_A'])) <= 1 * (w['t_s'] - v['t_s']) + 1e-9 for v, w in zip(j['waypoints'], j['waypoints'][1:]))" \
+  "each step's currents change at most 1 A/s"
+check_py "j['duration_s'] >= max(abs(a - b) for a, b in zip(j['waypoints'][0]['currents_A'], j['waypoints'][-1]['currents_A'])) - 1e-9" \
+  "the path takes at least its largest current change at 1 A/s"
+bad path "--max-current-rate-A-s needs --system" "${D[@]}" --from-field-mT 10 --from-angle-deg 0 --to-field-mT 10 \
+  --to-angle-deg 30 --max-current-rate-A-s 1
+
 # Refusals.
 bad reach "--limits needs --system" "${D[@]}" --target-m "$T" --limits "$WORK/wide.yaml"
 bad reach "--clamp-at-m needs --system" "${D[@]}" --target-m "$T" --clamp-at-m 0,0,0

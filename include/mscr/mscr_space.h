@@ -157,8 +157,9 @@ void mscr_space_map_spec_default(mscr_space_map_spec *s, const mscr_material *m)
 
 /* MSCR_OK when the spec can be computed with the solver parameters p; otherwise MSCR_EINVAL with a sentence naming the
  * member: an advance range that is not 0 <= advance_min <= advance_max (finite), n_advances outside [2, 64] over a
- * range, a shaft that mscr_shaft_check refuses, or a map spec that mscr_workspace_map_spec_check refuses (MSCR_EFIELD
- * for its max_field above p->max_field, as there). The work depends on the rod as well: mscr_space_map_work_check. */
+ * range, a shaft that mscr_shaft_check refuses, a map spec with a field limit (a navigation system's limit is not
+ * symmetric about the axis), or a map spec that mscr_workspace_map_spec_check refuses (MSCR_EFIELD for its max_field
+ * above p->max_field, as there). The work depends on the rod as well: mscr_space_map_work_check. */
 mscr_status mscr_space_map_spec_check(const mscr_space_map_spec *s, const mscr_params *p, char *why, size_t why_size);
 
 /* Largest work of a map in space: the sum of its advances' maps' work (mscr_workspace_map_work). The default map over

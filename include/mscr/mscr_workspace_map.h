@@ -36,6 +36,7 @@
 #include "mscr/mscr_params.h"
 #include "mscr/mscr_rod.h"
 #include "mscr/mscr_status.h"
+#include "mscr/mscr_system.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -88,6 +89,14 @@ typedef struct {
                                mscr_workspace_map_compute then returns MSCR_ECANCELED within about one solve (a few
                                milliseconds for the default design). It is read, never written, and only during the
                                call; a finished map keeps NULL here. */
+  const mscr_field_limit *field_limit; /* NULL (default), or the navigation system's field limit at the clamp
+                               (mscr_system.h; directions in the map's x-y plane): a sample (B1, psi) whose B1 is above
+                               mscr_field_cap along psi is outside the reachable set (status MSCR_ECURRENT, tip and
+                               force NAN; the outline is the ideal map's cut there, to the grid's resolution), and
+                               step 2 raises the field to the smaller of the caps along psi and -psi instead of
+                               max_field (a column and its mirror image share their step 2: exact for a limit
+                               symmetric about the x-z plane, a subset of the force-capable set otherwise). Read only
+                               during the call; a finished map keeps NULL here. Maps in space refuse it. */
 } mscr_workspace_map_spec;
 
 /* Fill s with the defaults documented above. */

@@ -8,7 +8,8 @@
  * with the clamp turned 45 degrees about x so that the box is diagonal in its frame: the great circle between two
  * feasible fields leaves it and is refused at its first field beyond it, the plan routes within it, every waypoint's
  * currents make its field through the forward model (1e-12 T) within the limits, and a current slew limit slows each
- * step to it. */
+ * step to it. A workspace map with a limit is the ideal map cut at the limit along each sample's field angle, sample
+ * by sample, its forces from B2 at the limit. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -24,6 +25,7 @@
 #include "mscr/mscr_shape.h"
 #include "mscr/mscr_space.h"
 #include "mscr/mscr_system.h"
+#include "mscr/mscr_workspace_map.h"
 #include "mscr_test.h"
 
 static const double OPTIMUM[10] = MSCR_TEST_DEFAULT_DESIGN;
@@ -180,7 +182,8 @@ static void test_reach(fixture *f)
   const double target[3] = {tx, ty, 0.0};
   char why[256] = "";
   CHECK_STATUS(mscr_goal_reach(kit, target, &g, &f->p, &out, why, sizeof why), MSCR_ECURRENT);
-  CHECK_MSG(out.planar && !out.reach.reachable && same(out.reach.field, r.field), "planar %d reachable %d field %.17g vs %.17g", out.planar, out.reach.reachable, out.reach.field, r.field);
+  CHECK_MSG(out.planar && !out.reach.reachable && same(out.reach.field, r.field),
+            "planar %d reachable %d field %.17g vs %.17g", out.planar, out.reach.reachable, out.reach.field, r.field);
   mscr_catheter_free(kit);
   mscr_field_limit_free(l);
   mscr_system_free(cube);
@@ -410,6 +413,59 @@ static void test_paths(fixture *f)
   mscr_system_free(sys);
 }
 
+static void test_workspace_map(fixture *f)
+{
+  mscr_workspace_map_spec ms;
+  mscr_workspace_map_spec_default(&ms);
+  ms.field_step = 4e-3;
+  ms.angle_step = 4.0 * DEG;
+  mscr_workspace_map *ideal = NULL, *cut = NULL;
+  CHECK_STATUS(mscr_workspace_map_compute(f->rod, &ms, &f->p, &ideal, NULL, 0), MSCR_OK);
+  /* 20 mT along x, 10 mT along y: symmetric about the x-z plane. */
+  const double box[3] = {10.0, 5.0, 45.0};
+  mscr_system *sys = axes(box[0], box[1], box[2]);
+  mscr_field_limit *l = mscr_field_limit_at(sys, CENTRE);
+  ms.field_limit = l;
+  CHECK_STATUS(mscr_workspace_map_compute(f->rod, &ms, &f->p, &cut, NULL, 0), MSCR_OK);
+  CHECK(cut && cut->spec.field_limit == NULL);
+  if (ideal && cut) {
+    CHECK(cut->n_fields == ideal->n_fields && cut->n_angles == ideal->n_angles);
+    size_t kept = 0, dropped = 0, bad = 0, bad_force = 0;
+    for (size_t i = 0; i < ideal->n_fields * ideal->n_angles; i++) {
+      const mscr_workspace_map_sample *a = &ideal->samples[i], *b = &cut->samples[i];
+      const double cap = box_limit(box, a->field_angle, 0.0);
+      if (a->field <= fmin(cap, 0.08)) {
+        kept++;
+        if (!(b->status == a->status && same(b->tip_x, a->tip_x) && same(b->tip_y, a->tip_y) &&
+              same(b->tip_angle, a->tip_angle)))
+          bad++;
+        /* Step 2 stops at the cap: its force is at most the ideal one (raised to 80 mT), reached by the cap. */
+        if (isfinite(b->force) && !(b->force_field <= cap * (1.0 + 1e-12) && b->force <= a->force * (1.0 + 1e-9))) {
+          if (bad_force++ < 3)
+            fprintf(stderr, "sample %.4g mT %.4g deg: force %.6g N at %.6g mT (cap %.6g), ideal %.6g N at %.6g mT\n",
+                    a->field * 1e3, a->field_angle / DEG, b->force, b->force_field * 1e3, cap * 1e3, a->force,
+                    a->force_field * 1e3);
+        }
+      } else {
+        dropped++;
+        if (!(b->status == MSCR_ECURRENT && isnan(b->tip_x) && isnan(b->force))) bad++;
+      }
+    }
+    CHECK_MSG(bad == 0, "%zu samples differ from the ideal map cut at the limit", bad);
+    CHECK_MSG(bad_force == 0, "%zu samples' forces are not from B2 within the limit", bad_force);
+    CHECK(kept > 0 && dropped > 0 && cut->step1_failures == ideal->step1_failures);
+    CHECK(cut->reachable_area < ideal->reachable_area && cut->force_capable_area <= ideal->force_capable_area);
+    printf("workspace map: %zu samples kept, %zu cut; reachable area %.4g -> %.4g mm^2, force-capable %.4g -> %.4g "
+           "mm^2\n",
+           kept, dropped, ideal->reachable_area * 1e6, cut->reachable_area * 1e6, ideal->force_capable_area * 1e6,
+           cut->force_capable_area * 1e6);
+  }
+  mscr_workspace_map_free(cut);
+  mscr_workspace_map_free(ideal);
+  mscr_field_limit_free(l);
+  mscr_system_free(sys);
+}
+
 int main(void)
 {
   test_limit_at_pose();
@@ -419,6 +475,7 @@ int main(void)
   test_force(&f);
   test_space_reach(&f);
   test_paths(&f);
+  test_workspace_map(&f);
   close_fixture(&f);
   return mscr_test_report("test_system_planning");
 }

@@ -35,6 +35,12 @@ mscr_status mscr_space_map_spec_check(const mscr_space_map_spec *s, const mscr_p
   if (s->advance_max != s->advance_min && (s->n_advances < 2 || s->n_advances > ADVANCES_MAX))
     return mscr_why(MSCR_EINVAL, why, why_size, "n_advances must be in [2, %d] (got %u)", ADVANCES_MAX, s->n_advances);
   if ((st = mscr_shaft_check(&s->shaft, why, why_size)) != MSCR_OK) return st;
+  /* A navigation system's limit depends on the bending plane's azimuth: the section of a solid of revolution does
+   * not hold it. */
+  if (s->map.field_limit)
+    return mscr_why(MSCR_EINVAL, why, why_size,
+                    "a map in space takes no field limit (the limit of a navigation system is not symmetric about the "
+                    "clamp's axis)");
   return mscr_workspace_map_spec_check(&s->map, p, why, why_size);
 }
 

@@ -15,6 +15,7 @@
 #include "mscr/mscr_shape.h"
 #include "mscr/mscr_state.h"
 #include "mscr/mscr_scratch.h"
+#include "mscr/mscr_reach.h"
 #include "mscr/mscr_workspace_map.h"
 #include "solver.h"
 #include "why.h"
@@ -43,6 +44,7 @@ void mscr_workspace_map_spec_default(mscr_workspace_map_spec *s)
   s->outline_tolerance = 0.25;
   s->threads = 0;
   s->cancel = NULL;
+  s->field_limit = NULL;
 }
 
 /* 1 once the caller asked the computation to stop: the loops below look at this before every solve. */
@@ -130,6 +132,7 @@ typedef struct {
 typedef struct {
   curve_point *p;
   size_t n, cap;
+  double psi; /* [rad] the column's field angle */
 } curve;
 
 static int curve_push(curve *c, double field, const mscr_state *s, double force, int joined)
@@ -439,9 +442,15 @@ static void column_compute(const mscr_rod *rod, double psi, size_t n_intervals, 
                            const mscr_params *p, worker *k, mscr_workspace_map_sample *col, curve *c,
                            column_counts *cc)
 {
+  c->psi = psi;
   const int r = column_step1(rod, psi, n_intervals, s, p, k, col, c, cc);
   if (r == -2) cc->nomem = 1;
   if (r != 0) return;
+  /* Step 2 raises the field to max_field, or with a field limit to the smaller of its caps along psi and -psi (the
+   * column and its mirror image share their step 2). */
+  const double b2 = s->field_limit ? fmin(mscr_field_cap(s->field_limit, s->max_field, psi, 0.0),
+                                          mscr_field_cap(s->field_limit, s->max_field, -psi, 0.0))
+                                   : s->max_field;
   mscr_params pc = *p;
   pc.continuation_max_steps = s->contact_max_steps;
   /* With seeds, from the largest field down, so that the next field's answer is there; a seed that failed is not
@@ -459,11 +468,18 @@ static void column_compute(const mscr_rod *rod, double psi, size_t n_intervals, 
       continue;
     }
     if (o->snapped) cc->snaps++;
+    if (o->field > b2) {
+      /* Beyond the coils' step 2: no force (the sample itself is cut by limit_cut where it lies beyond them). */
+      o->force = NAN;
+      o->force_field = NAN;
+      o->force_status = MSCR_ECURRENT;
+      z[0] = NAN;
+      continue;
+    }
     const int seed = k->seeded && !seed_failed && isfinite(z[0]) && (f == n_intervals || !col[f + 1].snapped);
-    const int taken = seed && contact_seeded(rod, k->column[f], z, s->max_field, &pc, k);
+    const int taken = seed && contact_seeded(rod, k->column[f], z, b2, &pc, k);
     if (seed && !taken) seed_failed = 1;
-    const mscr_status st =
-        taken ? MSCR_OK : mscr_contact_solve(rod, k->column[f], s->max_field, &pc, k->w, k->pinned);
+    const mscr_status st = taken ? MSCR_OK : mscr_contact_solve(rod, k->column[f], b2, &pc, k->w, k->pinned);
     o->force_status = st;
     z[0] = NAN;
     if ((st == MSCR_OK || st == MSCR_EFOLD) && k->pinned->stable_in_plane) {
@@ -539,7 +555,7 @@ static int refine_interval(const mscr_rod *rod, const mscr_workspace_map_spec *s
   const double psi = 0.5 * (psi_l + psi_r);
   mscr_workspace_map_sample *col = malloc((n_intervals + 1) * sizeof *col);
   if (!col) return 0;
-  curve mid = {0};
+  curve mid = {.psi = psi};
   int ok = column_step1(rod, psi, n_intervals, s, p, k, col, &mid, cc) == 0;
   if (ok) {
     const double u = (psi - gi->psi0) / (gi->psi1 - gi->psi0);
@@ -631,7 +647,36 @@ static int curve_mirror(curve *dst, const curve *src)
     dst->p[i].angle = -src->p[i].angle;
   }
   dst->n = src->n;
+  dst->psi = -src->psi;
   return 1;
+}
+
+/* With a field limit: the samples and curve points whose field is beyond the limit along their field angle leave the
+ * reachable set (a sample's status MSCR_ECURRENT, its tip and force NAN; a curve point unsolved). The fields rise
+ * along a column, so each column is cut above its cap. */
+static void curve_cut(curve *c, const mscr_workspace_map_spec *s)
+{
+  const double cap = mscr_field_cap(s->field_limit, s->max_field, c->psi, 0.0);
+  for (size_t i = 0; i < c->n; i++)
+    if (c->p[i].field > cap) c->p[i].x = c->p[i].y = NAN;
+}
+
+static void limit_cut(const mscr_workspace_map_spec *s, mscr_workspace_map *map, curve *curves, curve_set *subs)
+{
+  if (!s->field_limit) return;
+  for (size_t a = 0; a < map->n_angles; a++) {
+    for (size_t f = 0; f < map->n_fields; f++) {
+      mscr_workspace_map_sample *o = &map->samples[a * map->n_fields + f];
+      if (o->field > mscr_field_cap(s->field_limit, s->max_field, o->field_angle, 0.0)) {
+        o->status = MSCR_ECURRENT;
+        o->tip_x = o->tip_y = o->tip_angle = NAN;
+        o->force = o->force_field = NAN;
+        o->force_status = MSCR_ECURRENT;
+      }
+    }
+    curve_cut(&curves[a], s);
+    for (size_t i = 0; i < subs[a].n; i++) curve_cut(&subs[a].c[i], s);
+  }
 }
 
 void mscr_workspace_map_free(mscr_workspace_map *map)
@@ -835,6 +880,7 @@ static mscr_status map_compute(const mscr_rod *rod, const mscr_workspace_map_spe
     mscr_params planar = *p;
     planar.check_out_of_plane = 0;
     ok = compute_columns(rod, spec, &planar, map, curves, subs, workers, n_threads);
+    if (ok == 1) limit_cut(spec, map, curves, subs);
     if (ok == 1) ok = trace_sets(spec, map, curves, subs, mscr_rod_unloaded_tip(rod));
   }
   for (size_t a = 0; curves && a < map->n_angles; a++) free(curves[a].p);
@@ -847,6 +893,7 @@ static mscr_status map_compute(const mscr_rod *rod, const mscr_workspace_map_spe
     return mscr_why(MSCR_ENOMEM, why, why_size, "out of memory while computing the map");
   }
   map->spec.cancel = NULL;
+  map->spec.field_limit = NULL;
   *out = map;
   return MSCR_OK;
 }

@@ -288,6 +288,7 @@ int cmd_reach(const char *cmd, int argc, char **argv)
   }
   if (!range_text) range[0] = range[1] = m.design->advance;
   mscr_workspace_map *map = NULL;
+  ms.field_limit = ps.limit; /* the map's reachable set is the coils' too */
   if (use_map && (code = compute_map(cmd, &m, &ms, map_field_step_mT, map_angle_step_deg, map_threads, &map)) != 0) {
     plan_system_close(&ps);
     model_close(&m);

@@ -5,6 +5,7 @@
 
 #include "cli.h"
 #include "commands.h"
+#include "navigation.h"
 #include "mscr/mscr_clock.h"
 #include "mscr/mscr_file.h"
 #include "mscr/mscr_shape.h"
@@ -37,6 +38,10 @@ static const char *const workspace_help[] = {
     "pinned there, can press with at least the minimum force by raising the field to the maximum (step 2).\n"
     "\n",
     MODEL_HELP,
+    PLAN_SYSTEM_HELP,
+    "                         (the map: B1 and the step-2 field at most the largest feasible field along psi;\n"
+    "                         planar maps only, whose volumes of revolution are then null: the coils' limit is\n"
+    "                         not symmetric about x)\n"
     "  --force-min-N F        the force the force-capable set must offer [N] (default: the design's, 0.1)\n"
     "  --field-step-mT DB     spacing of the B1 grid [mT] (default 1)\n"
     "  --angle-step-deg DPSI  spacing of the field-angle grid [deg] (default 1);\n",
@@ -372,6 +377,7 @@ static int workspace_space(const char *cmd, model *m, const mscr_workspace_map_s
 int cmd_workspace(const char *cmd, int argc, char **argv)
 {
   model_args margs = {0};
+  plan_system_args sargs = {0};
   mscr_workspace_map_spec spec;
   mscr_workspace_map_spec_default(&spec);
   double force_min = 0.0, field_step_mT = spec.field_step * MT_PER_T, angle_step_deg = 1.0;
@@ -388,6 +394,7 @@ int cmd_workspace(const char *cmd, int argc, char **argv)
       {.name = "--angle-step-deg", .kind = NUMBER, .value = &angle_step_deg, .min = 1e-9, .max = 90.0},
       flag(FLAG_THREADS, &threads),
       flag(FLAG_PLOT, &plot),
+      PLAN_SYSTEM_OPTIONS(&sargs),
       flag(FLAG_JSON, &json),
   };
   command c = {.name = cmd, .help = workspace_help, .options = options, .n_options = N_OPTIONS(options)};
@@ -410,9 +417,18 @@ int cmd_workspace(const char *cmd, int argc, char **argv)
   }
   char why[512];
   if (plot && check_writable(plot, why, sizeof why) != 0) return cli_error(cmd, "--plot: %s", why);
+  if (in_space && sargs.system)
+    return cli_error(cmd, "--system takes a planar map only (not --advance-range-m MIN,MAX with MIN < MAX): the "
+                          "coils' limit is not symmetric about the clamp's axis");
+  plan_system ps;
+  if ((code = plan_system_open(cmd, &sargs, &ps)) != 0) return code;
+  spec.field_limit = ps.limit;
 
   model m;
-  if ((code = model_open(cmd, &margs, &m)) != 0) return code;
+  if ((code = model_open(cmd, &margs, &m)) != 0) {
+    plan_system_close(&ps);
+    return code;
+  }
   spec.max_field = m.params.max_field;
   spec.force_min = option_given(&c, "--force-min-N") ? force_min : m.design->force_min;
   spec.field_step = field_step_mT / MT_PER_T;
@@ -420,6 +436,7 @@ int cmd_workspace(const char *cmd, int argc, char **argv)
   spec.threads = (unsigned)threads;
   /* The grid limits, in the flags' own words. */
   if (spec.field_step > spec.max_field) {
+    plan_system_close(&ps);
     model_close(&m);
     return cli_error(cmd, "--field-step-mT %g is larger than the maximum field %g mT", field_step_mT,
                      spec.max_field * MT_PER_T);
@@ -427,6 +444,7 @@ int cmd_workspace(const char *cmd, int argc, char **argv)
   const double n_fields = ceil(spec.max_field / spec.field_step - 1e-9) + 1.0;
   const double n_angles = 2.0 * ceil(180.0 / angle_step_deg - 1e-9) + 1.0;
   if (n_fields * n_angles > MSCR_WORKSPACE_MAP_SAMPLES_MAX) {
+    plan_system_close(&ps);
     model_close(&m);
     return cli_error(cmd,
                      "--field-step-mT %g and --angle-step-deg %g give %.0f x %.0f samples, above the limit of %d "
@@ -434,6 +452,7 @@ int cmd_workspace(const char *cmd, int argc, char **argv)
                      field_step_mT, angle_step_deg, n_fields, n_angles, MSCR_WORKSPACE_MAP_SAMPLES_MAX);
   }
   if (mscr_workspace_map_spec_check(&spec, &m.params, why, sizeof why) != MSCR_OK) {
+    plan_system_close(&ps);
     model_close(&m);
     return cli_error(cmd, "%s", why);
   }
@@ -441,12 +460,14 @@ int cmd_workspace(const char *cmd, int argc, char **argv)
   char grid[96];
   snprintf(grid, sizeof grid, "--field-step-mT %g x --angle-step-deg %g", field_step_mT, angle_step_deg);
   if (!in_space && (code = model_check_map_work(cmd, &spec, m.kit->rod->n_elements, grid)) != 0) {
+    plan_system_close(&ps);
     model_close(&m);
     return code;
   }
 
   if (in_space) {
     code = workspace_space(cmd, &m, &spec, range, n_advances, plot, json, grid);
+    plan_system_close(&ps);
     model_close(&m);
     return code;
   }
@@ -456,6 +477,7 @@ int cmd_workspace(const char *cmd, int argc, char **argv)
   mscr_status s = mscr_workspace_map_compute(m.kit->rod, &spec, &m.params, &map, why, sizeof why);
   const double elapsed = mscr_clock_seconds() - t0;
   if (s != MSCR_OK) {
+    plan_system_close(&ps);
     model_close(&m);
     return status_error(cmd, s, "the map could not be computed", why);
   }
@@ -468,14 +490,21 @@ int cmd_workspace(const char *cmd, int argc, char **argv)
   const double max_force = strongest ? strongest->force : 0.0;
   /* The solids that the sets' parts above the axis sweep about it: the sets are symmetric about the axis, and in
    * space every bending plane holds the same section. */
-  const double reachable_volume = mscr_space_upper_volume(map->reachable, map->n_reachable),
-               force_capable_volume = mscr_space_upper_volume(map->force_capable, map->n_force_capable);
+  double reachable_volume = mscr_space_upper_volume(map->reachable, map->n_reachable),
+         force_capable_volume = mscr_space_upper_volume(map->force_capable, map->n_force_capable);
   if (isnan(reachable_volume) || isnan(force_capable_volume)) {
     mscr_workspace_map_free(map);
+    plan_system_close(&ps);
     model_close(&m);
     fprintf(stderr, "mscr %s: out of memory for the volumes\n", cmd);
     return EXIT_NO_SOLUTION;
   }
+  /* With coils the sets are not symmetric about x: no solids of revolution. */
+  if (ps.system) reachable_volume = force_capable_volume = NAN;
+  /* The samples beyond the coils' limit. */
+  size_t beyond = 0;
+  for (size_t i = 0; i < map->n_fields * map->n_angles; i++)
+    if (map->samples[i].status == MSCR_ECURRENT) beyond++;
   const char *message = map->inert ? "the design cannot bend (no flexible magnetic element): every field leaves the "
                                      "rod straight, so the reachable set is the single point (L, 0) and has no area"
                                    : NULL;
@@ -483,6 +512,7 @@ int cmd_workspace(const char *cmd, int argc, char **argv)
   const map_figure fig = {.map = map, .m = &m, .max_force = max_force};
   if (plot && output_write(plot, draw_map, &fig, why, sizeof why) != 0) {
     mscr_workspace_map_free(map);
+    plan_system_close(&ps);
     model_close(&m);
     return output_error(cmd, "--plot", why);
   }
@@ -515,6 +545,12 @@ int cmd_workspace(const char *cmd, int argc, char **argv)
     json_integer(&j, "force_folds", (long long)map->force_folds);
     json_integer(&j, "force_undetermined", (long long)map->force_singular);
     json_integer(&j, "failures", (long long)(map->force_failures + map->step1_failures));
+    if (ps.system) {
+      json_system(&j, ps.system);
+      json_numbers(&j, "clamp_at_m", ps.clamp, 3);
+      json_integer(&j, "samples_beyond_limits", (long long)beyond);
+      if (ps.warning[0]) json_string(&j, "system_warning", ps.warning);
+    }
     json_finish(&j, elapsed, plot, message);
   } else {
     printf("workspace of ");
@@ -534,10 +570,14 @@ int cmd_workspace(const char *cmd, int argc, char **argv)
     printf("  outlines         accurate to %.3g mm (raster node spacing)\n", map->cell * M_TO_MM);
     printf("  solver           %zu snaps, %zu step-2 folds, %zu samples without a step-2 answer, %zu failures\n",
            map->snaps, map->force_folds, map->force_singular, map->force_failures + map->step1_failures);
+    if (ps.system)
+      printf("  coils            '%s' at the clamp (%g, %g, %g) m: %zu samples beyond their limits\n",
+             mscr_system_name(ps.system), ps.clamp[0], ps.clamp[1], ps.clamp[2], beyond);
     printf("  time             %.2f s\n", elapsed);
     if (plot) printf("wrote %s\n", plot);
   }
   mscr_workspace_map_free(map);
+  plan_system_close(&ps);
   model_close(&m);
   return EXIT_OK;
 }

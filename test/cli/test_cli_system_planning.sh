@@ -128,6 +128,20 @@ check_py "j['duration_s'] >= max(abs(a - b) for a, b in zip(j['waypoints'][0]['c
 bad path "--max-current-rate-A-s needs --system" "${D[@]}" --from-field-mT 10 --from-angle-deg 0 --to-field-mT 10 \
   --to-angle-deg 30 --max-current-rate-A-s 1
 
+# Workspace maps: the ideal map cut at the coils' limit (the core's test checks it sample by sample).
+printf 'max_currents: [10, 5, 45]\n' >"$WORK/ws.yaml"
+WS=(workspace "${D[@]}" --field-step-mT 4 --angle-step-deg 4 --json)
+run "${WS[@]}"
+save ws_ideal
+run "${WS[@]}" --system "$AXES" --limits "$WORK/ws.yaml"
+expect_rc 0 "a workspace map within the coils"
+save ws_cut
+check ws_ideal,ws_cut "0 < ws_cut['reachable_area_mm2'] < ws_ideal['reachable_area_mm2'] and ws_cut['samples_beyond_limits'] > 0 and ws_ideal.get('samples_beyond_limits') is None" \
+  "the reachable set shrinks to the coils' limit, the samples beyond it counted"
+check ws_cut "ws_cut['reachable_volume_mm3'] is None and ws_cut['system'] == 'Axes'" \
+  "no solids of revolution with the coils (their limit is not symmetric about x)"
+bad workspace "planar map only" "${D[@]}" --advance-range-m 0,0.01 --system "$AXES"
+
 # Refusals.
 bad reach "--limits needs --system" "${D[@]}" --target-m "$T" --limits "$WORK/wide.yaml"
 bad reach "--clamp-at-m needs --system" "${D[@]}" --target-m "$T" --clamp-at-m 0,0,0

@@ -67,10 +67,11 @@ typedef struct {
   double arrival_tol;        /* [m] a path arrives when its end tip is this close to the goal's. Default 20e-6. */
   double low_field_fraction; /* the low-field route lowers |B| to this fraction of the straight rod's buckling field
                                 (and, as a second candidate, to zero), in (0, 1). Default 0.8. */
-  /* The navigation system (docs/paths.md, "Coil currents"): NULL (default) or the ideal system, |B| <= max_field
-   * alone. With electromagnets the field is taken at the clamp, uniform over the rod: every waypoint's field keeps
-   * within the system's limit there (mscr_field_cap), the waypoints carry their currents (mscr_path_track.currents),
-   * and max_current_rate joins the rate limits. Not copied. */
+  /* The navigation system: NULL (default) or the ideal system, |B| <= max_field alone. With electromagnets the
+   * field is taken at the clamp, uniform over the rod: every waypoint's field keeps within the system's limit there
+   * (mscr_field_cap), the waypoints carry their currents (mscr_path_track.currents), and max_current_rate joins the
+   * rate limits. mscr_path_direct_check does not look at the limit (it times with the slew, though): the direct
+   * route between feasible fields keeps within it. Not copied. */
   const mscr_system *system;
   double clamp[3];           /* [m] the clamp in the system's frame. Default 0. */
   double clamp_rotation[9];  /* the clamp's frame (the planner's) to the system's, row-major. Default the identity. */

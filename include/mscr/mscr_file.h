@@ -33,6 +33,13 @@ mscr_status mscr_file_atomic_commit(mscr_file_atomic *f, char *why, size_t why_s
 /* Close and remove the temporary file, leaving the final path as it was; an empty f is a no-op. */
 void mscr_file_atomic_abort(mscr_file_atomic *f);
 
+/* The whole file at path, read into a new NUL-terminated buffer (*text, freed with free(); *size its length without
+ * the NUL): MSCR_OK, or MSCR_EIO (cannot open or read), MSCR_ENOMEM, or MSCR_EFORMAT when it is larger than max_bytes
+ * ("'PATH' is larger than MAX bytes: not a KIND", kind naming what the file should be), each with a sentence naming
+ * path; *text is NULL on failure. For the readers of design, calibration and limits files. */
+mscr_status mscr_file_read_text(const char *path, size_t max_bytes, const char *kind, char **text, size_t *size,
+                                char *why, size_t why_size);
+
 /* Write the n bytes at data to path atomically (open, write, commit). Statuses as above. */
 mscr_status mscr_file_write_atomic(const char *path, const void *data, size_t n, char *why, size_t why_size);
 

@@ -1,5 +1,7 @@
 /* Atomic file writes (mscr_file.h). */
 #include <errno.h>
+#include <stdint.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -92,4 +94,35 @@ mscr_status mscr_file_write_atomic(const char *path, const void *data, size_t n,
     return mscr_why(MSCR_EIO, why, why_size, "cannot write '%s': %s", path, strerror(err));
   }
   return mscr_file_atomic_commit(&f, why, why_size);
+}
+
+mscr_status mscr_file_read_text(const char *path, size_t max_bytes, const char *kind, char **text, size_t *size,
+                                char *why, size_t why_size)
+{
+  if (!text || !size) return mscr_why(MSCR_EINVAL, why, why_size, "no place for the file's text given");
+  *text = NULL;
+  *size = 0;
+  if (!path) return mscr_why(MSCR_EINVAL, why, why_size, "no file name given");
+  FILE *f = fopen(path, "rb");
+  if (!f) return mscr_why(MSCR_EIO, why, why_size, "cannot open '%s': %s", path, strerror(errno));
+  char *buf = max_bytes < SIZE_MAX ? malloc(max_bytes + 1) : NULL;
+  if (!buf) {
+    fclose(f);
+    return mscr_why(MSCR_ENOMEM, why, why_size, "out of memory reading '%s'", path);
+  }
+  const size_t n = fread(buf, 1, max_bytes + 1, f);
+  const int error = ferror(f), saved_errno = errno;
+  fclose(f);
+  if (error) {
+    free(buf);
+    return mscr_why(MSCR_EIO, why, why_size, "cannot read '%s': %s", path, strerror(saved_errno));
+  }
+  if (n > max_bytes) {
+    free(buf);
+    return mscr_why(MSCR_EFORMAT, why, why_size, "'%s' is larger than %zu bytes: not a %s", path, max_bytes, kind);
+  }
+  buf[n] = '\0';
+  *text = buf;
+  *size = n;
+  return MSCR_OK;
 }

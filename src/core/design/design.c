@@ -438,34 +438,13 @@ static mscr_status read_flow_list(const reader *r, const char *s, size_t n, phi_
 
 static mscr_status read_file(const char *path, char **text, size_t *size, char *why, size_t why_size)
 {
-  FILE *f = fopen(path, "rb");
-  if (!f) return mscr_why(MSCR_EIO, why, why_size, "cannot open '%s': %s", path, strerror(errno));
-  char *buf = malloc(DESIGN_FILE_MAX_BYTES + 1);
-  if (!buf) {
-    fclose(f);
-    return mscr_why(MSCR_ENOMEM, why, why_size, "out of memory reading '%s'", path);
-  }
-  size_t n = fread(buf, 1, DESIGN_FILE_MAX_BYTES + 1, f);
-  int error = ferror(f);
-  int saved_errno = errno;
-  fclose(f);
-  if (error) {
-    free(buf);
-    return mscr_why(MSCR_EIO, why, why_size, "cannot read '%s': %s", path, strerror(saved_errno));
-  }
-  if (n > DESIGN_FILE_MAX_BYTES) {
-    free(buf);
-    return mscr_why(MSCR_EFORMAT, why, why_size, "'%s' is larger than %u bytes: not a design file", path,
-                    DESIGN_FILE_MAX_BYTES);
-  }
-  if (memchr(buf, '\0', n)) {
-    free(buf);
+  mscr_status st = mscr_file_read_text(path, DESIGN_FILE_MAX_BYTES, "design file", text, size, why, why_size);
+  if (st == MSCR_OK && memchr(*text, '\0', *size)) {
+    free(*text);
+    *text = NULL;
     return mscr_why(MSCR_EFORMAT, why, why_size, "'%s' contains NUL bytes: not a design file", path);
   }
-  buf[n] = '\0';
-  *text = buf;
-  *size = n;
-  return MSCR_OK;
+  return st;
 }
 
 static mscr_status parse_design_text(reader *r, char *text, mscr_design *d, phi_list *phi)

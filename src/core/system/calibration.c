@@ -4,7 +4,6 @@
  * naming the key, and nothing of a refused system is kept. The format's own reader (yaml-cpp) takes some things that
  * this one refuses on purpose: a NaN or an empty coefficient list, a zero direction, a repeated key, a coil named
  * twice; those are errors of the file that would otherwise surface as a wrong field. docs/system.md lists the keys. */
-#include <errno.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -13,6 +12,7 @@
 
 #include <yaml.h>
 
+#include "mscr/mscr_file.h"
 #include "mscr/mscr_number.h"
 #include "system_private.h"
 #include "why.h"
@@ -630,30 +630,7 @@ mscr_status mscr_system_parse(const char *calibration, size_t calibration_size, 
 /* The whole file at path, NUL-terminated, refused when larger than SYSTEM_FILE_MAX_BYTES. */
 static mscr_status read_file(const char *path, char **text, size_t *size, char *why, size_t why_size)
 {
-  FILE *f = fopen(path, "rb");
-  if (!f) return mscr_why(MSCR_EIO, why, why_size, "cannot open '%s': %s", path, strerror(errno));
-  char *buf = malloc(SYSTEM_FILE_MAX_BYTES + 1);
-  if (!buf) {
-    fclose(f);
-    return mscr_why(MSCR_ENOMEM, why, why_size, "out of memory reading '%s'", path);
-  }
-  size_t n = fread(buf, 1, SYSTEM_FILE_MAX_BYTES + 1, f);
-  int error = ferror(f);
-  int saved_errno = errno;
-  fclose(f);
-  if (error) {
-    free(buf);
-    return mscr_why(MSCR_EIO, why, why_size, "cannot read '%s': %s", path, strerror(saved_errno));
-  }
-  if (n > SYSTEM_FILE_MAX_BYTES) {
-    free(buf);
-    return mscr_why(MSCR_EFORMAT, why, why_size, "'%s' is larger than %u bytes: not a calibration or limits file",
-                    path, SYSTEM_FILE_MAX_BYTES);
-  }
-  buf[n] = '\0';
-  *text = buf;
-  *size = n;
-  return MSCR_OK;
+  return mscr_file_read_text(path, SYSTEM_FILE_MAX_BYTES, "calibration or limits file", text, size, why, why_size);
 }
 
 mscr_status mscr_system_load(const char *calibration_path, const char *limits_path, mscr_system **out, char *why,

@@ -72,6 +72,7 @@ endif()
 if(MSCR_ROS)
   add_message_files(DIRECTORY msg FILES FieldCommand.msg FieldTrajectory.msg FieldWaypoint.msg)
   add_message_files(DIRECTORY msg FILES CoilCurrents.msg)
+  add_message_files(DIRECTORY msg FILES SimSnap.msg)
   add_service_files(DIRECTORY srv FILES Contact.srv Plan.srv Predict.srv Reach.srv Workspace.srv)
   generate_messages(DEPENDENCIES geometry_msgs nav_msgs std_msgs)
   catkin_package(

@@ -16,6 +16,14 @@
   <arg name="rviz" default="false" doc="also start rviz showing the centreline, the target, the field and the workspace"/>
   <arg name="workspace_map" default="true"
        doc="compute the workspace map at startup in the background (~workspace, ~workspace_markers, first guesses of ~reach)"/>
+  <arg name="sim" default="false"
+       doc="also start the simulated catheter mscr_sim (mscr_sim_node, docs/sim.md): it follows the planner's ~field_command and publishes its measured tip into the planner's ~tip_measurement"/>
+  <arg name="sim_stiffness_scale" default="1.0" doc="the simulated catheter's EI over the design's"/>
+  <arg name="sim_magnetization_scale" default="1.0" doc="the simulated catheter's A M over the design's"/>
+  <arg name="sim_field_offset" default="0 0 0" doc="added to every commanded field by the simulator, 'X Y Z' [T] in frame_id"/>
+  <arg name="sim_tip_noise" default="0.0" doc="sigma of the Gaussian noise on each coordinate of the simulated tip [m]"/>
+  <arg name="sim_latency" default="0.0" doc="the simulated tip is published this long after the state it measures [s]"/>
+  <arg name="sim_seed" default="0" doc="seed of the simulator's noise"/>
 
   <node name="mscr_planner" pkg="mscr_planner" type="mscr_planner_node" output="screen" required="true">
     <rosparam command="load" file="$(arg design)"/>
@@ -25,6 +33,22 @@
     <param if="$(eval advance_max != '')" name="advance_max" type="double" value="$(arg advance_max)"/>
     <param if="$(eval system_calibration != '')" name="system_calibration" value="$(arg system_calibration)"/>
     <param if="$(eval system_limits != '')" name="system_limits" value="$(arg system_limits)"/>
+  </node>
+
+  <!-- The stand-in for the hardware: the same design, its own model parameters, wired to the planner. -->
+  <node if="$(arg sim)" name="mscr_sim" pkg="mscr_planner" type="mscr_sim_node" output="screen" required="true">
+    <rosparam command="load" file="$(arg design)"/>
+    <param name="frame_id" value="$(arg frame_id)"/>
+    <param if="$(eval advance_min != '')" name="advance_min" type="double" value="$(arg advance_min)"/>
+    <param if="$(eval advance_max != '')" name="advance_max" type="double" value="$(arg advance_max)"/>
+    <param name="stiffness_scale" type="double" value="$(arg sim_stiffness_scale)"/>
+    <param name="magnetization_scale" type="double" value="$(arg sim_magnetization_scale)"/>
+    <param name="field_offset" type="str" value="$(arg sim_field_offset)"/>
+    <param name="tip_noise" type="double" value="$(arg sim_tip_noise)"/>
+    <param name="latency" type="double" value="$(arg sim_latency)"/>
+    <param name="seed" type="int" value="$(arg sim_seed)"/>
+    <remap from="~field_command" to="mscr_planner/field_command"/>
+    <remap from="~tip" to="mscr_planner/tip_measurement"/>
   </node>
 
   <node unless="$(eval world_frame == '')" name="world_transform" pkg="mscr_planner" type="world_transform.py"

@@ -22,6 +22,20 @@ add_executable(${PROJECT_NAME}_node
 target_link_libraries(${PROJECT_NAME}_node mscr_core Threads::Threads ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_node ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
 
+# The simulator, the package's stand-in for the catheter and its tip tracker: its own executable beside the node
+# (src/sim/), reading the design as the node does (parameters.cpp) and publishing with the node's converters.
+add_executable(mscr_sim_node
+  src/node/converter.cpp
+  src/node/parameters.cpp
+  src/sim/main.cpp
+  src/sim/measurement.cpp
+  src/sim/sim_catheter.cpp
+  src/sim/sim_node.cpp
+  src/sim/sim_parameters.cpp)
+target_include_directories(mscr_sim_node PRIVATE ${PROJECT_SOURCE_DIR}/src/node)
+target_link_libraries(mscr_sim_node mscr_core ${catkin_LIBRARIES})
+add_dependencies(mscr_sim_node ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
+
 # The catkin install layout: the core library and its headers (exported by catkin_package), the node and the tool
 # in the package's libexec folder (rosrun finds both), and the launch, design and rviz files.
 install(TARGETS mscr_core
@@ -30,6 +44,7 @@ install(TARGETS mscr_core
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
 install(DIRECTORY include/mscr/ DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION}/mscr)
 install(TARGETS mscr ${PROJECT_NAME}_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(TARGETS mscr_sim_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY config launch rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 # The static transform from the world frame that planner.launch publishes (Debian has no static_transform_publisher).
 catkin_install_python(PROGRAMS src/node/world_transform.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -50,6 +65,11 @@ if(CATKIN_ENABLE_TESTING)
   target_include_directories(test_node_state_tracker PRIVATE ${PROJECT_SOURCE_DIR}/src/node)
   target_compile_definitions(test_node_state_tracker PRIVATE MSCR_DEFAULT_DESIGN="${PROJECT_SOURCE_DIR}/config/default.yaml")
   target_link_libraries(test_node_state_tracker mscr_core)
+  # The simulated catheter and its tracker, without a master.
+  catkin_add_gtest(test_sim_catheter test/ros/test_sim_catheter.cpp src/sim/sim_catheter.cpp src/sim/measurement.cpp)
+  target_include_directories(test_sim_catheter PRIVATE ${PROJECT_SOURCE_DIR}/src/sim)
+  target_compile_definitions(test_sim_catheter PRIVATE MSCR_DEFAULT_DESIGN="${PROJECT_SOURCE_DIR}/config/default.yaml")
+  target_link_libraries(test_sim_catheter mscr_core)
   catkin_add_gtest(test_node_status_table test/ros/test_status_table.cpp src/node/status_table.cpp)
   target_include_directories(test_node_status_table PRIVATE ${PROJECT_SOURCE_DIR}/src/node)
   target_link_libraries(test_node_status_table mscr_core)
@@ -98,6 +118,10 @@ if(CATKIN_ENABLE_TESTING)
   # refusals without a transform or beyond the coils, the ideal system's silence, bad calibration and limits files.
   add_rostest(test/ros/system.test DEPENDENCIES ${PROJECT_NAME}_node mscr)
 
+  # The simulator through ROS: its tip against the core's solve of the commanded field, the latency, the noise's
+  # deviation, the snap of the direct turn through the axis, and a bad parameter stopping it with one line.
+  add_rostest(test/ros/sim.test DEPENDENCIES mscr_sim_node ${PROJECT_NAME}_node mscr)
+
   # The master killed and started again: the node is found again without a restart. The test starts its own master
   # (rostest's would be the one killed), so it runs as a plain script in the devel environment.
   add_test(NAME ros.master_restart
@@ -116,6 +140,7 @@ if(CATKIN_ENABLE_TESTING)
   roslaunch_add_file_check(test/ros/paths.test USE_TEST_DEPENDENCIES)
   roslaunch_add_file_check(test/ros/hostile.test USE_TEST_DEPENDENCIES)
   roslaunch_add_file_check(test/ros/system.test USE_TEST_DEPENDENCIES)
+  roslaunch_add_file_check(test/ros/sim.test USE_TEST_DEPENDENCIES)
 
   # catkin_lint reports nothing on the package, notices included.
   find_program(CATKIN_LINT catkin_lint)

@@ -86,6 +86,7 @@ protected:
   // [m] The tip of the unscaled rod's ramp state at field [T], field_angle [rad] (in the x-y plane).
   void rampTip(const mscr_rod* rod, double field, double field_angle, double tip[3])
   {
+    tip[0] = tip[1] = tip[2] = NAN;  // what a failed solve leaves
     mscr_params p = params_;
     p.max_field = 1.0;  // the scaled fields of the laws may pass the design's limit
     ASSERT_EQ(mscr_shape_solve(rod, field, field_angle, &p, scratch_, state_), MSCR_OK);

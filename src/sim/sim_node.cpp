@@ -1,0 +1,138 @@
+#include "sim_node.h"
+
+#include <cmath>
+
+#include <geometry_msgs/TransformStamped.h>
+
+#include "converter.h"
+#include "mscr/mscr_path.h"
+#include "mscr/mscr_space.h"
+#include "mscr_planner/SimSnap.h"
+
+namespace mscr_sim
+{
+
+namespace
+{
+
+// One call for the whole namespace: the master answers with the mapping of every parameter below it (none: invalid).
+XmlRpc::XmlRpcValue readValues(ros::NodeHandle& nh)
+{
+  XmlRpc::XmlRpcValue values;
+  if (!nh.getParam(nh.getNamespace(), values)) values = XmlRpc::XmlRpcValue();
+  return values;
+}
+
+// Commands waiting while one is followed: a second of a 100 Hz stream.
+const uint32_t kCommandQueue = 100;
+
+}  // namespace
+
+SimNode::SimNode(ros::NodeHandle& private_nh)
+    : nh_(private_nh),
+      parameters_(checkSimParameters(readValues(nh_))),
+      sim_(*parameters_.design.rod, parameters_.design.path, parameters_.design.params, parameters_.model,
+           parameters_.design.advance_min, parameters_.design.advance_max, parameters_.design.design->max_field),
+      noise_(parameters_.tip_noise, parameters_.seed),
+      delay_(parameters_.latency)
+{
+  tip_pub_ = nh_.advertise<geometry_msgs::PointStamped>("tip", 10);
+  centerline_pub_ = nh_.advertise<nav_msgs::Path>("centerline", 1);
+  snap_pub_ = nh_.advertise<mscr_planner::SimSnap>("snap", 10, true);
+  // The straight rod at the start has been there for as long as the tracker looks back.
+  record(ros::Time::now() - ros::Duration(parameters_.latency));
+  command_sub_ = nh_.subscribe("field_command", kCommandQueue, &SimNode::serveCommand, this);
+  timer_ = nh_.createTimer(ros::Duration(1.0 / parameters_.publish_rate), &SimNode::publishMeasurement, this);
+  const SimModel& m = parameters_.model;
+  const mscr_rod& rod = sim_.plainRod();
+  ROS_INFO("mscr_sim: %zu voxels, K = %zu (%s scheme), stiffness x %g, magnetization x %g, field offset (%g, %g, %g) "
+           "T, tip noise %g m, latency %g s, seed %lu, advances [%g, %g] m, tip at %g Hz in '%s' as tf frame '%s'",
+           rod.n_voxels, rod.n_elements, mscr_scheme_name(rod.scheme), m.stiffness_scale, m.magnetization_scale,
+           m.field_offset[0], m.field_offset[1], m.field_offset[2], parameters_.tip_noise, parameters_.latency,
+           parameters_.seed, parameters_.design.advance_min, parameters_.design.advance_max, parameters_.publish_rate,
+           parameters_.design.frame_id.c_str(), parameters_.tip_frame_id.c_str());
+}
+
+void SimNode::record(const ros::Time& time)
+{
+  Sample s;
+  for (int k = 0; k < 3; ++k)
+    s.tip[k] = sim_.tip()[k];
+  s.tip_angle = sim_.shape().tip_angle;
+  s.azimuth = sim_.state().at.azimuth;
+  std_msgs::Header header;
+  header.frame_id = parameters_.design.frame_id;
+  mscr_planner::centerlineToPath(sim_.rod(), sim_.shape(), s.azimuth, header, xyz_, s.centerline);
+  delay_.push(time.toSec(), s);
+}
+
+void SimNode::serveCommand(const mscr_planner::FieldCommand::ConstPtr& command)
+{
+  const std::string& frame = parameters_.design.frame_id;
+  if (!command->header.frame_id.empty() && command->header.frame_id != frame) {
+    ROS_WARN("mscr_sim: a field command in frame '%s' ignored: the simulator takes fields in the clamp's frame '%s'",
+             command->header.frame_id.c_str(), frame.c_str());
+    return;
+  }
+  const double field[3] = {command->field.x, command->field.y, command->field.z};
+  std::vector<SnapEvent> snaps;
+  const std::string refused = sim_.command(field, command->advance, &snaps);
+  const ros::Time applied = ros::Time::now();
+  unsigned count = sim_.snapCount() - static_cast<unsigned>(snaps.size());
+  for (const SnapEvent& e : snaps) {
+    mscr_planner::SimSnap msg;
+    msg.header.stamp = applied;
+    msg.header.frame_id = frame;
+    msg.kind = mscr_snap_kind_name(e.kind);
+    msg.field = mscr_planner::vector3Msg(e.field_vector);
+    msg.azimuth = e.at.azimuth;
+    msg.advance = e.at.advance;
+    msg.tip_before = mscr_planner::pointMsg(e.tip_before);
+    msg.tip_angle_before = e.tip_angle_before;
+    msg.tip_after = mscr_planner::pointMsg(e.tip_after);
+    msg.tip_angle_after = e.tip_angle_after;
+    msg.ramp_fallback = e.ramp_fallback;
+    msg.count = ++count;
+    snap_pub_.publish(msg);
+    ROS_WARN("mscr_sim: the catheter snapped (%s) at the field (%g, %g, %g) T: its tip jumped from (%g, %g, %g) m to "
+             "(%g, %g, %g) m%s",
+             msg.kind.c_str(), e.field_vector[0], e.field_vector[1], e.field_vector[2], e.tip_before[0],
+             e.tip_before[1], e.tip_before[2], e.tip_after[0], e.tip_after[1], e.tip_after[2],
+             e.ramp_fallback ? " (no stable state found there: the field's ramp state taken)" : "");
+  }
+  if (!refused.empty()) ROS_WARN("mscr_sim: a field command not carried out: %s", refused.c_str());
+  if (refused.empty() || !snaps.empty()) record(applied);
+}
+
+void SimNode::publishMeasurement(const ros::TimerEvent&)
+{
+  const ros::Time now = ros::Time::now();
+  const Sample* s = delay_.due(now.toSec());
+  if (!s) return;
+  // Stamped when the measured state was seen: latency before it is published.
+  const ros::Time seen = now - ros::Duration(parameters_.latency);
+  double tip[3] = {s->tip[0], s->tip[1], s->tip[2]};
+  noise_.add(tip);
+  geometry_msgs::PointStamped measured;
+  measured.header.stamp = seen;
+  measured.header.frame_id = parameters_.design.frame_id;
+  measured.point = mscr_planner::pointMsg(tip);
+  tip_pub_.publish(measured);
+  geometry_msgs::TransformStamped t;
+  t.header = measured.header;
+  t.child_frame_id = parameters_.tip_frame_id;
+  t.transform.translation.x = tip[0];
+  t.transform.translation.y = tip[1];
+  t.transform.translation.z = tip[2];
+  t.transform.rotation = mscr_planner::tangentQuaternion(s->tip_angle, s->azimuth);
+  tf_.sendTransform(t);
+  if (centerline_pub_.getNumSubscribers() > 0) {
+    nav_msgs::Path path = s->centerline;
+    path.header.stamp = seen;
+    for (auto& pose : path.poses)
+      pose.header.stamp = seen;
+    centerline_pub_.publish(path);
+  }
+}
+
+}  // namespace mscr_sim

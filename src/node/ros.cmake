@@ -65,11 +65,16 @@ if(CATKIN_ENABLE_TESTING)
   target_include_directories(test_node_state_tracker PRIVATE ${PROJECT_SOURCE_DIR}/src/node)
   target_compile_definitions(test_node_state_tracker PRIVATE MSCR_DEFAULT_DESIGN="${PROJECT_SOURCE_DIR}/config/default.yaml")
   target_link_libraries(test_node_state_tracker mscr_core)
-  # The simulated catheter and its tracker, without a master.
+  # The simulated catheter and its tracker, and the simulator's parameters, without a master.
   catkin_add_gtest(test_sim_catheter test/ros/test_sim_catheter.cpp src/sim/sim_catheter.cpp src/sim/measurement.cpp)
   target_include_directories(test_sim_catheter PRIVATE ${PROJECT_SOURCE_DIR}/src/sim)
   target_compile_definitions(test_sim_catheter PRIVATE MSCR_DEFAULT_DESIGN="${PROJECT_SOURCE_DIR}/config/default.yaml")
   target_link_libraries(test_sim_catheter mscr_core)
+  catkin_add_gtest(test_sim_parameters test/ros/test_sim_parameters.cpp src/sim/sim_parameters.cpp
+                   src/node/parameters.cpp)
+  target_include_directories(test_sim_parameters PRIVATE ${PROJECT_SOURCE_DIR}/src/node ${PROJECT_SOURCE_DIR}/src/sim)
+  target_link_libraries(test_sim_parameters mscr_core ${catkin_LIBRARIES})
+  add_dependencies(test_sim_parameters ${${PROJECT_NAME}_EXPORTED_TARGETS})
   catkin_add_gtest(test_node_status_table test/ros/test_status_table.cpp src/node/status_table.cpp)
   target_include_directories(test_node_status_table PRIVATE ${PROJECT_SOURCE_DIR}/src/node)
   target_link_libraries(test_node_status_table mscr_core)

@@ -47,7 +47,8 @@ if(MSCR_WITH_ROS)
   find_package(catkin QUIET)
   if(catkin_FOUND)
     find_package(catkin REQUIRED COMPONENTS
-      geometry_msgs message_generation nav_msgs roscpp std_msgs tf2_geometry_msgs tf2_ros visualization_msgs)
+      actionlib actionlib_msgs geometry_msgs message_generation nav_msgs roscpp std_msgs tf2_geometry_msgs tf2_ros
+      visualization_msgs)
     set(MSCR_ROS ON)
   else()
     message(STATUS "catkin not found: building the core, the mscr tool and the core tests without ROS")
@@ -74,11 +75,12 @@ if(MSCR_ROS)
   add_message_files(DIRECTORY msg FILES CoilCurrents.msg)
   add_message_files(DIRECTORY msg FILES SimSnap.msg)
   add_service_files(DIRECTORY srv FILES Contact.srv Plan.srv Predict.srv Reach.srv Workspace.srv)
-  generate_messages(DEPENDENCIES geometry_msgs nav_msgs std_msgs)
+  add_action_files(DIRECTORY action FILES ExecuteFieldTrajectory.action)
+  generate_messages(DEPENDENCIES actionlib_msgs geometry_msgs nav_msgs std_msgs)
   catkin_package(
     INCLUDE_DIRS include
     LIBRARIES mscr_core
-    CATKIN_DEPENDS geometry_msgs message_runtime nav_msgs roscpp std_msgs visualization_msgs
+    CATKIN_DEPENDS actionlib actionlib_msgs geometry_msgs message_runtime nav_msgs roscpp std_msgs visualization_msgs
   )
 endif()
 

@@ -22,6 +22,9 @@
   <depend>visualization_msgs</depend>
   <depend>tf2_ros</depend>
   <depend>tf2_geometry_msgs</depend>
+  <!-- ~execute, the action that streams a trajectory -->
+  <depend>actionlib</depend>
+  <depend>actionlib_msgs</depend>
   <!-- src/node/world_transform.py, which planner.launch starts to publish the world frame -->
   <exec_depend>rospy</exec_depend>
   <depend>gsl</depend>

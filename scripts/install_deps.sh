@@ -13,6 +13,7 @@ packages=(
   libtf2-ros-dev libtf2-geometry-msgs-dev libtf2-msgs-dev ros-tf2-msgs python3-tf2-ros python3-tf2-msgs
   librostest-dev python3-rostest python3-roslaunch python3-rosservice python3-rostopic python3-rosnode
   python3-rosparam python3-rospy python3-roslib
+  libactionlib-dev python3-actionlib libactionlib-msgs-dev ros-actionlib-msgs python3-actionlib-msgs
   rosout rosbash rospack-tools libgsl-dev libgtest-dev catkin-lint libopenmpi-dev openmpi-bin
   clang libclang-rt-14-dev libomp-dev
   libyaml-dev

@@ -47,6 +47,13 @@ public:
     return s;
   }
 
+  // A publisher (publisher true) or subscription that a library made by itself (actionlib's server), recorded by its
+  // resolved topic and message type.
+  void record(bool publisher, const std::string &topic, const std::string &type)
+  {
+    (publisher ? publishers_ : subscriptions_).push_back({topic, type});
+  }
+
   const std::vector<Topic> &publishers() const { return publishers_; }
   const std::vector<Topic> &subscriptions() const { return subscriptions_; }
   const std::vector<std::string> &services() const { return services_; }

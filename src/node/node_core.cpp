@@ -141,10 +141,17 @@ void NodeCore::publishField(const std_msgs::Header& header, double strength, dou
                             double advance, bool command, CoilCurrents* currents)
 {
   if (command) {
+    if (stop_stream) stop_stream();
     field_command_pub_.publish(fieldCommand(header, strength, angle, azimuth, advance));
     if (currents) system->publish(header, *currents);
   }
   markers.showField(header, strength, angle, azimuth);
+}
+
+void NodeCore::publishCommand(const FieldCommand& command, CoilCurrents* currents)
+{
+  field_command_pub_.publish(command);
+  if (currents) system->publish(command.header, *currents);
 }
 
 bool NodeCore::fieldCurrents(const ClampPlacement& clamp, double strength, double angle, double azimuth,

@@ -5,6 +5,7 @@
 #define MSCR_PLANNER_NODE_NODE_CORE_H
 
 #include <exception>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -21,6 +22,8 @@
 #include "master_watch.h"
 #include "mscr/mscr_catheter.h"
 #include "mscr/mscr_reach.h"
+#include "mscr_planner/FieldCommand.h"
+#include "mscr_planner/FieldTrajectory.h"
 #include "parameters.h"
 #include "state_tracker.h"
 #include "system.h"
@@ -85,6 +88,17 @@ public:
   // (system->place): NavigationSystem::currents, whose *status, *why and *warning it passes on.
   bool fieldCurrents(const ClampPlacement& clamp, double strength, double angle, double azimuth,
                      CoilCurrents* currents, uint8_t* status, std::string* why, std::string* warning) const;
+
+  // ~execute's stream. While one runs, publishField with command calls stop_stream first, which stops the stream
+  // (its last field published as held) and returns once it has stopped, so that a single command of ~reach,
+  // ~contact or a click never interleaves with a stream on ~field_command: the single command wins. Set by
+  // ExecuteService before the spinner starts and cleared by it; empty without one.
+  std::function<void()> stop_stream;
+  // One command of the stream on ~field_command (and with currents, their message on ~coil_currents), no marker.
+  void publishCommand(const FieldCommand& command, CoilCurrents* currents = nullptr);
+  // ~plan's execute: send the trajectory to ~execute as a goal of its own (cancellable there like any other); false
+  // with *why when it cannot be sent. Set by ExecuteService; empty without one.
+  std::function<bool(const FieldTrajectory& trajectory, std::string* why)> execute_trajectory;
 
 private:
   std::string checkGoal(const geometry_msgs::PointStamped& target, double press, bool fix_advance, double advance,

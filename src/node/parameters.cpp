@@ -18,13 +18,16 @@ const char *const kNodeKeys[] = {
     "frame_id",       "workspace_map",     "workspace_field_step", "workspace_angle_step", "advance_min",
     "advance_max",    "transform_timeout", "clicked_point_topic",  "click_press_force",    "command_on_click",
     "max_field_rate", "max_turn_rate",     "max_advance_rate",
-    "system_calibration", "system_limits", "system_frame"};
+    "system_calibration", "system_limits", "system_frame", "command_rate"};
 const char *const kDefaultFrameId = "mscr_base";
 const char *const kDefaultClickedPointTopic = "/clicked_point";
 const char *const kDefaultSystemFrame = "mns";
 // [s] The longest wait for a transform the node accepts: a request waits this long at most, while other requests are
 // served beside it.
 const double kTransformTimeoutMax = 10.0;
+// [Hz] The rates ~execute may stream at: at least one command a second, and at most one a millisecond, which the
+// stream's wall-clock deadlines keep (docs/node.md, "Executing a trajectory").
+const double kCommandRateMin = 1.0, kCommandRateMax = 1000.0;
 
 const char *typeName(const XmlRpc::XmlRpcValue &v)
 {
@@ -323,6 +326,10 @@ NodeParameters checkParameters(const XmlRpc::XmlRpcValue &given)
   }
   if (mscr_path_spec_check(&out.path, why, sizeof why) != MSCR_OK)
     throw ParameterError(std::string("mscr_planner: bad path parameters: ") + why);
+  readNumber(values, "command_rate", &out.command_rate);
+  if (!(out.command_rate >= kCommandRateMin && out.command_rate <= kCommandRateMax))
+    throw ParameterError(badParameter("command_rate", format("must be in [%g, %g] Hz (got %g Hz)", kCommandRateMin,
+                                                             kCommandRateMax, out.command_rate)));
 
   // The navigation system's files, read by loadSystem (system.h); here only their names and its frame.
   readString(values, "system_calibration", &out.system_calibration);

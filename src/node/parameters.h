@@ -88,6 +88,7 @@ struct NodeParameters {
   bool command_on_click = false;   // ~command_on_click: a clicked target also publishes ~field_command
   mscr_path_spec path;             // the core's defaults with the shaft and ~max_field_rate [T/s], ~max_turn_rate
                                    // [rad/s], ~max_advance_rate [m/s]
+  double command_rate = 100.0;     // [Hz] ~command_rate: the rate ~execute streams ~field_command at
   std::string system_calibration;  // ~system_calibration: the navigation system's calibration file (empty: ideal)
   std::string system_limits;       // ~system_limits: its limits file (empty: no limits; needs system_calibration)
   std::string system_frame;        // ~system_frame, default "mns": the frame of the calibration

@@ -32,12 +32,13 @@ PlannerNode::PlannerNode(const ros::NodeHandle& private_nh)
   reach_.reset(new ReachService(nh_, registry_, *core_, *workspace_, parameters_));
   equilibria_.reset(new EquilibriumServices(nh_, registry_, *core_));
   plan_.reset(new PlanService(nh_, registry_, *core_));
+  execute_.reset(new ExecuteService(nh_, registry_, *core_, parameters_));
   master_watch_.reset(
       new MasterWatch(nh_, registry_, nh_.getNamespace(), values_, ros::WallDuration(kMasterCheckPeriod)));
   const NodeCore& c = *core_;
   std::string clicks = "ignored";
   for (const auto& topic : registry_.subscriptions())
-    if (topic.second == ros::message_traits::datatype<geometry_msgs::PointStamped>())
+    if (!clicked_point_topic.empty() && topic.first == nh_.resolveName(clicked_point_topic))
       clicks = "on " + topic.first + (command_on_click ? " (commanded)" : " (previewed)");
   ROS_INFO("mscr_planner: %zu voxels, K = %zu (%s scheme), max_field %g T, force band [%g, %g] N, advances [%g, %g] "
            "m%s, frame '%s', clicked points %s, navigation system %s",

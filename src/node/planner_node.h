@@ -8,6 +8,7 @@
 
 #include <ros/ros.h>
 
+#include "execute_service.h"
 #include "master_watch.h"
 #include "node_core.h"
 #include "services.h"
@@ -38,6 +39,7 @@ private:
   std::unique_ptr<ReachService> reach_;
   std::unique_ptr<EquilibriumServices> equilibria_;
   std::unique_ptr<PlanService> plan_;
+  std::unique_ptr<ExecuteService> execute_;  // after plan_: it publishes on plan_'s ~current_state
   std::unique_ptr<MasterWatch> master_watch_;
 };
 

@@ -6,6 +6,8 @@ include_directories(SYSTEM ${catkin_INCLUDE_DIRS})
 add_executable(${PROJECT_NAME}_node
   src/node/contact_service.cpp
   src/node/converter.cpp
+  src/node/execute_service.cpp
+  src/node/executor.cpp
   src/node/main.cpp
   src/node/markers.cpp
   src/node/master_watch.cpp
@@ -65,6 +67,11 @@ if(CATKIN_ENABLE_TESTING)
   target_include_directories(test_node_state_tracker PRIVATE ${PROJECT_SOURCE_DIR}/src/node)
   target_compile_definitions(test_node_state_tracker PRIVATE MSCR_DEFAULT_DESIGN="${PROJECT_SOURCE_DIR}/config/default.yaml")
   target_link_libraries(test_node_state_tracker mscr_core)
+  # The trajectory executor's checks and stream, without a master.
+  catkin_add_gtest(test_node_execute test/ros/test_executor.cpp src/node/executor.cpp src/node/state_tracker.cpp)
+  target_include_directories(test_node_execute PRIVATE ${PROJECT_SOURCE_DIR}/src/node)
+  target_compile_definitions(test_node_execute PRIVATE MSCR_DEFAULT_DESIGN="${PROJECT_SOURCE_DIR}/config/default.yaml")
+  target_link_libraries(test_node_execute mscr_core)
   # The simulated catheter and its tracker, and the simulator's parameters, without a master.
   catkin_add_gtest(test_sim_catheter test/ros/test_sim_catheter.cpp src/sim/sim_catheter.cpp src/sim/measurement.cpp)
   target_include_directories(test_sim_catheter PRIVATE ${PROJECT_SOURCE_DIR}/src/sim)
@@ -116,6 +123,9 @@ if(CATKIN_ENABLE_TESTING)
   # Random valid, invalid and boundary requests: the node's promises hold and its memory stays flat.
   add_rostest(test/ros/property.test DEPENDENCIES ${PROJECT_NAME}_node)
 
+  # ~execute: a plan streamed end to end at the rate, a cancel and a new goal preempting, each refusal.
+  add_rostest(test/ros/execute.test DEPENDENCIES ${PROJECT_NAME}_node)
+
   # A bad parameter file stops the node at startup with one line and a non-zero exit.
   add_rostest(test/ros/bad_parameters.test DEPENDENCIES ${PROJECT_NAME}_node)
 
@@ -146,6 +156,7 @@ if(CATKIN_ENABLE_TESTING)
   roslaunch_add_file_check(test/ros/hostile.test USE_TEST_DEPENDENCIES)
   roslaunch_add_file_check(test/ros/system.test USE_TEST_DEPENDENCIES)
   roslaunch_add_file_check(test/ros/sim.test USE_TEST_DEPENDENCIES)
+  roslaunch_add_file_check(test/ros/execute.test USE_TEST_DEPENDENCIES)
 
   # catkin_lint reports nothing on the package, notices included.
   find_program(CATKIN_LINT catkin_lint)

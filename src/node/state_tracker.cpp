@@ -43,6 +43,7 @@ StateTracker::StateTracker(const mscr_rod* plain, const mscr_path_spec& spec, co
       tip_angle_(NAN)  // the straight rod of no field, its ramp state
 {
   if (!kit_) throw std::bad_alloc();
+  commanded_ = start();
 }
 
 mscr_path_start StateTracker::start() const
@@ -57,6 +58,12 @@ void StateTracker::arrive(const mscr_path_point& at, double tip_angle)
 {
   current_ = at;
   tip_angle_ = tip_angle;
+}
+
+void StateTracker::reached(const mscr_path_point& at, double tip_angle)
+{
+  arrive(at, tip_angle);
+  commanded_ = start();
 }
 
 std::string checkAdvance(const char* what, double advance, double lo, double hi)
@@ -92,10 +99,10 @@ std::string StateTracker::apply(const double b[3], double advance, std::string* 
   const std::unique_ptr<mscr_path_track, TrackDeleter> track(raw);
   if (st == MSCR_OK && track->snap.kind == MSCR_SNAP_NONE && track->n_waypoints > 0) {
     const mscr_path_waypoint& end = track->waypoints[track->n_waypoints - 1];
-    arrive(end.at, end.tip_angle);
+    reached(end.at, end.tip_angle);
     return "";
   }
-  arrive(to, NAN);
+  reached(to, NAN);
   if (st != MSCR_OK)
     *warning = format("the state could not be followed from the previous one (%s): taken as the ramp state of %g T, "
                       "%g rad, azimuth %g rad",

@@ -32,11 +32,18 @@ public:
   double tipAngle() const { return tip_angle_; }
   // The current state as the start of a path.
   mscr_path_start start() const;
+  // The commanded state: where the field controller was last told or said the catheter is, the start of ~execute.
+  // Zero field at advance_min at first, then each field apply() takes and each end (or hold) reached() takes; a plan
+  // that is only published (arrive()) leaves it alone, so that it can still be executed from where it starts.
+  const mscr_path_start& commanded() const { return commanded_; }
   // The path spec every path from here is planned with (the rate limits, the shaft).
   const mscr_path_spec& spec() const { return spec_; }
 
   // A trajectory that ends at `at` in the equilibrium of tip_angle [rad] was published: that is the current state.
   void arrive(const mscr_path_point& at, double tip_angle);
+  // A trajectory was streamed (~execute) to `at`, in the equilibrium of tip_angle [rad], its end or where it was
+  // stopped and held: that is both the current and the commanded state.
+  void reached(const mscr_path_point& at, double tip_angle);
 
   // The field controller applied `field` [T] (a vector in the clamp's frame) at `advance` [m]. "" when it became the
   // current state, in the equilibrium followed from the previous state along the straight line to it (what a
@@ -61,6 +68,7 @@ private:
   double advance_min_, advance_max_, max_field_;
   mscr_path_point current_;
   double tip_angle_;
+  mscr_path_start commanded_;
 };
 
 // "" when advance [m] lies in the node's range [lo, hi], else the sentence that says why not (what names it).

@@ -49,6 +49,7 @@ bool EquilibriumServices::serveContact(Contact::Request& request, Contact::Respo
       response.status = Contact::Response::TRANSFORM_FAILED;
       return;
     }
+    const FieldLimitPtr limit = core_.system->limit(clamp);
     std::lock_guard<std::mutex> lock(core_.mutex);
     mscr_catheter& kit = *core_.kit;
     const mscr_state* start = nullptr;
@@ -92,9 +93,9 @@ bool EquilibriumServices::serveContact(Contact::Request& request, Contact::Respo
     response.field_azimuth = azimuth;
     response.advance = kit.advance;
     mscr_force_result r;
-    const mscr_status st =
-        mscr_force(kit.rod, start, force, design.max_field, &core_.params, kit.scratch, &r, kit.pinned_state);
-    if (st != MSCR_OK && st != MSCR_EUNATTAINABLE) {
+    const mscr_status st = mscr_force_within(kit.rod, start, force, design.max_field, limit.get(), azimuth,
+                                             &core_.params, kit.scratch, &r, kit.pinned_state);
+    if (st != MSCR_OK && st != MSCR_EUNATTAINABLE && st != MSCR_ECURRENT) {
       // A straight step-1 rod (no field, or a field along the rod) cannot be pressed sideways (MSCR_ESINGULAR): a
       // request outside the domain of ~contact, not a failure of the solver.
       response.status = serviceStatus(st);
@@ -110,6 +111,24 @@ bool EquilibriumServices::serveContact(Contact::Request& request, Contact::Respo
     response.contact_force = vector3Msg(f);
     response.force = r.force;
     response.tip = pointMsg(tip);
+    // The currents of B2 (of the largest force within the coils when they fall short).
+    CoilCurrents currents;
+    std::string warning;
+    uint8_t currents_status = Contact::Response::OK;
+    std::string currents_why;
+    const bool have_currents = core_.fieldCurrents(clamp, r.field2, start->field_angle, azimuth, &currents,
+                                                   &currents_status, &currents_why, &warning);
+    response.coil_names = currents.coil_names;
+    response.currents = currents.currents;
+    if (st == MSCR_ECURRENT) {
+      response.status = serviceStatus(st);
+      const double cap = mscr_field_cap(limit.get(), design.max_field, start->field_angle, azimuth);
+      response.message = format("force %g N from %g T is attainable only beyond the coils of '%s' at the clamp: the "
+                                "largest feasible field along it is %.6g T, where the force is %.6g N; nothing was "
+                                "commanded",
+                                force, start->field, mscr_system_name(&core_.system->system()), cap, r.force);
+      return;
+    }
     if (st == MSCR_EUNATTAINABLE) {
       response.status = serviceStatus(st);
       response.message = format("force %g N is not attainable from %g T up to max_field %g T: the largest available "
@@ -117,11 +136,11 @@ bool EquilibriumServices::serveContact(Contact::Request& request, Contact::Respo
                                 force, start->field, design.max_field, r.force, r.field2);
       return;
     }
-    CoilCurrents currents;
-    std::string warning;
-    if (!core_.fieldCurrents(clamp, r.field2, start->field_angle, azimuth, &currents, &response.status,
-                             &response.message, &warning))
+    if (!have_currents) {
+      response.status = currents_status;
+      response.message = currents_why;
       return;
+    }
     response.status = Contact::Response::OK;
     response.success = true;
     if (azimuth == 0.0 && kit.advance == 0.0)

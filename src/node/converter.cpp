@@ -97,6 +97,8 @@ FieldTrajectory fieldTrajectory(const std_msgs::Header& header, const mscr_path_
     out.waypoints[k].time_from_start = ros::Duration(w.time);
     out.waypoints[k].field = vector3Msg(w.field_vector);
     out.waypoints[k].advance = w.at.advance;
+    if (track.currents)
+      out.waypoints[k].currents.assign(track.currents + k * track.n_coils, track.currents + (k + 1) * track.n_coils);
   }
   return out;
 }

@@ -58,6 +58,7 @@ struct CoreDeleter {
   void operator()(mscr_path_plan *p) const { mscr_path_plan_free(p); }
   void operator()(mscr_path_track *t) const { mscr_path_track_free(t); }
   void operator()(mscr_system *s) const { mscr_system_free(s); }
+  void operator()(mscr_field_limit *l) const { mscr_field_limit_free(l); }
 };
 using CatheterPtr = std::unique_ptr<mscr_catheter, CoreDeleter>;
 using DesignPtr = std::unique_ptr<mscr_design, CoreDeleter>;
@@ -67,6 +68,7 @@ using StatePtr = std::unique_ptr<mscr_state, CoreDeleter>;
 using PlanPtr = std::unique_ptr<mscr_path_plan, CoreDeleter>;
 using TrackPtr = std::unique_ptr<mscr_path_track, CoreDeleter>;
 using SystemPtr = std::unique_ptr<mscr_system, CoreDeleter>;
+using FieldLimitPtr = std::unique_ptr<mscr_field_limit, CoreDeleter>;
 
 // Everything the parameters decide, checked.
 struct NodeParameters {

@@ -1,4 +1,5 @@
 #include <cmath>
+#include <cstring>
 
 #include "converter.h"
 #include "format.h"
@@ -70,8 +71,20 @@ bool PlanService::servePlan(Plan::Request& request, Plan::Response& response)
       return;
     response.target_in_frame = in_frame;
     const geometry_msgs::Point& target = in_frame.point;
+    // The coils' limits and the waypoints' currents are the clamp's: placed before the plan, outside the mutex.
+    ClampPlacement clamp;
+    if (!core_.system->place(&clamp, &response.message)) {
+      response.status = Plan::Response::TRANSFORM_FAILED;
+      return;
+    }
 
     std::lock_guard<std::mutex> lock(core_.mutex);
+    mscr_path_spec spec = core_.tracker.spec();
+    if (!core_.system->ideal()) {
+      spec.system = &core_.system->system();
+      std::memcpy(spec.clamp, clamp.position, sizeof spec.clamp);
+      std::memcpy(spec.clamp_rotation, clamp.rotation, sizeof spec.clamp_rotation);
+    }
     const std_msgs::Header h = core_.header();
     const mscr_path_point& at = core_.tracker.current();
     response.start = fieldCommand(h, at.field, at.field_angle, at.azimuth, at.advance);
@@ -86,8 +99,8 @@ bool PlanService::servePlan(Plan::Request& request, Plan::Response& response)
     goal.advance_min = request.fix_advance ? request.advance : core_.advance_min;
     goal.advance_max = request.fix_advance ? request.advance : core_.advance_max;
     mscr_path_plan* raw = nullptr;
-    const mscr_status st = mscr_path_plan_compute(core_.rod.get(), &start, &goal, route, &core_.tracker.spec(),
-                                                  &core_.params, &raw, why, sizeof why);
+    const mscr_status st =
+        mscr_path_plan_compute(core_.rod.get(), &start, &goal, route, &spec, &core_.params, &raw, why, sizeof why);
     const PlanPtr plan(raw);
     if (!plan || (st != MSCR_OK && st != MSCR_EUNSAFE)) {
       response.status = serviceStatus(st);
@@ -108,6 +121,15 @@ bool PlanService::servePlan(Plan::Request& request, Plan::Response& response)
     response.goal_field_azimuth = plan->goal.azimuth;
     response.goal_advance = plan->goal.advance;
     response.goal_field = fieldVector(plan->goal.field, plan->goal.field_angle, plan->goal.azimuth);
+    {
+      CoilCurrents currents;
+      std::string warning, currents_why;
+      uint8_t currents_status = Plan::Response::OK;
+      core_.fieldCurrents(clamp, plan->goal.field, plan->goal.field_angle, plan->goal.azimuth, &currents,
+                          &currents_status, &currents_why, &warning);
+      response.coil_names = currents.coil_names;
+      response.goal_currents = currents.currents;
+    }
     response.goal_tip = pointMsg(plan->goal_tip);
     response.arrival_tip = pointMsg(plan->arrival_tip);
     response.distance = plan->reach_distance;

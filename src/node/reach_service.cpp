@@ -68,12 +68,14 @@ void ReachService::reach(const Reach::Request& request, Reach::Response& respons
     return;
   response.target_in_frame = in_frame;
   const geometry_msgs::Point& target = in_frame.point;
-  // A commanded field needs its coil currents at the clamp: placed before the solve, outside the mutex.
+  // The coils' limit and the answer's currents are the clamp's: placed before the solve, outside the mutex (the
+  // ideal system needs no placement).
   ClampPlacement clamp;
-  if (command && !core_.system->place(&clamp, &response.message)) {
+  if (!core_.system->place(&clamp, &response.message)) {
     response.status = Reach::Response::TRANSFORM_FAILED;
     return;
   }
+  const FieldLimitPtr limit = core_.system->limit(clamp);
   const double lo = request.fix_advance ? request.advance : core_.advance_min;
   const double hi = request.fix_advance ? request.advance : core_.advance_max;
 
@@ -87,6 +89,7 @@ void ReachService::reach(const Reach::Request& request, Reach::Response& respons
   mscr_goal_spec spec;
   mscr_goal_spec_default(&spec, &core_.design->material);
   spec.space.reach = core_.reach_spec;
+  spec.space.reach.field_limit = limit.get();
   spec.space.advance_min = lo;
   spec.space.advance_max = hi;
   spec.space.shaft = core_.shaft;
@@ -115,7 +118,7 @@ void ReachService::reach(const Reach::Request& request, Reach::Response& respons
     else if (map_state == WorkspaceService::MapState::kFailed)
       guess = "built-in first guesses, the workspace map failed";
   }
-  if (st != MSCR_OK && st != MSCR_EUNREACHABLE && st != MSCR_EUNATTAINABLE) {
+  if (st != MSCR_OK && st != MSCR_EUNREACHABLE && st != MSCR_EUNATTAINABLE && st != MSCR_ECURRENT) {
     response.status = serviceStatus(st);
     response.message = format("reach of (%g, %g, %g) m failed: %s", target.x, target.y, target.z,
                               why[0] ? why : mscr_strerror(st));
@@ -131,6 +134,16 @@ void ReachService::reach(const Reach::Request& request, Reach::Response& respons
   response.distance = r.distance;
   response.press_field_strength = r.press_field;
   response.press_force = r.press_force;
+  // The currents of the answer's field (of the nearest feasible tip, or of the largest force within the coils).
+  CoilCurrents currents;
+  std::string warning;
+  uint8_t currents_status = Reach::Response::OK;
+  std::string currents_why;
+  const bool have_currents =
+      core_.fieldCurrents(clamp, r.field, r.field_angle, r.azimuth, &currents, &currents_status, &currents_why,
+                          &warning);
+  response.coil_names = currents.coil_names;
+  response.currents = currents.currents;
   const std::string where = lo == hi ? format("at the advance %g m", lo) : format("over the advances [%g, %g] m", lo, hi);
   if (st == MSCR_EUNREACHABLE) {
     response.status = serviceStatus(st);
@@ -154,6 +167,27 @@ void ReachService::reach(const Reach::Request& request, Reach::Response& respons
                               map_says.c_str());
     return;
   }
+  if (st == MSCR_ECURRENT) {
+    response.status = serviceStatus(st);
+    const double cap = mscr_field_cap(limit.get(), core_.reach_spec.max_field, r.field_angle, r.azimuth);
+    if (!r.reachable)
+      response.message = format("target (%g, %g, %g) m is reached %s only by fields beyond the coils of '%s' at the "
+                                "clamp: the nearest feasible tip is (%.6g, %.6g, %.6g) m, %.3g m away, at %.6g T, "
+                                "%.6g rad, azimuth %.6g rad, advance %.6g m (the largest feasible field along it is "
+                                "%.6g T); nothing was commanded",
+                                target.x, target.y, target.z, where.c_str(), mscr_system_name(&core_.system->system()),
+                                r.tip[0], r.tip[1], r.tip[2], r.distance, r.field, r.field_angle, r.azimuth,
+                                r.advance, cap);
+    else
+      response.message = format("target (%g, %g, %g) m is reached %s but presses with %g N only beyond the coils of "
+                                "'%s' at the clamp: the largest force within them is %.6g N at %.6g T (from %.6g T, "
+                                "%.6g rad, azimuth %.6g rad, advance %.6g m; the largest feasible field along it is "
+                                "%.6g T); nothing was commanded",
+                                target.x, target.y, target.z, where.c_str(), press,
+                                mscr_system_name(&core_.system->system()), r.press_force, r.press_field, r.field,
+                                r.field_angle, r.azimuth, r.advance, cap);
+    return;
+  }
   if (st == MSCR_EUNATTAINABLE) {
     response.status = serviceStatus(st);
     response.message = format("target (%g, %g, %g) m is reached %s but no answer presses with %g N up to max_field %g "
@@ -166,11 +200,11 @@ void ReachService::reach(const Reach::Request& request, Reach::Response& respons
   // The answer's state is the kit's free state, at the answer's advance: for the centreline and for ~contact.
   const mscr_state& answer = *kit->free_state;
   // A field the coils cannot make is not commanded, and the answer is not the start of ~contact.
-  CoilCurrents currents;
-  std::string warning;
-  if (command && !core_.fieldCurrents(clamp, r.field, r.field_angle, r.azimuth, &currents, &response.status,
-                                      &response.message, &warning))
+  if (!have_currents) {
+    response.status = currents_status;
+    response.message = currents_why;
     return;
+  }
   if (command) {
     NodeCore::LastReach& last = core_.last_reach;
     if (last.state->n_elements != answer.n_elements) {

@@ -141,6 +141,15 @@ bool NavigationSystem::currents(const ClampPlacement& clamp, const double b[3], 
   return true;
 }
 
+FieldLimitPtr NavigationSystem::limit(const ClampPlacement& clamp) const
+{
+  if (ideal()) return FieldLimitPtr();
+  FieldLimitPtr l(mscr_field_limit_at_pose(system_.get(), clamp.position, clamp.rotation));
+  // place() gives a finite placement: only memory can be missing.
+  if (!l) throw std::bad_alloc();
+  return l;
+}
+
 void NavigationSystem::publish(const std_msgs::Header& header, CoilCurrents& currents)
 {
   if (ideal()) return;

@@ -58,6 +58,10 @@ public:
   bool currents(const ClampPlacement& clamp, const double b[3], CoilCurrents* currents, uint8_t* status,
                 std::string* why, std::string* warning) const;
 
+  // The system's field limit at the clamp, its directions in frame_id (the clamp's): what the node's solves take
+  // instead of |B| <= max_field. nullptr for the ideal system. Throws std::bad_alloc when memory runs out.
+  FieldLimitPtr limit(const ClampPlacement& clamp) const;
+
   // Publish currents on ~coil_currents with header; nothing for the ideal system.
   void publish(const std_msgs::Header& header, CoilCurrents& currents);
 

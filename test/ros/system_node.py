@@ -4,7 +4,8 @@
 field at the clamp, placed in the system's frame by tf (checked with `mscr field`, the core's forward model, and the
 rotation written out here). Without the clamp's transform the answer says so and nothing is commanded; a field beyond
 the coils is refused with CURRENT_LIMIT and the largest feasible field; the node keeps serving after bad requests. The
-ideal system (no calibration) publishes no currents. A bad calibration or limits file stops the node at startup with
+replies of ~reach, ~contact and ~plan carry the currents of their fields (the plan's waypoints too), which make those
+fields at the clamp. The ideal system (no calibration) publishes no currents and replies with none. A bad calibration or limits file stops the node at startup with
 the file's error.
 """
 import json
@@ -25,7 +26,7 @@ import rostest
 import tf2_ros
 from geometry_msgs.msg import TransformStamped
 from mscr_planner.msg import CoilCurrents, FieldCommand
-from mscr_planner.srv import Contact, ContactRequest, Predict, Reach, ReachRequest
+from mscr_planner.srv import Contact, ContactRequest, Plan, PlanRequest, Predict, Reach, ReachRequest
 
 PKG = 'mscr_planner'
 SYSTEM_NODE = '/mscr_planner_system'
@@ -115,6 +116,7 @@ class SystemNode(unittest.TestCase):
         cls.reach = rospy.ServiceProxy(SYSTEM_NODE + '/reach', Reach)
         cls.contact = rospy.ServiceProxy(SYSTEM_NODE + '/contact', Contact)
         cls.predict = rospy.ServiceProxy(SYSTEM_NODE + '/predict', Predict)
+        cls.plan = rospy.ServiceProxy(SYSTEM_NODE + '/plan', Plan)
         cls.commands = Latest(SYSTEM_NODE + '/field_command', FieldCommand)
         cls.currents = Latest(SYSTEM_NODE + '/coil_currents', CoilCurrents)
         cls.broadcaster = tf2_ros.StaticTransformBroadcaster()
@@ -242,6 +244,45 @@ class SystemNode(unittest.TestCase):
         published = [t for t, _ in rosgraph.Master('/system_node_test').getPublishedTopics('')]
         self.assertNotIn(IDEAL_NODE + '/coil_currents', published)
         self.assertIn(SYSTEM_NODE + '/coil_currents', published)
+
+    def check_makes(self, names, currents, field, what):
+        """The currents make the field (in the clamp's frame, [T]) at the clamp, turned into the system's frame."""
+        self.assertEqual(len(names), 8, what)
+        r = rotation(*CLAMP_RPY)
+        b = (field.x, field.y, field.z)
+        wanted = [1000.0 * sum(r[i][k] * b[k] for k in range(3)) for i in range(3)]
+        made = self.field_of(names, currents, CLAMP_XYZ)
+        for m, w in zip(made, wanted):
+            self.assertAlmostEqual(m, w, delta=FIELD_TOLERANCE_MT, msg='%s: %r made, %r wanted' % (what, made, wanted))
+
+    def test_6_replies_carry_currents(self):
+        self.place_clamp(CLAMP_XYZ, CLAMP_RPY)
+        time.sleep(0.5)
+        currents = self.currents.count()
+        r = self.reach_target()
+        self.assertTrue(r.success, r.message)
+        published = self.currents.wait_beyond(currents, MESSAGE_TIMEOUT)
+        self.assertIsNotNone(published)
+        self.assertEqual(list(r.coil_names), list(published.coil_names))
+        self.assertEqual(list(r.currents), list(published.currents), 'the reply carries the published currents')
+        self.check_makes(r.coil_names, r.currents, r.field, '~reach')
+        c = self.contact(force=0.1, from_last_reach=True)
+        self.assertTrue(c.success, c.message)
+        self.check_makes(c.coil_names, c.currents, c.field, '~contact')
+        request = PlanRequest()
+        request.target.point.x, request.target.point.y, request.target.point.z = self.target
+        p = self.plan(request)
+        self.assertTrue(p.success, p.message)
+        self.check_makes(p.coil_names, p.goal_currents, p.goal_field, '~plan goal')
+        waypoints = p.trajectory.waypoints
+        self.assertGreater(len(waypoints), 2)
+        for k in (0, len(waypoints) // 2, len(waypoints) - 1):
+            self.check_makes(p.coil_names, waypoints[k].currents, waypoints[k].field, '~plan waypoint %d' % k)
+        request = ReachRequest()
+        request.target.point.x, request.target.point.y, request.target.point.z = self.target
+        ideal = rospy.ServiceProxy(IDEAL_NODE + '/reach', Reach)(request)
+        self.assertTrue(ideal.success, ideal.message)
+        self.assertEqual((list(ideal.coil_names), list(ideal.currents)), ([], []), 'the ideal system has no currents')
 
     def start_node(self, name, params):
         for loaded, ns in rosparam.load_file(DEFAULT, default_namespace='/' + name):

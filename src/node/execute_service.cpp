@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+
+#include <pthread.h>
+#include <sched.h>
 #include <thread>
 #include <vector>
 
@@ -20,6 +23,37 @@ namespace
 const double kGoalMeasurementWait = 0.5;
 // [s] How often that wait looks for one.
 const double kGoalMeasurementPoll = 0.005;
+// The stream's real-time priority (SCHED_FIFO, 1 to 99), while it streams: on a loaded machine a thread of normal
+// priority wakes up to several milliseconds late (docs/node.md, "Executing a trajectory").
+const int kStreamPriority = 50;
+
+// The calling thread at the stream's real-time priority while it lives, where the system allows it (root or
+// CAP_SYS_NICE); otherwise unchanged, with one warning.
+class StreamPriority
+{
+public:
+  StreamPriority()
+  {
+    pthread_getschedparam(pthread_self(), &policy_, &param_);
+    sched_param rt = {};
+    rt.sched_priority = kStreamPriority;
+    const int e = pthread_setschedparam(pthread_self(), SCHED_FIFO, &rt);
+    raised_ = e == 0;
+    if (!raised_)
+      ROS_WARN_ONCE("mscr_planner: ~execute streams at normal priority (no real-time priority: %s); its commands may "
+                    "be late by milliseconds on a loaded machine",
+                    std::strerror(e));
+  }
+  ~StreamPriority()
+  {
+    if (raised_) pthread_setschedparam(pthread_self(), policy_, &param_);
+  }
+
+private:
+  int policy_ = SCHED_OTHER;
+  sched_param param_ = {};
+  bool raised_ = false;
+};
 
 double distance(const geometry_msgs::Point& a, const double b[3])
 {
@@ -133,6 +167,25 @@ FieldCommand ExecuteService::commandMessage(const TrajectoryCommand& c) const
   return m;
 }
 
+void ExecuteService::publish(const FieldCommand& command, const double field[3])
+{
+  if (core_.system->ideal()) {
+    core_.publishCommand(command);
+    return;
+  }
+  // The feasible fields of a system of coils are convex (a box or an ellipsoid of currents under a linear model),
+  // so the fields between two waypoints within the limits are within them too.
+  CoilCurrents currents;
+  uint8_t status = 0;
+  std::string why, warning;
+  if (core_.system->currents(clamp_, field, &currents, &status, &why, &warning)) {
+    core_.publishCommand(command, &currents);
+  } else {
+    core_.publishCommand(command);
+    ROS_WARN_THROTTLE(1.0, "mscr_planner: ~execute: no coil currents for a streamed field: %s", why.c_str());
+  }
+}
+
 void ExecuteService::publishCurrentState()
 {
   const mscr_path_point& at = core_.tracker.current();
@@ -143,6 +196,7 @@ ExecuteService::Stop ExecuteService::stream(const ExecuteFieldTrajectoryGoal& go
                                             FieldCommand* last, std::string* why)
 {
   const size_t n = executor_.commandCount(rate_);
+  const StreamPriority priority;
   {
     std::lock_guard<std::mutex> lock(stream_mutex_);
     streaming_ = true;
@@ -174,7 +228,7 @@ ExecuteService::Stop ExecuteService::stream(const ExecuteFieldTrajectoryGoal& go
       }
       c = executor_.commandAt(t);
       *last = commandMessage(c);
-      core_.publishCommand(*last);
+      publish(*last, c.field);
       commanded = true;
       *stopped_at = t;
     }
@@ -211,7 +265,8 @@ ExecuteService::Stop ExecuteService::stream(const ExecuteFieldTrajectoryGoal& go
     // that marks a hold; the result's message says so.
     if (reason != Stop::kNone && commanded) {
       last->header = core_.header();
-      core_.publishCommand(*last);
+      const double b[3] = {last->field.x, last->field.y, last->field.z};
+      publish(*last, b);
     }
     streaming_ = false;
   }
@@ -255,6 +310,18 @@ void ExecuteService::serveExecute(const ExecuteFieldTrajectoryGoalConstPtr& goal
     // Checked outside the core's mutex (the follower has objects of its own); the commanded state is checked again
     // before the stream starts.
     if (bad.empty()) bad = executor_.load(points, start);
+    // With a system of coils: the clamp placed (tf, outside the mutex) and every waypoint's field within the coils'
+    // limits there; the stream sends the currents of each command beside it.
+    clamp_ = ClampPlacement();
+    if (bad.empty() && !core_.system->ideal() && !core_.system->place(&clamp_, &bad))
+      bad = "the clamp cannot be placed in the navigation system's frame: " + bad;
+    for (size_t i = 0; bad.empty() && !core_.system->ideal() && i < points.size(); ++i) {
+      CoilCurrents currents;
+      uint8_t status = 0;
+      std::string why_not, warning;
+      if (!core_.system->currents(clamp_, points[i].field, &currents, &status, &why_not, &warning))
+        bad = format("waypoint %zu breaks the current limits: %s", i, why_not.c_str());
+    }
     if (bad.empty()) {
       std::lock_guard<std::mutex> lock(core_.mutex);
       const mscr_path_start now = core_.tracker.commanded();

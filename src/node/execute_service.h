@@ -54,12 +54,15 @@ private:
   FieldCommand commandMessage(const TrajectoryCommand& c) const;
   // The newest measured tip stamped at or after `since`, in *tip; false when none.
   bool measurement(const ros::Time& since, geometry_msgs::PointStamped* tip);
+  // One command on ~field_command, with a system of coils its currents at clamp_ on ~coil_currents.
+  void publish(const FieldCommand& command, const double field[3]);
   // ~current_state after the commanded state changed; with the core's mutex held.
   void publishCurrentState();
 
   NodeCore& core_;
   const double rate_;  // [Hz] ~command_rate
   TrajectoryExecutor executor_;  // used by the action's thread only
+  ClampPlacement clamp_;         // the clamp in the system's frame, placed for each goal (action's thread only)
 
   std::mutex stream_mutex_;  // guards the two below
   std::condition_variable stream_cv_;

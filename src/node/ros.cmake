@@ -25,10 +25,13 @@ target_link_libraries(${PROJECT_NAME}_node mscr_core Threads::Threads ${catkin_L
 add_dependencies(${PROJECT_NAME}_node ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
 
 # The simulator, the package's stand-in for the catheter and its tip tracker: its own executable beside the node
-# (src/sim/), reading the design as the node does (parameters.cpp) and publishing with the node's converters.
+# (src/sim/), reading the design and the navigation system as the node does (parameters.cpp, system.cpp) and
+# publishing with the node's converters.
 add_executable(mscr_sim_node
   src/node/converter.cpp
   src/node/parameters.cpp
+  src/node/status_table.cpp
+  src/node/system.cpp
   src/sim/main.cpp
   src/sim/measurement.cpp
   src/sim/sim_catheter.cpp

@@ -18,8 +18,10 @@ namespace
 using mscr_planner::format;
 using mscr_planner::ParameterError;
 
-// The planner's keys the simulator shares (besides the design's): the frame of the clamp and the advances.
-const char* const kSharedKeys[] = {"frame_id", "advance_min", "advance_max"};
+// The planner's keys the simulator shares (besides the design's): the frame of the clamp, the advances and the
+// navigation system.
+const char* const kSharedKeys[] = {"frame_id",           "advance_min",   "advance_max",
+                                   "system_calibration", "system_limits", "system_frame"};
 // The simulator's own keys.
 const char* const kSimKeys[] = {"stiffness_scale", "magnetization_scale", "field_offset", "tip_noise",
                                 "latency",         "seed",                "publish_rate", "tip_frame_id"};
@@ -106,6 +108,12 @@ void readOffset(XmlRpc::XmlRpcValue& values, double offset[3])
 
 }  // namespace
 
+std::string forSim(const std::string& what)
+{
+  const std::string prefix = "mscr_planner:";
+  return what.compare(0, prefix.size(), prefix) == 0 ? "mscr_sim:" + what.substr(prefix.size()) : "mscr_sim: " + what;
+}
+
 SimParameters checkSimParameters(const XmlRpc::XmlRpcValue& given)
 {
   XmlRpc::XmlRpcValue values = given;
@@ -141,10 +149,7 @@ SimParameters checkSimParameters(const XmlRpc::XmlRpcValue& given)
   try {
     out.design = mscr_planner::checkParameters(planner);
   } catch (const ParameterError& e) {
-    // The planner's sentence, named for the simulator.
-    const std::string what = e.what(), prefix = "mscr_planner:";
-    throw ParameterError(what.compare(0, prefix.size(), prefix) == 0 ? "mscr_sim:" + what.substr(prefix.size())
-                                                                       : "mscr_sim: " + what);
+    throw ParameterError(forSim(e.what()));
   }
   const mscr_design& design = *out.design.design;
 

@@ -26,10 +26,14 @@ struct SimParameters {
   std::string tip_frame_id;             // ~tip_frame_id, default "mscr_sim_tip": the tf frame of the measured tip
 };
 
-// Check the private parameters (the keys of a design file, ~frame_id, ~advance_min and ~advance_max as the planner
-// reads them, and the simulator's own keys; unknown keys are refused). Throws mscr_planner::ParameterError with the one
-// line "mscr_sim: ..." that names the bad parameter, std::bad_alloc when memory runs out.
+// Check the private parameters: the keys of a design file, ~frame_id, ~advance_min, ~advance_max and the navigation
+// system's ~system_calibration, ~system_limits and ~system_frame as the planner reads them (its files are read by the
+// node), and the simulator's own keys; unknown keys are refused. Throws mscr_planner::ParameterError with the one line
+// "mscr_sim: ..." that names the bad parameter, std::bad_alloc when memory runs out.
 SimParameters checkSimParameters(const XmlRpc::XmlRpcValue& values);
+
+// A refusal of the planner's check ("mscr_planner: ...") in the simulator's name ("mscr_sim: ...").
+std::string forSim(const std::string& planner_refusal);
 
 }  // namespace mscr_sim
 

@@ -10,6 +10,9 @@ simulator, mscr_sim_noisy, takes the same commands with tip noise, latency and a
 - mscr_sim_noisy publishes a changed state no sooner than its latency after the command, stamped when the state was
   seen, and its tip's noise has the standard deviation asked for.
 - A bad parameter stops the simulator at startup with one line that names it, and a non-zero exit.
+- mscr_sim_coils, on the 8-coil example's calibration, takes the field from coil currents: the currents `mscr currents`
+  gives for a field at the clamp (placed in the system's frame `mns` by a transform of no symmetry) put its tip where
+  that field, turned into the clamp's frame, puts it.
 """
 import json
 import math
@@ -26,7 +29,7 @@ import rosparam
 import rospy
 import rostest
 from geometry_msgs.msg import PointStamped
-from mscr_planner.msg import FieldCommand, SimSnap
+from mscr_planner.msg import CoilCurrents, FieldCommand, SimSnap
 from mscr_planner.srv import Predict, Reach, ReachRequest
 from nav_msgs.msg import Path
 
@@ -47,6 +50,10 @@ RATE = 200.0  # [Hz] its publish_rate
 # transport on loopback; a shared machine's scheduling is given 0.2 s more.
 LATENCY_SLACK = 1.0 / RATE + 0.2
 FIELD = 0.05  # [T] the turn of the README's `mscr path` example
+SYSTEM = os.path.join(os.path.dirname(os.path.dirname(HERE)), 'config', 'systems', 'eight_coils.yaml')
+# mscr_base in mns (sim.test's transform): the clamp's position [m] and roll, pitch, yaw [rad] about fixed axes.
+CLAMP_XYZ = (0.004, -0.006, 0.005)
+CLAMP_RPY = (0.3, -0.2, 0.7)
 
 
 def executable(name):
@@ -67,6 +74,15 @@ def distance(a, b):
 
 def point(p):
     return (p.x, p.y, p.z)
+
+
+def rotation(roll, pitch, yaw):
+    """R = Rz(yaw) Ry(pitch) Rx(roll), rows: a vector of the rotated frame into the fixed one."""
+    cr, sr, cp, sp, cy, sy = (math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch), math.cos(yaw),
+                              math.sin(yaw))
+    return ((cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr),
+            (sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr),
+            (-sp, cp * sr, cp * cr))
 
 
 class Latest(object):
@@ -257,6 +273,7 @@ class Sim(unittest.TestCase):
             ({'publish_rate': 0.0}, 'publish_rate'),
             ({'lenght': 0.03}, 'lenght'),
             ({'length': -0.03}, 'length'),
+            ({'system_calibration': '/nonexistent/coils.yaml'}, 'system_calibration'),
         ]
         failures = []
         env = dict(os.environ, ROS_MASTER_URI=rosgraph.get_master_uri())
@@ -283,6 +300,41 @@ class Sim(unittest.TestCase):
             elif '~' + word not in lines[0] or 'mscr_sim' not in lines[0]:
                 failures.append('%s: %r does not name %r' % (extra, lines[0], word))
         self.assertEqual(failures, [], '\n'.join(failures))
+
+    def test_g_coil_currents_make_the_field(self):
+        coils = Latest('/mscr_sim_coils/tip', PointStamped)
+        pub = rospy.Publisher('/sim_test/coil_currents', CoilCurrents, queue_size=10)
+        deadline = time.time() + STARTUP_TIMEOUT
+        while time.time() < deadline and (pub.get_num_connections() < 1 or coils.last() is None):
+            time.sleep(0.05)
+        straight = point(coils.last()[1].point)
+        wanted = field_vector(0.02, math.radians(90.0))  # in mscr_base
+        r = rotation(*CLAMP_RPY)
+        in_system = [sum(r[i][j] * wanted[j] for j in range(3)) for i in range(3)]
+        run = subprocess.run([self.tool, 'currents', '--system', SYSTEM, '--at-m', ','.join(repr(x) for x in CLAMP_XYZ),
+                              '--field-mT', ','.join(repr(1e3 * b) for b in in_system), '--json'],
+                             stdin=subprocess.DEVNULL, capture_output=True, text=True, timeout=STARTUP_TIMEOUT)
+        self.assertEqual(run.returncode, 0, run.stderr)
+        out = json.loads(run.stdout)
+        msg = CoilCurrents()
+        msg.header.frame_id = FRAME
+        msg.coil_names = out['coil_names']
+        msg.currents = out['currents_A']
+        # Currents that do not name the calibration's coils are ignored.
+        wrong = CoilCurrents(coil_names=list(reversed(out['coil_names'])), currents=out['currents_A'])
+        pub.publish(wrong)
+        time.sleep(0.3)
+        self.assertLess(distance(point(coils.last()[1].point), straight), 1e-15)
+        pub.publish(msg)
+        expected = self.tool_tip(20.0, 90.0)
+        measured = None
+        deadline = time.time() + MESSAGE_TIMEOUT
+        while time.time() < deadline:
+            time.sleep(0.1)
+            measured = point(coils.last()[1].point)
+            if distance(measured, expected) < SAME_STATE:
+                break
+        self.assertLess(distance(measured, expected), SAME_STATE, (measured, expected))
 
 
 if __name__ == '__main__':

@@ -47,7 +47,10 @@
     <param name="tip_noise" type="double" value="$(arg sim_tip_noise)"/>
     <param name="latency" type="double" value="$(arg sim_latency)"/>
     <param name="seed" type="int" value="$(arg sim_seed)"/>
+    <!-- With a system of coils it feels the field their currents make at the clamp, as the planner publishes them. -->
+    <param if="$(eval system_calibration != '')" name="system_calibration" value="$(arg system_calibration)"/>
     <remap from="~field_command" to="mscr_planner/field_command"/>
+    <remap from="~coil_currents" to="mscr_planner/coil_currents"/>
     <remap from="~tip" to="mscr_planner/tip_measurement"/>
   </node>
 

@@ -18,7 +18,7 @@ const char *const kNodeKeys[] = {
     "frame_id",       "workspace_map",     "workspace_field_step", "workspace_angle_step", "advance_min",
     "advance_max",    "transform_timeout", "clicked_point_topic",  "click_press_force",    "command_on_click",
     "max_field_rate", "max_turn_rate",     "max_advance_rate",
-    "system_calibration", "system_limits", "system_frame", "command_rate"};
+    "system_calibration", "system_limits", "system_frame", "command_rate", "max_current_rate"};
 const char *const kDefaultFrameId = "mscr_base";
 const char *const kDefaultClickedPointTopic = "/clicked_point";
 const char *const kDefaultSystemFrame = "mns";
@@ -218,6 +218,10 @@ DesignPtr readDesign(Values &values)
 
 } // namespace
 
+const char *parameterTypeName(const XmlRpc::XmlRpcValue &value) { return typeName(value); }
+
+bool parameterNumber(const XmlRpc::XmlRpcValue &value, double *out) { return toDouble(value, out); }
+
 NodeParameters checkParameters(const XmlRpc::XmlRpcValue &given)
 {
   Values values(given);
@@ -324,6 +328,11 @@ NodeParameters checkParameters(const XmlRpc::XmlRpcValue &given)
       throw ParameterError(
           badParameter(rate.key, format("must be a positive finite rate (got %g %s)", *rate.value, rate.unit)));
   }
+  // The coils' slew [A/s], for ~plan with a navigation system of coils: none unless given.
+  readNumber(values, "max_current_rate", &out.path.max_current_rate);
+  if (!(out.path.max_current_rate > 0.0) || std::isnan(out.path.max_current_rate))
+    throw ParameterError(badParameter(
+        "max_current_rate", format("must be a positive rate (got %g A/s)", out.path.max_current_rate)));
   if (mscr_path_spec_check(&out.path, why, sizeof why) != MSCR_OK)
     throw ParameterError(std::string("mscr_planner: bad path parameters: ") + why);
   readNumber(values, "command_rate", &out.command_rate);

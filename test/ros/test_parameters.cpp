@@ -109,6 +109,7 @@ TEST(NodeParameters, AdvancesAndShaft)
   EXPECT_EQ(p.path.max_field_rate, 0.02);
   EXPECT_DOUBLE_EQ(p.path.max_turn_rate, std::atan(1.0));
   EXPECT_EQ(p.path.max_advance_rate, 0.005);
+  EXPECT_TRUE(std::isinf(p.path.max_current_rate));  // no slew limit on the coils unless given
   EXPECT_EQ(p.command_rate, 100.0);  // ~execute's stream
 
   v["advance"] = 0.005;
@@ -131,7 +132,9 @@ TEST(NodeParameters, AdvancesAndShaft)
   v["max_turn_rate"] = 1;
   v["max_advance_rate"] = std::string("2e-3");
   v["command_rate"] = 250;
+  v["max_current_rate"] = 40;
   p = checkParameters(v);
+  EXPECT_EQ(p.path.max_current_rate, 40.0);
   EXPECT_EQ(p.command_rate, 250.0);
   EXPECT_EQ(p.path.max_field_rate, 0.05);
   EXPECT_EQ(p.path.max_turn_rate, 1.0);
@@ -198,6 +201,8 @@ TEST(NodeParameters, BadValuesAreRefusedNamingTheKey)
       {"max_turn_rate", XmlRpc::XmlRpcValue(std::string("x")), "max_turn_rate"},
       {"max_advance_rate", XmlRpc::XmlRpcValue(std::nan("")), "max_advance_rate"},
       {"max_advance_rate", XmlRpc::XmlRpcValue(0), "max_advance_rate"},
+      {"max_current_rate", XmlRpc::XmlRpcValue(-1.0), "max_current_rate"},
+      {"max_current_rate", XmlRpc::XmlRpcValue(std::nan("")), "max_current_rate"},
       {"command_rate", XmlRpc::XmlRpcValue(0.5), "command_rate"},
       {"command_rate", XmlRpc::XmlRpcValue(1001.0), "command_rate"},
       {"command_rate", XmlRpc::XmlRpcValue(std::nan("")), "command_rate"},

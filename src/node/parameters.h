@@ -104,6 +104,12 @@ struct NodeParameters {
 // memory runs out; never needs a master.
 NodeParameters checkParameters(const XmlRpc::XmlRpcValue &values);
 
+// How the parameters' values are read, for the simulator's own keys too: "a number", "a list", ... for the refusals,
+// and a number from an integer, a double, or a string in the project's strict grammar (mscr_number.h: rosparam reads
+// 3e-2 as a string); false for anything else.
+const char *parameterTypeName(const XmlRpc::XmlRpcValue &value);
+bool parameterNumber(const XmlRpc::XmlRpcValue &value, double *out);
+
 } // namespace mscr_planner
 
 #endif // MSCR_PLANNER_NODE_PARAMETERS_H

@@ -77,7 +77,7 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_node_execute mscr_core)
   # The simulated catheter and its tracker, and the simulator's parameters, without a master.
   catkin_add_gtest(test_sim_catheter test/ros/test_sim_catheter.cpp src/sim/sim_catheter.cpp src/sim/measurement.cpp)
-  target_include_directories(test_sim_catheter PRIVATE ${PROJECT_SOURCE_DIR}/src/sim)
+  target_include_directories(test_sim_catheter PRIVATE ${PROJECT_SOURCE_DIR}/src/sim ${PROJECT_SOURCE_DIR}/src/node)
   target_compile_definitions(test_sim_catheter PRIVATE MSCR_DEFAULT_DESIGN="${PROJECT_SOURCE_DIR}/config/default.yaml")
   target_link_libraries(test_sim_catheter mscr_core)
   catkin_add_gtest(test_sim_parameters test/ros/test_sim_parameters.cpp src/sim/sim_parameters.cpp

@@ -1,11 +1,10 @@
 #include "sim_catheter.h"
 
 #include <cmath>
-#include <cstdarg>
-#include <cstdio>
 #include <new>
 #include <stdexcept>
 
+#include "format.h"
 #include "mscr/mscr_shape.h"
 #include "mscr/mscr_space.h"
 #include "mscr/mscr_status.h"
@@ -22,16 +21,7 @@ struct TrackDeleter {
   void operator()(mscr_path_track* t) const { mscr_path_track_free(t); }
 };
 
-std::string sentence(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
-std::string sentence(const char* fmt, ...)
-{
-  char text[1024];
-  va_list ap;
-  va_start(ap, fmt);
-  std::vsnprintf(text, sizeof text, fmt, ap);
-  va_end(ap);
-  return text;
-}
+using mscr_planner::format;
 
 double norm3(const double v[3]) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
 
@@ -156,7 +146,7 @@ std::string SimCatheter::land(const mscr_path_snap& snap, double previous_tip_an
   st = mscr_equilibria(kit_->rod, snap.at.field, snap.at.field_angle, &es, &params_, kit_->scratch,
                        equilibria_.data(), equilibria_.size(), &count, kit_->pinned_state);
   if (st != MSCR_OK)
-    return sentence("the equilibria at the snap's field (%g T, %g rad) could not be found: %s", snap.at.field,
+    return format("the equilibria at the snap's field (%g T, %g rad) could not be found: %s", snap.at.field,
                     snap.at.field_angle, mscr_strerror(st));
   const size_t i = landingIndex(equilibria_.data(), count, snap.kind, before, direction);
   state_.at = snap.at;
@@ -179,11 +169,11 @@ std::string SimCatheter::land(const mscr_path_snap& snap, double previous_tip_an
 std::string SimCatheter::command(const double field[3], double advance, std::vector<SnapEvent>* snaps)
 {
   if (!std::isfinite(field[0]) || !std::isfinite(field[1]) || !std::isfinite(field[2]))
-    return sentence("the commanded field must be finite (got %g, %g, %g T)", field[0], field[1], field[2]);
+    return format("the commanded field must be finite (got %g, %g, %g T)", field[0], field[1], field[2]);
   const double strength = norm3(field);
-  if (strength > max_field_) return sentence("the commanded field of %g T is above %g T", strength, max_field_);
+  if (strength > max_field_) return format("the commanded field of %g T is above %g T", strength, max_field_);
   if (!(std::isfinite(advance) && advance >= advance_min_ && advance <= advance_max_))
-    return sentence("the commanded advance %g m is outside the simulator's range [%g, %g] m", advance, advance_min_,
+    return format("the commanded advance %g m is outside the simulator's range [%g, %g] m", advance, advance_min_,
                     advance_max_);
   double applied[3];
   for (int k = 0; k < 3; ++k)
@@ -198,7 +188,7 @@ std::string SimCatheter::command(const double field[3], double advance, std::vec
     const mscr_status st = mscr_path_follow(plain_.get(), &state_, &leg, 1, &spec_, &params_, &raw, why, sizeof why);
     const std::unique_ptr<mscr_path_track, TrackDeleter> track(raw);
     if (st != MSCR_OK)
-      return sentence("the way to the field (%g, %g, %g) T could not be followed: %s", applied[0], applied[1],
+      return format("the way to the field (%g, %g, %g) T could not be followed: %s", applied[0], applied[1],
                       applied[2], why[0] ? why : mscr_strerror(st));
     const size_t n = track->n_waypoints;
     if (track->snap.kind == MSCR_SNAP_NONE) {
@@ -215,7 +205,7 @@ std::string SimCatheter::command(const double field[3], double advance, std::vec
     if (!failed.empty()) return "after a snap: " + failed;
     snaps->push_back(event);
   }
-  return sentence("more than %d snaps on the way to the field (%g, %g, %g) T: the simulator stopped where the last one "
+  return format("more than %d snaps on the way to the field (%g, %g, %g) T: the simulator stopped where the last one "
                   "landed",
                   kSnapsPerCommandMax, applied[0], applied[1], applied[2]);
 }

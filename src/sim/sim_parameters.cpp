@@ -31,33 +31,9 @@ const double kPublishRateMax = 1000.0; // [Hz] the tracker's rate: above the com
 
 std::string bad(const std::string& key, const std::string& why) { return "mscr_sim: bad parameter ~" + key + ": " + why; }
 
-const char* typeName(const XmlRpc::XmlRpcValue& v)
-{
-  switch (v.getType()) {
-  case XmlRpc::XmlRpcValue::TypeBoolean: return "a boolean";
-  case XmlRpc::XmlRpcValue::TypeInt: return "an integer";
-  case XmlRpc::XmlRpcValue::TypeDouble: return "a number";
-  case XmlRpc::XmlRpcValue::TypeString: return "a string";
-  case XmlRpc::XmlRpcValue::TypeArray: return "a list";
-  case XmlRpc::XmlRpcValue::TypeStruct: return "a mapping";
-  default: return "an unsupported value";
-  }
-}
-
-// A number from an integer, a double or a string in the project's strict grammar (mscr_number.h), as the planner
-// reads its numbers (rosparam hands 3e-2 over as a string).
-bool toDouble(XmlRpc::XmlRpcValue v, double* out)
-{
-  switch (v.getType()) {
-  case XmlRpc::XmlRpcValue::TypeInt: *out = static_cast<int>(v); return true;
-  case XmlRpc::XmlRpcValue::TypeDouble: *out = static_cast<double>(v); return true;
-  case XmlRpc::XmlRpcValue::TypeString: {
-    const std::string& text = static_cast<std::string&>(v);
-    return mscr_number_parse_span(text.data(), text.size(), out) == MSCR_OK;
-  }
-  default: return false;
-  }
-}
+// The planner's readers of a value, so that a number means the same to both.
+const char* typeName(const XmlRpc::XmlRpcValue& v) { return mscr_planner::parameterTypeName(v); }
+bool toDouble(const XmlRpc::XmlRpcValue& v, double* out) { return mscr_planner::parameterNumber(v, out); }
 
 bool has(XmlRpc::XmlRpcValue& values, const char* key)
 {

@@ -1,6 +1,7 @@
 /* Planning with a navigation system loaded against the ideal system, on one thread, with the shipped examples
  * (config/systems/, the clamp at the centre): the planar reach of targets spread over the workspace (the tips of
- * 5 to 30 mT at 20 to 160 degrees), and paths planned from the straight rod to the answers' fields. Prints the median
+ * 5 to 30 mT at 20 to 160 degrees), and paths planned from the straight rod to the answers' fields (also with a
+ * current slew limit of 20 A/s on the 8-coil system, whose timing asks the backward model at every piece's ends). Prints the median
  * time per call of each, the ratio to the ideal system's (target: within 1.5x) and how many answers each gave.
  * Usage: bench_system_planning [repeats] (default 3; the median over targets x repeats). */
 #include <math.h>
@@ -52,7 +53,7 @@ typedef struct {
 } figures;
 
 static figures run(const mscr_rod *rod, const mscr_material *m, const mscr_params *p, mscr_scratch *w,
-                   const double (*targets)[2], const mscr_system *sys, int repeats)
+                   const double (*targets)[2], const mscr_system *sys, double current_rate, int repeats)
 {
   figures out = {0};
   const double centre[3] = {0.0, 0.0, 0.0};
@@ -78,6 +79,7 @@ static figures run(const mscr_rod *rod, const mscr_material *m, const mscr_param
   mscr_path_spec ps;
   mscr_path_spec_default(&ps, m);
   ps.system = sys;
+  ps.max_current_rate = current_rate;
   const mscr_path_start start = {.at = {.field = 0.0, .field_angle = 0.0, .azimuth = 0.0, .advance = 0.0},
                                  .tip_angle = NAN};
   n = 0;
@@ -123,15 +125,17 @@ int main(int argc, char **argv)
   printf("planning with a navigation system (K = %zu, the clamp at the centre, one thread, median of %d x %d "
          "reaches and %d x %d paths)\n",
          rod->n_elements, N_TARGETS, repeats, N_PATHS, repeats);
-  const figures ideal = run(rod, &m, &p, w, (const double (*)[2])targets, NULL, repeats);
+  const figures ideal = run(rod, &m, &p, w, (const double (*)[2])targets, NULL, INFINITY, repeats);
   printf("  %-12s reach %8.1f us (%2d reached)               path %7.2f ms (%2d safe)\n", "ideal", ideal.reach_us,
          ideal.reached, ideal.path_ms, ideal.paths_ok);
   const struct {
     const char *name;
     const mscr_system *s;
-  } systems[] = {{"three_coils", three}, {"eight_coils", eight}};
-  for (size_t k = 0; k < 2; k++) {
-    const figures f = run(rod, &m, &p, w, (const double (*)[2])targets, systems[k].s, repeats);
+    double current_rate; /* [A/s] */
+  } systems[] = {{"three_coils", three, INFINITY}, {"eight_coils", eight, INFINITY}, {"8, 20 A/s", eight, 20.0}};
+  for (size_t k = 0; k < sizeof systems / sizeof systems[0]; k++) {
+    const figures f =
+        run(rod, &m, &p, w, (const double (*)[2])targets, systems[k].s, systems[k].current_rate, repeats);
     printf("  %-12s reach %8.1f us (%2d reached, %2d beyond) x%.2f   path %7.2f ms (%2d safe) x%.2f\n",
            systems[k].name, f.reach_us, f.reached, f.beyond, f.reach_us / ideal.reach_us, f.path_ms, f.paths_ok,
            f.path_ms / ideal.path_ms);

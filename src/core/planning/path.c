@@ -244,8 +244,19 @@ static int path_currents(const mscr_path_spec *s, const double b[3], double *cur
   return mscr_system_currents(s->system, s->clamp, in_system, 0, currents, NULL, NULL, 0) == MSCR_OK;
 }
 
-/* [s] The least time from the field a to b and the advance sa to sb under the rate limits. */
-static double piece_time(const mscr_path_spec *s, const double a[3], const double b[3], double sa, double sb)
+/* The currents of one end of a piece, for the coils' slew: made (1 when the coils make its field) and the values. */
+typedef struct {
+  int made;
+  double i[MSCR_SYSTEM_COILS_MAX];
+} piece_end;
+
+/* 1 when the spec's slew limit times the pieces. */
+static int has_slew(const mscr_path_spec *s) { return isfinite(s->max_current_rate) && has_coils(s); }
+
+/* [s] The least time from the field a to b and the advance sa to sb under the rate limits; with the coils' slew,
+ * ia and ib are the currents of a and b. */
+static double piece_time(const mscr_path_spec *s, const double a[3], const double b[3], double sa, double sb,
+                         const piece_end *ia, const piece_end *ib)
 {
   const double na = norm3(a), nb = norm3(b);
   double turn = 0.0;
@@ -255,15 +266,12 @@ static double piece_time(const mscr_path_spec *s, const double a[3], const doubl
   }
   double t =
       fmax(fmax(fabs(nb - na) / s->max_field_rate, turn / s->max_turn_rate), fabs(sb - sa) / s->max_advance_rate);
-  if (isfinite(s->max_current_rate) && has_coils(s)) {
+  if (ia && ib && ia->made && ib->made) {
     /* The coils' slew: the largest change of a current over the piece (where the coils make both ends). */
-    double ia[MSCR_SYSTEM_COILS_MAX], ib[MSCR_SYSTEM_COILS_MAX];
-    if (path_currents(s, a, ia) && path_currents(s, b, ib)) {
-      double di = 0.0;
-      for (size_t k = 0; k < mscr_system_coil_count(s->system); k++)
-        di = fmax(di, fabs(ib[k] - ia[k]));
-      t = fmax(t, di / s->max_current_rate);
-    }
+    double di = 0.0;
+    for (size_t k = 0; k < mscr_system_coil_count(s->system); k++)
+      di = fmax(di, fabs(ib->i[k] - ia->i[k]));
+    t = fmax(t, di / s->max_current_rate);
   }
   return t;
 }
@@ -273,13 +281,19 @@ static void leg_timing(leg_geometry *g, const mscr_path_spec *s, double t0)
   double prev[3], prev_s;
   leg_at(g, 0.0, prev, &prev_s);
   const double first_s = prev_s, first[3] = {prev[0], prev[1], prev[2]};
+  /* With the coils' slew, each end's currents once: the end of one piece is the start of the next. */
+  const int slew = has_slew(s);
+  piece_end ends[2] = {{.made = 0}, {.made = 0}};
+  if (slew) ends[0].made = path_currents(s, prev, ends[0].i);
   g->t0 = t0;
   g->cum[0] = 0.0;
   g->empty = 1;
   for (int j = 1; j <= TIME_PIECES; j++) {
     double b[3], sj;
     leg_at(g, (double)j / TIME_PIECES, b, &sj);
-    g->cum[j] = g->cum[j - 1] + piece_time(s, prev, b, prev_s, sj);
+    piece_end *from = &ends[(j - 1) % 2], *to = &ends[j % 2];
+    if (slew) to->made = path_currents(s, b, to->i);
+    g->cum[j] = g->cum[j - 1] + piece_time(s, prev, b, prev_s, sj, slew ? from : NULL, slew ? to : NULL);
     if (b[0] != first[0] || b[1] != first[1] || b[2] != first[2] || sj != first_s) g->empty = 0;
     memcpy(prev, b, sizeof prev);
     prev_s = sj;

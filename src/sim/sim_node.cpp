@@ -1,5 +1,6 @@
 #include "sim_node.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <geometry_msgs/TransformStamped.h>
@@ -45,7 +46,7 @@ SimNode::SimNode(ros::NodeHandle& private_nh)
   centerline_pub_ = nh_.advertise<nav_msgs::Path>("centerline", 1);
   snap_pub_ = nh_.advertise<mscr_planner::SimSnap>("snap", 10, true);
   // The straight rod at the start has been there for as long as the tracker looks back.
-  record(ros::Time::now() - ros::Duration(parameters_.latency));
+  record(ros::Time::now().toSec() - parameters_.latency);
   advance_ = parameters_.design.advance_min;
   if (!parameters_.design.system_calibration.empty()) {
     try {
@@ -73,7 +74,7 @@ SimNode::SimNode(ros::NodeHandle& private_nh)
                    : "commanded");
 }
 
-void SimNode::record(const ros::Time& time)
+void SimNode::record(double time)
 {
   Sample s;
   for (int k = 0; k < 3; ++k)
@@ -83,7 +84,7 @@ void SimNode::record(const ros::Time& time)
   std_msgs::Header header;
   header.frame_id = parameters_.design.frame_id;
   mscr_planner::centerlineToPath(sim_.rod(), sim_.shape(), s.azimuth, header, xyz_, s.centerline);
-  delay_.push(time.toSec(), s);
+  delay_.push(time, s);
 }
 
 void SimNode::serveCommand(const mscr_planner::FieldCommand::ConstPtr& command)
@@ -174,7 +175,7 @@ void SimNode::carryOut(const double field[3], double advance)
              e.ramp_fallback ? " (no stable state found there: the field's ramp state taken)" : "");
   }
   if (!refused.empty()) ROS_WARN("mscr_sim: a field command not carried out: %s", refused.c_str());
-  if (refused.empty() || !snaps.empty()) record(applied);
+  if (refused.empty() || !snaps.empty()) record(applied.toSec());
 }
 
 void SimNode::publishMeasurement(const ros::TimerEvent&)
@@ -183,7 +184,7 @@ void SimNode::publishMeasurement(const ros::TimerEvent&)
   const Sample* s = delay_.due(now.toSec());
   if (!s) return;
   // Stamped when the measured state was seen: latency before it is published.
-  const ros::Time seen = now - ros::Duration(parameters_.latency);
+  const ros::Time seen(std::max(0.0, now.toSec() - parameters_.latency));
   double tip[3] = {s->tip[0], s->tip[1], s->tip[2]};
   noise_.add(tip);
   geometry_msgs::PointStamped measured;

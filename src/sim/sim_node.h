@@ -46,8 +46,8 @@ private:
   // Move the catheter to the commanded field [T] (in ~frame_id) at advance [m], publish its snaps, record the state.
   void carryOut(const double field[3], double advance);
   void publishMeasurement(const ros::TimerEvent& event);
-  // The current state into the delay line, as of time.
-  void record(const ros::Time& time);
+  // The current state into the delay line, as of time [s] (ROS time).
+  void record(double time);
 
   ros::NodeHandle nh_;
   SimParameters parameters_;

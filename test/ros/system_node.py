@@ -72,6 +72,12 @@ def rotation(roll, pitch, yaw):
     return mul(rz, mul(ry, rx))
 
 
+def request_plan_to(target):
+    request = PlanRequest()
+    request.target.point.x, request.target.point.y, request.target.point.z = target
+    return request
+
+
 class Latest(object):
     """The messages of a topic, as they come."""
 
@@ -269,9 +275,7 @@ class SystemNode(unittest.TestCase):
         c = self.contact(force=0.1, from_last_reach=True)
         self.assertTrue(c.success, c.message)
         self.check_makes(c.coil_names, c.currents, c.field, '~contact')
-        request = PlanRequest()
-        request.target.point.x, request.target.point.y, request.target.point.z = self.target
-        p = self.plan(request)
+        p = self.plan(request_plan_to(self.target))
         self.assertTrue(p.success, p.message)
         self.check_makes(p.coil_names, p.goal_currents, p.goal_field, '~plan goal')
         waypoints = p.trajectory.waypoints
@@ -283,6 +287,18 @@ class SystemNode(unittest.TestCase):
         ideal = rospy.ServiceProxy(IDEAL_NODE + '/reach', Reach)(request)
         self.assertTrue(ideal.success, ideal.message)
         self.assertEqual((list(ideal.coil_names), list(ideal.currents)), ([], []), 'the ideal system has no currents')
+        # Far from the coils the plan's goal lies beyond them: CURRENT_LIMIT, nothing planned.
+        self.place_clamp(FAR_XYZ, CLAMP_RPY)
+        deadline = time.time() + MESSAGE_TIMEOUT
+        while True:
+            p = self.plan(request_plan_to(self.target))
+            if p.status != p.OK or time.time() > deadline:
+                break
+            time.sleep(0.1)
+        self.assertEqual(p.status, p.CURRENT_LIMIT, p.message)
+        self.assertIn('beyond the coils', p.message)
+        self.place_clamp(CLAMP_XYZ, CLAMP_RPY)
+        time.sleep(0.5)
 
     def start_node(self, name, params):
         for loaded, ns in rosparam.load_file(DEFAULT, default_namespace='/' + name):

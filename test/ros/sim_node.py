@@ -28,6 +28,7 @@ import rosgraph
 import rosparam
 import rospy
 import rostest
+import tf2_ros
 from geometry_msgs.msg import PointStamped
 from mscr_planner.msg import CoilCurrents, FieldCommand, SimSnap
 from mscr_planner.srv import Predict, Reach, ReachRequest
@@ -181,6 +182,19 @@ class Sim(unittest.TestCase):
         self.assertEqual(path.header.frame_id, FRAME)
         self.assertLess(distance(point(path.poses[-1].pose.position), measured), 1e-12)
         self.assertLess(distance(point(path.poses[0].pose.position), (0.0, 0.0, 0.0)), 1e-15)
+        # The tf frame of the tip: at the measured tip, oriented as the centreline's last pose (the tip's tangent).
+        buffer = tf2_ros.Buffer()
+        listener = tf2_ros.TransformListener(buffer)
+        t = buffer.lookup_transform(FRAME, 'mscr_sim_tip', rospy.Time(0), rospy.Duration(MESSAGE_TIMEOUT)).transform
+        self.assertLess(distance((t.translation.x, t.translation.y, t.translation.z), measured), 1e-12)
+        q, e = t.rotation, path.poses[-1].pose.orientation
+        self.assertLess(distance((q.x, q.y, q.z), (e.x, e.y, e.z)) + abs(q.w - e.w), 1e-12)
+        # Its x axis is the tip's tangent: along the last element of the centreline.
+        x_axis = (1 - 2 * (q.y * q.y + q.z * q.z), 2 * (q.x * q.y + q.w * q.z), 2 * (q.x * q.z - q.w * q.y))
+        last = [a - b for a, b in zip(point(path.poses[-1].pose.position), point(path.poses[-2].pose.position))]
+        norm = math.sqrt(sum(x * x for x in last))
+        self.assertLess(distance(x_axis, [x / norm for x in last]), 1e-9)
+        del listener
 
     def test_b_reach_through_the_planner_puts_the_simulated_tip_on_the_target(self):
         self.command(0.0, 0.0)

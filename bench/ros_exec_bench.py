@@ -73,7 +73,7 @@ class Bench(object):
     def __init__(self):
         self.lock = threading.Lock()
         self.commands = []  # (received, message)
-        rospy.Subscriber(NODE + '/field_command', FieldCommand, self.take, queue_size=10000)
+        self.command_sub = rospy.Subscriber(NODE + '/field_command', FieldCommand, self.take, queue_size=10000)
         self.states = []
         rospy.Subscriber(NODE + '/current_state', FieldCommand, self.take_state, queue_size=100)
         self.field_state = rospy.Publisher(NODE + '/field_state', FieldCommand, queue_size=1, latch=True)
@@ -83,6 +83,7 @@ class Bench(object):
         if not self.client.wait_for_server(rospy.Duration(60)):
             sys.exit('ros_exec_bench: ~execute never appeared')
         wait_for('the ~field_state subscription', lambda: self.field_state.get_num_connections() > 0, 30, 0.05)
+        wait_for('~field_command', lambda: self.command_sub.get_num_connections() > 0, 30, 0.05)
 
     def take(self, m):
         received = time.time()
@@ -118,7 +119,7 @@ class Bench(object):
 
 
 def streaming(bench, runs):
-    intervals, schedule, received_intervals, received_schedule = [], [], [], []
+    intervals, schedule, received_intervals, received_schedule, miscounted = [], [], [], [], []
     for _ in range(runs):
         trajectory = bench.trajectory()
         start = time.time()
@@ -126,6 +127,9 @@ def streaming(bench, runs):
         goal.trajectory = trajectory
         bench.client.send_goal(goal)
         bench.client.wait_for_result(rospy.Duration(30))
+        result = bench.client.get_result()
+        if result is None or result.error_code != result.SUCCESSFUL or not result.message.startswith('played'):
+            sys.exit('ros_exec_bench: the execution failed: %s' % (result.message if result else 'no result'))
         time.sleep(0.1)
         got = bench.since(start)
         stamps = [m.header.stamp.to_sec() for (_, m) in got]
@@ -133,11 +137,17 @@ def streaming(bench, runs):
         duration = trajectory.waypoints[-1].time_from_start.to_sec()
         # The regular ticks (the last command, at the end, falls off the period unless the end is on a tick).
         ticks = int(math.floor(duration * RATE)) + 1
+        expected = ticks + (1 if (ticks - 1) / RATE < duration else 0)
+        if len(got) != expected:
+            miscounted.append(len(got) - expected)
+            continue
         for series, deltas, offsets in ((stamps, intervals, schedule), (received, received_intervals,
                                                                       received_schedule)):
             for k in range(1, ticks):
                 deltas.append(abs(series[k] - series[k - 1] - PERIOD))
                 offsets.append(abs(series[k] - series[0] - k * PERIOD))
+    if miscounted:
+        print('runs whose command count was off (left out): %s' % miscounted)
     print('streaming at %g Hz: %d runs of %d commands (%.3g s)' % (RATE, runs, ticks, duration))
     summary('|interval - period|, node stamps', intervals)
     summary('|stamp - deadline| on the schedule, node stamps', schedule)

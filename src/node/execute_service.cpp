@@ -69,8 +69,6 @@ ExecuteService::ExecuteService(ros::NodeHandle& nh, Registry& registry, NodeCore
       executor_(core.rod.get(), core.tracker.spec(), core.params, core.advance_min, core.advance_max,
                 core.design->max_field)
 {
-  // The topic PlanService advertised (and registered): the same publication, latched.
-  current_state_pub_ = nh.advertise<FieldCommand>("current_state", 1, true);
   tip_sub_ = registry.subscription<geometry_msgs::PointStamped>(
       nh.subscribe("tip_measurement", 10, &ExecuteService::serveTipMeasurement, this));
   server_.reset(new Server(nh, "execute", [this](const ExecuteFieldTrajectoryGoalConstPtr& g) { serveExecute(g); },
@@ -189,7 +187,7 @@ void ExecuteService::publish(const FieldCommand& command, const double field[3])
 void ExecuteService::publishCurrentState()
 {
   const mscr_path_point& at = core_.tracker.current();
-  current_state_pub_.publish(fieldCommand(core_.header(), at.field, at.field_angle, at.azimuth, at.advance));
+  core_.current_state_pub.publish(fieldCommand(core_.header(), at.field, at.field_angle, at.azimuth, at.advance));
 }
 
 ExecuteService::Stop ExecuteService::stream(const ExecuteFieldTrajectoryGoal& goal, double* stopped_at,

@@ -74,7 +74,6 @@ private:
   geometry_msgs::PointStamped tip_;
   bool have_tip_ = false;
 
-  ros::Publisher current_state_pub_;
   ros::Subscriber tip_sub_;
   std::unique_ptr<Server> server_;
   std::unique_ptr<Client> client_;  // ~plan's execute sends its goals through it

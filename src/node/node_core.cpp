@@ -35,6 +35,7 @@ NodeCore::NodeCore(ros::NodeHandle& nh, Registry& registry, NodeParameters& p)
   tf_listener_.reset(new tf2_ros::TransformListener(tf_buffer_));
   centerline_pub_ = registry.advertise<nav_msgs::Path>(nh, "centerline", 1, true);
   field_command_pub_ = registry.advertise<FieldCommand>(nh, "field_command", 1, true);
+  current_state_pub = registry.advertise<FieldCommand>(nh, "current_state", 1, true);
   system.reset(new NavigationSystem(nh, registry, std::move(p.system), p.system_frame, frame_id, transform_timeout,
                                     tf_buffer_));
 }

@@ -99,6 +99,9 @@ public:
   // ~plan's execute: send the trajectory to ~execute as a goal of its own (cancellable there like any other); false
   // with *why when it cannot be sent. Set by ExecuteService; empty without one.
   std::function<bool(const FieldTrajectory& trajectory, std::string* why)> execute_trajectory;
+  // ~current_state (latched): the one handle of it, shared by ~plan, ~field_state and ~execute, so that a late
+  // subscriber gets the newest state (roscpp latches per handle).
+  ros::Publisher current_state_pub;
 
 private:
   std::string checkGoal(const geometry_msgs::PointStamped& target, double press, bool fix_advance, double advance,

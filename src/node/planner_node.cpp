@@ -28,11 +28,11 @@ PlannerNode::PlannerNode(const ros::NodeHandle& private_nh)
   const std::string clicked_point_topic = parameters_.clicked_point_topic;
   const bool command_on_click = parameters_.command_on_click;
   core_.reset(new NodeCore(nh_, registry_, parameters_));
+  execute_.reset(new ExecuteService(nh_, registry_, *core_, parameters_));
   workspace_.reset(new WorkspaceService(nh_, registry_, *core_, parameters_));
   reach_.reset(new ReachService(nh_, registry_, *core_, *workspace_, parameters_));
   equilibria_.reset(new EquilibriumServices(nh_, registry_, *core_));
   plan_.reset(new PlanService(nh_, registry_, *core_));
-  execute_.reset(new ExecuteService(nh_, registry_, *core_, parameters_));
   master_watch_.reset(
       new MasterWatch(nh_, registry_, nh_.getNamespace(), values_, ros::WallDuration(kMasterCheckPeriod)));
   const NodeCore& c = *core_;

@@ -35,11 +35,12 @@ private:
   // Destroyed in the reverse order: the master watch and the services before the workspace map's thread (which the
   // workspace service cancels and joins) and the core objects that all of them use.
   std::unique_ptr<NodeCore> core_;
+  // Destroyed after every service that commands a field or sends it a goal (they call it through core_).
+  std::unique_ptr<ExecuteService> execute_;
   std::unique_ptr<WorkspaceService> workspace_;
   std::unique_ptr<ReachService> reach_;
   std::unique_ptr<EquilibriumServices> equilibria_;
   std::unique_ptr<PlanService> plan_;
-  std::unique_ptr<ExecuteService> execute_;  // after plan_: it publishes on plan_'s ~current_state
   std::unique_ptr<MasterWatch> master_watch_;
 };
 

@@ -18,12 +18,14 @@ import rospy
 import rostest
 from actionlib_msgs.msg import GoalStatus
 from geometry_msgs.msg import PointStamped
-from mscr_planner.msg import (ExecuteFieldTrajectoryAction, ExecuteFieldTrajectoryActionFeedback,
-                              ExecuteFieldTrajectoryGoal, ExecuteFieldTrajectoryResult, FieldCommand, FieldWaypoint)
+from mscr_planner.msg import (CoilCurrents, ExecuteFieldTrajectoryAction, ExecuteFieldTrajectoryActionFeedback,
+                              ExecuteFieldTrajectoryGoal, ExecuteFieldTrajectoryResult, FieldCommand, FieldTrajectory,
+                              FieldWaypoint)
 from mscr_planner.srv import Plan, PlanRequest, Reach, ReachRequest
 
 PKG = 'mscr_planner'
 NODE = '/mscr_planner'
+COILS = '/coils/mscr_planner'  # the node on the 8-coil example system, its frame coil_base
 RATE = 100.0  # [Hz] ~command_rate's default
 PERIOD = 1.0 / RATE
 FIELD = 0.05  # [T] the key example: 50 mT turned from 150 deg to -150 deg
@@ -430,6 +432,57 @@ class Execute(unittest.TestCase):
         state, result = self.run_goal(self.goal(trajectory, goal_tolerance=1e-3))
         self.assertEqual(result.error_code, ExecuteFieldTrajectoryResult.GOAL_TOLERANCE_VIOLATED, result.message)
         self.assertIn('no tip came', result.message)
+
+    def test_7_coils(self):
+        """With a system of coils: every streamed command has its currents under the same header, and a trajectory
+        the coils cannot make is refused."""
+        rospy.wait_for_service(COILS + '/plan', STARTUP_TIMEOUT)
+        client = actionlib.SimpleActionClient(COILS + '/execute', ExecuteFieldTrajectoryAction)
+        self.assertTrue(client.wait_for_server(rospy.Duration(STARTUP_TIMEOUT)))
+        commands = Collector(COILS + '/field_command', FieldCommand)
+        currents = Collector(COILS + '/coil_currents', CoilCurrents)
+        deadline = time.time() + 10.0
+        while (commands.sub.get_num_connections() == 0 or currents.sub.get_num_connections() == 0) and \
+                time.time() < deadline:
+            time.sleep(0.05)
+        r = PlanRequest()
+        r.target.header.frame_id = 'coil_base'
+        r.target.point.x, r.target.point.y = 0.0192, 0.0212
+        answer = rospy.ServiceProxy(COILS + '/plan', Plan)(r)
+        self.assertTrue(answer.success, answer.message)
+        start = rospy.Time.now()
+        client.send_goal(self.goal(answer.trajectory))
+        self.assertTrue(client.wait_for_result(rospy.Duration(RESULT_TIMEOUT)))
+        self.assertEqual(client.get_state(), GoalStatus.SUCCEEDED, client.get_result().message)
+        time.sleep(0.3)
+        streamed = commands.since(start)
+        self.assertEqual(len(streamed), len(ticks(answer.trajectory.waypoints[-1].time_from_start.to_sec())))
+        by_stamp = dict((c.header.stamp, c) for c in currents.since(start))
+        for c in streamed:
+            self.assertEqual(c.header.frame_id, 'coil_base')
+            self.assertIn(c.header.stamp, by_stamp)
+            self.assertEqual(len(by_stamp[c.header.stamp].currents), 8)
+        # The waypoints' currents (the plan's) are the streamed ones where a tick falls on a waypoint: the first.
+        self.assertEqual(list(by_stamp[streamed[0].header.stamp].currents),
+                         list(answer.trajectory.waypoints[0].currents))
+        # 80 mT at 90 deg, ramped from the commanded state at 20 mT/s: within max_field and the rates, stable, but
+        # beyond the coils at the clamp.
+        end = answer.trajectory.waypoints[-1]
+        ramp = FieldTrajectory()
+        ramp.header.frame_id = 'coil_base'
+        first = FieldWaypoint()
+        first.field, first.advance = end.field, end.advance
+        last = FieldWaypoint()
+        last.field.y = 0.08
+        last.time_from_start = rospy.Duration.from_sec(1.01 * max(
+            abs(0.08 - math.sqrt(end.field.x ** 2 + end.field.y ** 2 + end.field.z ** 2)) / 0.02,
+            math.acos(end.field.y / math.sqrt(end.field.x ** 2 + end.field.y ** 2 + end.field.z ** 2)) / (math.pi / 4)))
+        ramp.waypoints = [first, last]
+        client.send_goal(self.goal(ramp))
+        self.assertTrue(client.wait_for_result(rospy.Duration(RESULT_TIMEOUT)))
+        result = client.get_result()
+        self.assertEqual(result.error_code, ExecuteFieldTrajectoryResult.INVALID_GOAL, result.message)
+        self.assertIn('current limits', result.message)
 
 
 if __name__ == '__main__':

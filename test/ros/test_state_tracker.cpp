@@ -151,6 +151,34 @@ TEST_F(Tracker, ArriveSetsTheState)
   EXPECT_EQ(t.start().tip_angle, 0.7);
 }
 
+// The commanded state, ~execute's start: zero field at the first advance, then each field applied and each stream's
+// end reached; a published plan (arrive) moves only the current state.
+TEST_F(Tracker, CommandedStateFollowsAppliedAndReachedNotPlanned)
+{
+  StateTracker t = tracker(0.004, 0.02);
+  EXPECT_EQ(t.commanded().at.field, 0.0);
+  EXPECT_EQ(t.commanded().at.advance, 0.004);
+  EXPECT_TRUE(std::isnan(t.commanded().tip_angle));
+  double b[3];
+  field(0.03, 100 * kDeg, 0.0, b);
+  std::string warning;
+  ASSERT_EQ(t.apply(b, 0.004, &warning), "");
+  EXPECT_EQ(t.commanded().at.field, t.current().field);
+  EXPECT_EQ(t.commanded().tip_angle, t.tipAngle());
+  const mscr_path_start applied = t.commanded();
+  t.arrive(pathPoint(0.02, 1.0, 0.5, 0.01), 0.7);
+  EXPECT_EQ(t.current().field, 0.02);
+  EXPECT_EQ(t.commanded().at.field, applied.at.field);
+  EXPECT_EQ(t.commanded().at.field_angle, applied.at.field_angle);
+  EXPECT_EQ(t.commanded().tip_angle, applied.tip_angle);
+  t.reached(pathPoint(0.025, 1.2, 0.3, 0.008), 0.9);
+  EXPECT_EQ(t.commanded().at.field, 0.025);
+  EXPECT_EQ(t.commanded().at.advance, 0.008);
+  EXPECT_EQ(t.commanded().tip_angle, 0.9);
+  EXPECT_EQ(t.current().field, 0.025);
+  EXPECT_EQ(t.tipAngle(), 0.9);
+}
+
 // The direct move from the rod bent up at 150 deg to the ramp state of -150 deg turns the field through the rod's
 // axis and snaps out of the plane; a small step stays safe.
 TEST_F(Tracker, DirectMoveThroughTheAxisIsUnsafe)

@@ -80,6 +80,12 @@ if(CATKIN_ENABLE_TESTING)
   target_include_directories(test_sim_catheter PRIVATE ${PROJECT_SOURCE_DIR}/src/sim ${PROJECT_SOURCE_DIR}/src/node)
   target_compile_definitions(test_sim_catheter PRIVATE MSCR_DEFAULT_DESIGN="${PROJECT_SOURCE_DIR}/config/default.yaml")
   target_link_libraries(test_sim_catheter mscr_core)
+  # The estimator of the model's mismatch, without a master (its truth: the simulator's scaled rod).
+  catkin_add_gtest(test_model_estimator test/ros/test_model_estimator.cpp src/node/model_estimator.cpp
+                   src/sim/sim_catheter.cpp src/sim/measurement.cpp)
+  target_include_directories(test_model_estimator PRIVATE ${PROJECT_SOURCE_DIR}/src/sim ${PROJECT_SOURCE_DIR}/src/node)
+  target_compile_definitions(test_model_estimator PRIVATE MSCR_DEFAULT_DESIGN="${PROJECT_SOURCE_DIR}/config/default.yaml")
+  target_link_libraries(test_model_estimator mscr_core)
   catkin_add_gtest(test_sim_parameters test/ros/test_sim_parameters.cpp src/sim/sim_parameters.cpp
                    src/node/parameters.cpp)
   target_include_directories(test_sim_parameters PRIVATE ${PROJECT_SOURCE_DIR}/src/node ${PROJECT_SOURCE_DIR}/src/sim)

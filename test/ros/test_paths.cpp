@@ -415,20 +415,23 @@ TEST_F(PlannerPaths, PlanToPress)
   target.header.frame_id = "mscr_base";
   target.point.x = 0.0192; // [m] the paper's step-1 target
   target.point.y = 0.0212;
-  const Plan::Response r = plan(target, "", 0.2);
+  // 0.15 N: in the second-order scheme this target is reached with 10.9 mT at 122 deg, where 80 mT presses with at
+  // most 0.196 N (0.2 N is attainable only in the paper's scheme, from 10.0 mT at 143 deg).
+  const double press = 0.15;
+  const Plan::Response r = plan(target, "", press);
   ASSERT_EQ(r.status, Plan::Response::OK) << r.message;
   ASSERT_TRUE(std::isfinite(r.press_field_strength));
   EXPECT_LT(r.distance, 1e-6);
   EXPECT_LT(distance(r.trajectory.waypoints.back().field, r.goal_field), 1e-9);
   mscr_planner::Contact c;
-  c.request.force = 0.2;
+  c.request.force = press;
   c.request.field_strength = r.goal_field_strength;
   c.request.field_angle = r.goal_field_angle;
   c.request.field_azimuth = r.goal_field_azimuth;
   c.request.advance = r.goal_advance;
   ASSERT_TRUE(ros::service::call("/mscr_planner/contact", c));
   ASSERT_TRUE(c.response.success) << c.response.message;
-  EXPECT_NEAR(c.response.force, 0.2, 1e-6);
+  EXPECT_NEAR(c.response.force, press, 1e-6);
   EXPECT_NEAR(c.response.field_strength, r.press_field_strength, 1e-6);
 }
 

@@ -8,6 +8,7 @@ the node publish on every latched topic (~predict, ~reach, and the workspace map
 within 10 s of the new master's start: the services are registered again; a new subscriber receives the latched
 message each topic had before the crash (no request is made in between); new clients get the same answers as before;
 a publisher started after the restart on ~field_state is connected to the node (its field becomes ~current_state);
+an action client of ~execute started after the restart is served;
 the node's private parameters are back on the new master, every key with the value it had before the crash.
 Prints how long each took. Every process it starts is stopped by SIGINT and waited for, whatever happens.
 
@@ -147,14 +148,30 @@ def main():
             BUDGET - (time.time() - restarted))
         subscribed_s = time.time() - restarted
 
+        # An action client that starts now: ~execute's topics (actionlib's own) were registered again too, and the
+        # field just reported, the commanded state, is executed as a trajectory of one waypoint.
+        import actionlib
+        from actionlib_msgs.msg import GoalStatus
+        from mscr_planner.msg import ExecuteFieldTrajectoryAction, ExecuteFieldTrajectoryGoal, FieldWaypoint
+        client = actionlib.SimpleActionClient(service('execute'), ExecuteFieldTrajectoryAction)
+        assert client.wait_for_server(rospy.Duration(BUDGET)), '~execute not found after the restart'
+        waypoint = FieldWaypoint()
+        waypoint.field = applied.field
+        goal = ExecuteFieldTrajectoryGoal()
+        goal.trajectory.waypoints = [waypoint]
+        client.send_goal(goal)
+        assert client.wait_for_result(rospy.Duration(BUDGET)), 'no result of ~execute after the restart'
+        assert client.get_state() == GoalStatus.SUCCEEDED, client.get_result().message
+        executed_s = time.time() - restarted
+
         # The private parameters, as `rosparam get` finds them: every key with its value of before.
         assert lookup.getParam('/' + NAME) == parameters, lookup.getParam('/' + NAME)
         for key, value in parameters.items():
             assert lookup.getParam('/%s/%s' % (NAME, key)) == value, key
         print('new master up after %.2f s; ~reach registered again after %.2f s, latched topics received after %.2f s, '
-              'services answered after %.2f s, a new publisher on ~field_state taken after %.2f s, %d private '
-              'parameters back (budget %g s)'
-              % (up, services_s, topics_s, answered_s, subscribed_s, len(parameters), BUDGET))
+              'services answered after %.2f s, a new publisher on ~field_state taken after %.2f s, a new client of '
+              '~execute served after %.2f s, %d private parameters back (budget %g s)'
+              % (up, services_s, topics_s, answered_s, subscribed_s, executed_s, len(parameters), BUDGET))
     finally:
         stop(node)
         stop(master)

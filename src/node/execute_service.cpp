@@ -395,8 +395,21 @@ void ExecuteService::serveExecute(const ExecuteFieldTrajectoryGoalConstPtr& goal
       geometry_msgs::PointStamped tip;
       bool have = false;
       const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(kGoalMeasurementWait);
-      while (!(have = measurement(last.header.stamp, &tip)) && ros::WallTime::now() < until)
+      const auto stopped = [this] {
+        std::lock_guard<std::mutex> lock(stream_mutex_);
+        return stop_ != Stop::kNone;
+      };
+      while (!(have = measurement(last.header.stamp, &tip)) && ros::WallTime::now() < until && !stopped())
         ros::WallDuration(kGoalMeasurementPoll).sleep();
+      if (!have && stopped()) {
+        // A cancel or a new goal while waiting: the stream had ended; the goal tolerance was not checked.
+        result.error_code = ExecuteFieldTrajectoryResult::SUCCESSFUL;
+        result.message = format("played to the end (%zu commands at %g Hz), then cancelled or preempted before a "
+                                "measured tip came to check the goal tolerance",
+                                executor_.commandCount(rate_), rate_);
+        server_->setPreempted(result, result.message);
+        return;
+      }
       if (!have) {
         result.error_code = ExecuteFieldTrajectoryResult::GOAL_TOLERANCE_VIOLATED;
         result.message = format("the trajectory was played to its end (%zu commands at %g Hz), but no tip came on "

@@ -74,8 +74,10 @@ if(MSCR_ROS)
   add_message_files(DIRECTORY msg FILES FieldCommand.msg FieldTrajectory.msg FieldWaypoint.msg)
   add_message_files(DIRECTORY msg FILES CoilCurrents.msg)
   add_message_files(DIRECTORY msg FILES SimSnap.msg)
+  add_message_files(DIRECTORY msg FILES ModelEstimate.msg)
   add_service_files(DIRECTORY srv FILES Contact.srv Plan.srv Predict.srv Reach.srv Workspace.srv)
   add_action_files(DIRECTORY action FILES ExecuteFieldTrajectory.action)
+  add_action_files(DIRECTORY action FILES ReachTarget.action)
   generate_messages(DEPENDENCIES actionlib_msgs geometry_msgs nav_msgs std_msgs)
   catkin_package(
     INCLUDE_DIRS include

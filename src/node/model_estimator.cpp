@@ -63,15 +63,15 @@ double distance3(const double a[3], const double b[3])
 }
 }  // namespace
 
-void estimateToVector(const ModelEstimate& e, double v[4])
+void estimateToVector(const MismatchEstimate& e, double v[4])
 {
   v[0] = e.ratio;
   for (int k = 0; k < 3; ++k) v[1 + k] = e.field_offset[k];
 }
 
-ModelEstimate estimateOfVector(const double v[4])
+MismatchEstimate estimateOfVector(const double v[4])
 {
-  ModelEstimate e;
+  MismatchEstimate e;
   e.ratio = v[0];
   for (int k = 0; k < 3; ++k) e.field_offset[k] = v[1 + k];
   return e;
@@ -108,7 +108,7 @@ void ModelEstimator::reset()
   window_.clear();
 }
 
-std::string ModelEstimator::predict(const ModelEstimate& e, const double field[3], double advance, double tip[3])
+std::string ModelEstimator::predict(const MismatchEstimate& e, const double field[3], double advance, double tip[3])
 {
   double b[3];
   for (int k = 0; k < 3; ++k) b[k] = e.ratio * (field[k] + e.field_offset[k]);
@@ -159,7 +159,7 @@ std::string ModelEstimator::update(const double field[3], double advance, const 
       g[i] = -(theta[i] - prior[i]) / scale[i];
       for (int j = 0; j < kN; ++j) h[i * kN + j] = i == j ? 1.0 : 0.0;
     }
-    const ModelEstimate at = estimateOfVector(theta);
+    const MismatchEstimate at = estimateOfVector(theta);
     for (const Measurement& x : window) {
       double t0[3], jacobian[3][kN];
       failed = predict(at, x.field, x.advance, t0);

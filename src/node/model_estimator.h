@@ -22,13 +22,13 @@ namespace mscr_planner
 {
 
 // The estimated parameters: the field the model's catheter feels is ratio (B + field_offset) for a commanded B.
-struct ModelEstimate {
+struct MismatchEstimate {
   double ratio = 1.0;                        // [1] r = (A M scale) / (EI scale)
   double field_offset[3] = {0.0, 0.0, 0.0};  // [T] b0, in the clamp's frame
 };
 
 struct EstimatorSpec {
-  ModelEstimate prior;                  // the model as designed: r = 1, no offset
+  MismatchEstimate prior;                  // the model as designed: r = 1, no offset
   double ratio_sigma = 0.3;             // [1] prior standard deviation of r (stiffness and magnetisation to 20 %)
   double offset_sigma = 2e-3;           // [T] prior standard deviation of each component of b0
   double tip_sigma = 1e-4;              // [m] standard deviation of a measured tip's coordinates (the tracker)
@@ -49,7 +49,7 @@ public:
   ModelEstimator(const mscr_rod& plain, const mscr_shaft& shaft, double advance_max, const mscr_params& params,
                  const EstimatorSpec& spec);
 
-  const ModelEstimate& estimate() const { return estimate_; }
+  const MismatchEstimate& estimate() const { return estimate_; }
   // The estimate's covariance, row-major 4 x 4 over (r, b0x, b0y, b0z): the inverse of the fit's Gauss-Newton
   // information (the prior's and the window's).
   const double* covariance() const { return covariance_; }
@@ -60,7 +60,7 @@ public:
 
   // [m] The model's tip (its ramp state) under the commanded field [T] at advance [m] with the estimate e. "" when
   // solved, else why not.
-  std::string predict(const ModelEstimate& e, const double field[3], double advance, double tip[3]);
+  std::string predict(const MismatchEstimate& e, const double field[3], double advance, double tip[3]);
 
   // Take the measured tip [m] at the commanded field [T] and advance [m] and fit again. "" when the estimate was
   // updated (this measurement's residual before and after in *before, *after [m], either may be null), else the
@@ -75,7 +75,7 @@ private:
   std::unique_ptr<mscr_catheter, KitDeleter> kit_;
   mscr_params params_;
   EstimatorSpec spec_;
-  ModelEstimate estimate_;
+  MismatchEstimate estimate_;
   double covariance_[16];
   unsigned measurements_ = 0;
   struct Measurement {
@@ -87,8 +87,8 @@ private:
 };
 
 // The estimate's four numbers as a vector (r, b0x, b0y, b0z) and back.
-void estimateToVector(const ModelEstimate& e, double v[4]);
-ModelEstimate estimateOfVector(const double v[4]);
+void estimateToVector(const MismatchEstimate& e, double v[4]);
+MismatchEstimate estimateOfVector(const double v[4]);
 
 }  // namespace mscr_planner
 

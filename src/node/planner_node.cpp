@@ -29,6 +29,7 @@ PlannerNode::PlannerNode(const ros::NodeHandle& private_nh)
   const bool command_on_click = parameters_.command_on_click;
   core_.reset(new NodeCore(nh_, registry_, parameters_));
   execute_.reset(new ExecuteService(nh_, registry_, *core_, parameters_));
+  reach_target_.reset(new ReachTargetService(nh_, registry_, *core_));
   workspace_.reset(new WorkspaceService(nh_, registry_, *core_, parameters_));
   reach_.reset(new ReachService(nh_, registry_, *core_, *workspace_, parameters_));
   equilibria_.reset(new EquilibriumServices(nh_, registry_, *core_));

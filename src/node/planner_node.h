@@ -11,6 +11,7 @@
 #include "execute_service.h"
 #include "master_watch.h"
 #include "node_core.h"
+#include "reach_target_service.h"
 #include "services.h"
 
 namespace mscr_planner
@@ -37,6 +38,7 @@ private:
   std::unique_ptr<NodeCore> core_;
   // Destroyed after every service that commands a field or sends it a goal (they call it through core_).
   std::unique_ptr<ExecuteService> execute_;
+  std::unique_ptr<ReachTargetService> reach_target_;  // a client of ~execute: destroyed before it
   std::unique_ptr<WorkspaceService> workspace_;
   std::unique_ptr<ReachService> reach_;
   std::unique_ptr<EquilibriumServices> equilibria_;

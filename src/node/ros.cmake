@@ -17,10 +17,15 @@ add_executable(${PROJECT_NAME}_node
   src/node/planner_node.cpp
   src/node/predict_service.cpp
   src/node/reach_service.cpp
+  src/node/reach_target_service.cpp
+  src/node/model_estimator.cpp
   src/node/state_tracker.cpp
   src/node/status_table.cpp
   src/node/system.cpp
-  src/node/workspace_service.cpp)
+  src/node/workspace_service.cpp
+  src/sim/sim_catheter.cpp)
+# The loop corrects the model as the simulator scales it: scaleRodModel, the one function that scales a rod.
+target_include_directories(${PROJECT_NAME}_node PRIVATE ${PROJECT_SOURCE_DIR}/src/node ${PROJECT_SOURCE_DIR}/src/sim)
 target_link_libraries(${PROJECT_NAME}_node mscr_core Threads::Threads ${catkin_LIBRARIES})
 add_dependencies(${PROJECT_NAME}_node ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
 
@@ -145,6 +150,10 @@ if(CATKIN_ENABLE_TESTING)
   # The simulator through ROS: its tip against the core's solve of the commanded field, the latency, the noise's
   # deviation, the snap of the direct turn through the axis, and a bad parameter stopping it with one line.
   add_rostest(test/ros/sim.test DEPENDENCIES mscr_sim_node ${PROJECT_NAME}_node mscr)
+
+  # The closed loop on the simulator of a different catheter: ~reach_target converging, without measurements, and
+  # its bad goals.
+  add_rostest(test/ros/loop.test DEPENDENCIES mscr_sim_node ${PROJECT_NAME}_node)
 
   # The master killed and started again: the node is found again without a restart. The test starts its own master
   # (rostest's would be the one killed), so it runs as a plain script in the devel environment.

@@ -21,7 +21,7 @@
 #include "sim_catheter.h"
 
 using mscr_planner::EstimatorSpec;
-using mscr_planner::ModelEstimate;
+using mscr_planner::MismatchEstimate;
 using mscr_planner::ModelEstimator;
 
 namespace
@@ -105,7 +105,7 @@ protected:
 TEST_F(Estimator, PredictIsTheScaledRodThroughTheRatio)
 {
   ModelEstimator estimator(*rod_, shaft_, kAdvanceMax, params_, EstimatorSpec());
-  ModelEstimate e;
+  MismatchEstimate e;
   e.ratio = kMagnetization / kStiffness;
   for (int k = 0; k < 3; ++k) e.field_offset[k] = kOffset[k];
   for (int i = 0; i < 6; ++i) {
@@ -118,7 +118,7 @@ TEST_F(Estimator, PredictIsTheScaledRodThroughTheRatio)
   // And the model itself misses the true catheter by millimetres: there is something to correct.
   double b[3], advance, predicted[3], truth[3];
   field(1, b, &advance);
-  ASSERT_EQ(estimator.predict(ModelEstimate(), b, advance, predicted), "");
+  ASSERT_EQ(estimator.predict(MismatchEstimate(), b, advance, predicted), "");
   trueTip(b, advance, truth);
   EXPECT_GT(distance(predicted, truth), 1e-3);
 }
@@ -141,7 +141,7 @@ TEST_F(Estimator, ConvergesToTheTrueRatioAndOffset)
   }
   EXPECT_GT(largest_before, 1e-3);
   EXPECT_EQ(estimator.measurements(), 12u);
-  const ModelEstimate& e = estimator.estimate();
+  const MismatchEstimate& e = estimator.estimate();
   EXPECT_NEAR(e.ratio, kMagnetization / kStiffness, 2e-3);
   for (int k = 0; k < 3; ++k) EXPECT_NEAR(e.field_offset[k], kOffset[k], 5e-5) << "component " << k;
   double b[3], advance, predicted[3], truth[3];
@@ -172,7 +172,7 @@ TEST_F(Estimator, ConvergesUnderTheTrackersNoise)
       EXPECT_LT(after, 0.2 * before) << "field " << i;
     }
   }
-  const ModelEstimate& e = estimator.estimate();
+  const MismatchEstimate& e = estimator.estimate();
   EXPECT_NEAR(e.ratio, kMagnetization / kStiffness, 0.02);
   for (int k = 0; k < 3; ++k) EXPECT_NEAR(e.field_offset[k], kOffset[k], 3e-4) << "component " << k;
 }
@@ -184,10 +184,10 @@ TEST_F(Estimator, KeepsWithinItsBounds)
   ModelEstimator estimator(*rod_, shaft_, kAdvanceMax, params_, spec);
   double b[3], advance, tip[3];
   field(2, b, &advance);
-  ASSERT_EQ(estimator.predict(ModelEstimate(), b, advance, tip), "");
+  ASSERT_EQ(estimator.predict(MismatchEstimate(), b, advance, tip), "");
   tip[0] -= 0.03;
   ASSERT_EQ(estimator.update(b, advance, tip, nullptr, nullptr), "");
-  const ModelEstimate& e = estimator.estimate();
+  const MismatchEstimate& e = estimator.estimate();
   EXPECT_GE(e.ratio, spec.ratio_min);
   EXPECT_LE(e.ratio, spec.ratio_max);
   for (int k = 0; k < 3; ++k) EXPECT_LE(std::fabs(e.field_offset[k]), spec.offset_max);

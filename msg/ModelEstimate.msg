@@ -5,4 +5,4 @@ std_msgs/Header header
 float64 ratio                        # [1] (A M scale) / (EI scale); 1 for the model as designed
 geometry_msgs/Vector3 field_offset   # [T] added to every commanded field, in header.frame_id
 float64[16] covariance               # row-major over (ratio, offset x, y, z) [1, T]
-uint32 measurements                  # measured tips taken since the node started
+uint32 measurements                  # measured tips taken since the node started or a goal reset the estimate

@@ -99,8 +99,19 @@ FieldTrajectory commandedTrajectory(const std_msgs::Header& header, const mscr_p
   return t;
 }
 
+namespace
+{
+// The estimator's spec: a mean of kLoopSamples measurements has 1 / sqrt(kLoopSamples) of the tracker's deviation.
+EstimatorSpec loopSpec()
+{
+  EstimatorSpec spec;
+  spec.tip_sigma /= std::sqrt(static_cast<double>(kLoopSamples));
+  return spec;
+}
+}  // namespace
+
 ReachTargetService::ReachTargetService(ros::NodeHandle& nh, Registry& registry, NodeCore& core)
-    : core_(core), estimator_(*core.rod, core.shaft, core.advance_max, core.params, EstimatorSpec())
+    : core_(core), estimator_(*core.rod, core.shaft, core.advance_max, core.params, loopSpec())
 {
   corrected_.reset(mscr_rod_clone(core.rod.get()));
   if (!corrected_) throw std::bad_alloc();
@@ -135,20 +146,35 @@ void ReachTargetService::serveTipMeasurement(const geometry_msgs::PointStamped::
   }
   if (!std::isfinite(tip->point.x) || !std::isfinite(tip->point.y) || !std::isfinite(tip->point.z)) return;
   std::lock_guard<std::mutex> lock(measurement_mutex_);
-  tip_ = *tip;
-  have_tip_ = true;
+  tips_.push_back(*tip);
+  while (tips_.size() > 4 * kLoopSamples) tips_.pop_front();
 }
 
 bool ReachTargetService::waitMeasurement(const ros::Time& since, double timeout, geometry_msgs::PointStamped* tip)
 {
-  const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(timeout);
+  ros::WallTime until = ros::WallTime::now() + ros::WallDuration(timeout);
+  ros::Time last = since;
+  unsigned taken = 0;
+  double sum[3] = {0.0, 0.0, 0.0};
   for (;;) {
     {
       std::lock_guard<std::mutex> lock(measurement_mutex_);
-      if (have_tip_ && tip_.header.stamp >= since) {
-        *tip = tip_;
-        return true;
+      for (const geometry_msgs::PointStamped& t : tips_) {
+        if (t.header.stamp < last || (taken > 0 && t.header.stamp == last)) continue;
+        sum[0] += t.point.x;
+        sum[1] += t.point.y;
+        sum[2] += t.point.z;
+        last = t.header.stamp;
+        *tip = t;
+        until = ros::WallTime::now() + ros::WallDuration(timeout);
+        if (++taken == kLoopSamples) break;
       }
+    }
+    if (taken == kLoopSamples) {
+      tip->point.x = sum[0] / taken;
+      tip->point.y = sum[1] / taken;
+      tip->point.z = sum[2] / taken;
+      return true;
     }
     if (ros::WallTime::now() >= until || server_->isPreemptRequested() || !ros::ok()) return false;
     ros::WallDuration(kPoll).sleep();
@@ -288,6 +314,13 @@ void ReachTargetService::serveGoal(const ReachTargetGoalConstPtr& goal)
     if (!core_.goalInFrame(goal->target, 0.0, false, 0.0, &in_frame, &goal_status, &bad))
       return finish(ReachTargetResult::INVALID_GOAL, bad);
     const double target[3] = {in_frame.point.x, in_frame.point.y, in_frame.point.z};
+    if (goal->reset_estimate) {
+      std::lock_guard<std::mutex> lock(estimate_mutex_);
+      estimator_.reset();
+      corrected_.reset(mscr_rod_clone(core_.rod.get()));
+      if (!corrected_) throw std::bad_alloc();
+      publishEstimate();
+    }
 
     double best = INFINITY;
     unsigned stalled = 0;

@@ -6,6 +6,7 @@
 #ifndef MSCR_PLANNER_NODE_REACH_TARGET_SERVICE_H
 #define MSCR_PLANNER_NODE_REACH_TARGET_SERVICE_H
 
+#include <deque>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -32,7 +33,10 @@ const double kLoopSettleTime = 0.05;
 // [s] The default measurement timeout of a goal.
 const double kLoopMeasurementTimeout = 2.0;
 // Corrections without a new smallest error before the loop says it is not converging.
-const unsigned kLoopStallCorrections = 2;
+const unsigned kLoopStallCorrections = 3;
+// Settled measurements averaged after each move: the tracker's noise is independent from one measurement to the
+// next (the simulator's is), so the mean of n has 1 / sqrt(n) of its deviation; 10 take 0.2 s at 50 Hz.
+const unsigned kLoopSamples = 10;
 
 // The commanded trajectory of a plan made on the corrected model: every waypoint's field minus the estimated offset,
 // the first waypoint the commanded start exactly (start_field [T], start_advance [m]), and each segment's time
@@ -65,8 +69,8 @@ private:
                 uint8_t* status, std::string* why);
   // Play it by ~execute; false with *why (PREEMPTED in *status when this goal was cancelled on the way).
   bool execute(const FieldTrajectory& trajectory, uint8_t* status, std::string* why);
-  // Wait for a measured tip stamped at or after since, up to timeout [s] of wall time; false when none came or the
-  // goal was cancelled.
+  // Wait for kLoopSamples measured tips stamped at or after since, each within timeout [s] of wall time of the one
+  // before, and give their mean (stamped as the last); false when they did not come or the goal was cancelled.
   bool waitMeasurement(const ros::Time& since, double timeout, geometry_msgs::PointStamped* tip);
   void publishEstimate();
 
@@ -76,8 +80,7 @@ private:
   RodPtr corrected_;  // the node's rod with A M scaled by the estimate's ratio
 
   std::mutex measurement_mutex_;
-  geometry_msgs::PointStamped tip_;
-  bool have_tip_ = false;
+  std::deque<geometry_msgs::PointStamped> tips_;  // the newest measured tips, oldest first
 
   ros::Subscriber tip_sub_;
   ros::Publisher estimate_pub_;

@@ -162,6 +162,7 @@ TEST_F(Estimator, ConvergesUnderTheTrackersNoise)
 {
   mscr_sim::TipNoise noise(1e-4, 7);
   ModelEstimator estimator(*rod_, shaft_, kAdvanceMax, params_, EstimatorSpec());
+  int large_misses = 0;
   for (int i = 0; i < 20; ++i) {
     double b[3], advance, truth[3], before, after;
     field(i, b, &advance);
@@ -170,8 +171,10 @@ TEST_F(Estimator, ConvergesUnderTheTrackersNoise)
     ASSERT_EQ(estimator.update(b, advance, truth, &before, &after), "") << "field " << i;
     if (before > 2e-3) {
       EXPECT_LT(after, 0.2 * before) << "field " << i;
+      ++large_misses;
     }
   }
+  EXPECT_GE(large_misses, 1);
   const MismatchEstimate& e = estimator.estimate();
   EXPECT_NEAR(e.ratio, kMagnetization / kStiffness, 0.02);
   for (int k = 0; k < 3; ++k) EXPECT_NEAR(e.field_offset[k], kOffset[k], 3e-4) << "component " << k;

@@ -175,6 +175,7 @@ if(CATKIN_ENABLE_TESTING)
   roslaunch_add_file_check(test/ros/system.test USE_TEST_DEPENDENCIES)
   roslaunch_add_file_check(test/ros/sim.test USE_TEST_DEPENDENCIES)
   roslaunch_add_file_check(test/ros/execute.test USE_TEST_DEPENDENCIES)
+  roslaunch_add_file_check(test/ros/loop.test USE_TEST_DEPENDENCIES)
 
   # catkin_lint reports nothing on the package, notices included.
   find_program(CATKIN_LINT catkin_lint)

@@ -5,7 +5,10 @@ field at the clamp, placed in the system's frame by tf (checked with `mscr field
 rotation written out here). Without the clamp's transform the answer says so and nothing is commanded; a field beyond
 the coils is refused with CURRENT_LIMIT and the largest feasible field; the node keeps serving after bad requests. The
 replies of ~reach, ~contact and ~plan carry the currents of their fields (the plan's waypoints too), which make those
-fields at the clamp. The ideal system (no calibration) publishes no currents and replies with none. A bad calibration or limits file stops the node at startup with
+fields at the clamp. With the workspace map on, the node's map is the planar map cut at the coils' limit at the clamp
+(its reachable area is `mscr workspace --system ... --clamp-at-m`'s, and at most the ideal map's), with no solid in
+space; a map whose clamp's transform never comes fails with TRANSFORM_FAILED, and ~reach then works without it. The
+ideal system (no calibration) publishes no currents and replies with none. A bad calibration or limits file stops the node at startup with
 the file's error.
 """
 import json
@@ -26,11 +29,16 @@ import rostest
 import tf2_ros
 from geometry_msgs.msg import TransformStamped
 from mscr_planner.msg import CoilCurrents, FieldCommand
-from mscr_planner.srv import Contact, ContactRequest, Plan, PlanRequest, Predict, Reach, ReachRequest
+from mscr_planner.srv import Contact, ContactRequest, Plan, PlanRequest, Predict, Reach, ReachRequest, Workspace
 
 PKG = 'mscr_planner'
 SYSTEM_NODE = '/mscr_planner_system'
 IDEAL_NODE = '/mscr_planner_ideal'
+MAP_NODE = '/mscr_planner_system_map'  # the workspace map on, its clamp placed at once
+LATE_NODE = '/mscr_planner_system_late'  # the workspace map on, its clamp placed only after the map has failed
+MAP_TIMEOUT = 240.0  # [s] for a map on a busy machine
+# geometry_msgs/Polygon holds float32: a vertex of at most a few cm is rounded by less than this.
+FLOAT32_ROUNDING = 1e-8  # [m]
 HERE = os.path.dirname(os.path.abspath(__file__))
 DEFAULT = os.path.join(os.path.dirname(os.path.dirname(HERE)), 'config', 'default.yaml')
 STARTUP_TIMEOUT = 60.0  # [s]
@@ -110,6 +118,12 @@ class SystemNode(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         rospy.init_node('system_node_test', anonymous=True)
+        # The map node's clamp first: its map waits a bounded time for it. Every static transform sent is kept here
+        # and all are sent together, since the latched /tf_static message holds only the last one sent.
+        cls.static = {}
+        cls.broadcaster = tf2_ros.StaticTransformBroadcaster()
+        cls.send_static(rospy.get_param(MAP_NODE + '/system_frame', 'mns'), rospy.get_param(MAP_NODE + '/frame_id'),
+                        CLAMP_XYZ, (0.0, 0.0, 0.0, 1.0))
         cls.tool = executable('mscr')
         cls.node = executable('mscr_planner_node')
         cls.calibration = rospy.get_param(SYSTEM_NODE + '/system_calibration')
@@ -125,20 +139,23 @@ class SystemNode(unittest.TestCase):
         cls.plan = rospy.ServiceProxy(SYSTEM_NODE + '/plan', Plan)
         cls.commands = Latest(SYSTEM_NODE + '/field_command', FieldCommand)
         cls.currents = Latest(SYSTEM_NODE + '/coil_currents', CoilCurrents)
-        cls.broadcaster = tf2_ros.StaticTransformBroadcaster()
         # A target the rod reaches: the tip of the step-1 equilibrium at 20 mT, 150 degrees.
         tip = cls.predict(field_strength=0.020, field_angle=math.radians(150.0)).tip
         cls.target = (tip.x, tip.y, tip.z)
 
-    def place_clamp(self, xyz, rpy):
+    @classmethod
+    def send_static(cls, parent, child, xyz, q):
         t = TransformStamped()
         t.header.stamp = rospy.Time.now()
-        t.header.frame_id = self.system_frame
-        t.child_frame_id = self.frame_id
+        t.header.frame_id = parent
+        t.child_frame_id = child
         t.transform.translation.x, t.transform.translation.y, t.transform.translation.z = xyz
-        q = quaternion(*rpy)
         t.transform.rotation.x, t.transform.rotation.y, t.transform.rotation.z, t.transform.rotation.w = q
-        self.broadcaster.sendTransform(t)
+        cls.static[child] = t
+        cls.broadcaster.sendTransform(list(cls.static.values()))
+
+    def place_clamp(self, xyz, rpy):
+        self.send_static(self.system_frame, self.frame_id, xyz, quaternion(*rpy))
 
     def reach_target(self, x=None):
         request = ReachRequest()
@@ -299,6 +316,80 @@ class SystemNode(unittest.TestCase):
         self.assertIn('beyond the coils', p.message)
         self.place_clamp(CLAMP_XYZ, CLAMP_RPY)
         time.sleep(0.5)
+
+    def first_map_answer(self, node):
+        """The node's ~workspace once the map is no longer being computed."""
+        rospy.wait_for_service(node + '/workspace', timeout=STARTUP_TIMEOUT)
+        workspace = rospy.ServiceProxy(node + '/workspace', Workspace)
+        deadline = time.time() + MAP_TIMEOUT
+        while True:
+            w = workspace()
+            if w.status != w.NOT_READY or time.time() > deadline:
+                return w
+            time.sleep(0.2)
+
+    def tool_map(self, *flags):
+        run = subprocess.run([self.tool, 'workspace', '--design-file', DEFAULT, '--threads', '1', '--json'] +
+                             list(flags), stdin=subprocess.DEVNULL, capture_output=True, text=True, timeout=MAP_TIMEOUT)
+        self.assertEqual(run.returncode, 0, run.stderr)
+        return json.loads(run.stdout)
+
+    def test_7_workspace_map_cut_at_the_coils(self):
+        """The map of a node with coils is the tool's map of the same clamp (identity rotation: the tool takes the
+        clamp's axes as the system's), cut where the coils cannot make the field, so at most the ideal map; no solid
+        in space."""
+        w = self.first_map_answer(MAP_NODE)
+        self.assertEqual(w.status, w.OK, w.message)
+        self.assertTrue(w.success)
+        tool = self.tool_map('--system', self.calibration, '--limits', self.limits, '--clamp-at-m',
+                             ','.join(repr(v) for v in CLAMP_XYZ))
+        ideal = self.tool_map()
+        # The coils' limit cuts the grid somewhere (some 65 mT at most there, below the design's 80 mT), so the check
+        # below compares two cut maps.
+        self.assertGreater(tool['samples_beyond_limits'], 0)
+        self.assertIn('(%d samples beyond it)' % tool['samples_beyond_limits'], w.message)
+        area = 1e6 * w.reachable_area  # [mm^2]
+        self.assertAlmostEqual(area, tool['reachable_area_mm2'], delta=1e-9 * tool['reachable_area_mm2'])
+        self.assertAlmostEqual(1e6 * w.force_capable_area, tool['force_capable_area_mm2'],
+                               delta=1e-9 * tool['force_capable_area_mm2'])
+        boundary = tool['reachable_boundary']
+        if len(boundary) > 1 and boundary[0] == boundary[-1]:
+            boundary = boundary[:-1]  # the message does not repeat the first vertex at the end
+        self.assertEqual(len(w.reachable_boundary.polygon.points), len(boundary))
+        for got, want in zip(w.reachable_boundary.polygon.points, boundary):
+            self.assertAlmostEqual(got.x, want[0], delta=FLOAT32_ROUNDING)
+            self.assertAlmostEqual(got.y, want[1], delta=FLOAT32_ROUNDING)
+        self.assertLessEqual(area, ideal['reachable_area_mm2'])
+        self.assertLess(tool['reachable_area_mm2'], ideal['reachable_area_mm2'], 'the cut removes some area')
+        self.assertIn('no solid in space', w.message)
+        self.assertEqual((list(w.reachable_sections), list(w.force_capable_sections)), ([], []))
+        for value in (w.reachable_section_area, w.force_capable_section_area, w.reachable_volume,
+                      w.force_capable_volume):
+            self.assertTrue(math.isnan(value), w)
+
+    def test_8_workspace_map_without_the_clamp(self):
+        """No transform of the clamp within the wait: the map fails with TRANSFORM_FAILED and says why; once the
+        clamp is placed, ~reach serves with its built-in first guesses."""
+        frame = rospy.get_param(LATE_NODE + '/frame_id')
+        w = self.first_map_answer(LATE_NODE)
+        self.assertFalse(w.success)
+        self.assertEqual(w.status, w.TRANSFORM_FAILED, w.message)
+        self.assertIn("'%s' to '%s'" % (frame, self.system_frame), w.message)
+        self.send_static(self.system_frame, frame, CLAMP_XYZ, (0.0, 0.0, 0.0, 1.0))
+        reach = rospy.ServiceProxy(LATE_NODE + '/reach', Reach)
+        request = ReachRequest()
+        request.target.point.x, request.target.point.y, request.target.point.z = self.target
+        deadline = time.time() + MESSAGE_TIMEOUT
+        while True:
+            r = reach(request)
+            if r.status != r.TRANSFORM_FAILED or time.time() > deadline:
+                break
+            time.sleep(0.1)
+        self.assertTrue(r.success, r.message)
+        self.assertIn('the workspace map failed', r.message)
+        self.assertEqual(len(r.currents), 8)
+        w = rospy.ServiceProxy(LATE_NODE + '/workspace', Workspace)()
+        self.assertEqual(w.status, w.TRANSFORM_FAILED, 'the failed map stays failed')
 
     def start_node(self, name, params):
         for loaded, ns in rosparam.load_file(DEFAULT, default_namespace='/' + name):

@@ -27,14 +27,16 @@ namespace mscr_planner
 {
 
 // ~workspace, and the map computed in a background thread at startup: the planar map of the rod at advance_min, then
-// the section in space over the range of advances, published on ~workspace_markers. ~reach takes its first guesses
-// from the finished map.
+// the section in space over the range of advances, published on ~workspace_markers. With a system of coils the thread
+// first waits (up to 10 s) for the clamp's transform and the planar map is cut at the coils' limit there, with no
+// solid in space. ~reach takes its first guesses from the finished map.
 class WorkspaceService
 {
 public:
   enum class MapState { kOff, kComputing, kReady, kFailed };
   WorkspaceService(ros::NodeHandle& nh, Registry& registry, NodeCore& core, const NodeParameters& parameters);
-  // Cancels the map when it is still being computed and waits for its thread (a few milliseconds).
+  // Cancels the map when it is still being computed and waits for its thread (a few milliseconds; while it waits for
+  // the clamp's transform, up to ~transform_timeout more).
   ~WorkspaceService();
   // Starts the map's thread (when the map is on). Call last: nothing may throw once it runs.
   void start();

@@ -115,8 +115,8 @@ echo "\$ rostopic pub -1 /mscr_planner/field_state mscr_planner/FieldCommand \"{
 timeout 30 rostopic pub -1 /mscr_planner/field_state mscr_planner/FieldCommand \
   "{field: {x: -0.04330127018922193, y: 0.025, z: 0.0}, strength: 0.05, angle: 2.6179938779914944, azimuth: 0.0, advance: 0.0}" \
   || failures=$((failures + 1))
-call /mscr_planner/plan "{target: {header: {frame_id: mscr_base}, point: {x: -0.00878091, y: -0.0236442, z: 0.0}}, fix_advance: true, advance: 0.0, route: direct}" false 11
-call /mscr_planner/plan "{target: {header: {frame_id: mscr_base}, point: {x: -0.00878091, y: -0.0236442, z: 0.0}}, fix_advance: true, advance: 0.0}" true 0
+call /mscr_planner/plan "{target: {header: {frame_id: mscr_base}, point: {x: -0.0085045, y: -0.0235502, z: 0.0}}, fix_advance: true, advance: 0.0, route: direct}" false 11
+call /mscr_planner/plan "{target: {header: {frame_id: mscr_base}, point: {x: -0.0085045, y: -0.0235502, z: 0.0}}, fix_advance: true, advance: 0.0}" true 0
 # Refused: a force above the clinical band, and a target in a frame that tf does not know.
 call /mscr_planner/contact "{force: 0.5, from_last_reach: true}" false 4
 call /mscr_planner/reach "{target: {header: {frame_id: catheter_lab}, point: {x: 0.0192, y: 0.0212, z: 0.0}}}" false 10

@@ -16,7 +16,7 @@ PlanService::PlanService(ros::NodeHandle& nh, Registry& registry, NodeCore& core
 {
   field_trajectory_pub_ = registry.advertise<FieldTrajectory>(nh, "field_trajectory", 1, true);
   tip_track_pub_ = registry.advertise<nav_msgs::Path>(nh, "tip_track", 1, true);
-  current_state_pub_ = registry.advertise<FieldCommand>(nh, "current_state", 1, true);
+  current_state_pub_ = core_.current_state_pub;  // the one handle of it, which ~execute publishes on too
   publishCurrentState();
   server_ = registry.service(nh.advertiseService("plan", &PlanService::servePlan, this));
   field_state_sub_ =
@@ -170,6 +170,13 @@ bool PlanService::servePlan(Plan::Request& request, Plan::Response& response)
       const mscr_path_waypoint& end = track.waypoints[track.n_waypoints - 1];
       core_.tracker.arrive(end.at, end.tip_angle);
       publishCurrentState();
+    }
+    if (request.execute) {
+      std::string why = "the node has no ~execute";
+      if (core_.execute_trajectory && core_.execute_trajectory(response.trajectory, &why))
+        response.message += "; sent to ~execute";
+      else
+        response.message += "; not executed: " + why;
     }
   });
 }

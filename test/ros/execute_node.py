@@ -19,8 +19,8 @@ import rostest
 from actionlib_msgs.msg import GoalStatus
 from geometry_msgs.msg import PointStamped
 from mscr_planner.msg import (CoilCurrents, ExecuteFieldTrajectoryAction, ExecuteFieldTrajectoryActionFeedback,
-                              ExecuteFieldTrajectoryGoal, ExecuteFieldTrajectoryResult, FieldCommand, FieldTrajectory,
-                              FieldWaypoint)
+                              ExecuteFieldTrajectoryActionResult, ExecuteFieldTrajectoryGoal,
+                              ExecuteFieldTrajectoryResult, FieldCommand, FieldTrajectory, FieldWaypoint)
 from mscr_planner.srv import Plan, PlanRequest, Reach, ReachRequest
 
 PKG = 'mscr_planner'
@@ -307,9 +307,12 @@ class Execute(unittest.TestCase):
         self.assertEqual(vec(held.field), vec(before.field))
         self.assertEqual(vec(result.last_command.field), vec(held.field))
         self.assertLess(len(streamed), len(ticks(trajectory.waypoints[-1].time_from_start.to_sec())))
-        # The commanded state is the held field.
+        # The commanded state is the held field, and a subscriber that comes now gets it latched (not the plan's end,
+        # which ~plan published last before).
         last_state = self.states.since(start)[-1]
         self.assertLess(dist(vec(last_state.field), vec(held.field)), 1e-12)
+        latched = rospy.wait_for_message(NODE + '/current_state', FieldCommand, 10.0)
+        self.assertLess(dist(vec(latched.field), vec(held.field)), 1e-12)
 
     def test_4_new_goal_preempts(self):
         self.reset(FIELD, 150.0 * DEG)
@@ -432,6 +435,44 @@ class Execute(unittest.TestCase):
         state, result = self.run_goal(self.goal(trajectory, goal_tolerance=1e-3))
         self.assertEqual(result.error_code, ExecuteFieldTrajectoryResult.GOAL_TOLERANCE_VIOLATED, result.message)
         self.assertIn('no tip came', result.message)
+
+    def test_8_plan_executes(self):
+        """~plan with execute: the safe plan is sent to ~execute, which plays it whole; without it, nothing moves."""
+        results = Collector(NODE + '/execute/result', ExecuteFieldTrajectoryActionResult)
+        deadline = time.time() + 10.0
+        while results.sub.get_num_connections() == 0 and time.time() < deadline:
+            time.sleep(0.05)
+        self.reset(FIELD, 150.0 * DEG)
+        start = rospy.Time.now()
+        r = PlanRequest()
+        r.target.header.frame_id = 'mscr_base'
+        r.target.point.x, r.target.point.y, r.target.point.z = TIP_MINUS_150
+        r.fix_advance = True
+        r.execute = True
+        answer = self.plan_srv(r)
+        self.assertTrue(answer.success, answer.message)
+        self.assertIn('sent to ~execute', answer.message)
+        deadline = time.time() + RESULT_TIMEOUT
+        while not results.since(start) and time.time() < deadline:
+            time.sleep(0.01)
+        done = results.since(start)
+        self.assertEqual(len(done), 1)
+        self.assertEqual(done[0].status.status, GoalStatus.SUCCEEDED, done[0].result.message)
+        time.sleep(0.2)
+        duration = answer.trajectory.waypoints[-1].time_from_start.to_sec()
+        received = self.commands.since(start)
+        self.assertEqual(len(received), len(ticks(duration)))
+        self.assertLess(dist(vec(received[-1].field), vec(answer.goal_field)), 1e-9)
+        # Without execute the plan is published and nothing is commanded.
+        self.reset(FIELD, 150.0 * DEG)
+        start = rospy.Time.now()
+        r.execute = False
+        answer = self.plan_srv(r)
+        self.assertTrue(answer.success, answer.message)
+        self.assertNotIn('~execute', answer.message)
+        time.sleep(0.5)
+        self.assertEqual(self.commands.since(start), [])
+        self.assertEqual(results.since(start), [])
 
     def test_7_coils(self):
         """With a system of coils: every streamed command has its currents under the same header, and a trajectory

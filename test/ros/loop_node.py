@@ -7,6 +7,7 @@ planner's model (EI x 1.2, A M x 0.9, a 1 mT field offset along y, 0.1 mm of tip
   move missing by more than a millimetre; the feedback after each move, ~model_estimate published.
 - A planner whose ~tip_measurement nothing publishes stops with NO_MEASUREMENT after the goal's timeout.
 - Bad goals are refused with INVALID_GOAL: a tolerance of zero, no corrections, a target that is not finite.
+- A cancel during a move stops it with PREEMPTED, and the next goal reaches its target from where it stopped.
 """
 import math
 import time
@@ -119,6 +120,21 @@ class Loop(unittest.TestCase):
             self.assertEqual(result.status, ReachTargetResult.INVALID_GOAL, result.message)
             self.assertIn(words, result.message)
             self.assertEqual(feedback, [])
+
+    def test_4_cancel(self):
+        far = self.predict(field_strength=0.04, field_angle=2.4, field_azimuth=-1.0, advance=0.0)
+        self.assertTrue(far.success, far.message)
+        self.client.send_goal(goal(far.tip.x, far.tip.y, far.tip.z))
+        time.sleep(0.3)
+        self.client.cancel_goal()
+        self.assertTrue(self.client.wait_for_result(rospy.Duration(10.0)), 'no result after the cancel')
+        result = self.client.get_result()
+        self.assertEqual(result.status, ReachTargetResult.PREEMPTED, result.message)
+        self.assertEqual(self.client.get_state(), actionlib.GoalStatus.PREEMPTED)
+        p = self.predict(field_strength=0.02, field_angle=1.0, field_azimuth=0.0, advance=0.0)
+        result, _ = self.send(self.client, goal(p.tip.x, p.tip.y, p.tip.z))
+        self.assertEqual(result.status, ReachTargetResult.REACHED, result.message)
+        self.assertLessEqual(result.error, TOLERANCE)
 
 
 if __name__ == '__main__':

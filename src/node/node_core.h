@@ -99,8 +99,8 @@ public:
   // ~plan's execute: send the trajectory to ~execute as a goal of its own (cancellable there like any other); false
   // with *why when it cannot be sent. Set by ExecuteService; empty without one.
   std::function<bool(const FieldTrajectory& trajectory, std::string* why)> execute_trajectory;
-  // ~current_state (latched): the one handle of it, shared by ~plan, ~field_state and ~execute, so that a late
-  // subscriber gets the newest state (roscpp latches per handle).
+  // ~current_state (latched): the one handle of it, shared by ~plan, ~field_state and ~execute, so that every state
+  // goes out through the same latched publisher and a late subscriber gets the newest.
   ros::Publisher current_state_pub;
 
 private:

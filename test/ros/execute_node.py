@@ -176,6 +176,15 @@ class Execute(unittest.TestCase):
             time.sleep(0.002)
         self.fail('the stream never reached %g s' % seconds)
 
+    def latched_state(self):
+        """What a subscriber that comes now gets on ~current_state: exactly one message."""
+        late = Collector(NODE + '/current_state', FieldCommand)
+        time.sleep(1.0)
+        late.sub.unregister()
+        latched = late.since(rospy.Time(0))
+        self.assertEqual(len(latched), 1)
+        return latched[0]
+
     def streamed(self, start):
         """The commands received since start with the goal id of the feedback that carries each (None: a hold)."""
         by_stamp = {}
@@ -311,8 +320,7 @@ class Execute(unittest.TestCase):
         # which ~plan published last before).
         last_state = self.states.since(start)[-1]
         self.assertLess(dist(vec(last_state.field), vec(held.field)), 1e-12)
-        latched = rospy.wait_for_message(NODE + '/current_state', FieldCommand, 10.0)
-        self.assertLess(dist(vec(latched.field), vec(held.field)), 1e-12)
+        self.assertLess(dist(vec(self.latched_state().field), vec(held.field)), 1e-12)
 
     def test_4_new_goal_preempts(self):
         self.reset(FIELD, 150.0 * DEG)
@@ -465,6 +473,9 @@ class Execute(unittest.TestCase):
         self.assertLess(dist(vec(received[-1].field), vec(answer.goal_field)), 1e-9)
         # Without execute the plan is published and nothing is commanded.
         self.reset(FIELD, 150.0 * DEG)
+        # ~field_state (~plan's room) and ~execute publish the current state through one handle: a subscriber that
+        # comes now gets the newest, the field just reported, not the end of the execution before it.
+        self.assertLess(dist(vec(self.latched_state().field), field_vector(FIELD, 150.0 * DEG)), 1e-12)
         start = rospy.Time.now()
         r.execute = False
         answer = self.plan_srv(r)

@@ -1,8 +1,10 @@
 # The main job: install what is missing, build, start a ROS master and the planner with the default design, a range of
 # advances of 20 mm and a world frame turned by 45 degrees about x and shifted by 50 mm, call its services (a
 # prediction, a reach, a contact at 0.2 N from that reach, the same target sent in the world frame, a reach to press
-# in space, two refused requests, the workspace map once it is finished, a reach outside it), print the answers and
-# shut everything down. Exits non-zero when anything did not answer as expected.
+# in space, two refused requests, the workspace map once it is finished, a reach outside it), then close the loop with
+# the simulated catheter beside it (a planned turn executed, the tip it measures, and a reach in closed loop that
+# corrects the model from the measured tip), print the answers and shut everything down. Exits non-zero when anything
+# did not answer as expected.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/env.sh"
 cd "$MSCR_ROOT"
@@ -33,7 +35,11 @@ wait_for() {  # seconds, description, command...
 roscore -p "$port" </dev/null >"$ROS_LOG_DIR/demo_roscore.log" 2>&1 &
 core_pid=$!
 wait_for 30 "the ROS master on port $port" rosparam get /rosdistro || { cat "$ROS_LOG_DIR/demo_roscore.log" >&2; exit 1; }
-roslaunch mscr_planner planner.launch advance_max:=0.02 xyz:="-0.05 0 0" rpy:="0.7853981633974483 0 0" </dev/null >"$ROS_LOG_DIR/demo_roslaunch.log" 2>&1 &
+# The simulated catheter (docs/sim.md) is not the model: 20 % stiffer, its magnets 10 % weaker, 1 mT of field offset
+# along y, 0.1 mm of noise on its measured tip. It only plays what the planner commands; the loop at the end uses it.
+roslaunch mscr_planner planner.launch advance_max:=0.02 xyz:="-0.05 0 0" rpy:="0.7853981633974483 0 0" sim:=true \
+  sim_stiffness_scale:=1.2 sim_magnetization_scale:=0.9 sim_field_offset:="0 0.001 0" sim_tip_noise:=0.0001 \
+  sim_latency:=0.02 sim_seed:=1 </dev/null >"$ROS_LOG_DIR/demo_roslaunch.log" 2>&1 &
 launch_pid=$!
 wait_for 60 "the planner's services" rosservice info /mscr_planner/contact \
   || { cat "$ROS_LOG_DIR/demo_roslaunch.log" >&2; exit 1; }
@@ -126,6 +132,51 @@ wait_for 240 "the workspace map" sh -c 'rosservice call /mscr_planner/workspace 
   || failures=$((failures + 1))
 call /mscr_planner/workspace "{}" true 0
 call /mscr_planner/reach "{target: {header: {frame_id: mscr_base}, point: {x: 0.0, y: 0.025, z: 0.0}}}" false 3
+
+# The loop. The field controller reports 50 mT at 150 deg again, and ~plan with execute sends the turn through the
+# axis planned above to ~execute, which streams it on ~field_command at 100 Hz. The simulated catheter follows; its
+# measured tip (mscr_sim's ~tip, remapped to the planner's ~tip_measurement) lands where the simulated catheter goes,
+# millimetres from the model's arrival (the catheter is not the model). Then ~reach_target (docs/loop.md): plan,
+# execute, measure, correct the model's estimate, until the measured tip is within 0.1 mm.
+echo
+echo "\$ rostopic pub -1 /mscr_planner/field_state mscr_planner/FieldCommand \"{field: {x: -0.0433013, y: 0.025, z: 0.0}, strength: 0.05, angle: 2.6179939, azimuth: 0.0, advance: 0.0}\""
+timeout 30 rostopic pub -1 /mscr_planner/field_state mscr_planner/FieldCommand \
+  "{field: {x: -0.04330127018922193, y: 0.025, z: 0.0}, strength: 0.05, angle: 2.6179938779914944, azimuth: 0.0, advance: 0.0}" \
+  || failures=$((failures + 1))
+call /mscr_planner/plan "{target: {header: {frame_id: mscr_base}, point: {x: -0.0085045, y: -0.0235502, z: 0.0}}, fix_advance: true, advance: 0.0, execute: true}" true 0
+sleep 3
+echo
+echo "\$ rostopic echo -n 1 /mscr_planner/tip_measurement    # the simulated catheter's measured tip"
+timeout 30 rostopic echo -n 1 /mscr_planner/tip_measurement || failures=$((failures + 1))
+echo
+echo "\$ python3 (actionlib): ~reach_target (0.0192, 0.0212, 0) m in mscr_base, tolerance 0.1 mm, at most 5 corrections"
+timeout 120 python3 - <<'LOOP' || failures=$((failures + 1))
+import sys
+import actionlib
+import rospy
+from mscr_planner.msg import ReachTargetAction, ReachTargetGoal
+rospy.init_node("demo_loop", anonymous=True)
+client = actionlib.SimpleActionClient("/mscr_planner/reach_target", ReachTargetAction)
+if not client.wait_for_server(rospy.Duration(30)):
+    sys.exit("demo: ~reach_target is not served")
+goal = ReachTargetGoal()
+goal.target.header.frame_id = "mscr_base"
+goal.target.point.x, goal.target.point.y = 0.0192, 0.0212
+goal.tolerance, goal.max_corrections, goal.measurement_timeout = 1e-4, 5, 2.0
+client.send_goal(goal)
+if not client.wait_for_result(rospy.Duration(90)):
+    sys.exit("demo: ~reach_target gave no result")
+r = client.get_result()
+print("status: %d (%s)" % (r.status, "REACHED" if r.status == 0 else "not reached"))
+print("open_loop_error: %.4g m" % r.open_loop_error)
+print("errors after each move: [%s] m" % ", ".join("%.4g" % e for e in r.errors))
+print("corrections: %d" % r.corrections)
+print("message: %s" % r.message)
+sys.exit(0 if r.status == 0 else 1)
+LOOP
+echo
+echo "\$ rostopic echo -n 1 /mscr_planner/model_estimate"
+timeout 30 rostopic echo -n 1 /mscr_planner/model_estimate || failures=$((failures + 1))
 
 stop
 trap - EXIT

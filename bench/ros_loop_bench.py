@@ -15,7 +15,9 @@ open loop. Prints:
   - the time per correction: the node's planning and estimate update (feedback compute_time), and the wall time per
     move (planning, execution at the rate limits, the settled measurement).
 Run it after scripts/build.sh, with the devel space sourced:
-    source build/devel/setup.bash && python3 bench/ros_loop_bench.py [--targets 50] [--seed 1] [--no-reset]
+    source build/devel/setup.bash && python3 bench/ros_loop_bench.py [--targets 50] [--seed 1] [--no-reset] [--svg F]
+With --svg F it also draws the measured error against the moves (each target a thin line, the median and the worst
+bold, the tolerance dashed) into F, the README's figure (docs/loop_errors.svg).
 """
 import argparse
 import collections
@@ -130,6 +132,53 @@ def run(args):
     if moves:
         print('wall time per move (planning, execution, measurement): mean %.3f s' %
               (sum(w for _, _, w, _ in rows) / moves))
+    if args.svg:
+        write_svg(args.svg, rows, args.tolerance)
+
+
+def write_svg(path, rows, tolerance):
+    """The measured error after each move, log scale: a thin line per target, the median and the worst over the
+    targets bold (a target reached earlier keeps its last error), the tolerance dashed."""
+    series = [[1e3 * e for e in r.errors] for r, _, _, _ in rows if r.errors]
+    if not series:
+        return
+    moves = max(len(e) for e in series)
+    padded = [e + [e[-1]] * (moves - len(e)) for e in series]
+    lo, hi = -2.0, 1.0  # log10 of mm: 0.01 to 10 mm
+    w, h, left, right, top, bottom = 560, 340, 60, 20, 20, 50
+
+    def x(k):
+        return left + (w - left - right) * k / max(1, moves - 1)
+
+    def y(mm_value):
+        v = min(max(math.log10(max(mm_value, 10 ** lo)), lo), hi)
+        return top + (h - top - bottom) * (hi - v) / (hi - lo)
+
+    def line(values, style):
+        pts = ' '.join('%.1f,%.1f' % (x(k), y(v)) for k, v in enumerate(values))
+        return '<polyline fill="none" %s points="%s"/>' % (style, pts)
+
+    out = ['<svg xmlns="http://www.w3.org/2000/svg" width="%d" height="%d" font-family="sans-serif" font-size="12">'
+           % (w, h), '<rect width="100%" height="100%" fill="white"/>']
+    for d in range(int(lo), int(hi) + 1):
+        out.append('<line x1="%d" x2="%d" y1="%.1f" y2="%.1f" stroke="#ddd"/>' % (left, w - right, y(10 ** d), y(10 ** d)))
+        out.append('<text x="%d" y="%.1f" text-anchor="end">%g mm</text>' % (left - 6, y(10 ** d) + 4, 10 ** d))
+    for k in range(moves):
+        out.append('<text x="%.1f" y="%d" text-anchor="middle">%s</text>' %
+                   (x(k), h - bottom + 18, 'open loop' if k == 0 else str(k)))
+    out.append('<text x="%d" y="%d" text-anchor="middle">corrections</text>' % ((left + w - right) // 2, h - 10))
+    out.append(line([1e3 * tolerance] * moves, 'stroke="#c00" stroke-dasharray="6,4"'))
+    for e in padded:
+        out.append(line(e, 'stroke="#9ab" stroke-width="0.8"'))
+    out.append(line([statistics.median(e[k] for e in padded) for k in range(moves)], 'stroke="#036" stroke-width="3"'))
+    out.append(line([max(e[k] for e in padded) for k in range(moves)], 'stroke="#036" stroke-width="2" '
+                    'stroke-dasharray="2,3"'))
+    out.append('<text x="%d" y="%d">%d targets: median (bold), worst (dotted), tolerance %g mm (red)</text>' %
+               (left + 10, top + 14, len(padded), 1e3 * tolerance))
+    out.append('</svg>')
+    with open(path, 'w') as f:
+        f.write('\n'.join(out) + '\n')
+    print('wrote %s' % path)
 
 
 def main():
@@ -139,6 +188,7 @@ def main():
     parser.add_argument('--tolerance', type=float, default=1e-4, help='[m] the goals\' tolerance (default 1e-4)')
     parser.add_argument('--no-reset', dest='reset', action='store_false',
                         help='keep the estimate from goal to goal (default: each goal from the model as designed)')
+    parser.add_argument('--svg', help='also draw the errors against the moves into this SVG file')
     args = parser.parse_args()
     port = free_port()
     env = dict(os.environ, ROS_MASTER_URI='http://localhost:%d' % port, ROS_HOSTNAME='localhost')

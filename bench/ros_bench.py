@@ -30,7 +30,6 @@ import math
 import os
 import random
 import signal
-import socket
 import subprocess
 import sys
 import time
@@ -42,30 +41,13 @@ import rospy
 from mscr_planner.msg import FieldCommand
 from mscr_planner.srv import (Contact, ContactRequest, Plan, PlanRequest, Predict, PredictRequest, Reach, ReachRequest,
                               Workspace, WorkspaceRequest)
+from ros_bench_common import free_port, wait_for
 
 NODE = '/mscr_planner'
 MAX_FIELD = 0.08  # [T] the default design file's max_field; the targets are drawn below it
 FORCE_MIN, FORCE_MAX = 0.1, 0.4  # [N] the default design file's band
 STARTUP_TARGET = (0.0192, 0.0212)  # [m] the paper's step-1 target
 MAP_TIMEOUT = 120.0  # [s] the map must be finished within this
-
-
-def free_port():
-    with socket.socket() as s:
-        s.bind(('localhost', 0))
-        return s.getsockname()[1]
-
-
-def wait_for(what, predicate, seconds, poll=0.1):
-    deadline = time.time() + seconds
-    while time.time() < deadline:
-        try:
-            if predicate():
-                return
-        except Exception:  # the master or the node is not up yet
-            pass
-        time.sleep(poll)
-    sys.exit('ros_bench: %s did not come up within %g s' % (what, seconds))
 
 
 def node_rss_kib(pid):

@@ -19,7 +19,6 @@ import math
 import os
 import random
 import signal
-import socket
 import statistics
 import subprocess
 import sys
@@ -31,6 +30,7 @@ import rosgraph
 import rospy
 from mscr_planner.msg import ExecuteFieldTrajectoryAction, ExecuteFieldTrajectoryGoal, FieldCommand
 from mscr_planner.srv import Plan, PlanRequest
+from ros_bench_common import free_port, wait_for
 
 NODE = '/mscr_planner'
 RATE = 100.0  # [Hz] ~command_rate's default
@@ -38,24 +38,6 @@ PERIOD = 1.0 / RATE
 FIELD = 0.05  # [T]
 DEG = math.pi / 180.0
 TIP_MINUS_150 = (-0.00878091, -0.0236442, 0.0)  # [m] the tip of 50 mT at -150 deg
-
-
-def free_port():
-    with socket.socket() as s:
-        s.bind(('localhost', 0))
-        return s.getsockname()[1]
-
-
-def wait_for(what, predicate, seconds, poll=0.1):
-    deadline = time.time() + seconds
-    while time.time() < deadline:
-        try:
-            if predicate():
-                return
-        except Exception:  # the master or the node is not up yet
-            pass
-        time.sleep(poll)
-    sys.exit('ros_exec_bench: %s did not come up within %g s' % (what, seconds))
 
 
 def percentile(values, q):

@@ -25,7 +25,6 @@ import math
 import os
 import random
 import signal
-import socket
 import statistics
 import subprocess
 import sys
@@ -37,29 +36,12 @@ import rospy
 from mscr_planner.msg import ReachTargetAction, ReachTargetGoal, ReachTargetResult
 from mscr_planner.srv import Predict
 from nav_msgs.msg import Path
+from ros_bench_common import free_port, wait_for
 
 NODE = '/mscr_planner'
 FRAME = 'mscr_base'
 CORRECTIONS = 5
 STATUS = {v: k for k, v in vars(ReachTargetResult).items() if k.isupper() and isinstance(v, int)}
-
-
-def free_port():
-    with socket.socket() as s:
-        s.bind(('localhost', 0))
-        return s.getsockname()[1]
-
-
-def wait_for(what, predicate, seconds, poll=0.1):
-    deadline = time.time() + seconds
-    while time.time() < deadline:
-        try:
-            if predicate():
-                return
-        except Exception:  # the master or the node is not up yet
-            pass
-        time.sleep(poll)
-    sys.exit('ros_loop_bench: %s did not come up within %g s' % (what, seconds))
 
 
 def mm(values):

@@ -8,6 +8,7 @@
 #include <gsl/gsl_errno.h>
 #include <gtest/gtest.h>
 
+#include "default_values.h"
 #include "mscr/mscr_design.h"
 #include "parameters.h"
 #include "system.h"
@@ -18,30 +19,7 @@ using mscr_planner::checkParameters;
 using mscr_planner::NodeParameters;
 using mscr_planner::ParameterError;
 
-// config/default.yaml, as rosparam uploads it.
-XmlRpc::XmlRpcValue defaults()
-{
-  XmlRpc::XmlRpcValue v;
-  XmlRpc::XmlRpcValue phi;
-  phi.setSize(MSCR_DESIGN_DEFAULT_VOXELS);
-  for (int i = 0; i < MSCR_DESIGN_DEFAULT_VOXELS; ++i) {
-    const double x = mscr_design_default_phi[i];
-    if (x == std::floor(x))
-      phi[i] = static_cast<int>(x); // YAML's 0 and 1 are integers
-    else
-      phi[i] = x;
-  }
-  v["design"] = phi;
-  v["length"] = 0.03;
-  v["diameter"] = 0.003;
-  v["matrix_shear_modulus"] = 400000.0;
-  v["particle_magnetization"] = 640000.0;
-  v["elements"] = 100;
-  v["max_field"] = 0.08;
-  v["force_min"] = 0.1;
-  v["force_max"] = 0.4;
-  return v;
-}
+XmlRpc::XmlRpcValue defaults() { return defaultDesignValues(); }
 
 // The one line of the refusal, or "" when the values are accepted.
 std::string refusal(const XmlRpc::XmlRpcValue &values)

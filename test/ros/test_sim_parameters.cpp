@@ -9,6 +9,7 @@
 #include <gsl/gsl_errno.h>
 #include <gtest/gtest.h>
 
+#include "default_values.h"
 #include "mscr/mscr_design.h"
 #include "sim_parameters.h"
 
@@ -19,26 +20,7 @@ using mscr_planner::ParameterError;
 using mscr_sim::checkSimParameters;
 using mscr_sim::SimParameters;
 
-// config/default.yaml, as rosparam uploads it.
-XmlRpc::XmlRpcValue defaults()
-{
-  XmlRpc::XmlRpcValue v;
-  XmlRpc::XmlRpcValue phi;
-  phi.setSize(MSCR_DESIGN_DEFAULT_VOXELS);
-  for (int i = 0; i < MSCR_DESIGN_DEFAULT_VOXELS; ++i) {
-    const double x = mscr_design_default_phi[i];
-    if (x == std::floor(x))
-      phi[i] = static_cast<int>(x);  // YAML's 0 and 1 are integers
-    else
-      phi[i] = x;
-  }
-  v["design"] = phi;
-  v["length"] = 0.03;
-  v["diameter"] = 0.003;
-  v["elements"] = 100;
-  v["max_field"] = 0.08;
-  return v;
-}
+XmlRpc::XmlRpcValue defaults() { return defaultDesignValues(); }
 
 std::string refusal(const XmlRpc::XmlRpcValue& values)
 {

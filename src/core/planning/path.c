@@ -1033,11 +1033,12 @@ mscr_status mscr_path_plan_compute(const mscr_rod *rod, const mscr_path_start *s
   if (has_coils(s) && !(limit = mscr_field_limit_at_pose(s->system, s->clamp, s->clamp_rotation)))
     return mscr_why(MSCR_ENOMEM, why, why_size, "out of memory");
   const mscr_path_point *q = &start->at;
-  if (limit && q->field > mscr_field_cap(limit, p->max_field, q->field_angle, q->azimuth)) {
+  const double start_cap = limit ? mscr_field_cap(limit, p->max_field, q->field_angle, q->azimuth) : INFINITY;
+  if (q->field > start_cap) {
     mscr_field_limit_free(limit);
     return mscr_why(MSCR_ECURRENT, why, why_size,
                     "the start field %g T is beyond the coils of %s at the clamp: at most %g T along it", q->field,
-                    mscr_system_name(s->system), mscr_field_cap(limit, p->max_field, q->field_angle, q->azimuth));
+                    mscr_system_name(s->system), start_cap);
   }
   mscr_path_plan *plan = calloc(1, sizeof *plan);
   if (!plan) {

@@ -27,10 +27,7 @@ Run it after scripts/build.sh, with the devel space sourced:
 """
 import argparse
 import math
-import os
 import random
-import signal
-import subprocess
 import sys
 import time
 import xmlrpc.client
@@ -41,7 +38,7 @@ import rospy
 from mscr_planner.msg import FieldCommand
 from mscr_planner.srv import (Contact, ContactRequest, Plan, PlanRequest, Predict, PredictRequest, Reach, ReachRequest,
                               Workspace, WorkspaceRequest)
-from ros_bench_common import free_port, wait_for
+from ros_bench_common import launch_planner, own_master, stop, wait_for
 
 NODE = '/mscr_planner'
 MAX_FIELD = 0.08  # [T] the default design file's max_field; the targets are drawn below it
@@ -78,9 +75,7 @@ class Planner:
     """One roslaunch of planner.launch and persistent clients of its services."""
 
     def __init__(self, env, launch_args=()):
-        self.proc = subprocess.Popen(['roslaunch', 'mscr_planner', 'planner.launch'] + list(launch_args),
-                                     stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                                     env=env)
+        self.proc = launch_planner(env, *launch_args)
         master = rosgraph.Master('/ros_bench')
         # Poll the master directly (not rospy.wait_for_service, which sleeps in steps) so that the first call goes
         # out as soon as the node has advertised its services.
@@ -109,9 +104,7 @@ class Planner:
         for proxy in (self.reach, self.contact, self.predict, self.workspace):
             proxy.close()
         # SIGINT lets roslaunch stop the node; SIGKILL would leave it behind.
-        if self.proc.poll() is None:
-            self.proc.send_signal(signal.SIGINT)
-            self.proc.wait(timeout=60)
+        stop(self.proc, 60)
         # The next node takes the same name: wait until this one has left the master.
         wait_for('the old node to leave', lambda: not self.registered(), 30)
 
@@ -399,15 +392,13 @@ def main():
     parser.add_argument('--reach-only', action='store_true', help='part 2 only (reach and contact with the map)')
     args = parser.parse_args()
 
-    port = free_port()
-    env = dict(os.environ, ROS_MASTER_URI='http://localhost:%d' % port, ROS_HOSTNAME='localhost')
-    os.environ.update(env)
-    log = open(os.devnull, 'w')
-    core = subprocess.Popen(['roscore', '-p', str(port)], stdin=subprocess.DEVNULL, stdout=log, stderr=log, env=env)
+    with own_master('ros_bench') as env:
+        bench_all(env, args)
+
+
+def bench_all(env, args):
     planner = None
     try:
-        wait_for('the ROS master', lambda: rosgraph.Master('/ros_bench').is_online(), 30)
-        rospy.init_node('ros_bench', anonymous=True, disable_signals=True)
         if args.space_only:
             in_space(env, args)
             return
@@ -431,12 +422,8 @@ def main():
         in_space(env, args)
         paths(env, args)
     finally:
-        if planner is not None and planner.proc.poll() is None:
-            planner.proc.send_signal(signal.SIGINT)
-            planner.proc.wait(timeout=60)
-        if core.poll() is None:
-            core.send_signal(signal.SIGINT)
-            core.wait(timeout=30)
+        if planner is not None:
+            stop(planner.proc, 60)
 
 
 if __name__ == '__main__':

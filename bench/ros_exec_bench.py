@@ -16,21 +16,17 @@ Run it after scripts/build.sh, with the devel space sourced:
 """
 import argparse
 import math
-import os
 import random
-import signal
 import statistics
-import subprocess
 import sys
 import threading
 import time
 
 import actionlib
-import rosgraph
 import rospy
 from mscr_planner.msg import ExecuteFieldTrajectoryAction, ExecuteFieldTrajectoryGoal, FieldCommand
 from mscr_planner.srv import Plan, PlanRequest
-from ros_bench_common import free_port, wait_for
+from ros_bench_common import launch_planner, own_master, stop, wait_for
 
 NODE = '/mscr_planner'
 RATE = 100.0  # [Hz] ~command_rate's default
@@ -171,27 +167,14 @@ def main():
     parser.add_argument('--cancels', type=int, default=30, help='cancelled trajectories (default 30)')
     parser.add_argument('--seed', type=int, default=1, help='seed of the cancel times')
     args = parser.parse_args()
-    port = free_port()
-    env = dict(os.environ, ROS_MASTER_URI='http://localhost:%d' % port, ROS_HOSTNAME='localhost')
-    os.environ.update(env)
-    log = open(os.devnull, 'w')
-    core = subprocess.Popen(['roscore', '-p', str(port)], stdin=subprocess.DEVNULL, stdout=log, stderr=log, env=env)
-    planner = None
-    try:
-        wait_for('the ROS master', lambda: rosgraph.Master('/ros_exec_bench').is_online(), 30)
-        rospy.init_node('ros_exec_bench', anonymous=True, disable_signals=True)
-        planner = subprocess.Popen(['roslaunch', 'mscr_planner', 'planner.launch', 'workspace_map:=false'],
-                                   stdin=subprocess.DEVNULL, stdout=log, stderr=log, env=env)
-        bench = Bench()
-        streaming(bench, args.runs)
-        cancels(bench, args.cancels, random.Random(args.seed))
-    finally:
-        if planner is not None and planner.poll() is None:
-            planner.send_signal(signal.SIGINT)
-            planner.wait(timeout=60)
-        if core.poll() is None:
-            core.send_signal(signal.SIGINT)
-            core.wait(timeout=30)
+    with own_master('ros_exec_bench') as env:
+        planner = launch_planner(env, 'workspace_map:=false')
+        try:
+            bench = Bench()
+            streaming(bench, args.runs)
+            cancels(bench, args.cancels, random.Random(args.seed))
+        finally:
+            stop(planner, 60)
 
 
 if __name__ == '__main__':

@@ -22,21 +22,17 @@ bold, the tolerance dashed) into F, the README's figure (docs/loop_errors.svg).
 import argparse
 import collections
 import math
-import os
 import random
-import signal
 import statistics
-import subprocess
 import sys
 import time
 
 import actionlib
-import rosgraph
 import rospy
 from mscr_planner.msg import ReachTargetAction, ReachTargetGoal, ReachTargetResult
 from mscr_planner.srv import Predict
 from nav_msgs.msg import Path
-from ros_bench_common import free_port, wait_for
+from ros_bench_common import launch_planner, own_master, stop
 
 NODE = '/mscr_planner'
 FRAME = 'mscr_base'
@@ -172,28 +168,14 @@ def main():
                         help='keep the estimate from goal to goal (default: each goal from the model as designed)')
     parser.add_argument('--svg', help='also draw the errors against the moves into this SVG file')
     args = parser.parse_args()
-    port = free_port()
-    env = dict(os.environ, ROS_MASTER_URI='http://localhost:%d' % port, ROS_HOSTNAME='localhost')
-    os.environ.update(env)
-    log = open(os.devnull, 'w')
-    core = subprocess.Popen(['roscore', '-p', str(port)], stdin=subprocess.DEVNULL, stdout=log, stderr=log, env=env)
-    planner = None
-    try:
-        wait_for('the ROS master', lambda: rosgraph.Master('/ros_loop_bench').is_online(), 30)
-        rospy.init_node('ros_loop_bench', anonymous=True, disable_signals=True)
-        planner = subprocess.Popen(['roslaunch', 'mscr_planner', 'planner.launch', 'workspace_map:=false',
-                                    'world_frame:=', 'sim:=true', 'sim_stiffness_scale:=1.2',
-                                    'sim_magnetization_scale:=0.9', 'sim_field_offset:=0 0.001 0',
-                                    'sim_tip_noise:=0.0001', 'sim_latency:=0.02', 'sim_seed:=%d' % args.seed],
-                                   stdin=subprocess.DEVNULL, stdout=log, stderr=log, env=env)
-        run(args)
-    finally:
-        if planner is not None and planner.poll() is None:
-            planner.send_signal(signal.SIGINT)
-            planner.wait(timeout=60)
-        if core.poll() is None:
-            core.send_signal(signal.SIGINT)
-            core.wait(timeout=30)
+    with own_master('ros_loop_bench') as env:
+        planner = launch_planner(env, 'workspace_map:=false', 'world_frame:=', 'sim:=true', 'sim_stiffness_scale:=1.2',
+                                 'sim_magnetization_scale:=0.9', 'sim_field_offset:=0 0.001 0',
+                                 'sim_tip_noise:=0.0001', 'sim_latency:=0.02', 'sim_seed:=%d' % args.seed)
+        try:
+            run(args)
+        finally:
+            stop(planner, 60)
 
 
 if __name__ == '__main__':

@@ -10,6 +10,7 @@
 #include "mscr/mscr_material.h"
 #include "mscr/mscr_params.h"
 #include "mscr/mscr_rod.h"
+#include "mscr/mscr_system.h"
 
 /* The default design's rod with K = k elements, with the default material and parameters (p->elements = k) written
  * into *m and *p; NULL when it cannot be made. */
@@ -52,6 +53,28 @@ static inline void bench_print_times(const char *what, size_t k, double *t, int 
   qsort(t, (size_t)n, sizeof *t, bench_ascending);
   printf("  %-58s K=%-4zu median %8.3f ms   p90 %8.3f ms   (%d of %d safe)\n", what, k, 1e3 * t[n / 2],
          1e3 * t[(9 * n) / 10], safe, n);
+}
+
+/* The example navigation system config/systems/NAME.yaml of the source tree, with NAME_limits.yaml when with_limits
+ * is 1; NULL, after one line on stderr naming program and the file's error, when it cannot be read. The build passes
+ * the sources by their absolute paths, so the repository root is two levels above this file. */
+static inline mscr_system *bench_example_system(const char *name, int with_limits, const char *program)
+{
+  char root[1024], cal[1200], lim[1200], why[512] = "";
+  snprintf(root, sizeof root, "%s", __FILE__);
+  for (int up = 0; up < 2; ++up) {
+    char *slash = strrchr(root, '/');
+    if (slash)
+      *slash = '\0';
+    else
+      snprintf(root, sizeof root, ".");
+  }
+  snprintf(cal, sizeof cal, "%s/config/systems/%s.yaml", root, name);
+  snprintf(lim, sizeof lim, "%s/config/systems/%s_limits.yaml", root, name);
+  mscr_system *s = NULL;
+  if (mscr_system_load(cal, with_limits ? lim : NULL, &s, why, sizeof why) != MSCR_OK)
+    fprintf(stderr, "%s: %s\n", program, why);
+  return s;
 }
 
 #endif /* MSCR_BENCH_H */

@@ -9,47 +9,23 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "bench.h"
 #include "mscr/mscr_clock.h"
 #include "mscr/mscr_system.h"
 
 /* Calls per batch: long enough that the clock's resolution does not matter. */
 #define CALLS 2000
 
-static int by_value(const void *a, const void *b)
-{
-  const double x = *(const double *)a, y = *(const double *)b;
-  return (x > y) - (x < y);
-}
-
 static void report(const char *what, double *t, int n)
 {
-  qsort(t, (size_t)n, sizeof *t, by_value);
+  qsort(t, (size_t)n, sizeof *t, bench_ascending);
   printf("  %-62s median %8.3f us   p90 %8.3f us\n", what, 1e6 * t[n / 2], 1e6 * t[(9 * n) / 10]);
-}
-
-static const char *source_dir(void)
-{
-  /* The build passes this file by its absolute path; the repository root is two levels up. */
-  static char dir[1024];
-  snprintf(dir, sizeof dir, "%s", __FILE__);
-  for (int up = 0; up < 2; ++up) {
-    char *slash = strrchr(dir, '/');
-    if (!slash) return ".";
-    *slash = '\0';
-  }
-  return dir;
 }
 
 /* The example `name`, with its limits or without. */
 static mscr_system *load(const char *name, int with_limits)
 {
-  char cal[1200], lim[1200], why[512] = "";
-  snprintf(cal, sizeof cal, "%s/config/systems/%s.yaml", source_dir(), name);
-  snprintf(lim, sizeof lim, "%s/config/systems/%s_limits.yaml", source_dir(), name);
-  mscr_system *s = NULL;
-  if (mscr_system_load(cal, with_limits ? lim : NULL, &s, why, sizeof why) != MSCR_OK)
-    fprintf(stderr, "bench_system: %s\n", why);
-  return s;
+  return bench_example_system(name, with_limits, "bench_system");
 }
 
 /* CALLS points in the workspace (+-3 cm) and unit directions, fixed; and 99 % of the largest field along each

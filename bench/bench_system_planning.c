@@ -18,28 +18,7 @@
 
 enum { N_FIELDS = 6, N_ANGLES = 8, N_TARGETS = N_FIELDS * N_ANGLES, N_PATHS = 12 };
 
-static const char *source_dir(void)
-{
-  /* The build passes this file by its absolute path; the repository root is two levels up. */
-  static char dir[1024];
-  snprintf(dir, sizeof dir, "%s", __FILE__);
-  for (int up = 0; up < 2; ++up) {
-    char *slash = strrchr(dir, '/');
-    if (!slash) return ".";
-    *slash = '\0';
-  }
-  return dir;
-}
-
-static mscr_system *load(const char *name)
-{
-  char cal[1200], lim[1200], why[512] = "";
-  snprintf(cal, sizeof cal, "%s/config/systems/%s.yaml", source_dir(), name);
-  snprintf(lim, sizeof lim, "%s/config/systems/%s_limits.yaml", source_dir(), name);
-  mscr_system *s = NULL;
-  if (mscr_system_load(cal, lim, &s, why, sizeof why) != MSCR_OK) fprintf(stderr, "bench_system_planning: %s\n", why);
-  return s;
-}
+static mscr_system *load(const char *name) { return bench_example_system(name, 1, "bench_system_planning"); }
 
 static double median(double *t, int n)
 {

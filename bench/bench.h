@@ -5,6 +5,7 @@
 
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "mscr/mscr_design.h"
 #include "mscr/mscr_material.h"

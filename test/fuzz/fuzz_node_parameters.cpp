@@ -14,6 +14,7 @@
 #include <new>
 #include <string>
 
+#include "../ros/default_values.h"
 #include "fuzz_common.h"
 #include "mscr/mscr_design.h"
 #include "parameters.h"
@@ -126,24 +127,7 @@ XmlRpc::XmlRpcValue value(Input &in, int depth)
   }
 }
 
-// config/default.yaml as rosparam uploads it.
-XmlRpc::XmlRpcValue defaults()
-{
-  XmlRpc::XmlRpcValue v, phi;
-  phi.setSize(MSCR_DESIGN_DEFAULT_VOXELS);
-  for (int i = 0; i < MSCR_DESIGN_DEFAULT_VOXELS; ++i)
-    phi[i] = mscr_design_default_phi[i];
-  v["design"] = phi;
-  v["length"] = 0.03;
-  v["diameter"] = 0.003;
-  v["matrix_shear_modulus"] = 400000.0;
-  v["particle_magnetization"] = 640000.0;
-  v["elements"] = 100;
-  v["max_field"] = 0.08;
-  v["force_min"] = 0.1;
-  v["force_max"] = 0.4;
-  return v;
-}
+XmlRpc::XmlRpcValue defaults() { return defaultDesignValues(); }
 
 } // namespace
 

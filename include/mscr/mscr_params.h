@@ -17,7 +17,9 @@ extern "C" {
 /* The finite-difference scheme (docs/model.md, "Two discretisations"). Both have the same unknowns (an angle per
  * element), the same magnetic and positional sums, and the same cost; they differ in the joints' springs.
  *  - MSCR_SCHEME_PAPER: the paper's Eq. 9, joint i a spring EI_i / ds between element i - 1 (the clamp for i = 0)
- *    and element i. First order in 1/K: at K = 100 the default rod's tip is 0.2 to 0.7 mm from the continuum limit.
+ *    and element i. First order in 1/K: at K = 100 the tip is up to 0.31 mm (the default design) and 0.54 mm (a
+ *    uniform rod) from the continuum limit over 5 to 80 mT, against 3.6 and 1.3 um in the second-order scheme
+ *    (bench_accuracy, docs/model.md).
  *  - MSCR_SCHEME_SECOND_ORDER: the element angles are those of the elements' midpoints, so the spring between two
  *    midpoints is the series of the two half elements, l_{i-1} / (2 EI_{i-1}) + l_i / (2 EI_i), and the clamp's is
  *    half an element, l_0 / (2 EI_0). Second order in 1/K for the tip, the tip angle, the contact force and the

@@ -13,9 +13,13 @@
 struct mscr_rod3_work {
   size_t n;          /* the most elements it serves */
   /* The solver's: states of the sweep and of the continuation. */
-  double *rot;       /* 9 n: the sweep's rotations */
-  double *pts;       /* 3 (n + 2): the sweep's points */
-  double *prev_rot;  /* 9 n: the last accepted state's rotations */
+  double *rot;         /* 9 n: the sweep's rotations */
+  double *pts;         /* 3 (n + 1): the sweep's points, p_0 then each element's end */
+  double *prev_rot;    /* 9 n: the rotations of the Jacobian's sweeps */
+  double *pts_trial;   /* 3 (n + 1): their points */
+  double *joint;       /* 3 n: the joints' rotation vectors of the current sweep, the next one's first guesses */
+  double *joint_trial; /* 3 n: those of a trial sweep */
+  double *joint_saved; /* 3 n: those of the last accepted state */
   /* The verdict's. */
   double *hessian;   /* (3 n)^2 */
   double *verdict;   /* MSCR_ROD3_VERDICT_WORK(n) */

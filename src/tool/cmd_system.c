@@ -173,7 +173,7 @@ int cmd_field(const char *cmd, int argc, char **argv)
   int json = 0;
   option options[] = {
       flag(FLAG_SYSTEM, &system_path),
-      {.name = "--currents-A", .kind = TEXT, .value = &currents_text},
+      flag(FLAG_CURRENTS_A, &currents_text),
       flag(FLAG_AT_M, &at_text),
       flag(FLAG_JSON, &json),
   };

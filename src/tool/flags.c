@@ -29,6 +29,11 @@ static const option shared[FLAG_COUNT] = {
     [FLAG_LIMITS] = {.name = "--limits", .kind = TEXT},
     [FLAG_AT_M] = {.name = "--at-m", .kind = TEXT},
     [FLAG_CLAMP_AT_M] = {.name = "--clamp-at-m", .kind = TEXT},
+    /* The clamp's roll, pitch and yaw R,P,Y [deg] and one current per coil [A], read by navigation.h. */
+    [FLAG_CLAMP_RPY_DEG] = {.name = "--clamp-rpy-deg", .kind = TEXT},
+    [FLAG_CURRENTS_A] = {.name = "--currents-A", .kind = TEXT},
+    /* The uniform field's model even where a navigation system's field is known (for comparison). */
+    [FLAG_UNIFORM] = {.name = "--uniform", .kind = SWITCH},
     /* The voxels divide the elements (at most MSCR_ELEMENTS_MAX); a design space may allow fewer (its check says so).
      */
     [FLAG_VOXELS] = {.name = "--voxels", .kind = COUNT, .min = 1, .max = MSCR_ELEMENTS_MAX},

@@ -65,6 +65,9 @@ typedef enum {
   FLAG_LIMITS,
   FLAG_AT_M,
   FLAG_CLAMP_AT_M,
+  FLAG_CLAMP_RPY_DEG,
+  FLAG_CURRENTS_A,
+  FLAG_UNIFORM,
   /* design spaces */
   FLAG_VOXELS,
   FLAG_PHI_SET,

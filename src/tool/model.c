@@ -215,10 +215,16 @@ int field_command_open(const field_command *fc, int argc, char **argv, field_arg
   const char *field_flag = flag(fc->field, NULL).name;
   const option common[] = {MODEL_OPTIONS(&f->model), flag(fc->field, &f->field_mT), flag(FLAG_ANGLE_DEG, &f->angle_deg),
                            flag(FLAG_AZIMUTH_DEG, &f->azimuth_deg), flag(FLAG_JSON, &f->json)};
-  enum { N_COMMON = sizeof common / sizeof common[0], N_EXTRA_MAX = 4, N_OPTIONAL_MAX = 4 };
+  enum { N_COMMON = sizeof common / sizeof common[0], N_EXTRA_MAX = 4, N_OPTIONAL_MAX = 8 };
   option options[N_COMMON + 1 + N_EXTRA_MAX + N_OPTIONAL_MAX];
-  const char *required[2 + N_EXTRA_MAX + 1] = {field_flag, "--angle-deg"};
-  size_t n = 0, n_required = 2;
+  const char *const field_flags[2] = {field_flag, "--angle-deg"};
+  const char *required[2 + N_EXTRA_MAX + 1] = {NULL};
+  size_t n = 0, n_required = 0;
+  /* With field_unless the field's two flags are checked after parsing, in the same order and words. */
+  if (!fc->field_unless) {
+    required[n_required++] = field_flags[0];
+    required[n_required++] = field_flags[1];
+  }
   for (size_t i = 0; i < N_COMMON; i++)
     options[n++] = common[i];
   if (fc->draws) options[n++] = flag(FLAG_SVG, &f->svg);
@@ -230,6 +236,10 @@ int field_command_open(const field_command *fc, int argc, char **argv, field_arg
     options[n++] = fc->optional[i];
   command c = {.name = fc->name, .help = fc->help, .options = options, .n_options = n, .required = required};
   if (options_parse(&c, argc, argv, exit_code)) return 1;
+  f->field_given = option_given(&c, field_flag) || option_given(&c, "--angle-deg") || option_given(&c, "--azimuth-deg");
+  if (fc->field_unless && (!option_given(&c, fc->field_unless) || f->field_given))
+    for (size_t i = 0; i < 2; i++)
+      if (!option_given(&c, field_flags[i])) return *exit_code = cli_error(fc->name, "%s is required", field_flags[i]);
   char why[WHY_MAX];
   if (f->svg && check_writable(f->svg, why, sizeof why) != 0) return *exit_code = cli_error(fc->name, "--svg: %s", why);
   if ((*exit_code = model_open(fc->name, &f->model, m)) != 0) return 1;

@@ -138,6 +138,7 @@ typedef struct {
   const char *svg;                         /* --svg FILE, or NULL */
   int json;                                /* --json */
   double field, field_angle, azimuth;      /* [T], [rad], [rad]: the same in SI, set by field_command_open */
+  int field_given; /* set by field_command_open: 1 when the field's flag, --angle-deg or --azimuth-deg was given */
 } field_args;
 
 /* Such a command, by field name: {.name = "contact", .help = contact_help, .field = FLAG_B1_MT, .extra = &b2_row,
@@ -151,9 +152,14 @@ typedef struct {
   size_t n_extra;
   const option *optional; /* n_optional more flags, none required (the navigation system's of force) */
   size_t n_optional;
+  /* NULL, or one of the optional flags: when it is given and none of the field's flags (the field's, --angle-deg,
+   * --azimuth-deg) is, the field's flag and --angle-deg are not required (shape's --system, which may take the field
+   * from the coils' currents instead). */
+  const char *field_unless;
 } field_command;
 
-/* Parse argv against the flags of fc, require the field, --angle-deg and the extra flags, check that --svg can be
+/* Parse argv against the flags of fc, require the field, --angle-deg (unless fc->field_unless is given) and the extra
+ * flags, check that --svg can be
  * written, open the model and check the field against its maximum. 0 with m open, or nonzero when the command stops
  * with *exit_code (0 after --help, else after one error line; m closed). */
 int field_command_open(const field_command *fc, int argc, char **argv, field_args *f, model *m, int *exit_code);

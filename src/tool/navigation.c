@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "mscr/mscr_reach.h"
+#include "mscr/mscr_rod3.h"
 #include "mscr/mscr_space.h"
 
 #include "error.h"
@@ -28,17 +29,17 @@ int system_open(const char *cmd, const char *calibration, const char *limits, ms
 }
 
 /* Exactly three finite numbers within +-limit. */
-static int triple_parse(const char *cmd, const char *flag, const char *text, double limit, const char *unit,
-                        double out[3])
+static int triple_parse(const char *cmd, const char *flag, const char *text, const char *names, double limit,
+                        const char *unit, double out[3])
 {
   double x[3];
   size_t n;
   if (parse_list(text, x, 3, 3, &n) != 0)
-    return cli_error(cmd, "%s must be three finite decimal numbers X,Y,Z [%s] (got '%s')", flag, unit, text);
+    return cli_error(cmd, "%s must be three finite decimal numbers %s [%s] (got '%s')", flag, names, unit, text);
   for (int k = 0; k < 3; ++k)
     if (fabs(x[k]) > limit)
-      return cli_error(cmd, "%s %s is out of range (allowed: each of X,Y,Z within -%g to %g %s)", flag, text, limit,
-                       limit, unit);
+      return cli_error(cmd, "%s %s is out of range (allowed: each of %s within -%g to %g %s)", flag, text, names,
+                       limit, limit, unit);
   out[0] = x[0];
   out[1] = x[1];
   out[2] = x[2];
@@ -47,13 +48,13 @@ static int triple_parse(const char *cmd, const char *flag, const char *text, dou
 
 int point_parse(const char *cmd, const char *flag, const char *text, double p[3])
 {
-  return triple_parse(cmd, flag, text, POINT_LIMIT_M, "m", p);
+  return triple_parse(cmd, flag, text, "X,Y,Z", POINT_LIMIT_M, "m", p);
 }
 
 int field_vector_parse(const char *cmd, const char *flag, const char *text, double b[3])
 {
   double mT[3] = {0.0, 0.0, 0.0};
-  const int code = triple_parse(cmd, flag, text, FIELD_LIMIT_MT, "mT", mT);
+  const int code = triple_parse(cmd, flag, text, "X,Y,Z", FIELD_LIMIT_MT, "mT", mT);
   if (code) return code;
   for (int k = 0; k < 3; ++k)
     b[k] = mT[k] / MT_PER_T;
@@ -82,6 +83,37 @@ int currents_parse(const char *cmd, const char *flag, const char *text, const ms
     if (fabs(currents[k]) > CURRENT_LIMIT_A)
       return cli_error(cmd, "%s: the current %g A of %s is above the tool's limit %g A", flag, currents[k],
                        mscr_system_coil_name(s, k), CURRENT_LIMIT_A);
+  return 0;
+}
+
+int currents_check_limits(const char *cmd, const char *flag, const mscr_system *s, const double *currents)
+{
+  char line[WHY_MAX];
+  const size_t n = mscr_system_coil_count(s);
+  double power = 0.0;
+  for (size_t k = 0; k < n; ++k) {
+    const double limit = mscr_system_max_current(s, k);
+    if (fabs(currents[k]) > limit) {
+      snprintf(line, sizeof line, "%s: the current %g A of %s is beyond its limit %g A", flag, currents[k],
+               mscr_system_coil_name(s, k), limit);
+      return status_error(cmd, MSCR_ECURRENT, NULL, line);
+    }
+    power += mscr_system_coil_resistance(s, k) * currents[k] * currents[k];
+  }
+  const double max_power = mscr_system_max_power(s);
+  if (isfinite(max_power) && power > max_power) {
+    snprintf(line, sizeof line, "%s: the currents take %g W, beyond the power limit %g W of '%s'", flag, power,
+             max_power, mscr_system_name(s));
+    return status_error(cmd, MSCR_ECURRENT, NULL, line);
+  }
+  return 0;
+}
+
+int rpy_parse(const char *cmd, const char *flag, const char *text, double rpy_deg[3], double rotation[9])
+{
+  const int code = triple_parse(cmd, flag, text, "R,P,Y", ANGLE_LIMIT_DEG, "deg", rpy_deg);
+  if (code) return code;
+  mscr_rotation_rpy(radians(rpy_deg[0]), radians(rpy_deg[1]), radians(rpy_deg[2]), rotation);
   return 0;
 }
 

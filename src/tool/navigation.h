@@ -40,6 +40,17 @@ int field_vector_parse(const char *cmd, const char *flag, const char *text, doub
  * +-CURRENT_LIMIT_A. 0, or the exit code after one error line naming the flag (and, for a wrong count, the coils). */
 int currents_parse(const char *cmd, const char *flag, const char *text, const mscr_system *s, double *currents);
 
+/* Currents (one per coil of s) beyond s's limits: the first coil whose current is above its max_currents, or the power
+ * sum R_k I_k^2 above max_power. 0 when they keep every limit, or prints one line naming flag, the coil and its limit
+ * (or the power and its limit) and returns the exit code of MSCR_ECURRENT, the currents beyond the coils. */
+int currents_check_limits(const char *cmd, const char *flag, const mscr_system *s, const double *currents);
+
+/* The text of flag as the roll, pitch and yaw R,P,Y [deg] of a clamp: three finite numbers, each within
+ * +-ANGLE_LIMIT_DEG, into rpy_deg and their rotation (mscr_rotation_rpy: about the fixed x, y and z axes in that
+ * order) into rotation (row-major; it turns a vector of the clamp's frame into the system's). 0, or the exit code after
+ * one error line naming the flag. */
+int rpy_parse(const char *cmd, const char *flag, const char *text, double rpy_deg[3], double rotation[9]);
+
 /* The sentence of a point outside the calibration's Workspace_Dimensions into buf, or "" when p is inside. Returns
  * 1 when p is outside. */
 int workspace_warning(const mscr_system *s, const double p[3], char *buf, size_t size);

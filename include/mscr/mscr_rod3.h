@@ -21,6 +21,7 @@
 
 #include "mscr/mscr_params.h"
 #include "mscr/mscr_rod.h"
+#include "mscr/mscr_space.h"
 #include "mscr/mscr_state.h"
 #include "mscr/mscr_status.h"
 #include "mscr/mscr_system.h"
@@ -142,6 +143,58 @@ int mscr_rod3_stability(const mscr_rod *rod, const mscr_field3 *f, const mscr_st
 /* The energy E above [J] of state s in field f (the tip term with s->force for a pinned state): the quantity the
  * solvers make stationary. NaN when f is undefined at an element. */
 double mscr_rod3_energy(const mscr_rod *rod, const mscr_field3 *f, const mscr_state3 *s);
+
+/* Reach with currents: the coil currents (within their limits) whose 3-D step-1 tip, in the system's real field,
+ * lands on a target of the clamp's frame; and, with a press force, how far the same currents must rise together
+ * (B2 along the same direction of the currents) to press there with it.
+ *
+ * The unknowns are the field b at the clamp (clamp frame); the currents of b are the backward model's at the clamp
+ * (mscr_system_currents: unique for three coils, and for more the least-norm currents within the limits that make b
+ * there: the rule for redundant systems). The search starts at the uniform model's answer (mscr_space_reach, whose
+ * advance it keeps) and corrects b by Newton on the 3-D tip, with a Jacobian of forward differences of warm 3-D
+ * solves and a backtracking line search. */
+typedef struct {
+  const mscr_system *system;      /* the coils (not the ideal system) */
+  double clamp[3];                /* [m] the clamp in the system's frame */
+  double rotation[9];             /* the clamp's frame turned into the system's (row-major) */
+  mscr_space_reach_spec space;    /* the uniform reach that starts the search: its tolerance (also the 3-D one),
+                                     advances, shaft and press force; its reach.field_limit should be the system's at
+                                     the clamp (mscr_field_limit_at_pose) */
+  unsigned max_iterations;        /* Newton steps on b. Default 20. */
+} mscr_rod3_reach_spec;
+
+/* Fill s with the defaults: the identity rotation, the clamp at the origin, mscr_space_reach_spec_default. */
+void mscr_rod3_reach_spec_default(mscr_rod3_reach_spec *s, const mscr_material *m);
+
+typedef struct {
+  int reachable;                    /* 1 when the 3-D tip lands on the target within the tolerance */
+  int pressable;                    /* with a press force: 1 when the rise of the currents presses with it */
+  int stable;                       /* the 3-D answer's verdict (-1 when not computed) */
+  size_t n_currents;
+  double currents[MSCR_SYSTEM_COILS_MAX];       /* [A] of the answer (of the nearest tip when not reachable) */
+  double field_vector[3];           /* [T] b at the clamp, clamp frame */
+  double advance;                   /* [m] */
+  double tip[3];                    /* [m] the 3-D tip */
+  double distance;                  /* [m] from it to the target */
+  double uniform_tip[3];            /* [m] the uniform model's tip for the field at the clamp of the answer */
+  double uniform_error;             /* [m] between uniform_tip and tip */
+  double uniform_field_vector[3];   /* [T] the uniform model's answer to the same target */
+  double uniform_miss;              /* [m] how far the 3-D tip lands from the target with the uniform answer's
+                                       currents: the error a uniform planner would make */
+  double press_scale;               /* with a press force: the factor c >= 1 of the currents that presses with it (or
+                                       the largest within the limits) */
+  double press_currents[MSCR_SYSTEM_COILS_MAX]; /* [A] c currents */
+  double press_force[3];            /* [N] the wall's force on the tip at c */
+  unsigned solves;                  /* 3-D solves spent */
+} mscr_rod3_reach_result;
+
+/* MSCR_OK when reachable (and pressable with a press force); MSCR_EUNREACHABLE with the nearest tip found (the
+ * uniform model's status when it finds no answer); MSCR_ECURRENT when the currents the target needs break a limit (the
+ * nearest tip within them); MSCR_EUNATTAINABLE when reachable but no rise within the limits presses with the force;
+ * MSCR_EFIELD when the field is undefined on the rod; MSCR_EINVAL with a sentence for the ideal system, a non-finite
+ * target or clamp, or what mscr_space_reach refuses. Allocates its work. */
+mscr_status mscr_rod3_reach(const mscr_rod *rod, const double target[3], const mscr_rod3_reach_spec *s,
+                            const mscr_params *p, mscr_rod3_reach_result *result, char *why, size_t why_size);
 
 #ifdef __cplusplus
 }

@@ -1,0 +1,344 @@
+/* Reach with currents: the coil currents whose 3-D tip, in the system's real field, lands on the target, started at
+ * the uniform model's answer; and the rise of the same currents that presses there with a force. */
+#include <math.h>
+#include <string.h>
+
+#include "mscr/mscr_rod3.h"
+#include "mscr/mscr_shape.h"
+#include "mscr/mscr_scratch.h"
+#include "why.h"
+
+void mscr_rod3_reach_spec_default(mscr_rod3_reach_spec *s, const mscr_material *m)
+{
+  static const double identity[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  memset(s, 0, sizeof *s);
+  memcpy(s->rotation, identity, sizeof s->rotation);
+  mscr_space_reach_spec_default(&s->space, m);
+  s->max_iterations = 20;
+}
+
+/* What one search holds: the advanced rod, its work and states, the field of the current currents. */
+typedef struct {
+  const mscr_rod *rod;
+  const mscr_rod3_reach_spec *spec;
+  const mscr_params *p;
+  mscr_rod3_work *w;
+  mscr_state3 *state, *trial;
+  mscr_field3_system field, trial_field;
+  mscr_field3 f, tf;
+  size_t n;
+  unsigned solves;
+  int undefined;
+} search;
+
+/* The currents of the clamp field b (clamp frame) into fs; MSCR_ECURRENT beyond the limits. */
+static mscr_status currents_of(const search *sr, const double b[3], mscr_field3_system *fs)
+{
+  const double *r = sr->spec->rotation;
+  const double bs[3] = {r[0] * b[0] + r[1] * b[1] + r[2] * b[2], r[3] * b[0] + r[4] * b[1] + r[5] * b[2],
+                        r[6] * b[0] + r[7] * b[1] + r[8] * b[2]};
+  double current[MSCR_SYSTEM_COILS_MAX];
+  const mscr_status st = mscr_system_currents(sr->spec->system, sr->spec->clamp, bs, 0, current, NULL, NULL, 0);
+  if (st != MSCR_OK) return st;
+  mscr_field3_system_set(fs, sr->spec->system, sr->spec->clamp, sr->spec->rotation, current);
+  return MSCR_OK;
+}
+
+/* The 3-D tip for the clamp field b, warm from the accepted state when there is one (trial state and field). */
+static mscr_status tip_of(search *sr, const double b[3], int warm, double tip[3])
+{
+  mscr_status st = currents_of(sr, b, &sr->trial_field);
+  if (st != MSCR_OK) return st;
+  sr->solves++;
+  st = mscr_rod3_solve(sr->rod, &sr->tf, warm ? sr->state : NULL, warm ? &sr->f : NULL, sr->p, sr->w, sr->trial, NULL,
+                       0);
+  if (st != MSCR_OK && warm) {
+    /* A step that crosses a fold of the warm branch: the ramp from zero, as a rising field would take the rod. */
+    sr->solves++;
+    st = mscr_rod3_solve(sr->rod, &sr->tf, NULL, NULL, sr->p, sr->w, sr->trial, NULL, 0);
+  }
+  if (st == MSCR_EFIELD) sr->undefined = 1;
+  if (st != MSCR_OK) return st;
+  memcpy(tip, sr->trial->tip, 3 * sizeof *tip);
+  return MSCR_OK;
+}
+
+static double dist3(const double a[3], const double b[3])
+{
+  return sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
+}
+
+/* Accept the trial as the current state. */
+static void accept(search *sr)
+{
+  mscr_state3_copy(sr->state, sr->trial);
+  sr->field = sr->trial_field;
+}
+
+static int solve3x3(const double a[9], const double rhs[3], double x[3])
+{
+  const double det = a[0] * (a[4] * a[8] - a[5] * a[7]) - a[1] * (a[3] * a[8] - a[5] * a[6]) +
+                     a[2] * (a[3] * a[7] - a[4] * a[6]);
+  if (!(fabs(det) > 0.0) || !isfinite(det)) return 0;
+  for (int c = 0; c < 3; c++) {
+    double m[9];
+    memcpy(m, a, sizeof m);
+    for (int r = 0; r < 3; r++)
+      m[3 * r + c] = rhs[r];
+    x[c] = (m[0] * (m[4] * m[8] - m[5] * m[7]) - m[1] * (m[3] * m[8] - m[5] * m[6]) +
+            m[2] * (m[3] * m[7] - m[4] * m[6])) /
+           det;
+  }
+  return 1;
+}
+
+/* Newton on b from b0: the accepted state and field are left at the best b found (*best its distance). */
+static mscr_status newton_b(search *sr, const double target[3], double b[3], double *best)
+{
+  const double tol = sr->spec->space.reach.tolerance;
+  double tip[3];
+  mscr_status st = tip_of(sr, b, 0, tip);
+  if (st != MSCR_OK) return st;
+  accept(sr);
+  double d = dist3(tip, target);
+  mscr_status last = MSCR_OK;
+  for (unsigned it = 0; it < sr->spec->max_iterations && d > tol; it++) {
+    double jac[9];
+    const double bn = sqrt(b[0] * b[0] + b[1] * b[1] + b[2] * b[2]);
+    for (int j = 0; j < 3; j++) {
+      double bj[3] = {b[0], b[1], b[2]}, tj[3];
+      const double h = 1e-6 * (bn > 0.0 ? bn : 1e-3);
+      bj[j] += h;
+      st = tip_of(sr, bj, 1, tj);
+      if (st == MSCR_ECURRENT) {
+        bj[j] = b[j] - h;
+        st = tip_of(sr, bj, 1, tj);
+        if (st != MSCR_OK) return st;
+        for (int a = 0; a < 3; a++)
+          jac[3 * a + j] = (tip[a] - tj[a]) / h;
+        continue;
+      }
+      if (st != MSCR_OK) return st;
+      for (int a = 0; a < 3; a++)
+        jac[3 * a + j] = (tj[a] - tip[a]) / h;
+    }
+    const double rhs[3] = {target[0] - tip[0], target[1] - tip[1], target[2] - tip[2]};
+    double db[3];
+    if (!solve3x3(jac, rhs, db)) break;
+    /* Backtracking: a step may not turn the field by more than a quarter of its size at once. */
+    const double dn = sqrt(db[0] * db[0] + db[1] * db[1] + db[2] * db[2]);
+    double lambda = dn > 0.25 * bn && bn > 0.0 ? 0.25 * bn / dn : 1.0;
+    int accepted = 0;
+    for (int ls = 0; ls < 10; ls++, lambda *= 0.5) {
+      double bt[3] = {b[0] + lambda * db[0], b[1] + lambda * db[1], b[2] + lambda * db[2]}, tt[3];
+      st = tip_of(sr, bt, 1, tt);
+      if (st == MSCR_ECURRENT) {
+        last = MSCR_ECURRENT;
+        continue;
+      }
+      if (st != MSCR_OK) return st;
+      const double dt = dist3(tt, target);
+      if (dt < d) {
+        memcpy(b, bt, sizeof bt);
+        memcpy(tip, tt, sizeof tt);
+        d = dt;
+        accept(sr);
+        accepted = 1;
+        break;
+      }
+    }
+    if (!accepted) break;
+  }
+  *best = d;
+  return d <= tol ? MSCR_OK : (last == MSCR_ECURRENT ? MSCR_ECURRENT : MSCR_EUNREACHABLE);
+}
+
+/* The largest factor c of the currents within the limits (per coil, and the power). */
+static double largest_scale(const mscr_system *s, const double *currents, size_t n)
+{
+  double c = INFINITY, power = 0.0;
+  for (size_t k = 0; k < n; k++) {
+    const double limit = mscr_system_max_current(s, k);
+    if (currents[k] != 0.0 && isfinite(limit)) c = fmin(c, limit / fabs(currents[k]));
+    const double r = mscr_system_coil_resistance(s, k);
+    if (isfinite(r)) power += r * currents[k] * currents[k];
+  }
+  const double pmax = mscr_system_max_power(s);
+  if (isfinite(pmax) && power > 0.0) c = fmin(c, sqrt(pmax / power));
+  return c;
+}
+
+/* The wall's force on the pinned tip when the currents rise by c: a contact continuation from the step-1 state. */
+static mscr_status press_at(search *sr, const mscr_state3 *start, const mscr_field3 *f1, double c, double force[3])
+{
+  sr->trial_field = sr->field;
+  for (size_t k = 0; k < sr->n; k++)
+    sr->trial_field.currents[k] = c * sr->field.currents[k];
+  sr->solves++;
+  const mscr_status st = mscr_rod3_contact(sr->rod, &sr->tf, start, f1, sr->p, sr->w, sr->trial, NULL, 0);
+  if (st != MSCR_OK) return st;
+  memcpy(force, sr->trial->force, 3 * sizeof *force);
+  return MSCR_OK;
+}
+
+static double norm3(const double v[3]) { return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
+
+/* Press: the c in [1, c_max] with |F(c)| = F, by regula falsi (Illinois) on |F| - F. */
+static mscr_status press(search *sr, mscr_state3 *start, double want, mscr_rod3_reach_result *out)
+{
+  mscr_field3 f1 = {mscr_field3_system_eval, &sr->field};
+  const mscr_field3_system saved = sr->field;
+  const double c_max = largest_scale(sr->spec->system, sr->field.currents, sr->n);
+  double hi = isfinite(c_max) ? c_max : 1e3, force[3];
+  mscr_status st = press_at(sr, start, &f1, hi, force);
+  sr->field = saved;
+  if (st != MSCR_OK) return st;
+  double f_hi = norm3(force) - want, f_lo = -want, lo = 1.0;
+  out->press_scale = hi;
+  memcpy(out->press_force, force, sizeof out->press_force);
+  if (f_hi < 0.0) return MSCR_EUNATTAINABLE;
+  int side = 0;
+  for (int it = 0; it < 60; it++) {
+    const double c = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
+    st = press_at(sr, start, &f1, c, force);
+    sr->field = saved;
+    if (st != MSCR_OK) return st;
+    const double fc = norm3(force) - want;
+    out->press_scale = c;
+    memcpy(out->press_force, force, sizeof out->press_force);
+    if (fabs(fc) <= 1e-9 * want || hi - lo <= 1e-12 * hi) return MSCR_OK;
+    if ((fc > 0.0) == (f_hi > 0.0)) {
+      hi = c;
+      f_hi = fc;
+      if (side == 1) f_lo *= 0.5;
+      side = 1;
+    } else {
+      lo = c;
+      f_lo = fc;
+      if (side == -1) f_hi *= 0.5;
+      side = -1;
+    }
+  }
+  return MSCR_OK;
+}
+
+mscr_status mscr_rod3_reach(const mscr_rod *rod, const double target[3], const mscr_rod3_reach_spec *s,
+                            const mscr_params *p, mscr_rod3_reach_result *out, char *why, size_t why_size)
+{
+  if (!rod || !target || !s || !p || !out) return mscr_why(MSCR_EINVAL, why, why_size, "missing argument");
+  memset(out, 0, sizeof *out);
+  if (!s->system || mscr_system_is_ideal(s->system))
+    return mscr_why(MSCR_EINVAL, why, why_size, "reach with currents needs a system of coils, not the ideal one");
+  for (int a = 0; a < 3; a++)
+    if (!isfinite(target[a]) || !isfinite(s->clamp[a]))
+      return mscr_why(MSCR_EINVAL, why, why_size, "the target and the clamp must be finite");
+  /* The uniform model's answer: its field and advance start the search. */
+  mscr_space_reach_result u;
+  mscr_space_reach_spec us = s->space;
+  us.press_force = 0.0;
+  mscr_status st = mscr_space_reach(rod, target, &us, p, &u, why, why_size);
+  if (st == MSCR_EINVAL || st == MSCR_EFIELD || st == MSCR_ENOMEM) return st;
+  memcpy(out->uniform_field_vector, u.field_vector, sizeof out->uniform_field_vector);
+  out->advance = u.advance;
+  mscr_rod *adv = NULL;
+  st = mscr_rod_advance(rod, &s->space.shaft, u.advance, &adv, why, why_size);
+  if (st != MSCR_OK) return st;
+  const size_t n = adv->n_elements, np = mscr_space_centerline_points(adv);
+  search sr = {adv, s, p, mscr_rod3_work_alloc(n), mscr_state3_alloc(n, np), mscr_state3_alloc(n, np), {0}, {0},
+               {0}, {0}, mscr_system_coil_count(s->system), 0, 0};
+  mscr_state3 *start = mscr_state3_alloc(n, np);
+  mscr_scratch *scratch = mscr_scratch_alloc(n);
+  mscr_state *planar = mscr_state_alloc(n);
+  if (!sr.w || !sr.state || !sr.trial || !start || !scratch || !planar) {
+    st = mscr_why(MSCR_ENOMEM, why, why_size, "out of memory");
+    goto done;
+  }
+  sr.f.eval = sr.tf.eval = mscr_field3_system_eval;
+  sr.f.context = &sr.field;
+  sr.tf.context = &sr.trial_field;
+  out->n_currents = sr.n;
+  /* The uniform answer's miss in the real field. */
+  double b[3];
+  memcpy(b, u.field_vector, sizeof b);
+  double best = INFINITY;
+  st = newton_b(&sr, target, b, &best);
+  if (st == MSCR_EFIELD || sr.undefined) {
+    st = mscr_why(MSCR_EFIELD, why, why_size, "the system's field is not defined (or not finite) on the rod");
+    goto done;
+  }
+  if (sr.solves == 0 || (st != MSCR_OK && st != MSCR_EUNREACHABLE && st != MSCR_ECURRENT && st != MSCR_EMAXITER)) {
+    if (st == MSCR_ECURRENT)
+      mscr_why(st, why, why_size, "the uniform model's answer already needs currents beyond the limits");
+    goto done;
+  }
+  {
+    /* The uniform answer's own miss: its field's 3-D tip (the first solve of the search). */
+    mscr_field3_system uf;
+    if (currents_of(&sr, u.field_vector, &uf) == MSCR_OK) {
+      mscr_field3 f = {mscr_field3_system_eval, &uf};
+      /* Warm from the answer, whose field is near; from zero when that crosses a fold. */
+      sr.solves++;
+      mscr_status su = mscr_rod3_solve(adv, &f, sr.state, &sr.f, p, sr.w, sr.trial, NULL, 0);
+      if (su != MSCR_OK) {
+        sr.solves++;
+        su = mscr_rod3_solve(adv, &f, NULL, NULL, p, sr.w, sr.trial, NULL, 0);
+      }
+      out->uniform_miss = su == MSCR_OK ? dist3(sr.trial->tip, target) : NAN;
+    }
+  }
+  out->reachable = st == MSCR_OK;
+  out->stable = sr.state->stable;
+  memcpy(out->currents, sr.field.currents, sizeof out->currents);
+  memcpy(out->tip, sr.state->tip, sizeof out->tip);
+  out->distance = best;
+  {
+    /* b of the answer in the clamp's frame: R^T B_sys(clamp) of its currents. */
+    double bb[3], g[9];
+    const double x0[3] = {0, 0, 0};
+    mscr_field3_system_eval(&sr.field, x0, bb, g);
+    memcpy(out->field_vector, bb, sizeof bb);
+    double strength, psi, alpha;
+    mscr_space_field_of_vector(bb, &strength, &psi, &alpha);
+    mscr_params pu = *p;
+    pu.max_field = fmax(p->max_field, strength);
+    if (mscr_shape_solve(adv, strength, psi, &pu, scratch, planar) == MSCR_OK) {
+      mscr_space_from_plane(planar->tip_x, planar->tip_y, alpha, out->uniform_tip);
+      out->uniform_error = dist3(out->uniform_tip, out->tip);
+    } else {
+      out->uniform_tip[0] = out->uniform_tip[1] = out->uniform_tip[2] = NAN;
+      out->uniform_error = NAN;
+    }
+  }
+  if (st == MSCR_ECURRENT) {
+    mscr_why(st, why, why_size, "the target needs currents beyond the limits; the nearest tip within them is %.3g mm away",
+             1e3 * best);
+    goto done;
+  }
+  if (st != MSCR_OK) {
+    mscr_why(MSCR_EUNREACHABLE, why, why_size, "the 3-D tip comes no nearer the target than %.3g mm", 1e3 * best);
+    st = MSCR_EUNREACHABLE;
+    goto done;
+  }
+  if (s->space.press_force > 0.0) {
+    mscr_state3_copy(start, sr.state);
+    st = press(&sr, start, s->space.press_force, out);
+    for (size_t k = 0; k < sr.n; k++)
+      out->press_currents[k] = out->press_scale * sr.field.currents[k];
+    out->pressable = st == MSCR_OK;
+    if (st == MSCR_EUNATTAINABLE)
+      mscr_why(st, why, why_size, "raising the currents to their limits presses with %.4g N at most",
+               norm3(out->press_force));
+    else if (st != MSCR_OK)
+      mscr_why(st, why, why_size, "the pressed state could not be followed (%s)", mscr_strerror(st));
+  }
+done:
+  out->solves = sr.solves;
+  mscr_state_free(planar);
+  mscr_scratch_free(scratch);
+  mscr_state3_free(start);
+  mscr_state3_free(sr.trial);
+  mscr_state3_free(sr.state);
+  mscr_rod3_work_free(sr.w);
+  mscr_rod_free(adv);
+  return st;
+}

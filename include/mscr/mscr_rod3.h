@@ -160,7 +160,7 @@ typedef struct {
   mscr_space_reach_spec space;    /* the uniform reach that starts the search: its tolerance (also the 3-D one),
                                      advances, shaft and press force; its reach.field_limit should be the system's at
                                      the clamp (mscr_field_limit_at_pose) */
-  unsigned max_iterations;        /* Newton steps on b. Default 20. */
+  unsigned max_iterations;        /* Newton steps on b. Default 30. */
 } mscr_rod3_reach_spec;
 
 /* Fill s with the defaults: the identity rotation, the clamp at the origin, mscr_space_reach_spec_default. */

@@ -14,7 +14,7 @@ void mscr_rod3_reach_spec_default(mscr_rod3_reach_spec *s, const mscr_material *
   memset(s, 0, sizeof *s);
   memcpy(s->rotation, identity, sizeof s->rotation);
   mscr_space_reach_spec_default(&s->space, m);
-  s->max_iterations = 20;
+  s->max_iterations = 30;
 }
 
 /* What one search holds: the advanced rod, its work and states, the field of the current currents. */
@@ -125,9 +125,10 @@ static mscr_status newton_b(search *sr, const double target[3], double b[3], dou
     const double rhs[3] = {target[0] - tip[0], target[1] - tip[1], target[2] - tip[2]};
     double db[3];
     if (!solve3x3(jac, rhs, db)) break;
-    /* Backtracking: a step may not turn the field by more than a quarter of its size at once. */
+    /* Backtracking, from a step no longer than the field itself: the reachable set of one advance is a thin shell,
+     * across which the tip moves little for a large change of the field, so that Newton's steps across it are long. */
     const double dn = sqrt(db[0] * db[0] + db[1] * db[1] + db[2] * db[2]);
-    double lambda = dn > 0.25 * bn && bn > 0.0 ? 0.25 * bn / dn : 1.0;
+    double lambda = dn > bn && bn > 0.0 ? bn / dn : 1.0;
     int accepted = 0;
     for (int ls = 0; ls < 10; ls++, lambda *= 0.5) {
       double bt[3] = {b[0] + lambda * db[0], b[1] + lambda * db[1], b[2] + lambda * db[2]}, tt[3];

@@ -550,7 +550,14 @@ static mscr_status solve(const mscr_rod *rod, const mscr_field3 *f, const mscr_s
                       field.bad[0], field.bad[1], field.bad[2], out->scale);
     return mscr_why(MSCR_EMAXITER, why, why_size, "the continuation stopped at %.3g of the field", out->scale);
   }
-  /* VERDICT */
+  if (p->check_out_of_plane) {
+    double lo = NAN;
+    out->stable = mscr_rod3_stability(rod, f, out, w, &lo);
+    out->min_eigen = lo;
+    if (out->stable < 0)
+      return mscr_why(MSCR_EFIELD, why, why_size, "the field is not defined near the rod, where its stability is "
+                                                  "judged");
+  }
   return MSCR_OK;
 }
 

@@ -18,8 +18,11 @@
 #include "mscr/mscr_path.h"
 #include "mscr/mscr_reach.h"
 #include "mscr/mscr_rod.h"
+#include "mscr/mscr_rod3.h"
 #include "mscr/mscr_score.h"
 #include "mscr/mscr_shape.h"
+#include "mscr/mscr_space.h"
+#include "mscr/mscr_system.h"
 #include "mscr/mscr_workspace_map.h"
 #include "mscr_test.h"
 
@@ -212,12 +215,102 @@ static void test_catheter(size_t k)
   mscr_rod_free(rod);
 }
 
+/* The example three-coil system of the source tree (the build passes this file by its absolute path, three levels
+ * below the root), without limits. */
+static mscr_system *three_coils(void)
+{
+  char path[1200], why[256] = "";
+  snprintf(path, sizeof path, "%s", __FILE__);
+  for (int up = 0; up < 3; ++up) {
+    char *slash = strrchr(path, '/');
+    if (slash) *slash = '\0';
+  }
+  strncat(path, "/config/systems/three_coils.yaml", sizeof path - strlen(path) - 1);
+  mscr_system *s = NULL;
+  if (mscr_system_load(path, NULL, &s, why, sizeof why) != MSCR_OK) {
+    fprintf(stderr, "test_scratch: %s\n", why);
+    exit(2);
+  }
+  return s;
+}
+
+/* A field that is not defined anywhere beyond x = 10 mm: the solve stops there with MSCR_EFIELD. */
+static int nan_beyond(void *context, const double p[3], double b[3], double g[9])
+{
+  const double *b0 = context;
+  memcpy(b, b0, 3 * sizeof *b);
+  memset(g, 0, 9 * sizeof *g);
+  if (p[0] > 0.01) b[1] = NAN;
+  return 0;
+}
+
+/* The 3-D solvers with their work and states allocated beforehand: step 1 from zero in a uniform field and in the
+ * coils' field, warm started to 1 % more current, step 2 from there and from a pinned state, on the plain rod and on
+ * an advanced one, with the verdict (the default) and a field that turns NaN on the way. */
+static void test_rod3(size_t k)
+{
+  mscr_material m;
+  mscr_material_default(&m);
+  mscr_params p;
+  mscr_params_default(&p);
+  p.elements = k;
+  p.scheme = MSCR_SCHEME_SECOND_ORDER;
+  mscr_rod *plain = NULL, *soft = NULL;
+  mscr_shaft shaft;
+  mscr_shaft_default(&shaft, &m);
+  if (mscr_rod_from_design(&m, OPTIMUM, 10, &p, &plain, NULL, 0) != MSCR_OK ||
+      mscr_rod_advance(plain, &shaft, 0.005, &soft, NULL, 0) != MSCR_OK)
+    exit(2);
+  mscr_system *sys = three_coils();
+  const double clamp[3] = {-0.015, 0.0, 0.0};
+  double b[3], currents[3];
+  mscr_space_field_vector(0.02, 100.0 * M_PI / 180.0, 0.3, b);
+  if (mscr_system_currents(sys, clamp, b, 0, currents, NULL, NULL, 0) != MSCR_OK) exit(2);
+  mscr_field3_system coils, coils_up, coils_pressed, coils_more;
+  mscr_field3_system_set(&coils, sys, clamp, NULL, currents);
+  coils_up = coils_pressed = coils_more = coils;
+  for (int c = 0; c < 3; c++) {
+    coils_up.currents[c] *= 1.01;
+    coils_pressed.currents[c] *= 1.3;
+    coils_more.currents[c] *= 1.4;
+  }
+  mscr_field3_uniform uniform = {{b[0], b[1], b[2]}};
+  const mscr_field3 fu = {mscr_field3_uniform_eval, &uniform}, fc = {mscr_field3_system_eval, &coils},
+                    fc_up = {mscr_field3_system_eval, &coils_up},
+                    fc_pressed = {mscr_field3_system_eval, &coils_pressed},
+                    fc_more = {mscr_field3_system_eval, &coils_more}, fnan = {nan_beyond, b};
+  const mscr_rod *rods[2] = {plain, soft};
+  for (int r = 0; r < 2; r++) {
+    const mscr_rod *rod = rods[r];
+    const size_t n = rod->n_elements, np = mscr_space_centerline_points(rod);
+    mscr_rod3_work *w = mscr_rod3_work_alloc(n);
+    mscr_state3 *s1 = mscr_state3_alloc(n, np), *s2 = mscr_state3_alloc(n, np), *s3 = mscr_state3_alloc(n, np);
+    if (!w || !s1 || !s2 || !s3) exit(2);
+    char why[256];
+    CHECK_NO_ALLOC(mscr_rod3_solve(rod, &fu, NULL, NULL, &p, w, s1, why, sizeof why), MSCR_OK);
+    CHECK_NO_ALLOC(mscr_rod3_solve(rod, &fc, NULL, NULL, &p, w, s1, why, sizeof why), MSCR_OK);
+    CHECK_NO_ALLOC(mscr_rod3_solve(rod, &fc_up, s1, &fc, &p, w, s2, why, sizeof why), MSCR_OK);
+    CHECK_NO_ALLOC(mscr_rod3_contact(rod, &fc_pressed, s1, &fc, &p, w, s3, why, sizeof why), MSCR_OK);
+    CHECK_NO_ALLOC(mscr_rod3_contact(rod, &fc_more, s3, &fc_pressed, &p, w, s3, why, sizeof why), MSCR_OK);
+    CHECK_NO_ALLOC(mscr_rod3_solve(rod, &fnan, NULL, NULL, &p, w, s2, why, sizeof why), MSCR_EFIELD);
+    mscr_state3_free(s1);
+    mscr_state3_free(s2);
+    mscr_state3_free(s3);
+    mscr_rod3_work_free(w);
+  }
+  mscr_system_free(sys);
+  mscr_rod_free(soft);
+  mscr_rod_free(plain);
+}
+
 int main(void)
 {
   gsl_set_error_handler_off();
   test_counters_work();
   test_catheter(100);
   test_catheter(400);
+  test_rod3(100);
+  test_rod3(400);
   for (size_t k = 100; k <= 400; k *= 4) {
     test_design(OPTIMUM, k);
     test_design(TIP_MAGNET, k);

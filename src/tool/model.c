@@ -236,7 +236,8 @@ int field_command_open(const field_command *fc, int argc, char **argv, field_arg
     options[n++] = fc->optional[i];
   command c = {.name = fc->name, .help = fc->help, .options = options, .n_options = n, .required = required};
   if (options_parse(&c, argc, argv, exit_code)) return 1;
-  f->field_given = option_given(&c, field_flag) || option_given(&c, "--angle-deg") || option_given(&c, "--azimuth-deg");
+  f->field_given = option_given(&c, field_flag) || option_given(&c, "--angle-deg");
+  f->azimuth_given = option_given(&c, "--azimuth-deg");
   if (fc->field_unless && (!option_given(&c, fc->field_unless) || f->field_given))
     for (size_t i = 0; i < 2; i++)
       if (!option_given(&c, field_flags[i])) return *exit_code = cli_error(fc->name, "%s is required", field_flags[i]);

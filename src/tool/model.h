@@ -138,7 +138,9 @@ typedef struct {
   const char *svg;                         /* --svg FILE, or NULL */
   int json;                                /* --json */
   double field, field_angle, azimuth;      /* [T], [rad], [rad]: the same in SI, set by field_command_open */
-  int field_given; /* set by field_command_open: 1 when the field's flag, --angle-deg or --azimuth-deg was given */
+  /* Set by field_command_open: 1 when the field's flag or --angle-deg was given (then both were), 1 when
+   * --azimuth-deg was. */
+  int field_given, azimuth_given;
 } field_args;
 
 /* Such a command, by field name: {.name = "contact", .help = contact_help, .field = FLAG_B1_MT, .extra = &b2_row,
@@ -152,9 +154,9 @@ typedef struct {
   size_t n_extra;
   const option *optional; /* n_optional more flags, none required (the navigation system's of force) */
   size_t n_optional;
-  /* NULL, or one of the optional flags: when it is given and none of the field's flags (the field's, --angle-deg,
-   * --azimuth-deg) is, the field's flag and --angle-deg are not required (shape's --system, which may take the field
-   * from the coils' currents instead). */
+  /* NULL, or one of the optional flags: when it is given and neither the field's flag nor --angle-deg is, those two
+   * are not required (shape's --system, which may take the field from the coils' currents instead; the command
+   * then reads field_args.field_given). */
   const char *field_unless;
 } field_command;
 

@@ -15,6 +15,10 @@
 int shape_system_check(const char *cmd, const shape_system_args *a)
 {
   if (a->plan.system) return 0;
+  /* --limits and --clamp-at-m by plan_system_open's rule, which without --system loads nothing. */
+  plan_system ps;
+  const int code = plan_system_open(cmd, &a->plan, &ps);
+  if (code) return code;
   if (a->rpy) return cli_error(cmd, "--clamp-rpy-deg needs --system");
   if (a->currents) return cli_error(cmd, "--currents-A needs --system");
   if (a->uniform) return cli_error(cmd, "--uniform needs --system (without it the field is uniform)");
@@ -147,9 +151,10 @@ static int shape_currents(const char *cmd, const field_args *fa, const shape_sys
 
 int shape_in_system(const char *cmd, const field_args *fa, model *m, const shape_system_args *a)
 {
-  if (a->currents && fa->field_given)
+  if (a->currents && (fa->field_given || fa->azimuth_given))
     return cli_error(cmd, "give either --currents-A or the field at the clamp (--field-mT, --angle-deg, "
                           "--azimuth-deg), not both");
+  if (!a->currents && fa->azimuth_given && !fa->field_given) return cli_error(cmd, "--field-mT is required");
   if (!a->currents && !fa->field_given)
     return cli_error(cmd, "with --system, the currents (--currents-A I1,I2,...) or the field at the clamp "
                           "(--field-mT B --angle-deg PSI) are required");

@@ -196,6 +196,27 @@ typedef struct {
 mscr_status mscr_rod3_reach(const mscr_rod *rod, const double target[3], const mscr_rod3_reach_spec *s,
                             const mscr_params *p, mscr_rod3_reach_result *result, char *why, size_t why_size);
 
+/* Following a path of currents in 3-D: the state follows its equilibrium while the currents change linearly from
+ * the state's to `to` (the coils' field is linear in them), in steps of at most max_step of the leg, each judged by
+ * the full Hessian. Where the followed state loses stability (the verdict turns, or the branch ends: a fold) the rod
+ * snaps; the first loss is located by bisection to `resolution` of the leg. */
+typedef struct {
+  double fraction;        /* [1] how far along the leg the state got: 1, or the last stable point before a snap */
+  int snapped;            /* 1 when the followed state lost stability on the leg */
+  int fold;               /* with snapped: 1 when the branch ended (a fold), 0 when the verdict turned */
+  double snap_fraction;   /* [1] with snapped: the first point found unstable (or past the fold) */
+  unsigned solves;        /* 3-D solves spent */
+} mscr_rod3_follow_result;
+
+/* Follow state (a step-1 equilibrium in the field `from`) along the leg from from's currents to the N currents `to`,
+ * at the same clamp; state receives the end (or the last stable state before the snap). max_step and resolution in
+ * (0, 1]. MSCR_OK when the leg was followed to its end without a snap; MSCR_EUNSAFE with the snap in result;
+ * MSCR_EFIELD when the field is undefined on the rod; MSCR_EINVAL with a sentence for bad steps, a pinned state or
+ * non-finite currents. Allocates nothing: w serves the solves, and spare holds one more state of the rod's size. */
+mscr_status mscr_rod3_follow(const mscr_rod *rod, const mscr_field3_system *from, const double *to, double max_step,
+                             double resolution, const mscr_params *p, mscr_rod3_work *w, mscr_state3 *state,
+                             mscr_state3 *spare, mscr_rod3_follow_result *result, char *why, size_t why_size);
+
 #ifdef __cplusplus
 }
 #endif

@@ -2,9 +2,9 @@
  * field exactly uniform, -c_1 z per source, so the 3-D follower must agree with the planar model's symmetries: a field
  * that turns within the bending plane from psi = 170 to 190 deg along a straight line of currents crosses the clamp's
  * axis (antiparallel) halfway, and the state bent toward +psi is stable in the plane beyond it but unstable out of it
- * from the crossing on (SPEC, "Beyond the plane"): the follower snaps at 0.5 of the leg, to its resolution, and the state it
- * keeps is the planar state just before the crossing. A leg that stays on one side ends where a fresh solve of its
- * end field does, without a snap. Refusals. */
+ * from the crossing on (SPEC, "Beyond the plane"): the follower snaps at 0.5 of the leg, to its resolution, and the
+ * state it keeps is stable. A leg that stays on one side ends where a fresh solve of its end field does, without a
+ * snap. Refusals. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>

@@ -353,27 +353,102 @@ static void reflect_both(double *h, size_t size, const double *v, double tau, si
 
 /* Cholesky of the m x m symmetric block a (leading dimension ld, lower triangle read and overwritten): 1 when it is
  * positive definite. *min_pivot receives the smallest pivot of its LDL^T (the squares of L's diagonal), or the first
- * that is not positive. */
-static int cholesky(double *a, size_t m, size_t ld, double *min_pivot)
+ * that is not positive. Left-looking, four rows by two columns at a time (each row of L already computed is read once for four),
+ * and within the envelope: L keeps the lower triangle's leading zeros of every row, so that a banded matrix (the free
+ * rod in a uniform field) factors in O(m). first is scratch of m doubles. */
+static int cholesky(double *a, size_t m, size_t ld, double *first, double *min_pivot)
 {
-  double lo = INFINITY;
   for (size_t i = 0; i < m; i++) {
-    double *ri = a + i * ld;
-    for (size_t j = 0; j <= i; j++) {
+    const double *row = a + i * ld;
+    size_t f = 0;
+    while (f < i && row[f] == 0.0)
+      f++;
+    first[i] = (double)f;
+  }
+  double lo = INFINITY;
+  for (size_t i0 = 0; i0 < m; i0 += 4) {
+    const size_t rows = m - i0 < 4 ? m - i0 : 4;
+    size_t from = i0;
+    for (size_t r = 0; r < rows; r++)
+      if ((size_t)first[i0 + r] < from) from = (size_t)first[i0 + r];
+    double *ri[4];
+    for (size_t r = 0; r < 4; r++)
+      ri[r] = a + (i0 + (r < rows ? r : 0)) * ld;
+    /* The columns j before the block, two at a time: L_rj = (a_rj - sum_q L_rq L_jq) / L_jj. */
+    size_t j = from;
+    for (; j + 1 < i0; j += 2) {
+      const double *rj = a + j * ld, *rk = rj + ld;
+      const size_t fj = (size_t)first[j] < (size_t)first[j + 1] ? (size_t)first[j] : (size_t)first[j + 1];
+      const size_t q0 = fj > from ? fj : from;
+      double s0 = ri[0][j], s1 = ri[1][j], s2 = ri[2][j], s3 = ri[3][j];
+      double t0 = ri[0][j + 1], t1 = ri[1][j + 1], t2 = ri[2][j + 1], t3 = ri[3][j + 1];
+      for (size_t q = q0; q < j; q++) {
+        const double l = rj[q], u = rk[q], x0 = ri[0][q], x1 = ri[1][q], x2 = ri[2][q], x3 = ri[3][q];
+        s0 -= x0 * l;
+        s1 -= x1 * l;
+        s2 -= x2 * l;
+        s3 -= x3 * l;
+        t0 -= x0 * u;
+        t1 -= x1 * u;
+        t2 -= x2 * u;
+        t3 -= x3 * u;
+      }
+      const double d = rj[j], e = rk[j], dk = rk[j + 1];
+      s0 /= d;
+      s1 /= d;
+      s2 /= d;
+      s3 /= d;
+      ri[0][j] = s0;
+      ri[0][j + 1] = (t0 - s0 * e) / dk;
+      if (rows > 1) {
+        ri[1][j] = s1;
+        ri[1][j + 1] = (t1 - s1 * e) / dk;
+      }
+      if (rows > 2) {
+        ri[2][j] = s2;
+        ri[2][j + 1] = (t2 - s2 * e) / dk;
+      }
+      if (rows > 3) {
+        ri[3][j] = s3;
+        ri[3][j + 1] = (t3 - s3 * e) / dk;
+      }
+    }
+    for (; j < i0; j++) {
       const double *rj = a + j * ld;
-      double sum = ri[j];
-      for (size_t q = 0; q < j; q++)
-        sum -= ri[q] * rj[q];
-      if (j < i) {
-        ri[j] = sum / rj[j];
-        continue;
+      const size_t q0 = (size_t)first[j] > from ? (size_t)first[j] : from;
+      double s0 = ri[0][j], s1 = ri[1][j], s2 = ri[2][j], s3 = ri[3][j];
+      for (size_t q = q0; q < j; q++) {
+        const double l = rj[q];
+        s0 -= ri[0][q] * l;
+        s1 -= ri[1][q] * l;
+        s2 -= ri[2][q] * l;
+        s3 -= ri[3][q] * l;
       }
-      if (!(sum > 0.0)) {
-        *min_pivot = sum;
-        return 0;
+      const double d = rj[j];
+      ri[0][j] = s0 / d;
+      if (rows > 1) ri[1][j] = s1 / d;
+      if (rows > 2) ri[2][j] = s2 / d;
+      if (rows > 3) ri[3][j] = s3 / d;
+    }
+    /* The block's own triangle. */
+    for (size_t r = 0; r < rows; r++) {
+      double *row = ri[r];
+      for (size_t c = 0; c <= r; c++) {
+        const double *rc = ri[c];
+        double sum = row[i0 + c];
+        for (size_t q = from; q < i0 + c; q++)
+          sum -= row[q] * rc[q];
+        if (c < r) {
+          row[i0 + c] = sum / rc[i0 + c];
+          continue;
+        }
+        if (!(sum > 0.0)) {
+          *min_pivot = sum;
+          return 0;
+        }
+        lo = fmin(lo, sum);
+        row[i0 + r] = sqrt(sum);
       }
-      lo = fmin(lo, sum);
-      ri[i] = sqrt(sum);
     }
   }
   *min_pivot = lo;
@@ -487,7 +562,7 @@ int mscr_rod3_stability(const mscr_rod *rod, const mscr_field3 *f, const mscr_st
     return 1;
   }
   double pivot;
-  const int stable = cholesky(h + rank * size + rank, size - rank, size, &pivot);
+  const int stable = cholesky(h + rank * size + rank, size - rank, size, y, &pivot);
   if (min_eigen) *min_eigen = pivot;
   return stable;
 }

@@ -60,6 +60,18 @@ check_py "abs(math.sqrt(sum(t * t for t in j['tip_tangent'])) - 1) <= 1e-12 and 
   "uniform system: the tip's tangent is a unit vector; the uniform answer is stable"
 save u3
 
+# Every rod of the planar solvers: a soft or rigid shaft (its points in the centreline), the paper's scheme.
+for rod in "--advance-m 0.01" "--advance-m 0.01 --shaft-rigid" "--scheme paper --elements 20"; do
+  # shellcheck disable=SC2086
+  run shape "${D[@]}" $rod --system "$UNIFORM" --currents-A 12,-9,6 --json
+  save rod3
+  # shellcheck disable=SC2086
+  run shape "${D[@]}" $rod --system "$UNIFORM" --currents-A 12,-9,6 --uniform --json
+  save rod3_uniform
+  check rod3,rod3_uniform "rod3['uniform_error_m'] <= 1e-9 * $LENGTH and len(rod3['centerline']) == len(rod3_uniform['centerline']) and all(abs(a - b) <= 1e-9 * $LENGTH for a, b in zip(sum(rod3['centerline'], []), sum(rod3_uniform['centerline'], [])))" \
+    "uniform system, $rod: the 3-D centreline is the uniform one"
+done
+
 # The same field by the field's flags: the uniform answer is mscr shape's of those flags, bit for bit.
 run shape "${D[@]}" --field-mT 20 --angle-deg 60 --azimuth-deg 30 --json
 save plain

@@ -287,7 +287,7 @@ static comparison compare(const mscr_rod *rod, const mscr_field3 *f, const mscr_
   return out;
 }
 
-/* ---- rods and planar states --------------------------------------------------------------------------------------- */
+/* ------------------------------------------------------------------------------------------------------------------ */
 
 static const double OPTIMUM[10] = MSCR_TEST_DEFAULT_DESIGN;
 static const double UNIFORM[10] = {0.2, 0.2, 0.2, 0.2, 0.2, 0.2, 0.2, 0.2, 0.2, 0.2};
@@ -316,7 +316,7 @@ static mscr_rod *make_rod(const double *phi, size_t k, mscr_scheme scheme, doubl
   return advanced;
 }
 
-/* ---- the Hessian against brute force ------------------------------------------------------------------------------ */
+/* ------------------------------------------------------------------------------------------------------------------ */
 
 /* Turn every link of s by a random rotation of about `size` rad (rigid joints stay rigid). */
 static void perturb(const mscr_rod *rod, mscr_state3 *s, double size)
@@ -350,8 +350,10 @@ static void test_hessian(void)
     mscr_scheme scheme;
     double advance;
     int rigid_shaft;
-  } rods[] = {{OPTIMUM, MSCR_SCHEME_PAPER, 0.0, 0},        {MAGNETS, MSCR_SCHEME_PAPER, 0.0, 0},
-              {STIFF_ROOT, MSCR_SCHEME_SECOND_ORDER, 0.0, 0}, {OPTIMUM, MSCR_SCHEME_SECOND_ORDER, 0.004, 0},
+  } rods[] = {{OPTIMUM, MSCR_SCHEME_PAPER, 0.0, 0},
+              {MAGNETS, MSCR_SCHEME_PAPER, 0.0, 0},
+              {STIFF_ROOT, MSCR_SCHEME_SECOND_ORDER, 0.0, 0},
+              {OPTIMUM, MSCR_SCHEME_SECOND_ORDER, 0.004, 0},
               {TIP_MAGNET, MSCR_SCHEME_PAPER, 0.005, 1}};
   size_t compared = 0, stable = 0, unstable = 0;
   for (size_t r = 0; r < sizeof rods / sizeof rods[0]; r++) {
@@ -384,8 +386,8 @@ static void test_hessian(void)
             s->force[a] = pinned ? 2e-3 * uniform_random() : 0.0;
           const comparison c = compare(rod, &f, s, w);
           if (getenv("MSCR_TEST_VERBOSE"))
-            fprintf(stderr, "rod %zu field %d away %d pinned %d: error %.2g energy %.2g eig %.3g %.3g verdict %d\n",
-                    r, field, away, pinned, c.error, c.energy_error, c.eig[0], c.eig[1], c.verdict);
+            fprintf(stderr, "rod %zu field %d away %d pinned %d: error %.2g energy %.2g eig %.3g %.3g verdict %d\n", r,
+                    field, away, pinned, c.error, c.energy_error, c.eig[0], c.eig[1], c.verdict);
           CHECK_MSG(c.error < 1e-6, "rod %zu field %d away %d pinned %d: Hessian error %.3g", r, field, away, pinned,
                     c.error);
           CHECK_MSG(c.energy_error < 1e-12, "energy error %.3g", c.energy_error);
@@ -447,9 +449,9 @@ static void agree(const mscr_rod *rod, const mscr_state *planar, mscr_rod3_work 
     double pivot;
     const int v = mscr_rod3_stability(rod, &f, s, w, &pivot);
     const int expected = planar->stable_in_plane && planar->stable_out_of_plane;
-    CHECK_MSG(v == expected, "%s, %g T at %g deg, azimuth %g: verdict %d (pivot %.3g), planar %d (in %d, out %d)",
-              what, planar->field, planar->field_angle / DEG, azimuths[a], v, pivot, expected,
-              planar->stable_in_plane, planar->stable_out_of_plane);
+    CHECK_MSG(v == expected, "%s, %g T at %g deg, azimuth %g: verdict %d (pivot %.3g), planar %d (in %d, out %d)", what,
+              planar->field, planar->field_angle / DEG, azimuths[a], v, pivot, expected, planar->stable_in_plane,
+              planar->stable_out_of_plane);
     CHECK(v == 1 ? pivot > 0.0 : pivot <= 0.0);
     t->states++;
     t->stable += v == 1;
@@ -490,7 +492,8 @@ static void test_planar_verdicts(mscr_scheme scheme)
         for (size_t a = 0; a < sizeof angles / sizeof angles[0]; a++) {
           CHECK_STATUS(mscr_shape_solve(rod, fields[f], angles[a] * DEG, &p, sw, s1), MSCR_OK);
           agree(rod, s1, w, s, &t, "ramp");
-          if (fields[f] < 0.08 && mscr_contact_solve(rod, s1, 0.08, &p, sw, s2) == MSCR_OK) agree(rod, s2, w, s, &t, "pinned");
+          if (fields[f] < 0.08 && mscr_contact_solve(rod, s1, 0.08, &p, sw, s2) == MSCR_OK)
+            agree(rod, s2, w, s, &t, "pinned");
         }
       mscr_rod3_work_free(w);
       mscr_state3_free(s);

@@ -188,8 +188,9 @@ long mscr_rod3_hessian(const mscr_rod *rod, const mscr_field3 *f, const mscr_sta
         if (mscr_rod3_field_at(f, xp, bp, gp) || mscr_rod3_field_at(f, xm, bm, gm)) return -1;
         /* d/dx_c of sum_r t_r dB_r / dx_a. */
         for (int a = 0; a < 3; a++)
-          hm[3 * a + c] = am * (t[0] * (gp[a] - gm[a]) + t[1] * (gp[3 + a] - gm[3 + a]) +
-                                t[2] * (gp[6 + a] - gm[6 + a])) / (2.0 * step);
+          hm[3 * a + c] = am *
+                          (t[0] * (gp[a] - gm[a]) + t[1] * (gp[3 + a] - gm[3 + a]) + t[2] * (gp[6 + a] - gm[6 + a])) /
+                          (2.0 * step);
       }
       for (int a = 0; a < 3; a++)
         for (int c = a + 1; c < 3; c++)
@@ -228,7 +229,8 @@ long mscr_rod3_hessian(const mscr_rod *rod, const mscr_field3 *f, const mscr_sta
       /* -(am l / 2) T^T (G + G^T) T - l^2 T^T (S + am H / 4) T. */
       for (int a = 0; a < 3; a++)
         for (int c = 0; c < 3; c++)
-          m[3 * a + c] = 0.5 * am * len * (g[3 * a + c] + g[3 * c + a]) + len * len * (suffix[3 * a + c] + 0.25 * hm[3 * a + c]);
+          m[3 * a + c] =
+              0.5 * am * len * (g[3 * a + c] + g[3 * c + a]) + len * len * (suffix[3 * a + c] + 0.25 * hm[3 * a + c]);
       add_atmb(tm, m, tm, -1.0, block);
       add_block(hessian, ld, li, li, block);
     }
@@ -353,9 +355,9 @@ static void reflect_both(double *h, size_t size, const double *v, double tau, si
 
 /* Cholesky of the m x m symmetric block a (leading dimension ld, lower triangle read and overwritten): 1 when it is
  * positive definite. *min_pivot receives the smallest pivot of its LDL^T (the squares of L's diagonal), or the first
- * that is not positive. Left-looking, four rows by two columns at a time (each row of L already computed is read once for four),
- * and within the envelope: L keeps the lower triangle's leading zeros of every row, so that a banded matrix (the free
- * rod in a uniform field) factors in O(m). first is scratch of m doubles. */
+ * that is not positive. Left-looking, four rows by two columns at a time (each row of L already computed is read once
+ * for four), and within the envelope: L keeps the lower triangle's leading zeros of every row, so that a banded matrix
+ * (the free rod in a uniform field) factors in O(m). first is scratch of m doubles. */
 static int cholesky(double *a, size_t m, size_t ld, double *first, double *min_pivot)
 {
   for (size_t i = 0; i < m; i++) {

@@ -2,13 +2,16 @@
  *  1. In a uniform field, with either scheme, its equilibria are the planar solvers' states rotated into the field's
  *     bending plane (mscr_shape_solve, mscr_contact_solve, mscr_space_centerline): every centreline point and every
  *     element's rotation to 1e-9 of the length, and the wall's force likewise, on designs with rigid magnets, a uniform
- *     rod and advanced shafts, for fields of 5 to 80 mT of several angles and azimuths.
+ *     rod and advanced shafts, for fields of 5 to 80 mT of several angles and azimuths. The clamp's joint carries the
+ *     loads' force and moment, and the verdict is the planar one.
  *  2. In a linear gradient field of a real system's size (20 mT, 0.3 T/m) it matches a brute-force solve of the
- *     discrete energy written here from its definition (below), free and pinned.
+ *     discrete energy written here from its definition (below), free and pinned, and the clamp's loads are the sum of
+ *     the elements' forces and torques.
  *  3. In the field of the example three-coil system its tip converges at second order in 1/K (the paper's scheme at
- *     first order), towards the same continuum limit.
- *  4. A field callback that is undefined somewhere gives MSCR_EFIELD with a sentence and, in out, an equilibrium that
- *     is one (of the field's fraction out->scale); wrong sizes give MSCR_EINVAL with a sentence.
+ *     first order), and both tend to the same limit.
+ *  4. A field callback that is undefined somewhere gives MSCR_EFIELD with a sentence and, in out, the last
+ *     equilibrium (of the field's fraction out->scale < 1), never what out held before; wrong sizes give MSCR_EINVAL
+ *     with a sentence.
  *  5. A warm start from a nearby field's state gives the state that a solve from zero gives.
  *
  * The brute force knows nothing of the solver: its unknowns are the joints' rotation vectors k_i (R_i = R_{i-1}

@@ -592,6 +592,61 @@ static void test_neutral_mode(void)
   mscr_rod_free(rod);
 }
 
+/* Equilibria of the 3-D solvers in linear and quadratic fields (the field's change along the rod bends it out of
+ * every plane and twists it), free and pinned: the verdict is the sign of the brute force's smallest eigenvalue (on the
+ * pin's tangent space), and the solvers carry it. */
+static void test_solver_states(void)
+{
+  const size_t k = 10;
+  size_t compared = 0;
+  const mscr_scheme schemes[] = {MSCR_SCHEME_PAPER, MSCR_SCHEME_SECOND_ORDER};
+  for (size_t sc = 0; sc < 2; sc++)
+    for (int quadratic = 0; quadratic < 2; quadratic++)
+      for (int trial = 0; trial < 3; trial++) {
+        mscr_rod *rod = make_rod(trial == 2 ? MAGNETS : OPTIMUM, k, schemes[sc], trial == 1 ? 0.004 : 0.0, 0);
+        const size_t n = rod->n_elements;
+        mscr_params p;
+        mscr_params_default(&p);
+        p.elements = k;
+        p.scheme = schemes[sc];
+        mscr_state3 *s = mscr_state3_alloc(n, mscr_space_centerline_points(rod));
+        mscr_state3 *pinned = mscr_state3_alloc(n, mscr_space_centerline_points(rod));
+        mscr_rod3_work *w = mscr_rod3_work_alloc(n);
+        poly_field pf, stronger;
+        poly_random(&pf, 0.02, quadratic);
+        stronger = pf;
+        for (int a = 0; a < 3; a++)
+          stronger.b0[a] *= 2.0;
+        const mscr_field3 f = {poly_eval, &pf}, f2 = {poly_eval, &stronger};
+        char why[256] = "";
+        const mscr_status st = mscr_rod3_solve(rod, &f, NULL, NULL, &p, w, s, why, sizeof why);
+        CHECK_MSG(st == MSCR_OK, "solve: %s", why);
+        if (st == MSCR_OK) {
+          comparison c = compare(rod, &f, s, w);
+          if (getenv("MSCR_TEST_VERBOSE"))
+            fprintf(stderr, "solver %zu %d %d: error %.2g eig %.3g %.3g verdict %d (the solver's %d)\n", sc, quadratic,
+                    trial, c.error, c.eig[0], c.eig[1], c.verdict, s->stable);
+          CHECK_MSG(c.error < 1e-6, "Hessian error %.3g", c.error);
+          CHECK(fabs(c.eig[0]) > 1e-6 && c.verdict == (c.eig[0] > 0.0) && s->stable == c.verdict);
+          compared++;
+          if (mscr_rod3_contact(rod, &f2, s, &f, &p, w, pinned, why, sizeof why) == MSCR_OK) {
+            c = compare(rod, &f2, pinned, w);
+            if (getenv("MSCR_TEST_VERBOSE"))
+              fprintf(stderr, "  pinned: error %.2g eig %.3g %.3g verdict %d (the solver's %d)\n", c.error, c.eig[0],
+                      c.eig[1], c.verdict, pinned->stable);
+            CHECK_MSG(c.error < 1e-6, "pinned: Hessian error %.3g", c.error);
+            CHECK(fabs(c.eig[0]) > 1e-6 && c.verdict == (c.eig[0] > 0.0) && pinned->stable == c.verdict);
+            compared++;
+          }
+        }
+        mscr_rod3_work_free(w);
+        mscr_state3_free(s);
+        mscr_state3_free(pinned);
+        mscr_rod_free(rod);
+      }
+  CHECK_MSG(compared >= 18, "%zu states compared", compared);
+}
+
 /* A field undefined beyond some x: the energy is NaN and the verdict -1 with a NaN pivot when an element's midpoint
  * lies there, or a point of the differences of its gradient; a work too small or a state of another rod is -1. */
 static void test_undefined(void)
@@ -633,6 +688,7 @@ int main(void)
   gsl_set_error_handler_off();
   test_hessian();
   test_neutral_mode();
+  test_solver_states();
   test_undefined();
   test_planar_verdicts(MSCR_SCHEME_PAPER);
   test_planar_verdicts(MSCR_SCHEME_SECOND_ORDER);

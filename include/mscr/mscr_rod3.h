@@ -217,6 +217,25 @@ mscr_status mscr_rod3_follow(const mscr_rod *rod, const mscr_field3_system *from
                              double resolution, const mscr_params *p, mscr_rod3_work *w, mscr_state3 *state,
                              mscr_state3 *spare, mscr_rod3_follow_result *result, char *why, size_t why_size);
 
+/* Press with currents: from a step-1 state in a system's field, the factor c >= 1 of its currents (the field rising
+ * along the same direction of the currents) whose pinned state presses on the wall with a force of the given size. */
+typedef struct {
+  int pressable;                            /* 1 when some c within the limits presses with the force */
+  double scale;                             /* c: the answer, or the largest within the limits when it falls short */
+  double currents[MSCR_SYSTEM_COILS_MAX];   /* [A] c times the start's */
+  double force[3];                          /* [N] the wall's force on the tip at c */
+  unsigned solves;                          /* 3-D contact solves spent */
+} mscr_rod3_press_result;
+
+/* From `start` (a step-1 state in the field `from`), the c in [1, c_max] with |F(c)| = force [N] > 0 by regula falsi
+ * (Illinois) on contact solves from start, c_max the largest factor within the coils' current and power limits (1000
+ * without limits). pressed receives the pinned state at c. MSCR_OK; MSCR_EUNATTAINABLE when even c_max presses with
+ * less (result at c_max); MSCR_EMAXITER or MSCR_EFIELD when a contact solve fails (its status); MSCR_EINVAL with a
+ * sentence for a force that is not positive and finite, a pinned start or mismatched sizes. Allocates nothing. */
+mscr_status mscr_rod3_press(const mscr_rod *rod, const mscr_field3_system *from, const mscr_state3 *start,
+                            double force, const mscr_params *p, mscr_rod3_work *w, mscr_state3 *pressed,
+                            mscr_rod3_press_result *result, char *why, size_t why_size);
+
 #ifdef __cplusplus
 }
 #endif

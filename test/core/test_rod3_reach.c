@@ -165,6 +165,15 @@ static void check_round_trip(fixture *fx, const char *name, const mscr_material 
     top = fmax(top, fabs(r.press_currents[k]) / mscr_system_max_current(s, k));
   CHECK_NEAR(top, 1.0, 1e-12);
 
+  /* mscr_rod3_press's refusals. */
+  mscr_rod3_press_result pr;
+  CHECK_STATUS(mscr_rod3_press(fx->rod, &fs, fx->state, NAN, &fx->p, fx->w, fx->pressed, &pr, why, sizeof why),
+               MSCR_EINVAL);
+  CHECK_STATUS(mscr_rod3_press(fx->rod, &fs, fx->state, -1.0, &fx->p, fx->w, fx->pressed, &pr, why, sizeof why),
+               MSCR_EINVAL);
+  CHECK_STATUS(mscr_rod3_press(fx->rod, &fs, fx->pressed, 0.001, &fx->p, fx->w, fx->state, &pr, why, sizeof why),
+               MSCR_EINVAL);
+
   mscr_field_limit_free(limit);
   mscr_state_free(planar);
   mscr_scratch_free(sc);

@@ -169,45 +169,55 @@ static double largest_scale(const mscr_system *s, const double *currents, size_t
   return c;
 }
 
-/* The wall's force on the pinned tip when the currents rise by c: a contact continuation from the step-1 state. */
-static mscr_status press_at(search *sr, const mscr_state3 *start, const mscr_field3 *f1, double c, double force[3])
+static double norm3(const double v[3]) { return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
+
+/* |F| - want at the factor c: a contact continuation from the step-1 state. */
+static mscr_status press_at(const mscr_rod *rod, const mscr_field3_system *from, const mscr_state3 *start, double c,
+                            const mscr_params *p, mscr_rod3_work *w, mscr_state3 *pressed,
+                            mscr_rod3_press_result *r)
 {
-  sr->trial_field = sr->field;
-  for (size_t k = 0; k < sr->n; k++)
-    sr->trial_field.currents[k] = c * sr->field.currents[k];
-  sr->solves++;
-  const mscr_status st = mscr_rod3_contact(sr->rod, &sr->tf, start, f1, sr->p, sr->w, sr->trial, NULL, 0);
+  mscr_field3_system raised = *from;
+  const size_t n = mscr_system_coil_count(from->system);
+  for (size_t k = 0; k < n; k++)
+    raised.currents[k] = c * from->currents[k];
+  const mscr_field3 f1 = {mscr_field3_system_eval, (void *)from}, f2 = {mscr_field3_system_eval, &raised};
+  r->solves++;
+  const mscr_status st = mscr_rod3_contact(rod, &f2, start, &f1, p, w, pressed, NULL, 0);
   if (st != MSCR_OK) return st;
-  memcpy(force, sr->trial->force, 3 * sizeof *force);
+  r->scale = c;
+  memcpy(r->currents, raised.currents, sizeof r->currents);
+  memcpy(r->force, pressed->force, sizeof r->force);
   return MSCR_OK;
 }
 
-static double norm3(const double v[3]) { return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
-
-/* Press: the c in [1, c_max] with |F(c)| = F, by regula falsi (Illinois) on |F| - F. */
-static mscr_status press(search *sr, mscr_state3 *start, double want, mscr_rod3_reach_result *out)
+mscr_status mscr_rod3_press(const mscr_rod *rod, const mscr_field3_system *from, const mscr_state3 *start,
+                            double force, const mscr_params *p, mscr_rod3_work *w, mscr_state3 *pressed,
+                            mscr_rod3_press_result *r, char *why, size_t why_size)
 {
-  mscr_field3 f1 = {mscr_field3_system_eval, &sr->field};
-  const mscr_field3_system saved = sr->field;
-  const double c_max = largest_scale(sr->spec->system, sr->field.currents, sr->n);
-  double hi = isfinite(c_max) ? c_max : 1e3, force[3];
-  mscr_status st = press_at(sr, start, &f1, hi, force);
-  sr->field = saved;
-  if (st != MSCR_OK) return st;
-  double f_hi = norm3(force) - want, f_lo = -want, lo = 1.0;
-  out->press_scale = hi;
-  memcpy(out->press_force, force, sizeof out->press_force);
-  if (f_hi < 0.0) return MSCR_EUNATTAINABLE;
+  if (!rod || !from || !start || !p || !w || !pressed || !r) return mscr_why(MSCR_EINVAL, why, why_size, "missing argument");
+  memset(r, 0, sizeof *r);
+  if (!(force > 0.0) || !isfinite(force))
+    return mscr_why(MSCR_EINVAL, why, why_size, "the force must be positive and finite (got %g N)", force);
+  if (start->pinned) return mscr_why(MSCR_EINVAL, why, why_size, "the press starts from a free tip");
+  const size_t n = mscr_system_coil_count(from->system);
+  const double c_max = largest_scale(from->system, from->currents, n);
+  double hi = isfinite(c_max) ? c_max : 1e3;
+  mscr_status st = press_at(rod, from, start, hi, p, w, pressed, r);
+  if (st != MSCR_OK) return mscr_why(st, why, why_size, "the pressed state could not be followed to %.4g times the "
+                                                        "currents (%s)", hi, mscr_strerror(st));
+  double f_hi = norm3(r->force) - force, f_lo = -force, lo = 1.0;
+  if (f_hi < 0.0)
+    return mscr_why(MSCR_EUNATTAINABLE, why, why_size,
+                    "raising the currents to their limits (%.4g times) presses with %.4g N at most", hi, norm3(r->force));
   int side = 0;
   for (int it = 0; it < 60; it++) {
     const double c = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
-    st = press_at(sr, start, &f1, c, force);
-    sr->field = saved;
-    if (st != MSCR_OK) return st;
-    const double fc = norm3(force) - want;
-    out->press_scale = c;
-    memcpy(out->press_force, force, sizeof out->press_force);
-    if (fabs(fc) <= 1e-9 * want || hi - lo <= 1e-12 * hi) return MSCR_OK;
+    st = press_at(rod, from, start, c, p, w, pressed, r);
+    if (st != MSCR_OK)
+      return mscr_why(st, why, why_size, "the pressed state could not be followed to %.4g times the currents (%s)", c,
+                      mscr_strerror(st));
+    const double fc = norm3(r->force) - force;
+    if (fabs(fc) <= 1e-9 * force || hi - lo <= 1e-12 * hi) break;
     if ((fc > 0.0) == (f_hi > 0.0)) {
       hi = c;
       f_hi = fc;
@@ -220,6 +230,7 @@ static mscr_status press(search *sr, mscr_state3 *start, double want, mscr_rod3_
       side = -1;
     }
   }
+  r->pressable = 1;
   return MSCR_OK;
 }
 
@@ -322,15 +333,13 @@ mscr_status mscr_rod3_reach(const mscr_rod *rod, const double target[3], const m
   }
   if (s->space.press_force > 0.0) {
     mscr_state3_copy(start, sr.state);
-    st = press(&sr, start, s->space.press_force, out);
-    for (size_t k = 0; k < sr.n; k++)
-      out->press_currents[k] = out->press_scale * sr.field.currents[k];
+    mscr_rod3_press_result pr;
+    st = mscr_rod3_press(adv, &sr.field, start, s->space.press_force, p, sr.w, sr.trial, &pr, why, why_size);
+    sr.solves += pr.solves;
+    out->press_scale = pr.scale;
+    memcpy(out->press_currents, pr.currents, sizeof out->press_currents);
+    memcpy(out->press_force, pr.force, sizeof out->press_force);
     out->pressable = st == MSCR_OK;
-    if (st == MSCR_EUNATTAINABLE)
-      mscr_why(st, why, why_size, "raising the currents to their limits presses with %.4g N at most",
-               norm3(out->press_force));
-    else if (st != MSCR_OK)
-      mscr_why(st, why, why_size, "the pressed state could not be followed (%s)", mscr_strerror(st));
   }
 done:
   out->solves = sr.solves;

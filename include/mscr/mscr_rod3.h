@@ -100,8 +100,9 @@ mscr_status mscr_state3_copy(mscr_state3 *dst, const mscr_state3 *src);
 /* The straight, unloaded state of rod. */
 void mscr_state3_straight(const mscr_rod *rod, mscr_state3 *s);
 /* The planar state `planar` (step 1 or 2) rotated into the bending plane of azimuth alpha [rad] (mscr_space.h):
- * R_i = Rx(alpha) Rz(theta_i), its force turned likewise; its stability is copied (planar->stable), min_eigen is NaN,
- * clamp_moment and clamp_force are zero (not known from the planar state). */
+ * R_i = Rx(alpha) Rz(theta_i) Rx(-alpha) (the identity for the straight rod: no twist), its force turned likewise;
+ * its stability is copied (planar->stable), min_eigen is NaN, clamp_moment and clamp_force are zero (not known from
+ * the planar state). */
 void mscr_state3_from_planar(const mscr_rod *rod, const mscr_state *planar, double azimuth, mscr_state3 *s);
 
 /* Working memory of the 3-D solvers for rods of up to n elements: allocated once, every solve below allocates

@@ -91,19 +91,20 @@ void mscr_state3_from_planar(const mscr_rod *rod, const mscr_state *planar, doub
 {
   const size_t n = rod->n_elements;
   const double ca = cos(azimuth), sa = sin(azimuth);
-  /* Rx(alpha) Rz(theta). */
+  /* Rx(alpha) Rz(theta) Rx(-alpha): the planar element turned about the clamp's axis, its section's axes turned with
+   * it, so that the straight rod is the identity (no twist at the clamp). */
   for (size_t i = 0; i < n; i++) {
     const double c = cos(planar->theta[i]), sn = sin(planar->theta[i]);
     double *r = s->rotation + 9 * i;
     r[0] = c;
-    r[1] = -sn;
-    r[2] = 0.0;
+    r[1] = -sn * ca;
+    r[2] = -sn * sa;
     r[3] = ca * sn;
-    r[4] = ca * c;
-    r[5] = -sa;
+    r[4] = ca * ca * c + sa * sa;
+    r[5] = ca * sa * (c - 1.0);
     r[6] = sa * sn;
-    r[7] = sa * c;
-    r[8] = ca;
+    r[7] = ca * sa * (c - 1.0);
+    r[8] = sa * sa * c + ca * ca;
   }
   mscr_space_centerline(rod, planar, azimuth, s->point);
   const double *tip = s->point + 3 * (s->n_points - 1);

@@ -110,7 +110,8 @@ int main(int argc, char **argv)
   printf("uniform model: field %.3f %.3f %.3f mT, currents %.2f %.2f %.2f A; its tip in its model %.4f mm from the "
          "target, in the real field %.3f mm\n",
          1e3 * r.uniform_field_vector[0], 1e3 * r.uniform_field_vector[1], 1e3 * r.uniform_field_vector[2], uc[0],
-         uc[1], uc[2], 1e3 * dist3(model_uniform + 3 * (np - 1), target), 1e3 * dist3(real_uniform + 3 * (np - 1), target));
+         uc[1], uc[2], 1e3 * dist3(model_uniform + 3 * (np - 1), target),
+         1e3 * dist3(real_uniform + 3 * (np - 1), target));
   printf("3-D reach: field %.3f %.3f %.3f mT, currents %.2f %.2f %.2f A; tip %.2g mm from the target (%u solves); "
          "stable %d\n",
          1e3 * r.field_vector[0], 1e3 * r.field_vector[1], 1e3 * r.field_vector[2], r.currents[0], r.currents[1],

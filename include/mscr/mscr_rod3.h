@@ -129,8 +129,8 @@ mscr_status mscr_rod3_solve(const mscr_rod *rod, const mscr_field3 *f, const msc
  * from_field to f linearly with the tip held, and out carries the wall's force (a 3-vector). Statuses as
  * mscr_rod3_solve. */
 mscr_status mscr_rod3_contact(const mscr_rod *rod, const mscr_field3 *f, const mscr_state3 *from,
-                              const mscr_field3 *from_field, const mscr_params *p, mscr_rod3_work *w,
-                              mscr_state3 *out, char *why, size_t why_size);
+                              const mscr_field3 *from_field, const mscr_params *p, mscr_rod3_work *w, mscr_state3 *out,
+                              char *why, size_t why_size);
 
 /* The verdict of state s (step 1 or step 2, in field f): 1 when the full Hessian of the energy above in the
  * elements' rotations R_i -> R_i exp([w_i]) (rigid joints merged) is positive definite, on the tangent space of the
@@ -155,38 +155,38 @@ double mscr_rod3_energy(const mscr_rod *rod, const mscr_field3 *f, const mscr_st
  * advance it keeps) and corrects b by Newton on the 3-D tip, with a Jacobian of forward differences of warm 3-D
  * solves and a backtracking line search. */
 typedef struct {
-  const mscr_system *system;      /* the coils (not the ideal system) */
-  double clamp[3];                /* [m] the clamp in the system's frame */
-  double rotation[9];             /* the clamp's frame turned into the system's (row-major) */
-  mscr_space_reach_spec space;    /* the uniform reach that starts the search: its tolerance (also the 3-D one),
-                                     advances, shaft and press force; its reach.field_limit should be the system's at
-                                     the clamp (mscr_field_limit_at_pose) */
-  unsigned max_iterations;        /* Newton steps on b. Default 30. */
+  const mscr_system *system;   /* the coils (not the ideal system) */
+  double clamp[3];             /* [m] the clamp in the system's frame */
+  double rotation[9];          /* the clamp's frame turned into the system's (row-major) */
+  mscr_space_reach_spec space; /* the uniform reach that starts the search: its tolerance (also the 3-D one),
+                                  advances, shaft and press force; its reach.field_limit should be the system's at
+                                  the clamp (mscr_field_limit_at_pose) */
+  unsigned max_iterations;     /* Newton steps on b. Default 30. */
 } mscr_rod3_reach_spec;
 
 /* Fill s with the defaults: the identity rotation, the clamp at the origin, mscr_space_reach_spec_default. */
 void mscr_rod3_reach_spec_default(mscr_rod3_reach_spec *s, const mscr_material *m);
 
 typedef struct {
-  int reachable;                    /* 1 when the 3-D tip lands on the target within the tolerance */
-  int pressable;                    /* with a press force: 1 when the rise of the currents presses with it */
-  int stable;                       /* the 3-D answer's verdict (-1 when not computed) */
+  int reachable; /* 1 when the 3-D tip lands on the target within the tolerance */
+  int pressable; /* with a press force: 1 when the rise of the currents presses with it */
+  int stable;    /* the 3-D answer's verdict (-1 when not computed) */
   size_t n_currents;
-  double currents[MSCR_SYSTEM_COILS_MAX];       /* [A] of the answer (of the nearest tip when not reachable) */
-  double field_vector[3];           /* [T] b at the clamp, clamp frame */
-  double advance;                   /* [m] */
-  double tip[3];                    /* [m] the 3-D tip */
-  double distance;                  /* [m] from it to the target */
-  double uniform_tip[3];            /* [m] the uniform model's tip for the field at the clamp of the answer */
-  double uniform_error;             /* [m] between uniform_tip and tip */
-  double uniform_field_vector[3];   /* [T] the uniform model's answer to the same target */
-  double uniform_miss;              /* [m] how far the 3-D tip lands from the target with the uniform answer's
-                                       currents: the error a uniform planner would make */
-  double press_scale;               /* with a press force: the factor c >= 1 of the currents that presses with it (or
-                                       the largest within the limits) */
+  double currents[MSCR_SYSTEM_COILS_MAX]; /* [A] of the answer (of the nearest tip when not reachable) */
+  double field_vector[3];                 /* [T] b at the clamp, clamp frame */
+  double advance;                         /* [m] */
+  double tip[3];                          /* [m] the 3-D tip */
+  double distance;                        /* [m] from it to the target */
+  double uniform_tip[3];                  /* [m] the uniform model's tip for the field at the clamp of the answer */
+  double uniform_error;                   /* [m] between uniform_tip and tip */
+  double uniform_field_vector[3];         /* [T] the uniform model's answer to the same target */
+  double uniform_miss;                    /* [m] how far the 3-D tip lands from the target with the uniform answer's
+                                             currents: the error a uniform planner would make */
+  double press_scale; /* with a press force: the factor c >= 1 of the currents that presses with it (or
+                         the largest within the limits) */
   double press_currents[MSCR_SYSTEM_COILS_MAX]; /* [A] c currents */
-  double press_force[3];            /* [N] the wall's force on the tip at c */
-  unsigned solves;                  /* 3-D solves spent */
+  double press_force[3];                        /* [N] the wall's force on the tip at c */
+  unsigned solves;                              /* 3-D solves spent */
 } mscr_rod3_reach_result;
 
 /* MSCR_OK when reachable (and pressable with a press force); MSCR_EUNREACHABLE with the nearest tip found (the
@@ -202,11 +202,11 @@ mscr_status mscr_rod3_reach(const mscr_rod *rod, const double target[3], const m
  * the full Hessian. Where the followed state loses stability (the verdict turns, or the branch ends: a fold) the rod
  * snaps; the first loss is located by bisection to `resolution` of the leg. */
 typedef struct {
-  double fraction;        /* [1] how far along the leg the state got: 1, or the last stable point before a snap */
-  int snapped;            /* 1 when the followed state lost stability on the leg */
-  int fold;               /* with snapped: 1 when the branch ended (a fold), 0 when the verdict turned */
-  double snap_fraction;   /* [1] with snapped: the first point found unstable (or past the fold) */
-  unsigned solves;        /* 3-D solves spent */
+  double fraction;      /* [1] how far along the leg the state got: 1, or the last stable point before a snap */
+  int snapped;          /* 1 when the followed state lost stability on the leg */
+  int fold;             /* with snapped: 1 when the branch ended (a fold), 0 when the verdict turned */
+  double snap_fraction; /* [1] with snapped: the first point found unstable (or past the fold) */
+  unsigned solves;      /* 3-D solves spent */
 } mscr_rod3_follow_result;
 
 /* Follow state (a step-1 equilibrium in the field `from`) along the leg from from's currents to the N currents `to`,
@@ -221,11 +221,11 @@ mscr_status mscr_rod3_follow(const mscr_rod *rod, const mscr_field3_system *from
 /* Press with currents: from a step-1 state in a system's field, the factor c >= 1 of its currents (the field rising
  * along the same direction of the currents) whose pinned state presses on the wall with a force of the given size. */
 typedef struct {
-  int pressable;                            /* 1 when some c within the limits presses with the force */
-  double scale;                             /* c: the answer, or the largest within the limits when it falls short */
-  double currents[MSCR_SYSTEM_COILS_MAX];   /* [A] c times the start's */
-  double force[3];                          /* [N] the wall's force on the tip at c */
-  unsigned solves;                          /* 3-D contact solves spent */
+  int pressable;                          /* 1 when some c within the limits presses with the force */
+  double scale;                           /* c: the answer, or the largest within the limits when it falls short */
+  double currents[MSCR_SYSTEM_COILS_MAX]; /* [A] c times the start's */
+  double force[3];                        /* [N] the wall's force on the tip at c */
+  unsigned solves;                        /* 3-D contact solves spent */
 } mscr_rod3_press_result;
 
 /* From `start` (a step-1 state in the field `from`), the c in [1, c_max] with |F(c)| = force [N] > 0 by regula falsi
@@ -233,8 +233,8 @@ typedef struct {
  * without limits). pressed receives the pinned state at c. MSCR_OK; MSCR_EUNATTAINABLE when even c_max presses with
  * less (result at c_max); MSCR_EMAXITER or MSCR_EFIELD when a contact solve fails (its status); MSCR_EINVAL with a
  * sentence for a force that is not positive and finite, a pinned start or mismatched sizes. Allocates nothing. */
-mscr_status mscr_rod3_press(const mscr_rod *rod, const mscr_field3_system *from, const mscr_state3 *start,
-                            double force, const mscr_params *p, mscr_rod3_work *w, mscr_state3 *pressed,
+mscr_status mscr_rod3_press(const mscr_rod *rod, const mscr_field3_system *from, const mscr_state3 *start, double force,
+                            const mscr_params *p, mscr_rod3_work *w, mscr_state3 *pressed,
                             mscr_rod3_press_result *result, char *why, size_t why_size);
 
 #ifdef __cplusplus

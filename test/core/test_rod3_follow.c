@@ -116,11 +116,9 @@ int main(void)
   CHECK_NEAR(dist3(fresh->tip, state->tip), 0.0, 1e-9 * rod->length);
 
   /* Refusals. */
-  CHECK_STATUS(mscr_rod3_follow(rod, &f0, ih, 0.0, resolution, &p, w, state, spare, &r, why, sizeof why),
-               MSCR_EINVAL);
+  CHECK_STATUS(mscr_rod3_follow(rod, &f0, ih, 0.0, resolution, &p, w, state, spare, &r, why, sizeof why), MSCR_EINVAL);
   const double bad[3] = {NAN, 0, 0};
-  CHECK_STATUS(mscr_rod3_follow(rod, &f0, bad, 0.1, resolution, &p, w, state, spare, &r, why, sizeof why),
-               MSCR_EINVAL);
+  CHECK_STATUS(mscr_rod3_follow(rod, &f0, bad, 0.1, resolution, &p, w, state, spare, &r, why, sizeof why), MSCR_EINVAL);
 
   mscr_system_free(s);
   mscr_state_free(planar);

@@ -151,9 +151,9 @@ static void check_round_trip(fixture *fx, const char *name, const mscr_material 
   const mscr_field3 fpress = {mscr_field3_system_eval, &fp};
   CHECK_STATUS(mscr_rod3_solve(fx->rod, &f, NULL, NULL, &fx->p, fx->w, fx->state, NULL, 0), MSCR_OK);
   CHECK_STATUS(mscr_rod3_contact(fx->rod, &fpress, fx->state, &f, &fx->p, fx->w, fx->pressed, NULL, 0), MSCR_OK);
-  const double force = sqrt(fx->pressed->force[0] * fx->pressed->force[0] +
-                            fx->pressed->force[1] * fx->pressed->force[1] +
-                            fx->pressed->force[2] * fx->pressed->force[2]);
+  const double force =
+      sqrt(fx->pressed->force[0] * fx->pressed->force[0] + fx->pressed->force[1] * fx->pressed->force[1] +
+           fx->pressed->force[2] * fx->pressed->force[2]);
   CHECK_NEAR(force, 0.002, 1e-8);
   CHECK_NEAR(dist3(fx->pressed->tip, fx->state->tip), 0.0, 1e-12);
   /* A force beyond the limits' reach: unattainable, with the largest force at the largest rise. */

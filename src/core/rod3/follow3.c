@@ -53,7 +53,8 @@ mscr_status mscr_rod3_follow(const mscr_rod *rod, const mscr_field3_system *from
   while (t < 1.0) {
     const double t1 = fmin(1.0, t + h);
     const int r = step(rod, from, to, n, state, t, t1, p, w, spare, &result->solves);
-    if (r == 3) return mscr_why(MSCR_EFIELD, why, why_size, "the field is not defined on the rod at %.3g of the leg", t1);
+    if (r == 3)
+      return mscr_why(MSCR_EFIELD, why, why_size, "the field is not defined on the rod at %.3g of the leg", t1);
     if (r == 0) {
       mscr_state3_copy(state, spare);
       t = t1;

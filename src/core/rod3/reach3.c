@@ -4,8 +4,8 @@
 #include <string.h>
 
 #include "mscr/mscr_rod3.h"
-#include "mscr/mscr_shape.h"
 #include "mscr/mscr_scratch.h"
+#include "mscr/mscr_shape.h"
 #include "why.h"
 
 void mscr_rod3_reach_spec_default(mscr_rod3_reach_spec *s, const mscr_material *m)
@@ -77,17 +77,17 @@ static void accept(search *sr)
 
 static int solve3x3(const double a[9], const double rhs[3], double x[3])
 {
-  const double det = a[0] * (a[4] * a[8] - a[5] * a[7]) - a[1] * (a[3] * a[8] - a[5] * a[6]) +
-                     a[2] * (a[3] * a[7] - a[4] * a[6]);
+  const double det =
+      a[0] * (a[4] * a[8] - a[5] * a[7]) - a[1] * (a[3] * a[8] - a[5] * a[6]) + a[2] * (a[3] * a[7] - a[4] * a[6]);
   if (!(fabs(det) > 0.0) || !isfinite(det)) return 0;
   for (int c = 0; c < 3; c++) {
     double m[9];
     memcpy(m, a, sizeof m);
     for (int r = 0; r < 3; r++)
       m[3 * r + c] = rhs[r];
-    x[c] = (m[0] * (m[4] * m[8] - m[5] * m[7]) - m[1] * (m[3] * m[8] - m[5] * m[6]) +
-            m[2] * (m[3] * m[7] - m[4] * m[6])) /
-           det;
+    x[c] =
+        (m[0] * (m[4] * m[8] - m[5] * m[7]) - m[1] * (m[3] * m[8] - m[5] * m[6]) + m[2] * (m[3] * m[7] - m[4] * m[6])) /
+        det;
   }
   return 1;
 }
@@ -173,8 +173,7 @@ static double norm3(const double v[3]) { return sqrt(v[0] * v[0] + v[1] * v[1] +
 
 /* |F| - want at the factor c: a contact continuation from the step-1 state. */
 static mscr_status press_at(const mscr_rod *rod, const mscr_field3_system *from, const mscr_state3 *start, double c,
-                            const mscr_params *p, mscr_rod3_work *w, mscr_state3 *pressed,
-                            mscr_rod3_press_result *r)
+                            const mscr_params *p, mscr_rod3_work *w, mscr_state3 *pressed, mscr_rod3_press_result *r)
 {
   mscr_field3_system raised = *from;
   const size_t n = mscr_system_coil_count(from->system);
@@ -190,11 +189,12 @@ static mscr_status press_at(const mscr_rod *rod, const mscr_field3_system *from,
   return MSCR_OK;
 }
 
-mscr_status mscr_rod3_press(const mscr_rod *rod, const mscr_field3_system *from, const mscr_state3 *start,
-                            double force, const mscr_params *p, mscr_rod3_work *w, mscr_state3 *pressed,
-                            mscr_rod3_press_result *r, char *why, size_t why_size)
+mscr_status mscr_rod3_press(const mscr_rod *rod, const mscr_field3_system *from, const mscr_state3 *start, double force,
+                            const mscr_params *p, mscr_rod3_work *w, mscr_state3 *pressed, mscr_rod3_press_result *r,
+                            char *why, size_t why_size)
 {
-  if (!rod || !from || !start || !p || !w || !pressed || !r) return mscr_why(MSCR_EINVAL, why, why_size, "missing argument");
+  if (!rod || !from || !start || !p || !w || !pressed || !r)
+    return mscr_why(MSCR_EINVAL, why, why_size, "missing argument");
   memset(r, 0, sizeof *r);
   if (!(force > 0.0) || !isfinite(force))
     return mscr_why(MSCR_EINVAL, why, why_size, "the force must be positive and finite (got %g N)", force);
@@ -203,12 +203,16 @@ mscr_status mscr_rod3_press(const mscr_rod *rod, const mscr_field3_system *from,
   const double c_max = largest_scale(from->system, from->currents, n);
   double hi = isfinite(c_max) ? c_max : 1e3;
   mscr_status st = press_at(rod, from, start, hi, p, w, pressed, r);
-  if (st != MSCR_OK) return mscr_why(st, why, why_size, "the pressed state could not be followed to %.4g times the "
-                                                        "currents (%s)", hi, mscr_strerror(st));
+  if (st != MSCR_OK)
+    return mscr_why(st, why, why_size,
+                    "the pressed state could not be followed to %.4g times the "
+                    "currents (%s)",
+                    hi, mscr_strerror(st));
   double f_hi = norm3(r->force) - force, f_lo = -force, lo = 1.0;
   if (f_hi < 0.0)
     return mscr_why(MSCR_EUNATTAINABLE, why, why_size,
-                    "raising the currents to their limits (%.4g times) presses with %.4g N at most", hi, norm3(r->force));
+                    "raising the currents to their limits (%.4g times) presses with %.4g N at most", hi,
+                    norm3(r->force));
   int side = 0;
   for (int it = 0; it < 60; it++) {
     const double c = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
@@ -256,8 +260,19 @@ mscr_status mscr_rod3_reach(const mscr_rod *rod, const double target[3], const m
   st = mscr_rod_advance(rod, &s->space.shaft, u.advance, &adv, why, why_size);
   if (st != MSCR_OK) return st;
   const size_t n = adv->n_elements, np = mscr_space_centerline_points(adv);
-  search sr = {adv, s, p, mscr_rod3_work_alloc(n), mscr_state3_alloc(n, np), mscr_state3_alloc(n, np), {0}, {0},
-               {0}, {0}, mscr_system_coil_count(s->system), 0, 0};
+  search sr = {adv,
+               s,
+               p,
+               mscr_rod3_work_alloc(n),
+               mscr_state3_alloc(n, np),
+               mscr_state3_alloc(n, np),
+               {0},
+               {0},
+               {0},
+               {0},
+               mscr_system_coil_count(s->system),
+               0,
+               0};
   mscr_state3 *start = mscr_state3_alloc(n, np);
   mscr_scratch *scratch = mscr_scratch_alloc(n);
   mscr_state *planar = mscr_state_alloc(n);
@@ -322,8 +337,8 @@ mscr_status mscr_rod3_reach(const mscr_rod *rod, const double target[3], const m
     }
   }
   if (st == MSCR_ECURRENT) {
-    mscr_why(st, why, why_size, "the target needs currents beyond the limits; the nearest tip within them is %.3g mm away",
-             1e3 * best);
+    mscr_why(st, why, why_size,
+             "the target needs currents beyond the limits; the nearest tip within them is %.3g mm away", 1e3 * best);
     goto done;
   }
   if (st != MSCR_OK) {

@@ -11,7 +11,7 @@
 #define MSCR_ROD3_VERDICT_WORK(n) (64 * (n) + 64)
 
 struct mscr_rod3_work {
-  size_t n;          /* the most elements it serves */
+  size_t n; /* the most elements it serves */
   /* The solver's: states of the sweep and of the continuation. */
   double *rot;         /* 9 n: the sweep's rotations */
   double *pts;         /* 3 (n + 1): the sweep's points, p_0 then each element's end */
@@ -21,8 +21,8 @@ struct mscr_rod3_work {
   double *joint_trial; /* 3 n: those of a trial sweep */
   double *joint_saved; /* 3 n: those of the last accepted state */
   /* The verdict's. */
-  double *hessian;   /* (3 n)^2 */
-  double *verdict;   /* MSCR_ROD3_VERDICT_WORK(n) */
+  double *hessian; /* (3 n)^2 */
+  double *verdict; /* MSCR_ROD3_VERDICT_WORK(n) */
 };
 
 /* [v] of a 3-vector: the cross-product matrix, row-major. */

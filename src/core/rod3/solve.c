@@ -184,10 +184,10 @@ typedef struct {
   const mscr_rod *rod;
   blend *field;
   int pinned;
-  double target[3];       /* the pin */
-  double moment_scale;    /* [N m] EI / L of the stiffest joint: a moment that bends the rod by a radian */
-  double force_scale;     /* [N] moment_scale / L */
-  double length;          /* [m] of the whole rod */
+  double target[3];    /* the pin */
+  double moment_scale; /* [N m] EI / L of the stiffest joint: a moment that bends the rod by a radian */
+  double force_scale;  /* [N] moment_scale / L */
+  double length;       /* [m] of the whole rod */
 } problem;
 
 /* The sweep from the clamp for z = (S_0, N_0): rotations into rot (9 n), element ends into pts (3 (n + 1): p_0, then
@@ -422,8 +422,7 @@ static mscr_status check_sizes(const mscr_rod *rod, const mscr_field3 *f, const 
   if (!rod || !f || !f->eval || !w || !out || !p)
     return mscr_why(MSCR_EINVAL, why, why_size, "a rod, a field, a work and a state are required");
   const size_t n = rod->n_elements, points = mscr_space_centerline_points(rod);
-  if (w->n < n)
-    return mscr_why(MSCR_EINVAL, why, why_size, "the work serves %zu elements, the rod has %zu", w->n, n);
+  if (w->n < n) return mscr_why(MSCR_EINVAL, why, why_size, "the work serves %zu elements, the rod has %zu", w->n, n);
   if (out->n_elements != n || out->n_points != points || (from && (from->n_elements != n || from->n_points != points)))
     return mscr_why(MSCR_EINVAL, why, why_size, "a state's size differs from the rod's (%zu elements, %zu points)", n,
                     points);
@@ -471,8 +470,8 @@ static mscr_status solve(const mscr_rod *rod, const mscr_field3 *f, const mscr_s
     const double x0[3] = {rod->offset, 0.0, 0.0};
     if (f->eval(f->context, x0, b1, g1) != 0 || (field.from && field.from->eval(field.from->context, x0, b0, g0) != 0))
       return mscr_why(MSCR_EFIELD, why, why_size, "the field is not defined at the clamp (%g, 0, 0) m", x0[0]);
-    change = sqrt((b1[0] - b0[0]) * (b1[0] - b0[0]) + (b1[1] - b0[1]) * (b1[1] - b0[1]) +
-                  (b1[2] - b0[2]) * (b1[2] - b0[2]));
+    change =
+        sqrt((b1[0] - b0[0]) * (b1[0] - b0[0]) + (b1[1] - b0[1]) * (b1[1] - b0[1]) + (b1[2] - b0[2]) * (b1[2] - b0[2]));
     if (!isfinite(change))
       return mscr_why(MSCR_EFIELD, why, why_size, "the field is not finite at the clamp (%g, 0, 0) m", x0[0]);
   }
@@ -555,8 +554,9 @@ static mscr_status solve(const mscr_rod *rod, const mscr_field3 *f, const mscr_s
     out->stable = mscr_rod3_stability(rod, f, out, w, &lo);
     out->min_eigen = lo;
     if (out->stable < 0)
-      return mscr_why(MSCR_EFIELD, why, why_size, "the field is not defined near the rod, where its stability is "
-                                                  "judged");
+      return mscr_why(MSCR_EFIELD, why, why_size,
+                      "the field is not defined near the rod, where its stability is "
+                      "judged");
   }
   return MSCR_OK;
 }
@@ -573,8 +573,8 @@ mscr_status mscr_rod3_solve(const mscr_rod *rod, const mscr_field3 *f, const msc
 }
 
 mscr_status mscr_rod3_contact(const mscr_rod *rod, const mscr_field3 *f, const mscr_state3 *from,
-                              const mscr_field3 *from_field, const mscr_params *p, mscr_rod3_work *w,
-                              mscr_state3 *out, char *why, size_t why_size)
+                              const mscr_field3 *from_field, const mscr_params *p, mscr_rod3_work *w, mscr_state3 *out,
+                              char *why, size_t why_size)
 {
   const mscr_status st = check_sizes(rod, f, from, w, out, p, why, why_size);
   if (st != MSCR_OK) return st;

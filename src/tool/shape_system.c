@@ -121,8 +121,7 @@ static void print_rod3(const model *m, const mscr_state3 *st3, mscr_status s3, c
          f->field_mT, m->kit->rod->advance, m->kit->rod->n_elements, mscr_scheme_name(m->kit->rod->scheme));
   print_pose(pose);
   if (s3 != MSCR_OK)
-    printf("  no equilibrium: %s; the last one reached, at %g of the field, follows\n", status_message(s3),
-           st3->scale);
+    printf("  no equilibrium: %s; the last one reached, at %g of the field, follows\n", status_message(s3), st3->scale);
   printf("  tip        x = %.6g m, y = %.6g m, z = %.6g m\n", st3->tip[0], st3->tip[1], st3->tip[2]);
   printf("  stable     %s\n", verdict(st3->stable));
   printf("  uniform    x = %.6g m, y = %.6g m, z = %.6g m in the uniform field of the clamp's%s\n", uniform_tip[0],

@@ -1,5 +1,6 @@
 /* mscr shape in a navigation system's field (--system): the 3-D rod in the field the coils really make along the
- * catheter (mscr_rod3.h), beside the uniform-field answer for the field at the clamp, and the distance of their tips. */
+ * catheter (mscr_rod3.h), beside the uniform-field answer for the field at the clamp, and the distance of their
+ * tips. */
 #ifndef TOOL_SHAPE_SYSTEM_H
 #define TOOL_SHAPE_SYSTEM_H
 

@@ -47,8 +47,8 @@ if(MSCR_WITH_ROS)
   find_package(catkin QUIET)
   if(catkin_FOUND)
     find_package(catkin REQUIRED COMPONENTS
-      actionlib actionlib_msgs geometry_msgs message_generation nav_msgs roscpp std_msgs tf2_geometry_msgs tf2_ros
-      visualization_msgs)
+      actionlib actionlib_msgs diagnostic_msgs geometry_msgs message_generation nav_msgs roscpp std_msgs
+      tf2_geometry_msgs tf2_ros visualization_msgs)
     set(MSCR_ROS ON)
   else()
     message(STATUS "catkin not found: building the core, the mscr tool and the core tests without ROS")
@@ -82,7 +82,8 @@ if(MSCR_ROS)
   catkin_package(
     INCLUDE_DIRS include
     LIBRARIES mscr_core
-    CATKIN_DEPENDS actionlib actionlib_msgs geometry_msgs message_runtime nav_msgs roscpp std_msgs visualization_msgs
+    CATKIN_DEPENDS actionlib actionlib_msgs diagnostic_msgs geometry_msgs message_runtime nav_msgs roscpp std_msgs
+                   visualization_msgs
   )
 endif()
 

@@ -25,6 +25,8 @@
   <!-- ~execute, the action that streams a trajectory -->
   <depend>actionlib</depend>
   <depend>actionlib_msgs</depend>
+  <!-- /diagnostics: the uniform-field model's error with a navigation system -->
+  <depend>diagnostic_msgs</depend>
   <!-- src/node/world_transform.py, which planner.launch starts to publish the world frame -->
   <exec_depend>rospy</exec_depend>
   <depend>gsl</depend>

@@ -14,6 +14,7 @@ packages=(
   librostest-dev python3-rostest python3-roslaunch python3-rosservice python3-rostopic python3-rosnode
   python3-rosparam python3-rospy python3-roslib
   libactionlib-dev python3-actionlib libactionlib-msgs-dev ros-actionlib-msgs python3-actionlib-msgs
+  libdiagnostic-msgs-dev ros-diagnostic-msgs python3-diagnostic-msgs
   rosout rosbash rospack-tools libgsl-dev libgtest-dev catkin-lint libopenmpi-dev openmpi-bin
   clang libclang-rt-14-dev libomp-dev
   libyaml-dev

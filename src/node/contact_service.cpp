@@ -153,7 +153,7 @@ bool EquilibriumServices::serveContact(Contact::Request& request, Contact::Respo
     if (!warning.empty()) response.message += "; warning: " + warning;
     const std_msgs::Header h = core_.header();
     core_.publishCenterline(*kit.rod, *kit.pinned_state, azimuth, h, response.centerline);
-    core_.publishField(h, r.field2, start->field_angle, azimuth, kit.advance, true, &currents);
+    core_.publishField(h, r.field2, start->field_angle, azimuth, kit.advance, true, &currents, &clamp);
   });
 }
 

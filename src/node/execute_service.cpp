@@ -177,7 +177,7 @@ void ExecuteService::publish(const FieldCommand& command, const double field[3])
   uint8_t status = 0;
   std::string why, warning;
   if (core_.system->currents(clamp_, field, &currents, &status, &why, &warning)) {
-    core_.publishCommand(command, &currents);
+    core_.publishCommand(command, &currents, &clamp_);
   } else {
     core_.publishCommand(command);
     ROS_WARN_THROTTLE(1.0, "mscr_planner: ~execute: no coil currents for a streamed field: %s", why.c_str());

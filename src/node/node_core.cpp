@@ -38,6 +38,9 @@ NodeCore::NodeCore(ros::NodeHandle& nh, Registry& registry, NodeParameters& p)
   current_state_pub = registry.advertise<FieldCommand>(nh, "current_state", 1, true);
   system.reset(new NavigationSystem(nh, registry, std::move(p.system), p.system_frame, frame_id, transform_timeout,
                                     tf_buffer_));
+  // The status's name as diagnostic_updater writes it: the node's name without the leading '/', then the task.
+  uniform_check.reset(new UniformCheck(nh, registry, *system, ros::this_node::getName().substr(1) + ": uniform field",
+                                       *rod, shaft, advance_max, params, p.uniform_tolerance));
 }
 
 std_msgs::Header NodeCore::header() const
@@ -139,20 +142,22 @@ void NodeCore::publishCenterline(const mscr_rod& rod, const mscr_state& state, d
 }
 
 void NodeCore::publishField(const std_msgs::Header& header, double strength, double angle, double azimuth,
-                            double advance, bool command, CoilCurrents* currents)
+                            double advance, bool command, CoilCurrents* currents, const ClampPlacement* clamp)
 {
   if (command) {
     if (stop_stream) stop_stream();
     field_command_pub_.publish(fieldCommand(header, strength, angle, azimuth, advance));
     if (currents) system->publish(header, *currents);
+    if (currents && clamp) uniform_check->commanded(header, *clamp, *currents, advance);
   }
   markers.showField(header, strength, angle, azimuth);
 }
 
-void NodeCore::publishCommand(const FieldCommand& command, CoilCurrents* currents)
+void NodeCore::publishCommand(const FieldCommand& command, CoilCurrents* currents, const ClampPlacement* clamp)
 {
   field_command_pub_.publish(command);
   if (currents) system->publish(command.header, *currents);
+  if (currents && clamp) uniform_check->commanded(command.header, *clamp, *currents, command.advance);
 }
 
 bool NodeCore::fieldCurrents(const ClampPlacement& clamp, double strength, double angle, double azimuth,

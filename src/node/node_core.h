@@ -27,6 +27,7 @@
 #include "parameters.h"
 #include "state_tracker.h"
 #include "system.h"
+#include "uniform_check.h"
 
 namespace mscr_planner
 {
@@ -64,6 +65,9 @@ public:
   // The coils that make the field (the ideal system when ~system_calibration is empty) and ~coil_currents. Read only
   // after the constructor: its calls need no mutex.
   std::unique_ptr<NavigationSystem> system;
+  // The uniform-field model's error on /diagnostics, checked for every field commanded with currents (nothing for the
+  // ideal system). After system, so that its thread stops before the system goes.
+  std::unique_ptr<UniformCheck> uniform_check;
 
   std_msgs::Header header() const;
   // "" when advance [m] lies in the node's range, else the sentence that says why not (what names it).
@@ -81,9 +85,10 @@ public:
   void publishCenterline(const mscr_rod& rod, const mscr_state& state, double azimuth, const std_msgs::Header& header,
                          nav_msgs::Path& path);
   // The field on ~field_command (when command) and as the arrow of ~markers; with command and currents (the
-  // system's currents of that field, NavigationSystem::currents), the currents on ~coil_currents with the same header.
+  // system's currents of that field at clamp, NavigationSystem::currents), the currents on ~coil_currents with the
+  // same header and their uniform-model check (uniform_check).
   void publishField(const std_msgs::Header& header, double strength, double angle, double azimuth, double advance,
-                    bool command, CoilCurrents* currents = nullptr);
+                    bool command, CoilCurrents* currents = nullptr, const ClampPlacement* clamp = nullptr);
   // The coil currents of the field (strength [T], angle, azimuth [rad] in frame_id) at the clamp, placed by clamp
   // (system->place): NavigationSystem::currents, whose *status, *why and *warning it passes on.
   bool fieldCurrents(const ClampPlacement& clamp, double strength, double angle, double azimuth,
@@ -94,8 +99,10 @@ public:
   // ~contact or a click never interleaves with a stream on ~field_command: the single command wins. Set by
   // ExecuteService before the spinner starts and cleared by it; empty without one.
   std::function<void()> stop_stream;
-  // One command of the stream on ~field_command (and with currents, their message on ~coil_currents), no marker.
-  void publishCommand(const FieldCommand& command, CoilCurrents* currents = nullptr);
+  // One command of the stream on ~field_command (and with currents at clamp, their message on ~coil_currents and
+  // their uniform-model check), no marker.
+  void publishCommand(const FieldCommand& command, CoilCurrents* currents = nullptr,
+                      const ClampPlacement* clamp = nullptr);
   // ~plan's execute: send the trajectory to ~execute as a goal of its own (cancellable there like any other); false
   // with *why when it cannot be sent. Set by ExecuteService; empty without one.
   std::function<bool(const FieldTrajectory& trajectory, std::string* why)> execute_trajectory;

@@ -18,7 +18,8 @@ const char *const kNodeKeys[] = {
     "frame_id",       "workspace_map",     "workspace_field_step", "workspace_angle_step", "advance_min",
     "advance_max",    "transform_timeout", "clicked_point_topic",  "click_press_force",    "command_on_click",
     "max_field_rate", "max_turn_rate",     "max_advance_rate",
-    "system_calibration", "system_limits", "system_frame", "command_rate", "max_current_rate"};
+    "system_calibration", "system_limits", "system_frame", "command_rate", "max_current_rate",
+    "uniform_tolerance"};
 const char *const kDefaultFrameId = "mscr_base";
 const char *const kDefaultClickedPointTopic = "/clicked_point";
 const char *const kDefaultSystemFrame = "mns";
@@ -352,6 +353,11 @@ NodeParameters checkParameters(const XmlRpc::XmlRpcValue &given)
   if (out.system_frame.empty() || out.system_frame[0] == '/')
     throw ParameterError(badParameter(
         "system_frame", "must be a non-empty frame name without a leading '/' (got '" + out.system_frame + "')"));
+  // Checked with the ideal system too, which has no use for it, so that a bad value is found when it is written.
+  readNumber(values, "uniform_tolerance", &out.uniform_tolerance);
+  if (!(std::isfinite(out.uniform_tolerance) && out.uniform_tolerance > 0.0))
+    throw ParameterError(badParameter(
+        "uniform_tolerance", format("must be a positive finite distance (got %g m)", out.uniform_tolerance)));
   return out;
 }
 

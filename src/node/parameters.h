@@ -94,6 +94,8 @@ struct NodeParameters {
   std::string system_calibration;  // ~system_calibration: the navigation system's calibration file (empty: ideal)
   std::string system_limits;       // ~system_limits: its limits file (empty: no limits; needs system_calibration)
   std::string system_frame;        // ~system_frame, default "mns": the frame of the calibration
+  double uniform_tolerance = 5e-4; // [m] ~uniform_tolerance: the uniform model's tip error that /diagnostics warns
+                                   // beyond, with a system of coils (uniform_check.h)
   SystemPtr system;                // the system those files make, or the ideal one (loadSystem, system.h); not set
                                    // by checkParameters, which reads no file
 };

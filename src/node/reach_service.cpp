@@ -237,7 +237,7 @@ void ReachService::reach(const Reach::Request& request, Reach::Response& respons
   const std_msgs::Header h = core_.header();
   core_.publishCenterline(*kit->rod, answer, r.azimuth, h, response.centerline);
   core_.markers.showTarget(h, target);
-  core_.publishField(h, r.field, r.field_angle, r.azimuth, r.advance, command, &currents);
+  core_.publishField(h, r.field, r.field_angle, r.azimuth, r.advance, command, &currents, &clamp);
   response.direct_safe = core_.tracker.directMove(pathPoint(r.field, r.field_angle, r.azimuth, r.advance),
                                                   &response.direct_message);
 }

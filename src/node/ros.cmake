@@ -22,6 +22,7 @@ add_executable(${PROJECT_NAME}_node
   src/node/state_tracker.cpp
   src/node/status_table.cpp
   src/node/system.cpp
+  src/node/uniform_check.cpp
   src/node/workspace_service.cpp
   src/sim/sim_catheter.cpp)
 # The loop corrects the model as the simulator scales it: scaleRodModel, the one function that scales a rod.
@@ -147,6 +148,10 @@ if(CATKIN_ENABLE_TESTING)
   # refusals without a transform or beyond the coils, the ideal system's silence, bad calibration and limits files.
   add_rostest(test/ros/system.test DEPENDENCIES ${PROJECT_NAME}_node mscr)
 
+  # The uniform-field model's error on /diagnostics with the 3-coil example: the tips' distance, OK within
+  # ~uniform_tolerance and WARN beyond it or outside the workspace, nothing from the ideal system.
+  add_rostest(test/ros/uniform.test DEPENDENCIES ${PROJECT_NAME}_node)
+
   # The simulator through ROS: its tip against the core's solve of the commanded field, the latency, the noise's
   # deviation, the snap of the direct turn through the axis, and a bad parameter stopping it with one line.
   add_rostest(test/ros/sim.test DEPENDENCIES mscr_sim_node ${PROJECT_NAME}_node mscr)
@@ -173,6 +178,7 @@ if(CATKIN_ENABLE_TESTING)
   roslaunch_add_file_check(test/ros/paths.test USE_TEST_DEPENDENCIES)
   roslaunch_add_file_check(test/ros/hostile.test USE_TEST_DEPENDENCIES)
   roslaunch_add_file_check(test/ros/system.test USE_TEST_DEPENDENCIES)
+  roslaunch_add_file_check(test/ros/uniform.test USE_TEST_DEPENDENCIES)
   roslaunch_add_file_check(test/ros/sim.test USE_TEST_DEPENDENCIES)
   roslaunch_add_file_check(test/ros/execute.test USE_TEST_DEPENDENCIES)
   roslaunch_add_file_check(test/ros/loop.test USE_TEST_DEPENDENCIES)

@@ -227,11 +227,14 @@ TEST(NodeParameters, TheNavigationSystemsFilesAndFrame)
   EXPECT_EQ(p.system_calibration, "");
   EXPECT_EQ(p.system_limits, "");
   EXPECT_EQ(p.system_frame, "mns");
+  EXPECT_EQ(p.uniform_tolerance, 5e-4);  // /diagnostics warns beyond half a millimetre
   EXPECT_FALSE(p.system);  // checkParameters reads no file
   v["system_calibration"] = std::string("/no/such/calibration.yaml");
   v["system_limits"] = std::string("/no/such/limits.yaml");
   v["system_frame"] = std::string("octomag");
+  v["uniform_tolerance"] = std::string("1e-3");  // rosparam's string of an exponent without a point
   p = checkParameters(v);
+  EXPECT_EQ(p.uniform_tolerance, 1e-3);
   EXPECT_EQ(p.system_calibration, "/no/such/calibration.yaml");
   EXPECT_EQ(p.system_limits, "/no/such/limits.yaml");
   EXPECT_EQ(p.system_frame, "octomag");
@@ -246,6 +249,11 @@ TEST(NodeParameters, TheNavigationSystemsFilesAndFrame)
       {"system_limits", XmlRpc::XmlRpcValue(true), "~system_limits: must be a string"},
       {"system_frame", XmlRpc::XmlRpcValue(std::string("")), "~system_frame"},
       {"system_frame", XmlRpc::XmlRpcValue(std::string("/mns")), "~system_frame"},
+      {"uniform_tolerance", XmlRpc::XmlRpcValue(0.0), "~uniform_tolerance: must be a positive finite distance"},
+      {"uniform_tolerance", XmlRpc::XmlRpcValue(-5e-4), "(got -0.0005 m)"},
+      {"uniform_tolerance", XmlRpc::XmlRpcValue(std::string("inf")), "~uniform_tolerance"},
+      {"uniform_tolerance", XmlRpc::XmlRpcValue(std::string("half a mm")), "~uniform_tolerance: must be a number"},
+      {"uniform_tolerance", XmlRpc::XmlRpcValue(true), "~uniform_tolerance: must be a number"},
   };
   for (const Case &c : cases) {
     XmlRpc::XmlRpcValue bad = defaults();

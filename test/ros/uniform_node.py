@@ -1,0 +1,242 @@
+#!/usr/bin/python3
+"""The uniform-field model's error on /diagnostics. With a navigation system of coils, every field the node commands
+with currents is followed by a DiagnosticArray whose status (named '<node>: uniform field', stamped as the
+FieldCommand) compares the 3-D rod in the field those currents make along the catheter with the uniform model in the
+field they make at the clamp: uniform_error_m is the distance of the two tips it reports, the level is OK within
+~uniform_tolerance and WARN beyond it, WARN too with the clamp outside the calibration's workspace (in_workspace
+false), and the field it reports at the clamp is the commanded one (the backward model's currents make it). The
+uniform tip is the node's own answer (the ~reach reply's tip). The ideal system publishes no diagnostics.
+"""
+import math
+import sys
+import threading
+import time
+import unittest
+
+import rosgraph
+import rospy
+import rostest
+import tf2_ros
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from geometry_msgs.msg import TransformStamped
+from mscr_planner.msg import FieldCommand
+from mscr_planner.srv import Contact, Predict, Reach, ReachRequest
+
+PKG = 'mscr_planner'
+STRICT = '/mscr_planner_strict'  # the 3-coil example, ~uniform_tolerance 1e-6 m
+LENIENT = '/mscr_planner_lenient'  # the same, 0.1 m
+OUTSIDE = '/mscr_planner_outside'  # the 3-coil example without limits, its clamp outside the workspace, 0.1 m
+EIGHT = '/mscr_planner_eight'  # the 8-coil example, the default tolerance
+IDEAL = '/mscr_planner_ideal'
+SYSTEM_NODES = (STRICT, LENIENT, OUTSIDE, EIGHT)
+DEFAULT_TOLERANCE = 5e-4  # [m] ~uniform_tolerance's default
+STARTUP_TIMEOUT = 60.0  # [s]
+MESSAGE_TIMEOUT = 10.0  # [s] for a message that must come (the 3-D solve from the straight rod is part of it)
+QUIET_TIME = 2.0  # [s] for a message that must not come
+# Where the clamps sit in the system's frame: inside the workspaces ([-6, 6] cm and [-5, 5] cm on each axis) with a
+# rotation of no symmetry, and outside the 3-coil workspace along x.
+CLAMP_XYZ = (0.004, -0.006, 0.005)
+CLAMP_RPY = (0.3, -0.2, 0.7)
+OUTSIDE_XYZ = (0.08, 0.0, 0.0)
+# The tips' distance as written (every digit) against the one recomputed here from the tips as written.
+DISTANCE_TOLERANCE = 1e-6  # [m]
+# The backward model's currents make the field asked for to 1e-12 T; printed with every digit.
+FIELD_TOLERANCE = 1e-10  # [T]
+# The uniform tip against the ~reach reply's tip: the same planar model at the same field, both converged to the
+# solver's tolerance.
+TIP_TOLERANCE = 1e-6  # [m]
+
+
+def quaternion(roll, pitch, yaw):
+    """(x, y, z, w) of Rz(yaw) Ry(pitch) Rx(roll)."""
+    cr, sr = math.cos(0.5 * roll), math.sin(0.5 * roll)
+    cp, sp = math.cos(0.5 * pitch), math.sin(0.5 * pitch)
+    cy, sy = math.cos(0.5 * yaw), math.sin(0.5 * yaw)
+    return (sr * cp * cy - cr * sp * sy, cr * sp * cy + sr * cp * sy, cr * cp * sy - sr * sp * cy,
+            cr * cp * cy + sr * sp * sy)
+
+
+class Collected(object):
+    """The messages of a topic as they come, with a filter."""
+
+    def __init__(self, topic, kind):
+        self.lock = threading.Lock()
+        self.messages = []
+        self.sub = rospy.Subscriber(topic, kind, self.take, queue_size=100)
+
+    def take(self, msg):
+        with self.lock:
+            self.messages.append(msg)
+
+    def count(self):
+        with self.lock:
+            return len(self.messages)
+
+    def wait_for(self, start, accept, timeout):
+        """The first message after the first start ones that accept takes, or None after timeout."""
+        deadline = time.time() + timeout
+        while time.time() < deadline:
+            with self.lock:
+                for m in self.messages[start:]:
+                    if accept(m):
+                        return m
+            time.sleep(0.02)
+        return None
+
+
+def status_name(node):
+    return node.lstrip('/') + ': uniform field'
+
+
+class UniformNode(unittest.TestCase):
+
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node('uniform_node_test', anonymous=True)
+        cls.diagnostics = Collected('/diagnostics', DiagnosticArray)
+        cls.commands = {node: Collected(node + '/field_command', FieldCommand) for node in SYSTEM_NODES + (IDEAL,)}
+        # Every clamp in one latched message: /tf_static holds only the last one sent.
+        transforms = []
+        for node, xyz, rpy in ((STRICT, CLAMP_XYZ, CLAMP_RPY), (LENIENT, CLAMP_XYZ, CLAMP_RPY),
+                               (OUTSIDE, OUTSIDE_XYZ, (0.0, 0.0, 0.0)), (EIGHT, CLAMP_XYZ, CLAMP_RPY)):
+            t = TransformStamped()
+            t.header.stamp = rospy.Time.now()
+            t.header.frame_id = rospy.get_param(node + '/system_frame', 'mns')
+            t.child_frame_id = rospy.get_param(node + '/frame_id')
+            t.transform.translation.x, t.transform.translation.y, t.transform.translation.z = xyz
+            (t.transform.rotation.x, t.transform.rotation.y, t.transform.rotation.z,
+             t.transform.rotation.w) = quaternion(*rpy)
+            transforms.append(t)
+        cls.broadcaster = tf2_ros.StaticTransformBroadcaster()
+        cls.broadcaster.sendTransform(transforms)
+        for node in SYSTEM_NODES + (IDEAL,):
+            for service in ('reach', 'contact', 'predict'):
+                rospy.wait_for_service(node + '/' + service, timeout=STARTUP_TIMEOUT)
+        # A target the rod reaches: the tip of the step-1 equilibrium at 20 mT, 150 degrees.
+        tip = rospy.ServiceProxy(IDEAL + '/predict', Predict)(field_strength=0.020, field_angle=math.radians(150.0)).tip
+        cls.target = (tip.x, tip.y, tip.z)
+        # Connected to the four publishers of /diagnostics before anything is commanded (the topic is not latched).
+        deadline = time.time() + STARTUP_TIMEOUT
+        while cls.diagnostics.sub.get_num_connections() < len(SYSTEM_NODES) and time.time() < deadline:
+            time.sleep(0.05)
+        for c in cls.commands.values():
+            while c.sub.get_num_connections() < 1 and time.time() < deadline:
+                time.sleep(0.05)
+        cls.figures = []
+
+    @classmethod
+    def tearDownClass(cls):
+        for line in cls.figures:
+            sys.stderr.write(line + '\n')
+
+    def reach(self, node):
+        request = ReachRequest()
+        request.target.point.x, request.target.point.y, request.target.point.z = self.target
+        # The clamp's static transform may still be on its way to the node's listener.
+        deadline = time.time() + MESSAGE_TIMEOUT
+        while True:
+            r = rospy.ServiceProxy(node + '/reach', Reach)(request)
+            if r.status != r.TRANSFORM_FAILED or time.time() > deadline:
+                return r
+            time.sleep(0.1)
+
+    def commanded(self, node, call):
+        """Call (a service call that commands a field) on node: its answer, its FieldCommand and the status of its
+        check."""
+        name = status_name(node)
+        diagnostics, commands = self.diagnostics.count(), self.commands[node].count()
+        answer = call()
+        self.assertTrue(answer.success, answer.message)
+        command = self.commands[node].wait_for(commands, lambda m: True, MESSAGE_TIMEOUT)
+        self.assertIsNotNone(command, node + ': no FieldCommand')
+        array = self.diagnostics.wait_for(
+            diagnostics, lambda a: any(s.name == name for s in a.status) and a.header.stamp == command.header.stamp,
+            MESSAGE_TIMEOUT)
+        self.assertIsNotNone(array, '%s: no status %r stamped as the FieldCommand' % (node, name))
+        self.assertEqual(array.header.frame_id, command.header.frame_id, 'the positions are in the clamp frame')
+        status = [s for s in array.status if s.name == name]
+        self.assertEqual(len(status), 1)
+        return answer, command, status[0]
+
+    def check(self, node, status, command, tolerance, inside, hardware_id):
+        """The status's promises: the error is the tips' distance, the level follows it and the workspace, the field
+        at the clamp is the commanded one. Returns the values."""
+        values = {kv.key: kv.value for kv in status.values}
+        for key in ('uniform_error_m', 'tip_x_m', 'tip_y_m', 'tip_z_m', 'uniform_tip_x_m', 'uniform_tip_y_m',
+                    'uniform_tip_z_m', 'field_x_T', 'field_y_T', 'field_z_T', 'in_workspace', 'uniform_tolerance_m'):
+            self.assertIn(key, values, status)
+        number = {k: float(v) for k, v in values.items() if k not in ('in_workspace', 'stable')}
+        tip = [number['tip_%s_m' % a] for a in 'xyz']
+        uniform = [number['uniform_tip_%s_m' % a] for a in 'xyz']
+        error = number['uniform_error_m']
+        self.assertAlmostEqual(error, math.sqrt(sum((a - b) ** 2 for a, b in zip(tip, uniform))),
+                               delta=DISTANCE_TOLERANCE, msg=status)
+        self.assertEqual(number['uniform_tolerance_m'], tolerance)
+        self.assertEqual(values['in_workspace'], 'true' if inside else 'false', status)
+        self.assertEqual(status.hardware_id, hardware_id)
+        if not inside:
+            self.assertEqual(status.level, DiagnosticStatus.WARN, status)
+            self.assertIn('outside the workspace', status.message)
+        elif error > tolerance:
+            self.assertEqual(status.level, DiagnosticStatus.WARN, status)
+            self.assertIn('beyond ~uniform_tolerance', status.message)
+        else:
+            self.assertEqual(status.level, DiagnosticStatus.OK, status)
+            self.assertNotIn('outside the workspace', status.message)
+        for axis, b in zip('xyz', (command.field.x, command.field.y, command.field.z)):
+            self.assertAlmostEqual(number['field_%s_T' % axis], b, delta=FIELD_TOLERANCE, msg=status)
+        # An inextensible rod's tip lies within its length (and the advance) of the clamp.
+        self.assertLess(math.sqrt(sum(x * x for x in tip)), 0.03 + number['advance_m'] + 1e-12)
+        self.figures.append('%s: uniform_error_m %.4g (tolerance %g m, level %d, in_workspace %s), 3-D solve %.3g ms, '
+                            '%.4g T at the clamp' % (node, error, tolerance, status.level, values['in_workspace'],
+                                                     1e3 * number['solve_time_s'],
+                                                     math.sqrt(sum(number['field_%s_T' % a] ** 2 for a in 'xyz'))))
+        return number
+
+    def check_reach(self, node, tolerance, inside, hardware_id):
+        r, command, status = self.commanded(node, lambda: self.reach(node))
+        number = self.check(node, status, command, tolerance, inside, hardware_id)
+        for axis, x in zip('xyz', (r.tip.x, r.tip.y, r.tip.z)):
+            self.assertAlmostEqual(number['uniform_tip_%s_m' % axis], x, delta=TIP_TOLERANCE,
+                                   msg='the uniform tip is the node\'s answer: %s' % status)
+        return number, status
+
+    def test_strict_tolerance_warns(self):
+        number, status = self.check_reach(STRICT, 1e-6, True, 'three_coils_example')
+        self.assertGreater(number['uniform_error_m'], 1e-6, 'a field that changes along the rod moves its tip')
+        self.assertEqual(status.level, DiagnosticStatus.WARN)
+
+    def test_lenient_tolerance_ok(self):
+        number, status = self.check_reach(LENIENT, 0.1, True, 'three_coils_example')
+        self.assertEqual(status.level, DiagnosticStatus.OK)
+        # The same command at the same clamp as the strict node's: the same error, whatever the tolerance.
+        strict, _ = self.check_reach(STRICT, 1e-6, True, 'three_coils_example')
+        self.assertEqual(strict['uniform_error_m'], number['uniform_error_m'])
+
+    def test_outside_the_workspace_warns(self):
+        number, status = self.check_reach(OUTSIDE, 0.1, False, 'three_coils_example')
+        self.assertLess(number['uniform_error_m'], 0.1, 'the warning is the workspace\'s alone')
+
+    def test_eight_coils_default_tolerance(self):
+        self.check_reach(EIGHT, DEFAULT_TOLERANCE, True, 'eight_coils_example')
+        # ~contact commands B2 with its currents (the 3-coil example's limits fall short of the force band's 0.1 N at
+        # its clamp; the 8-coil example's do not): checked likewise, the free rod in B2.
+        c, command, status = self.commanded(
+            EIGHT, lambda: rospy.ServiceProxy(EIGHT + '/contact', Contact)(force=0.1, from_last_reach=True))
+        self.check(EIGHT + ' (~contact)', status, command, DEFAULT_TOLERANCE, True, 'eight_coils_example')
+
+    def test_ideal_publishes_no_diagnostics(self):
+        master = rosgraph.Master('/uniform_node_test')
+        publishers = dict((t, nodes) for t, nodes in master.getSystemState()[0])
+        self.assertNotIn(IDEAL, publishers.get('/diagnostics', []))
+        for node in SYSTEM_NODES:
+            self.assertIn(node, publishers.get('/diagnostics', []))
+        before = self.diagnostics.count()
+        r = self.reach(IDEAL)
+        self.assertTrue(r.success, r.message)
+        self.assertIsNone(self.diagnostics.wait_for(before, lambda a: any(s.name == status_name(IDEAL)
+                                                                          for s in a.status), QUIET_TIME))
+
+
+if __name__ == '__main__':
+    rostest.rosrun(PKG, 'uniform_node', UniformNode)

@@ -269,8 +269,8 @@ static void compare_uniform(const char *name, const mscr_rod *rod, const mscr_pa
   mscr_space_field_vector(c->b1, psi, alpha, u1.b);
   const mscr_field3 f1 = {mscr_field3_uniform_eval, &u1};
   const mscr_status st = mscr_rod3_solve(rod, &f1, NULL, NULL, p, w3, t1, why, sizeof why);
-  CHECK_MSG(st == MSCR_OK, "%s, %g mT, %g deg, azimuth %g deg: %s (%s)", name, c->b1 * 1e3, c->psi_deg,
-            c->azimuth_deg, mscr_strerror(st), why);
+  CHECK_MSG(st == MSCR_OK, "%s, %g mT, %g deg, azimuth %g deg: %s (%s)", name, c->b1 * 1e3, c->psi_deg, c->azimuth_deg,
+            mscr_strerror(st), why);
   if (planar == MSCR_OK && st == MSCR_OK) {
     mscr_space_centerline(rod, s1, alpha, xyz);
     planar_rotations(s1, alpha, rot);
@@ -281,11 +281,11 @@ static void compare_uniform(const char *name, const mscr_rod *rod, const mscr_pa
       fprintf(stderr, "uniform %s %g mT %g deg az %g: points %.2g L, rotations %.2g, verdict %d/%d\n", name,
               c->b1 * 1e3, c->psi_deg, c->azimuth_deg, d / len, r, t1->stable, s1->stable);
     CHECK_MSG(d <= UNIFORM_TOL * len && r <= UNIFORM_TOL,
-              "%s, %g mT, %g deg, azimuth %g deg: step 1 points %.3g L, rotations %.3g from the planar state",
-              name, c->b1 * 1e3, c->psi_deg, c->azimuth_deg, d / len, r);
+              "%s, %g mT, %g deg, azimuth %g deg: step 1 points %.3g L, rotations %.3g from the planar state", name,
+              c->b1 * 1e3, c->psi_deg, c->azimuth_deg, d / len, r);
     CHECK_MSG(apart3(t1->tip, xyz + 3 * (np - 1)) <= UNIFORM_TOL * len, "%s: tip", name);
-    CHECK_MSG(apart3(t1->tip_tangent, (const double[3]){rot[9 * (k - 1)], rot[9 * (k - 1) + 3], rot[9 * (k - 1) + 6]}) <=
-                  UNIFORM_TOL,
+    CHECK_MSG(apart3(t1->tip_tangent,
+                     (const double[3]){rot[9 * (k - 1)], rot[9 * (k - 1) + 3], rot[9 * (k - 1) + 6]}) <= UNIFORM_TOL,
               "%s: tip tangent", name);
     CHECK_MSG(t1->scale == 1.0 && !t1->pinned && norm3(t1->force) == 0.0, "%s: scale %g, pinned %d", name, t1->scale,
               t1->pinned);
@@ -356,8 +356,8 @@ static void compare_uniform(const char *name, const mscr_rod *rod, const mscr_pa
 static void test_uniform_field(void)
 {
   const uniform_case cases[] = {
-      {0.005, 90.0, 0.0, 0.02},    {0.02, 30.0, 60.0, 0.04},  {0.045, 135.0, -100.0, 0.07},
-      {0.08, -45.0, 30.0, 0.0},    {0.01, 150.0, 250.0, 0.03}, {0.06, -120.0, 45.0, 0.075},
+      {0.005, 90.0, 0.0, 0.02}, {0.02, 30.0, 60.0, 0.04},   {0.045, 135.0, -100.0, 0.07},
+      {0.08, -45.0, 30.0, 0.0}, {0.01, 150.0, 250.0, 0.03}, {0.06, -120.0, 45.0, 0.075},
   };
   const mscr_scheme schemes[] = {MSCR_SCHEME_PAPER, MSCR_SCHEME_SECOND_ORDER};
   for (size_t sc = 0; sc < 2; sc++) {
@@ -392,11 +392,11 @@ static const double COMPLEX_STEP = 1e-30;
 
 typedef struct {
   const mscr_rod *rod;
-  long *unknown;     /* the first of joint i's three unknowns; -1 at a rigid joint (k_i = 0) */
-  size_t n;          /* unknowns: 3 per flexible joint */
-  linear_field f;    /* the field of the present solve */
-  double force[3];   /* [N] the wall's force on the tip (the multiplier when pinned) */
-  cplx *xc;          /* n: the complex-stepped unknowns */
+  long *unknown;           /* the first of joint i's three unknowns; -1 at a rigid joint (k_i = 0) */
+  size_t n;                /* unknowns: 3 per flexible joint */
+  linear_field f;          /* the field of the present solve */
+  double force[3];         /* [N] the wall's force on the tip (the multiplier when pinned) */
+  cplx *xc;                /* n: the complex-stepped unknowns */
   double *grad_p, *grad_m; /* n: the gradient beside the Hessian's column */
 } brute;
 
@@ -749,10 +749,11 @@ static void compare_brute(const char *name, const mscr_rod *rod, const linear_fi
     brute_clamp_loads(&e, x, cf, cm);
     const double dcf = apart3(s1->clamp_force, cf), dcm = apart3(s1->clamp_moment, cm);
     if (verbose)
-      fprintf(stderr, "brute %s step 1: tip (%.6f %.6f %.6f) mm, points %.2g L, rotations %.2g, last step %.2g; "
-                      "clamp force %.4g N off by %.2g, moment %.4g N m off by %.2g\n",
-              name, 1e3 * pts[3 * (np - 1)], 1e3 * pts[3 * (np - 1) + 1], 1e3 * pts[3 * (np - 1) + 2], d / len, r,
-              last, norm3(cf), dcf, norm3(cm), dcm);
+      fprintf(stderr,
+              "brute %s step 1: tip (%.6f %.6f %.6f) mm, points %.2g L, rotations %.2g, last step %.2g; "
+              "clamp force %.4g N off by %.2g, moment %.4g N m off by %.2g\n",
+              name, 1e3 * pts[3 * (np - 1)], 1e3 * pts[3 * (np - 1) + 1], 1e3 * pts[3 * (np - 1) + 2], d / len, r, last,
+              norm3(cf), dcf, norm3(cm), dcm);
     CHECK_MSG(d <= BRUTE_TOL * len && r <= BRUTE_TOL,
               "%s: step 1 points %.3g L, rotations %.3g from the brute force's minimum", name, d / len, r);
     CHECK_MSG(dcf <= BRUTE_TOL * fs, "%s: clamp force (%g %g %g), the loads' (%g %g %g) N", name, s1->clamp_force[0],
@@ -786,8 +787,9 @@ static void compare_brute(const char *name, const mscr_rod *rod, const linear_fi
       brute_clamp_loads(&e, x, cf, cm);
       const double dcf = apart3(s2->clamp_force, cf), dcm = apart3(s2->clamp_moment, cm);
       if (verbose)
-        fprintf(stderr, "brute %s step 2 x%g: force (%.6g %.6g %.6g) N off by %.2g, points %.2g L, rotations %.2g, "
-                        "last step %.2g, clamp force off by %.2g, moment by %.2g\n",
+        fprintf(stderr,
+                "brute %s step 2 x%g: force (%.6g %.6g %.6g) N off by %.2g, points %.2g L, rotations %.2g, "
+                "last step %.2g, clamp force off by %.2g, moment by %.2g\n",
                 name, raise, e.force[0], e.force[1], e.force[2], df / fsc, d / len, r, last, dcf, dcm);
       CHECK_MSG(d <= BRUTE_TOL * len && r <= BRUTE_TOL && df <= BRUTE_TOL * fsc,
                 "%s: step 2 points %.3g L, rotations %.3g, force (%g %g %g) against the brute force's (%g %g %g) N",
@@ -811,8 +813,8 @@ static void compare_brute(const char *name, const mscr_rod *rod, const linear_fi
 static void gradient_of(const double shape[6], double size, double g[9])
 {
   /* shape: gxx, gxy, gxz, gyy, gyz; gzz = -gxx - gyy. */
-  const double full[9] = {shape[0], shape[1], shape[2], shape[1], shape[3], shape[4],
-                          shape[2], shape[4], -shape[0] - shape[3]};
+  const double full[9] = {
+      shape[0], shape[1], shape[2], shape[1], shape[3], shape[4], shape[2], shape[4], -shape[0] - shape[3]};
   double largest = 0.0;
   for (int i = 0; i < 9; i++)
     largest = fmax(largest, fabs(full[i]));
@@ -911,8 +913,8 @@ static void test_convergence(void)
       for (size_t j = second ? 0 : 1; j < 3; j++)
         CHECK_MSG(fabs(err[j] / err[j + 1] / want - 1.0) < 0.1,
                   "%s, %s: tip error %.4g um at K %d, %.4g um at K %d: ratio %.3f, want %g", names[d],
-                  mscr_scheme_name(schemes[sc]), 1e6 * err[j], 20 << j, 1e6 * err[j + 1], 40 << j,
-                  err[j] / err[j + 1], want);
+                  mscr_scheme_name(schemes[sc]), 1e6 * err[j], 20 << j, 1e6 * err[j + 1], 40 << j, err[j] / err[j + 1],
+                  want);
       printf("test_rod3: three coils, %s, %s: tip error ratios %.3f %.3f %.3f per halving of 1/K\n", names[d],
              mscr_scheme_name(schemes[sc]), err[0] / err[1], err[1] / err[2], err[2] / err[3]);
     }
@@ -920,8 +922,10 @@ static void test_convergence(void)
      * -2 b / 320^2, against its error a / 320 at K = 320: the limits agree to a tenth of that error unless b exceeds
      * 16 a. */
     const double gap = apart3(limits[0], limits[1]);
-    CHECK_MSG(gap < 0.1 * paper_error_320, "%s: the schemes' limits are %.3g um apart, the paper's error at K 320 "
-              "%.3g um", names[d], 1e6 * gap, 1e6 * paper_error_320);
+    CHECK_MSG(gap < 0.1 * paper_error_320,
+              "%s: the schemes' limits are %.3g um apart, the paper's error at K 320 "
+              "%.3g um",
+              names[d], 1e6 * gap, 1e6 * paper_error_320);
     if (verbose) fprintf(stderr, "  %s: the schemes' limits %.3g um apart\n", names[d], 1e6 * gap);
   }
   mscr_system_free(sys);
@@ -943,10 +947,17 @@ static int partial_eval(void *context, const double p[3], double b[3], double g[
   memset(g, 0, 9 * sizeof *g);
   if (p[1] <= f->y_max) return 0;
   switch (f->mode) {
-  case 0: return 1;
-  case 1: b[1] = NAN; return 0;
-  case 2: g[4] = NAN; return 0;
-  default: b[0] = INFINITY; return 0;
+  case 0:
+    return 1;
+  case 1:
+    b[1] = NAN;
+    return 0;
+  case 2:
+    g[4] = NAN;
+    return 0;
+  default:
+    b[0] = INFINITY;
+    return 0;
   }
 }
 
@@ -1097,8 +1108,9 @@ static void test_warm_start(void)
       const double di = points_apart(inplace->point, cold->point, k + 1);
       worst = fmax(worst, fmax(d, di) / len);
       if (verbose)
-        fprintf(stderr, "warm start %s, variant %d: points %.2g L, rotations %.2g, in place %.2g L; %u against %u "
-                        "iterations\n",
+        fprintf(stderr,
+                "warm start %s, variant %d: points %.2g L, rotations %.2g, in place %.2g L; %u against %u "
+                "iterations\n",
                 mscr_scheme_name(schemes[sc]), variant, d / len, r, di / len, warm->iterations, cold->iterations);
       CHECK_MSG(d <= UNIFORM_TOL * len && r <= UNIFORM_TOL && di <= UNIFORM_TOL * len,
                 "%s, variant %d: warm start %.3g L (rotations %.3g, in place %.3g L) from the solve from zero",
@@ -1117,8 +1129,9 @@ static void test_warm_start(void)
     CHECK_STATUS(mscr_rod3_contact(rod, &g4, warm, &g3, &p, w, warm, why, sizeof why), MSCR_OK);
     const double d = points_apart(warm->point, cold->point, k + 1);
     const double df = apart3(warm->force, cold->force), fsc = force_scale(rod) + norm3(cold->force);
-    if (verbose) fprintf(stderr, "warm start pinned %s: points %.2g L, force %.2g\n", mscr_scheme_name(schemes[sc]),
-                         d / len, df / fsc);
+    if (verbose)
+      fprintf(stderr, "warm start pinned %s: points %.2g L, force %.2g\n", mscr_scheme_name(schemes[sc]), d / len,
+              df / fsc);
     CHECK_MSG(d <= UNIFORM_TOL * len && df <= UNIFORM_TOL * fsc && apart3(cold->tip, s1->tip) <= UNIFORM_TOL * len,
               "%s: pinned through 1.2 times the currents %.3g L, force %.3g from straight to 1.4 times",
               mscr_scheme_name(schemes[sc]), d / len, df / fsc);

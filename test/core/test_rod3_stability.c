@@ -412,22 +412,28 @@ static void test_hessian(void)
 /* ---- the verdict against the planar solvers' ---------------------------------------------------------------- */
 
 /* The planar state turned about the clamp's axis by alpha: R_i = Rx(alpha) Rz(theta_i) Rx(-alpha), the rotation of
- * the whole equilibrium that the energy does not see (the clamp's joint untwisted). mscr_state3_from_planar gives
- * Rx(alpha) Rz(theta_i), whose clamp joint carries a twist alpha: that is the turned equilibrium only at alpha = 0, so
- * its rotations are turned back here. */
+ * the whole equilibrium that the energy does not see (the clamp's joint untwisted), as mscr_state3_from_planar makes
+ * it; checked here against that product, written out. */
 static void turned_state(const mscr_rod *rod, const mscr_state *planar, double alpha, mscr_state3 *s)
 {
   mscr_state3_from_planar(rod, planar, alpha, s);
   const double c = cos(alpha), sn = sin(alpha);
+  const double rx[9] = {1, 0, 0, 0, c, -sn, 0, sn, c};
+  double worst = 0.0;
   for (size_t i = 0; i < rod->n_elements; i++) {
-    double *r = s->rotation + 9 * i;
-    /* r Rx(-alpha): column 0 kept, columns 1 and 2 turned. */
-    for (int a = 0; a < 3; a++) {
-      const double y = r[3 * a + 1], z = r[3 * a + 2];
-      r[3 * a + 1] = c * y - sn * z;
-      r[3 * a + 2] = sn * y + c * z;
-    }
+    const double ct = cos(planar->theta[i]), st = sin(planar->theta[i]);
+    const double rz[9] = {ct, -st, 0, st, ct, 0, 0, 0, 1};
+    double t[9], r[9];
+    for (int a = 0; a < 3; a++)
+      for (int b = 0; b < 3; b++)
+        t[3 * a + b] = rx[3 * a] * rz[b] + rx[3 * a + 1] * rz[3 + b] + rx[3 * a + 2] * rz[6 + b];
+    for (int a = 0; a < 3; a++)
+      for (int b = 0; b < 3; b++) {
+        r[3 * a + b] = t[3 * a] * rx[3 * b] + t[3 * a + 1] * rx[3 * b + 1] + t[3 * a + 2] * rx[3 * b + 2];
+        worst = fmax(worst, fabs(r[3 * a + b] - s->rotation[9 * i + 3 * a + b]));
+      }
   }
+  CHECK_MSG(worst <= 1e-15, "mscr_state3_from_planar is %.3g from Rx Rz Rx^T", worst);
 }
 
 typedef struct {

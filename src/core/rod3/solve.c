@@ -88,15 +88,19 @@ undefined:
   return 1;
 }
 
-/* Gaussian elimination with partial pivoting on an n x n system (n <= 6), in place; 0 when singular. */
-static int solve_small(double *a, double *rhs, int n)
+/* Gaussian elimination with partial pivoting on an n x n system (n <= 6), in place; 0 when singular. *det (may be
+ * NULL) receives the matrix's determinant. */
+static int solve_small_det(double *a, double *rhs, int n, double *det)
 {
+  double d = 1.0;
   for (int col = 0; col < n; col++) {
     int piv = col;
     for (int r = col + 1; r < n; r++)
       if (fabs(a[r * n + col]) > fabs(a[piv * n + col])) piv = r;
     if (!(fabs(a[piv * n + col]) > 0.0) || !isfinite(a[piv * n + col])) return 0;
+    d *= a[piv * n + col];
     if (piv != col) {
+      d = -d;
       for (int q = 0; q < n; q++) {
         const double t = a[col * n + q];
         a[col * n + q] = a[piv * n + q];
@@ -119,8 +123,11 @@ static int solve_small(double *a, double *rhs, int n)
       s -= a[r * n + q] * rhs[q];
     rhs[r] = s / a[r * n + r];
   }
+  if (det) *det = d;
   return 1;
 }
+
+static int solve_small(double *a, double *rhs, int n) { return solve_small_det(a, rhs, n, NULL); }
 
 /* sin t / t, (1 - cos t) / t^2 and (t - sin t) / t^3 of t^2, with their series below t = 0.05, and alpha' / t and
  * beta' / t for the last two. */
@@ -271,9 +278,12 @@ static double norm6(const double r[6])
 }
 
 /* Newton on z with a forward-difference Jacobian and a backtracking line search. Returns 0 when converged (the sweep
- * of the answer left in w), 1 otherwise; *iterations counts the Newton steps. */
-static int newton(const problem *pb, double z[6], const mscr_params *p, mscr_rod3_work *w, unsigned *iterations)
+ * of the answer left in w), 1 otherwise; *iterations counts the Newton steps and *det (may be NULL) receives the
+ * determinant of the last Jacobian, NaN when none was needed. */
+static int newton(const problem *pb, double z[6], const mscr_params *p, mscr_rod3_work *w, unsigned *iterations,
+                  double *det)
 {
+  if (det) *det = NAN;
   const size_t n = pb->rod->n_elements;
   const double scale[6] = {pb->moment_scale, pb->moment_scale, pb->moment_scale,
                            pb->force_scale,  pb->force_scale,  pb->force_scale};
@@ -295,7 +305,7 @@ static int newton(const problem *pb, double z[6], const mscr_params *p, mscr_rod
     }
     for (int a = 0; a < 6; a++)
       dz[a] = -r[a];
-    if (!solve_small(jac, dz, 6)) return 1;
+    if (!solve_small_det(jac, dz, 6, det)) return 1;
     (*iterations)++;
     double lambda = 1.0;
     int accepted = 0;
@@ -322,6 +332,29 @@ static int newton(const problem *pb, double z[6], const mscr_params *p, mscr_rod
   }
   if (sweep(pb, z, w->rot, w->pts, w->joint, r, NULL) != 0) return 1;
   return norm6(r) <= p->newton_tol ? 0 : 1;
+}
+
+/* The sign of the determinant of the shooting's Jacobian at z (forward differences), 0 when it is singular or a sweep
+ * fails: the reference against which the continuation watches for folds. Leaves w->joint as it found it. */
+static int jacobian_sign(const problem *pb, const double z[6], mscr_rod3_work *w)
+{
+  const size_t n = pb->rod->n_elements;
+  const double scale[6] = {pb->moment_scale, pb->moment_scale, pb->moment_scale,
+                           pb->force_scale,  pb->force_scale,  pb->force_scale};
+  double r[6], jac[36], rhs[6] = {0, 0, 0, 0, 0, 0}, det = 0.0;
+  memcpy(w->joint_trial, w->joint, 3 * n * sizeof *w->joint);
+  if (sweep(pb, z, w->prev_rot, w->pts_trial, w->joint_trial, r, NULL) != 0) return 0;
+  for (int j = 0; j < 6; j++) {
+    double zj[6], rj[6];
+    memcpy(zj, z, sizeof zj);
+    zj[j] += 1e-7 * (scale[j] + fabs(z[j]));
+    memcpy(w->joint_trial, w->joint, 3 * n * sizeof *w->joint);
+    if (sweep(pb, zj, w->prev_rot, w->pts_trial, w->joint_trial, rj, NULL) != 0) return 0;
+    for (int a = 0; a < 6; a++)
+      jac[6 * a + j] = (rj[a] - r[a]) / (zj[j] - z[j]);
+  }
+  if (!solve_small_det(jac, rhs, 6, &det) || !isfinite(det) || det == 0.0) return 0;
+  return det > 0.0 ? 1 : -1;
 }
 
 /* The largest rotation angle between the element orientations a and b. */
@@ -486,7 +519,7 @@ static mscr_status solve(const mscr_rod *rod, const mscr_field3 *f, const mscr_s
     field.s = 0.0;
     double r[6];
     if (from) {
-      if (newton(&pb, z, p, w, &iterations) != 0) {
+      if (newton(&pb, z, p, w, &iterations, NULL) != 0) {
         /* From a state that is not quite an equilibrium of its own field: the solve starts there anyway. */
         if (sweep(&pb, z, w->rot, w->pts, w->joint, r, NULL) != 0)
           return mscr_why(MSCR_EFIELD, why, why_size, "the field is not defined at (%g, %g, %g) m of the clamp's frame",
@@ -501,6 +534,7 @@ static mscr_status solve(const mscr_rod *rod, const mscr_field3 *f, const mscr_s
   double *joint_saved = w->joint_saved;
   memcpy(joint_saved, w->joint, 3 * n * sizeof *joint_saved);
   unsigned tries = 0;
+  int det_sign = jacobian_sign(&pb, z, w), folded = 0;
   while (s < 1.0) {
     if (++tries > p->continuation_max_steps) break;
     const double s_next = fmin(1.0, s + ds);
@@ -511,14 +545,25 @@ static mscr_status solve(const mscr_rod *rod, const mscr_field3 *f, const mscr_s
     field.s = s_next;
     memcpy(w->joint, joint_saved, 3 * n * sizeof *w->joint);
     unsigned it = 0;
-    int ok = newton(&pb, zt, p, w, &it) == 0;
+    double det = NAN;
+    int ok = newton(&pb, zt, p, w, &it, &det) == 0;
     iterations += it;
     if (ok && largest_turn(out->rotation, w->rot, n) > p->angle_step_max) ok = 0;
+    /* A fold of the branch makes the shooting's Jacobian singular: its determinant changes sign across it. A step
+     * that crosses one has landed on another branch (Newton from the predictor can converge there): refused, so that
+     * the steps shrink onto the fold. */
+    const int turned = ok && det_sign != 0 && isfinite(det) && det != 0.0 && (det > 0.0 ? 1 : -1) != det_sign;
+    if (turned) {
+      ok = 0;
+      folded = 1;
+    }
     if (!ok) {
       ds *= 0.5;
       if (ds < ds_min) break;
       continue;
     }
+    if (isfinite(det) && det != 0.0) det_sign = det > 0.0 ? 1 : -1;
+    folded = 0;
     memcpy(z_prev, z, sizeof z);
     s_prev = s;
     have_prev = 1;
@@ -547,6 +592,11 @@ static mscr_status solve(const mscr_rod *rod, const mscr_field3 *f, const mscr_s
                       "the field is not defined at (%g, %g, %g) m of the clamp's frame, where the rod went at %.3g of "
                       "the field",
                       field.bad[0], field.bad[1], field.bad[2], out->scale);
+    if (folded)
+      return mscr_why(MSCR_EFOLD, why, why_size,
+                      "the branch folds at %.6g of the field: the rod snaps there, and the state before the fold is "
+                      "the answer",
+                      out->scale);
     return mscr_why(MSCR_EMAXITER, why, why_size, "the continuation stopped at %.3g of the field", out->scale);
   }
   if (p->check_out_of_plane) {

@@ -31,6 +31,7 @@ static const char *const shape_help[] = {
     "model's currents), or --currents-A gives the currents.\n"
     "\n",
     SHAPE_SYSTEM_HELP,
+    "  --svg with --system    draw the 3-D centreline with the uniform model's dashed beside it\n"
     "  --json with --system   model (rod3, or uniform with --uniform), the keys above in the\n"
     "                         clamp's frame (the field's at the clamp; tip_angle_deg in the plane of its azimuth,\n"
     "                         tip_tangent, stable from the full Hessian, no stable_in_plane nor\n"

@@ -56,7 +56,11 @@ typedef struct {
   const mscr_rod *rod;
   const mscr_state *state;
   double azimuth;
+  const double *points3; /* NULL, or a 3-D state's centreline [m] (as many points as the rod's), drawn as the rod
+                            with the state dashed beside it as the uniform model's */
 } shape_arg;
+
+#define COLOR_UNIFORM "#999999"
 
 static void project(const double p[3], double *u, double *v)
 {
@@ -77,12 +81,13 @@ static void fill_projected(const svg_axes *a, const double (*p)[3], size_t n, co
           opacity);
 }
 
-/* Room for the *n centreline points of a state of rod (3 *n doubles) and two coordinates of each (2 *n more), in one
- * block to free; NULL with a sentence in why when out of memory. */
+/* Room for the *n centreline points of a state of rod (3 *n doubles) and two coordinates of each for two centrelines
+ * (4 *n more), in one block to free; NULL with a sentence in why when out of memory. */
 static double *centerline_block(const mscr_rod *rod, size_t *n, char *why, size_t why_size)
 {
   *n = mscr_space_centerline_points(rod);
-  double *xyz = malloc(5 * *n * sizeof *xyz);
+  /* And two more coordinates of each for a second centreline (the 3-D one of the shape figure). */
+  double *xyz = malloc(7 * *n * sizeof *xyz);
   if (!xyz) snprintf(why, why_size, "out of memory for the figure's %zu points", *n);
   return xyz;
 }
@@ -94,7 +99,9 @@ static int draw_shape(FILE *out, const void *arg_, char *why, size_t why_size)
   size_t n;
   double *xyz = centerline_block(rod, &n, why, why_size);
   if (!xyz) return -1;
-  double *u = xyz + 3 * n, *v = u + n; /* the points projected */
+  double *u = xyz + 3 * n, *v = u + n;   /* the points projected */
+  double *u3 = v + n, *v3 = u3 + n;       /* those of points3 */
+  const double *p3 = arg->points3;
   mscr_space_centerline(rod, arg->state, arg->azimuth, xyz);
   const double total = (rod->length + rod->advance) * M_TO_MM, axis = 0.45 * total, clamp = 0.04 * total;
   /* The bending plane is drawn over the rod's extent: x from the rod's least to its largest, in-plane out to its
@@ -104,6 +111,12 @@ static int draw_shape(FILE *out, const void *arg_, char *why, size_t why_size)
     lo_x = fmin(lo_x, xyz[3 * i] * M_TO_MM);
     hi_x = fmax(hi_x, xyz[3 * i] * M_TO_MM);
     reach = fmax(reach, hypot(xyz[3 * i + 1], xyz[3 * i + 2]) * M_TO_MM);
+  }
+  for (size_t i = 0; p3 && i < n; i++) {
+    const double p[3] = {p3[3 * i] * M_TO_MM, p3[3 * i + 1] * M_TO_MM, p3[3 * i + 2] * M_TO_MM};
+    lo_x = fmin(lo_x, p[0]);
+    hi_x = fmax(hi_x, p[0]);
+    project(p, &u3[i], &v3[i]);
   }
   const double ca = cos(arg->azimuth), sa = sin(arg->azimuth);
   const double plane[4][3] = {{lo_x, -reach * ca, -reach * sa},
@@ -119,6 +132,8 @@ static int draw_shape(FILE *out, const void *arg_, char *why, size_t why_size)
     if (i < n) u[i] = pu, v[i] = pv;
     u0 = fmin(u0, pu), u1 = fmax(u1, pu), v0 = fmin(v0, pv), v1 = fmax(v1, pv);
   }
+  for (size_t i = 0; p3 && i < n; i++)
+    u0 = fmin(u0, u3[i]), u1 = fmax(u1, u3[i]), v0 = fmin(v0, v3[i]), v1 = fmax(v1, v3[i]);
 
   svg_canvas s;
   svg_begin(&s, out, SPACE_FIG_WIDTH, SPACE_FIG_HEIGHT);
@@ -130,9 +145,18 @@ static int draw_shape(FILE *out, const void *arg_, char *why, size_t why_size)
   double tip[3];
   mscr_space_from_plane(st->tip_x, st->tip_y, arg->azimuth, tip);
   char title[200];
-  snprintf(title, sizeof title, "Shape at %g mT, psi %g deg, azimuth %g deg: tip (%.2f, %.2f, %.2f) mm",
-           st->field * 1e3, st->field_angle * RAD_TO_DEG, arg->azimuth * RAD_TO_DEG, tip[0] * M_TO_MM, tip[1] * M_TO_MM,
-           tip[2] * M_TO_MM);
+  if (p3) {
+    const double *t3 = p3 + 3 * (n - 1);
+    snprintf(title, sizeof title, "3-D rod in the coils' field: tip (%.2f, %.2f, %.2f) mm, %.2f mm from the uniform's",
+             t3[0] * M_TO_MM, t3[1] * M_TO_MM, t3[2] * M_TO_MM,
+             sqrt((t3[0] - tip[0]) * (t3[0] - tip[0]) + (t3[1] - tip[1]) * (t3[1] - tip[1]) +
+                  (t3[2] - tip[2]) * (t3[2] - tip[2])) *
+                 M_TO_MM);
+  } else {
+    snprintf(title, sizeof title, "Shape at %g mT, psi %g deg, azimuth %g deg: tip (%.2f, %.2f, %.2f) mm",
+             st->field * 1e3, st->field_angle * RAD_TO_DEG, arg->azimuth * RAD_TO_DEG, tip[0] * M_TO_MM,
+             tip[1] * M_TO_MM, tip[2] * M_TO_MM);
+  }
   svg_text(&s, SPACE_FIG_WIDTH / 2.0, 24.0, 14.0, "middle", title);
 
   /* The bending plane, then the axes and the clamp. */
@@ -151,17 +175,24 @@ static int draw_shape(FILE *out, const void *arg_, char *why, size_t why_size)
 
   /* The shaft: the soft shaft's elements, or the rigid shaft's one segment; then the magnetic portion. */
   const size_t base = rod->offset > 0.0 ? 1 : rod->n_shaft;
-  if (base > 0) svg_polyline(&a, u, v, base + 1, COLOR_SHAFT, 3.0, NULL);
-  svg_polyline(&a, u + base, v + base, n - base, COLOR_ROD, 2.5, NULL);
-  svg_marker(&a, u[n - 1], v[n - 1], 4.0, COLOR_ROD);
+  /* With a 3-D centreline the planar state is the uniform model's, drawn dashed beneath it. */
+  const double *ru = p3 ? u3 : u, *rv = p3 ? v3 : v;
+  if (p3) {
+    svg_polyline(&a, u, v, n, COLOR_UNIFORM, 2.0, "5,3");
+    svg_marker(&a, u[n - 1], v[n - 1], 3.0, COLOR_UNIFORM);
+  }
+  if (base > 0) svg_polyline(&a, ru, rv, base + 1, COLOR_SHAFT, 3.0, NULL);
+  svg_polyline(&a, ru + base, rv + base, n - base, COLOR_ROD, 2.5, NULL);
+  svg_marker(&a, ru[n - 1], rv[n - 1], 4.0, COLOR_ROD);
 
   const svg_legend_entry legend[] = {
-      {"rod (magnetic portion)", COLOR_ROD, NULL, 0},
+      {p3 ? "3-D rod, coils' field" : "rod (magnetic portion)", COLOR_ROD, NULL, 0},
       {rod->offset > 0.0 ? "rigid shaft" : "soft shaft", COLOR_SHAFT, NULL, 0},
       {"clamp", "#444444", NULL, 1},
-      {"bending plane", "#dbe9f6", NULL, 1},
+      {p3 ? "uniform model's plane" : "bending plane", "#dbe9f6", NULL, 1},
+      {"uniform model", COLOR_UNIFORM, "5,3", 0},
   };
-  const size_t n_legend = sizeof legend / sizeof legend[0];
+  const size_t n_legend = sizeof legend / sizeof legend[0] - (p3 ? 0 : 1);
   svg_legend_at(&s, SPACE_FIG_MARGIN + frame_w + 16.0, SPACE_FIG_MARGIN, legend, n_legend);
   svg_text(&s, SPACE_FIG_MARGIN + frame_w + 16.0, SPACE_FIG_HEIGHT - SPACE_FIG_MARGIN, 11.0, "start",
            "oblique view: z at half length, 45 deg");
@@ -174,6 +205,18 @@ int fig_space_shape_write(const char *path, const mscr_rod *rod, const mscr_stat
                           size_t why_size)
 {
   const shape_arg arg = {.rod = rod, .state = state, .azimuth = azimuth};
+  return output_write(path, draw_shape, &arg, why, why_size);
+}
+
+int fig_space_shape3_write(const char *path, const mscr_rod *rod, const double *points3, size_t n_points,
+                           const mscr_state *uniform, double azimuth, char *why, size_t why_size)
+{
+  if (n_points != mscr_space_centerline_points(rod)) {
+    snprintf(why, why_size, "the 3-D centreline has %zu points, the rod's %zu", n_points,
+             mscr_space_centerline_points(rod));
+    return -1;
+  }
+  const shape_arg arg = {.rod = rod, .state = uniform, .azimuth = azimuth, .points3 = points3};
   return output_write(path, draw_shape, &arg, why, why_size);
 }
 

@@ -16,6 +16,13 @@
 int fig_space_shape_write(const char *path, const mscr_rod *rod, const mscr_state *state, double azimuth, char *why,
                           size_t why_size);
 
+/* The same view of a 3-D state, its centreline points3 (n_points [x, y, z] [m] from the clamp, as many as the rod's
+ * mscr_space_centerline_points: mscr_state3.point), with the planar state `uniform` rotated into the bending plane of
+ * azimuth [rad] drawn dashed beside it: the 3-D rod in a navigation system's field and the uniform model's answer.
+ * Returns 0, or -1 with why. */
+int fig_space_shape3_write(const char *path, const mscr_rod *rod, const double *points3, size_t n_points,
+                           const mscr_state *uniform, double azimuth, char *why, size_t why_size);
+
 /* What the equilibria figure shows: the field, the n equilibria found (sorted by tip angle) with their states, and
  * the ramp's state. */
 typedef struct {

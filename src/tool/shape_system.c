@@ -157,8 +157,6 @@ int shape_in_system(const char *cmd, const field_args *fa, model *m, const shape
   if (!a->currents && !fa->field_given)
     return cli_error(cmd, "with --system, the currents (--currents-A I1,I2,...) or the field at the clamp "
                           "(--field-mT B --angle-deg PSI) are required");
-  if (fa->svg && !a->uniform)
-    return cli_error(cmd, "--svg draws the uniform model's shape only: give --uniform with it");
   plan_system ps;
   int code;
   if ((code = plan_system_open(cmd, &a->plan, &ps)) != 0) return code;
@@ -246,6 +244,9 @@ int shape_in_system(const char *cmd, const field_args *fa, model *m, const shape
                      why[0] ? why : status_message(s3));
   } else if (s3 == MSCR_ENOMEM) {
     code = status_error(cmd, s3, NULL, status_message(s3));
+  } else if (fa->svg && fig_space_shape3_write(fa->svg, rod, st3->point, st3->n_points, st, f.azimuth, why,
+                                                sizeof why) != 0) {
+    code = output_error(cmd, "--svg", why);
   } else {
     if (code3 > code) code = code3;
     if (fa->json) {
@@ -255,6 +256,7 @@ int shape_in_system(const char *cmd, const field_args *fa, model *m, const shape
       json_end(&j);
     } else {
       print_rod3(m, st3, s3, st, su, &f, &pose);
+      if (fa->svg) printf("wrote      %s\n", fa->svg);
     }
   }
   mscr_rod3_work_free(w);

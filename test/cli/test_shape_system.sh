@@ -248,7 +248,6 @@ bad shape "has 2 values but 'three_coils_example' has 3 coils" "${D[@]}" --syste
 bad shape "--currents-A must be 3 finite decimal numbers" "${D[@]}" --system "$THREE" --currents-A 1,nan,3
 bad shape "--clamp-rpy-deg must be three finite decimal numbers R,P,Y" "${D[@]}" --system "$THREE" --currents-A 1,2,3 --clamp-rpy-deg 1,2
 bad shape "--clamp-rpy-deg 0,400,0 is out of range" "${D[@]}" --system "$THREE" --currents-A 1,2,3 --clamp-rpy-deg 0,400,0
-bad shape "--svg draws the uniform model's shape only" "${D[@]}" --system "$THREE" --currents-A 1,2,3 --svg "$WORK/s.svg"
 bad shape "is above the maximum field 5 mT" "${D[@]}" --system "$THREE" --currents-A 10,-20,5 --max-field-mT 5
 bad shape "cannot open" "${D[@]}" --system "$WORK/none.yaml" --currents-A 1,2,3
 
@@ -273,6 +272,15 @@ bad shape "the 3-D rod in the field of 'On the rod'" "${D[@]}" --system "$ONROD"
   echo "$WORKSPACE"
 } >"$WORK/atclamp.yaml"
 bad shape "is undefined at the clamp" "${D[@]}" --system "$WORK/atclamp.yaml" --currents-A 0,10,0
+
+# --svg: the 3-D centreline and the uniform one, written whole.
+run shape "${D[@]}" --system "$THREE" --currents-A 10,-20,5 --svg "$WORK/s3.svg"
+expect_rc 0 "--svg with the 3-D rod"
+if grep -q "</svg>" "$WORK/s3.svg" && grep -q "uniform model" "$WORK/s3.svg" && grep -q "^wrote      " "$WORK/out"; then
+  pass
+else
+  fail "--svg with the 3-D rod: $(head -c 200 "$WORK/s3.svg")"
+fi
 
 # --uniform draws as mscr shape does.
 run shape "${D[@]}" --system "$UNIFORM" --currents-A 12,-9,6 --uniform --svg "$WORK/u.svg"

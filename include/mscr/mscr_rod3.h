@@ -78,7 +78,8 @@ typedef struct {
                              last is the tip */
   double tip[3];          /* [m] */
   double tip_tangent[3];  /* t of the last element */
-  double clamp_moment[3]; /* [N m] the moment the clamp's joint carries (the shooting's unknowns with clamp_force) */
+  double clamp_moment[3]; /* [N m] the moment the clamp's joint carries (the shooting's unknowns with clamp_force),
+                             about the magnetic portion's base p_0 (the clamp, but for an advanced rigid shaft) */
   double clamp_force[3];  /* [N] the force it carries: the sum of the magnetic forces and the wall's */
   double force[3];        /* [N] the wall's force on a pinned tip; zero for a free tip */
   double scale;           /* the fraction of the field the state is in equilibrium with: 1 for an answer */

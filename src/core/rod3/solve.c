@@ -477,6 +477,11 @@ static mscr_status solve(const mscr_rod *rod, const mscr_field3 *f, const mscr_s
   pb.moment_scale = stiff / pb.length;
   pb.force_scale = pb.moment_scale / pb.length;
 
+  /* Until the first equilibrium is stored, out holds the start: from (at scale 0 of the continuation) or the straight
+   * rod, so that a refusal below leaves the last equilibrium reached there. */
+  if (from && from != out) mscr_state3_copy(out, from);
+  if (!from) mscr_state3_straight(rod, out);
+  out->scale = 0.0;
   /* The start: (s, z) and the joints' guesses. */
   double z[6] = {0, 0, 0, 0, 0, 0};
   unsigned iterations = from ? from->iterations : 0, steps = from ? from->steps : 0;

@@ -71,6 +71,15 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_node_parameters mscr_core ${catkin_LIBRARIES})
   add_dependencies(test_node_parameters ${${PROJECT_NAME}_EXPORTED_TARGETS})
 
+  # The uniform-field check's solves and levels on the 3-coil example, without a master.
+  catkin_add_gtest(test_node_uniform_check test/ros/test_uniform_check.cpp src/node/uniform_check.cpp
+                   src/node/parameters.cpp src/node/system.cpp src/node/status_table.cpp)
+  target_include_directories(test_node_uniform_check PRIVATE ${PROJECT_SOURCE_DIR}/src/node)
+  target_compile_definitions(test_node_uniform_check PRIVATE
+                             MSCR_THREE_COILS="${PROJECT_SOURCE_DIR}/config/systems/three_coils.yaml")
+  target_link_libraries(test_node_uniform_check mscr_core ${catkin_LIBRARIES})
+  add_dependencies(test_node_uniform_check ${${PROJECT_NAME}_EXPORTED_TARGETS})
+
   # The current-state tracker and the status table, without a master.
   catkin_add_gtest(test_node_state_tracker test/ros/test_state_tracker.cpp src/node/state_tracker.cpp)
   target_include_directories(test_node_state_tracker PRIVATE ${PROJECT_SOURCE_DIR}/src/node)

@@ -5,6 +5,10 @@
 #include <new>
 #include <utility>
 
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <diagnostic_msgs/KeyValue.h>
 
@@ -19,6 +23,10 @@ namespace mscr_planner
 
 namespace
 {
+
+// The check's thread runs at this niceness (Linux: per thread), so that on a loaded machine the services and the
+// stream, whose latency counts, come first; a check is advice, published when there is time for it.
+const int kCheckNiceness = 10;
 
 void addValue(diagnostic_msgs::DiagnosticStatus* s, const char* key, const std::string& value)
 {
@@ -208,6 +216,8 @@ void UniformCheck::commanded(const std_msgs::Header& header, const ClampPlacemen
 
 void UniformCheck::run()
 {
+  // Where the system refuses it, the thread keeps the node's priority: nothing else changes.
+  (void)setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), kCheckNiceness);
   std::unique_lock<std::mutex> lock(mutex_);
   for (;;) {
     wake_.wait(lock, [this] { return stop_ || have_pending_; });

@@ -6,8 +6,8 @@
 // clamp outside the calibration's workspace, ERROR when a solve fails. The ideal system (no calibration) has a uniform
 // field by definition: nothing is advertised or published for it.
 //
-// The solves run in a thread of their own, so that a command (a stream of ~execute at ~command_rate among them) is
-// never delayed by them: a command that comes while one is checked replaces any command still waiting, and the
+// The solves run in a thread of their own at a lower priority (niceness 10), so that a command (a stream of ~execute
+// at ~command_rate among them) is never delayed by them: a command that comes while one is checked replaces any command still waiting, and the
 // newest is always checked.
 #ifndef MSCR_PLANNER_NODE_UNIFORM_CHECK_H
 #define MSCR_PLANNER_NODE_UNIFORM_CHECK_H

@@ -17,6 +17,10 @@ void mscr_rod3_reach_spec_default(mscr_rod3_reach_spec *s, const mscr_material *
   s->max_iterations = 30;
 }
 
+/* The 3-D solves one search may spend: a target that Newton does not reach within them is answered with the nearest
+ * tip found (typically 14 to 25 suffice). */
+#define MSCR_ROD3_REACH_SOLVES_MAX 60
+
 /* What one search holds: the advanced rod, its work and states, the field of the current currents. */
 typedef struct {
   const mscr_rod *rod;
@@ -26,6 +30,9 @@ typedef struct {
   mscr_state3 *state, *trial;
   mscr_field3_system field, trial_field;
   mscr_field3 f, tf;
+  mscr_params pc, pw; /* the ramps' parameters and the warm solves' (a tighter budget); neither judges stability */
+  mscr_state3 *best;  /* the nearest state found, with its field */
+  mscr_field3_system best_field;
   size_t n;
   unsigned solves;
   int undefined;
@@ -44,19 +51,16 @@ static mscr_status currents_of(const search *sr, const double b[3], mscr_field3_
   return MSCR_OK;
 }
 
-/* The 3-D tip for the clamp field b, warm from the accepted state when there is one (trial state and field). */
+/* The 3-D tip for the clamp field b into the trial state: warm from the accepted state (a continuation on the
+ * search's budget: a failure only refuses that b), or the ramp from zero that defines the answer. The verdict is left
+ * for the answer. */
 static mscr_status tip_of(search *sr, const double b[3], int warm, double tip[3])
 {
   mscr_status st = currents_of(sr, b, &sr->trial_field);
   if (st != MSCR_OK) return st;
   sr->solves++;
-  st = mscr_rod3_solve(sr->rod, &sr->tf, warm ? sr->state : NULL, warm ? &sr->f : NULL, sr->p, sr->w, sr->trial, NULL,
-                       0);
-  if (st != MSCR_OK && warm) {
-    /* A step that crosses a fold of the warm branch: the ramp from zero, as a rising field would take the rod. */
-    sr->solves++;
-    st = mscr_rod3_solve(sr->rod, &sr->tf, NULL, NULL, sr->p, sr->w, sr->trial, NULL, 0);
-  }
+  st = mscr_rod3_solve(sr->rod, &sr->tf, warm ? sr->state : NULL, warm ? &sr->f : NULL, warm ? &sr->pw : &sr->pc, sr->w,
+                       sr->trial, NULL, 0);
   if (st == MSCR_EFIELD) sr->undefined = 1;
   if (st != MSCR_OK) return st;
   memcpy(tip, sr->trial->tip, 3 * sizeof *tip);
@@ -92,17 +96,13 @@ static int solve3x3(const double a[9], const double rhs[3], double x[3])
   return 1;
 }
 
-/* Newton on b from b0: the accepted state and field are left at the best b found (*best its distance). */
-static mscr_status newton_b(search *sr, const double target[3], double b[3], double *best)
+/* Newton on b from the accepted state (its field b): the accepted state and field are left at the best b found, *d
+ * its distance. MSCR_OK when within the tolerance. */
+static mscr_status newton_b(search *sr, const double target[3], double b[3], double tip[3], double *d, int *beyond)
 {
   const double tol = sr->spec->space.reach.tolerance;
-  double tip[3];
-  mscr_status st = tip_of(sr, b, 0, tip);
-  if (st != MSCR_OK) return st;
-  accept(sr);
-  double d = dist3(tip, target);
-  mscr_status last = MSCR_OK;
-  for (unsigned it = 0; it < sr->spec->max_iterations && d > tol; it++) {
+  mscr_status st;
+  for (unsigned it = 0; it<sr->spec->max_iterations && * d> tol; it++) {
     double jac[9];
     const double bn = sqrt(b[0] * b[0] + b[1] * b[1] + b[2] * b[2]);
     for (int j = 0; j < 3; j++) {
@@ -110,39 +110,37 @@ static mscr_status newton_b(search *sr, const double target[3], double b[3], dou
       const double h = 1e-6 * (bn > 0.0 ? bn : 1e-3);
       bj[j] += h;
       st = tip_of(sr, bj, 1, tj);
-      if (st == MSCR_ECURRENT) {
+      double sign = 1.0;
+      if (st != MSCR_OK && st != MSCR_EFIELD) {
+        /* Beyond a limit or a fold on this side: the other. */
         bj[j] = b[j] - h;
+        sign = -1.0;
         st = tip_of(sr, bj, 1, tj);
-        if (st != MSCR_OK) return st;
-        for (int a = 0; a < 3; a++)
-          jac[3 * a + j] = (tip[a] - tj[a]) / h;
-        continue;
       }
       if (st != MSCR_OK) return st;
       for (int a = 0; a < 3; a++)
-        jac[3 * a + j] = (tj[a] - tip[a]) / h;
+        jac[3 * a + j] = sign * (tj[a] - tip[a]) / h;
     }
     const double rhs[3] = {target[0] - tip[0], target[1] - tip[1], target[2] - tip[2]};
     double db[3];
     if (!solve3x3(jac, rhs, db)) break;
     /* Backtracking, from a step no longer than the field itself: the reachable set of one advance is a thin shell,
-     * across which the tip moves little for a large change of the field, so that Newton's steps across it are long. */
+     * across which the tip moves little for a large change of the field, so that Newton's steps across it are long.
+     * A trial beyond the limits, or one the warm continuation cannot reach, is refused like a longer distance. */
     const double dn = sqrt(db[0] * db[0] + db[1] * db[1] + db[2] * db[2]);
     double lambda = dn > bn && bn > 0.0 ? bn / dn : 1.0;
     int accepted = 0;
     for (int ls = 0; ls < 10; ls++, lambda *= 0.5) {
       double bt[3] = {b[0] + lambda * db[0], b[1] + lambda * db[1], b[2] + lambda * db[2]}, tt[3];
       st = tip_of(sr, bt, 1, tt);
-      if (st == MSCR_ECURRENT) {
-        last = MSCR_ECURRENT;
-        continue;
-      }
-      if (st != MSCR_OK) return st;
+      if (st == MSCR_EFIELD) return st;
+      if (st == MSCR_ECURRENT) *beyond = 1;
+      if (st != MSCR_OK) continue;
       const double dt = dist3(tt, target);
-      if (dt < d) {
+      if (dt < *d) {
         memcpy(b, bt, sizeof bt);
-        memcpy(tip, tt, sizeof tt);
-        d = dt;
+        memcpy(tip, tt, 3 * sizeof *tip);
+        *d = dt;
         accept(sr);
         accepted = 1;
         break;
@@ -150,8 +148,50 @@ static mscr_status newton_b(search *sr, const double target[3], double b[3], dou
     }
     if (!accepted) break;
   }
-  *best = d;
-  return d <= tol ? MSCR_OK : (last == MSCR_ECURRENT ? MSCR_ECURRENT : MSCR_EUNREACHABLE);
+  return *d <= tol ? MSCR_OK : MSCR_EUNREACHABLE;
+}
+
+/* The search from b: the ramp from zero at b, Newton, and the answer confirmed by a fresh ramp (the answer is the
+ * ramp's state, which a warm continuation across a fold of the ramp's branch would not be): when the ramp lands
+ * elsewhere Newton goes on from it, three times at most. */
+static mscr_status search_b(search *sr, const double target[3], double b[3], double *best)
+{
+  const double tol = sr->spec->space.reach.tolerance;
+  double tip[3], best_b[3];
+  mscr_status st = tip_of(sr, b, 0, tip);
+  if (st != MSCR_OK) return st;
+  accept(sr);
+  double d = dist3(tip, target), best_d = d;
+  memcpy(best_b, b, sizeof best_b);
+  mscr_state3_copy(sr->best, sr->state);
+  sr->best_field = sr->field;
+  int beyond = 0;
+  for (int round = 0; round < 3; round++) {
+    st = newton_b(sr, target, b, tip, &d, &beyond);
+    if (st == MSCR_EFIELD) return st;
+    double ramp[3];
+    const mscr_status sc = tip_of(sr, b, 0, ramp);
+    if (sc != MSCR_OK) return sc;
+    const double dr = dist3(ramp, target);
+    /* The ramp's state is the answer's: kept when it is the nearest yet. */
+    accept(sr);
+    memcpy(tip, ramp, sizeof tip);
+    d = dr;
+    if (d < best_d) {
+      best_d = d;
+      memcpy(best_b, b, sizeof best_b);
+      mscr_state3_copy(sr->best, sr->state);
+      sr->best_field = sr->field;
+    }
+    if (d <= tol || sr->solves > MSCR_ROD3_REACH_SOLVES_MAX) break;
+  }
+  /* The nearest ramp state found. */
+  mscr_state3_copy(sr->state, sr->best);
+  sr->field = sr->best_field;
+  memcpy(b, best_b, sizeof best_b);
+  *best = best_d;
+  if (best_d <= tol) return MSCR_OK;
+  return beyond ? MSCR_ECURRENT : MSCR_EUNREACHABLE;
 }
 
 /* The largest factor c of the currents within the limits (per coil, and the power). */
@@ -238,45 +278,29 @@ mscr_status mscr_rod3_press(const mscr_rod *rod, const mscr_field3_system *from,
   return MSCR_OK;
 }
 
-mscr_status mscr_rod3_reach(const mscr_rod *rod, const double target[3], const mscr_rod3_reach_spec *s,
-                            const mscr_params *p, mscr_rod3_reach_result *out, char *why, size_t why_size)
+/* The search at one advance from the clamp field start_field; out's uniform answer (uniform_field_vector) is read for
+ * its miss. */
+static mscr_status reach_at(const mscr_rod *rod, const double target[3], const mscr_rod3_reach_spec *s,
+                            const mscr_params *p, double advance, const double start_field[3],
+                            mscr_rod3_reach_result *out, char *why, size_t why_size)
 {
-  if (!rod || !target || !s || !p || !out) return mscr_why(MSCR_EINVAL, why, why_size, "missing argument");
-  memset(out, 0, sizeof *out);
-  if (!s->system || mscr_system_is_ideal(s->system))
-    return mscr_why(MSCR_EINVAL, why, why_size, "reach with currents needs a system of coils, not the ideal one");
-  for (int a = 0; a < 3; a++)
-    if (!isfinite(target[a]) || !isfinite(s->clamp[a]))
-      return mscr_why(MSCR_EINVAL, why, why_size, "the target and the clamp must be finite");
-  /* The uniform model's answer: its field and advance start the search. */
-  mscr_space_reach_result u;
-  mscr_space_reach_spec us = s->space;
-  us.press_force = 0.0;
-  mscr_status st = mscr_space_reach(rod, target, &us, p, &u, why, why_size);
-  if (st == MSCR_EINVAL || st == MSCR_EFIELD || st == MSCR_ENOMEM) return st;
-  memcpy(out->uniform_field_vector, u.field_vector, sizeof out->uniform_field_vector);
-  out->advance = u.advance;
   mscr_rod *adv = NULL;
-  st = mscr_rod_advance(rod, &s->space.shaft, u.advance, &adv, why, why_size);
+  mscr_status st = mscr_rod_advance(rod, &s->space.shaft, advance, &adv, why, why_size);
   if (st != MSCR_OK) return st;
+  out->advance = advance;
   const size_t n = adv->n_elements, np = mscr_space_centerline_points(adv);
-  search sr = {adv,
-               s,
-               p,
-               mscr_rod3_work_alloc(n),
-               mscr_state3_alloc(n, np),
-               mscr_state3_alloc(n, np),
-               {0},
-               {0},
-               {0},
-               {0},
-               mscr_system_coil_count(s->system),
-               0,
-               0};
+  search sr = {.rod = adv,
+               .spec = s,
+               .p = p,
+               .w = mscr_rod3_work_alloc(n),
+               .state = mscr_state3_alloc(n, np),
+               .trial = mscr_state3_alloc(n, np),
+               .best = mscr_state3_alloc(n, np),
+               .n = mscr_system_coil_count(s->system)};
   mscr_state3 *start = mscr_state3_alloc(n, np);
   mscr_scratch *scratch = mscr_scratch_alloc(n);
   mscr_state *planar = mscr_state_alloc(n);
-  if (!sr.w || !sr.state || !sr.trial || !start || !scratch || !planar) {
+  if (!sr.w || !sr.state || !sr.trial || !sr.best || !start || !scratch || !planar) {
     st = mscr_why(MSCR_ENOMEM, why, why_size, "out of memory");
     goto done;
   }
@@ -286,9 +310,16 @@ mscr_status mscr_rod3_reach(const mscr_rod *rod, const double target[3], const m
   out->n_currents = sr.n;
   /* The uniform answer's miss in the real field. */
   double b[3];
-  memcpy(b, u.field_vector, sizeof b);
+  memcpy(b, start_field, sizeof b);
   double best = INFINITY;
-  st = newton_b(&sr, target, b, &best);
+  sr.pc = *p;
+  sr.pc.check_out_of_plane = 0;
+  sr.pw = sr.pc;
+  /* A warm trial that cannot be followed is only refused: it need not locate its fold finely. */
+  sr.pw.step_min = fmax(p->step_min, 2e-5);
+  sr.pw.newton_max_iter = p->newton_max_iter < 8 ? p->newton_max_iter : 8;
+  sr.pw.continuation_max_steps = 60;
+  st = search_b(&sr, target, b, &best);
   if (st == MSCR_EFIELD || sr.undefined) {
     st = mscr_why(MSCR_EFIELD, why, why_size, "the system's field is not defined (or not finite) on the rod");
     goto done;
@@ -301,19 +332,24 @@ mscr_status mscr_rod3_reach(const mscr_rod *rod, const double target[3], const m
   {
     /* The uniform answer's own miss: its field's 3-D tip (the first solve of the search). */
     mscr_field3_system uf;
-    if (currents_of(&sr, u.field_vector, &uf) == MSCR_OK) {
+    if (currents_of(&sr, out->uniform_field_vector, &uf) == MSCR_OK) {
       mscr_field3 f = {mscr_field3_system_eval, &uf};
       /* Warm from the answer, whose field is near; from zero when that crosses a fold. */
       sr.solves++;
-      mscr_status su = mscr_rod3_solve(adv, &f, sr.state, &sr.f, p, sr.w, sr.trial, NULL, 0);
+      mscr_status su = mscr_rod3_solve(adv, &f, sr.state, &sr.f, &sr.pw, sr.w, sr.trial, NULL, 0);
       if (su != MSCR_OK) {
         sr.solves++;
-        su = mscr_rod3_solve(adv, &f, NULL, NULL, p, sr.w, sr.trial, NULL, 0);
+        su = mscr_rod3_solve(adv, &f, NULL, NULL, &sr.pc, sr.w, sr.trial, NULL, 0);
       }
       out->uniform_miss = su == MSCR_OK ? dist3(sr.trial->tip, target) : NAN;
     }
   }
   out->reachable = st == MSCR_OK;
+  if (p->check_out_of_plane) {
+    double lo = NAN;
+    sr.state->stable = mscr_rod3_stability(adv, &sr.f, sr.state, sr.w, &lo);
+    sr.state->min_eigen = lo;
+  }
   out->stable = sr.state->stable;
   memcpy(out->currents, sr.field.currents, sizeof out->currents);
   memcpy(out->tip, sr.state->tip, sizeof out->tip);
@@ -362,8 +398,54 @@ done:
   mscr_scratch_free(scratch);
   mscr_state3_free(start);
   mscr_state3_free(sr.trial);
+  mscr_state3_free(sr.best);
   mscr_state3_free(sr.state);
   mscr_rod3_work_free(sr.w);
   mscr_rod_free(adv);
+  return st;
+}
+
+mscr_status mscr_rod3_reach(const mscr_rod *rod, const double target[3], const mscr_rod3_reach_spec *s,
+                            const mscr_params *p, mscr_rod3_reach_result *out, char *why, size_t why_size)
+{
+  if (!rod || !target || !s || !p || !out) return mscr_why(MSCR_EINVAL, why, why_size, "missing argument");
+  memset(out, 0, sizeof *out);
+  if (!s->system || mscr_system_is_ideal(s->system))
+    return mscr_why(MSCR_EINVAL, why, why_size, "reach with currents needs a system of coils, not the ideal one");
+  for (int a = 0; a < 3; a++)
+    if (!isfinite(target[a]) || !isfinite(s->clamp[a]))
+      return mscr_why(MSCR_EINVAL, why, why_size, "the target and the clamp must be finite");
+  /* The uniform model's answer: its field and advance start the search. */
+  mscr_space_reach_result u;
+  mscr_space_reach_spec us = s->space;
+  us.press_force = 0.0;
+  mscr_status st = mscr_space_reach(rod, target, &us, p, &u, why, why_size);
+  if (st == MSCR_EINVAL || st == MSCR_EFIELD || st == MSCR_ENOMEM) return st;
+  memcpy(out->uniform_field_vector, u.field_vector, sizeof out->uniform_field_vector);
+  st = reach_at(rod, target, s, p, u.advance, u.field_vector, out, why, why_size);
+  if ((st != MSCR_EUNREACHABLE && st != MSCR_ECURRENT) || !(s->space.advance_max > s->space.advance_min)) return st;
+  /* Over a range the uniform model's advance may be one where the 3-D rod cannot reach the target: the range's ends
+   * next, each from the uniform answer at that advance; the best answer stands (reached first, then the nearest). */
+  const double ends[2] = {s->space.advance_min, s->space.advance_max};
+  for (int e = 0; e < 2; e++) {
+    if (ends[e] == u.advance) continue;
+    mscr_space_reach_spec one = us;
+    one.advance_min = one.advance_max = ends[e];
+    mscr_space_reach_result ue;
+    const mscr_status su = mscr_space_reach(rod, target, &one, p, &ue, NULL, 0);
+    if (su == MSCR_EINVAL || su == MSCR_EFIELD || su == MSCR_ENOMEM) continue;
+    mscr_rod3_reach_result other = *out;
+    char other_why[256] = "";
+    const mscr_status so = reach_at(rod, target, s, p, ends[e], ue.field_vector, &other, other_why, sizeof other_why);
+    other.solves += out->solves;
+    if (so == MSCR_OK || (so != MSCR_EFIELD && other.distance < out->distance)) {
+      *out = other;
+      st = so;
+      if (why && why_size > 0) snprintf(why, why_size, "%s", other_why);
+      if (so == MSCR_OK) break;
+    } else {
+      out->solves = other.solves;
+    }
+  }
   return st;
 }

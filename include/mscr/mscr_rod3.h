@@ -154,7 +154,10 @@ double mscr_rod3_energy(const mscr_rod *rod, const mscr_field3 *f, const mscr_st
  * (mscr_system_currents: unique for three coils, and for more the least-norm currents within the limits that make b
  * there: the rule for redundant systems). The search starts at the uniform model's answer (mscr_space_reach, whose
  * advance it keeps) and corrects b by Newton on the 3-D tip, with a Jacobian of forward differences of warm 3-D
- * solves and a backtracking line search. */
+ * solves and a backtracking line search; the answer is the state of a fresh ramp from zero at its b (as a rising
+ * field would take the rod), and when that ramp lands elsewhere than the warm solves Newton goes on from it. At most
+ * 60 3-D solves go to one advance. Over a range of advances, when the 3-D rod does not reach the target at the
+ * uniform model's advance, the range's ends are tried, each from the uniform answer there. */
 typedef struct {
   const mscr_system *system;   /* the coils (not the ideal system) */
   double clamp[3];             /* [m] the clamp in the system's frame */

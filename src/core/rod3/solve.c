@@ -515,7 +515,9 @@ static mscr_status solve(const mscr_rod *rod, const mscr_field3 *f, const mscr_s
   }
   double ds_max = change > 0.0 ? fmin(1.0, p->step_max / change) : 1.0;
   double ds = change > 0.0 ? fmin(ds_max, p->step_initial / change) : 1.0;
-  const double ds_min = change > 0.0 ? fmin(0.5, p->step_min / change) : 1e-12;
+  /* The smallest step: step_min of the field's change, but no finer than 1e-7 of the whole continuation, which
+   * places a fold to 1e-7 of the field and bounds the work of a continuation that cannot go on. */
+  const double ds_min = change > 0.0 ? fmin(0.5, fmax(1e-7, p->step_min / change)) : 1e-7;
   double s = 0.0, s_prev = 0.0, z_prev[6];
   memcpy(z_prev, z, sizeof z);
   int have_prev = 0;

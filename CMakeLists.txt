@@ -99,8 +99,6 @@ set(MSCR_CORE_PRIVATE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/src/core/base ${CMAKE_CUR
     ${CMAKE_CURRENT_SOURCE_DIR}/src/core/planning ${CMAKE_CURRENT_SOURCE_DIR}/src/core/design)
 # The fifth wing, system: the navigation system's coils, its forward and backward models and its feasible fields.
 list(APPEND MSCR_CORE_PRIVATE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/src/core/system)
-# The sixth wing, rod3: the rod in 3-D in a field that changes along it, its shooting and its full Hessian.
-list(APPEND MSCR_CORE_PRIVATE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/src/core/rod3)
 add_library(mscr_core ${MSCR_CORE_SOURCES})
 target_include_directories(mscr_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -12,6 +12,7 @@
 
 #include "bench.h"
 #include "mscr/mscr_clock.h"
+#include "mscr/mscr_currents.h"
 #include "mscr/mscr_rod3.h"
 #include "mscr/mscr_space.h"
 

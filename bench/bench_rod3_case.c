@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "bench.h"
+#include "mscr/mscr_currents.h"
 #include "mscr/mscr_rod3.h"
 #include "mscr/mscr_scratch.h"
 #include "mscr/mscr_shape.h"

@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "figures_space.h"
+#include "mscr/mscr_currents.h"
 #include "mscr/mscr_rod3.h"
 #include "mscr/mscr_shape.h"
 #include "mscr/mscr_space.h"

@@ -36,6 +36,7 @@
 #include "mscr/mscr_contact.h"
 #include "mscr/mscr_material.h"
 #include "mscr/mscr_rod.h"
+#include "mscr/mscr_currents.h"
 #include "mscr/mscr_rod3.h"
 #include "mscr/mscr_shape.h"
 #include "mscr/mscr_space.h"

@@ -12,6 +12,7 @@
 
 #include "mscr/mscr_material.h"
 #include "mscr/mscr_rod.h"
+#include "mscr/mscr_currents.h"
 #include "mscr/mscr_rod3.h"
 #include "mscr/mscr_scratch.h"
 #include "mscr/mscr_shape.h"

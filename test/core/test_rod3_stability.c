@@ -15,7 +15,7 @@
 #include <gsl/gsl_matrix.h>
 #include <gsl/gsl_sort_vector.h>
 
-#include "hessian.h"
+#include "rod3_hessian.h"
 #include "mscr/mscr_contact.h"
 #include "mscr/mscr_material.h"
 #include "mscr/mscr_rod.h"

@@ -18,6 +18,7 @@
 #include "mscr/mscr_path.h"
 #include "mscr/mscr_reach.h"
 #include "mscr/mscr_rod.h"
+#include "mscr/mscr_currents.h"
 #include "mscr/mscr_rod3.h"
 #include "mscr/mscr_score.h"
 #include "mscr/mscr_shape.h"

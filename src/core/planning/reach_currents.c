@@ -3,7 +3,7 @@
 #include <math.h>
 #include <string.h>
 
-#include "mscr/mscr_rod3.h"
+#include "mscr/mscr_currents.h"
 #include "mscr/mscr_scratch.h"
 #include "mscr/mscr_shape.h"
 #include "why.h"

@@ -1,6 +1,6 @@
 /* Private: the 3-D solvers' working memory and the small rotation kernels they share. */
-#ifndef MSCR_CORE_ROD3_PRIVATE_H
-#define MSCR_CORE_ROD3_PRIVATE_H
+#ifndef MSCR_CORE_ROD3_WORK_H
+#define MSCR_CORE_ROD3_WORK_H
 
 #include <stddef.h>
 
@@ -60,4 +60,4 @@ void mscr_rot_exp(const double k[3], double r[9]);
 /* The rotation vector of the rotation r (its angle in [0, pi]). */
 void mscr_rot_log(const double r[9], double k[3]);
 
-#endif /* MSCR_CORE_ROD3_PRIVATE_H */
+#endif /* MSCR_CORE_ROD3_WORK_H */

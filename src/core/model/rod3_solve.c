@@ -16,7 +16,7 @@
 #include <string.h>
 
 #include "mscr/mscr_space.h"
-#include "rod3_private.h"
+#include "rod3_work.h"
 #include "why.h"
 
 mscr_rod3_work *mscr_rod3_work_alloc(size_t n_elements)

@@ -3,7 +3,7 @@
 #include <math.h>
 #include <string.h>
 
-#include "mscr/mscr_rod3.h"
+#include "mscr/mscr_currents.h"
 #include "why.h"
 
 /* The field of the leg at t: currents (1 - t) from + t to. */

@@ -2,7 +2,7 @@
  * pinned tip. */
 #include <math.h>
 
-#include "hessian.h"
+#include "rod3_hessian.h"
 
 double mscr_rod3_energy(const mscr_rod *rod, const mscr_field3 *f, const mscr_state3 *s)
 {

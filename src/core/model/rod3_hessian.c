@@ -15,7 +15,7 @@
  * uniform field) meets dt_j = T_j w_j, T_j = -R_j [e_x]. For j < k the block of links j and k is -l_j T_j^T W_k with
  * W_k = (AM_k ds G_k^T + l_k S_{k+1} + (l_k / 2) AM_k ds H_k) T_k, S_{k+1} = sum_{i > k} AM_i ds H_i and H_i the
  * Hessian of t_i . B(x): one 3 x 3 product per pair, O(n^2) in all. */
-#include "hessian.h"
+#include "rod3_hessian.h"
 
 #include <math.h>
 #include <string.h>

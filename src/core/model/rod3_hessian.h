@@ -12,7 +12,7 @@
 #include <math.h>
 #include <stddef.h>
 
-#include "rod3_private.h"
+#include "rod3_work.h"
 
 #define MSCR_ROD3_FIELD_STEP 1e-4
 /* Doubles of scratch mscr_rod3_hessian uses for a rod of k elements (within MSCR_ROD3_VERDICT_WORK(k)). */

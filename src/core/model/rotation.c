@@ -1,7 +1,7 @@
 /* The exponential and the logarithm of rotations. */
 #include <math.h>
 
-#include "rod3_private.h"
+#include "rod3_work.h"
 
 void mscr_rot_exp(const double k[3], double r[9])
 {

@@ -132,13 +132,15 @@ diagnostic_msgs::DiagnosticStatus UniformChecker::check(const UniformCheckComman
                          out.hardware_id.c_str(), clamp[0], clamp[1], clamp[2], system_frame_.c_str());
   } else if (solved != MSCR_OK) {
     out.level = diagnostic_msgs::DiagnosticStatus::ERROR;
-    out.message = format("the 3-D rod in the field of '%s' has no equilibrium for the commanded currents: %s; the "
+    // A fold on the way (the 3-D rod snaps before the full field) is one of these: the state at the field is not
+    // known, nor is the error.
+    out.message = format("the 3-D rod in the field of '%s' was not solved for the commanded currents (%s): %s; the "
                          "uniform model's error is unknown",
-                         out.hardware_id.c_str(), why3[0] ? why3 : mscr_strerror(solved));
+                         out.hardware_id.c_str(), mscr_strerror(solved), why3[0] ? why3 : mscr_strerror(solved));
   } else if (uniform != MSCR_OK) {
     out.level = diagnostic_msgs::DiagnosticStatus::ERROR;
-    out.message = format("the uniform model has no equilibrium for the field at the clamp, %.6g T at %.6g rad: %s; "
-                         "its error is unknown",
+    out.message = format("the uniform model was not solved for the field at the clamp, %.6g T at %.6g rad: %s; its "
+                         "error is unknown",
                          strength, angle, mscr_strerror(uniform));
   } else if (error > tolerance_) {
     out.level = diagnostic_msgs::DiagnosticStatus::WARN;

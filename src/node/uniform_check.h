@@ -24,6 +24,7 @@
 #include <std_msgs/Header.h>
 
 #include "master_watch.h"
+#include "mscr/mscr_currents.h"
 #include "mscr/mscr_rod3.h"
 #include "mscr_planner/CoilCurrents.h"
 #include "parameters.h"

@@ -131,6 +131,29 @@ mscr_status mscr_rod3_press(const mscr_rod *rod, const mscr_field3_system *from,
                             const mscr_params *p, mscr_rod3_work *w, mscr_state3 *pressed,
                             mscr_rod3_press_result *result, char *why, size_t why_size);
 
+/* A track of waypoints' currents followed in 3-D: the ramp from zero to the first waypoint's currents, then each leg
+ * (currents linear between consecutive waypoints) by mscr_rod3_follow. The planar planners choose a route in the
+ * uniform model; this is how the tool and the node follow it in the coils' real field and find its snaps. */
+typedef struct {
+  size_t reached;       /* waypoints reached in 3-D, the first included (all of them without a snap) */
+  int snapped;          /* 1 when a leg lost stability (or the ramp to the first waypoint ended at a fold) */
+  int fold;             /* with snapped: 1 when a branch ended, 0 when the verdict turned */
+  size_t snap_leg;      /* with snapped: the leg, 0 for the ramp to the first waypoint, k for waypoints k-1 to k */
+  double snap_fraction; /* [1] with snapped: where along that leg */
+  unsigned solves;      /* 3-D solves spent */
+} mscr_rod3_track_result;
+
+/* Follow the n waypoints of currents (row-major n x N, N the system's coils) at the clamp of `at` (its system, clamp
+ * and rotation; its currents are not read). state receives the last state reached (the end, or the last stable
+ * one before the snap), tips (3 n doubles, may be NULL) the 3-D tip at each waypoint reached [m, clamp frame].
+ * MSCR_OK without a snap; MSCR_EUNSAFE with the snap in result; MSCR_EFIELD when the field is undefined on the rod;
+ * MSCR_EINVAL with a sentence for no waypoints, a current that is not finite, or bad steps; the first waypoint's
+ * ramp's other statuses. Allocates nothing. */
+mscr_status mscr_rod3_follow_track(const mscr_rod *rod, const mscr_field3_system *at, const double *currents, size_t n,
+                                   double max_step, double resolution, const mscr_params *p, mscr_rod3_work *w,
+                                   mscr_state3 *state, mscr_state3 *spare, double *tips, mscr_rod3_track_result *result,
+                                   char *why, size_t why_size);
+
 #ifdef __cplusplus
 }
 #endif

@@ -4,15 +4,16 @@
  * axis (antiparallel) halfway, and the state bent toward +psi is stable in the plane beyond it but unstable out of it
  * from the crossing on (SPEC, "Beyond the plane"): the follower snaps at 0.5 of the leg, to its resolution, and the
  * state it keeps is stable. A leg that stays on one side ends where a fresh solve of its end field does, without a
- * snap. Refusals. */
+ * snap. A track of waypoints snaps on the leg that crosses the axis, where it crosses, and a safe track reaches its
+ * waypoints where fresh ramps put the rod. Refusals. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "mscr/mscr_currents.h"
 #include "mscr/mscr_material.h"
 #include "mscr/mscr_rod.h"
-#include "mscr/mscr_currents.h"
 #include "mscr/mscr_rod3.h"
 #include "mscr/mscr_scratch.h"
 #include "mscr/mscr_shape.h"
@@ -115,6 +116,54 @@ int main(void)
   const mscr_field3 fieldh = {mscr_field3_system_eval, &fh};
   CHECK_STATUS(mscr_rod3_solve(rod, &fieldh, NULL, NULL, &p, w, fresh, why, sizeof why), MSCR_OK);
   CHECK_NEAR(dist3(fresh->tip, state->tip), 0.0, 1e-9 * rod->length);
+
+  /* A track: the ramp to 170 deg, then 175 deg, then 190 deg. The second leg crosses the axis where the field's
+   * transverse part vanishes, t = sin 5 / (sin 5 + sin 10) of it. */
+  {
+    const double angles[3] = {170.0, 175.0, 190.0};
+    double track[9], tips[9];
+    for (int q = 0; q < 3; q++) {
+      double bq[3];
+      mscr_space_field_vector(strength, angles[q] * M_PI / 180.0, alpha, bq);
+      for (int k = 0; k < 3; k++)
+        track[3 * q + k] = 1e3 * bq[k];
+    }
+    mscr_rod3_track_result tr;
+    CHECK_STATUS(
+        mscr_rod3_follow_track(rod, &f0, track, 3, 0.05, resolution, &p, w, state, spare, tips, &tr, why, sizeof why),
+        MSCR_EUNSAFE);
+    const double cross = sin(5.0 * M_PI / 180.0) / (sin(5.0 * M_PI / 180.0) + sin(10.0 * M_PI / 180.0));
+    /* (It may be told as a fold: at the axis the shooting's Jacobian turns singular, which the continuation does not
+     * cross.) */
+    CHECK_MSG(tr.snapped && tr.snap_leg == 2 && tr.reached == 2, "snapped %d leg %zu reached %zu", tr.snapped,
+              tr.snap_leg, tr.reached);
+    CHECK_MSG(fabs(tr.snap_fraction - cross) <= 2.0 * resolution, "snap at %.6f of leg 2, the axis at %.6f",
+              tr.snap_fraction, cross);
+    /* The waypoint reached before it: a fresh ramp's state there. */
+    mscr_field3_system f1;
+    mscr_field3_system_set(&f1, s, clamp, NULL, track + 3);
+    const mscr_field3 field1 = {mscr_field3_system_eval, &f1};
+    CHECK_STATUS(mscr_rod3_solve(rod, &field1, NULL, NULL, &p, w, fresh, why, sizeof why), MSCR_OK);
+    CHECK_NEAR(dist3(fresh->tip, tips + 3), 0.0, 1e-9 * rod->length);
+    /* A safe track, 170 to 150 to 120 deg: every waypoint reached, the last where a ramp puts the rod. */
+    const double safe[3] = {170.0, 150.0, 120.0};
+    for (int q = 0; q < 3; q++) {
+      double bq[3];
+      mscr_space_field_vector(strength, safe[q] * M_PI / 180.0, alpha, bq);
+      for (int k = 0; k < 3; k++)
+        track[3 * q + k] = 1e3 * bq[k];
+    }
+    CHECK_STATUS(
+        mscr_rod3_follow_track(rod, &f0, track, 3, 0.1, resolution, &p, w, state, spare, tips, &tr, why, sizeof why),
+        MSCR_OK);
+    CHECK(!tr.snapped && tr.reached == 3);
+    mscr_field3_system_set(&f1, s, clamp, NULL, track + 6);
+    CHECK_STATUS(mscr_rod3_solve(rod, &field1, NULL, NULL, &p, w, fresh, why, sizeof why), MSCR_OK);
+    CHECK_NEAR(dist3(fresh->tip, tips + 6), 0.0, 1e-9 * rod->length);
+    CHECK_STATUS(
+        mscr_rod3_follow_track(rod, &f0, track, 0, 0.1, resolution, &p, w, state, spare, tips, &tr, why, sizeof why),
+        MSCR_EINVAL);
+  }
 
   /* Refusals. */
   CHECK_STATUS(mscr_rod3_follow(rod, &f0, ih, 0.0, resolution, &p, w, state, spare, &r, why, sizeof why), MSCR_EINVAL);

@@ -86,3 +86,54 @@ mscr_status mscr_rod3_follow(const mscr_rod *rod, const mscr_field3_system *from
   result->fraction = 1.0;
   return MSCR_OK;
 }
+
+mscr_status mscr_rod3_follow_track(const mscr_rod *rod, const mscr_field3_system *at, const double *currents, size_t n,
+                                   double max_step, double resolution, const mscr_params *p, mscr_rod3_work *w,
+                                   mscr_state3 *state, mscr_state3 *spare, double *tips, mscr_rod3_track_result *result,
+                                   char *why, size_t why_size)
+{
+  if (!rod || !at || !currents || !p || !w || !state || !spare || !result)
+    return mscr_why(MSCR_EINVAL, why, why_size, "missing argument");
+  memset(result, 0, sizeof *result);
+  if (n == 0) return mscr_why(MSCR_EINVAL, why, why_size, "a track needs at least one waypoint");
+  const size_t coils = mscr_system_coil_count(at->system);
+  for (size_t i = 0; i < n * coils; i++)
+    if (!isfinite(currents[i]))
+      return mscr_why(MSCR_EINVAL, why, why_size, "waypoint %zu's current of coil %zu is not finite", i / coils,
+                      i % coils);
+  mscr_field3_system from;
+  mscr_field3_system_set(&from, at->system, at->clamp, at->rotation, currents);
+  const mscr_field3 f0 = {mscr_field3_system_eval, &from};
+  mscr_params q = *p;
+  q.check_out_of_plane = 1;
+  result->solves++;
+  mscr_status st = mscr_rod3_solve(rod, &f0, NULL, NULL, &q, w, state, why, why_size);
+  if (st == MSCR_EFOLD) {
+    result->snapped = result->fold = 1;
+    result->snap_fraction = state->scale;
+    return mscr_why(MSCR_EUNSAFE, why, why_size, "the ramp to the first waypoint folds at %.4g of its field",
+                    state->scale);
+  }
+  if (st != MSCR_OK) return st;
+  if (tips) memcpy(tips, state->tip, 3 * sizeof *tips);
+  result->reached = 1;
+  for (size_t k = 1; k < n; k++) {
+    mscr_rod3_follow_result leg;
+    st = mscr_rod3_follow(rod, &from, currents + k * coils, max_step, resolution, p, w, state, spare, &leg, why,
+                          why_size);
+    result->solves += leg.solves;
+    if (st == MSCR_EUNSAFE) {
+      result->snapped = 1;
+      result->fold = leg.fold;
+      result->snap_leg = k;
+      result->snap_fraction = leg.snap_fraction;
+      return mscr_why(MSCR_EUNSAFE, why, why_size, "the rod snaps on leg %zu at %.4g of it (%s)", k, leg.snap_fraction,
+                      leg.fold ? "the branch ends" : "it loses stability");
+    }
+    if (st != MSCR_OK) return st;
+    if (tips) memcpy(tips + 3 * k, state->tip, 3 * sizeof *tips);
+    result->reached = k + 1;
+    mscr_field3_system_set(&from, at->system, at->clamp, at->rotation, currents + k * coils);
+  }
+  return MSCR_OK;
+}

@@ -98,7 +98,9 @@ mscr_status mscr_rod3_reach(const mscr_rod *rod, const double target[3], const m
 typedef struct {
   double fraction;      /* [1] how far along the leg the state got: 1, or the last stable point before a snap */
   int snapped;          /* 1 when the followed state lost stability on the leg */
-  int fold;             /* with snapped: 1 when the branch ended (a fold), 0 when the verdict turned */
+  int fold;             /* with snapped: 1 when the continuation could not go on (the branch ends at a fold, or the
+                           shooting's Jacobian turns singular where the state loses stability, as where the field
+                           crosses the axis), 0 when the verdict turned between two steps */
   double snap_fraction; /* [1] with snapped: the first point found unstable (or past the fold) */
   unsigned solves;      /* 3-D solves spent */
 } mscr_rod3_follow_result;
@@ -137,7 +139,7 @@ mscr_status mscr_rod3_press(const mscr_rod *rod, const mscr_field3_system *from,
 typedef struct {
   size_t reached;       /* waypoints reached in 3-D, the first included (all of them without a snap) */
   int snapped;          /* 1 when a leg lost stability (or the ramp to the first waypoint ended at a fold) */
-  int fold;             /* with snapped: 1 when a branch ended, 0 when the verdict turned */
+  int fold;             /* with snapped: as mscr_rod3_follow_result.fold */
   size_t snap_leg;      /* with snapped: the leg, 0 for the ramp to the first waypoint, k for waypoints k-1 to k */
   double snap_fraction; /* [1] with snapped: where along that leg */
   unsigned solves;      /* 3-D solves spent */

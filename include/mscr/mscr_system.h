@@ -110,6 +110,13 @@ void mscr_system_actuation(const mscr_system *s, const double p[3], double *a, d
 mscr_status mscr_system_currents(const mscr_system *s, const double p[3], const double b[3], int zero_gradient,
                                  double *currents, double *max_field, char *why, size_t why_size);
 
+/* Whether the N currents [A] keep s's limits: MSCR_OK when every |I_k| is within max_currents and the power
+ * sum R_k I_k^2 within max_power (always for the ideal system, and for a system without a limits file);
+ * MSCR_ECURRENT with a sentence naming the first coil beyond its limit and the limit ("the current 120 A of coil_2 is
+ * beyond its limit 100 A"), or the power and its limit; MSCR_EINVAL with a sentence for NULL currents on a system of
+ * coils or a current that is not finite. */
+mscr_status mscr_system_check_currents(const mscr_system *s, const double *currents, char *why, size_t why_size);
+
 /* [T] the largest t >= 0 such that the field t d can be made at p [m] within the limits (d need not be unit; it is
  * normalised): the linear programme max t s.t. A(p) I + B_off = t d, |I_k| <= I_max,k, and with a power limit the
  * convex programme with sum R_k I_k^2 <= P_max (a search on t, see docs/system.md). INFINITY without limits

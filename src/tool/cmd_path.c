@@ -1,11 +1,13 @@
 /* mscr path: a path of fields from the current state to a goal that stays stable in 3-D and arrives. */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "cli.h"
 #include "commands.h"
 #include "navigation.h"
+#include "system_rod3.h"
 #include "figures_space.h"
 #include "mscr/mscr_path.h"
 #include "mscr/mscr_space.h"
@@ -44,6 +46,7 @@ static const char *const path_help[] = {
     "  --tip-step-m H         largest movement of the tip between waypoints [m] (default 0.0005)\n",
     MODEL_HELP,
     PLAN_SYSTEM_HELP,
+    ROD3_HELP,
     "  --max-current-rate-A-s R   with --system: largest rate of change of each coil's current [A/s] (default:\n"
     "                         none); a step whose currents change faster takes longer\n",
     "  --svg FILE             draw the field's directions on the sphere and the tip's track\n"
@@ -53,7 +56,19 @@ static const char *const path_help[] = {
     "                         \"out_of_plane\"), field_vector_mT, tip_m}, null without one), candidates (every\n"
     "                         route tried: {route, variant, safe, arrived, duration_s, snap}), message when unsafe;\n"
     "                         with --system the coils' members (system, coil_names, clamp_at_m), each waypoint's\n"
-    "                         currents_A, and each candidate's within_limits\n"
+    "                         currents_A, and each candidate's within_limits\n",
+    "\n"
+    "With --system (and without --uniform) the route is still chosen by the uniform model (the planner above, the\n"
+    "field at the clamp over the whole catheter), and then followed by the 3-D rod in the field the coils make\n"
+    "along it (the model \"rod3\"): from the 3-D step-1 state of the start's currents, leg by leg, the currents\n"
+    "linear between consecutive waypoints, each step judged by the full Hessian; where its verdict turns (or the\n"
+    "branch ends) the rod snaps, and the path is unsafe. The 3-D follow takes a path at one advance and the start's\n"
+    "ramp state (not --from-tip-angle-deg). Its JSON adds model and uniform_safe (the planner's verdict; safe is\n"
+    "both), each waypoint's tip_m is the 3-D tip (null beyond a snap) beside uniform_tip_m, arrival_tip_m the 3-D\n"
+    "arrival beside uniform_arrival_tip_m, snap the 3-D snap ({t_s, kind (\"fold\" or \"unstable\"), leg (from\n"
+    "that waypoint to the next), fraction (of the leg, the last stable point), snap_fraction (the first unstable\n"
+    "one), currents_A, tip_m (the last stable tip)}, null without one) beside uniform_snap (the planner's),\n"
+    "solves and clamp_rpy_deg\n"
     "\n"
     "exit status: 0 a safe path; 1 no safe path (the best one tried, or the forced route, is printed with its snap),\n"
     "or the target cannot be reached or pressed, or with --system the start, the goal or the forced route lies\n"
@@ -66,13 +81,177 @@ static void json_mT(json_writer *j, const char *key, const double b[3])
   json_numbers(j, key, mT, 3);
 }
 
-static void print_json(const mscr_path_plan *plan, mscr_scheme scheme, const plan_system *ps, const char *message)
+/* The plan's waypoints followed by the 3-D rod in the coils' field (mscr_rod3_follow, leg by leg, the currents linear
+ * between consecutive waypoints), from the 3-D step-1 state of the start's currents. */
+typedef struct {
+  size_t n;             /* waypoints */
+  double *tips;         /* 3 n [m]: each waypoint's 3-D tip, NaN beyond a snap */
+  double arrival[3];    /* [m] the last waypoint's 3-D tip (NaN after a snap) */
+  int start_ok;         /* the start's 3-D step-1 state was reached */
+  int snapped, fold;    /* the full Hessian's verdict turned on a leg (fold: its branch ended) */
+  size_t leg;           /* with snapped: from waypoint leg to leg + 1 */
+  double fraction;      /* of the leg: the last stable point */
+  double snap_fraction; /* of the leg: the first unstable one */
+  double time;          /* [s] of the snap (the first unstable point) */
+  double currents[MSCR_SYSTEM_COILS_MAX];
+  double tip[3]; /* [m] the last stable tip before the snap */
+  unsigned solves;
+} follow3;
+
+static void lerp_currents(const double *a, const double *b, double s, size_t n, double *out)
+{
+  for (size_t k = 0; k < n; ++k)
+    out[k] = a[k] + s * (b[k] - a[k]);
+}
+
+/* Follow the track of plan in 3-D into f (f->tips allocated here): 0, or the exit code after one error line. */
+static int follow_rod3(const char *cmd, const model *m, const plan_system *ps, const mscr_path_plan *plan,
+                       follow3 *f)
+{
+  const mscr_path_track *t = plan->track;
+  memset(f, 0, sizeof *f);
+  f->arrival[0] = f->arrival[1] = f->arrival[2] = NAN;
+  if (!t->currents || t->n_waypoints == 0)
+    return cli_error(cmd, "the plan carries no currents to follow in 3-D");
+  const size_t n = t->n_waypoints, nc = t->n_coils;
+  const double advance = t->waypoints[0].at.advance;
+  for (size_t k = 1; k < n; ++k)
+    if (t->waypoints[k].at.advance != advance)
+      return cli_error(cmd, "the 3-D follow takes a path at one advance, and the plan advances the catheter (%g to "
+                            "%g m): give --uniform for the uniform model alone",
+                       advance, t->waypoints[k].at.advance);
+  for (size_t k = 0; k < n * nc; ++k)
+    if (!isfinite(t->currents[k])) return cli_error(cmd, "a waypoint of the plan has no currents within the coils");
+  f->n = n;
+  f->tips = malloc(3 * n * sizeof *f->tips);
+  if (!f->tips) return status_error(cmd, MSCR_ENOMEM, NULL, status_message(MSCR_ENOMEM));
+  for (size_t k = 0; k < 3 * n; ++k)
+    f->tips[k] = NAN;
+  char why[1024] = "";
+  mscr_rod *rod = NULL;
+  mscr_status s = mscr_rod_advance(m->plain, &m->shaft, advance, &rod, why, sizeof why);
+  if (s != MSCR_OK) return status_error(cmd, s, "the 3-D rod at the path's advance", why);
+  rod3_kit k;
+  int code = rod3_kit_open(cmd, rod, &k);
+  if (code) {
+    mscr_rod_free(rod);
+    return code;
+  }
+  mscr_field3_system fs;
+  mscr_field3_system_set(&fs, ps->system, ps->clamp, ps->rotation, t->currents);
+  double b[3], g9[9];
+  if ((code = rod3_field_at_clamp(cmd, &fs, b, g9)) != 0 ||
+      (code = rod3_step1(cmd, "the start's currents", rod, &fs, &m->params, &k, k.state, &s)) != 0)
+    goto done;
+  f->solves = 1;
+  f->start_ok = s == MSCR_OK;
+  if (!f->start_ok) goto done;
+  memcpy(f->tips, k.state->tip, sizeof k.state->tip);
+  /* Each leg in steps of at most a quarter of it (a leg moves the uniform tip by at most --tip-step-m), the snap
+   * located to a thousandth of the leg. */
+  const double max_step = 0.25, resolution = 1e-3;
+  for (size_t leg = 0; leg + 1 < n; ++leg) {
+    const double *to = t->currents + (leg + 1) * nc;
+    mscr_rod3_follow_result r;
+    s = mscr_rod3_follow(rod, &fs, to, max_step, resolution, &m->params, k.work, k.state, k.spare, &r, why,
+                         sizeof why);
+    f->solves += r.solves;
+    if (s == MSCR_EUNSAFE) {
+      const double t0 = t->waypoints[leg].time, t1 = t->waypoints[leg + 1].time;
+      f->snapped = 1;
+      f->fold = r.fold;
+      f->leg = leg;
+      f->fraction = r.fraction;
+      f->snap_fraction = r.snap_fraction;
+      f->time = t0 + r.snap_fraction * (t1 - t0);
+      lerp_currents(t->currents + leg * nc, to, r.snap_fraction, nc, f->currents);
+      memcpy(f->tip, k.state->tip, sizeof f->tip);
+      goto done;
+    }
+    if (s != MSCR_OK) {
+      code = status_exit_code(s) == EXIT_BAD_INPUT
+                 ? cli_error(cmd, "the 3-D follow of the leg %zu: %s", leg, why[0] ? why : status_message(s))
+                 : status_error(cmd, s, "the 3-D follow", why[0] ? why : status_message(s));
+      goto done;
+    }
+    memcpy(fs.currents, to, nc * sizeof *to);
+    memcpy(f->tips + 3 * (leg + 1), k.state->tip, sizeof k.state->tip);
+  }
+  memcpy(f->arrival, f->tips + 3 * (n - 1), sizeof f->arrival);
+  if (t->snap.kind != MSCR_SNAP_NONE) {
+    /* The planner's track ends before its snap: one more leg along its route's tangent, through the field where it
+     * snaps and on by the length of the track's last leg (in currents), so that the 3-D rod crosses a snap at the
+     * same place, and one sooner is found too. */
+    double to[MSCR_SYSTEM_COILS_MAX];
+    if (!plan_system_currents(ps, t->snap.field_vector, to)) goto done;
+    const double *last = t->currents + (n - 1) * nc, *before = n > 1 ? t->currents + (n - 2) * nc : last;
+    double d = 0.0, step = 0.0;
+    for (size_t c = 0; c < nc; ++c) {
+      d += (to[c] - last[c]) * (to[c] - last[c]);
+      step += (last[c] - before[c]) * (last[c] - before[c]);
+    }
+    d = sqrt(d);
+    step = n > 1 ? sqrt(step) : d;
+    const double ahead = d > 0.0 ? step / d : 0.0;
+    for (size_t c = 0; c < nc; ++c)
+      to[c] += ahead * (to[c] - last[c]);
+    mscr_rod3_follow_result r;
+    s = mscr_rod3_follow(rod, &fs, to, max_step, resolution, &m->params, k.work, k.state, k.spare, &r, why,
+                         sizeof why);
+    f->solves += r.solves;
+    if (s == MSCR_EUNSAFE) {
+      const double t0 = t->waypoints[n - 1].time, t1 = t0 + (1.0 + ahead) * (t->snap.time - t0);
+      f->snapped = 1;
+      f->fold = r.fold;
+      f->leg = n - 1;
+      f->fraction = r.fraction;
+      f->snap_fraction = r.snap_fraction;
+      f->time = t0 + r.snap_fraction * (t1 - t0);
+      lerp_currents(fs.currents, to, r.snap_fraction, nc, f->currents);
+      memcpy(f->tip, k.state->tip, sizeof f->tip);
+    } else if (s != MSCR_OK) {
+      code = status_error(cmd, s, "the 3-D follow to the planner's snap", why[0] ? why : status_message(s));
+    }
+  }
+done:
+  rod3_kit_close(&k);
+  mscr_rod_free(rod);
+  return code;
+}
+
+/* The 3-D snap of f, as the path's snap. */
+static void json_snap3(json_writer *j, const char *key, const follow3 *f, size_t n_coils)
+{
+  if (!f->snapped) {
+    json_number(j, key, NAN);
+    return;
+  }
+  json_open_object(j, key);
+  json_number(j, "t_s", f->time);
+  json_string(j, "kind", f->fold ? "fold" : "unstable");
+  json_integer(j, "leg", (long long)f->leg);
+  json_number(j, "fraction", f->fraction);
+  json_number(j, "snap_fraction", f->snap_fraction);
+  json_numbers(j, "currents_A", f->currents, n_coils);
+  json_numbers(j, "tip_m", f->tip, 3);
+  json_close(j);
+}
+
+/* The answer; f3 the 3-D follow (NULL: the uniform model alone, as without a system). */
+static void print_json(const mscr_path_plan *plan, mscr_scheme scheme, const plan_system *ps, const char *message,
+                       const follow3 *f3)
 {
   const mscr_path_track *t = plan->track;
   char variant[96];
   json_writer j;
   json_begin(&j, stdout);
-  json_bool(&j, "safe", plan->safe);
+  if (f3) {
+    json_string(&j, "model", "rod3");
+    json_bool(&j, "safe", plan->safe && f3->start_ok && !f3->snapped);
+    json_bool(&j, "uniform_safe", plan->safe);
+  } else {
+    json_bool(&j, "safe", plan->safe);
+  }
   json_string(&j, "route", mscr_route_name(plan->route));
   mscr_route_variant_name(plan->route, plan->variant, variant, sizeof variant);
   json_string(&j, "variant", variant);
@@ -85,12 +264,22 @@ static void print_json(const mscr_path_plan *plan, mscr_scheme scheme, const pla
     json_number(&j, "t_s", w->time);
     json_mT(&j, "field_vector_mT", w->field_vector);
     json_number(&j, "advance_m", w->at.advance);
-    json_numbers(&j, "tip_m", w->tip, 3);
+    if (f3) {
+      json_numbers(&j, "tip_m", f3->tips + 3 * k, 3);
+      json_numbers(&j, "uniform_tip_m", w->tip, 3);
+    } else {
+      json_numbers(&j, "tip_m", w->tip, 3);
+    }
     if (t->currents) json_numbers(&j, "currents_A", t->currents + k * t->n_coils, t->n_coils);
     json_close(&j);
   }
   json_close(&j);
-  json_numbers(&j, "arrival_tip_m", plan->arrival_tip, 3);
+  if (f3) {
+    json_numbers(&j, "arrival_tip_m", f3->arrival, 3);
+    json_numbers(&j, "uniform_arrival_tip_m", plan->arrival_tip, 3);
+  } else {
+    json_numbers(&j, "arrival_tip_m", plan->arrival_tip, 3);
+  }
   json_numbers(&j, "goal_tip_m", plan->goal_tip, 3);
   json_bool(&j, "arrived", plan->arrived);
   json_open_object(&j, "goal");
@@ -99,15 +288,20 @@ static void print_json(const mscr_path_plan *plan, mscr_scheme scheme, const pla
   json_number(&j, "azimuth_deg", degrees(plan->goal.azimuth));
   json_number(&j, "advance_m", plan->goal.advance);
   json_close(&j);
+  if (f3) {
+    json_snap3(&j, "snap", f3, t->n_coils);
+    json_integer(&j, "solves", f3->solves);
+  }
+  const char *snap_key = f3 ? "uniform_snap" : "snap";
   if (t->snap.kind != MSCR_SNAP_NONE) {
-    json_open_object(&j, "snap");
+    json_open_object(&j, snap_key);
     json_number(&j, "t_s", t->snap.time);
     json_string(&j, "kind", mscr_snap_kind_name(t->snap.kind));
     json_mT(&j, "field_vector_mT", t->snap.field_vector);
     json_numbers(&j, "tip_m", t->snap.before.tip, 3);
     json_close(&j);
   } else {
-    json_number(&j, "snap", NAN);
+    json_number(&j, snap_key, NAN);
   }
   json_open_list(&j, "candidates");
   for (size_t k = 0; k < plan->n_candidates; k++) {
@@ -127,13 +321,14 @@ static void print_json(const mscr_path_plan *plan, mscr_scheme scheme, const pla
   if (ps->system) {
     json_system(&j, ps->system);
     json_numbers(&j, "clamp_at_m", ps->clamp, 3);
+    if (f3 || ps->turned) json_numbers(&j, "clamp_rpy_deg", ps->rpy_deg, 3);
     if (ps->warning[0]) json_string(&j, "system_warning", ps->warning);
   }
   if (message) json_string(&j, "message", message);
   json_end(&j);
 }
 
-static void print_human(const mscr_path_plan *plan, const plan_system *ps, const char *message)
+static void print_human(const mscr_path_plan *plan, const plan_system *ps, const char *message, const follow3 *f3)
 {
   const mscr_path_track *t = plan->track;
   char variant[96];
@@ -156,6 +351,18 @@ static void print_human(const mscr_path_plan *plan, const plan_system *ps, const
     printf("  snap       %s at %.4g s, field (%.4g, %.4g, %.4g) mT, tip before (%.6g, %.6g, %.6g) m\n",
            mscr_snap_kind_name(t->snap.kind), t->snap.time, b[0] * MT_PER_T, b[1] * MT_PER_T, b[2] * MT_PER_T,
            t->snap.before.tip[0], t->snap.before.tip[1], t->snap.before.tip[2]);
+  }
+  if (f3) {
+    printf("  3-D        the route followed by the 3-D rod in the coils' field: ");
+    if (!f3->start_ok)
+      printf("no 3-D equilibrium at the start's currents\n");
+    else if (f3->snapped)
+      printf("%s on the leg %zu at %.4g of it (%.4g s), tip before (%.6g, %.6g, %.6g) m\n",
+             f3->fold ? "the branch ends (a fold)" : "it loses stability", f3->leg, f3->snap_fraction, f3->time,
+             f3->tip[0], f3->tip[1], f3->tip[2]);
+    else
+      printf("stable all along, arrives at (%.6g, %.6g, %.6g) m, %.6g mm from the uniform arrival\n", f3->arrival[0],
+             f3->arrival[1], f3->arrival[2], distance3(f3->arrival, plan->arrival_tip) * MT_PER_T);
   }
   printf("  routes tried:\n");
   for (size_t k = 0; k < plan->n_candidates; k++) {
@@ -180,7 +387,7 @@ int cmd_path(const char *cmd, int argc, char **argv)
   double to_field_mT = 0.0, to_angle_deg = 0.0, to_azimuth_deg = 0.0, to_advance = 0.0, press = 0.0;
   double field_rate = 0.0, turn_rate = 0.0, advance_rate = 0.0, tip_step = 0.0;
   const char *target_text = NULL, *range_text = NULL, *route_text = NULL, *svg = NULL;
-  int json = 0;
+  int json = 0, uniform = 0;
   option options[] = {
       MODEL_OPTIONS(&margs),
       flag_as(FLAG_FIELD_MT, "--from-field-mT", &from_field_mT),
@@ -205,6 +412,7 @@ int cmd_path(const char *cmd, int argc, char **argv)
       {.name = "--max-advance-rate-m-s", .kind = NUMBER, .value = &advance_rate, .min = 1e-12, .max = 1e3},
       {.name = "--tip-step-m", .kind = NUMBER, .value = &tip_step, .min = 1e-9, .max = 1.0},
       PLAN_SYSTEM_OPTIONS(&sargs),
+      ROD3_OPTIONS(&sargs, &uniform),
       {.name = "--max-current-rate-A-s", .kind = NUMBER, .value = &current_rate, .min = 1e-9, .max = 1e9},
       flag(FLAG_SVG, &svg),
       flag(FLAG_JSON, &json),
@@ -256,6 +464,11 @@ int cmd_path(const char *cmd, int argc, char **argv)
     }
 
   if (GIVEN("--max-current-rate-A-s") && !sargs.system) return cli_error(cmd, "--max-current-rate-A-s needs --system");
+  if ((code = rod3_flags_check(cmd, &sargs, uniform, NULL)) != 0) return code;
+  const int rod3 = sargs.system && !uniform;
+  if (rod3 && GIVEN("--from-tip-angle-deg"))
+    return cli_error(cmd, "with --system the 3-D rod starts from the step-1 state of the start's currents: "
+                          "--from-tip-angle-deg needs --uniform");
   plan_system ps;
   if ((code = plan_system_open(cmd, &sargs, &ps)) != 0) return code;
   model m;
@@ -280,9 +493,10 @@ int cmd_path(const char *cmd, int argc, char **argv)
   if (GIVEN("--max-turn-rate-deg-s")) spec.max_turn_rate = radians(turn_rate);
   if (GIVEN("--max-advance-rate-m-s")) spec.max_advance_rate = advance_rate;
   if (GIVEN("--tip-step-m")) spec.tip_step = tip_step;
-  /* The tool's clamp has the system's axes (the identity rotation of the default). */
+  /* The clamp's pose: its axes the system's unless --clamp-rpy-deg turns them. */
   spec.system = ps.system;
   memcpy(spec.clamp, ps.clamp, sizeof spec.clamp);
+  memcpy(spec.clamp_rotation, ps.rotation, sizeof spec.clamp_rotation);
   spec.max_current_rate = current_rate;
 
   const mscr_path_start start = {.at = {.field = from_field_mT / MT_PER_T,
@@ -326,6 +540,24 @@ int cmd_path(const char *cmd, int argc, char **argv)
   const char *message = s == MSCR_OK               ? NULL
                         : route == MSCR_ROUTE_AUTO ? status_message(s)
                                                    : "the route asked for is not safe: it snaps or arrives elsewhere";
+  /* With a system: the planned route followed by the 3-D rod in the coils' field. */
+  follow3 f3;
+  memset(&f3, 0, sizeof f3);
+  if (rod3) {
+    const int c3 = follow_rod3(cmd, &m, &ps, plan, &f3);
+    if (c3) {
+      free(f3.tips);
+      mscr_path_plan_free(plan);
+      plan_system_close(&ps);
+      model_close(&m);
+      return c3;
+    }
+    if ((!f3.start_ok || f3.snapped) && code == EXIT_OK) {
+      code = EXIT_NO_SOLUTION;
+      message = f3.start_ok ? "the 3-D rod snaps on the planned route (the full Hessian's verdict)"
+                            : "the 3-D rod has no equilibrium at the start's currents";
+    }
+  }
   if (svg) {
     fig_path_input in = {.track = plan->track,
                          .length = m.design->material.length + advance_max,
@@ -334,6 +566,7 @@ int cmd_path(const char *cmd, int argc, char **argv)
     mscr_space_field_vector(plan->goal.field, plan->goal.field_angle, plan->goal.azimuth, in.goal_field);
     memcpy(in.goal_tip, plan->goal_tip, sizeof in.goal_tip);
     if (fig_space_path_write(svg, &in, why, sizeof why) != 0) {
+      free(f3.tips);
       mscr_path_plan_free(plan);
       plan_system_close(&ps);
       model_close(&m);
@@ -341,11 +574,12 @@ int cmd_path(const char *cmd, int argc, char **argv)
     }
   }
   if (json)
-    print_json(plan, m.params.scheme, &ps, message);
+    print_json(plan, m.params.scheme, &ps, message, rod3 ? &f3 : NULL);
   else {
-    print_human(plan, &ps, message);
+    print_human(plan, &ps, message, rod3 ? &f3 : NULL);
     if (svg) printf("wrote %s\n", svg);
   }
+  free(f3.tips);
   mscr_path_plan_free(plan);
   plan_system_close(&ps);
   model_close(&m);

@@ -88,25 +88,11 @@ int currents_parse(const char *cmd, const char *flag, const char *text, const ms
 
 int currents_check_limits(const char *cmd, const char *flag, const mscr_system *s, const double *currents)
 {
-  char line[WHY_MAX];
-  const size_t n = mscr_system_coil_count(s);
-  double power = 0.0;
-  for (size_t k = 0; k < n; ++k) {
-    const double limit = mscr_system_max_current(s, k);
-    if (fabs(currents[k]) > limit) {
-      snprintf(line, sizeof line, "%s: the current %g A of %s is beyond its limit %g A", flag, currents[k],
-               mscr_system_coil_name(s, k), limit);
-      return status_error(cmd, MSCR_ECURRENT, NULL, line);
-    }
-    power += mscr_system_coil_resistance(s, k) * currents[k] * currents[k];
-  }
-  const double max_power = mscr_system_max_power(s);
-  if (isfinite(max_power) && power > max_power) {
-    snprintf(line, sizeof line, "%s: the currents take %g W, beyond the power limit %g W of '%s'", flag, power,
-             max_power, mscr_system_name(s));
-    return status_error(cmd, MSCR_ECURRENT, NULL, line);
-  }
-  return 0;
+  char why[WHY_MAX] = "", line[WHY_MAX + 64];
+  const mscr_status st = mscr_system_check_currents(s, currents, why, sizeof why);
+  if (st == MSCR_OK) return 0;
+  snprintf(line, sizeof line, "%s: %s", flag, why);
+  return st == MSCR_ECURRENT ? status_error(cmd, st, NULL, line) : cli_error(cmd, "%s", line);
 }
 
 int rpy_parse(const char *cmd, const char *flag, const char *text, double rpy_deg[3], double rotation[9])
@@ -161,15 +147,19 @@ void print_field_and_gradient(const double b[3], const double g[5])
 int plan_system_open(const char *cmd, const plan_system_args *a, plan_system *ps)
 {
   memset(ps, 0, sizeof *ps);
+  mscr_rotation_rpy(0.0, 0.0, 0.0, ps->rotation);
   if (!a->system) {
     if (a->limits) return cli_error(cmd, "--limits needs --system");
     if (a->clamp) return cli_error(cmd, "--clamp-at-m needs --system");
+    if (a->rpy) return cli_error(cmd, "--clamp-rpy-deg needs --system");
     return 0;
   }
   int code;
   if (a->clamp && (code = point_parse(cmd, "--clamp-at-m", a->clamp, ps->clamp)) != 0) return code;
+  if (a->rpy && (code = rpy_parse(cmd, "--clamp-rpy-deg", a->rpy, ps->rpy_deg, ps->rotation)) != 0) return code;
+  ps->turned = a->rpy != NULL;
   if ((code = system_open(cmd, a->system, a->limits, &ps->system)) != 0) return code;
-  ps->limit = mscr_field_limit_at(ps->system, ps->clamp);
+  ps->limit = mscr_field_limit_at_pose(ps->system, ps->clamp, ps->rotation);
   if (!ps->limit) {
     plan_system_close(ps);
     return cli_error(cmd, "out of memory");
@@ -189,7 +179,10 @@ int plan_system_currents(const plan_system *ps, const double b[3], double *curre
 {
   if (!ps->system) return 1;
   const size_t n = mscr_system_coil_count(ps->system);
-  if (mscr_system_currents(ps->system, ps->clamp, b, 0, currents, NULL, NULL, 0) == MSCR_OK) return 1;
+  const double *r = ps->rotation;
+  const double bs[3] = {r[0] * b[0] + r[1] * b[1] + r[2] * b[2], r[3] * b[0] + r[4] * b[1] + r[5] * b[2],
+                        r[6] * b[0] + r[7] * b[1] + r[8] * b[2]};
+  if (mscr_system_currents(ps->system, ps->clamp, bs, 0, currents, NULL, NULL, 0) == MSCR_OK) return 1;
   for (size_t k = 0; k < n; ++k)
     currents[k] = NAN;
   return 0;
@@ -203,6 +196,7 @@ void json_plan_currents(json_writer *j, const plan_system *ps, const double b[3]
   json_system(j, ps->system);
   json_numbers(j, "currents_A", currents, mscr_system_coil_count(ps->system));
   json_numbers(j, "clamp_at_m", ps->clamp, 3);
+  if (ps->turned) json_numbers(j, "clamp_rpy_deg", ps->rpy_deg, 3);
   if (ps->warning[0]) json_string(j, "system_warning", ps->warning);
 }
 

@@ -76,6 +76,8 @@ typedef struct {
   const char *system; /* --system FILE, or NULL */
   const char *limits; /* --limits FILE, or NULL */
   const char *clamp;  /* --clamp-at-m X,Y,Z, or NULL (the origin) */
+  const char *rpy;    /* --clamp-rpy-deg R,P,Y, or NULL (the system's axes): only for the commands that take it
+                         (system_rod3.h), which put its row into their table themselves */
 } plan_system_args;
 
 #define PLAN_SYSTEM_OPTIONS(args)                                                                                      \
@@ -91,25 +93,30 @@ typedef struct {
 
 typedef struct {
   mscr_system *system;     /* NULL without --system: the ideal system of max_field */
-  mscr_field_limit *limit; /* the system's limit at the clamp; NULL without --system */
+  mscr_field_limit *limit; /* the system's limit at the clamp, for directions of the clamp's frame; NULL without
+                              --system */
   double clamp[3];         /* [m] */
+  double rpy_deg[3];       /* [deg] the clamp's roll, pitch and yaw (zero without --clamp-rpy-deg) */
+  double rotation[9];      /* their rotation: the clamp's frame into the system's (row-major; the identity) */
+  int turned;              /* 1 when --clamp-rpy-deg was given */
   char warning[512];       /* the clamp outside the calibration's Workspace_Dimensions, or "" */
 } plan_system;
 
-/* Read the flags (--limits and --clamp-at-m need --system), load the system and freeze its limit at the clamp. 0 with
- * ps filled (system and limit NULL without --system), or the exit code after one error line (ps empty). */
+/* Read the flags (--limits, --clamp-at-m and --clamp-rpy-deg need --system), load the system and freeze its limit at
+ * the clamp's pose (mscr_field_limit_at_pose; with the system's axes the same as mscr_field_limit_at). 0 with ps
+ * filled (system and limit NULL without --system), or the exit code after one error line (ps empty). */
 int plan_system_open(const char *cmd, const plan_system_args *a, plan_system *ps);
 
 /* Free everything in ps; an empty or zeroed one is a no-op. */
 void plan_system_close(plan_system *ps);
 
-/* The coil currents of the field b [T] (in the clamp's frame) at the clamp: 1 with currents written (N values), 0
+/* The coil currents of the field b [T] (in the clamp's frame, turned into the system's by ps->rotation) at the clamp: 1 with currents written (N values), 0
  * when the backward model has none (currents NaN). Always 1 without a system (no currents). */
 int plan_system_currents(const plan_system *ps, const double b[3], double *currents);
 
 /* The members an answer with the field b [T] writes with a system: system, coil_names, currents_A (null each when
- * the coils cannot make b), clamp_at_m and, for a clamp outside the calibration's workspace, system_warning. Nothing
- * without a system. */
+ * the coils cannot make b), clamp_at_m, clamp_rpy_deg when --clamp-rpy-deg was given and, for a clamp outside the
+ * calibration's workspace, system_warning. Nothing without a system. */
 void json_plan_currents(json_writer *j, const plan_system *ps, const double b[3]);
 
 /* The same for people: "  currents   coil_1 1.2 A, ... ('name' at the clamp (x, y, z) m)"; nothing without a

@@ -9,6 +9,7 @@
 #include "mscr/mscr_rod3.h"
 #include "mscr/mscr_shape.h"
 #include "mscr/mscr_space.h"
+#include "system_rod3.h"
 
 /* Room for one reason sentence from the library. */
 #define WHY_MAX 1024
@@ -24,12 +25,6 @@ int shape_system_check(const char *cmd, const shape_system_args *a)
   if (a->currents) return cli_error(cmd, "--currents-A needs --system");
   if (a->uniform) return cli_error(cmd, "--uniform needs --system (without it the field is uniform)");
   return 0;
-}
-
-static double distance3(const double p[3], const double q[3])
-{
-  const double d[3] = {p[0] - q[0], p[1] - q[1], p[2] - q[2]};
-  return sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
 }
 
 /* What the answer says about the system: the currents, the clamp's pose, the field and gradient there. */
@@ -135,18 +130,9 @@ static void print_rod3(const model *m, const mscr_state3 *st3, mscr_status s3, c
 static int shape_currents(const char *cmd, const field_args *fa, const shape_system_args *a, const plan_system *ps,
                           const double rotation[9], double *currents)
 {
-  int code;
-  if (a->currents) {
-    if ((code = currents_parse(cmd, "--currents-A", a->currents, ps->system, currents)) != 0) return code;
-    return currents_check_limits(cmd, "--currents-A", ps->system, currents);
-  }
-  double bc[3], bs[3];
+  double bc[3];
   mscr_space_field_vector(fa->field, fa->field_angle, fa->azimuth, bc);
-  for (int i = 0; i < 3; ++i)
-    bs[i] = rotation[3 * i] * bc[0] + rotation[3 * i + 1] * bc[1] + rotation[3 * i + 2] * bc[2];
-  char why[WHY_MAX] = "";
-  const mscr_status s = mscr_system_currents(ps->system, ps->clamp, bs, 0, currents, NULL, why, sizeof why);
-  return s == MSCR_OK ? 0 : status_error(cmd, s, "the field at the clamp", why);
+  return rod3_currents(cmd, a->currents, bc, ps->system, ps->clamp, rotation, currents);
 }
 
 int shape_in_system(const char *cmd, const field_args *fa, model *m, const shape_system_args *a)
@@ -171,14 +157,8 @@ int shape_in_system(const char *cmd, const field_args *fa, model *m, const shape
   mscr_field3_system fs;
   mscr_field3_system_set(&fs, ps.system, ps.clamp, rotation, currents);
   const mscr_field3 field = {.eval = mscr_field3_system_eval, .context = &fs};
-  const double origin[3] = {0.0, 0.0, 0.0};
   double g[9];
-  if (mscr_field3_system_eval(&fs, origin, pose.b, g) != 0) {
-    code = cli_error(cmd, "the field of '%s' is undefined at the clamp (%g, %g, %g) m: a source of its calibration "
-                          "sits there",
-                     mscr_system_name(ps.system), ps.clamp[0], ps.clamp[1], ps.clamp[2]);
-    goto done;
-  }
+  if ((code = rod3_field_at_clamp(cmd, &fs, pose.b, g)) != 0) goto done;
   const double g5[5] = {g[0], g[1], g[2], g[4], g[5]};
   memcpy(pose.g5, g5, sizeof g5);
 

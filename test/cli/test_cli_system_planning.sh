@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Planning within a navigation system through the tool (--system, --limits, --clamp-at-m on reach and force), against
+# Planning within a navigation system through the tool (--system, --limits, --clamp-at-m on reach and force, with
+# --uniform: the uniform model of the field at the clamp, whose limits these check; path with the 3-D follow), against
 # truth: the "axes" system of three dipoles 0.1 m from the centre on -x, -y, -z, each pointing at it, whose actuation
 # at the centre is 2 mT/A times the identity: the currents of a field B are B / (2 mT/A), and with current limits
 # I_k the largest field along a unit direction d is min_k 2 mT/A I_k / |d_k| (held 1e-9 below it by the planner).
@@ -37,7 +38,7 @@ T="$(py "repr(j['tip_x_m'])"),$(py "repr(j['tip_y_m'])")"
 run reach "${D[@]}" --target-m "$T" --json
 expect_rc 0 "reach without a system"
 save ideal
-run reach "${D[@]}" --target-m "$T" --system "$AXES" --limits "$WORK/wide.yaml" --json
+run reach "${D[@]}" --target-m "$T" --system "$AXES" --uniform --limits "$WORK/wide.yaml" --json
 expect_rc 0 "reach with limits that never bind"
 save wide
 check ideal,wide "all(wide[k] == ideal[k] for k in ideal)" "limits that never bind: the ideal answer, every member"
@@ -48,7 +49,7 @@ check wide "all(abs(i - b / 2) <= 1e-9 for i, b in zip(wide['currents_A'], [wide
 check wide "abs(wide['max_feasible_field_mT'] - 80) <= 1e-12" "the largest field along the answer: the maximum field"
 
 # The small limits: about 40 mT at 120 degrees needs 10 A on x and 17 A on y; at most 2 * 10 / sin(120 deg) mT there.
-run reach "${D[@]}" --target-m "$T" --system "$AXES" --limits "$WORK/small.yaml" --json
+run reach "${D[@]}" --target-m "$T" --system "$AXES" --uniform --limits "$WORK/small.yaml" --json
 expect_rc 1 "reach beyond the coils"
 save small
 check small "not small['reachable'] and 'current limits' in small['message']" "reached only beyond the coils"
@@ -64,13 +65,13 @@ run shape "${D[@]}" --field-mT "$B" --angle-deg "$P" --json
 save small_shape
 check small,small_shape "abs(small_shape['tip_x_m'] - small['tip_x_m']) <= 1e-12 and abs(small_shape['tip_y_m'] - small['tip_y_m']) <= 1e-12" \
   "the nearest feasible tip is the shape of its field"
-run reach "${D[@]}" --target-m "$T" --system "$AXES" --limits "$WORK/small.yaml"
+run reach "${D[@]}" --target-m "$T" --system "$AXES" --uniform --limits "$WORK/small.yaml"
 expect_rc 1 "reach beyond the coils, text"
 if grep -q "currents   Coil_x" "$WORK/out" && grep -q "feasible   at most" "$WORK/out"; then pass; else
   fail "the text answer names the currents and the largest field: $(cat "$WORK/out")"; fi
 
 # In space, with the clamp moved: the currents reproduce the field vector through the forward model at the clamp.
-run reach "${D[@]}" --target-m "$T,0.002" --system "$AXES" --limits "$WORK/wide.yaml" --clamp-at-m 0.02,0.01,0 --json
+run reach "${D[@]}" --target-m "$T,0.002" --system "$AXES" --uniform --limits "$WORK/wide.yaml" --clamp-at-m 0.02,0.01,0 --json
 expect_rc 0 "reach in space with the clamp off the centre"
 save moved
 I=$(py "','.join(repr(x) for x in j['currents_A'])")
@@ -85,7 +86,7 @@ F=(force "${D[@]}" --b1-mT 10 --angle-deg 45)
 run "${F[@]}" --force-N 1 --json
 expect_rc 1 "force of 1 N: unattainable"
 save f_ideal
-run "${F[@]}" --force-N 1 --json --system "$AXES" --limits "$WORK/small.yaml"
+run "${F[@]}" --force-N 1 --json --system "$AXES" --uniform --limits "$WORK/small.yaml"
 expect_rc 1 "force of 1 N with the small limits"
 save f_small
 check f_small "abs(f_small['b2_mT'] - (1 - 1e-9) * 20 * math.sqrt(2)) <= 1e-9 and f_small['max_feasible_field_mT'] == f_small['b2_mT']" \
@@ -94,12 +95,12 @@ check f_small "all(abs(i - b / 2) <= 1e-9 for i, b in zip(f_small['currents_A'],
   "B2's currents are B2 / (2 mT/A), within the limits"
 # A force between the largest within the limit and the largest up to 80 mT: beyond the coils.
 R=$(python3 -c "import json; a = json.load(open('$WORK/f_small.json')); b = json.load(open('$WORK/f_ideal.json')); print(repr(0.5 * (a['force_N'] + b['force_N'])))")
-run "${F[@]}" --force-N "$R" --json --system "$AXES" --limits "$WORK/small.yaml"
+run "${F[@]}" --force-N "$R" --json --system "$AXES" --uniform --limits "$WORK/small.yaml"
 expect_rc 1 "a force only beyond the coils"
 check_py "not j['attainable'] and 'current limits' in j['message']" "CURRENT_LIMIT's message"
 run "${F[@]}" --force-N 0.02 --json
 save f2_ideal
-run "${F[@]}" --force-N 0.02 --json --system "$AXES" --limits "$WORK/wide.yaml"
+run "${F[@]}" --force-N 0.02 --json --system "$AXES" --uniform --limits "$WORK/wide.yaml"
 expect_rc 0 "a force within the coils"
 save f2_wide
 check f2_ideal,f2_wide "all(f2_wide[k] == f2_ideal[k] for k in f2_ideal)" "limits that never bind: the ideal force answer"

@@ -527,3 +527,25 @@ double mscr_field_limit_along(const mscr_field_limit *l, const double d[3])
   u[2] = v[2];
   return extreme_along(&l->f, u);
 }
+
+mscr_status mscr_system_check_currents(const mscr_system *s, const double *currents, char *why, size_t why_size)
+{
+  if (!s) return mscr_why(MSCR_EINVAL, why, why_size, "missing system");
+  if (s->ideal || s->n_coils == 0) return MSCR_OK;
+  if (!currents) return mscr_why(MSCR_EINVAL, why, why_size, "missing currents");
+  double power = 0.0;
+  for (size_t k = 0; k < s->n_coils; ++k) {
+    if (!isfinite(currents[k]))
+      return mscr_why(MSCR_EINVAL, why, why_size, "the current of %s is not finite", mscr_system_coil_name(s, k));
+    const double limit = mscr_system_max_current(s, k);
+    if (fabs(currents[k]) > limit)
+      return mscr_why(MSCR_ECURRENT, why, why_size, "the current %g A of %s is beyond its limit %g A", currents[k],
+                      mscr_system_coil_name(s, k), limit);
+    power += mscr_system_coil_resistance(s, k) * currents[k] * currents[k];
+  }
+  const double max_power = mscr_system_max_power(s);
+  if (isfinite(max_power) && power > max_power)
+    return mscr_why(MSCR_ECURRENT, why, why_size, "the currents take %g W, beyond the power limit %g W of '%s'", power,
+                    max_power, s->name);
+  return MSCR_OK;
+}

@@ -9,6 +9,7 @@
 
 #include "mscr/mscr_material.h"
 #include "mscr/mscr_params.h"
+#include "mscr/mscr_path.h"
 #include "mscr/mscr_rod.h"
 #include "mscr/mscr_rod3.h"
 #include "mscr/mscr_space.h"
@@ -155,6 +156,45 @@ mscr_status mscr_rod3_follow_track(const mscr_rod *rod, const mscr_field3_system
                                    double max_step, double resolution, const mscr_params *p, mscr_rod3_work *w,
                                    mscr_state3 *state, mscr_state3 *spare, double *tips, mscr_rod3_track_result *result,
                                    char *why, size_t why_size);
+
+/* Planning a path in the coils' real field: the planar planner's routes (mscr_path_plan_compute with the system, its
+ * waypoints' currents) each followed in 3-D (mscr_rod3_follow_track), and the route chosen by the 3-D verdicts: the
+ * fastest one that stays stable in 3-D and arrives where a fresh 3-D ramp of the goal's currents puts the rod (its
+ * tip within the spec's arrival_tol); when none does, the one that gets furthest. Routes are chosen among the
+ * uniform model's, so a route that only the 3-D model would find is not tried, and a route that snaps in the
+ * uniform model is unsafe here too (its waypoints end at that snap; the 3-D follow checks them up to it). The 3-D
+ * start is the ramp state of the start's currents (the start's tip angle is the planar planner's only). */
+typedef struct {
+  mscr_route route; /* the route followed (never auto) */
+  int planar_safe;  /* the uniform model's verdict of it */
+  int safe;         /* stable in 3-D all along and arrived */
+  int arrived;      /* its 3-D end within arrival_tol of the goal's 3-D ramp state */
+  double duration;  /* [s] the plan's */
+  mscr_rod3_track_result track;
+} mscr_rod3_route;
+
+typedef struct {
+  mscr_path_plan *plan;       /* the chosen route's plan: its waypoints and their currents (free with
+                                 mscr_rod3_plan_free) */
+  size_t chosen;              /* its index in routes */
+  int safe, arrived;          /* its 3-D verdicts */
+  double end_tip[3];          /* [m] where the 3-D rod ends (or the last stable state before its snap) */
+  double goal_tip[3];         /* [m] the goal's 3-D ramp state's tip */
+  double uniform_goal_tip[3]; /* [m] the uniform model's (the plan's goal_tip) */
+  double *tips;               /* 3 per waypoint of the plan: the 3-D tips reached (NaN beyond a snap) */
+  mscr_rod3_route routes[MSCR_ROUTE_COUNT];
+  size_t n_routes;
+} mscr_rod3_plan;
+
+/* Plan from start to goal (a goal field, or a target) on route (MSCR_ROUTE_AUTO: every route) with s->system a
+ * system of coils, at a fixed advance (the start's and the goal's the same). *out is a new plan on MSCR_OK (the
+ * chosen route safe in 3-D) and on MSCR_EUNSAFE (none is: the best one); MSCR_EINVAL with a sentence for the ideal
+ * system, a change of the advance, or what mscr_path_plan_compute refuses; that function's other statuses when no
+ * route can be planned at all. */
+mscr_status mscr_rod3_plan_compute(const mscr_rod *rod, const mscr_path_start *start, const mscr_path_goal *goal,
+                                   mscr_route route, const mscr_path_spec *s, const mscr_params *p,
+                                   mscr_rod3_plan **out, char *why, size_t why_size);
+void mscr_rod3_plan_free(mscr_rod3_plan *plan);
 
 #ifdef __cplusplus
 }

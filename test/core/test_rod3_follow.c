@@ -5,7 +5,8 @@
  * from the crossing on (SPEC, "Beyond the plane"): the follower snaps at 0.5 of the leg, to its resolution, and the
  * state it keeps is stable. A leg that stays on one side ends where a fresh solve of its end field does, without a
  * snap. A track of waypoints snaps on the leg that crosses the axis, where it crosses, and a safe track reaches its
- * waypoints where fresh ramps put the rod. Refusals. */
+ * waypoints where fresh ramps put the rod. A plan's routes, on the uniform coils, get the planar planner's verdicts in
+ * 3-D, and the turn through the axis a safe one. Refusals. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -163,6 +164,44 @@ int main(void)
     CHECK_STATUS(
         mscr_rod3_follow_track(rod, &f0, track, 0, 0.1, resolution, &p, w, state, spare, tips, &tr, why, sizeof why),
         MSCR_EINVAL);
+  }
+
+  /* Plans: on exactly uniform coils every route's 3-D verdict is the planar planner's, and the turn through the axis
+   * (170 to 190 deg at 20 mT) has a safe route while the direct one snaps. */
+  {
+    mscr_path_spec ps;
+    mscr_path_spec_default(&ps, &m);
+    ps.system = s;
+    mscr_path_start start = {{strength, 170.0 * M_PI / 180.0, alpha, 0.0}, NAN};
+    mscr_path_goal goal;
+    memset(&goal, 0, sizeof goal);
+    goal.at = (mscr_path_point){strength, -170.0 * M_PI / 180.0, alpha, 0.0};
+    mscr_rod3_plan *plan = NULL;
+    CHECK_STATUS(mscr_rod3_plan_compute(rod, &start, &goal, MSCR_ROUTE_AUTO, &ps, &p, &plan, why, sizeof why), MSCR_OK);
+    if (plan) {
+      CHECK(plan->safe && plan->arrived && plan->n_routes == MSCR_ROUTE_COUNT - 1);
+      for (size_t r = 0; r < plan->n_routes; r++) {
+        CHECK_MSG(plan->routes[r].safe == plan->routes[r].planar_safe, "route %s: 3-D %d, planar %d",
+                  mscr_route_name(plan->routes[r].route), plan->routes[r].safe, plan->routes[r].planar_safe);
+        if (plan->routes[r].route == MSCR_ROUTE_DIRECT) CHECK(!plan->routes[r].safe);
+      }
+      CHECK_NEAR(dist3(plan->goal_tip, plan->uniform_goal_tip), 0.0, 1e-9 * rod->length);
+      CHECK_NEAR(dist3(plan->end_tip, plan->goal_tip), 0.0, ps.arrival_tol);
+      printf("uniform coils: the turn through the axis planned by %s in 3-D (%zu routes checked)\n",
+             mscr_route_name(plan->routes[plan->chosen].route), plan->n_routes);
+    }
+    mscr_rod3_plan_free(plan);
+    /* Refused: the ideal system, and an advance. */
+    mscr_system *ideal = mscr_system_ideal(0.08);
+    ps.system = ideal;
+    CHECK_STATUS(mscr_rod3_plan_compute(rod, &start, &goal, MSCR_ROUTE_AUTO, &ps, &p, &plan, why, sizeof why),
+                 MSCR_EINVAL);
+    CHECK(plan == NULL);
+    ps.system = s;
+    goal.at.advance = 0.002;
+    CHECK_STATUS(mscr_rod3_plan_compute(rod, &start, &goal, MSCR_ROUTE_AUTO, &ps, &p, &plan, why, sizeof why),
+                 MSCR_EINVAL);
+    mscr_system_free(ideal);
   }
 
   /* Refusals. */

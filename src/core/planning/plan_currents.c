@@ -1,0 +1,164 @@
+/* Planning a path in the coils' real field: the planar planner's routes, each followed in 3-D, chosen by the 3-D
+ * verdicts. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "mscr/mscr_currents.h"
+#include "why.h"
+
+void mscr_rod3_plan_free(mscr_rod3_plan *plan)
+{
+  if (!plan) return;
+  mscr_path_plan_free(plan->plan);
+  free(plan->tips);
+  free(plan);
+}
+
+static double dist3(const double a[3], const double b[3])
+{
+  return sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
+}
+
+/* How far a route got: the waypoints reached, then (safe and arrived first) the shorter. 1 when a beats b. */
+static int better(const mscr_rod3_route *a, const mscr_rod3_route *b)
+{
+  if (a->safe != b->safe) return a->safe > b->safe;
+  if (a->safe) return a->duration < b->duration;
+  return a->track.reached > b->track.reached;
+}
+
+/* Follow one planned route in 3-D: its verdicts into r, its tips into tips (3 per waypoint). */
+static mscr_status follow(const mscr_rod *rod, const mscr_path_plan *plan, const mscr_path_spec *s,
+                          const mscr_params *p, mscr_rod3_work *w, mscr_state3 *state, mscr_state3 *spare,
+                          mscr_state3 *goal, double *tips, mscr_rod3_route *r, double goal_tip[3], char *why,
+                          size_t why_size)
+{
+  const mscr_path_track *t = plan->track;
+  const size_t n = t->n_waypoints, coils = t->n_coils;
+  for (size_t i = 0; i < 3 * n; i++)
+    tips[i] = NAN;
+  mscr_field3_system at;
+  mscr_field3_system_set(&at, s->system, s->clamp, s->clamp_rotation, NULL);
+  /* One solve per leg between the planner's waypoints: they are at most tip_step apart. */
+  mscr_status st = mscr_rod3_follow_track(rod, &at, t->currents, n, 1.0, s->resolution, p, w, state, spare, tips,
+                                          &r->track, why, why_size);
+  if (st != MSCR_OK && st != MSCR_EUNSAFE) return st;
+  r->safe = 0;
+  r->arrived = 0;
+  if (st == MSCR_OK && t->snap.kind == MSCR_SNAP_NONE && r->track.reached == n) {
+    /* The goal's intended equilibrium in 3-D: the ramp of the last waypoint's currents. */
+    mscr_field3_system gf;
+    mscr_field3_system_set(&gf, s->system, s->clamp, s->clamp_rotation, t->currents + (n - 1) * coils);
+    const mscr_field3 f = {mscr_field3_system_eval, &gf};
+    mscr_params q = *p;
+    q.check_out_of_plane = 0;
+    if (mscr_rod3_solve(rod, &f, NULL, NULL, &q, w, goal, NULL, 0) == MSCR_OK) {
+      memcpy(goal_tip, goal->tip, 3 * sizeof *goal_tip);
+      r->arrived = dist3(goal->tip, state->tip) <= s->arrival_tol;
+      r->safe = r->arrived;
+    }
+  }
+  return MSCR_OK;
+}
+
+mscr_status mscr_rod3_plan_compute(const mscr_rod *rod, const mscr_path_start *start, const mscr_path_goal *goal,
+                                   mscr_route route, const mscr_path_spec *s, const mscr_params *p,
+                                   mscr_rod3_plan **out, char *why, size_t why_size)
+{
+  if (!out) return mscr_why(MSCR_EINVAL, why, why_size, "missing argument");
+  *out = NULL;
+  if (!rod || !start || !goal || !s || !p) return mscr_why(MSCR_EINVAL, why, why_size, "missing argument");
+  if (!s->system || mscr_system_is_ideal(s->system))
+    return mscr_why(MSCR_EINVAL, why, why_size, "a plan in the coils' field needs a system of coils");
+  if (rod->n_shaft > 0 || rod->offset > 0.0)
+    return mscr_why(MSCR_EINVAL, why, why_size, "the rod must be the design's plain rod");
+  const double advance = start->at.advance;
+  if (advance != 0.0 || (!goal->by_target && goal->at.advance != advance) ||
+      (goal->by_target && (goal->advance_min != 0.0 || goal->advance_max != 0.0)))
+    return mscr_why(MSCR_EINVAL, why, why_size,
+                    "a plan in the coils' field is followed at the plain rod's advance 0 (the 3-D follow does not "
+                    "advance the rod)");
+  mscr_route first = route, last = route;
+  if (route == MSCR_ROUTE_AUTO) {
+    first = MSCR_ROUTE_DIRECT;
+    last = (mscr_route)(MSCR_ROUTE_COUNT - 1);
+  }
+  const size_t n = rod->n_elements, np = mscr_space_centerline_points(rod);
+  mscr_rod3_plan *best = calloc(1, sizeof *best);
+  mscr_rod3_work *w = mscr_rod3_work_alloc(n);
+  mscr_state3 *state = mscr_state3_alloc(n, np), *spare = mscr_state3_alloc(n, np), *gs = mscr_state3_alloc(n, np);
+  mscr_status result = MSCR_OK, first_refusal = MSCR_OK;
+  char refusal[256] = "";
+  if (!best || !w || !state || !spare || !gs) {
+    result = mscr_why(MSCR_ENOMEM, why, why_size, "out of memory");
+    goto done;
+  }
+  best->chosen = (size_t)-1;
+  for (int r = (int)first; r <= (int)last; r++) {
+    mscr_path_plan *plan = NULL;
+    char pwhy[256] = "";
+    const mscr_status ps = mscr_path_plan_compute(rod, start, goal, (mscr_route)r, s, p, &plan, pwhy, sizeof pwhy);
+    if (ps != MSCR_OK && ps != MSCR_EUNSAFE) {
+      if (first_refusal == MSCR_OK) {
+        first_refusal = ps;
+        snprintf(refusal, sizeof refusal, "%s", pwhy);
+      }
+      mscr_path_plan_free(plan);
+      if (ps == MSCR_EINVAL || ps == MSCR_ENOMEM) break;
+      continue;
+    }
+    mscr_rod3_route *rr = &best->routes[best->n_routes];
+    memset(rr, 0, sizeof *rr);
+    rr->route = (mscr_route)r;
+    rr->planar_safe = plan->safe;
+    rr->duration = plan->track->duration;
+    double *tips = malloc(3 * (plan->track->n_waypoints ? plan->track->n_waypoints : 1) * sizeof *tips);
+    double goal_tip[3] = {NAN, NAN, NAN};
+    if (!tips) {
+      mscr_path_plan_free(plan);
+      result = mscr_why(MSCR_ENOMEM, why, why_size, "out of memory");
+      goto done;
+    }
+    const mscr_status fs = follow(rod, plan, s, p, w, state, spare, gs, tips, rr, goal_tip, pwhy, sizeof pwhy);
+    if (fs != MSCR_OK) {
+      free(tips);
+      mscr_path_plan_free(plan);
+      result = mscr_why(fs, why, why_size, "%s", pwhy);
+      goto done;
+    }
+    const size_t k = best->n_routes++;
+    if (best->chosen == (size_t)-1 || better(rr, &best->routes[best->chosen])) {
+      mscr_path_plan_free(best->plan);
+      free(best->tips);
+      best->plan = plan;
+      best->tips = tips;
+      best->chosen = k;
+      best->safe = rr->safe;
+      best->arrived = rr->arrived;
+      memcpy(best->end_tip, state->tip, sizeof best->end_tip);
+      memcpy(best->goal_tip, goal_tip, sizeof best->goal_tip);
+      memcpy(best->uniform_goal_tip, plan->goal_tip, sizeof best->uniform_goal_tip);
+    } else {
+      free(tips);
+      mscr_path_plan_free(plan);
+    }
+  }
+  if (best->n_routes == 0) {
+    result = first_refusal != MSCR_OK ? mscr_why(first_refusal, why, why_size, "%s", refusal)
+                                      : mscr_why(MSCR_EINVAL, why, why_size, "no route could be planned");
+    goto done;
+  }
+  result = best->safe ? MSCR_OK
+                      : mscr_why(MSCR_EUNSAFE, why, why_size,
+                                 "no route stays stable in the coils' field and arrives at the goal's equilibrium");
+  *out = best;
+  best = NULL;
+done:
+  mscr_rod3_plan_free(best);
+  mscr_state3_free(gs);
+  mscr_state3_free(spare);
+  mscr_state3_free(state);
+  mscr_rod3_work_free(w);
+  return result;
+}

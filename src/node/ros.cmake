@@ -158,8 +158,9 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/ros/system.test DEPENDENCIES ${PROJECT_NAME}_node mscr)
 
   # The uniform-field model's error on /diagnostics with the 3-coil example: the tips' distance, OK within
-  # ~uniform_tolerance and WARN beyond it or outside the workspace, nothing from the ideal system.
-  add_rostest(test/ros/uniform.test DEPENDENCIES ${PROJECT_NAME}_node)
+  # ~uniform_tolerance and WARN beyond it or outside the workspace, the tool's answer for the same currents, nothing
+  # from the ideal system.
+  add_rostest(test/ros/uniform.test DEPENDENCIES ${PROJECT_NAME}_node mscr)
 
   # The simulator through ROS: its tip against the core's solve of the commanded field, the latency, the noise's
   # deviation, the snap of the direct turn through the axis, and a bad parameter stopping it with one line.

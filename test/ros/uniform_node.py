@@ -5,21 +5,27 @@ FieldCommand) compares the 3-D rod in the field those currents make along the ca
 field they make at the clamp: uniform_error_m is the distance of the two tips it reports, the level is OK within
 ~uniform_tolerance and WARN beyond it, WARN too with the clamp outside the calibration's workspace (in_workspace
 false), and the field it reports at the clamp is the commanded one (the backward model's currents make it). The
-uniform tip is the node's own answer (the ~reach reply's tip). The ideal system publishes no diagnostics.
+uniform tip is the node's own answer (the ~reach reply's tip), and both tips and their distance are what
+`mscr shape --system` (the tool, another front end on the same core, given the clamp's pose as roll, pitch and yaw)
+answers for the currents published on ~coil_currents. The ideal system publishes no diagnostics.
 """
+import json
 import math
+import os
+import subprocess
 import sys
 import threading
 import time
 import unittest
 
+import roslib.packages
 import rosgraph
 import rospy
 import rostest
 import tf2_ros
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from geometry_msgs.msg import TransformStamped
-from mscr_planner.msg import FieldCommand
+from mscr_planner.msg import CoilCurrents, FieldCommand
 from mscr_planner.srv import Contact, Predict, Reach, ReachRequest
 
 PKG = 'mscr_planner'
@@ -30,6 +36,9 @@ EIGHT = '/mscr_planner_eight'  # the 8-coil example, the default tolerance
 IDEAL = '/mscr_planner_ideal'
 SYSTEM_NODES = (STRICT, LENIENT, OUTSIDE, EIGHT)
 DEFAULT_TOLERANCE = 5e-4  # [m] ~uniform_tolerance's default
+# The design every node loads.
+DEFAULT_DESIGN = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))), 'config',
+                              'default.yaml')
 STARTUP_TIMEOUT = 60.0  # [s]
 MESSAGE_TIMEOUT = 10.0  # [s] for a message that must come (the 3-D solve from the straight rod is part of it)
 QUIET_TIME = 2.0  # [s] for a message that must not come
@@ -45,6 +54,9 @@ FIELD_TOLERANCE = 1e-10  # [T]
 # The uniform tip against the ~reach reply's tip: the same planar model at the same field, both converged to the
 # solver's tolerance.
 TIP_TOLERANCE = 1e-6  # [m]
+# The node's tips against the tool's for the same currents and clamp: the same solver on inputs equal to rounding
+# (the clamp's rotation from tf's quaternion here, from roll, pitch and yaw there).
+TOOL_TOLERANCE = 1e-9  # [m]
 
 
 def quaternion(roll, pitch, yaw):
@@ -95,6 +107,11 @@ class UniformNode(unittest.TestCase):
         rospy.init_node('uniform_node_test', anonymous=True)
         cls.diagnostics = Collected('/diagnostics', DiagnosticArray)
         cls.commands = {node: Collected(node + '/field_command', FieldCommand) for node in SYSTEM_NODES + (IDEAL,)}
+        cls.currents = {node: Collected(node + '/coil_currents', CoilCurrents) for node in SYSTEM_NODES}
+        found = roslib.packages.find_node(PKG, 'mscr')
+        if not found:
+            raise RuntimeError('mscr not found: build the package first')
+        cls.tool = found[0]
         # Every clamp in one latched message: /tf_static holds only the last one sent.
         transforms = []
         for node, xyz, rpy in ((STRICT, CLAMP_XYZ, CLAMP_RPY), (LENIENT, CLAMP_XYZ, CLAMP_RPY),
@@ -119,7 +136,7 @@ class UniformNode(unittest.TestCase):
         deadline = time.time() + STARTUP_TIMEOUT
         while cls.diagnostics.sub.get_num_connections() < len(SYSTEM_NODES) and time.time() < deadline:
             time.sleep(0.05)
-        for c in cls.commands.values():
+        for c in list(cls.commands.values()) + list(cls.currents.values()):
             while c.sub.get_num_connections() < 1 and time.time() < deadline:
                 time.sleep(0.05)
         cls.figures = []
@@ -174,6 +191,7 @@ class UniformNode(unittest.TestCase):
         self.assertEqual(number['uniform_tolerance_m'], tolerance)
         self.assertEqual(values['in_workspace'], 'true' if inside else 'false', status)
         self.assertEqual(status.hardware_id, hardware_id)
+        self.assertIn(values.get('stable'), ('true', 'false', 'not computed'), status)
         if not inside:
             self.assertEqual(status.level, DiagnosticStatus.WARN, status)
             self.assertIn('outside the workspace', status.message)
@@ -187,22 +205,44 @@ class UniformNode(unittest.TestCase):
             self.assertAlmostEqual(number['field_%s_T' % axis], b, delta=FIELD_TOLERANCE, msg=status)
         # An inextensible rod's tip lies within its length (and the advance) of the clamp.
         self.assertLess(math.sqrt(sum(x * x for x in tip)), 0.03 + number['advance_m'] + 1e-12)
-        self.figures.append('%s: uniform_error_m %.4g (tolerance %g m, level %d, in_workspace %s), 3-D solve %.3g ms, '
-                            '%.4g T at the clamp' % (node, error, tolerance, status.level, values['in_workspace'],
-                                                     1e3 * number['solve_time_s'],
-                                                     math.sqrt(sum(number['field_%s_T' % a] ** 2 for a in 'xyz'))))
+        self.figures.append('%s: uniform_error_m %.4g (tolerance %g m, level %d, in_workspace %s, stable %s), 3-D solve '
+                            '%.3g ms, %.4g T at the clamp' % (
+                                node, error, tolerance, status.level, values['in_workspace'], values['stable'],
+                                1e3 * number['solve_time_s'],
+                                math.sqrt(sum(number['field_%s_T' % a] ** 2 for a in 'xyz'))))
         return number
 
-    def check_reach(self, node, tolerance, inside, hardware_id):
+    def check_reach(self, node, tolerance, inside, hardware_id, rpy=None):
         r, command, status = self.commanded(node, lambda: self.reach(node))
         number = self.check(node, status, command, tolerance, inside, hardware_id)
         for axis, x in zip('xyz', (r.tip.x, r.tip.y, r.tip.z)):
             self.assertAlmostEqual(number['uniform_tip_%s_m' % axis], x, delta=TIP_TOLERANCE,
                                    msg='the uniform tip is the node\'s answer: %s' % status)
+        if rpy is not None:
+            self.check_against_tool(node, command, number, rpy)
         return number, status
 
+    def check_against_tool(self, node, command, number, rpy):
+        """`mscr shape --system` of the currents published beside command, at the node's clamp: the same tips and
+        distance."""
+        currents = self.currents[node].wait_for(0, lambda m: m.header.stamp == command.header.stamp, MESSAGE_TIMEOUT)
+        self.assertIsNotNone(currents, node + ': no CoilCurrents beside the FieldCommand')
+        flags = ['shape', '--design-file', DEFAULT_DESIGN,
+                 '--system', rospy.get_param(node + '/system_calibration'),
+                 '--clamp-at-m', ','.join(repr(v) for v in CLAMP_XYZ),
+                 '--clamp-rpy-deg', ','.join(repr(math.degrees(a)) for a in rpy),
+                 '--currents-A', ','.join(repr(i) for i in currents.currents), '--json']
+        run = subprocess.run([self.tool] + flags, stdin=subprocess.DEVNULL, capture_output=True, text=True,
+                             timeout=60)
+        self.assertEqual(run.returncode, 0, run.stderr)
+        tool = json.loads(run.stdout)
+        for k, axis in enumerate('xyz'):
+            self.assertAlmostEqual(number['tip_%s_m' % axis], tool['tip_%s_m' % axis], delta=TOOL_TOLERANCE)
+            self.assertAlmostEqual(number['uniform_tip_%s_m' % axis], tool['uniform_tip_m'][k], delta=TOOL_TOLERANCE)
+        self.assertAlmostEqual(number['uniform_error_m'], tool['uniform_error_m'], delta=TOOL_TOLERANCE)
+
     def test_strict_tolerance_warns(self):
-        number, status = self.check_reach(STRICT, 1e-6, True, 'three_coils_example')
+        number, status = self.check_reach(STRICT, 1e-6, True, 'three_coils_example', CLAMP_RPY)
         self.assertGreater(number['uniform_error_m'], 1e-6, 'a field that changes along the rod moves its tip')
         self.assertEqual(status.level, DiagnosticStatus.WARN)
 
@@ -218,7 +258,7 @@ class UniformNode(unittest.TestCase):
         self.assertLess(number['uniform_error_m'], 0.1, 'the warning is the workspace\'s alone')
 
     def test_eight_coils_default_tolerance(self):
-        self.check_reach(EIGHT, DEFAULT_TOLERANCE, True, 'eight_coils_example')
+        self.check_reach(EIGHT, DEFAULT_TOLERANCE, True, 'eight_coils_example', CLAMP_RPY)
         # ~contact commands B2 with its currents (the 3-coil example's limits fall short of the force band's 0.1 N at
         # its clamp; the 8-coil example's do not): checked likewise, the free rod in B2.
         c, command, status = self.commanded(

@@ -96,13 +96,17 @@ void mscr_rod3_work_free(mscr_rod3_work *w);
 /* Step 1, the free tip, in the field f: from `from` (NULL: the straight unloaded rod, with the field ramped from zero
  * as a rising field would take it; otherwise that state's field is `from_field`, and the field passes from it to f
  * linearly, f_s = (1 - s) from_field + s f), followed by continuation in s to 1. The state's verdict follows (unless
- * p->check_out_of_plane is 0). Uses p's scheme through the rod (the rod's scheme), p->newton_tol, newton_max_iter,
- * angle_step_max, step_min (relative to the field's scale: a step in s below step_min / step_max gives up) and
- * continuation_max_steps.
- * MSCR_OK; MSCR_EFIELD with a sentence when f is undefined or not finite at an element (a NaN from a callback), in
- * which case out holds the last equilibrium reached; MSCR_EMAXITER when the continuation fails (out holds the last
- * equilibrium, its scale below 1); MSCR_EINVAL with a sentence for a state or work of the wrong size, or a from
- * that is pinned. out may be from. */
+ * p->check_out_of_plane is 0). Uses the rod's scheme, p->newton_tol (on the tip's residual moment and force, scaled
+ * by the stiffest joint), newton_max_iter, angle_step_max (no element turns more in one step), step_initial and
+ * step_max (steps in s of those fractions of the field's change at the clamp), step_min (the smallest, no finer than
+ * 1e-7 of the continuation) and continuation_max_steps. A step across which the shooting's Jacobian changes the sign
+ * of its determinant is refused: the continuation does not cross a fold (nor a loss of stability through a singular
+ * Jacobian), where the planar ramp would jump to the state the rod snaps to.
+ * MSCR_OK; MSCR_EFOLD with a sentence when the branch folds before f (out holds the state before the fold, its scale
+ * below 1); MSCR_EFIELD with a sentence when f is undefined or not finite at an element (a NaN from a callback), in
+ * which case out holds the last equilibrium reached (the start, at scale 0, when none was); MSCR_EMAXITER when the
+ * continuation fails otherwise (out holds the last equilibrium, its scale below 1); MSCR_EINVAL with a sentence for a
+ * state or work of the wrong size, bad parameters, or a from that is pinned. out may be from. */
 mscr_status mscr_rod3_solve(const mscr_rod *rod, const mscr_field3 *f, const mscr_state3 *from,
                             const mscr_field3 *from_field, const mscr_params *p, mscr_rod3_work *w, mscr_state3 *out,
                             char *why, size_t why_size);

@@ -27,7 +27,8 @@ static const char *const force_help[] = {
     ROD3_HELP,
     "  --currents-A I1,I2,... with --system: the step-1 coil currents [A], in the order of the calibration's\n"
     "                         Coil_List, instead of --b1-mT, --angle-deg and --azimuth-deg (which, with --system,\n"
-    "                         give the field at the clamp in the clamp's frame, made by the backward model's currents)\n"
+    "                         give the field at the clamp in the clamp's frame, made by the backward model's\n"
+    "                         currents)\n"
     "  --json                 print one JSON object: attainable, b2_mT, force_N, force_x_N, force_y_N,\n"
     "                         force_z_N, force_vector_N ([x, y, z]), b1_mT, angle_deg, azimuth_deg,\n"
     "                         field_vector_mT (B2 as [x, y, z]), requested_force_N, tip_x_m, tip_y_m, tip_z_m,\n"
@@ -115,10 +116,10 @@ static int force_rod3(const char *cmd, const field_args *fa, model *m, const pla
   double strength, angle, azimuth;
   mscr_space_field_of_vector(b1, &strength, &angle, &azimuth);
   const mscr_state3 *st = k.state;
-  const char *message = s == MSCR_OK       ? NULL
-                        : s1 != MSCR_OK    ? "step 1 failed: the 3-D solver did not reach the field"
-                        : why[0]           ? why
-                                           : status_message(s);
+  const char *message = s == MSCR_OK    ? NULL
+                        : s1 != MSCR_OK ? "step 1 failed: the 3-D solver did not reach the field"
+                        : why[0]        ? why
+                                        : status_message(s);
   double uniform_currents[MSCR_SYSTEM_COILS_MAX];
   plan_system_currents(ps, u->b2, uniform_currents);
   const double uniform_error = u->step1_ok ? distance3(st->tip, u->tip) : NAN;

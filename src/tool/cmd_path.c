@@ -105,20 +105,19 @@ static void lerp_currents(const double *a, const double *b, double s, size_t n, 
 }
 
 /* Follow the track of plan in 3-D into f (f->tips allocated here): 0, or the exit code after one error line. */
-static int follow_rod3(const char *cmd, const model *m, const plan_system *ps, const mscr_path_plan *plan,
-                       follow3 *f)
+static int follow_rod3(const char *cmd, const model *m, const plan_system *ps, const mscr_path_plan *plan, follow3 *f)
 {
   const mscr_path_track *t = plan->track;
   memset(f, 0, sizeof *f);
   f->arrival[0] = f->arrival[1] = f->arrival[2] = NAN;
-  if (!t->currents || t->n_waypoints == 0)
-    return cli_error(cmd, "the plan carries no currents to follow in 3-D");
+  if (!t->currents || t->n_waypoints == 0) return cli_error(cmd, "the plan carries no currents to follow in 3-D");
   const size_t n = t->n_waypoints, nc = t->n_coils;
   const double advance = t->waypoints[0].at.advance;
   for (size_t k = 1; k < n; ++k)
     if (t->waypoints[k].at.advance != advance)
-      return cli_error(cmd, "the 3-D follow takes a path at one advance, and the plan advances the catheter (%g to "
-                            "%g m): give --uniform for the uniform model alone",
+      return cli_error(cmd,
+                       "the 3-D follow takes a path at one advance, and the plan advances the catheter (%g to "
+                       "%g m): give --uniform for the uniform model alone",
                        advance, t->waypoints[k].at.advance);
   for (size_t k = 0; k < n * nc; ++k)
     if (!isfinite(t->currents[k])) return cli_error(cmd, "a waypoint of the plan has no currents within the coils");
@@ -153,8 +152,7 @@ static int follow_rod3(const char *cmd, const model *m, const plan_system *ps, c
   for (size_t leg = 0; leg + 1 < n; ++leg) {
     const double *to = t->currents + (leg + 1) * nc;
     mscr_rod3_follow_result r;
-    s = mscr_rod3_follow(rod, &fs, to, max_step, resolution, &m->params, k.work, k.state, k.spare, &r, why,
-                         sizeof why);
+    s = mscr_rod3_follow(rod, &fs, to, max_step, resolution, &m->params, k.work, k.state, k.spare, &r, why, sizeof why);
     f->solves += r.solves;
     if (s == MSCR_EUNSAFE) {
       const double t0 = t->waypoints[leg].time, t1 = t->waypoints[leg + 1].time;
@@ -196,8 +194,7 @@ static int follow_rod3(const char *cmd, const model *m, const plan_system *ps, c
     for (size_t c = 0; c < nc; ++c)
       to[c] += ahead * (to[c] - last[c]);
     mscr_rod3_follow_result r;
-    s = mscr_rod3_follow(rod, &fs, to, max_step, resolution, &m->params, k.work, k.state, k.spare, &r, why,
-                         sizeof why);
+    s = mscr_rod3_follow(rod, &fs, to, max_step, resolution, &m->params, k.work, k.state, k.spare, &r, why, sizeof why);
     f->solves += r.solves;
     if (s == MSCR_EUNSAFE) {
       const double t0 = t->waypoints[n - 1].time, t1 = t0 + (1.0 + ahead) * (t->snap.time - t0);

@@ -240,9 +240,12 @@ static int reach_rod3(const char *cmd, const model *m, const double target[3], c
   char why[1024] = "";
   const mscr_status s = mscr_rod3_reach(m->plain, target, &spec, &m->params, &r, why, sizeof why);
   const int code = status_exit_code(s);
-  if (code == EXIT_BAD_INPUT) return cli_error(cmd, "%s (--target-m %s)", why[0] ? why : status_message(s), target_text);
+  if (code == EXIT_BAD_INPUT)
+    return cli_error(cmd, "%s (--target-m %s)", why[0] ? why : status_message(s), target_text);
   if (s == MSCR_ENOMEM) return status_error(cmd, s, NULL, status_message(s));
-  const int answered = s == MSCR_OK || s == MSCR_EUNREACHABLE || s == MSCR_EUNATTAINABLE || s == MSCR_ECURRENT;
+  /* A press that failed after the target was reached still answers the reach. */
+  const int answered =
+      s == MSCR_OK || s == MSCR_EUNREACHABLE || s == MSCR_EUNATTAINABLE || s == MSCR_ECURRENT || r.reachable;
   const mscr_system *sys = ps->system;
   const size_t n = mscr_system_coil_count(sys);
   const double range[2] = {g->space.advance_min, g->space.advance_max}, press = g->space.press_force;
@@ -257,12 +260,14 @@ static int reach_rod3(const char *cmd, const model *m, const double target[3], c
   const double cap_mT = mscr_field_cap(ps->limit, g->space.reach.max_field, angle, azimuth) * MT_PER_T;
   /* The press: |B| at the clamp of the raised currents, in the clamp's frame (the offsets do not rise). */
   double press_field = NAN, press_force = NAN;
-  const int pressed = press > 0.0 && r.reachable;
+  const int pressed = press > 0.0 && r.reachable && (s == MSCR_OK || s == MSCR_EUNATTAINABLE);
   if (pressed) {
     mscr_field3_system fs;
     mscr_field3_system_set(&fs, sys, ps->clamp, ps->rotation, r.press_currents);
     double b2[3], g9[9];
-    if (rod3_field_at_clamp(cmd, &fs, b2, g9) == 0) press_field = sqrt(b2[0] * b2[0] + b2[1] * b2[1] + b2[2] * b2[2]);
+    const double origin[3] = {0.0, 0.0, 0.0};
+    if (mscr_field3_system_eval(&fs, origin, b2, g9) == 0)
+      press_field = sqrt(b2[0] * b2[0] + b2[1] * b2[1] + b2[2] * b2[2]);
     press_force = sqrt(r.press_force[0] * r.press_force[0] + r.press_force[1] * r.press_force[1] +
                        r.press_force[2] * r.press_force[2]);
   }
@@ -364,8 +369,10 @@ static int reach_rod3(const char *cmd, const model *m, const double target[3], c
       printf("  press      %g N with %.6g times the currents (%.6g mT at the clamp)\n", press, r.press_scale,
              press_field * MT_PER_T);
     else
-      printf("  press      cannot press with %g N (%s); at most %.4g N with %.6g times the currents\n", press,
-             message, press_force, r.press_scale);
+      printf("  press      cannot press with %g N (%s); at most %.4g N with %.6g times the currents\n", press, message,
+             press_force, r.press_scale);
+  } else if (press > 0.0 && r.reachable) {
+    printf("  press      no answer: %s\n", message);
   }
   return code;
 }

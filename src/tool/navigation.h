@@ -68,8 +68,9 @@ void print_field_and_gradient(const double b[3], const double g[5]);
 
 /* ----------------------------------------------------------------------------------------------------------------
  * Planning within a navigation system (reach, force, path, workspace): --system FILE [--limits FILE]
- * [--clamp-at-m X,Y,Z]. The catheter's clamp sits at X,Y,Z in the system's frame with the system's axes (the clamp's
- * frame is the system's, moved); the field is taken there, uniform over the catheter.
+ * [--clamp-at-m X,Y,Z] [--clamp-rpy-deg R,P,Y]. The catheter's clamp sits at X,Y,Z in the system's frame with the
+ * system's axes unless --clamp-rpy-deg (reach, force, path: system_rod3.h) turns them; the uniform model takes the
+ * field there over the whole catheter, the 3-D rod of system_rod3.h the field along it.
  * ---------------------------------------------------------------------------------------------------------------- */
 
 typedef struct {
@@ -110,8 +111,9 @@ int plan_system_open(const char *cmd, const plan_system_args *a, plan_system *ps
 /* Free everything in ps; an empty or zeroed one is a no-op. */
 void plan_system_close(plan_system *ps);
 
-/* The coil currents of the field b [T] (in the clamp's frame, turned into the system's by ps->rotation) at the clamp: 1 with currents written (N values), 0
- * when the backward model has none (currents NaN). Always 1 without a system (no currents). */
+/* The coil currents of the field b [T] (in the clamp's frame, turned into the system's by ps->rotation) at the clamp: 1
+ * with currents written (N values), 0 when the backward model has none (currents NaN). Always 1 without a system (no
+ * currents). */
 int plan_system_currents(const plan_system *ps, const double b[3], double *currents);
 
 /* The members an answer with the field b [T] writes with a system: system, coil_names, currents_A (null each when

@@ -16,14 +16,13 @@
 
 /* The rows of --clamp-rpy-deg (into the plan_system_args' rpy) and --uniform, for a command's table beside
  * PLAN_SYSTEM_OPTIONS. */
-#define ROD3_OPTIONS(plan_args, uniform)                                                                               \
-  flag(FLAG_CLAMP_RPY_DEG, &(plan_args)->rpy), flag(FLAG_UNIFORM, (uniform))
+#define ROD3_OPTIONS(plan_args, uniform) flag(FLAG_CLAMP_RPY_DEG, &(plan_args)->rpy), flag(FLAG_UNIFORM, (uniform))
 
 #define ROD3_HELP                                                                                                      \
   "  --clamp-rpy-deg R,P,Y  with --system: the clamp's roll, pitch and yaw [deg] about the system's fixed x, y and\n"  \
-  "                         z axes (default 0,0,0: the catheter leaves the clamp along the system's +x); targets,\n"  \
-  "                         fields and forces are in the clamp's frame\n"                                             \
-  "  --uniform              with --system: the uniform-field model of the field at the clamp, as without the 3-D\n"   \
+  "                         z axes (default 0,0,0: the catheter leaves the clamp along the system's +x); targets,\n"   \
+  "                         fields and forces are in the clamp's frame\n"                                              \
+  "  --uniform              with --system: the uniform-field model of the field at the clamp, as without the 3-D\n"    \
   "                         rod (for comparison); without it the answer is the 3-D rod's in the coils' field\n"
 
 /* Refuse --uniform (and text, the command's --currents-A, when not NULL) without --system: 0, or the exit code after

@@ -330,9 +330,9 @@ static void print_human(const mscr_path_plan *plan, const plan_system *ps, const
   const mscr_path_track *t = plan->track;
   char variant[96];
   mscr_route_variant_name(plan->route, plan->variant, variant, sizeof variant);
-  printf("path by the %s route%s%s%s: %s, %.4g s, %zu waypoints\n", mscr_route_name(plan->route),
-         variant[0] ? " (" : "", variant, variant[0] ? ")" : "", plan->safe ? "safe" : "UNSAFE", t->duration,
-         t->n_waypoints);
+  printf("path by the %s route%s%s%s%s: %s, %.4g s, %zu waypoints\n", mscr_route_name(plan->route),
+         variant[0] ? " (" : "", variant, variant[0] ? ")" : "", f3 ? " planned by the uniform model" : "",
+         plan->safe ? "safe" : "UNSAFE", t->duration, t->n_waypoints);
   if (message) printf("  %s\n", message);
   printf("  goal       %.6g mT at %.4f deg, azimuth %.4f deg, advance %.6g m\n", plan->goal.field * MT_PER_T,
          degrees(plan->goal.field_angle), degrees(plan->goal.azimuth), plan->goal.advance);

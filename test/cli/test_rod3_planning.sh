@@ -1,3 +1,4 @@
+#!/usr/bin/env bash
 # mscr reach, force and path with a navigation system (--system): the 3-D rod in the field the coils make along it,
 # and --uniform for the uniform model of the field at the clamp. Against truth:
 #  - a system whose field is exactly uniform (interior order-1 sources, 1 mT/A along x, y and z): the 3-D reach, reach
@@ -110,6 +111,7 @@ check p3,pu "p3['reachable'] and not p3['pressable'] and not pu['pressable'] and
 # ---------------------------------------------------------------------------------------------------------------------
 # (b) Reach in the three coils' field: the currents put mscr shape's 3-D tip on the target.
 
+# shellcheck disable=SC2054
 S3=(--system "$THREE" --limits "$THREE_LIMITS" --clamp-at-m -0.015,0.003,0)
 run shape "${D[@]}" "${S3[@]}" --field-mT 20 --angle-deg 86 --azimuth-deg 17 --json
 expect_rc 0 "three coils: the target's shape"

@@ -7,7 +7,8 @@
 #  - the three-coil example (a field that changes along the catheter): the reach answer's currents put the tip of
 #    mscr shape --system (an independent ramp from the straight rod) on the target within the reach tolerance, and
 #    uniform_miss_m is the distance from the target to the tip of mscr shape --system with the uniform answer's
-#    currents; the reach to press's rise is the one mscr force finds from the same currents; the force answer's
+#    currents; with eight coils the currents are the least-norm ones of the clamp field (mscr currents) and hit
+#    too; the reach to press's rise is the one mscr force finds from the same currents; the force answer's
 #    currents are c times step 1's, its force the one asked for, its step-1 tip mscr shape's; a path followed in 3-D
 #    ends where mscr shape puts the rod in the last waypoint's currents;
 #  - a path through the axis (the field antiparallel to the clamp's tangent) snaps in 3-D where the planner's does, a
@@ -140,6 +141,25 @@ run reach "${D[@]}" --target-m "$T3" "${S3[@]}" --uniform --json
 save tu
 check t3,tu "dist(t3['uniform_field_vector_mT'], tu['field_vector_mT']) <= 1e-12 and t3['uniform_currents_A'] == tu['currents_A']" \
   "three coils: the uniform answer beside the 3-D one is --uniform's"
+
+# More than three coils: the currents are the least-norm ones of the clamp field (mscr currents), and they hit.
+EIGHT="$SRC/config/systems/eight_coils.yaml"
+# shellcheck disable=SC2054
+S8=(--system "$EIGHT" --limits "$SRC/config/systems/eight_coils_limits.yaml" --clamp-at-m 0.01,0,0)
+run shape "${D[@]}" "${S8[@]}" --field-mT 20 --angle-deg 70 --azimuth-deg -20 --json
+T8="$(py "repr(j['tip_x_m'])"),$(py "repr(j['tip_y_m'])"),$(py "repr(j['tip_z_m'])")"
+run reach "${D[@]}" --target-m "$T8" "${S8[@]}" --json
+expect_rc 0 "eight coils: reach with currents"
+save e8
+B8=$("$PY" -c "import json; print(','.join(repr(x) for x in json.load(open('$WORK/e8.json'))['field_vector_mT']))")
+run currents "${S8[@]:0:4}" --at-m 0.01,0,0 --field-mT "$B8" --json
+save c8
+check e8,c8 "len(e8['currents_A']) == 8 and dist(e8['currents_A'], c8['currents_A']) <= 1e-9 * math.hypot(*c8['currents_A'])" \
+  "eight coils: the reach's currents are the backward model's least-norm currents of its clamp field"
+I8=$("$PY" -c "import json; print(','.join(repr(x) for x in json.load(open('$WORK/e8.json'))['currents_A']))")
+run shape "${D[@]}" "${S8[@]}" --currents-A "$I8" --json
+save s8
+check e8,s8 "dist(tip(s8), target(e8)) <= $TOL" "eight coils: the reach's currents put mscr shape's 3-D tip on the target"
 
 # Reach to press with a small force: the rise is the one mscr force finds from the same currents.
 run reach "${D[@]}" --target-m "$T3" "${S3[@]}" --press-N 0.003 --json

@@ -32,9 +32,10 @@ static const char *const force_help[] = {
     "  --json                 print one JSON object: attainable, b2_mT, force_N, force_x_N, force_y_N,\n"
     "                         force_z_N, force_vector_N ([x, y, z]), b1_mT, angle_deg, azimuth_deg,\n"
     "                         field_vector_mT (B2 as [x, y, z]), requested_force_N, tip_x_m, tip_y_m, tip_z_m,\n"
-    "                         advance_m (and message when unattainable); with --system the coils' members\n"
-    "                         (system, coil_names, currents_A of B2's vector, clamp_at_m) and\n"
-    "                         max_feasible_field_mT, the largest B2 within the coils and the maximum field\n",
+    "                         advance_m (and message when unattainable); with --system --uniform the coils'\n"
+    "                         members (system, coil_names, currents_A of B2's vector, clamp_at_m, clamp_rpy_deg\n"
+    "                         when given) and max_feasible_field_mT, the largest B2 within the coils and the\n"
+    "                         maximum field\n",
     "\n"
     "With --system (and without --uniform) the answer is the 3-D rod's in the field the coils make along it (the\n"
     "model \"rod3\"): step 1 is the 3-D rod ramped to the step-1 currents I, and B2 is the same currents risen\n"

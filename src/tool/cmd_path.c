@@ -55,8 +55,8 @@ static const char *const path_help[] = {
     "                         ({field_mT, angle_deg, azimuth_deg, advance_m}), snap ({t_s, kind (\"fold\" or\n"
     "                         \"out_of_plane\"), field_vector_mT, tip_m}, null without one), candidates (every\n"
     "                         route tried: {route, variant, safe, arrived, duration_s, snap}), message when unsafe;\n"
-    "                         with --system the coils' members (system, coil_names, clamp_at_m), each waypoint's\n"
-    "                         currents_A, and each candidate's within_limits\n",
+    "                         with --system the coils' members (system, coil_names, clamp_at_m, clamp_rpy_deg when\n"
+    "                         given), each waypoint's currents_A, and each candidate's within_limits\n",
     "\n"
     "With --system (and without --uniform) the route is still chosen by the uniform model (the planner above, the\n"
     "field at the clamp over the whole catheter), and then followed by the 3-D rod in the field the coils make\n"

@@ -51,8 +51,8 @@ static const char *const reach_help[] = {
     "                         reaches, and with --press-N pressable, requested_force_N, press_field_mT (B2)\n"
     "                         and press_force_N (the force at B2; the largest available when it falls short;\n"
     "                         null when the target is not reached); elements counts the answer's rod. With\n"
-    "                         --system: the coils' members (system, coil_names, currents_A of the field vector,\n"
-    "                         clamp_at_m) and max_feasible_field_mT, the largest field along the answer's\n"
+    "                         --system --uniform: the coils' members (system, coil_names, currents_A of the field\n"
+    "                         vector, clamp_at_m, clamp_rpy_deg when given) and max_feasible_field_mT, the largest field along the answer's\n"
     "                         direction within the coils and the maximum field\n",
     "\n"
     "With --system (and without --uniform) the answer is the 3-D rod's in the field the coils make along it (the\n"

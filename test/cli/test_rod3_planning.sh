@@ -265,6 +265,8 @@ bad force "has 2 values but 'Uniform' has 3 coils" "${D[@]}" "${U[@]}" --force-N
 bad force "--b1-mT" "${D[@]}" "${U[@]}" --force-N 0.05
 bad path "--from-tip-angle-deg needs --uniform" "${D[@]}" "${U[@]}" --from-field-mT 20 --from-angle-deg 60 \
   --from-tip-angle-deg 30 --to-field-mT 20 --to-angle-deg 120
+bad path "the 3-D follow takes a path at one advance" "${D[@]}" "${U[@]}" --from-field-mT 20 --from-angle-deg 60 \
+  --to-field-mT 20 --to-angle-deg 60 --to-advance-m 0.005
 # Currents beyond the limits: the current-limit exit (1) with one line naming the coil and its limit.
 run force "${D[@]}" "${U[@]}" --force-N 0.05 --currents-A 10,70,0 --json
 if [ "$RC" -eq 1 ] && [ "$(wc -l <"$WORK/err")" -eq 1 ] && [ ! -s "$WORK/out" ] &&

@@ -162,8 +162,10 @@ mscr_status mscr_rod3_follow_track(const mscr_rod *rod, const mscr_field3_system
  * fastest one that stays stable in 3-D and arrives where a fresh 3-D ramp of the goal's currents puts the rod (its
  * tip within the spec's arrival_tol); when none does, the one that gets furthest. Routes are chosen among the
  * uniform model's, so a route that only the 3-D model would find is not tried, and a route that snaps in the
- * uniform model is unsafe here too (its waypoints end at that snap; the 3-D follow checks them up to it). The 3-D
- * start is the ramp state of the start's currents (the start's tip angle is the planar planner's only). */
+ * uniform model is unsafe here too: its waypoints end before that snap, and the 3-D follow goes on past them along
+ * the route's last direction, through the uniform snap's field and a tenth of its size beyond (the leg numbered n,
+ * the waypoints' count), to place the 3-D snap. The 3-D start is the ramp state of the start's currents (the start's
+ * tip angle is the planar planner's only). */
 typedef struct {
   mscr_route route; /* the route followed (never auto) */
   int planar_safe;  /* the uniform model's verdict of it */

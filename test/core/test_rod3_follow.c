@@ -183,7 +183,13 @@ int main(void)
       for (size_t r = 0; r < plan->n_routes; r++) {
         CHECK_MSG(plan->routes[r].safe == plan->routes[r].planar_safe, "route %s: 3-D %d, planar %d",
                   mscr_route_name(plan->routes[r].route), plan->routes[r].safe, plan->routes[r].planar_safe);
-        if (plan->routes[r].route == MSCR_ROUTE_DIRECT) CHECK(!plan->routes[r].safe);
+        /* The direct route snaps in the uniform model past the axis, and its waypoints end there; in 3-D it snaps
+         * on the leg past them (numbered as many as they are). */
+        if (plan->routes[r].route == MSCR_ROUTE_DIRECT)
+          CHECK_MSG(!plan->routes[r].safe && plan->routes[r].track.snapped && plan->routes[r].track.snap_leg > 0 &&
+                        plan->routes[r].track.snap_leg == plan->routes[r].track.reached,
+                    "direct: snapped %d at %.5f of leg %zu, %zu waypoints reached", plan->routes[r].track.snapped,
+                    plan->routes[r].track.snap_fraction, plan->routes[r].track.snap_leg, plan->routes[r].track.reached);
       }
       CHECK_NEAR(dist3(plan->goal_tip, plan->uniform_goal_tip), 0.0, 1e-9 * rod->length);
       CHECK_NEAR(dist3(plan->end_tip, plan->goal_tip), 0.0, ps.arrival_tol);

@@ -46,6 +46,41 @@ static mscr_status follow(const mscr_rod *rod, const mscr_path_plan *plan, const
   if (st != MSCR_OK && st != MSCR_EUNSAFE) return st;
   r->safe = 0;
   r->arrived = 0;
+  if (st == MSCR_OK && t->snap.kind != MSCR_SNAP_NONE && n > 0) {
+    /* The uniform model's track ends before its snap: on in 3-D along the route's last direction, through the
+     * uniform snap's field and a tenth of the field's size beyond it (near the snap the 3-D verdict, like the planar
+     * one, is decided by a nearly neutral mode), to see where the 3-D rod snaps. The leg is numbered n. */
+    const double *last = t->waypoints[n - 1].field_vector, *at_snap = t->snap.field_vector;
+    double b[3], bs[3], beyond[MSCR_SYSTEM_COILS_MAX], dir[3], dn = 0.0, size = 0.0;
+    for (int a = 0; a < 3; a++) {
+      dir[a] = at_snap[a] - last[a];
+      dn += dir[a] * dir[a];
+      size += at_snap[a] * at_snap[a];
+    }
+    dn = sqrt(dn);
+    size = sqrt(size);
+    for (int a = 0; a < 3; a++)
+      b[a] = at_snap[a] + (dn > 0.0 ? 0.1 * size * dir[a] / dn : 0.0);
+    const double *rt = s->clamp_rotation;
+    for (int a = 0; a < 3; a++)
+      bs[a] = rt[3 * a] * b[0] + rt[3 * a + 1] * b[1] + rt[3 * a + 2] * b[2];
+    if (mscr_system_currents(s->system, s->clamp, bs, 0, beyond, NULL, NULL, 0) == MSCR_OK) {
+      mscr_field3_system from;
+      mscr_field3_system_set(&from, s->system, s->clamp, s->clamp_rotation, t->currents + (n - 1) * coils);
+      mscr_rod3_follow_result leg;
+      const mscr_status sl =
+          mscr_rod3_follow(rod, &from, beyond, 0.25, s->resolution, p, w, state, spare, &leg, NULL, 0);
+      r->track.solves += leg.solves;
+      if (sl == MSCR_EUNSAFE) {
+        r->track.snapped = 1;
+        r->track.fold = leg.fold;
+        r->track.snap_leg = n;
+        r->track.snap_fraction = leg.snap_fraction;
+      } else if (sl == MSCR_EFIELD) {
+        return mscr_why(sl, why, why_size, "the field is not defined on the rod past the uniform model's snap");
+      }
+    }
+  }
   if (st == MSCR_OK && t->snap.kind == MSCR_SNAP_NONE && r->track.reached == n) {
     /* The goal's intended equilibrium in 3-D: the ramp of the last waypoint's currents. */
     mscr_field3_system gf;

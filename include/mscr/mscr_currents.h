@@ -47,8 +47,10 @@ void mscr_field3_system_set(mscr_field3_system *f, const mscr_system *s, const d
  * advance it keeps) and corrects b by Newton on the 3-D tip, with a Jacobian of forward differences of warm 3-D
  * solves and a backtracking line search; the answer is the state of a fresh ramp from zero at its b (as a rising
  * field would take the rod), and when that ramp lands elsewhere than the warm solves Newton goes on from it. At most
- * 60 3-D solves go to one advance. Over a range of advances, when the 3-D rod does not reach the target at the
- * uniform model's advance, the range's ends are tried, each from the uniform answer there. */
+ * 60 3-D solves go to one advance. A start along the clamp's axis is first turned a little toward the target's
+ * side (a ramp along the axis would stay on the straight rod's unstable branch past buckling). Over a range of
+ * advances, when the 3-D rod does not reach the target at the uniform model's advance, the range's ends are tried, each
+ * from the uniform answer there. */
 typedef struct {
   const mscr_system *system;   /* the coils (not the ideal system) */
   double clamp[3];             /* [m] the clamp in the system's frame */

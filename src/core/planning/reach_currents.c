@@ -154,11 +154,49 @@ static mscr_status newton_b(search *sr, const double target[3], double b[3], dou
 /* The search from b: the ramp from zero at b, Newton, and the answer confirmed by a fresh ramp (the answer is the
  * ramp's state, which a warm continuation across a fold of the ramp's branch would not be): when the ramp lands
  * elsewhere Newton goes on from it, three times at most. */
+/* Shorten b (clamp frame) to within the coils' limits along its direction at the clamp, when it is beyond them. */
+static void within_limits(const search *sr, double b[3])
+{
+  const double *r = sr->spec->rotation;
+  const double bs[3] = {r[0] * b[0] + r[1] * b[1] + r[2] * b[2], r[3] * b[0] + r[4] * b[1] + r[5] * b[2],
+                        r[6] * b[0] + r[7] * b[1] + r[8] * b[2]};
+  const double top = mscr_system_max_field_along(sr->spec->system, sr->spec->clamp, bs);
+  const double m = sqrt(b[0] * b[0] + b[1] * b[1] + b[2] * b[2]);
+  if (isfinite(top) && m > 0.0 && m > (1.0 - 1e-6) * top)
+    for (int a = 0; a < 3; a++)
+      b[a] *= (1.0 - 1e-6) * top / m;
+}
+
+/* Turn b toward the target's side of the clamp's axis by a tenth of its size, keeping its size bn. */
+static void turn_toward(double b[3], double bn, const double target[3], double side)
+{
+  b[1] += 0.1 * bn * target[1] / side;
+  b[2] += 0.1 * bn * target[2] / side;
+  const double m = sqrt(b[0] * b[0] + b[1] * b[1] + b[2] * b[2]);
+  for (int a = 0; a < 3; a++)
+    b[a] *= bn / m;
+}
+
 static mscr_status search_b(search *sr, const double target[3], double b[3], double *best)
 {
   const double tol = sr->spec->space.reach.tolerance;
   double tip[3], best_b[3];
+  /* A start along the clamp's axis (the uniform model's nearest answer may be one) ramps the straight rod past
+   * buckling: its pitchfork is double (the rod may bend to any side), which leaves the shooting's determinant's sign
+   * alone, so the ramp stays on the straight, unstable branch. Such a start is turned toward the target's side, a
+   * tenth of its size (and again, up to three times, while its ramp fails). */
+  const double side = hypot(target[1], target[2]), bn = sqrt(b[0] * b[0] + b[1] * b[1] + b[2] * b[2]);
+  const int on_axis = bn > 0.0 && hypot(b[1], b[2]) < 1e-3 * bn;
+  if (on_axis && side > 0.0) {
+    turn_toward(b, bn, target, side);
+    within_limits(sr, b);
+  }
   mscr_status st = tip_of(sr, b, 0, tip);
+  for (int turn = 1; turn <= 3 && (st == MSCR_EFOLD || st == MSCR_EMAXITER) && side > 0.0 && bn > 0.0; turn++) {
+    turn_toward(b, bn, target, side);
+    within_limits(sr, b);
+    st = tip_of(sr, b, 0, tip);
+  }
   if (st != MSCR_OK) return st;
   accept(sr);
   double d = dist3(tip, target), best_d = d;

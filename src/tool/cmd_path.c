@@ -81,21 +81,21 @@ static void json_mT(json_writer *j, const char *key, const double b[3])
   json_numbers(j, key, mT, 3);
 }
 
-/* The plan's waypoints followed by the 3-D rod in the coils' field (mscr_rod3_follow, leg by leg, the currents linear
- * between consecutive waypoints), from the 3-D step-1 state of the start's currents. */
+/* What the JSON and the text say of the route mscr_rod3_plan_compute chose (its own rule: each of the planar
+ * planner's routes followed in 3-D, chosen by the 3-D verdicts), in the numbering this command has always printed:
+ * a leg goes from waypoint `leg` to the next, and n - 1 (n the waypoints) is the leg the core follows past the last
+ * waypoint, through the uniform model's snap. */
 typedef struct {
-  size_t n;             /* waypoints */
-  double *tips;         /* 3 n [m]: each waypoint's 3-D tip, NaN beyond a snap */
-  double arrival[3];    /* [m] the last waypoint's 3-D tip (NaN after a snap) */
-  int start_ok;         /* the start's 3-D step-1 state was reached */
-  int snapped, fold;    /* the full Hessian's verdict turned on a leg (fold: its branch ended) */
-  size_t leg;           /* with snapped: from waypoint leg to leg + 1 */
-  double fraction;      /* of the leg: the last stable point */
-  double snap_fraction; /* of the leg: the first unstable one */
-  double time;          /* [s] of the snap (the first unstable point) */
-  double currents[MSCR_SYSTEM_COILS_MAX];
-  double tip[3]; /* [m] the last stable tip before the snap */
-  unsigned solves;
+  const mscr_rod3_plan *r3;
+  const mscr_rod3_route *route; /* the chosen one */
+  int start_ok;                 /* the ramp reached the start's currents */
+  int snapped, fold;            /* the full Hessian's verdict turned on a leg past the start (fold: its branch ended) */
+  size_t leg;                   /* with snapped: from waypoint leg to leg + 1 */
+  double fraction;              /* of the leg: the first point found unstable (to the spec's resolution) */
+  double time;                  /* [s] at that point: linear in the leg's fraction between its waypoints' times */
+  double currents[MSCR_SYSTEM_COILS_MAX]; /* [A] at that point (NaN when the backward model has none) */
+  double arrival[3];                      /* [m] the last waypoint's 3-D tip (NaN when not reached) */
+  unsigned solves;                        /* the 3-D solves of every route's follow */
 } follow3;
 
 static void lerp_currents(const double *a, const double *b, double s, size_t n, double *out)
@@ -104,116 +104,59 @@ static void lerp_currents(const double *a, const double *b, double s, size_t n, 
     out[k] = a[k] + s * (b[k] - a[k]);
 }
 
-/* Follow the track of plan in 3-D into f (f->tips allocated here): 0, or the exit code after one error line. */
-static int follow_rod3(const char *cmd, const model *m, const plan_system *ps, const mscr_path_plan *plan, follow3 *f)
+/* The end of the leg the core follows past the last waypoint of a track that snaps in the uniform model
+ * (plan_currents.c): the field at the clamp from the last waypoint's through the uniform snap's and a tenth of the
+ * snap field's size beyond, its currents into to. Returns the time [s] that leg would take at the rate from the last
+ * waypoint to the uniform snap (the time being linear in the leg's fraction), or NaN without currents. */
+static double past_snap_leg(const plan_system *ps, const mscr_path_track *t, double *to)
 {
-  const mscr_path_track *t = plan->track;
-  memset(f, 0, sizeof *f);
-  f->arrival[0] = f->arrival[1] = f->arrival[2] = NAN;
-  if (!t->currents || t->n_waypoints == 0) return cli_error(cmd, "the plan carries no currents to follow in 3-D");
+  const size_t n = t->n_waypoints;
+  const double *last = t->waypoints[n - 1].field_vector, *at_snap = t->snap.field_vector;
+  double dir[3], dn = 0.0, size = 0.0, b[3];
+  for (int a = 0; a < 3; a++) {
+    dir[a] = at_snap[a] - last[a];
+    dn += dir[a] * dir[a];
+    size += at_snap[a] * at_snap[a];
+  }
+  dn = sqrt(dn);
+  size = sqrt(size);
+  for (int a = 0; a < 3; a++)
+    b[a] = at_snap[a] + (dn > 0.0 ? 0.1 * size * dir[a] / dn : 0.0);
+  if (!plan_system_currents(ps, b, to)) return NAN;
+  const double to_snap = t->snap.time - t->waypoints[n - 1].time;
+  return dn > 0.0 ? to_snap * (dn + 0.1 * size) / dn : to_snap;
+}
+
+static void follow3_set(const plan_system *ps, const mscr_rod3_plan *r3, follow3 *f)
+{
+  const mscr_path_track *t = r3->plan->track;
+  const mscr_rod3_route *r = &r3->routes[r3->chosen];
   const size_t n = t->n_waypoints, nc = t->n_coils;
-  const double advance = t->waypoints[0].at.advance;
-  for (size_t k = 1; k < n; ++k)
-    if (t->waypoints[k].at.advance != advance)
-      return cli_error(cmd,
-                       "the 3-D follow takes a path at one advance, and the plan advances the catheter (%g to "
-                       "%g m): give --uniform for the uniform model alone",
-                       advance, t->waypoints[k].at.advance);
-  for (size_t k = 0; k < n * nc; ++k)
-    if (!isfinite(t->currents[k])) return cli_error(cmd, "a waypoint of the plan has no currents within the coils");
-  f->n = n;
-  f->tips = malloc(3 * n * sizeof *f->tips);
-  if (!f->tips) return status_error(cmd, MSCR_ENOMEM, NULL, status_message(MSCR_ENOMEM));
-  for (size_t k = 0; k < 3 * n; ++k)
-    f->tips[k] = NAN;
-  char why[1024] = "";
-  mscr_rod *rod = NULL;
-  mscr_status s = mscr_rod_advance(m->plain, &m->shaft, advance, &rod, why, sizeof why);
-  if (s != MSCR_OK) return status_error(cmd, s, "the 3-D rod at the path's advance", why);
-  rod3_kit k;
-  int code = rod3_kit_open(cmd, rod, &k);
-  if (code) {
-    mscr_rod_free(rod);
-    return code;
+  memset(f, 0, sizeof *f);
+  f->r3 = r3;
+  f->route = r;
+  for (size_t k = 0; k < r3->n_routes; ++k)
+    f->solves += r3->routes[k].track.solves;
+  f->start_ok = r->track.reached >= 1;
+  for (int a = 0; a < 3; a++)
+    f->arrival[a] = n > 0 ? r3->tips[3 * (n - 1) + a] : NAN;
+  if (!f->start_ok || !r->track.snapped || r->track.snap_leg == 0 || n == 0) return;
+  const size_t k = r->track.snap_leg; /* the core's: from waypoint k - 1 to k, n past the last one */
+  const double *from = t->currents + (k - 1) * nc;
+  f->snapped = 1;
+  f->fold = r->track.fold;
+  f->leg = k - 1;
+  f->fraction = r->track.snap_fraction;
+  if (k < n) {
+    const double t0 = t->waypoints[k - 1].time, t1 = t->waypoints[k].time;
+    f->time = t0 + f->fraction * (t1 - t0);
+    lerp_currents(from, t->currents + k * nc, f->fraction, nc, f->currents);
+    return;
   }
-  mscr_field3_system fs;
-  mscr_field3_system_set(&fs, ps->system, ps->clamp, ps->rotation, t->currents);
-  double b[3], g9[9];
-  if ((code = rod3_field_at_clamp(cmd, &fs, b, g9)) != 0 ||
-      (code = rod3_step1(cmd, "the start's currents", rod, &fs, &m->params, &k, k.state, &s)) != 0)
-    goto done;
-  f->solves = 1;
-  f->start_ok = s == MSCR_OK;
-  if (!f->start_ok) goto done;
-  memcpy(f->tips, k.state->tip, sizeof k.state->tip);
-  /* Each leg in steps of at most a quarter of it (a leg moves the uniform tip by at most --tip-step-m), the snap
-   * located to a thousandth of the leg. */
-  const double max_step = 0.25, resolution = 1e-3;
-  for (size_t leg = 0; leg + 1 < n; ++leg) {
-    const double *to = t->currents + (leg + 1) * nc;
-    mscr_rod3_follow_result r;
-    s = mscr_rod3_follow(rod, &fs, to, max_step, resolution, &m->params, k.work, k.state, k.spare, &r, why, sizeof why);
-    f->solves += r.solves;
-    if (s == MSCR_EUNSAFE) {
-      const double t0 = t->waypoints[leg].time, t1 = t->waypoints[leg + 1].time;
-      f->snapped = 1;
-      f->fold = r.fold;
-      f->leg = leg;
-      f->fraction = r.fraction;
-      f->snap_fraction = r.snap_fraction;
-      f->time = t0 + r.snap_fraction * (t1 - t0);
-      lerp_currents(t->currents + leg * nc, to, r.snap_fraction, nc, f->currents);
-      memcpy(f->tip, k.state->tip, sizeof f->tip);
-      goto done;
-    }
-    if (s != MSCR_OK) {
-      code = status_exit_code(s) == EXIT_BAD_INPUT
-                 ? cli_error(cmd, "the 3-D follow of the leg %zu: %s", leg, why[0] ? why : status_message(s))
-                 : status_error(cmd, s, "the 3-D follow", why[0] ? why : status_message(s));
-      goto done;
-    }
-    memcpy(fs.currents, to, nc * sizeof *to);
-    memcpy(f->tips + 3 * (leg + 1), k.state->tip, sizeof k.state->tip);
-  }
-  memcpy(f->arrival, f->tips + 3 * (n - 1), sizeof f->arrival);
-  if (t->snap.kind != MSCR_SNAP_NONE) {
-    /* The planner's track ends before its snap: one more leg along its route's tangent, through the field where it
-     * snaps and on by the length of the track's last leg (in currents), so that the 3-D rod crosses a snap at the
-     * same place, and one sooner is found too. */
-    double to[MSCR_SYSTEM_COILS_MAX];
-    if (!plan_system_currents(ps, t->snap.field_vector, to)) goto done;
-    const double *last = t->currents + (n - 1) * nc, *before = n > 1 ? t->currents + (n - 2) * nc : last;
-    double d = 0.0, step = 0.0;
-    for (size_t c = 0; c < nc; ++c) {
-      d += (to[c] - last[c]) * (to[c] - last[c]);
-      step += (last[c] - before[c]) * (last[c] - before[c]);
-    }
-    d = sqrt(d);
-    step = n > 1 ? sqrt(step) : d;
-    const double ahead = d > 0.0 ? step / d : 0.0;
-    for (size_t c = 0; c < nc; ++c)
-      to[c] += ahead * (to[c] - last[c]);
-    mscr_rod3_follow_result r;
-    s = mscr_rod3_follow(rod, &fs, to, max_step, resolution, &m->params, k.work, k.state, k.spare, &r, why, sizeof why);
-    f->solves += r.solves;
-    if (s == MSCR_EUNSAFE) {
-      const double t0 = t->waypoints[n - 1].time, t1 = t0 + (1.0 + ahead) * (t->snap.time - t0);
-      f->snapped = 1;
-      f->fold = r.fold;
-      f->leg = n - 1;
-      f->fraction = r.fraction;
-      f->snap_fraction = r.snap_fraction;
-      f->time = t0 + r.snap_fraction * (t1 - t0);
-      lerp_currents(fs.currents, to, r.snap_fraction, nc, f->currents);
-      memcpy(f->tip, k.state->tip, sizeof f->tip);
-    } else if (s != MSCR_OK) {
-      code = status_error(cmd, s, "the 3-D follow to the planner's snap", why[0] ? why : status_message(s));
-    }
-  }
-done:
-  rod3_kit_close(&k);
-  mscr_rod_free(rod);
-  return code;
+  double to[MSCR_SYSTEM_COILS_MAX];
+  const double span = past_snap_leg(ps, t, to);
+  f->time = t->waypoints[n - 1].time + f->fraction * span;
+  lerp_currents(from, to, f->fraction, nc, f->currents);
 }
 
 /* The 3-D snap of f, as the path's snap. */
@@ -228,27 +171,98 @@ static void json_snap3(json_writer *j, const char *key, const follow3 *f, size_t
   json_string(j, "kind", f->fold ? "fold" : "unstable");
   json_integer(j, "leg", (long long)f->leg);
   json_number(j, "fraction", f->fraction);
-  json_number(j, "snap_fraction", f->snap_fraction);
+  json_number(j, "snap_fraction", f->fraction);
   json_numbers(j, "currents_A", f->currents, n_coils);
-  json_numbers(j, "tip_m", f->tip, 3);
+  json_numbers(j, "tip_m", f->r3->end_tip, 3);
   json_close(j);
 }
 
-/* The answer; f3 the 3-D follow (NULL: the uniform model alone, as without a system). */
-static void print_json(const mscr_path_plan *plan, mscr_scheme scheme, const plan_system *ps, const char *message,
-                       const follow3 *f3)
+/* Every route's verdicts in the uniform model and in 3-D. */
+static void json_routes3(json_writer *j, const mscr_rod3_plan *r3)
+{
+  json_open_list(j, "routes_3d");
+  for (size_t k = 0; k < r3->n_routes; ++k) {
+    const mscr_rod3_route *r = &r3->routes[k];
+    const int past_start = r->track.snapped && r->track.snap_leg > 0;
+    json_open_object(j, NULL);
+    json_string(j, "route", mscr_route_name(r->route));
+    json_bool(j, "chosen", k == r3->chosen);
+    json_bool(j, "uniform_safe", r->planar_safe);
+    json_bool(j, "safe", r->safe);
+    json_bool(j, "arrived", r->arrived);
+    json_bool(j, "snapped", r->track.snapped);
+    json_number(j, "snap_leg", past_start ? (double)(r->track.snap_leg - 1) : NAN);
+    json_number(j, "snap_fraction", r->track.snapped ? r->track.snap_fraction : NAN);
+    json_integer(j, "waypoints_reached", (long long)r->track.reached);
+    json_number(j, "duration_s", r->duration);
+    json_integer(j, "solves", r->track.solves);
+    json_close(j);
+  }
+  json_close(j);
+}
+
+static void json_candidates(json_writer *j, const mscr_path_plan *plan, const plan_system *ps)
+{
+  char variant[96];
+  json_open_list(j, "candidates");
+  for (size_t k = 0; k < plan->n_candidates; k++) {
+    const mscr_path_candidate *c = &plan->candidates[k];
+    json_open_object(j, NULL);
+    json_string(j, "route", mscr_route_name(c->route));
+    mscr_route_variant_name(c->route, c->variant, variant, sizeof variant);
+    json_string(j, "variant", variant);
+    json_bool(j, "safe", c->safe);
+    json_bool(j, "arrived", c->arrived);
+    json_number(j, "duration_s", c->duration);
+    json_string(j, "snap", mscr_snap_kind_name(c->snap));
+    if (ps->system) json_bool(j, "within_limits", c->within_limits);
+    json_close(j);
+  }
+  json_close(j);
+}
+
+static void json_uniform_snap(json_writer *j, const char *key, const mscr_path_track *t)
+{
+  if (t->snap.kind != MSCR_SNAP_NONE) {
+    json_open_object(j, key);
+    json_number(j, "t_s", t->snap.time);
+    json_string(j, "kind", mscr_snap_kind_name(t->snap.kind));
+    json_mT(j, "field_vector_mT", t->snap.field_vector);
+    json_numbers(j, "tip_m", t->snap.before.tip, 3);
+    json_close(j);
+  } else {
+    json_number(j, key, NAN);
+  }
+}
+
+static void json_goal(json_writer *j, const mscr_path_plan *plan)
+{
+  json_open_object(j, "goal");
+  json_number(j, "field_mT", plan->goal.field * MT_PER_T);
+  json_number(j, "angle_deg", degrees(plan->goal.field_angle));
+  json_number(j, "azimuth_deg", degrees(plan->goal.azimuth));
+  json_number(j, "advance_m", plan->goal.advance);
+  json_close(j);
+}
+
+/* The coils' members of an answer with a system; clamp_rpy_deg when given (always with the 3-D rod). */
+static void json_system_members(json_writer *j, const plan_system *ps, int rpy)
+{
+  if (!ps->system) return;
+  json_system(j, ps->system);
+  json_numbers(j, "clamp_at_m", ps->clamp, 3);
+  if (rpy || ps->turned) json_numbers(j, "clamp_rpy_deg", ps->rpy_deg, 3);
+  if (ps->warning[0]) json_string(j, "system_warning", ps->warning);
+}
+
+/* The uniform model's answer (without a system, or with --uniform). */
+static void print_json(const mscr_path_plan *plan, mscr_scheme scheme, const plan_system *ps, const char *message)
 {
   const mscr_path_track *t = plan->track;
   char variant[96];
   json_writer j;
   json_begin(&j, stdout);
-  if (f3) {
-    json_string(&j, "model", "rod3");
-    json_bool(&j, "safe", plan->safe && f3->start_ok && !f3->snapped);
-    json_bool(&j, "uniform_safe", plan->safe);
-  } else {
-    json_bool(&j, "safe", plan->safe);
-  }
+  json_bool(&j, "safe", plan->safe);
   json_string(&j, "route", mscr_route_name(plan->route));
   mscr_route_variant_name(plan->route, plan->variant, variant, sizeof variant);
   json_string(&j, "variant", variant);
@@ -261,107 +275,73 @@ static void print_json(const mscr_path_plan *plan, mscr_scheme scheme, const pla
     json_number(&j, "t_s", w->time);
     json_mT(&j, "field_vector_mT", w->field_vector);
     json_number(&j, "advance_m", w->at.advance);
-    if (f3) {
-      json_numbers(&j, "tip_m", f3->tips + 3 * k, 3);
-      json_numbers(&j, "uniform_tip_m", w->tip, 3);
-    } else {
-      json_numbers(&j, "tip_m", w->tip, 3);
-    }
+    json_numbers(&j, "tip_m", w->tip, 3);
     if (t->currents) json_numbers(&j, "currents_A", t->currents + k * t->n_coils, t->n_coils);
     json_close(&j);
   }
   json_close(&j);
-  if (f3) {
-    json_numbers(&j, "arrival_tip_m", f3->arrival, 3);
-    json_numbers(&j, "uniform_arrival_tip_m", plan->arrival_tip, 3);
-  } else {
-    json_numbers(&j, "arrival_tip_m", plan->arrival_tip, 3);
-  }
+  json_numbers(&j, "arrival_tip_m", plan->arrival_tip, 3);
   json_numbers(&j, "goal_tip_m", plan->goal_tip, 3);
   json_bool(&j, "arrived", plan->arrived);
-  json_open_object(&j, "goal");
-  json_number(&j, "field_mT", plan->goal.field * MT_PER_T);
-  json_number(&j, "angle_deg", degrees(plan->goal.field_angle));
-  json_number(&j, "azimuth_deg", degrees(plan->goal.azimuth));
-  json_number(&j, "advance_m", plan->goal.advance);
-  json_close(&j);
-  if (f3) {
-    json_snap3(&j, "snap", f3, t->n_coils);
-    json_integer(&j, "solves", f3->solves);
-  }
-  const char *snap_key = f3 ? "uniform_snap" : "snap";
-  if (t->snap.kind != MSCR_SNAP_NONE) {
-    json_open_object(&j, snap_key);
-    json_number(&j, "t_s", t->snap.time);
-    json_string(&j, "kind", mscr_snap_kind_name(t->snap.kind));
-    json_mT(&j, "field_vector_mT", t->snap.field_vector);
-    json_numbers(&j, "tip_m", t->snap.before.tip, 3);
-    json_close(&j);
-  } else {
-    json_number(&j, snap_key, NAN);
-  }
-  json_open_list(&j, "candidates");
-  for (size_t k = 0; k < plan->n_candidates; k++) {
-    const mscr_path_candidate *c = &plan->candidates[k];
-    json_open_object(&j, NULL);
-    json_string(&j, "route", mscr_route_name(c->route));
-    mscr_route_variant_name(c->route, c->variant, variant, sizeof variant);
-    json_string(&j, "variant", variant);
-    json_bool(&j, "safe", c->safe);
-    json_bool(&j, "arrived", c->arrived);
-    json_number(&j, "duration_s", c->duration);
-    json_string(&j, "snap", mscr_snap_kind_name(c->snap));
-    if (ps->system) json_bool(&j, "within_limits", c->within_limits);
-    json_close(&j);
-  }
-  json_close(&j);
-  if (ps->system) {
-    json_system(&j, ps->system);
-    json_numbers(&j, "clamp_at_m", ps->clamp, 3);
-    if (f3 || ps->turned) json_numbers(&j, "clamp_rpy_deg", ps->rpy_deg, 3);
-    if (ps->warning[0]) json_string(&j, "system_warning", ps->warning);
-  }
+  json_goal(&j, plan);
+  json_uniform_snap(&j, "snap", t);
+  json_candidates(&j, plan, ps);
+  json_system_members(&j, ps, 0);
   if (message) json_string(&j, "message", message);
   json_end(&j);
 }
 
-static void print_human(const mscr_path_plan *plan, const plan_system *ps, const char *message, const follow3 *f3)
+/* The 3-D answer: the route mscr_rod3_plan_compute chose, with its uniform plan beside. */
+static void print_json3(const follow3 *f, mscr_scheme scheme, const plan_system *ps, const char *message)
 {
+  const mscr_rod3_plan *r3 = f->r3;
+  const mscr_path_plan *plan = r3->plan;
   const mscr_path_track *t = plan->track;
   char variant[96];
+  json_writer j;
+  json_begin(&j, stdout);
+  json_string(&j, "model", "rod3");
+  json_bool(&j, "safe", r3->safe);
+  json_bool(&j, "uniform_safe", plan->safe);
+  json_string(&j, "route", mscr_route_name(plan->route));
   mscr_route_variant_name(plan->route, plan->variant, variant, sizeof variant);
-  printf("path by the %s route%s%s%s%s: %s, %.4g s, %zu waypoints\n", mscr_route_name(plan->route),
-         variant[0] ? " (" : "", variant, variant[0] ? ")" : "", f3 ? " planned by the uniform model" : "",
-         plan->safe ? "safe" : "UNSAFE", t->duration, t->n_waypoints);
-  if (message) printf("  %s\n", message);
-  printf("  goal       %.6g mT at %.4f deg, azimuth %.4f deg, advance %.6g m\n", plan->goal.field * MT_PER_T,
-         degrees(plan->goal.field_angle), degrees(plan->goal.azimuth), plan->goal.advance);
-  printf("  goal tip   (%.6g, %.6g, %.6g) m\n", plan->goal_tip[0], plan->goal_tip[1], plan->goal_tip[2]);
-  printf("  arrival    (%.6g, %.6g, %.6g) m%s\n", plan->arrival_tip[0], plan->arrival_tip[1], plan->arrival_tip[2],
-         plan->arrived ? "" : " (not the goal's equilibrium)");
-  if (ps->system && t->n_waypoints > 0) {
-    /* The coils' currents at the goal: the last waypoint's. */
-    print_plan_currents(ps, t->waypoints[t->n_waypoints - 1].field_vector);
+  json_string(&j, "variant", variant);
+  json_number(&j, "duration_s", t->duration);
+  json_string(&j, "scheme", mscr_scheme_name(scheme));
+  json_open_list(&j, "waypoints");
+  for (size_t k = 0; k < t->n_waypoints; k++) {
+    const mscr_path_waypoint *w = &t->waypoints[k];
+    json_open_object(&j, NULL);
+    json_number(&j, "t_s", w->time);
+    json_mT(&j, "field_vector_mT", w->field_vector);
+    json_number(&j, "advance_m", w->at.advance);
+    json_numbers(&j, "tip_m", r3->tips + 3 * k, 3);
+    json_numbers(&j, "uniform_tip_m", w->tip, 3);
+    json_numbers(&j, "currents_A", t->currents + k * t->n_coils, t->n_coils);
+    json_close(&j);
   }
-  if (t->snap.kind != MSCR_SNAP_NONE) {
-    const double *b = t->snap.field_vector;
-    printf("  snap       %s at %.4g s, field (%.4g, %.4g, %.4g) mT, tip before (%.6g, %.6g, %.6g) m\n",
-           mscr_snap_kind_name(t->snap.kind), t->snap.time, b[0] * MT_PER_T, b[1] * MT_PER_T, b[2] * MT_PER_T,
-           t->snap.before.tip[0], t->snap.before.tip[1], t->snap.before.tip[2]);
-  }
-  if (f3) {
-    printf("  3-D        the route followed by the 3-D rod in the coils' field: ");
-    if (!f3->start_ok)
-      printf("no 3-D equilibrium at the start's currents\n");
-    else if (f3->snapped)
-      printf("%s on the leg %zu at %.4g of it (%.4g s), tip before (%.6g, %.6g, %.6g) m\n",
-             f3->fold ? "the branch ends (a fold)" : "it loses stability", f3->leg, f3->snap_fraction, f3->time,
-             f3->tip[0], f3->tip[1], f3->tip[2]);
-    else
-      printf("stable all along, arrives at (%.6g, %.6g, %.6g) m, %.6g mm from the uniform arrival\n", f3->arrival[0],
-             f3->arrival[1], f3->arrival[2], distance3(f3->arrival, plan->arrival_tip) * MT_PER_T);
-  }
-  printf("  routes tried:\n");
+  json_close(&j);
+  json_numbers(&j, "arrival_tip_m", f->arrival, 3);
+  json_numbers(&j, "uniform_arrival_tip_m", plan->arrival_tip, 3);
+  json_numbers(&j, "end_tip_m", r3->end_tip, 3);
+  json_numbers(&j, "goal_tip_m", r3->goal_tip, 3);
+  json_numbers(&j, "uniform_goal_tip_m", r3->uniform_goal_tip, 3);
+  json_bool(&j, "arrived", r3->arrived);
+  json_bool(&j, "uniform_arrived", plan->arrived);
+  json_goal(&j, plan);
+  json_snap3(&j, "snap", f, t->n_coils);
+  json_integer(&j, "solves", f->solves);
+  json_uniform_snap(&j, "uniform_snap", t);
+  json_routes3(&j, r3);
+  json_candidates(&j, plan, ps);
+  json_system_members(&j, ps, 1);
+  if (message) json_string(&j, "message", message);
+  json_end(&j);
+}
+
+static void print_candidates(const mscr_path_plan *plan)
+{
+  char variant[96];
   for (size_t k = 0; k < plan->n_candidates; k++) {
     const mscr_path_candidate *c = &plan->candidates[k];
     mscr_route_variant_name(c->route, c->variant, variant, sizeof variant);
@@ -373,6 +353,90 @@ static void print_human(const mscr_path_plan *plan, const plan_system *ps, const
            c->snap != MSCR_SNAP_NONE ? mscr_snap_kind_name(c->snap) : "",
            c->within_limits ? "" : "  beyond the coils");
   }
+}
+
+/* The uniform model's snap after a label ("  snap       fold at ..."). */
+static void print_uniform_snap(const char *label, const mscr_path_track *t)
+{
+  if (t->snap.kind == MSCR_SNAP_NONE) return;
+  const double *b = t->snap.field_vector;
+  printf("  %s%s at %.4g s, field (%.4g, %.4g, %.4g) mT, tip before (%.6g, %.6g, %.6g) m\n", label,
+         mscr_snap_kind_name(t->snap.kind), t->snap.time, b[0] * MT_PER_T, b[1] * MT_PER_T, b[2] * MT_PER_T,
+         t->snap.before.tip[0], t->snap.before.tip[1], t->snap.before.tip[2]);
+}
+
+static void print_human(const mscr_path_plan *plan, const plan_system *ps, const char *message)
+{
+  const mscr_path_track *t = plan->track;
+  char variant[96];
+  mscr_route_variant_name(plan->route, plan->variant, variant, sizeof variant);
+  printf("path by the %s route%s%s%s: %s, %.4g s, %zu waypoints\n", mscr_route_name(plan->route),
+         variant[0] ? " (" : "", variant, variant[0] ? ")" : "", plan->safe ? "safe" : "UNSAFE", t->duration,
+         t->n_waypoints);
+  if (message) printf("  %s\n", message);
+  printf("  goal       %.6g mT at %.4f deg, azimuth %.4f deg, advance %.6g m\n", plan->goal.field * MT_PER_T,
+         degrees(plan->goal.field_angle), degrees(plan->goal.azimuth), plan->goal.advance);
+  printf("  goal tip   (%.6g, %.6g, %.6g) m\n", plan->goal_tip[0], plan->goal_tip[1], plan->goal_tip[2]);
+  printf("  arrival    (%.6g, %.6g, %.6g) m%s\n", plan->arrival_tip[0], plan->arrival_tip[1], plan->arrival_tip[2],
+         plan->arrived ? "" : " (not the goal's equilibrium)");
+  if (ps->system && t->n_waypoints > 0) {
+    /* The coils' currents at the goal: the last waypoint's. */
+    print_plan_currents(ps, t->waypoints[t->n_waypoints - 1].field_vector);
+  }
+  print_uniform_snap("snap       ", t);
+  printf("  routes tried:\n");
+  print_candidates(plan);
+}
+
+static void print_human3(const follow3 *f, const plan_system *ps, const char *message)
+{
+  const mscr_rod3_plan *r3 = f->r3;
+  const mscr_path_plan *plan = r3->plan;
+  const mscr_path_track *t = plan->track;
+  char variant[96];
+  mscr_route_variant_name(plan->route, plan->variant, variant, sizeof variant);
+  printf("path by the %s route%s%s%s, chosen by the 3-D rod's verdicts in the coils' field: %s, %.4g s, %zu "
+         "waypoints\n",
+         mscr_route_name(plan->route), variant[0] ? " (" : "", variant, variant[0] ? ")" : "",
+         r3->safe ? "safe" : "UNSAFE", t->duration, t->n_waypoints);
+  if (message) printf("  %s\n", message);
+  printf("  goal       %.6g mT at %.4f deg, azimuth %.4f deg, advance %.6g m\n", plan->goal.field * MT_PER_T,
+         degrees(plan->goal.field_angle), degrees(plan->goal.azimuth), plan->goal.advance);
+  if (isfinite(r3->goal_tip[0]))
+    printf("  goal tip   (%.6g, %.6g, %.6g) m in 3-D (the ramp of the goal's currents), the uniform model's "
+           "(%.6g, %.6g, %.6g) m\n",
+           r3->goal_tip[0], r3->goal_tip[1], r3->goal_tip[2], plan->goal_tip[0], plan->goal_tip[1],
+           plan->goal_tip[2]);
+  else
+    printf("  goal tip   (%.6g, %.6g, %.6g) m in the uniform model\n", plan->goal_tip[0], plan->goal_tip[1],
+           plan->goal_tip[2]);
+  if (t->n_waypoints > 0) print_plan_currents(ps, t->waypoints[t->n_waypoints - 1].field_vector);
+  print_uniform_snap("uniform    the uniform model snaps: ", t);
+  printf("  3-D        ");
+  if (!f->start_ok)
+    printf("no 3-D equilibrium at the start's currents\n");
+  else if (f->snapped)
+    printf("%s on the leg %zu at %.4g of it (%.4g s), tip before (%.6g, %.6g, %.6g) m\n",
+           f->fold ? "the branch ends (a fold)" : "it loses stability", f->leg, f->fraction, f->time, r3->end_tip[0],
+           r3->end_tip[1], r3->end_tip[2]);
+  else if (t->snap.kind != MSCR_SNAP_NONE)
+    printf("stable up to the uniform model's snap and past it\n");
+  else
+    printf("stable all along, arrives at (%.6g, %.6g, %.6g) m%s, %.6g mm from the uniform arrival\n", f->arrival[0],
+           f->arrival[1], f->arrival[2], r3->arrived ? "" : " (not the goal's 3-D equilibrium)",
+           distance3(f->arrival, plan->arrival_tip) * MT_PER_T);
+  printf("  routes (the uniform model's verdict, the 3-D rod's):\n");
+  for (size_t k = 0; k < r3->n_routes; ++k) {
+    const mscr_rod3_route *r = &r3->routes[k];
+    printf("    %-12s %-7s %-7s %8.4g s%s%s\n", mscr_route_name(r->route), r->planar_safe ? "safe" : "unsafe",
+           r->safe ? "safe" : "unsafe", r->duration,
+           r->track.snapped ? "  snaps in 3-D"
+           : r->arrived     ? ""
+                            : "  does not arrive in 3-D",
+           k == r3->chosen ? "  (chosen)" : "");
+  }
+  printf("  the chosen route's variants in the uniform model:\n");
+  print_candidates(plan);
 }
 
 int cmd_path(const char *cmd, int argc, char **argv)
@@ -511,12 +575,30 @@ int cmd_path(const char *cmd, int argc, char **argv)
                                .advance_min = range[0],
                                .advance_max = range[1]};
 #undef GIVEN
+  /* With a system: the route mscr_rod3_plan_compute chooses by the 3-D verdicts, and its uniform plan. */
+  mscr_rod3_plan *r3 = NULL;
   mscr_path_plan *plan = NULL;
-  const mscr_status s = mscr_path_plan_compute(m.plain, &start, &goal, route, &spec, &m.params, &plan, why, sizeof why);
+  const mscr_status s =
+      rod3 ? mscr_rod3_plan_compute(m.plain, &start, &goal, route, &spec, &m.params, &r3, why, sizeof why)
+           : mscr_path_plan_compute(m.plain, &start, &goal, route, &spec, &m.params, &plan, why, sizeof why);
+  if (r3) plan = r3->plan;
   code = status_exit_code(s);
   if (code == EXIT_BAD_INPUT) {
+    /* The core's refusal of an advance, in the words this command has always had. */
+    const int changes = by_target ? range[0] != from_advance || range[1] != from_advance : to_advance != from_advance;
+    mscr_rod3_plan_free(r3);
     plan_system_close(&ps);
     model_close(&m);
+    if (rod3 && s == MSCR_EINVAL && changes)
+      return cli_error(cmd,
+                       "the 3-D follow takes a path at one advance, and the plan advances the catheter (%g to %g "
+                       "m): give --uniform for the uniform model alone",
+                       from_advance, by_target ? range[1] : to_advance);
+    if (rod3 && s == MSCR_EINVAL && from_advance != 0.0)
+      return cli_error(cmd,
+                       "the 3-D follow takes a path at the plain rod's advance 0 (the path is at %g m): give "
+                       "--uniform for the uniform model alone",
+                       from_advance);
     return cli_error(cmd, "%s", why);
   }
   if (!plan) {
@@ -530,30 +612,32 @@ int cmd_path(const char *cmd, int argc, char **argv)
     } else {
       printf("no path: %s\n", why);
     }
+    mscr_rod3_plan_free(r3);
     plan_system_close(&ps);
     model_close(&m);
     return code;
   }
+  char message3[512];
   const char *message = s == MSCR_OK               ? NULL
                         : route == MSCR_ROUTE_AUTO ? status_message(s)
                                                    : "the route asked for is not safe: it snaps or arrives elsewhere";
-  /* With a system: the planned route followed by the 3-D rod in the coils' field. */
   follow3 f3;
   memset(&f3, 0, sizeof f3);
-  if (rod3) {
-    const int c3 = follow_rod3(cmd, &m, &ps, plan, &f3);
-    if (c3) {
-      free(f3.tips);
-      mscr_path_plan_free(plan);
-      plan_system_close(&ps);
-      model_close(&m);
-      return c3;
-    }
-    if ((!f3.start_ok || f3.snapped) && code == EXIT_OK) {
-      code = EXIT_NO_SOLUTION;
-      message = f3.start_ok ? "the 3-D rod snaps on the planned route (the full Hessian's verdict)"
-                            : "the 3-D rod has no equilibrium at the start's currents";
-    }
+  if (r3) {
+    follow3_set(&ps, r3, &f3);
+    snprintf(message3, sizeof message3, "%s", why);
+    if (s == MSCR_OK)
+      message = NULL;
+    else if (!f3.start_ok)
+      message = "the 3-D rod has no equilibrium at the start's currents";
+    else if (route == MSCR_ROUTE_AUTO)
+      message = message3;
+    else if (f3.snapped)
+      message = "the route asked for is not safe: the 3-D rod snaps on it (the full Hessian's verdict)";
+    else if (plan->track->snap.kind != MSCR_SNAP_NONE)
+      message = "the route asked for is not safe: it snaps in the uniform model";
+    else
+      message = "the route asked for is not safe: the 3-D rod arrives elsewhere than the goal's 3-D equilibrium";
   }
   if (svg) {
     fig_path_input in = {.track = plan->track,
@@ -563,21 +647,31 @@ int cmd_path(const char *cmd, int argc, char **argv)
     mscr_space_field_vector(plan->goal.field, plan->goal.field_angle, plan->goal.azimuth, in.goal_field);
     memcpy(in.goal_tip, plan->goal_tip, sizeof in.goal_tip);
     if (fig_space_path_write(svg, &in, why, sizeof why) != 0) {
-      free(f3.tips);
-      mscr_path_plan_free(plan);
+      if (r3)
+        mscr_rod3_plan_free(r3);
+      else
+        mscr_path_plan_free(plan);
       plan_system_close(&ps);
       model_close(&m);
       return output_error(cmd, "--svg", why);
     }
   }
-  if (json)
-    print_json(plan, m.params.scheme, &ps, message, rod3 ? &f3 : NULL);
-  else {
-    print_human(plan, &ps, message, rod3 ? &f3 : NULL);
+  if (json) {
+    if (r3)
+      print_json3(&f3, m.params.scheme, &ps, message);
+    else
+      print_json(plan, m.params.scheme, &ps, message);
+  } else {
+    if (r3)
+      print_human3(&f3, &ps, message);
+    else
+      print_human(plan, &ps, message);
     if (svg) printf("wrote %s\n", svg);
   }
-  free(f3.tips);
-  mscr_path_plan_free(plan);
+  if (r3)
+    mscr_rod3_plan_free(r3);
+  else
+    mscr_path_plan_free(plan);
   plan_system_close(&ps);
   model_close(&m);
   return code;

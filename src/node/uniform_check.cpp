@@ -80,6 +80,8 @@ diagnostic_msgs::DiagnosticStatus UniformChecker::check(const UniformCheckComman
     // The node commands only advances of its range, which is the kit's.
     out.level = diagnostic_msgs::DiagnosticStatus::ERROR;
     out.message = format("the rod at the commanded advance cannot be had: %s", why);
+    const double unknown[3] = {NAN, NAN, NAN};
+    addValues(&out, NAN, unknown, unknown, unknown, inside, c, -1, NAN);
     return out;
   }
   const mscr_rod& rod = *kit_->rod;
@@ -163,20 +165,27 @@ diagnostic_msgs::DiagnosticStatus UniformChecker::check(const UniformCheckComman
                           lo[1], hi[1], lo[2], hi[2]);
   }
 
-  addNumber(&out, "uniform_error_m", error);
-  addVector(&out, "tip_x_m", "tip_y_m", "tip_z_m", tip);
-  addVector(&out, "uniform_tip_x_m", "uniform_tip_y_m", "uniform_tip_z_m", uniform_tip);
-  const double nan3[3] = {NAN, NAN, NAN};
-  addVector(&out, "field_x_T", "field_y_T", "field_z_T", defined ? b : nan3);
-  addValue(&out, "in_workspace", inside ? "true" : "false");
-  addNumber(&out, "uniform_tolerance_m", tolerance_);
-  addNumber(&out, "advance_m", c.advance);
-  addVector(&out, "clamp_x_m", "clamp_y_m", "clamp_z_m", clamp);
+  const double unknown[3] = {NAN, NAN, NAN};
   // The full Hessian's verdict, when the solver gives one.
-  const int stable = solved == MSCR_OK ? state_->stable : -1;
-  addValue(&out, "stable", stable == 1 ? "true" : stable == 0 ? "false" : "not computed");
-  addNumber(&out, "solve_time_s", solve_time);
+  addValues(&out, error, tip, uniform_tip, defined ? b : unknown, inside, c, solved == MSCR_OK ? state_->stable : -1,
+            solve_time);
   return out;
+}
+
+void UniformChecker::addValues(diagnostic_msgs::DiagnosticStatus* out, double error, const double tip[3],
+                               const double uniform_tip[3], const double field[3], bool inside,
+                               const UniformCheckCommand& c, int stable, double solve_time) const
+{
+  addNumber(out, "uniform_error_m", error);
+  addVector(out, "tip_x_m", "tip_y_m", "tip_z_m", tip);
+  addVector(out, "uniform_tip_x_m", "uniform_tip_y_m", "uniform_tip_z_m", uniform_tip);
+  addVector(out, "field_x_T", "field_y_T", "field_z_T", field);
+  addValue(out, "in_workspace", inside ? "true" : "false");
+  addNumber(out, "uniform_tolerance_m", tolerance_);
+  addNumber(out, "advance_m", c.advance);
+  addVector(out, "clamp_x_m", "clamp_y_m", "clamp_z_m", c.clamp.position);
+  addValue(out, "stable", stable == 1 ? "true" : stable == 0 ? "false" : "not computed");
+  addNumber(out, "solve_time_s", solve_time);
 }
 
 UniformCheck::UniformCheck(ros::NodeHandle& nh, Registry& registry, const NavigationSystem& system,

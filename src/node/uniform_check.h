@@ -58,6 +58,11 @@ public:
   diagnostic_msgs::DiagnosticStatus check(const UniformCheckCommand& c);
 
 private:
+  // The key-values of one check (NaN where unknown; stable -1 when not computed).
+  void addValues(diagnostic_msgs::DiagnosticStatus* out, double error, const double tip[3],
+                 const double uniform_tip[3], const double field[3], bool inside, const UniformCheckCommand& c,
+                 int stable, double solve_time) const;
+
   const mscr_system& system_;
   const std::string system_frame_;
   mscr_params params_;

@@ -179,6 +179,9 @@ TEST(UniformChecker, AnAdvanceOutOfRangeIsAnError)
   const DiagnosticStatus s = checker.check(c);
   EXPECT_EQ(s.level, DiagnosticStatus::ERROR);
   EXPECT_NE(s.message.find("the rod at the commanded advance cannot be had"), std::string::npos) << s.message;
+  const auto v = valuesOf(s);
+  EXPECT_TRUE(std::isnan(number(v, "uniform_error_m")));
+  EXPECT_EQ(v.at("stable"), "not computed");
 }
 
 } // namespace

@@ -58,21 +58,31 @@ static const char *const path_help[] = {
     "                         with --system the coils' members (system, coil_names, clamp_at_m, clamp_rpy_deg when\n"
     "                         given), each waypoint's currents_A, and each candidate's within_limits\n",
     "\n"
-    "With --system (and without --uniform) the route is still chosen by the uniform model (the planner above, the\n"
-    "field at the clamp over the whole catheter), and then followed by the 3-D rod in the field the coils make\n"
-    "along it (the model \"rod3\"): from the 3-D step-1 state of the start's currents, leg by leg, the currents\n"
-    "linear between consecutive waypoints, each step judged by the full Hessian; where its verdict turns (or the\n"
-    "branch ends) the rod snaps, and the path is unsafe. The 3-D follow takes a path at one advance and the start's\n"
-    "ramp state (not --from-tip-angle-deg). Its JSON adds model and uniform_safe (the planner's verdict; safe is\n"
-    "both), each waypoint's tip_m is the 3-D tip (null beyond a snap) beside uniform_tip_m, arrival_tip_m the 3-D\n"
-    "arrival beside uniform_arrival_tip_m, snap the 3-D snap ({t_s, kind (\"fold\" or \"unstable\"), leg (from\n"
-    "that waypoint to the next), fraction (of the leg, the last stable point), snap_fraction (the first unstable\n"
-    "one), currents_A, tip_m (the last stable tip)}, null without one) beside uniform_snap (the planner's),\n"
-    "solves and clamp_rpy_deg\n"
+    "With --system (and without --uniform) the route is chosen by the 3-D rod in the field the coils make along it\n"
+    "(the model \"rod3\"): each of the uniform planner's routes (or the forced one) is planned as above, its\n"
+    "waypoints carrying their currents, and followed by the 3-D rod from the 3-D ramp state of the start's\n"
+    "currents, leg by leg, the currents linear between consecutive waypoints, each step judged by the full Hessian;\n"
+    "where its verdict turns (or the branch ends) the rod snaps. A route the uniform model sees snap is followed on\n"
+    "past its last waypoint, through the uniform snap's field and a tenth of its size beyond, to place the 3-D\n"
+    "snap. The route chosen is the fastest one that stays stable in 3-D and arrives where a 3-D ramp of the goal's\n"
+    "currents puts the rod, else the one that gets furthest (routes only the 3-D rod would find are not tried). The\n"
+    "3-D follow takes a path at the plain rod's advance 0 and the start's ramp state (not --from-tip-angle-deg).\n"
+    "Its JSON adds model and uniform_safe (the uniform model's verdict of the chosen route; safe and arrived are\n"
+    "the 3-D ones, uniform_arrived beside), each waypoint's tip_m is the 3-D tip (null beyond a snap) beside\n"
+    "uniform_tip_m, arrival_tip_m the last waypoint's 3-D tip beside uniform_arrival_tip_m, end_tip_m where the 3-D\n"
+    "rod ends (the last stable state before a snap), goal_tip_m the goal's 3-D ramp state's tip (null when the\n"
+    "route does not get there) beside uniform_goal_tip_m, snap the 3-D snap ({t_s, kind (\"fold\" or \"unstable\"), leg\n"
+    "(from that waypoint to the next; the last waypoint's: the leg past it), fraction and snap_fraction (of the\n"
+    "leg, the first point found unstable, to 1e-5 of it), currents_A and t_s there (t_s linear in the fraction\n"
+    "between the leg's waypoints' times, past the last waypoint at the rate from it to the uniform snap), tip_m\n"
+    "(the last stable tip)}, null without one) beside uniform_snap (the uniform model's), solves (of every route's\n"
+    "follow), routes_3d (each route tried: {route, chosen, uniform_safe, safe, arrived, snapped, snap_leg (as\n"
+    "snap's leg; null without a snap past the start), snap_fraction, waypoints_reached, duration_s, solves}) and\n"
+    "clamp_rpy_deg; candidates are the chosen route's variants in the uniform model\n"
     "\n"
-    "exit status: 0 a safe path; 1 no safe path (the best one tried, or the forced route, is printed with its snap),\n"
-    "or the target cannot be reached or pressed, or with --system the start, the goal or the forced route lies\n"
-    "beyond the coils' limits (its first field beyond them is printed); 2 bad input\n",
+    "exit status: 0 a safe path (with the 3-D rod: safe in 3-D); 1 no safe path (the best one tried, or the forced\n"
+    "route, is printed with its snap), or the target cannot be reached or pressed, or with --system the start, the\n"
+    "goal or the forced route lies beyond the coils' limits (its first field beyond them is printed); 2 bad input\n",
     NULL};
 
 static void json_mT(json_writer *j, const char *key, const double b[3])
@@ -350,8 +360,7 @@ static void print_candidates(const mscr_path_plan *plan)
            c->snap != MSCR_SNAP_NONE ? "  snaps: "
            : c->arrived              ? ""
                                      : "  arrives elsewhere",
-           c->snap != MSCR_SNAP_NONE ? mscr_snap_kind_name(c->snap) : "",
-           c->within_limits ? "" : "  beyond the coils");
+           c->snap != MSCR_SNAP_NONE ? mscr_snap_kind_name(c->snap) : "", c->within_limits ? "" : "  beyond the coils");
   }
 }
 
@@ -405,8 +414,7 @@ static void print_human3(const follow3 *f, const plan_system *ps, const char *me
   if (isfinite(r3->goal_tip[0]))
     printf("  goal tip   (%.6g, %.6g, %.6g) m in 3-D (the ramp of the goal's currents), the uniform model's "
            "(%.6g, %.6g, %.6g) m\n",
-           r3->goal_tip[0], r3->goal_tip[1], r3->goal_tip[2], plan->goal_tip[0], plan->goal_tip[1],
-           plan->goal_tip[2]);
+           r3->goal_tip[0], r3->goal_tip[1], r3->goal_tip[2], plan->goal_tip[0], plan->goal_tip[1], plan->goal_tip[2]);
   else
     printf("  goal tip   (%.6g, %.6g, %.6g) m in the uniform model\n", plan->goal_tip[0], plan->goal_tip[1],
            plan->goal_tip[2]);

@@ -9,10 +9,13 @@
 #    uniform_miss_m is the distance from the target to the tip of mscr shape --system with the uniform answer's
 #    currents; with eight coils the currents are the least-norm ones of the clamp field (mscr currents) and hit
 #    too; the reach to press's rise is the one mscr force finds from the same currents; the force answer's
-#    currents are c times step 1's, its force the one asked for, its step-1 tip mscr shape's; a path followed in 3-D
-#    ends where mscr shape puts the rod in the last waypoint's currents;
-#  - a path through the axis (the field antiparallel to the clamp's tangent) snaps in 3-D where the planner's does, a
-#    path beside it does not;
+#    currents are c times step 1's, its force the one asked for, its step-1 tip mscr shape's;
+#  - paths (mscr_rod3_plan_compute: the planar planner's routes each followed in 3-D, chosen by the 3-D verdicts): in
+#    the exactly uniform system every route's 3-D verdict is the uniform one and the 3-D tips are the planner's; the
+#    turn through the axis (the field antiparallel to the clamp's tangent) is planned safe while the direct route
+#    forced snaps in 3-D where its field crosses the axis; with three or eight coils the chosen route is safe in 3-D
+#    and its last waypoint's 3-D tip is where mscr shape --system puts the rod in its currents; in the eight coils'
+#    field a route safe in the uniform model snaps in 3-D and another one is chosen;
 #  - every refusal: one line, the tool's exit codes.
 # Usage: bash test_rod3_planning.sh <path-to-mscr> <source-dir>
 MSCR=$1
@@ -217,38 +220,79 @@ check f3,fc "abs(fc['press_scale'] - f3['press_scale']) <= 1e-9 * f3['press_scal
   "uniform system: force from the currents of the field is force from the field"
 
 # ---------------------------------------------------------------------------------------------------------------------
-# (d) Paths followed in 3-D.
+# (d) Paths planned in 3-D (mscr_rod3_plan_compute: each of the planar planner's routes followed in 3-D, the route
+# chosen by the 3-D verdicts).
 
-# Beside the axis: no snap, every waypoint's 3-D tip the planner's.
+# Beside the axis: no snap, every route's 3-D verdict the uniform one, every waypoint's 3-D tip the planner's.
 run path "${D[@]}" "${U[@]}" --from-field-mT 20 --from-angle-deg 60 --to-field-mT 20 --to-angle-deg 120 --json
 expect_rc 0 "uniform system: a path beside the axis"
-check_py "j['model'] == 'rod3' and j['safe'] and j['uniform_safe'] and j['snap'] is None and j['uniform_snap'] is None and j['solves'] >= len(j['waypoints'])" \
+check_py "j['model'] == 'rod3' and j['safe'] and j['uniform_safe'] and j['arrived'] and j['uniform_arrived'] and j['snap'] is None and j['uniform_snap'] is None and j['solves'] >= len(j['waypoints'])" \
   "uniform system, a path beside the axis: safe in 3-D too, no snap"
-check_py "all(math.dist(w['tip_m'], w['uniform_tip_m']) <= 1e-9 * $LENGTH for w in j['waypoints']) and math.dist(j['arrival_tip_m'], j['uniform_arrival_tip_m']) <= 1e-9 * $LENGTH" \
-  "uniform system, a path beside the axis: the 3-D tips are the planner's"
-# Through the axis (the direct route from 170 to -170 degrees): the planner snaps out of the plane, and so does the
-# 3-D rod, at the same time to within the last leg.
+check_py "len(j['routes_3d']) == 4 and all(r['safe'] == r['uniform_safe'] and not r['snapped'] for r in j['routes_3d'])" \
+  "uniform system, a path beside the axis: every route's 3-D verdict is the uniform one"
+check_py "[r['route'] for r in j['routes_3d'] if r['chosen']] == [j['route']] and min(r['duration_s'] for r in j['routes_3d'] if r['safe']) == j['duration_s']" \
+  "uniform system, a path beside the axis: the route chosen is the fastest one safe in 3-D"
+check_py "all(math.dist(w['tip_m'], w['uniform_tip_m']) <= 1e-9 * $LENGTH for w in j['waypoints']) and math.dist(j['arrival_tip_m'], j['uniform_arrival_tip_m']) <= 1e-9 * $LENGTH and math.dist(j['goal_tip_m'], j['uniform_goal_tip_m']) <= 1e-9 * $LENGTH and j['end_tip_m'] == j['arrival_tip_m']" \
+  "uniform system, a path beside the axis: the 3-D tips, the arrival and the goal's tip are the planner's"
+# Through the axis (from 170 to -170 degrees): the routes that cross the axis (direct, great-circle) snap out of the
+# plane in the uniform model and in 3-D; the turn is planned safe by another route, the same in both models.
+run path "${D[@]}" "${U[@]}" --from-field-mT 20 --from-angle-deg 170 --to-field-mT 20 --to-angle-deg -170 --json
+expect_rc 0 "uniform system: the turn through the axis"
+save ta
+check ta "ta['safe'] and ta['uniform_safe'] and ta['route'] in ('azimuth', 'low-field') and ta['snap'] is None and len(ta['routes_3d']) == 4 and all(r['safe'] == r['uniform_safe'] for r in ta['routes_3d'])" \
+  "uniform system, through the axis: planned safe, every route's 3-D verdict the uniform one"
+check ta "all(r['snapped'] and not r['safe'] and r['snap_leg'] == r['waypoints_reached'] - 1 for r in ta['routes_3d'] if r['route'] in ('direct', 'great-circle')) and not any(r['snapped'] for r in ta['routes_3d'] if r['route'] in ('azimuth', 'low-field'))" \
+  "uniform system, through the axis: direct and great-circle snap in 3-D past their last waypoint, the others do not"
+check ta "all(math.dist(w['tip_m'], w['uniform_tip_m']) <= 1e-9 * $LENGTH for w in ta['waypoints'])" \
+  "uniform system, through the axis: the chosen route's 3-D tips are the planner's"
+# The direct route forced: unsafe, its 3-D snap reported where the field crosses the axis.
 run path "${D[@]}" "${U[@]}" --from-field-mT 20 --from-angle-deg 170 --to-field-mT 20 --to-angle-deg -170 --route direct --json
-expect_rc 1 "uniform system: the path through the axis"
-check_py "not j['safe'] and not j['uniform_safe'] and j['uniform_snap']['kind'] == 'out_of_plane' and j['snap'] is not None and j['snap']['leg'] == len(j['waypoints']) - 1" \
-  "uniform system, through the axis: the 3-D rod snaps too, past the planner's last waypoint"
-check_py "abs(j['snap']['t_s'] - j['uniform_snap']['t_s']) <= j['waypoints'][-1]['t_s'] - j['waypoints'][-2]['t_s'] and j['snap']['fraction'] <= j['snap']['snap_fraction'] <= j['snap']['fraction'] + 1e-3" \
-  "uniform system, through the axis: the 3-D snap is the planner's, within a leg, located to 1e-3 of its leg"
-check_py "all(math.dist(w['tip_m'], w['uniform_tip_m']) <= 1e-9 * $LENGTH for w in j['waypoints'])" \
-  "uniform system, through the axis: up to the snap the 3-D tips are the planner's"
-# The three coils: the followed rod ends where mscr shape puts it in the last waypoint's currents.
+expect_rc 1 "uniform system: the direct route through the axis"
+save td
+check td "not td['safe'] and not td['uniform_safe'] and not td['arrived'] and td['route'] == 'direct' and td['uniform_snap']['kind'] == 'out_of_plane' and td['snap'] is not None and td['snap']['leg'] == len(td['waypoints']) - 1" \
+  "uniform system, the direct route: the 3-D rod snaps too, past the planner's last waypoint"
+check td "[(r['route'], r['snapped'], r['snap_leg'], r['snap_fraction']) for r in td['routes_3d']] == [('direct', True, td['snap']['leg'], td['snap']['fraction'])] and td['snap']['fraction'] == td['snap']['snap_fraction'] and 0 <= td['snap']['fraction'] <= 1" \
+  "uniform system, the direct route: routes_3d is the one route, with the snap's leg and fraction"
+# On the straight line from 20 mT at 170 degrees to 20 mT at -170 degrees (1 mT per ampere) the field crosses the axis
+# at (20 cos 170 deg, 0, 0) mT.
+check td "dist(td['snap']['currents_A'], [20 * math.cos(math.radians(170)), 0, 0]) <= 1e-3 and abs(td['snap']['t_s'] - td['uniform_snap']['t_s']) <= td['waypoints'][-1]['t_s'] - td['waypoints'][-2]['t_s']" \
+  "uniform system, the direct route: the 3-D snap is where the field crosses the axis, at the planner's time within a leg"
+check td "td['snap']['tip_m'] == td['end_tip_m'] and dist(td['end_tip_m'], td['uniform_snap']['tip_m']) <= 1e-5 * $LENGTH and all(math.dist(w['tip_m'], w['uniform_tip_m']) <= 1e-9 * $LENGTH for w in td['waypoints'])" \
+  "uniform system, the direct route: up to the snap the 3-D tips are the planner's"
+# The three coils: the chosen route is safe in 3-D, and its last waypoint's 3-D tip is where mscr shape puts the rod
+# in its currents.
 run path "${D[@]}" "${S3[@]}" --from-field-mT 15 --from-angle-deg 60 --to-field-mT 15 --to-angle-deg 100 --json
 expect_rc 0 "three coils: a path"
 save p3
-check p3 "p3['safe'] and p3['snap'] is None and all(len(w['currents_A']) == 3 for w in p3['waypoints'])" \
-  "three coils: the path is safe in 3-D"
+check p3 "p3['safe'] and p3['arrived'] and p3['snap'] is None and all(len(w['currents_A']) == 3 for w in p3['waypoints']) and [r['safe'] for r in p3['routes_3d'] if r['chosen'] and r['route'] == p3['route']] == [True]" \
+  "three coils: the chosen route is safe in 3-D"
 IL=$("$PY" -c "import json; print(','.join(repr(x) for x in json.load(open('$WORK/p3.json'))['waypoints'][-1]['currents_A']))")
 run shape "${D[@]}" "${S3[@]}" --currents-A "$IL" --json
 save sl
-check p3,sl "dist(p3['arrival_tip_m'], tip(sl)) <= 1e-9 and dist(p3['uniform_arrival_tip_m'], sl['uniform_tip_m']) <= 1e-9 and dist(p3['arrival_tip_m'], p3['uniform_arrival_tip_m']) > 1e-4" \
-  "three coils: the 3-D arrival is mscr shape's of the last currents, away from the planner's"
+check p3,sl "dist(p3['waypoints'][-1]['tip_m'], tip(sl)) <= 1e-9 and dist(p3['arrival_tip_m'], tip(sl)) <= 1e-9 and dist(p3['goal_tip_m'], tip(sl)) <= 1e-9 and dist(p3['uniform_arrival_tip_m'], sl['uniform_tip_m']) <= 1e-9 and dist(p3['arrival_tip_m'], p3['uniform_arrival_tip_m']) > 1e-4" \
+  "three coils: the last waypoint's 3-D tip and the goal's are mscr shape's of the last currents, away from the planner's"
 run path "${D[@]}" "${S3[@]}" --from-field-mT 15 --from-angle-deg 60 --to-field-mT 15 --to-angle-deg 100 --uniform --json
-check_py "'model' not in j and j['safe'] and 'uniform_tip_m' not in j['waypoints'][0]" "three coils, path --uniform: the planner alone"
+check_py "'model' not in j and 'routes_3d' not in j and j['safe'] and 'uniform_tip_m' not in j['waypoints'][0]" \
+  "three coils, path --uniform: the planner alone"
+# Eight coils (bench_rod3_plan's case: 20 mT, the clamp at (-15, 0, 0) mm, from psi 170 deg, alpha 0.2 rad to psi
+# -170 deg, alpha 0.2 rad): the azimuth route is safe in the uniform model but snaps in 3-D, and low-field is chosen;
+# its last waypoint's 3-D tip is mscr shape's of its currents.
+ALPHA=$("$PY" -c "import math; print(repr(math.degrees(0.2)))")
+# shellcheck disable=SC2054
+S8P=(--system "$EIGHT" --limits "$SRC/config/systems/eight_coils_limits.yaml" --clamp-at-m -0.015,0,0)
+run path "${D[@]}" "${S8P[@]}" --from-field-mT 20 --from-angle-deg 170 --from-azimuth-deg "$ALPHA" --to-field-mT 20 \
+  --to-angle-deg -170 --to-azimuth-deg "$ALPHA" --json
+expect_rc 0 "eight coils: the turn through the axis"
+save p8
+check p8 "[(r['uniform_safe'], r['safe'], r['snapped']) for r in p8['routes_3d'] if r['route'] == 'azimuth'] == [(True, False, True)]" \
+  "eight coils: the azimuth route is safe in the uniform model and snaps in 3-D"
+check p8 "p8['route'] == 'low-field' and p8['safe'] and p8['arrived'] and p8['snap'] is None and [r['route'] for r in p8['routes_3d'] if r['chosen']] == ['low-field'] and all(len(w['currents_A']) == 8 for w in p8['waypoints'])" \
+  "eight coils: low-field is chosen, safe in 3-D"
+IL=$("$PY" -c "import json; print(','.join(repr(x) for x in json.load(open('$WORK/p8.json'))['waypoints'][-1]['currents_A']))")
+run shape "${D[@]}" "${S8P[@]}" --currents-A "$IL" --json
+save s8l
+check p8,s8l "dist(p8['waypoints'][-1]['tip_m'], tip(s8l)) <= 1e-9 and dist(p8['goal_tip_m'], tip(s8l)) <= 1e-9" \
+  "eight coils: the last waypoint's 3-D tip is mscr shape's of its currents"
 
 # ---------------------------------------------------------------------------------------------------------------------
 # (e) Refusals.
@@ -267,6 +311,8 @@ bad path "--from-tip-angle-deg needs --uniform" "${D[@]}" "${U[@]}" --from-field
   --from-tip-angle-deg 30 --to-field-mT 20 --to-angle-deg 120
 bad path "the 3-D follow takes a path at one advance" "${D[@]}" "${U[@]}" --from-field-mT 20 --from-angle-deg 60 \
   --to-field-mT 20 --to-angle-deg 60 --to-advance-m 0.005
+bad path "the 3-D follow takes a path at the plain rod's advance 0" "${D[@]}" "${U[@]}" --from-field-mT 20 \
+  --from-angle-deg 60 --from-advance-m 0.005 --to-field-mT 20 --to-angle-deg 90
 # Currents beyond the limits: the current-limit exit (1) with one line naming the coil and its limit.
 run force "${D[@]}" "${U[@]}" --force-N 0.05 --currents-A 10,70,0 --json
 if [ "$RC" -eq 1 ] && [ "$(wc -l <"$WORK/err")" -eq 1 ] && [ ! -s "$WORK/out" ] &&

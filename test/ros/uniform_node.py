@@ -26,7 +26,7 @@ import tf2_ros
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from geometry_msgs.msg import TransformStamped
 from mscr_planner.msg import CoilCurrents, FieldCommand
-from mscr_planner.srv import Contact, Predict, Reach, ReachRequest
+from mscr_planner.srv import Contact, Plan, PlanRequest, Predict, Reach, ReachRequest
 
 PKG = 'mscr_planner'
 STRICT = '/mscr_planner_strict'  # the 3-coil example, ~uniform_tolerance 1e-6 m
@@ -286,6 +286,46 @@ class UniformNode(unittest.TestCase):
             self.skipTest('~contact refused: ' + c.message)
         command, status = self.wait_checked(EIGHT, diagnostics, commands)
         self.check(EIGHT + ' (~contact)', status, command, DEFAULT_TOLERANCE, True, 'eight_coils_example')
+
+    def test_eight_coils_stream(self):
+        """~plan with execute streams the path on ~field_command with currents: the checks keep up with the newest
+        command (some ticks skipped), the last command of the stream is checked, and each status is of a command of
+        the stream. A plan the node refuses streams nothing: skipped, with the node's reason."""
+        # Wait for any earlier command's check to be published first.
+        time.sleep(QUIET_TIME)
+        diagnostics, commands = self.diagnostics.count(), self.commands[EIGHT].count()
+        request = PlanRequest()
+        request.target.point.x, request.target.point.y, request.target.point.z = self.target
+        request.execute = True
+        p = rospy.ServiceProxy(EIGHT + '/plan', Plan)(request)
+        if not p.success:
+            self.skipTest('~plan refused: ' + p.message)
+        # The stream ends when no command has come for a while (its duration is the plan's).
+        deadline = time.time() + p.duration + STARTUP_TIMEOUT
+        seen = commands
+        while time.time() < deadline:
+            time.sleep(QUIET_TIME)
+            now = self.commands[EIGHT].count()
+            if now == seen and now > commands:
+                break
+            seen = now
+        with self.commands[EIGHT].lock:
+            stream = self.commands[EIGHT].messages[commands:]
+        self.assertGreater(len(stream), 2, 'the plan was streamed')
+        last = stream[-1]
+        name = status_name(EIGHT)
+        array = self.diagnostics.wait_for(
+            diagnostics, lambda a: a.header.stamp == last.header.stamp and any(s.name == name for s in a.status),
+            MESSAGE_TIMEOUT)
+        self.assertIsNotNone(array, 'the last command of the stream is checked')
+        status = [s for s in array.status if s.name == name][0]
+        self.check(EIGHT + ' (~execute, last)', status, last, DEFAULT_TOLERANCE, True, 'eight_coils_example')
+        stamps = set(m.header.stamp for m in stream)
+        with self.diagnostics.lock:
+            checked = [a for a in self.diagnostics.messages[diagnostics:] if any(s.name == name for s in a.status)]
+        self.assertLessEqual(len(checked), len(stream))
+        for a in checked:
+            self.assertIn(a.header.stamp, stamps, 'a status of a command of the stream')
 
     def test_ideal_publishes_no_diagnostics(self):
         master = rosgraph.Master('/uniform_node_test')

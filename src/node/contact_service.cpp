@@ -49,6 +49,12 @@ bool EquilibriumServices::serveContact(Contact::Request& request, Contact::Respo
       response.status = Contact::Response::TRANSFORM_FAILED;
       return;
     }
+    // With a system of coils, the 3-D rod in their field (reach3_service.h).
+    if (core_.rod3) {
+      core_.rod3->contact(request, clamp, response);
+      return;
+    }
+    response.model = "uniform";
     const FieldLimitPtr limit = core_.system->limit(clamp);
     std::lock_guard<std::mutex> lock(core_.mutex);
     mscr_catheter& kit = *core_.kit;
@@ -111,6 +117,7 @@ bool EquilibriumServices::serveContact(Contact::Request& request, Contact::Respo
     response.contact_force = vector3Msg(f);
     response.force = r.force;
     response.tip = pointMsg(tip);
+    response.uniform_tip = response.tip;
     // The currents of B2 (of the largest force within the coils when they fall short).
     CoilCurrents currents;
     std::string warning;

@@ -74,6 +74,55 @@ void centerlineToPath(const mscr_rod& rod, const mscr_state& state, double azimu
   }
 }
 
+void centerline3ToPath(const mscr_state3& state, const std_msgs::Header& header, nav_msgs::Path& path)
+{
+  const size_t points = state.n_points;
+  const size_t lead = points - state.n_elements;
+  path.header = header;
+  path.poses.resize(points);
+  for (size_t j = 0; j < points; ++j) {
+    geometry_msgs::PoseStamped& pose = path.poses[j];
+    pose.header = header;
+    pose.pose.position.x = state.point[3 * j];
+    pose.pose.position.y = state.point[3 * j + 1];
+    pose.pose.position.z = state.point[3 * j + 2];
+    geometry_msgs::Quaternion& q = pose.pose.orientation;
+    if (j < lead) {
+      q.x = q.y = q.z = 0.0;
+      q.w = 1.0;
+      continue;
+    }
+    // The rotation matrix of element j - lead (row-major) as a unit quaternion, from its largest diagonal term.
+    const double* r = state.rotation + 9 * (j - lead);
+    const double trace = r[0] + r[4] + r[8];
+    if (trace > 0.0) {
+      const double s = 2.0 * std::sqrt(1.0 + trace);
+      q.w = 0.25 * s;
+      q.x = (r[7] - r[5]) / s;
+      q.y = (r[2] - r[6]) / s;
+      q.z = (r[3] - r[1]) / s;
+    } else if (r[0] > r[4] && r[0] > r[8]) {
+      const double s = 2.0 * std::sqrt(1.0 + r[0] - r[4] - r[8]);
+      q.w = (r[7] - r[5]) / s;
+      q.x = 0.25 * s;
+      q.y = (r[1] + r[3]) / s;
+      q.z = (r[2] + r[6]) / s;
+    } else if (r[4] > r[8]) {
+      const double s = 2.0 * std::sqrt(1.0 + r[4] - r[0] - r[8]);
+      q.w = (r[2] - r[6]) / s;
+      q.x = (r[1] + r[3]) / s;
+      q.y = 0.25 * s;
+      q.z = (r[5] + r[7]) / s;
+    } else {
+      const double s = 2.0 * std::sqrt(1.0 + r[8] - r[0] - r[4]);
+      q.w = (r[3] - r[1]) / s;
+      q.x = (r[2] + r[6]) / s;
+      q.y = (r[5] + r[7]) / s;
+      q.z = 0.25 * s;
+    }
+  }
+}
+
 FieldCommand fieldCommand(const std_msgs::Header& header, double strength, double angle, double azimuth,
                           double advance)
 {

@@ -14,6 +14,7 @@
 
 #include "mscr/mscr_path.h"
 #include "mscr/mscr_rod.h"
+#include "mscr/mscr_rod3.h"
 #include "mscr/mscr_state.h"
 #include "mscr/mscr_workspace_map.h"
 #include "mscr_planner/FieldCommand.h"
@@ -43,6 +44,11 @@ geometry_msgs::Quaternion tangentQuaternion(double theta, double azimuth);
 // kept by the caller, resized here.
 void centerlineToPath(const mscr_rod& rod, const mscr_state& state, double azimuth, const std_msgs::Header& header,
                       std::vector<double>& xyz, nav_msgs::Path& path);
+
+// The centreline of a 3-D state (mscr_rod3.h: the clamp, the base of a rigid shaft's magnetic portion when advanced,
+// then the end of every element) as a Path in header's frame. Each pose's orientation is the rotation of the element
+// that ends at that point (the clamp's axes for the clamp and for the base of the magnetic portion).
+void centerline3ToPath(const mscr_state3& state, const std_msgs::Header& header, nav_msgs::Path& path);
 
 FieldCommand fieldCommand(const std_msgs::Header& header, double strength, double angle, double azimuth,
                           double advance);

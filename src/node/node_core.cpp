@@ -41,6 +41,7 @@ NodeCore::NodeCore(ros::NodeHandle& nh, Registry& registry, NodeParameters& p)
   // The status's name as diagnostic_updater writes it: the node's name without the leading '/', then the task.
   uniform_check.reset(new UniformCheck(nh, registry, *system, ros::this_node::getName().substr(1) + ": uniform field",
                                        *rod, shaft, advance_max, params, p.uniform_tolerance));
+  if (!system->ideal() && !p.uniform_model) rod3.reset(new Reach3(*this));
 }
 
 std_msgs::Header NodeCore::header() const
@@ -138,6 +139,12 @@ void NodeCore::publishCenterline(const mscr_rod& rod, const mscr_state& state, d
                                  const std_msgs::Header& header, nav_msgs::Path& path)
 {
   centerlineToPath(rod, state, azimuth, header, scratch_xyz_, path);
+  centerline_pub_.publish(path);
+}
+
+void NodeCore::publishCenterline3(const mscr_state3& state, const std_msgs::Header& header, nav_msgs::Path& path)
+{
+  centerline3ToPath(state, header, path);
   centerline_pub_.publish(path);
 }
 

@@ -25,6 +25,7 @@
 #include "mscr_planner/FieldCommand.h"
 #include "mscr_planner/FieldTrajectory.h"
 #include "parameters.h"
+#include "reach3_service.h"
 #include "state_tracker.h"
 #include "system.h"
 #include "uniform_check.h"
@@ -68,6 +69,9 @@ public:
   // The uniform-field model's error on /diagnostics, checked for every field commanded with currents (nothing for the
   // ideal system). After system, so that its thread stops before the system goes.
   std::unique_ptr<UniformCheck> uniform_check;
+  // ~reach and ~contact in the coils' real field (the 3-D rod): with a system of coils and ~uniform_model false, else
+  // null (the uniform answers).
+  std::unique_ptr<Reach3> rod3;
 
   std_msgs::Header header() const;
   // "" when advance [m] lies in the node's range, else the sentence that says why not (what names it).
@@ -84,6 +88,8 @@ public:
   // The shape of state of rod in the plane of azimuth, in path and on ~centerline.
   void publishCenterline(const mscr_rod& rod, const mscr_state& state, double azimuth, const std_msgs::Header& header,
                          nav_msgs::Path& path);
+  // The shape of a 3-D state, in path and on ~centerline.
+  void publishCenterline3(const mscr_state3& state, const std_msgs::Header& header, nav_msgs::Path& path);
   // The field on ~field_command (when command) and as the arrow of ~markers; with command and currents (the
   // system's currents of that field at clamp, NavigationSystem::currents), the currents on ~coil_currents with the
   // same header and their uniform-model check (uniform_check).

@@ -19,7 +19,7 @@ const char *const kNodeKeys[] = {
     "advance_max",    "transform_timeout", "clicked_point_topic",  "click_press_force",    "command_on_click",
     "max_field_rate", "max_turn_rate",     "max_advance_rate",
     "system_calibration", "system_limits", "system_frame", "command_rate", "max_current_rate",
-    "uniform_tolerance"};
+    "uniform_tolerance", "uniform_model"};
 const char *const kDefaultFrameId = "mscr_base";
 const char *const kDefaultClickedPointTopic = "/clicked_point";
 const char *const kDefaultSystemFrame = "mns";
@@ -358,6 +358,8 @@ NodeParameters checkParameters(const XmlRpc::XmlRpcValue &given)
   if (!(std::isfinite(out.uniform_tolerance) && out.uniform_tolerance > 0.0))
     throw ParameterError(badParameter(
         "uniform_tolerance", format("must be a positive finite distance (got %g m)", out.uniform_tolerance)));
+  // Checked with the ideal system too, whose answers are uniform whatever it says.
+  readBool(values, "uniform_model", &out.uniform_model);
   return out;
 }
 

@@ -96,6 +96,9 @@ struct NodeParameters {
   std::string system_frame;        // ~system_frame, default "mns": the frame of the calibration
   double uniform_tolerance = 5e-4; // [m] ~uniform_tolerance: the uniform model's tip error that /diagnostics warns
                                    // beyond, with a system of coils (uniform_check.h)
+  bool uniform_model = false;      // ~uniform_model: with a system of coils, ~reach and ~contact answer with the
+                                   // uniform-field model of the field at the clamp instead of the 3-D rod in the
+                                   // coils' field (reach3_service.h), for comparison
   SystemPtr system;                // the system those files make, or the ideal one (loadSystem, system.h); not set
                                    // by checkParameters, which reads no file
 };

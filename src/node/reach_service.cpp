@@ -78,6 +78,12 @@ void ReachService::reach(const Reach::Request& request, Reach::Response& respons
   const FieldLimitPtr limit = core_.system->limit(clamp);
   const double lo = request.fix_advance ? request.advance : core_.advance_min;
   const double hi = request.fix_advance ? request.advance : core_.advance_max;
+  // With a system of coils, the 3-D rod in their field (reach3_service.h).
+  if (core_.rod3) {
+    core_.rod3->reach(target, press, lo, hi, clamp, limit.get(), command, response);
+    return;
+  }
+  response.model = "uniform";
 
   // The core's mutex guards its kit; another kit is the caller's alone, and the mutex is taken only to publish.
   std::unique_lock<std::mutex> lock(core_.mutex, std::defer_lock);
@@ -131,6 +137,7 @@ void ReachService::reach(const Reach::Request& request, Reach::Response& respons
   response.field = fieldVector(r.field, r.field_angle, r.azimuth);
   response.tip_angle = r.tip_angle;
   response.tip = pointMsg(r.tip);
+  response.uniform_tip = response.tip;
   response.distance = r.distance;
   response.press_field_strength = r.press_field;
   response.press_force = r.press_force;

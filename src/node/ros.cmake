@@ -17,6 +17,7 @@ add_executable(${PROJECT_NAME}_node
   src/node/planner_node.cpp
   src/node/predict_service.cpp
   src/node/reach_service.cpp
+  src/node/reach3_service.cpp
   src/node/reach_target_service.cpp
   src/node/model_estimator.cpp
   src/node/state_tracker.cpp
@@ -162,6 +163,10 @@ if(CATKIN_ENABLE_TESTING)
   # from the ideal system.
   add_rostest(test/ros/uniform.test DEPENDENCIES ${PROJECT_NAME}_node mscr)
 
+  # ~reach and ~contact in the 3-coil example's real field: the 3-D rod's answers against the tool's for known
+  # currents, ~uniform_model, the press of the risen currents, refusals and the ideal system's uniform answers.
+  add_rostest(test/ros/reach3.test DEPENDENCIES ${PROJECT_NAME}_node mscr)
+
   # The simulator through ROS: its tip against the core's solve of the commanded field, the latency, the noise's
   # deviation, the snap of the direct turn through the axis, and a bad parameter stopping it with one line.
   add_rostest(test/ros/sim.test DEPENDENCIES mscr_sim_node ${PROJECT_NAME}_node mscr)
@@ -189,6 +194,7 @@ if(CATKIN_ENABLE_TESTING)
   roslaunch_add_file_check(test/ros/hostile.test USE_TEST_DEPENDENCIES)
   roslaunch_add_file_check(test/ros/system.test USE_TEST_DEPENDENCIES)
   roslaunch_add_file_check(test/ros/uniform.test USE_TEST_DEPENDENCIES)
+  roslaunch_add_file_check(test/ros/reach3.test USE_TEST_DEPENDENCIES)
   roslaunch_add_file_check(test/ros/sim.test USE_TEST_DEPENDENCIES)
   roslaunch_add_file_check(test/ros/execute.test USE_TEST_DEPENDENCIES)
   roslaunch_add_file_check(test/ros/loop.test USE_TEST_DEPENDENCIES)

@@ -324,6 +324,7 @@ class UniformNode(unittest.TestCase):
         with self.diagnostics.lock:
             checked = [a for a in self.diagnostics.messages[diagnostics:] if any(s.name == name for s in a.status)]
         self.assertLessEqual(len(checked), len(stream))
+        self.assertEqual(len(set(a.header.stamp for a in checked)), len(checked), 'each command checked once at most')
         for a in checked:
             self.assertIn(a.header.stamp, stamps, 'a status of a command of the stream')
 

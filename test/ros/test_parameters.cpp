@@ -269,6 +269,24 @@ TEST(NodeParameters, TheNavigationSystemsFilesAndFrame)
   EXPECT_NE(line.find("~system_calibration"), std::string::npos) << line;
 }
 
+// ~uniform_model: false unless given, a boolean only (the ideal system checks it too).
+TEST(NodeParameters, UniformModel)
+{
+  XmlRpc::XmlRpcValue v = defaults();
+  EXPECT_FALSE(checkParameters(v).uniform_model);
+  v["uniform_model"] = true;
+  EXPECT_TRUE(checkParameters(v).uniform_model);
+  v["uniform_model"] = false;
+  EXPECT_FALSE(checkParameters(v).uniform_model);
+  for (const XmlRpc::XmlRpcValue &value :
+       {XmlRpc::XmlRpcValue(1), XmlRpc::XmlRpcValue(std::string("true")), XmlRpc::XmlRpcValue(0.0)}) {
+    XmlRpc::XmlRpcValue bad = defaults();
+    bad["uniform_model"] = value;
+    const std::string line = refusal(bad);
+    EXPECT_NE(line.find("~uniform_model: must be true or false"), std::string::npos) << line;
+  }
+}
+
 // loadSystem: no calibration is the ideal system of the design's max_field; a file that cannot be read stops the
 // node with the core's sentence, which names the file, under the parameter that named it.
 TEST(NodeParameters, LoadSystem)

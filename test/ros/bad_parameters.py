@@ -62,6 +62,7 @@ NODE_CASES = [
     ('bad_max_field_rate_zero.yaml', 'max_field_rate'),
     ('bad_max_turn_rate_negative.yaml', 'max_turn_rate'),
     ('bad_max_advance_rate_nan.yaml', 'max_advance_rate'),
+    ('bad_uniform_tolerance_zero.yaml', 'uniform_tolerance'),
     # Work bounds: a rod of more than MSCR_ELEMENTS_MAX elements, a map of more than MSCR_WORKSPACE_MAP_WORK_MAX.
     ('bad_advance_max_too_long.yaml', '2000'),
     ('bad_workspace_map_work_too_large.yaml', 'workspace map'),

@@ -71,8 +71,8 @@ static const char *const path_help[] = {
     "the 3-D ones, uniform_arrived beside), each waypoint's tip_m is the 3-D tip (null beyond a snap) beside\n"
     "uniform_tip_m, arrival_tip_m the last waypoint's 3-D tip beside uniform_arrival_tip_m, end_tip_m where the 3-D\n"
     "rod ends (the last stable state before a snap), goal_tip_m the goal's 3-D ramp state's tip (null when the\n"
-    "route does not get there) beside uniform_goal_tip_m, snap the 3-D snap ({t_s, kind (\"fold\" or \"unstable\"), leg\n"
-    "(from that waypoint to the next; the last waypoint's: the leg past it), fraction and snap_fraction (of the\n"
+    "route does not get there) beside uniform_goal_tip_m, snap the 3-D snap ({t_s, kind (\"fold\" or \"unstable\"),\n"
+    "leg (from that waypoint to the next; the last waypoint's: the leg past it), fraction and snap_fraction (of the\n"
     "leg, the first point found unstable, to 1e-5 of it), currents_A and t_s there (t_s linear in the fraction\n"
     "between the leg's waypoints' times, past the last waypoint at the rate from it to the uniform snap), tip_m\n"
     "(the last stable tip)}, null without one) beside uniform_snap (the uniform model's), solves (of every route's\n"
@@ -98,6 +98,7 @@ static void json_mT(json_writer *j, const char *key, const double b[3])
 typedef struct {
   const mscr_rod3_plan *r3;
   const mscr_rod3_route *route; /* the chosen one */
+  int forced;                   /* the route was --route's */
   int start_ok;                 /* the ramp reached the start's currents */
   int snapped, fold;            /* the full Hessian's verdict turned on a leg past the start (fold: its branch ended) */
   size_t leg;                   /* with snapped: from waypoint leg to leg + 1 */
@@ -404,16 +405,17 @@ static void print_human3(const follow3 *f, const plan_system *ps, const char *me
   const mscr_path_track *t = plan->track;
   char variant[96];
   mscr_route_variant_name(plan->route, plan->variant, variant, sizeof variant);
-  printf("path by the %s route%s%s%s, chosen by the 3-D rod's verdicts in the coils' field: %s, %.4g s, %zu "
-         "waypoints\n",
-         mscr_route_name(plan->route), variant[0] ? " (" : "", variant, variant[0] ? ")" : "",
+  printf("path by the %s route%s%s%s, %s: %s, %.4g s, %zu waypoints\n", mscr_route_name(plan->route),
+         variant[0] ? " (" : "", variant, variant[0] ? ")" : "",
+         f->forced ? "as asked, followed by the 3-D rod in the coils' field"
+                   : "chosen by the 3-D rod's verdicts in the coils' field",
          r3->safe ? "safe" : "UNSAFE", t->duration, t->n_waypoints);
   if (message) printf("  %s\n", message);
   printf("  goal       %.6g mT at %.4f deg, azimuth %.4f deg, advance %.6g m\n", plan->goal.field * MT_PER_T,
          degrees(plan->goal.field_angle), degrees(plan->goal.azimuth), plan->goal.advance);
   if (isfinite(r3->goal_tip[0]))
-    printf("  goal tip   (%.6g, %.6g, %.6g) m in 3-D (the ramp of the goal's currents), the uniform model's "
-           "(%.6g, %.6g, %.6g) m\n",
+    printf("  goal tip   (%.6g, %.6g, %.6g) m in 3-D (the ramp of the goal's currents)\n"
+           "             (%.6g, %.6g, %.6g) m in the uniform model\n",
            r3->goal_tip[0], r3->goal_tip[1], r3->goal_tip[2], plan->goal_tip[0], plan->goal_tip[1], plan->goal_tip[2]);
   else
     printf("  goal tip   (%.6g, %.6g, %.6g) m in the uniform model\n", plan->goal_tip[0], plan->goal_tip[1],
@@ -633,6 +635,7 @@ int cmd_path(const char *cmd, int argc, char **argv)
   memset(&f3, 0, sizeof f3);
   if (r3) {
     follow3_set(&ps, r3, &f3);
+    f3.forced = route != MSCR_ROUTE_AUTO;
     snprintf(message3, sizeof message3, "%s", why);
     if (s == MSCR_OK)
       message = NULL;

@@ -116,8 +116,8 @@ check_py "not j['safe'] and 'beyond the coils of Axes' in j['message'] and 'at m
   "refused with its first field beyond the coils and the largest field along it"
 run "${PATH_ARGS[@]}" --json
 expect_rc 0 "auto routes within the coils"
-check_py "j['safe'] and j['route'] != 'great-circle' and [c['within_limits'] for c in j['candidates'] if c['route'] == 'great-circle'] == [False]" \
-  "a route within the coils, the great circle marked beyond them"
+check_py "j['safe'] and j['route'] != 'great-circle' and 'great-circle' not in [r['route'] for r in j['routes_3d']]" \
+  "a route within the coils, the great circle (beyond them) not followed in 3-D"
 check_py "all(all(abs(i - b / 2) <= 1e-9 for i, b in zip(w['currents_A'], w['field_vector_mT'])) and abs(w['currents_A'][0]) <= 4.5 for w in j['waypoints'])" \
   "every waypoint's currents are its field / (2 mT/A), within the limits"
 run "${PATH_ARGS[@]}" --json --max-current-rate-A-s 1

@@ -32,14 +32,17 @@ ROD3 = '/mscr_planner_rod3'  # the 3-coil example with its limits
 UNIFORM = '/mscr_planner_rod3_uniform'  # the same, ~uniform_model true
 STRONG = '/mscr_planner_rod3_strong'  # the 3-coil example with limits of 100 A per coil
 OUTSIDE = '/mscr_planner_rod3_outside'  # the same, its clamp outside the workspace
+EIGHT = '/mscr_planner_rod3_eight'  # the 8-coil example with its limits
 IDEAL = '/mscr_planner_rod3_ideal'
-NODES = (ROD3, UNIFORM, STRONG, OUTSIDE, IDEAL)
+NODES = (ROD3, UNIFORM, STRONG, OUTSIDE, EIGHT, IDEAL)
 HERE = os.path.dirname(os.path.abspath(__file__))
 CONFIG = os.path.join(os.path.dirname(os.path.dirname(HERE)), 'config')
 DESIGN = os.path.join(CONFIG, 'default.yaml')
 CALIBRATION = os.path.join(CONFIG, 'systems', 'three_coils.yaml')
 LIMITS = os.path.join(CONFIG, 'systems', 'three_coils_limits.yaml')
 STRONG_LIMITS = os.path.join(HERE, 'config', 'three_coils_limits_100A.yaml')
+EIGHT_CALIBRATION = os.path.join(CONFIG, 'systems', 'eight_coils.yaml')
+EIGHT_LIMITS = os.path.join(CONFIG, 'systems', 'eight_coils_limits.yaml')
 STARTUP_TIMEOUT = 60.0  # [s]
 MESSAGE_TIMEOUT = 10.0  # [s]
 # Where the clamps sit in the system's frame: inside the workspace ([-5, 5] cm on each axis) with a rotation of no
@@ -51,6 +54,8 @@ OUTSIDE_XYZ = (0.08, 0.0, 0.0)
 # the smallest-field branch where the tip moves well with the field: there a tip within the reach's tolerance pins the
 # currents to far better than CURRENT_TOLERANCE.
 KNOWN_FIELD = (0.015, math.radians(120.0), math.radians(-20.0))
+# The 8-coil example's: 8 mT at 100 degrees, azimuth 0.
+EIGHT_FIELD = (0.008, math.radians(100.0), 0.0)
 CURRENT_TOLERANCE = 1e-3  # [A]
 REACH_TOLERANCE = 1e-6  # [m] the core's reach tolerance, the node's
 # The node's tips against the tool's for the same currents and clamp: the same solver on inputs equal to rounding (the
@@ -135,7 +140,8 @@ class Reach3Node(unittest.TestCase):
         cls.commands = {n: Collected(n + '/field_command', FieldCommand) for n in NODES}
         cls.currents = {n: Collected(n + '/coil_currents', CoilCurrents) for n in NODES}
         transforms = []
-        for node, at in ((ROD3, CLAMP_XYZ), (UNIFORM, CLAMP_XYZ), (STRONG, CLAMP_XYZ), (OUTSIDE, OUTSIDE_XYZ)):
+        for node, at in ((ROD3, CLAMP_XYZ), (UNIFORM, CLAMP_XYZ), (STRONG, CLAMP_XYZ), (OUTSIDE, OUTSIDE_XYZ),
+                         (EIGHT, CLAMP_XYZ)):
             t = TransformStamped()
             t.header.stamp = rospy.Time.now()
             t.header.frame_id = 'mns'
@@ -153,16 +159,24 @@ class Reach3Node(unittest.TestCase):
         for c in list(cls.commands.values()) + list(cls.currents.values()):
             while c.sub.get_num_connections() < 1 and time.time() < deadline:
                 time.sleep(0.05)
-        # The known currents: the backward model's for the known field at the clamp, turned into the system's frame.
-        b, psi, alpha = KNOWN_FIELD
-        clamp_field = (b * math.cos(psi), b * math.sin(psi) * math.cos(alpha), b * math.sin(psi) * math.sin(alpha))
-        r = rotation(*CLAMP_RPY)
-        in_system = [1e3 * sum(r[i][k] * clamp_field[k] for k in range(3)) for i in range(3)]
-        made = cls.tool('currents', '--system', CALIBRATION, '--at-m', cls.joined(CLAMP_XYZ), '--field-mT',
-                        cls.joined(in_system))
-        cls.known_currents = made['currents_A']
-        cls.known = cls.shape(cls.known_currents)
+        cls.known_currents, cls.known = cls.made_by(KNOWN_FIELD, CALIBRATION)
         cls.target = tuple(cls.known['tip_%s_m' % a] for a in 'xyz')
+
+    @classmethod
+    def in_system(cls, clamp_field):
+        """A vector of the clamp's frame turned into the system's."""
+        r = rotation(*CLAMP_RPY)
+        return [sum(r[i][k] * clamp_field[k] for k in range(3)) for i in range(3)]
+
+    @classmethod
+    def made_by(cls, field, calibration):
+        """The backward model's currents for the field (strength, angle, azimuth) at the clamp, and the tool's 3-D rod
+        in their field."""
+        b, psi, alpha = field
+        clamp_field = (b * math.cos(psi), b * math.sin(psi) * math.cos(alpha), b * math.sin(psi) * math.sin(alpha))
+        made = cls.tool('currents', '--system', calibration, '--at-m', cls.joined(CLAMP_XYZ), '--field-mT',
+                        cls.joined(1e3 * v for v in cls.in_system(clamp_field)))
+        return made['currents_A'], cls.shape(made['currents_A'], calibration=calibration)
 
     @staticmethod
     def joined(values):
@@ -181,9 +195,9 @@ class Reach3Node(unittest.TestCase):
         return ['--clamp-at-m', cls.joined(at), '--clamp-rpy-deg', cls.joined(math.degrees(a) for a in CLAMP_RPY)]
 
     @classmethod
-    def shape(cls, currents, at=CLAMP_XYZ):
+    def shape(cls, currents, at=CLAMP_XYZ, calibration=CALIBRATION):
         """The tool's 3-D rod in the field of currents at the clamp, beside the uniform model of the field there."""
-        return cls.tool('shape', '--design-file', DESIGN, '--system', CALIBRATION, '--currents-A', cls.joined(currents),
+        return cls.tool('shape', '--design-file', DESIGN, '--system', calibration, '--currents-A', cls.joined(currents),
                         *cls.clamp_flags(at))
 
     def reach(self, node, target=None):
@@ -349,6 +363,30 @@ class Reach3Node(unittest.TestCase):
             tool = self.shape(r.currents, OUTSIDE_XYZ)
             for k, a in enumerate('xyz'):
                 self.assertAlmostEqual(xyz(r.tip)[k], tool['tip_%s_m' % a], delta=TOOL_TOLERANCE)
+
+    def test_7_eight_coils_least_norm(self):
+        """More coils than field components: the answer's currents are the backward model's least-norm currents of
+        its field at the clamp, and the target made by known currents is reached with them."""
+        known_currents, known = self.made_by(EIGHT_FIELD, EIGHT_CALIBRATION)
+        target = tuple(known['tip_%s_m' % a] for a in 'xyz')
+        r = self.reach(EIGHT, target)
+        self.assertTrue(r.success, r.message)
+        self.assertEqual(r.model, 'rod3')
+        self.assertEqual(len(r.currents), 8)
+        self.assertLessEqual(distance(xyz(r.tip), target), REACH_TOLERANCE)
+        for got, want in zip(r.currents, known_currents):
+            self.assertAlmostEqual(got, want, delta=CURRENT_TOLERANCE, msg='%r against %r' % (r.currents,
+                                                                                              known_currents))
+        field_mT = [1e3 * v for v in self.in_system(xyz(r.field))]
+        made = self.tool('currents', '--system', EIGHT_CALIBRATION, '--limits', EIGHT_LIMITS, '--at-m',
+                         self.joined(CLAMP_XYZ), '--field-mT', self.joined(field_mT))
+        for got, want in zip(r.currents, made['currents_A']):
+            self.assertAlmostEqual(got, want, delta=SAME_CURRENTS)
+        tool = self.shape(r.currents, calibration=EIGHT_CALIBRATION)
+        for k, a in enumerate('xyz'):
+            self.assertAlmostEqual(xyz(r.tip)[k], tool['tip_%s_m' % a], delta=TOOL_TOLERANCE)
+            self.assertAlmostEqual(xyz(r.uniform_tip)[k], tool['uniform_tip_m'][k], delta=TOOL_TOLERANCE)
+        self.assertEqual(r.uniform_error, distance(xyz(r.uniform_tip), xyz(r.tip)))
 
     def test_6_ideal_answers_as_before(self):
         r = self.reach(IDEAL)

@@ -6,12 +6,12 @@
 
 #include "cli.h"
 #include "commands.h"
-#include "navigation.h"
-#include "system_rod3.h"
 #include "figures_space.h"
 #include "mscr/mscr_path.h"
 #include "mscr/mscr_space.h"
+#include "navigation.h"
 #include "svg.h"
+#include "system_rod3.h"
 
 static const char *const path_help[] = {
     "usage: mscr path --design PHI,... --from-field-mT B --from-angle-deg PSI (--to-field-mT B --to-angle-deg PSI |\n"
@@ -97,13 +97,12 @@ static void json_mT(json_writer *j, const char *key, const double b[3])
  * waypoint, through the uniform model's snap. */
 typedef struct {
   const mscr_rod3_plan *r3;
-  const mscr_rod3_route *route; /* the chosen one */
-  int forced;                   /* the route was --route's */
-  int start_ok;                 /* the ramp reached the start's currents */
-  int snapped, fold;            /* the full Hessian's verdict turned on a leg past the start (fold: its branch ended) */
-  size_t leg;                   /* with snapped: from waypoint leg to leg + 1 */
-  double fraction;              /* of the leg: the first point found unstable (to the spec's resolution) */
-  double time;                  /* [s] at that point: linear in the leg's fraction between its waypoints' times */
+  int forced;        /* the route was --route's */
+  int start_ok;      /* the ramp reached the start's currents */
+  int snapped, fold; /* the full Hessian's verdict turned on a leg past the start (fold: its branch ended) */
+  size_t leg;        /* with snapped: from waypoint leg to leg + 1 */
+  double fraction;   /* of the leg: the first point found unstable (to the spec's resolution) */
+  double time;       /* [s] at that point: linear in the leg's fraction between its waypoints' times */
   double currents[MSCR_SYSTEM_COILS_MAX]; /* [A] at that point (NaN when the backward model has none) */
   double arrival[3];                      /* [m] the last waypoint's 3-D tip (NaN when not reached) */
   unsigned solves;                        /* the 3-D solves of every route's follow */
@@ -145,7 +144,6 @@ static void follow3_set(const plan_system *ps, const mscr_rod3_plan *r3, follow3
   const size_t n = t->n_waypoints, nc = t->n_coils;
   memset(f, 0, sizeof *f);
   f->r3 = r3;
-  f->route = r;
   for (size_t k = 0; k < r3->n_routes; ++k)
     f->solves += r3->routes[k].track.solves;
   f->start_ok = r->track.reached >= 1;
@@ -599,11 +597,16 @@ int cmd_path(const char *cmd, int argc, char **argv)
     mscr_rod3_plan_free(r3);
     plan_system_close(&ps);
     model_close(&m);
+    if (rod3 && s == MSCR_EINVAL && changes && by_target)
+      return cli_error(cmd,
+                       "the 3-D follow takes a path at one advance, and --advance-range-m lets the plan advance the "
+                       "catheter (%g to %g m): give --uniform for the uniform model alone",
+                       range[0], range[1]);
     if (rod3 && s == MSCR_EINVAL && changes)
       return cli_error(cmd,
                        "the 3-D follow takes a path at one advance, and the plan advances the catheter (%g to %g "
                        "m): give --uniform for the uniform model alone",
-                       from_advance, by_target ? range[1] : to_advance);
+                       from_advance, to_advance);
     if (rod3 && s == MSCR_EINVAL && from_advance != 0.0)
       return cli_error(cmd,
                        "the 3-D follow takes a path at the plain rod's advance 0 (the path is at %g m): give "

@@ -362,6 +362,13 @@ static mscr_status reach_at(const mscr_rod *rod, const double target[3], const m
     st = mscr_why(MSCR_EFIELD, why, why_size, "the system's field is not defined (or not finite) on the rod");
     goto done;
   }
+  if (!sr.field.system) {
+    /* Not even the first ramp reached an equilibrium: no state, nor its currents, to answer with. */
+    if (st == MSCR_OK) st = MSCR_EMAXITER;
+    mscr_why(st, why, why_size, "the 3-D rod reached no equilibrium in the field of the uniform model's answer (%s)",
+             mscr_strerror(st));
+    goto done;
+  }
   if (sr.solves == 0 || (st != MSCR_OK && st != MSCR_EUNREACHABLE && st != MSCR_ECURRENT && st != MSCR_EMAXITER)) {
     if (st == MSCR_ECURRENT)
       mscr_why(st, why, why_size, "the uniform model's answer already needs currents beyond the limits");

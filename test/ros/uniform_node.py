@@ -230,6 +230,13 @@ class UniformNode(unittest.TestCase):
         for axis, x in zip('xyz', (predicted.tip.x, predicted.tip.y, predicted.tip.z)):
             self.assertAlmostEqual(number['uniform_tip_%s_m' % axis], x, delta=TIP_TOLERANCE,
                                    msg='the uniform tip is ~predict\'s of the field at the clamp: %s' % status)
+        if getattr(r, 'model', '') == 'rod3':
+            # The 3-D reach answers with the same two models: its tips and their distance are the status's.
+            for axis in 'xyz':
+                self.assertAlmostEqual(number['tip_%s_m' % axis], getattr(r.tip, axis), delta=TOOL_TOLERANCE)
+                self.assertAlmostEqual(number['uniform_tip_%s_m' % axis], getattr(r.uniform_tip, axis),
+                                       delta=TOOL_TOLERANCE)
+            self.assertAlmostEqual(number['uniform_error_m'], r.uniform_error, delta=TOOL_TOLERANCE)
         if rpy is not None:
             self.check_against_tool(node, command, number, rpy)
         return number, status

@@ -33,8 +33,9 @@ UNIFORM = '/mscr_planner_rod3_uniform'  # the same, ~uniform_model true
 STRONG = '/mscr_planner_rod3_strong'  # the 3-coil example with limits of 100 A per coil
 OUTSIDE = '/mscr_planner_rod3_outside'  # the same, its clamp outside the workspace
 EIGHT = '/mscr_planner_rod3_eight'  # the 8-coil example with its limits
+NEAR = '/mscr_planner_rod3_near'  # the 3-coil example without limits, its clamp near a coil's source
 IDEAL = '/mscr_planner_rod3_ideal'
-NODES = (ROD3, UNIFORM, STRONG, OUTSIDE, EIGHT, IDEAL)
+NODES = (ROD3, UNIFORM, STRONG, OUTSIDE, EIGHT, NEAR, IDEAL)
 HERE = os.path.dirname(os.path.abspath(__file__))
 CONFIG = os.path.join(os.path.dirname(os.path.dirname(HERE)), 'config')
 DESIGN = os.path.join(CONFIG, 'default.yaml')
@@ -50,6 +51,8 @@ MESSAGE_TIMEOUT = 10.0  # [s]
 CLAMP_XYZ = (0.004, -0.006, 0.005)
 CLAMP_RPY = (0.3, -0.2, 0.7)
 OUTSIDE_XYZ = (0.08, 0.0, 0.0)
+# 15 mm before the source of coil_2 along its x (unturned): the straight rod's middle passes 0.15 mm from the dipole.
+NEAR_XYZ = (0.233395106624 - 0.015, 0.0, -0.0895919873863)
 # The known answer: the currents of 15 mT at 120 degrees, azimuth -20 degrees at the clamp (clamp frame). A field of
 # the smallest-field branch where the tip moves well with the field: there a tip within the reach's tolerance pins the
 # currents to far better than CURRENT_TOLERANCE.
@@ -140,15 +143,15 @@ class Reach3Node(unittest.TestCase):
         cls.commands = {n: Collected(n + '/field_command', FieldCommand) for n in NODES}
         cls.currents = {n: Collected(n + '/coil_currents', CoilCurrents) for n in NODES}
         transforms = []
-        for node, at in ((ROD3, CLAMP_XYZ), (UNIFORM, CLAMP_XYZ), (STRONG, CLAMP_XYZ), (OUTSIDE, OUTSIDE_XYZ),
-                         (EIGHT, CLAMP_XYZ)):
+        turned = [(n, CLAMP_XYZ, CLAMP_RPY) for n in (ROD3, UNIFORM, STRONG, EIGHT)]
+        for node, at, rpy in turned + [(OUTSIDE, OUTSIDE_XYZ, CLAMP_RPY), (NEAR, NEAR_XYZ, (0.0, 0.0, 0.0))]:
             t = TransformStamped()
             t.header.stamp = rospy.Time.now()
             t.header.frame_id = 'mns'
             t.child_frame_id = rospy.get_param(node + '/frame_id')
             t.transform.translation.x, t.transform.translation.y, t.transform.translation.z = at
             (t.transform.rotation.x, t.transform.rotation.y, t.transform.rotation.z,
-             t.transform.rotation.w) = quaternion(*CLAMP_RPY)
+             t.transform.rotation.w) = quaternion(*rpy)
             transforms.append(t)
         cls.broadcaster = tf2_ros.StaticTransformBroadcaster()
         cls.broadcaster.sendTransform(transforms)
@@ -387,6 +390,17 @@ class Reach3Node(unittest.TestCase):
             self.assertAlmostEqual(xyz(r.tip)[k], tool['tip_%s_m' % a], delta=TOOL_TOLERANCE)
             self.assertAlmostEqual(xyz(r.uniform_tip)[k], tool['uniform_tip_m'][k], delta=TOOL_TOLERANCE)
         self.assertEqual(r.uniform_error, distance(xyz(r.uniform_tip), xyz(r.tip)))
+
+    def test_8_near_a_coil_keeps_serving(self):
+        """A clamp whose rod passes a coil's source: no equilibrium, a refusal that says so, and the node serves on."""
+        for _ in range(2):
+            r = self.reach(NEAR, (0.02, 0.01, 0.0))
+            self.assertFalse(r.success)
+            self.assertEqual(r.model, 'rod3')
+            self.assertNotEqual(r.status, r.TRANSFORM_FAILED, r.message)
+            self.assertIn('3-D rod', r.message)
+        c = self.contact(NEAR, force=FORCE, from_last_reach=True)
+        self.assertEqual(c.status, c.NO_REACH_STATE, c.message)
 
     def test_6_ideal_answers_as_before(self):
         r = self.reach(IDEAL)

@@ -128,10 +128,11 @@ typedef struct {
 } mscr_rod3_press_result;
 
 /* From `start` (a step-1 state in the field `from`), the c in [1, c_max] with |F(c)| = force [N] > 0 by regula falsi
- * (Illinois) on contact solves from start, c_max the largest factor within the coils' current and power limits (1000
- * without limits). pressed receives the pinned state at c. MSCR_OK; MSCR_EUNATTAINABLE when even c_max presses with
- * less (result at c_max); MSCR_EMAXITER or MSCR_EFIELD when a contact solve fails (its status); MSCR_EINVAL with a
- * sentence for a force that is not positive and finite, a pinned start or mismatched sizes. Allocates nothing. */
+ * (Illinois) on contact solves from start, c_max the largest factor within the coils' current and power limits and
+ * p->max_field at the clamp (halved toward 1, up to six times, when the pinned state cannot be followed that far).
+ * pressed receives the pinned state at c. MSCR_OK; MSCR_EUNATTAINABLE when even c_max presses with less (result at
+ * c_max); MSCR_EMAXITER or MSCR_EFIELD when a contact solve fails (its status); MSCR_EINVAL with a sentence for a force
+ * that is not positive and finite, a pinned start or mismatched sizes. Allocates nothing. */
 mscr_status mscr_rod3_press(const mscr_rod *rod, const mscr_field3_system *from, const mscr_state3 *start, double force,
                             const mscr_params *p, mscr_rod3_work *w, mscr_state3 *pressed,
                             mscr_rod3_press_result *result, char *why, size_t why_size);
@@ -185,16 +186,19 @@ typedef struct {
   double end_tip[3];          /* [m] where the 3-D rod ends (or the last stable state before its snap) */
   double goal_tip[3];         /* [m] the goal's 3-D ramp state's tip */
   double uniform_goal_tip[3]; /* [m] the uniform model's (the plan's goal_tip) */
+  double reach_distance;      /* [m] for a target: the 3-D reach's distance from it (0 for a goal field) */
   double *tips;               /* 3 per waypoint of the plan: the 3-D tips reached (NaN beyond a snap) */
   mscr_rod3_route routes[MSCR_ROUTE_COUNT];
   size_t n_routes;
 } mscr_rod3_plan;
 
 /* Plan from start to goal (a goal field, or a target) on route (MSCR_ROUTE_AUTO: every route) with s->system a
- * system of coils, at a fixed advance (the start's and the goal's the same). *out is a new plan on MSCR_OK (the
- * chosen route safe in 3-D) and on MSCR_EUNSAFE (none is: the best one); MSCR_EINVAL with a sentence for the ideal
- * system, a change of the advance, or what mscr_path_plan_compute refuses; that function's other statuses when no
- * route can be planned at all. */
+ * system of coils, at one advance (the start's; the goal's, or a target's range, must be that one). A target's goal
+ * field is the 3-D reach's with currents (mscr_rod3_reach at that advance, its tolerance at most arrival_tol), so that
+ * the plan arrives where the real rod lands on the target. *out is a new plan on MSCR_OK (the chosen route safe in
+ * 3-D) and on MSCR_EUNSAFE (none is: the best one); MSCR_EINVAL with a sentence for the ideal system, a change of the
+ * advance, or what mscr_path_plan_compute refuses; for a target, mscr_rod3_reach's refusals (MSCR_EUNREACHABLE,
+ * MSCR_ECURRENT, ...); mscr_path_plan_compute's other statuses when no route can be planned at all. */
 mscr_status mscr_rod3_plan_compute(const mscr_rod *rod, const mscr_path_start *start, const mscr_path_goal *goal,
                                    mscr_route route, const mscr_path_spec *s, const mscr_params *p,
                                    mscr_rod3_plan **out, char *why, size_t why_size);

@@ -278,14 +278,26 @@ mscr_status mscr_rod3_press(const mscr_rod *rod, const mscr_field3_system *from,
     return mscr_why(MSCR_EINVAL, why, why_size, "the force must be positive and finite (got %g N)", force);
   if (start->pinned) return mscr_why(MSCR_EINVAL, why, why_size, "the press starts from a free tip");
   const size_t n = mscr_system_coil_count(from->system);
-  const double c_max = largest_scale(from->system, from->currents, n);
-  double hi = isfinite(c_max) ? c_max : 1e3;
+  /* The rise stops at the coils' limits and at p->max_field at the clamp, the planner's field limit. */
+  double b0[3], g0[9];
+  const double origin[3] = {0, 0, 0};
+  mscr_field3_system_eval((void *)from, origin, b0, g0);
+  const double b_clamp = sqrt(b0[0] * b0[0] + b0[1] * b0[1] + b0[2] * b0[2]);
+  double hi = largest_scale(from->system, from->currents, n);
+  if (b_clamp > 0.0) hi = fmin(hi, p->max_field / b_clamp);
+  if (!isfinite(hi) || hi < 1.0)
+    return mscr_why(MSCR_EUNATTAINABLE, why, why_size,
+                    "the currents cannot rise: they are at the coils' limits or the field at the clamp at %g T",
+                    p->max_field);
   mscr_status st = press_at(rod, from, start, hi, p, w, pressed, r);
+  /* A rise the pinned state cannot be followed to: the largest that can, by halving the excess. */
+  for (int k = 0; k < 6 && st != MSCR_OK && st != MSCR_EFIELD; k++) {
+    hi = 1.0 + 0.5 * (hi - 1.0);
+    st = press_at(rod, from, start, hi, p, w, pressed, r);
+  }
   if (st != MSCR_OK)
-    return mscr_why(st, why, why_size,
-                    "the pressed state could not be followed to %.4g times the "
-                    "currents (%s)",
-                    hi, mscr_strerror(st));
+    return mscr_why(st, why, why_size, "the pressed state could not be followed to %.4g times the currents (%s)", hi,
+                    mscr_strerror(st));
   double f_hi = norm3(r->force) - force, f_lo = -force, lo = 1.0;
   if (f_hi < 0.0)
     return mscr_why(MSCR_EUNATTAINABLE, why, why_size,

@@ -197,6 +197,41 @@ int main(void)
              mscr_route_name(plan->routes[plan->chosen].route), plan->n_routes);
     }
     mscr_rod3_plan_free(plan);
+    /* At a constant advance of 3 mm the same: the advanced rod is followed. */
+    start.at.advance = goal.at.advance = 0.003;
+    CHECK_STATUS(mscr_rod3_plan_compute(rod, &start, &goal, MSCR_ROUTE_AUTO, &ps, &p, &plan, why, sizeof why), MSCR_OK);
+    if (plan) {
+      for (size_t r = 0; r < plan->n_routes; r++)
+        CHECK(plan->routes[r].safe == plan->routes[r].planar_safe);
+      CHECK_NEAR(dist3(plan->goal_tip, plan->uniform_goal_tip), 0.0, 1e-9 * rod->length);
+    }
+    mscr_rod3_plan_free(plan);
+    plan = NULL;
+    start.at.advance = goal.at.advance = 0.0;
+    /* A target: the goal is the 3-D reach's field, and the plan arrives on the target (exactly uniform coils: the
+     * uniform goal too). The target is where 20 mT at 120 deg in the plane alpha puts the tip. */
+    {
+      mscr_field3_system ft;
+      double bt[3], it[3];
+      mscr_space_field_vector(strength, 120.0 * M_PI / 180.0, alpha, bt);
+      for (int k = 0; k < 3; k++)
+        it[k] = 1e3 * bt[k];
+      mscr_field3_system_set(&ft, s, clamp, NULL, it);
+      const mscr_field3 fieldt = {mscr_field3_system_eval, &ft};
+      CHECK_STATUS(mscr_rod3_solve(rod, &fieldt, NULL, NULL, &p, w, fresh, why, sizeof why), MSCR_OK);
+      mscr_path_goal tg;
+      memset(&tg, 0, sizeof tg);
+      tg.by_target = 1;
+      memcpy(tg.target, fresh->tip, sizeof tg.target);
+      CHECK_STATUS(mscr_rod3_plan_compute(rod, &start, &tg, MSCR_ROUTE_AUTO, &ps, &p, &plan, why, sizeof why), MSCR_OK);
+      if (plan) {
+        CHECK(plan->safe && plan->arrived && plan->reach_distance <= ps.arrival_tol);
+        CHECK_MSG(dist3(plan->end_tip, tg.target) <= 2.0 * ps.arrival_tol, "the plan ends %.3g m from the target",
+                  dist3(plan->end_tip, tg.target));
+      }
+      mscr_rod3_plan_free(plan);
+      plan = NULL;
+    }
     /* Refused: the ideal system, and an advance. */
     mscr_system *ideal = mscr_system_ideal(0.08);
     ps.system = ideal;

@@ -109,17 +109,51 @@ mscr_status mscr_rod3_plan_compute(const mscr_rod *rod, const mscr_path_start *s
   if (rod->n_shaft > 0 || rod->offset > 0.0)
     return mscr_why(MSCR_EINVAL, why, why_size, "the rod must be the design's plain rod");
   const double advance = start->at.advance;
-  if (advance != 0.0 || (!goal->by_target && goal->at.advance != advance) ||
-      (goal->by_target && (goal->advance_min != 0.0 || goal->advance_max != 0.0)))
+  if ((!goal->by_target && goal->at.advance != advance) ||
+      (goal->by_target && (goal->advance_min != advance || goal->advance_max != advance)))
     return mscr_why(MSCR_EINVAL, why, why_size,
-                    "a plan in the coils' field is followed at the plain rod's advance 0 (the 3-D follow does not "
-                    "advance the rod)");
+                    "a plan in the coils' field is followed at one advance, the start's (%g m): the 3-D follow does "
+                    "not move the shaft",
+                    advance);
+  /* A target: the 3-D reach with currents gives the goal's field (its ramp state lands on the target in the real
+   * field), and the plan goes to that field. */
+  mscr_path_goal to = *goal;
+  double reach_distance = 0.0;
+  if (goal->by_target) {
+    mscr_rod3_reach_spec rs;
+    mscr_material material; /* for the spec's defaults only: its shaft is the path's */
+    mscr_material_default(&material);
+    mscr_rod3_reach_spec_default(&rs, &material);
+    rs.system = s->system;
+    memcpy(rs.clamp, s->clamp, sizeof rs.clamp);
+    memcpy(rs.rotation, s->clamp_rotation, sizeof rs.rotation);
+    rs.space.shaft = s->shaft;
+    rs.space.advance_min = rs.space.advance_max = advance;
+    rs.space.reach.tolerance = fmin(rs.space.reach.tolerance, s->arrival_tol);
+    mscr_field_limit *limit = mscr_field_limit_at_pose(s->system, s->clamp, s->clamp_rotation);
+    if (!limit) return mscr_why(MSCR_ENOMEM, why, why_size, "out of memory");
+    rs.space.reach.field_limit = limit;
+    mscr_rod3_reach_result rr;
+    const mscr_status st = mscr_rod3_reach(rod, goal->target, &rs, p, &rr, why, why_size);
+    mscr_field_limit_free(limit);
+    if (st != MSCR_OK) return st;
+    double strength, psi, alpha;
+    mscr_space_field_of_vector(rr.field_vector, &strength, &psi, &alpha);
+    memset(&to, 0, sizeof to);
+    to.at = (mscr_path_point){strength, psi, alpha, advance};
+    reach_distance = rr.distance;
+  }
+  mscr_rod *adv = NULL;
+  {
+    const mscr_status st = mscr_rod_advance(rod, &s->shaft, advance, &adv, why, why_size);
+    if (st != MSCR_OK) return st;
+  }
   mscr_route first = route, last = route;
   if (route == MSCR_ROUTE_AUTO) {
     first = MSCR_ROUTE_DIRECT;
     last = (mscr_route)(MSCR_ROUTE_COUNT - 1);
   }
-  const size_t n = rod->n_elements, np = mscr_space_centerline_points(rod);
+  const size_t n = adv->n_elements, np = mscr_space_centerline_points(adv);
   mscr_rod3_plan *best = calloc(1, sizeof *best);
   mscr_rod3_work *w = mscr_rod3_work_alloc(n);
   mscr_state3 *state = mscr_state3_alloc(n, np), *spare = mscr_state3_alloc(n, np), *gs = mscr_state3_alloc(n, np);
@@ -133,7 +167,7 @@ mscr_status mscr_rod3_plan_compute(const mscr_rod *rod, const mscr_path_start *s
   for (int r = (int)first; r <= (int)last; r++) {
     mscr_path_plan *plan = NULL;
     char pwhy[256] = "";
-    const mscr_status ps = mscr_path_plan_compute(rod, start, goal, (mscr_route)r, s, p, &plan, pwhy, sizeof pwhy);
+    const mscr_status ps = mscr_path_plan_compute(rod, start, &to, (mscr_route)r, s, p, &plan, pwhy, sizeof pwhy);
     if (ps != MSCR_OK && ps != MSCR_EUNSAFE) {
       if (first_refusal == MSCR_OK) {
         first_refusal = ps;
@@ -155,7 +189,7 @@ mscr_status mscr_rod3_plan_compute(const mscr_rod *rod, const mscr_path_start *s
       result = mscr_why(MSCR_ENOMEM, why, why_size, "out of memory");
       goto done;
     }
-    const mscr_status fs = follow(rod, plan, s, p, w, state, spare, gs, tips, rr, goal_tip, pwhy, sizeof pwhy);
+    const mscr_status fs = follow(adv, plan, s, p, w, state, spare, gs, tips, rr, goal_tip, pwhy, sizeof pwhy);
     if (fs != MSCR_OK) {
       free(tips);
       mscr_path_plan_free(plan);
@@ -187,9 +221,11 @@ mscr_status mscr_rod3_plan_compute(const mscr_rod *rod, const mscr_path_start *s
   result = best->safe ? MSCR_OK
                       : mscr_why(MSCR_EUNSAFE, why, why_size,
                                  "no route stays stable in the coils' field and arrives at the goal's equilibrium");
+  best->reach_distance = reach_distance;
   *out = best;
   best = NULL;
 done:
+  mscr_rod_free(adv);
   mscr_rod3_plan_free(best);
   mscr_state3_free(gs);
   mscr_state3_free(spare);

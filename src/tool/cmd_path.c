@@ -66,7 +66,7 @@ static const char *const path_help[] = {
     "past its last waypoint, through the uniform snap's field and a tenth of its size beyond, to place the 3-D\n"
     "snap. The route chosen is the fastest one that stays stable in 3-D and arrives where a 3-D ramp of the goal's\n"
     "currents puts the rod, else the one that gets furthest (routes only the 3-D rod would find are not tried). The\n"
-    "3-D follow takes a path at the plain rod's advance 0 and the start's ramp state (not --from-tip-angle-deg).\n"
+    "3-D follow takes a path at one advance (the start's) and the start's ramp state (not --from-tip-angle-deg).\n"
     "Its JSON adds model and uniform_safe (the uniform model's verdict of the chosen route; safe and arrived are\n"
     "the 3-D ones, uniform_arrived beside), each waypoint's tip_m is the 3-D tip (null beyond a snap) beside\n"
     "uniform_tip_m, arrival_tip_m the last waypoint's 3-D tip beside uniform_arrival_tip_m, end_tip_m where the 3-D\n"
@@ -607,11 +607,6 @@ int cmd_path(const char *cmd, int argc, char **argv)
                        "the 3-D follow takes a path at one advance, and the plan advances the catheter (%g to %g "
                        "m): give --uniform for the uniform model alone",
                        from_advance, to_advance);
-    if (rod3 && s == MSCR_EINVAL && from_advance != 0.0)
-      return cli_error(cmd,
-                       "the 3-D follow takes a path at the plain rod's advance 0 (the path is at %g m): give "
-                       "--uniform for the uniform model alone",
-                       from_advance);
     return cli_error(cmd, "%s", why);
   }
   if (!plan) {

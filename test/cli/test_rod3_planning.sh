@@ -311,8 +311,21 @@ bad path "--from-tip-angle-deg needs --uniform" "${D[@]}" "${U[@]}" --from-field
   --from-tip-angle-deg 30 --to-field-mT 20 --to-angle-deg 120
 bad path "the 3-D follow takes a path at one advance" "${D[@]}" "${U[@]}" --from-field-mT 20 --from-angle-deg 60 \
   --to-field-mT 20 --to-angle-deg 60 --to-advance-m 0.005
-bad path "the 3-D follow takes a path at the plain rod's advance 0" "${D[@]}" "${U[@]}" --from-field-mT 20 \
-  --from-angle-deg 60 --from-advance-m 0.005 --to-field-mT 20 --to-angle-deg 90
+# A path at one advance other than 0 is followed in 3-D on the advanced rod: on the uniform system as safe as in the
+# uniform model, its goal tip the uniform one (1e-9 m).
+run path "${D[@]}" "${U[@]}" --from-field-mT 20 --from-angle-deg 60 --from-advance-m 0.005 --to-field-mT 20 \
+  --to-angle-deg 90 --json
+if [ "$RC" -eq 0 ] && python3 - "$WORK/out" <<'PY'; then
+import json, math, sys
+d = json.load(open(sys.argv[1]))
+g, u = d["goal_tip_m"], d["uniform_goal_tip_m"]
+assert d["model"] == "rod3" and d["safe"] and d["uniform_safe"], d
+assert math.dist(g, u) <= 1e-9, (g, u)
+PY
+  pass
+else
+  fail "a path at 5 mm of advance: exit $RC, stderr '$(cat "$WORK/err")', stdout '$(head -c 300 "$WORK/out")'"
+fi
 # Currents beyond the limits: the current-limit exit (1) with one line naming the coil and its limit.
 run force "${D[@]}" "${U[@]}" --force-N 0.05 --currents-A 10,70,0 --json
 if [ "$RC" -eq 1 ] && [ "$(wc -l <"$WORK/err")" -eq 1 ] && [ ! -s "$WORK/out" ] &&

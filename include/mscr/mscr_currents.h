@@ -146,7 +146,8 @@ typedef struct {
   int fold;             /* with snapped: as mscr_rod3_follow_result.fold */
   size_t snap_leg;      /* with snapped: the leg, 0 for the ramp to the first waypoint, k for waypoints k-1 to k */
   double snap_fraction; /* [1] with snapped: where along that leg */
-  unsigned solves;      /* 3-D solves spent */
+  double snap_currents[MSCR_SYSTEM_COILS_MAX]; /* [A] with snapped: the currents there */
+  unsigned solves;                             /* 3-D solves spent */
 } mscr_rod3_track_result;
 
 /* Follow the n waypoints of currents (row-major n x N, N the system's coils) at the clamp of `at` (its system, clamp
@@ -175,6 +176,8 @@ typedef struct {
   int safe;         /* stable in 3-D all along and arrived */
   int arrived;      /* its 3-D end within arrival_tol of the goal's 3-D ramp state */
   double duration;  /* [s] the plan's */
+  double snap_time; /* [s] with track.snapped: when, the time linear in the leg's fraction between its waypoints'
+                      (past the last waypoint at the rate from it to the uniform snap) */
   mscr_rod3_track_result track;
 } mscr_rod3_route;
 

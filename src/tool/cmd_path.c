@@ -108,36 +108,7 @@ typedef struct {
   unsigned solves;                        /* the 3-D solves of every route's follow */
 } follow3;
 
-static void lerp_currents(const double *a, const double *b, double s, size_t n, double *out)
-{
-  for (size_t k = 0; k < n; ++k)
-    out[k] = a[k] + s * (b[k] - a[k]);
-}
-
-/* The end of the leg the core follows past the last waypoint of a track that snaps in the uniform model
- * (plan_currents.c): the field at the clamp from the last waypoint's through the uniform snap's and a tenth of the
- * snap field's size beyond, its currents into to. Returns the time [s] that leg would take at the rate from the last
- * waypoint to the uniform snap (the time being linear in the leg's fraction), or NaN without currents. */
-static double past_snap_leg(const plan_system *ps, const mscr_path_track *t, double *to)
-{
-  const size_t n = t->n_waypoints;
-  const double *last = t->waypoints[n - 1].field_vector, *at_snap = t->snap.field_vector;
-  double dir[3], dn = 0.0, size = 0.0, b[3];
-  for (int a = 0; a < 3; a++) {
-    dir[a] = at_snap[a] - last[a];
-    dn += dir[a] * dir[a];
-    size += at_snap[a] * at_snap[a];
-  }
-  dn = sqrt(dn);
-  size = sqrt(size);
-  for (int a = 0; a < 3; a++)
-    b[a] = at_snap[a] + (dn > 0.0 ? 0.1 * size * dir[a] / dn : 0.0);
-  if (!plan_system_currents(ps, b, to)) return NAN;
-  const double to_snap = t->snap.time - t->waypoints[n - 1].time;
-  return dn > 0.0 ? to_snap * (dn + 0.1 * size) / dn : to_snap;
-}
-
-static void follow3_set(const plan_system *ps, const mscr_rod3_plan *r3, follow3 *f)
+static void follow3_set(const mscr_rod3_plan *r3, follow3 *f)
 {
   const mscr_path_track *t = r3->plan->track;
   const mscr_rod3_route *r = &r3->routes[r3->chosen];
@@ -151,21 +122,12 @@ static void follow3_set(const plan_system *ps, const mscr_rod3_plan *r3, follow3
     f->arrival[a] = n > 0 ? r3->tips[3 * (n - 1) + a] : NAN;
   if (!f->start_ok || !r->track.snapped || r->track.snap_leg == 0 || n == 0) return;
   const size_t k = r->track.snap_leg; /* the core's: from waypoint k - 1 to k, n past the last one */
-  const double *from = t->currents + (k - 1) * nc;
   f->snapped = 1;
   f->fold = r->track.fold;
   f->leg = k - 1;
   f->fraction = r->track.snap_fraction;
-  if (k < n) {
-    const double t0 = t->waypoints[k - 1].time, t1 = t->waypoints[k].time;
-    f->time = t0 + f->fraction * (t1 - t0);
-    lerp_currents(from, t->currents + k * nc, f->fraction, nc, f->currents);
-    return;
-  }
-  double to[MSCR_SYSTEM_COILS_MAX];
-  const double span = past_snap_leg(ps, t, to);
-  f->time = t->waypoints[n - 1].time + f->fraction * span;
-  lerp_currents(from, to, f->fraction, nc, f->currents);
+  f->time = r->snap_time;
+  memcpy(f->currents, r->track.snap_currents, nc * sizeof *f->currents);
 }
 
 /* The 3-D snap of f, as the path's snap. */
@@ -632,7 +594,7 @@ int cmd_path(const char *cmd, int argc, char **argv)
   follow3 f3;
   memset(&f3, 0, sizeof f3);
   if (r3) {
-    follow3_set(&ps, r3, &f3);
+    follow3_set(r3, &f3);
     f3.forced = route != MSCR_ROUTE_AUTO;
     snprintf(message3, sizeof message3, "%s", why);
     if (s == MSCR_OK)

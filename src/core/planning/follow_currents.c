@@ -111,6 +111,8 @@ mscr_status mscr_rod3_follow_track(const mscr_rod *rod, const mscr_field3_system
   if (st == MSCR_EFOLD) {
     result->snapped = result->fold = 1;
     result->snap_fraction = state->scale;
+    for (size_t c = 0; c < coils; c++)
+      result->snap_currents[c] = state->scale * currents[c];
     return mscr_why(MSCR_EUNSAFE, why, why_size, "the ramp to the first waypoint folds at %.4g of its field",
                     state->scale);
   }
@@ -127,6 +129,9 @@ mscr_status mscr_rod3_follow_track(const mscr_rod *rod, const mscr_field3_system
       result->fold = leg.fold;
       result->snap_leg = k;
       result->snap_fraction = leg.snap_fraction;
+      for (size_t c = 0; c < coils; c++)
+        result->snap_currents[c] =
+            (1.0 - leg.snap_fraction) * currents[(k - 1) * coils + c] + leg.snap_fraction * currents[k * coils + c];
       return mscr_why(MSCR_EUNSAFE, why, why_size, "the rod snaps on leg %zu at %.4g of it (%s)", k, leg.snap_fraction,
                       leg.fold ? "the branch ends" : "it loses stability");
     }

@@ -46,6 +46,13 @@ static mscr_status follow(const mscr_rod *rod, const mscr_path_plan *plan, const
   if (st != MSCR_OK && st != MSCR_EUNSAFE) return st;
   r->safe = 0;
   r->arrived = 0;
+  r->snap_time = NAN;
+  if (r->track.snapped) {
+    const size_t k = r->track.snap_leg;
+    r->snap_time =
+        k == 0 ? t->waypoints[0].time
+               : t->waypoints[k - 1].time + r->track.snap_fraction * (t->waypoints[k].time - t->waypoints[k - 1].time);
+  }
   if (st == MSCR_OK && t->snap.kind != MSCR_SNAP_NONE && n > 0) {
     /* The uniform model's track ends before its snap: on in 3-D along the route's last direction, through the
      * uniform snap's field and a tenth of the field's size beyond it (near the snap the 3-D verdict, like the planar
@@ -76,6 +83,12 @@ static mscr_status follow(const mscr_rod *rod, const mscr_path_plan *plan, const
         r->track.fold = leg.fold;
         r->track.snap_leg = n;
         r->track.snap_fraction = leg.snap_fraction;
+        for (size_t c = 0; c < coils; c++)
+          r->track.snap_currents[c] = (1.0 - leg.snap_fraction) * from.currents[c] + leg.snap_fraction * beyond[c];
+        /* At the rate from the last waypoint to the uniform snap. */
+        const double to_snap = t->snap.time - t->waypoints[n - 1].time;
+        r->snap_time =
+            t->waypoints[n - 1].time + leg.snap_fraction * (dn > 0.0 ? to_snap * (dn + 0.1 * size) / dn : to_snap);
       } else if (sl == MSCR_EFIELD) {
         return mscr_why(sl, why, why_size, "the field is not defined on the rod past the uniform model's snap");
       }

@@ -24,6 +24,7 @@ bool EquilibriumServices::serveContact(Contact::Request& request, Contact::Respo
     const double alpha = own ? request.field_azimuth : 0.0;
     const double advance = own ? request.advance : core_.advance_min;
     response.success = false;
+    response.model = core_.rod3 ? "rod3" : "uniform";
     if (!std::isfinite(force) || !std::isfinite(b1) || !std::isfinite(psi) || !std::isfinite(alpha)) {
       response.status = Contact::Response::INVALID_REQUEST;
       response.message = format("force, field_strength, field_angle and field_azimuth must be finite (got %g N, %g T, "
@@ -54,7 +55,6 @@ bool EquilibriumServices::serveContact(Contact::Request& request, Contact::Respo
       core_.rod3->contact(request, clamp, response);
       return;
     }
-    response.model = "uniform";
     const FieldLimitPtr limit = core_.system->limit(clamp);
     std::lock_guard<std::mutex> lock(core_.mutex);
     mscr_catheter& kit = *core_.kit;

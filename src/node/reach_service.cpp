@@ -62,6 +62,7 @@ void ReachService::reach(const Reach::Request& request, Reach::Response& respons
 {
   const double press = request.press_force;
   response.success = false;
+  response.model = core_.rod3 ? "rod3" : "uniform";
   geometry_msgs::PointStamped in_frame;
   if (!core_.goalInFrame(request.target, press, request.fix_advance, request.advance, &in_frame, &response.status,
                          &response.message))
@@ -83,7 +84,6 @@ void ReachService::reach(const Reach::Request& request, Reach::Response& respons
     core_.rod3->reach(target, press, lo, hi, clamp, limit.get(), command, response);
     return;
   }
-  response.model = "uniform";
 
   // The core's mutex guards its kit; another kit is the caller's alone, and the mutex is taken only to publish.
   std::unique_lock<std::mutex> lock(core_.mutex, std::defer_lock);

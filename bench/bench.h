@@ -26,6 +26,20 @@ static inline mscr_rod *bench_default_rod(size_t k, mscr_material *m, mscr_param
   return rod;
 }
 
+/* The default design's rod with K = k elements in the navigation answers' scheme (MSCR_SCHEME_NAVIGATION), the
+ * scheme in *p too; otherwise as bench_default_rod. */
+static inline mscr_rod *bench_navigation_rod(size_t k, mscr_material *m, mscr_params *p)
+{
+  mscr_material_default(m);
+  mscr_params_default(p);
+  p->elements = k;
+  p->scheme = MSCR_SCHEME_NAVIGATION;
+  mscr_rod *rod = NULL;
+  if (mscr_rod_from_design(m, mscr_design_default_phi, MSCR_DESIGN_DEFAULT_VOXELS, p, &rod, NULL, 0) != MSCR_OK)
+    return NULL;
+  return rod;
+}
+
 /* The arguments [count [K]] of a benchmark program: *count (default_count when not given) must be positive, K
  * (default 100) a positive multiple of the default design's 10 voxels. 0 when they are, else prints one line
  * naming program and what is counted and returns 2, the exit status. */

@@ -26,13 +26,8 @@ int main(int argc, char **argv)
   }
   mscr_material m;
   mscr_params p;
-  mscr_rod *rod = bench_default_rod(100, &m, &p);
+  mscr_rod *rod = bench_navigation_rod(100, &m, &p);
   if (!rod) return 1;
-  mscr_rod_free(rod);
-  p.scheme = MSCR_SCHEME_SECOND_ORDER;
-  rod = NULL;
-  if (mscr_rod_from_design(&m, mscr_design_default_phi, MSCR_DESIGN_DEFAULT_VOXELS, &p, &rod, NULL, 0) != MSCR_OK)
-    return 1;
   mscr_system *s = bench_example_system("eight_coils", 1, "bench_rod3_plan");
   if (!s) return 1;
   mscr_path_spec ps;

@@ -24,13 +24,8 @@ int main(int argc, char **argv)
   if (count > TARGETS_MAX) count = TARGETS_MAX;
   mscr_material m;
   mscr_params p;
-  mscr_rod *rod = bench_default_rod(k, &m, &p);
+  mscr_rod *rod = bench_navigation_rod(k, &m, &p);
   if (!rod) return 1;
-  mscr_rod_free(rod);
-  p.scheme = MSCR_SCHEME_SECOND_ORDER;
-  rod = NULL;
-  if (mscr_rod_from_design(&m, mscr_design_default_phi, MSCR_DESIGN_DEFAULT_VOXELS, &p, &rod, NULL, 0) != MSCR_OK)
-    return 1;
   const size_t n = rod->n_elements, np = mscr_space_centerline_points(rod);
   mscr_rod3_work *w = mscr_rod3_work_alloc(n);
   mscr_state3 *st = mscr_state3_alloc(n, np);

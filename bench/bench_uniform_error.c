@@ -52,14 +52,9 @@ int main(int argc, char **argv)
   }
   mscr_material m;
   mscr_params p;
-  mscr_rod *rod = bench_default_rod(100, &m, &p);
+  mscr_rod *rod = bench_navigation_rod(100, &m, &p);
   if (!rod) return 1;
-  p.scheme = MSCR_SCHEME_SECOND_ORDER;
   p.check_out_of_plane = 0;
-  mscr_rod_free(rod);
-  rod = NULL;
-  if (mscr_rod_from_design(&m, mscr_design_default_phi, MSCR_DESIGN_DEFAULT_VOXELS, &p, &rod, NULL, 0) != MSCR_OK)
-    return 1;
   const size_t n = rod->n_elements, np = mscr_space_centerline_points(rod);
   mscr_rod3_work *w = mscr_rod3_work_alloc(n);
   mscr_state3 *s3 = mscr_state3_alloc(n, np);

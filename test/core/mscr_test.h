@@ -14,50 +14,64 @@
 
 static int mscr_test_checks, mscr_test_failures;
 
-#define CHECK(cond)                                                                                                   \
-  do {                                                                                                                \
-    mscr_test_checks++;                                                                                               \
-    if (!(cond)) {                                                                                                    \
-      mscr_test_failures++;                                                                                           \
-      fprintf(stderr, "%s:%d: check failed: %s\n", __FILE__, __LINE__, #cond);                                        \
-    }                                                                                                                 \
+#define CHECK(cond)                                                                                                    \
+  do {                                                                                                                 \
+    mscr_test_checks++;                                                                                                \
+    if (!(cond)) {                                                                                                     \
+      mscr_test_failures++;                                                                                            \
+      fprintf(stderr, "%s:%d: check failed: %s\n", __FILE__, __LINE__, #cond);                                         \
+    }                                                                                                                  \
   } while (0)
 
 /* A check with a printf-style explanation printed on failure. */
-#define CHECK_MSG(cond, ...)                                                                                          \
-  do {                                                                                                                \
-    mscr_test_checks++;                                                                                               \
-    if (!(cond)) {                                                                                                    \
-      mscr_test_failures++;                                                                                           \
-      fprintf(stderr, "%s:%d: check failed: %s: ", __FILE__, __LINE__, #cond);                                        \
-      fprintf(stderr, __VA_ARGS__);                                                                                   \
-      fputc('\n', stderr);                                                                                            \
-    }                                                                                                                 \
+#define CHECK_MSG(cond, ...)                                                                                           \
+  do {                                                                                                                 \
+    mscr_test_checks++;                                                                                                \
+    if (!(cond)) {                                                                                                     \
+      mscr_test_failures++;                                                                                            \
+      fprintf(stderr, "%s:%d: check failed: %s: ", __FILE__, __LINE__, #cond);                                         \
+      fprintf(stderr, __VA_ARGS__);                                                                                    \
+      fputc('\n', stderr);                                                                                             \
+    }                                                                                                                  \
   } while (0)
 
 /* |a - b| <= tol, with both values printed on failure. */
-#define CHECK_NEAR(a, b, tol)                                                                                         \
-  do {                                                                                                                \
-    const double mscr_a_ = (a), mscr_b_ = (b), mscr_t_ = (tol);                                                       \
-    mscr_test_checks++;                                                                                               \
-    if (!(fabs(mscr_a_ - mscr_b_) <= mscr_t_)) {                                                                      \
-      mscr_test_failures++;                                                                                           \
-      fprintf(stderr, "%s:%d: %s = %.15g, %s = %.15g, differ by %.3g > %.3g\n", __FILE__, __LINE__, #a, mscr_a_, #b,  \
-              mscr_b_, fabs(mscr_a_ - mscr_b_), mscr_t_);                                                             \
-    }                                                                                                                 \
+#define CHECK_NEAR(a, b, tol)                                                                                          \
+  do {                                                                                                                 \
+    const double mscr_a_ = (a), mscr_b_ = (b), mscr_t_ = (tol);                                                        \
+    mscr_test_checks++;                                                                                                \
+    if (!(fabs(mscr_a_ - mscr_b_) <= mscr_t_)) {                                                                       \
+      mscr_test_failures++;                                                                                            \
+      fprintf(stderr, "%s:%d: %s = %.15g, %s = %.15g, differ by %.3g > %.3g\n", __FILE__, __LINE__, #a, mscr_a_, #b,   \
+              mscr_b_, fabs(mscr_a_ - mscr_b_), mscr_t_);                                                              \
+    }                                                                                                                  \
   } while (0)
 
 /* The status of a call, with its name printed on failure. */
-#define CHECK_STATUS(call, expected)                                                                                  \
-  do {                                                                                                                \
-    const int mscr_s_ = (int)(call), mscr_e_ = (int)(expected);                                                       \
-    mscr_test_checks++;                                                                                               \
-    if (mscr_s_ != mscr_e_) {                                                                                         \
-      mscr_test_failures++;                                                                                           \
-      fprintf(stderr, "%s:%d: %s returned %d (%s), expected %d (%s)\n", __FILE__, __LINE__, #call, mscr_s_,           \
-              mscr_strerror((mscr_status)mscr_s_), mscr_e_, mscr_strerror((mscr_status)mscr_e_));                     \
-    }                                                                                                                 \
+#define CHECK_STATUS(call, expected)                                                                                   \
+  do {                                                                                                                 \
+    const int mscr_s_ = (int)(call), mscr_e_ = (int)(expected);                                                        \
+    mscr_test_checks++;                                                                                                \
+    if (mscr_s_ != mscr_e_) {                                                                                          \
+      mscr_test_failures++;                                                                                            \
+      fprintf(stderr, "%s:%d: %s returned %d (%s), expected %d (%s)\n", __FILE__, __LINE__, #call, mscr_s_,            \
+              mscr_strerror((mscr_status)mscr_s_), mscr_e_, mscr_strerror((mscr_status)mscr_e_));                      \
+    }                                                                                                                  \
   } while (0)
+
+/* The repository's root: the build passes the sources by their absolute paths, and this header sits three levels
+ * below the root (test/core/), as the tests do. */
+static inline const char *mscr_test_source_dir(void)
+{
+  static char dir[1024];
+  snprintf(dir, sizeof dir, "%s", __FILE__);
+  for (int up = 0; up < 3; ++up) {
+    char *slash = strrchr(dir, '/');
+    if (!slash) return ".";
+    *slash = '\0';
+  }
+  return dir;
+}
 
 static int mscr_test_report(const char *name)
 {
@@ -80,7 +94,10 @@ static inline int mscr_test_count_files(const char *dir)
  * clamp first. An initializer: `static const double OPTIMUM[10] = MSCR_TEST_DEFAULT_DESIGN;`, or a row of a table of
  * designs. It is the paper's figure written by hand, not the core's mscr_design_default_phi: test_design checks the
  * core's default against it. */
-#define MSCR_TEST_DEFAULT_DESIGN {0.2, 0, 1, 1, 1, 0, 1, 0, 1, 1}
+#define MSCR_TEST_DEFAULT_DESIGN                                                                                       \
+  {                                                                                                                    \
+    0.2, 0, 1, 1, 1, 0, 1, 0, 1, 1                                                                                     \
+  }
 
 /* One degree in radians: 30.0 * DEG is 30 degrees. */
 #define DEG (M_PI / 180.0)

@@ -127,23 +127,10 @@ static void test_parse_phi(void)
   free(phi);
 }
 
-static const char *source_dir(void)
-{
-  /* The build passes this file by its absolute path; the repository root is three levels up. */
-  static char dir[1024];
-  snprintf(dir, sizeof dir, "%s", __FILE__);
-  for (int up = 0; up < 3; ++up) {
-    char *slash = strrchr(dir, '/');
-    if (!slash) return ".";
-    *slash = '\0';
-  }
-  return dir;
-}
-
 static void test_load_default_file(void)
 {
   char path[1200], why[512] = "";
-  snprintf(path, sizeof path, "%s/config/default.yaml", source_dir());
+  snprintf(path, sizeof path, "%s/config/default.yaml", mscr_test_source_dir());
   mscr_design *d = NULL;
   CHECK_MSG(mscr_design_load(path, &d, why, sizeof why) == MSCR_OK, "%s", why);
   mscr_design *ref = mscr_design_alloc_default();

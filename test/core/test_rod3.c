@@ -178,24 +178,11 @@ static linear_field linear_scaled(const linear_field *f, double s)
   return out;
 }
 
-/* The repository's root: the build passes this file by its absolute path, three levels below it. */
-static const char *source_dir(void)
-{
-  static char dir[1024];
-  snprintf(dir, sizeof dir, "%s", __FILE__);
-  for (int up = 0; up < 3; ++up) {
-    char *slash = strrchr(dir, '/');
-    if (!slash) return ".";
-    *slash = '\0';
-  }
-  return dir;
-}
-
 /* The example three-coil system, without its limits (the rod does not need them). */
 static mscr_system *three_coils(void)
 {
   char cal[1200], why[512] = "";
-  snprintf(cal, sizeof cal, "%s/config/systems/three_coils.yaml", source_dir());
+  snprintf(cal, sizeof cal, "%s/config/systems/three_coils.yaml", mscr_test_source_dir());
   mscr_system *s = NULL;
   if (mscr_system_load(cal, NULL, &s, why, sizeof why) != MSCR_OK) {
     fprintf(stderr, "three_coils: %s\n", why);

@@ -22,24 +22,11 @@
 
 static const double OPTIMUM[10] = MSCR_TEST_DEFAULT_DESIGN;
 
-static const char *source_dir(void)
-{
-  /* The build passes this file by its absolute path; the repository root is three levels up. */
-  static char dir[1024];
-  snprintf(dir, sizeof dir, "%s", __FILE__);
-  for (int up = 0; up < 3; ++up) {
-    char *slash = strrchr(dir, '/');
-    if (!slash) return ".";
-    *slash = '\0';
-  }
-  return dir;
-}
-
 static mscr_system *example(const char *name, int limits)
 {
   char cal[1200], lim[1200], why[512] = "";
-  snprintf(cal, sizeof cal, "%s/config/systems/%s.yaml", source_dir(), name);
-  snprintf(lim, sizeof lim, "%s/config/systems/%s_limits.yaml", source_dir(), name);
+  snprintf(cal, sizeof cal, "%s/config/systems/%s.yaml", mscr_test_source_dir(), name);
+  snprintf(lim, sizeof lim, "%s/config/systems/%s_limits.yaml", mscr_test_source_dir(), name);
   mscr_system *s = NULL;
   if (mscr_system_load(cal, limits ? lim : NULL, &s, why, sizeof why) != MSCR_OK) {
     fprintf(stderr, "%s: %s\n", name, why);

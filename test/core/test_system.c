@@ -659,19 +659,6 @@ static void test_reader_bad(void)
   CHECK_STATUS(mscr_system_load(NULL, NULL, &s, why, sizeof why), MSCR_EINVAL);
 }
 
-static const char *source_dir(void)
-{
-  /* The build passes this file by its absolute path; the repository root is three levels up. */
-  static char dir[1024];
-  snprintf(dir, sizeof dir, "%s", __FILE__);
-  for (int up = 0; up < 3; ++up) {
-    char *slash = strrchr(dir, '/');
-    if (!slash) return ".";
-    *slash = '\0';
-  }
-  return dir;
-}
-
 /* The shipped examples load, and the 3-coil one is of the Navion class: about 26, 22 and 34 A for 20 mT along x, y
  * and z at its centre (its largest current), against 35 A. Missing files are MSCR_EIO naming the path. */
 static void test_load_files(void)
@@ -681,10 +668,10 @@ static void test_load_files(void)
   CHECK_STATUS(mscr_system_load("/nonexistent/cal.yaml", NULL, &s, why, sizeof why), MSCR_EIO);
   CHECK_WHY(why, "/nonexistent/cal.yaml");
   CHECK(s == NULL);
-  snprintf(cal, sizeof cal, "%s/config/systems/three_coils.yaml", source_dir());
+  snprintf(cal, sizeof cal, "%s/config/systems/three_coils.yaml", mscr_test_source_dir());
   CHECK_STATUS(mscr_system_load(cal, "/nonexistent/lim.yaml", &s, why, sizeof why), MSCR_EIO);
   CHECK_WHY(why, "/nonexistent/lim.yaml");
-  snprintf(lim, sizeof lim, "%s/config/systems/three_coils_limits.yaml", source_dir());
+  snprintf(lim, sizeof lim, "%s/config/systems/three_coils_limits.yaml", mscr_test_source_dir());
   CHECK_STATUS(mscr_system_load(cal, lim, &s, why, sizeof why), MSCR_OK);
   if (s) {
     CHECK(mscr_system_coil_count(s) == 3 && mscr_system_max_current(s, 2) == 35.0);
@@ -698,8 +685,8 @@ static void test_load_files(void)
     }
     mscr_system_free(s);
   }
-  snprintf(cal, sizeof cal, "%s/config/systems/eight_coils.yaml", source_dir());
-  snprintf(lim, sizeof lim, "%s/config/systems/eight_coils_limits.yaml", source_dir());
+  snprintf(cal, sizeof cal, "%s/config/systems/eight_coils.yaml", mscr_test_source_dir());
+  snprintf(lim, sizeof lim, "%s/config/systems/eight_coils_limits.yaml", mscr_test_source_dir());
   CHECK_STATUS(mscr_system_load(cal, lim, &s, why, sizeof why), MSCR_OK);
   if (s) {
     CHECK(mscr_system_coil_count(s) == 8 && mscr_system_max_current(s, 7) == 16.0);

@@ -6,6 +6,7 @@
 #include "mscr/mscr_path.h"
 #include "mscr/mscr_status.h"
 #include "mscr_planner/FieldTrajectory.h"
+#include "plan3_service.h"
 #include "services.h"
 #include "status_table.h"
 
@@ -55,6 +56,7 @@ bool PlanService::servePlan(Plan::Request& request, Plan::Response& response)
     response.safe = false;
     response.start_tip_angle = NAN;
     response.snap_time = NAN;
+    response.model = core_.rod3 ? "rod3" : "uniform";
     mscr_route route = MSCR_ROUTE_AUTO;
     char why[512] = "";
     response.message = checkWhole("route", request.route);
@@ -90,6 +92,13 @@ bool PlanService::servePlan(Plan::Request& request, Plan::Response& response)
     response.start = fieldCommand(h, at.field, at.field_angle, at.azimuth, at.advance);
     response.start_tip_angle = core_.tracker.tipAngle();
     const mscr_path_start start = core_.tracker.start();
+    if (core_.rod3) {
+      // A system of coils with ~uniform_model false: the 3-D rule (plan3_service.h).
+      mscr_path_waypoint end;
+      if (planRod3(core_, request, target, route, spec, start, clamp, h, response, &end))
+        commitPlan(request, response, end);
+      return;
+    }
     mscr_path_goal goal = {};
     goal.by_target = 1;
     goal.target[0] = target.x;
@@ -113,6 +122,7 @@ bool PlanService::servePlan(Plan::Request& request, Plan::Response& response)
     response.route = mscr_route_name(plan->route);
     response.variant = mscr_route_variant_name(plan->route, plan->variant, variant_words, sizeof variant_words);
     response.safe = plan->safe != 0;
+    response.uniform_safe = response.safe;
     response.duration = track.duration;
     response.trajectory = fieldTrajectory(h, track);
     response.tip_track = tipTrack(h, track);
@@ -131,6 +141,7 @@ bool PlanService::servePlan(Plan::Request& request, Plan::Response& response)
       response.goal_currents = currents.currents;
     }
     response.goal_tip = pointMsg(plan->goal_tip);
+    response.uniform_goal_tip = response.goal_tip;
     response.arrival_tip = pointMsg(plan->arrival_tip);
     response.distance = plan->reach_distance;
     response.press_field_strength = plan->press_field;
@@ -164,21 +175,32 @@ bool PlanService::servePlan(Plan::Request& request, Plan::Response& response)
                               "%.6g, %.6g) m",
                               response.route.c_str(), variant.c_str(), goal_text.c_str(), track.duration,
                               track.n_waypoints, plan->arrival_tip[0], plan->arrival_tip[1], plan->arrival_tip[2]);
-    field_trajectory_pub_.publish(response.trajectory);
-    tip_track_pub_.publish(response.tip_track);
     if (track.n_waypoints > 0) {
-      const mscr_path_waypoint& end = track.waypoints[track.n_waypoints - 1];
-      core_.tracker.arrive(end.at, end.tip_angle);
-      publishCurrentState();
-    }
-    if (request.execute) {
-      std::string why = "the node has no ~execute";
-      if (core_.execute_trajectory && core_.execute_trajectory(response.trajectory, &why))
-        response.message += "; sent to ~execute";
-      else
-        response.message += "; not executed: " + why;
+      commitPlan(request, response, track.waypoints[track.n_waypoints - 1]);
+    } else {
+      field_trajectory_pub_.publish(response.trajectory);
+      tip_track_pub_.publish(response.tip_track);
+      if (request.execute) executePlan(response);
     }
   });
+}
+
+void PlanService::commitPlan(const Plan::Request& request, Plan::Response& response, const mscr_path_waypoint& end)
+{
+  field_trajectory_pub_.publish(response.trajectory);
+  tip_track_pub_.publish(response.tip_track);
+  core_.tracker.arrive(end.at, end.tip_angle);
+  publishCurrentState();
+  if (request.execute) executePlan(response);
+}
+
+void PlanService::executePlan(Plan::Response& response)
+{
+  std::string why = "the node has no ~execute";
+  if (core_.execute_trajectory && core_.execute_trajectory(response.trajectory, &why))
+    response.message += "; sent to ~execute";
+  else
+    response.message += "; not executed: " + why;
 }
 
 }  // namespace mscr_planner

@@ -13,6 +13,7 @@ add_executable(${PROJECT_NAME}_node
   src/node/master_watch.cpp
   src/node/node_core.cpp
   src/node/parameters.cpp
+  src/node/plan3_service.cpp
   src/node/plan_service.cpp
   src/node/planner_node.cpp
   src/node/predict_service.cpp
@@ -167,6 +168,12 @@ if(CATKIN_ENABLE_TESTING)
   # currents, ~uniform_model, the press of the risen currents, refusals and the ideal system's uniform answers.
   add_rostest(test/ros/reach3.test DEPENDENCIES ${PROJECT_NAME}_node mscr)
 
+  # ~plan in the coils' real field: an exactly uniform system's 3-D verdicts the uniform ones (the turn through the
+  # axis safe, its direct route snapping where the field crosses the axis), the 8-coil example's turn where a route
+  # safe in the uniform model snaps in 3-D and another is chosen (the tool's shape of its currents), ~uniform_model,
+  # and the refusals of an advance change and bad requests.
+  add_rostest(test/ros/plan3.test DEPENDENCIES ${PROJECT_NAME}_node mscr)
+
   # The simulator through ROS: its tip against the core's solve of the commanded field, the latency, the noise's
   # deviation, the snap of the direct turn through the axis, and a bad parameter stopping it with one line.
   add_rostest(test/ros/sim.test DEPENDENCIES mscr_sim_node ${PROJECT_NAME}_node mscr)
@@ -195,6 +202,7 @@ if(CATKIN_ENABLE_TESTING)
   roslaunch_add_file_check(test/ros/system.test USE_TEST_DEPENDENCIES)
   roslaunch_add_file_check(test/ros/uniform.test USE_TEST_DEPENDENCIES)
   roslaunch_add_file_check(test/ros/reach3.test USE_TEST_DEPENDENCIES)
+  roslaunch_add_file_check(test/ros/plan3.test USE_TEST_DEPENDENCIES)
   roslaunch_add_file_check(test/ros/sim.test USE_TEST_DEPENDENCIES)
   roslaunch_add_file_check(test/ros/execute.test USE_TEST_DEPENDENCIES)
   roslaunch_add_file_check(test/ros/loop.test USE_TEST_DEPENDENCIES)

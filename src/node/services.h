@@ -110,7 +110,8 @@ private:
 };
 
 // ~plan: a path of fields from the current state to the reach of a target; a safe one is published on
-// ~field_trajectory and ~tip_track and its end becomes the current state. ~field_state: the field and advance the
+// ~field_trajectory and ~tip_track and its end becomes the current state. With a system of coils and ~uniform_model
+// false it is planned by the 3-D rule (plan3_service.h). ~field_state: the field and advance the
 // field controller applied become the current state. ~current_state publishes it after every change.
 class PlanService
 {
@@ -122,6 +123,11 @@ private:
   void serveFieldState(const FieldCommand::ConstPtr& applied);
   // Publish the tracker's state on ~current_state; called with the core's mutex held.
   void publishCurrentState();
+  // A safe plan ending at end: published on ~field_trajectory and ~tip_track, its end the current state, and sent to
+  // ~execute when asked; called with the core's mutex held.
+  void commitPlan(const Plan::Request& request, Plan::Response& response, const mscr_path_waypoint& end);
+  // Send the reply's trajectory to ~execute, the message saying whether it went.
+  void executePlan(Plan::Response& response);
 
   NodeCore& core_;
   ros::ServiceServer server_;

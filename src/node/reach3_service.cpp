@@ -88,14 +88,40 @@ CoilCurrents currentsMsg(const mscr_system &s, const double *currents)
   return out;
 }
 
-// Whether the coils have a limit: then the largest rise of the currents is theirs (mscr_rod3_press), and a force it
-// cannot give is beyond the coils.
-bool hasLimits(const mscr_system &s)
+// The largest factor of currents within the coils' current and power limits (infinite without limits): where the
+// press's rise of the currents stops at the coils (mscr_rod3_press also stops it at max_field at the clamp, and short
+// of both where the pinned state cannot be followed).
+double coilScale(const mscr_system &s, const double *currents)
 {
-  if (std::isfinite(mscr_system_max_power(&s))) return true;
-  for (size_t k = 0; k < mscr_system_coil_count(&s); ++k)
-    if (std::isfinite(mscr_system_max_current(&s, k))) return true;
-  return false;
+  double c = INFINITY, power = 0.0;
+  for (size_t k = 0; k < mscr_system_coil_count(&s); ++k) {
+    const double limit = mscr_system_max_current(&s, k);
+    if (currents[k] != 0.0 && std::isfinite(limit)) c = std::fmin(c, limit / std::fabs(currents[k]));
+    const double r = mscr_system_coil_resistance(&s, k);
+    if (std::isfinite(r)) power += r * currents[k] * currents[k];
+  }
+  const double max_power = mscr_system_max_power(&s);
+  if (std::isfinite(max_power) && power > 0.0) c = std::fmin(c, std::sqrt(max_power / power));
+  return c;
+}
+
+// A press that falls short at the factor scale of currents, with field2 [T] at the clamp there: what stopped the rise
+// (the coils: CURRENT_LIMIT; max_field or a pinned state that could not be followed further: FORCE_UNATTAINABLE) in
+// *status and a phrase in *what.
+void pressStop(const mscr_system &s, const double *currents, double scale, double field2, double max_field,
+               uint8_t *status, std::string *what)
+{
+  const double tight = 1.0 - 1e-9;
+  if (scale >= tight * coilScale(s, currents)) {
+    *status = serviceStatus(MSCR_ECURRENT);
+    *what = format("beyond the coils of '%s' at the clamp", mscr_system_name(&s));
+  } else if (field2 >= tight * max_field) {
+    *status = serviceStatus(MSCR_EUNATTAINABLE);
+    *what = format("with a field above max_field %g T at the clamp", max_field);
+  } else {
+    *status = serviceStatus(MSCR_EUNATTAINABLE);
+    *what = "with a larger rise of the currents than the pinned 3-D rod was followed to";
+  }
 }
 
 // [rad] The angle of the tangent t, projected into the bending plane of azimuth, from +x (counter-clockwise).
@@ -237,17 +263,15 @@ void Reach3::reach(const geometry_msgs::Point &target, double press, double lo, 
     return;
   }
   if (st == MSCR_EUNATTAINABLE) {
-    // The press's largest rise is the coils' limit when they have one: its force falls short beyond the coils.
-    const bool coils = hasLimits(sys);
-    response.status = serviceStatus(coils ? MSCR_ECURRENT : st);
-    response.message = format("target (%g, %g, %g) m is reached by the 3-D rod %s but presses with %g N only %s: %s "
-                              "(at most %.6g N, with %.6g times the currents, from %.6g T at the clamp, %.6g rad, "
-                              "azimuth %.6g rad, advance %.6g m); nothing was commanded%s",
-                              target.x, target.y, target.z, where.c_str(), press,
-                              coils ? format("beyond the coils of '%s' at the clamp", name).c_str()
-                                    : "with a larger rise of the currents",
-                              why[0] ? why : mscr_strerror(st), norm3(r.press_force), r.press_scale, strength, angle,
-                              azimuth, r.advance, tail.c_str());
+    std::string stop;
+    pressStop(sys, r.currents, r.press_scale, response.press_field_strength, core_.reach_spec.max_field,
+              &response.status, &stop);
+    response.message =
+        format("target (%g, %g, %g) m is reached by the 3-D rod %s but presses with %g N only %s: %s "
+               "(at most %.6g N, with %.6g times the currents, from %.6g T at the clamp, %.6g rad, "
+               "azimuth %.6g rad, advance %.6g m); nothing was commanded%s",
+               target.x, target.y, target.z, where.c_str(), press, stop.c_str(), why[0] ? why : mscr_strerror(st),
+               norm3(r.press_force), r.press_scale, strength, angle, azimuth, r.advance, tail.c_str());
     return;
   }
   if (!have_state) {
@@ -403,14 +427,12 @@ void Reach3::contact(const Contact::Request &request, const ClampPlacement &plac
   }
   const std::string tail = warning.empty() ? std::string() : "; warning: " + warning;
   if (st == MSCR_EUNATTAINABLE) {
-    const bool coils = hasLimits(sys);
-    response.status = serviceStatus(coils ? MSCR_ECURRENT : st);
-    response.message = format(
-        "force %g N from %g T is attainable with the 3-D rod only %s: %s (at most %.6g N, with "
-        "%.6g times the step-1 currents, %.6g T at the clamp); nothing was commanded%s",
-        force, strength1,
-        coils ? format("beyond the coils of '%s' at the clamp", name).c_str() : "with a larger rise of the currents",
-        why[0] ? why : mscr_strerror(st), response.force, pr.scale, response.field_strength, tail.c_str());
+    std::string stop;
+    pressStop(sys, from.currents, pr.scale, response.field_strength, design.max_field, &response.status, &stop);
+    response.message = format("force %g N from %g T is attainable with the 3-D rod only %s: %s (at most %.6g N, with "
+                              "%.6g times the step-1 currents, %.6g T at the clamp); nothing was commanded%s",
+                              force, strength1, stop.c_str(), why[0] ? why : mscr_strerror(st), response.force,
+                              pr.scale, response.field_strength, tail.c_str());
     return;
   }
   response.status = Contact::Response::OK;

@@ -10,9 +10,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "mscr/mscr_currents.h"
 #include "mscr/mscr_material.h"
 #include "mscr/mscr_rod.h"
-#include "mscr/mscr_currents.h"
 #include "mscr/mscr_rod3.h"
 #include "mscr/mscr_scratch.h"
 #include "mscr/mscr_shape.h"
@@ -152,6 +152,14 @@ static void check_round_trip(fixture *fx, const char *name, const mscr_material 
   for (size_t k = 0; k < n; k++)
     top = fmax(top, fabs(r.press_currents[k]) / mscr_system_max_current(s, k));
   CHECK_NEAR(top, 1.0, 1e-12);
+
+  /* A max_field below the answer's field at the clamp: the planner's field limit, as beyond the coils. */
+  spec.space.press_force = 0.0;
+  spec.space.reach.max_field = 0.6 * strength;
+  CHECK_STATUS(mscr_rod3_reach(fx->rod, target, &spec, &fx->p, &r, why, sizeof why), MSCR_ECURRENT);
+  CHECK(!r.reachable && sqrt(r.field_vector[0] * r.field_vector[0] + r.field_vector[1] * r.field_vector[1] +
+                             r.field_vector[2] * r.field_vector[2]) <= 0.6 * strength * (1.0 + 1e-9));
+  spec.space.reach.max_field = fx->p.max_field;
 
   /* mscr_rod3_press's refusals. */
   mscr_rod3_press_result pr;

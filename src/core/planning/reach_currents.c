@@ -38,9 +38,11 @@ typedef struct {
   int undefined;
 } search;
 
-/* The currents of the clamp field b (clamp frame) into fs; MSCR_ECURRENT beyond the limits. */
+/* The currents of the clamp field b (clamp frame) into fs; MSCR_ECURRENT beyond the coils' limits or the reach's
+ * max_field (the planner's field limit, mscr_field_cap's rule: the smaller of the two). */
 static mscr_status currents_of(const search *sr, const double b[3], mscr_field3_system *fs)
 {
+  if (sqrt(b[0] * b[0] + b[1] * b[1] + b[2] * b[2]) > sr->spec->space.reach.max_field) return MSCR_ECURRENT;
   const double *r = sr->spec->rotation;
   const double bs[3] = {r[0] * b[0] + r[1] * b[1] + r[2] * b[2], r[3] * b[0] + r[4] * b[1] + r[5] * b[2],
                         r[6] * b[0] + r[7] * b[1] + r[8] * b[2]};
@@ -162,9 +164,10 @@ static void within_limits(const search *sr, double b[3])
                         r[6] * b[0] + r[7] * b[1] + r[8] * b[2]};
   const double top = mscr_system_max_field_along(sr->spec->system, sr->spec->clamp, bs);
   const double m = sqrt(b[0] * b[0] + b[1] * b[1] + b[2] * b[2]);
-  if (isfinite(top) && m > 0.0 && m > (1.0 - 1e-6) * top)
+  const double cap = fmin(isfinite(top) ? top : INFINITY, sr->spec->space.reach.max_field);
+  if (isfinite(cap) && m > 0.0 && m > (1.0 - 1e-6) * cap)
     for (int a = 0; a < 3; a++)
-      b[a] *= (1.0 - 1e-6) * top / m;
+      b[a] *= (1.0 - 1e-6) * cap / m;
 }
 
 /* Turn b toward the target's side of the clamp's axis by a tenth of its size, keeping its size bn. */

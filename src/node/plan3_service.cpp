@@ -28,8 +28,8 @@ using Rod3PlanPtr = std::unique_ptr<mscr_rod3_plan, Rod3PlanDeleter>;
 struct Snap3 {
   bool snapped = false;
   bool fold = false;
-  double time = NAN;             // [s]
-  double field[3] = {0, 0, 0};   // [T] at the clamp, in frame_id
+  double time = NAN;            // [s]
+  double field[3] = {0, 0, 0};  // [T] at the clamp, in frame_id
 };
 
 Snap3 snap3(const mscr_rod3_plan& r3)

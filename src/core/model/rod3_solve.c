@@ -279,9 +279,10 @@ static double norm6(const double r[6])
 
 /* Newton on z with a forward-difference Jacobian and a backtracking line search. Returns 0 when converged (the sweep
  * of the answer left in w), 1 otherwise; *iterations counts the Newton steps and *det (may be NULL) receives the
- * determinant of the last Jacobian, NaN when none was needed. */
+ * determinant of the last Jacobian, NaN when none was needed. jac0 (may be NULL): the Jacobian of the first step, one
+ * the caller has (the start's, for a step from it: a chord step, which saves the six sweeps of a fresh one). */
 static int newton(const problem *pb, double z[6], const mscr_params *p, mscr_rod3_work *w, unsigned *iterations,
-                  double *det)
+                  double *det, const double *jac0)
 {
   if (det) *det = NAN;
   const size_t n = pb->rod->n_elements;
@@ -290,10 +291,15 @@ static int newton(const problem *pb, double z[6], const mscr_params *p, mscr_rod
   double r[6];
   if (sweep(pb, z, w->rot, w->pts, w->joint, r, NULL) != 0) return 1;
   double res = norm6(r);
+  /* Chord steps with jac0 while they contract tenfold a step; they converge only linearly, so a chord answer goes on
+   * to a thousandth of the tolerance (a sweep a step), where a Newton answer stops at the tolerance. */
+  int chord = jac0 != NULL, chord_last = 0;
   for (unsigned it = 0; it < p->newton_max_iter; it++) {
-    if (res <= p->newton_tol) return 0;
-    double jac[36], dz[6];
-    for (int j = 0; j < 6; j++) {
+    if (res <= p->newton_tol && !(chord_last && res > 1e-3 * p->newton_tol)) return 0;
+    const int use_chord = chord;
+    double jac[36], dz[6], d = NAN;
+    if (use_chord) memcpy(jac, jac0, sizeof jac);
+    for (int j = 0; j < 6 && !use_chord; j++) {
       double zj[6], rj[6];
       memcpy(zj, z, sizeof zj);
       const double h = 1e-7 * (scale[j] + fabs(z[j]));
@@ -305,10 +311,12 @@ static int newton(const problem *pb, double z[6], const mscr_params *p, mscr_rod
     }
     for (int a = 0; a < 6; a++)
       dz[a] = -r[a];
-    if (!solve_small_det(jac, dz, 6, det)) return 1;
+    if (!solve_small_det(jac, dz, 6, &d)) return 1;
+    if (!use_chord && det) *det = d;
     (*iterations)++;
     double lambda = 1.0;
     int accepted = 0;
+    const double before = res;
     for (int ls = 0; ls < 8; ls++) {
       double zt[6], rt[6];
       for (int a = 0; a < 6; a++)
@@ -322,7 +330,15 @@ static int newton(const problem *pb, double z[6], const mscr_params *p, mscr_rod
         accepted = 1;
         break;
       }
+      if (use_chord) break; /* a chord step that does not help: Newton's from here */
       lambda *= 0.5;
+    }
+    chord_last = use_chord && accepted;
+    if (use_chord && (!accepted || res > 0.1 * before)) chord = 0;
+    if (!accepted && use_chord) {
+      /* The sweep of z again, for Newton's step from it. */
+      if (sweep(pb, z, w->rot, w->pts, w->joint, r, NULL) != 0) return 1;
+      continue;
     }
     if (!accepted) {
       /* Rounding: the residual no longer falls. Accept when it is already within a hundred times the tolerance. */
@@ -334,14 +350,14 @@ static int newton(const problem *pb, double z[6], const mscr_params *p, mscr_rod
   return norm6(r) <= p->newton_tol ? 0 : 1;
 }
 
-/* The sign of the determinant of the shooting's Jacobian at z (forward differences), 0 when it is singular or a sweep
- * fails: the reference against which the continuation watches for folds. Leaves w->joint as it found it. */
-static int jacobian_sign(const problem *pb, const double z[6], mscr_rod3_work *w)
+/* The shooting's Jacobian at z (forward differences) into jac, and the sign of its determinant, 0 when it is singular
+ * or a sweep fails: the reference against which the continuation watches for folds. Leaves w->joint as it found it. */
+static int jacobian_at(const problem *pb, const double z[6], mscr_rod3_work *w, double jac[36])
 {
   const size_t n = pb->rod->n_elements;
   const double scale[6] = {pb->moment_scale, pb->moment_scale, pb->moment_scale,
                            pb->force_scale,  pb->force_scale,  pb->force_scale};
-  double r[6], jac[36], rhs[6] = {0, 0, 0, 0, 0, 0}, det = 0.0;
+  double r[6], lu[36], rhs[6] = {0, 0, 0, 0, 0, 0}, det = 0.0;
   memcpy(w->joint_trial, w->joint, 3 * n * sizeof *w->joint);
   if (sweep(pb, z, w->prev_rot, w->pts_trial, w->joint_trial, r, NULL) != 0) return 0;
   for (int j = 0; j < 6; j++) {
@@ -353,7 +369,8 @@ static int jacobian_sign(const problem *pb, const double z[6], mscr_rod3_work *w
     for (int a = 0; a < 6; a++)
       jac[6 * a + j] = (rj[a] - r[a]) / (zj[j] - z[j]);
   }
-  if (!solve_small_det(jac, rhs, 6, &det) || !isfinite(det) || det == 0.0) return 0;
+  memcpy(lu, jac, sizeof lu);
+  if (!solve_small_det(lu, rhs, 6, &det) || !isfinite(det) || det == 0.0) return 0;
   return det > 0.0 ? 1 : -1;
 }
 
@@ -526,7 +543,7 @@ static mscr_status solve(const mscr_rod *rod, const mscr_field3 *f, const mscr_s
     field.s = 0.0;
     double r[6];
     if (from) {
-      if (newton(&pb, z, p, w, &iterations, NULL) != 0) {
+      if (newton(&pb, z, p, w, &iterations, NULL, NULL) != 0) {
         /* From a state that is not quite an equilibrium of its own field: the solve starts there anyway. */
         if (sweep(&pb, z, w->rot, w->pts, w->joint, r, NULL) != 0)
           return mscr_why(MSCR_EFIELD, why, why_size, "the field is not defined at (%g, %g, %g) m of the clamp's frame",
@@ -541,7 +558,17 @@ static mscr_status solve(const mscr_rod *rod, const mscr_field3 *f, const mscr_s
   double *joint_saved = w->joint_saved;
   memcpy(joint_saved, w->joint, 3 * n * sizeof *joint_saved);
   unsigned tries = 0;
-  int det_sign = jacobian_sign(&pb, z, w), folded = 0;
+  /* The reference sign. From the unloaded rod in step 1 it is +1: there the tip's moment is S_0 - (p_n - p_0) x N_0
+   * and its force N_0, a block-triangular map with identity blocks. Otherwise the start's Jacobian, which also serves
+   * Newton's first step. */
+  double jac0[36];
+  int det_sign = 1, have_jac0 = 0, folded = 0;
+  if (from || pinned) {
+    det_sign = jacobian_at(&pb, z, w, jac0);
+    /* Not in step 2: its contact force is sensitive enough that the chord's path to the tolerance shows in it, at
+     * 2e-9 of it, against 4e-10 by Newton's. */
+    have_jac0 = det_sign != 0 && !pinned;
+  }
   while (s < 1.0) {
     if (++tries > p->continuation_max_steps) break;
     const double s_next = fmin(1.0, s + ds);
@@ -553,7 +580,8 @@ static mscr_status solve(const mscr_rod *rod, const mscr_field3 *f, const mscr_s
     memcpy(w->joint, joint_saved, 3 * n * sizeof *w->joint);
     unsigned it = 0;
     double det = NAN;
-    int ok = newton(&pb, zt, p, w, &it, &det) == 0;
+    int ok = newton(&pb, zt, p, w, &it, &det, have_jac0 ? jac0 : NULL) == 0;
+    have_jac0 = 0;
     iterations += it;
     if (ok && largest_turn(out->rotation, w->rot, n) > p->angle_step_max) ok = 0;
     /* A fold of the branch makes the shooting's Jacobian singular: its determinant changes sign across it. A step

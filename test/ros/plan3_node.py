@@ -13,8 +13,9 @@ routes each followed in 3-D in the coils' real field with the full Hessian's ver
   low-field is chosen, safe in 3-D; its last currents put the tool's 3-D rod on the reply's goal and arrival tips,
   and the tool's uniform model on uniform_goal_tip. ~field_trajectory carries the chosen route's trajectory. With
   ~uniform_model true the node plans with the uniform model alone (model "uniform").
-- An advance change (the 3-D follow does not move the shaft), a bad route and a target that is not finite are
-  INVALID_REQUEST, and the node keeps serving.
+- An unsafe plan publishes nothing and leaves the current state. An advance change (the 3-D follow does not move the
+  shaft), a bad route and a target that is not finite are INVALID_REQUEST, and the node keeps serving; a press force
+  is left to ~contact (press_field_strength NaN).
 """
 import json
 import math
@@ -227,6 +228,7 @@ class Plan3Node(unittest.TestCase):
 
     def test_2_uniform_system_direct(self):
         self.start_at(UNIFORM, field_vector(FIELD, FROM_PSI, 0.0))
+        states, trajectories = self.states[UNIFORM].count(), self.trajectories[UNIFORM].count()
         r = self.plan(UNIFORM, self.uniform_target, route='direct')
         self.assertEqual(r.status, r.UNSAFE_PATH, r.message)
         self.assertFalse(r.success or r.safe or r.uniform_safe, r.message)
@@ -238,6 +240,10 @@ class Plan3Node(unittest.TestCase):
         self.assertLessEqual(distance(xyz(r.snap_field), (FIELD * math.cos(FROM_PSI), 0.0, 0.0)), 1e-6, r.snap_field)
         self.assertTrue(0.0 < r.snap_time < r.duration, r.snap_time)
         self.assertIn('not safe in the coils\' field', r.message)
+        # Nothing is published and the current state stays.
+        time.sleep(0.5)
+        self.assertEqual(self.states[UNIFORM].count(), states)
+        self.assertEqual(self.trajectories[UNIFORM].count(), trajectories)
 
     def test_3_eight_coils_turn(self):
         self.start_at(EIGHT, field_vector(FIELD, FROM_PSI, EIGHT_ALPHA))
@@ -288,11 +294,15 @@ class Plan3Node(unittest.TestCase):
         self.assertEqual(r.status, r.INVALID_REQUEST, r.message)
         r = self.plan(UNIFORM, (float('nan'), 0.0, 0.0))
         self.assertEqual(r.status, r.INVALID_REQUEST, r.message)
-        # Still serving: the turn is planned as before.
+        # Still serving: the turn is planned as before. A press force is not planned by the 3-D rule: the goal is the
+        # 3-D reach's without it, and the press is left to ~contact.
         self.start_at(UNIFORM, field_vector(FIELD, FROM_PSI, 0.0))
-        r = self.plan(UNIFORM, self.uniform_target)
+        r = self.plan(UNIFORM, self.uniform_target, press_force=0.2)
         self.assertEqual(r.status, r.OK, r.message)
         self.assertEqual(r.model, 'rod3')
+        self.assertTrue(math.isnan(r.press_field_strength))
+        self.assertTrue(r.message.endswith('; the press is left to ~contact'), r.message)
+        self.assertLessEqual(distance(xyz(r.goal_tip), self.uniform_target), REACH_TOLERANCE)
 
 
 if __name__ == '__main__':

@@ -1,6 +1,7 @@
-/* Reach with currents in the example systems: targets made by the 3-D tips of fields at the clamp (20 mT, spread
- * directions), reached with the advance fixed at 0 and free over 0 to 10 mm, with how often the answer hits and how
- * far the uniform model's own answer lands in the real field.
+/* Reach with currents in the example systems: targets made by the 3-D tips of fields at the clamp (20 mT for the
+ * eight coils, 15 mT for the three, whose limits leave few directions at 20 mT; spread directions), reached with the
+ * advance fixed at 0 and free over 0 to 10 mm, with how often the answer hits and how far the uniform model's own
+ * answer lands in the real field.
  *
  *   bench_rod3_reach [count]     (targets per system, default 12) */
 #include <math.h>
@@ -31,8 +32,8 @@ int main(int argc, char **argv)
   mscr_state3 *st = mscr_state3_alloc(n, np);
   static double times[TARGETS_MAX], misses[TARGETS_MAX];
   const char *names[2] = {"three_coils", "eight_coils"};
-  printf("Reach with currents, default design K=%zu, second order, the clamp at (-15, 3, 0) mm; targets from 20 mT "
-         "at psi 60 to 120 deg, alpha spread:\n",
+  printf("Reach with currents, default design K=%zu, second order, the clamp at (-15, 3, 0) mm; targets from 15 mT "
+         "(three coils) and 20 mT (eight) at psi 60 to 120 deg, alpha spread:\n",
          k);
   for (int sys = 0; sys < 2; sys++) {
     mscr_system *s = bench_example_system(names[sys], 1, "bench_rod3_reach");
@@ -50,7 +51,7 @@ int main(int argc, char **argv)
       for (int t = 0; t < count; t++) {
         double b[3], currents[MSCR_SYSTEM_COILS_MAX];
         const double psi = (60.0 + 60.0 * (t % 4) / 3.0) * M_PI / 180.0, alpha = 2.0 * M_PI * t / count;
-        mscr_space_field_vector(0.02, psi, alpha, b);
+        mscr_space_field_vector(sys == 0 ? 0.015 : 0.02, psi, alpha, b);
         if (mscr_system_currents(s, spec.clamp, b, 0, currents, NULL, NULL, 0) != MSCR_OK) continue;
         mscr_field3_system fs;
         mscr_field3_system_set(&fs, s, spec.clamp, NULL, currents);

@@ -20,6 +20,8 @@ void mscr_rod3_reach_spec_default(mscr_rod3_reach_spec *s, const mscr_material *
 /* The 3-D solves one search may spend: a target that Newton does not reach within them is answered with the nearest
  * tip found (typically 14 to 25 suffice). */
 #define MSCR_ROD3_REACH_SOLVES_MAX 60
+/* Over a range of advances, the first budget of each advance tried. */
+#define MSCR_ROD3_REACH_SOLVES_FIRST 25
 
 /* What one search holds: the advanced rod, its work and states, the field of the current currents. */
 typedef struct {
@@ -32,6 +34,7 @@ typedef struct {
   mscr_field3 f, tf;
   mscr_params pc, pw; /* the ramps' parameters and the warm solves' (a tighter budget); neither judges stability */
   mscr_state3 *best;  /* the nearest state found, with its field */
+  unsigned budget;    /* the 3-D solves it may spend */
   mscr_field3_system best_field;
   size_t n;
   unsigned solves;
@@ -224,7 +227,7 @@ static mscr_status search_b(search *sr, const double target[3], double b[3], dou
       mscr_state3_copy(sr->best, sr->state);
       sr->best_field = sr->field;
     }
-    if (d <= tol || sr->solves > MSCR_ROD3_REACH_SOLVES_MAX) break;
+    if (d <= tol || sr->solves > sr->budget) break;
   }
   /* The nearest ramp state found. */
   mscr_state3_copy(sr->state, sr->best);
@@ -334,7 +337,7 @@ mscr_status mscr_rod3_press(const mscr_rod *rod, const mscr_field3_system *from,
 /* The search at one advance from the clamp field start_field; out's uniform answer (uniform_field_vector) is read for
  * its miss. */
 static mscr_status reach_at(const mscr_rod *rod, const double target[3], const mscr_rod3_reach_spec *s,
-                            const mscr_params *p, double advance, const double start_field[3],
+                            const mscr_params *p, double advance, const double start_field[3], unsigned budget,
                             mscr_rod3_reach_result *out, char *why, size_t why_size)
 {
   mscr_rod *adv = NULL;
@@ -349,6 +352,7 @@ static mscr_status reach_at(const mscr_rod *rod, const double target[3], const m
                .state = mscr_state3_alloc(n, np),
                .trial = mscr_state3_alloc(n, np),
                .best = mscr_state3_alloc(n, np),
+               .budget = budget,
                .n = mscr_system_coil_count(s->system)};
   mscr_state3 *start = mscr_state3_alloc(n, np);
   mscr_scratch *scratch = mscr_scratch_alloc(n);
@@ -482,21 +486,32 @@ mscr_status mscr_rod3_reach(const mscr_rod *rod, const double target[3], const m
   mscr_status st = mscr_space_reach(rod, target, &us, p, &u, why, why_size);
   if (st == MSCR_EINVAL || st == MSCR_EFIELD || st == MSCR_ENOMEM) return st;
   memcpy(out->uniform_field_vector, u.field_vector, sizeof out->uniform_field_vector);
-  st = reach_at(rod, target, s, p, u.advance, u.field_vector, out, why, why_size);
-  if ((st != MSCR_EUNREACHABLE && st != MSCR_ECURRENT) || !(s->space.advance_max > s->space.advance_min)) return st;
-  /* Over a range the uniform model's advance may be one where the 3-D rod cannot reach the target: the range's ends
-   * next, each from the uniform answer at that advance; the best answer stands (reached first, then the nearest). */
-  const double ends[2] = {s->space.advance_min, s->space.advance_max};
-  for (int e = 0; e < 2; e++) {
-    if (ends[e] == u.advance) continue;
-    mscr_space_reach_spec one = us;
-    one.advance_min = one.advance_max = ends[e];
-    mscr_space_reach_result ue;
-    const mscr_status su = mscr_space_reach(rod, target, &one, p, &ue, NULL, 0);
-    if (su == MSCR_EINVAL || su == MSCR_EFIELD || su == MSCR_ENOMEM) continue;
+  const int range = s->space.advance_max > s->space.advance_min;
+  /* Over a range the uniform model's advance may be one where the 3-D rod cannot reach the target: each advance tried
+   * gets a first budget, the uniform model's, then the range's ends (each from the uniform answer at that advance),
+   * and when none reaches, the uniform model's advance again with the whole budget. The best answer stands (reached
+   * first, then the nearest). */
+  st = reach_at(rod, target, s, p, u.advance, u.field_vector,
+                range ? MSCR_ROD3_REACH_SOLVES_FIRST : MSCR_ROD3_REACH_SOLVES_MAX, out, why, why_size);
+  if ((st != MSCR_EUNREACHABLE && st != MSCR_ECURRENT) || !range) return st;
+  const double ends[3] = {s->space.advance_min, s->space.advance_max, u.advance};
+  for (int e = 0; e < 3; e++) {
+    if (e < 2 && ends[e] == u.advance) continue;
+    double start[3];
+    memcpy(start, u.field_vector, sizeof start);
+    if (e < 2) {
+      mscr_space_reach_spec one = us;
+      one.advance_min = one.advance_max = ends[e];
+      mscr_space_reach_result ue;
+      const mscr_status su = mscr_space_reach(rod, target, &one, p, &ue, NULL, 0);
+      if (su == MSCR_EINVAL || su == MSCR_EFIELD || su == MSCR_ENOMEM) continue;
+      memcpy(start, ue.field_vector, sizeof start);
+    }
     mscr_rod3_reach_result other = *out;
     char other_why[256] = "";
-    const mscr_status so = reach_at(rod, target, s, p, ends[e], ue.field_vector, &other, other_why, sizeof other_why);
+    const mscr_status so =
+        reach_at(rod, target, s, p, ends[e], start, e < 2 ? MSCR_ROD3_REACH_SOLVES_FIRST : MSCR_ROD3_REACH_SOLVES_MAX,
+                 &other, other_why, sizeof other_why);
     other.solves += out->solves;
     if (so == MSCR_OK || (so != MSCR_EFIELD && other.distance < out->distance)) {
       *out = other;

@@ -49,8 +49,8 @@ void mscr_field3_system_set(mscr_field3_system *f, const mscr_system *s, const d
  * field would take the rod), and when that ramp lands elsewhere than the warm solves Newton goes on from it. At most
  * 60 3-D solves go to one advance. A start along the clamp's axis is first turned a little toward the target's
  * side (a ramp along the axis would stay on the straight rod's unstable branch past buckling). Over a range of
- * advances, when the 3-D rod does not reach the target at the uniform model's advance, the range's ends are tried, each
- * from the uniform answer there. */
+ * advances each advance tried gets 25 solves first: the uniform model's, then the range's ends (each from the uniform
+ * answer there); when none reaches, the uniform model's advance again with the whole 60. */
 typedef struct {
   const mscr_system *system;   /* the coils (not the ideal system) */
   double clamp[3];             /* [m] the clamp in the system's frame */

@@ -83,9 +83,17 @@ std::string unsafeText(const mscr_rod3_plan& r3, const Snap3& snap)
                 r3.end_tip[0], r3.end_tip[1], r3.end_tip[2], r3.goal_tip[0], r3.goal_tip[1], r3.goal_tip[2]);
 }
 
+// Whether two starts are the same state (a NaN tip angle, the ramp state, equals itself).
+bool sameStart(const mscr_path_start& a, const mscr_path_start& b)
+{
+  const bool tip = a.tip_angle == b.tip_angle || (std::isnan(a.tip_angle) && std::isnan(b.tip_angle));
+  return tip && a.at.field == b.at.field && a.at.field_angle == b.at.field_angle && a.at.azimuth == b.at.azimuth &&
+         a.at.advance == b.at.advance;
+}
+
 }  // namespace
 
-bool planRod3(NodeCore& core, const Plan::Request& request, const geometry_msgs::Point& target, mscr_route route,
+bool planRod3(NodeCore& core, std::unique_lock<std::mutex>& lock, const Plan::Request& request, const geometry_msgs::Point& target, mscr_route route,
               const mscr_path_spec& spec, const mscr_path_start& start, const ClampPlacement& clamp,
               const std_msgs::Header& header, Plan::Response& response, mscr_path_waypoint* end)
 {
@@ -99,9 +107,16 @@ bool planRod3(NodeCore& core, const Plan::Request& request, const geometry_msgs:
   goal.advance_min = goal.advance_max = request.fix_advance ? request.advance : start.at.advance;
   char why[512] = "";
   mscr_rod3_plan* raw = nullptr;
+  lock.unlock();  // the rod and the parameters are read only; the plan's work is its own
   const mscr_status st =
       mscr_rod3_plan_compute(core.rod.get(), &start, &goal, route, &spec, &core.params, &raw, why, sizeof why);
   const Rod3PlanPtr r3(raw);
+  lock.lock();
+  if (!sameStart(core.tracker.start(), start)) {
+    response.status = Plan::Response::SOLVER_FAILED;
+    response.message = "the current state changed while the plan was computed (~field_state or ~execute): plan again";
+    return false;
+  }
   if (!r3 || !r3->plan || (st != MSCR_OK && st != MSCR_EUNSAFE)) {
     response.status = serviceStatus(st == MSCR_OK ? MSCR_EINVAL : st);
     response.message = format("no path to (%g, %g, %g) m in the coils' field: %s", target.x, target.y, target.z,

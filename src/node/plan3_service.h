@@ -7,6 +7,8 @@
 #ifndef MSCR_PLANNER_NODE_PLAN3_SERVICE_H
 #define MSCR_PLANNER_NODE_PLAN3_SERVICE_H
 
+#include <mutex>
+
 #include <geometry_msgs/Point.h>
 #include <std_msgs/Header.h>
 
@@ -21,11 +23,13 @@ class NodeCore;
 
 // Plan with the 3-D rule from start to the target [m] (in frame_id, checked by the caller) on route, with spec (the
 // node's, its system and clamp set from clamp), at one advance: request's fixed advance when given, else the start's.
-// Call with the core's mutex held. Fills the reply's plan fields (status, message, route, verdicts, trajectory,
+// Call with lock holding the core's mutex: it is released while the core plans (seconds with eight coils, so that the
+// other services and ~field_state are served meanwhile) and held again on return; a current state changed meanwhile
+// (~field_state, ~execute) makes the plan stale: SOLVER_FAILED, nothing published, plan again. Fills the reply's plan fields (status, message, route, verdicts, trajectory,
 // tracks, goal, snap, model, uniform_safe, uniform_goal_tip, routes_3d) but start, start_tip_angle and
 // target_in_frame, shows the plan on the markers, and returns true when the plan is safe in 3-D: then *end is the
 // chosen route's last waypoint (its point and the uniform model's tip angle), for the current state.
-bool planRod3(NodeCore& core, const Plan::Request& request, const geometry_msgs::Point& target, mscr_route route,
+bool planRod3(NodeCore& core, std::unique_lock<std::mutex>& lock, const Plan::Request& request, const geometry_msgs::Point& target, mscr_route route,
               const mscr_path_spec& spec, const mscr_path_start& start, const ClampPlacement& clamp,
               const std_msgs::Header& header, Plan::Response& response, mscr_path_waypoint* end);
 

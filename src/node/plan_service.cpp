@@ -1,5 +1,6 @@
 #include <cmath>
 #include <cstring>
+#include <mutex>
 
 #include "converter.h"
 #include "format.h"
@@ -80,7 +81,7 @@ bool PlanService::servePlan(Plan::Request& request, Plan::Response& response)
       return;
     }
 
-    std::lock_guard<std::mutex> lock(core_.mutex);
+    std::unique_lock<std::mutex> lock(core_.mutex);
     mscr_path_spec spec = core_.tracker.spec();
     if (!core_.system->ideal()) {
       spec.system = &core_.system->system();
@@ -93,9 +94,9 @@ bool PlanService::servePlan(Plan::Request& request, Plan::Response& response)
     response.start_tip_angle = core_.tracker.tipAngle();
     const mscr_path_start start = core_.tracker.start();
     if (core_.rod3) {
-      // A system of coils with ~uniform_model false: the 3-D rule (plan3_service.h).
+      // A system of coils with ~uniform_model false: the 3-D rule (plan3_service.h), computed without the mutex.
       mscr_path_waypoint end;
-      if (planRod3(core_, request, target, route, spec, start, clamp, h, response, &end))
+      if (planRod3(core_, lock, request, target, route, spec, start, clamp, h, response, &end))
         commitPlan(request, response, end);
       return;
     }

@@ -13,6 +13,8 @@ routes each followed in 3-D in the coils' real field with the full Hessian's ver
   low-field is chosen, safe in 3-D; its last currents put the tool's 3-D rod on the reply's goal and arrival tips,
   and the tool's uniform model on uniform_goal_tip. ~field_trajectory carries the chosen route's trajectory. With
   ~uniform_model true the node plans with the uniform model alone (model "uniform").
+- The core plans without the node's mutex: a ~predict during the 8-coil plan is answered before it, and a
+  ~field_state taken meanwhile makes the plan stale (SOLVER_FAILED, nothing published).
 - An unsafe plan publishes nothing and leaves the current state. An advance change (the 3-D follow does not move the
   shaft), a bad route and a target that is not finite are INVALID_REQUEST, and the node keeps serving; a press force
   is left to ~contact (press_field_strength NaN).
@@ -31,7 +33,7 @@ import rostest
 import tf2_ros
 from geometry_msgs.msg import TransformStamped
 from mscr_planner.msg import FieldCommand, FieldTrajectory
-from mscr_planner.srv import Plan, PlanRequest
+from mscr_planner.srv import Plan, PlanRequest, Predict
 
 PKG = 'mscr_planner'
 UNIFORM = '/mscr_planner_plan3_uniform'  # the exactly uniform system, advances up to 1 cm
@@ -273,6 +275,34 @@ class Plan3Node(unittest.TestCase):
         self.assertLessEqual(distance(xyz(r.uniform_goal_tip), shape['uniform_tip_m']), TOOL_TOLERANCE)
         self.assertGreater(distance(xyz(r.goal_tip), xyz(r.uniform_goal_tip)), 1e-3)
         self.check_published(EIGHT, r)
+
+    def test_3b_eight_coils_served_meanwhile(self):
+        """The core plans without the node's mutex: a ~predict made while the 8-coil turn is planned (seconds) is
+        answered before it; a ~field_state taken meanwhile makes the plan stale, refused with nothing published."""
+        self.start_at(EIGHT, field_vector(FIELD, FROM_PSI, EIGHT_ALPHA))
+        done = {}
+
+        def plan():
+            done['reply'] = self.plan(EIGHT, self.eight_target)
+            done['at'] = time.time()
+        thread = threading.Thread(target=plan)
+        thread.start()
+        time.sleep(0.3)
+        p = rospy.ServiceProxy(EIGHT + '/predict', Predict)(field_strength=0.01, field_angle=1.0)
+        predicted = time.time()
+        self.assertEqual(p.status, p.OK, p.message)
+        # Meanwhile the field controller reports another state.
+        other = FieldCommand()
+        other.field.x, other.field.y, other.field.z = field_vector(FIELD, math.radians(100.0), EIGHT_ALPHA)
+        trajectories = self.trajectories[EIGHT].count()
+        self.field_state[EIGHT].publish(other)
+        thread.join(120.0)
+        self.assertLess(predicted, done['at'], '~predict waited for the plan')
+        r = done['reply']
+        self.assertEqual(r.status, r.SOLVER_FAILED, r.message)
+        self.assertIn('the current state changed while the plan was computed', r.message)
+        time.sleep(0.3)
+        self.assertEqual(self.trajectories[EIGHT].count(), trajectories)
 
     def test_4_eight_coils_uniform_model(self):
         self.start_at(EIGHT_UNIFORM, field_vector(FIELD, FROM_PSI, EIGHT_ALPHA))

@@ -93,9 +93,10 @@ bool sameStart(const mscr_path_start& a, const mscr_path_start& b)
 
 }  // namespace
 
-bool planRod3(NodeCore& core, std::unique_lock<std::mutex>& lock, const Plan::Request& request, const geometry_msgs::Point& target, mscr_route route,
-              const mscr_path_spec& spec, const mscr_path_start& start, const ClampPlacement& clamp,
-              const std_msgs::Header& header, Plan::Response& response, mscr_path_waypoint* end)
+bool planRod3(NodeCore& core, std::unique_lock<std::mutex>& lock, const Plan::Request& request,
+              const geometry_msgs::Point& target, mscr_route route, const mscr_path_spec& spec,
+              const mscr_path_start& start, const ClampPlacement& clamp, const std_msgs::Header& header,
+              Plan::Response& response, mscr_path_waypoint* end)
 {
   // The 3-D follow does not move the shaft: the goal at the start's advance unless one is fixed (then the core
   // refuses any other, in its own words).
@@ -112,15 +113,15 @@ bool planRod3(NodeCore& core, std::unique_lock<std::mutex>& lock, const Plan::Re
       mscr_rod3_plan_compute(core.rod.get(), &start, &goal, route, &spec, &core.params, &raw, why, sizeof why);
   const Rod3PlanPtr r3(raw);
   lock.lock();
-  if (!sameStart(core.tracker.start(), start)) {
-    response.status = Plan::Response::SOLVER_FAILED;
-    response.message = "the current state changed while the plan was computed (~field_state or ~execute): plan again";
-    return false;
-  }
   if (!r3 || !r3->plan || (st != MSCR_OK && st != MSCR_EUNSAFE)) {
     response.status = serviceStatus(st == MSCR_OK ? MSCR_EINVAL : st);
     response.message = format("no path to (%g, %g, %g) m in the coils' field: %s", target.x, target.y, target.z,
                               why[0] ? why : mscr_strerror(st));
+    return false;
+  }
+  if (!sameStart(core.tracker.start(), start)) {
+    response.status = Plan::Response::SOLVER_FAILED;
+    response.message = "the current state changed while the plan was computed (~field_state or ~execute): plan again";
     return false;
   }
   const mscr_path_plan& plan = *r3->plan;

@@ -25,13 +25,15 @@ class NodeCore;
 // node's, its system and clamp set from clamp), at one advance: request's fixed advance when given, else the start's.
 // Call with lock holding the core's mutex: it is released while the core plans (seconds with eight coils, so that the
 // other services and ~field_state are served meanwhile) and held again on return; a current state changed meanwhile
-// (~field_state, ~execute) makes the plan stale: SOLVER_FAILED, nothing published, plan again. Fills the reply's plan fields (status, message, route, verdicts, trajectory,
+// (~field_state, ~execute) makes a plan stale: SOLVER_FAILED, nothing published, plan again (a refusal keeps its own
+// status). Fills the reply's plan fields (status, message, route, verdicts, trajectory,
 // tracks, goal, snap, model, uniform_safe, uniform_goal_tip, routes_3d) but start, start_tip_angle and
 // target_in_frame, shows the plan on the markers, and returns true when the plan is safe in 3-D: then *end is the
 // chosen route's last waypoint (its point and the uniform model's tip angle), for the current state.
-bool planRod3(NodeCore& core, std::unique_lock<std::mutex>& lock, const Plan::Request& request, const geometry_msgs::Point& target, mscr_route route,
-              const mscr_path_spec& spec, const mscr_path_start& start, const ClampPlacement& clamp,
-              const std_msgs::Header& header, Plan::Response& response, mscr_path_waypoint* end);
+bool planRod3(NodeCore& core, std::unique_lock<std::mutex>& lock, const Plan::Request& request,
+              const geometry_msgs::Point& target, mscr_route route, const mscr_path_spec& spec,
+              const mscr_path_start& start, const ClampPlacement& clamp, const std_msgs::Header& header,
+              Plan::Response& response, mscr_path_waypoint* end);
 
 }  // namespace mscr_planner
 

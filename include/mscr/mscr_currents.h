@@ -172,13 +172,14 @@ mscr_status mscr_rod3_follow_track(const mscr_rod *rod, const mscr_field3_system
  * the waypoints' count), to place the 3-D snap. The 3-D start is the ramp state of the start's currents (the start's
  * tip angle is the planar planner's only). */
 typedef struct {
-  mscr_route route; /* the route followed (never auto) */
-  int planar_safe;  /* the uniform model's verdict of it */
-  int safe;         /* stable in 3-D all along and arrived */
-  int arrived;      /* its 3-D end within arrival_tol of the goal's 3-D ramp state */
-  double duration;  /* [s] the plan's */
-  double snap_time; /* [s] with track.snapped: when, the time linear in the leg's fraction between its waypoints'
-                      (past the last waypoint at the rate from it to the uniform snap) */
+  mscr_route route;     /* the route followed (never auto) */
+  int planar_safe;      /* the uniform model's verdict of it */
+  int safe;             /* stable in 3-D all along and arrived */
+  int arrived;          /* its 3-D end within arrival_tol of the goal's 3-D ramp state */
+  double duration;      /* [s] the plan's */
+  double snap_time;     /* [s] with track.snapped: when, the time linear in the leg's fraction between its waypoints'
+                          (past the last waypoint at the rate from it to the uniform snap) */
+  double snap_field[3]; /* [T] with track.snapped: the field at the clamp there (clamp frame), linear along the leg */
   mscr_rod3_track_result track;
 } mscr_rod3_route;
 

@@ -21,10 +21,8 @@ struct Rod3PlanDeleter {
 };
 using Rod3PlanPtr = std::unique_ptr<mscr_rod3_plan, Rod3PlanDeleter>;
 
-// Where the 3-D rod lost stability on the chosen route, in the reply's terms: the core's leg k goes from waypoint
-// k - 1 to k (0 is the ramp to the first waypoint, n the leg past the last waypoint of a track that snaps in the
-// uniform model, through the uniform snap's field and a tenth of its size beyond: plan_currents.c). The currents are
-// linear along a leg and the backward model at the clamp is linear, so the field at the clamp is too.
+// Where the 3-D rod lost stability on the chosen route, in the reply's terms: the core's time and field at the clamp
+// of its snap (mscr_rod3_route.snap_time and snap_field).
 struct Snap3 {
   bool snapped = false;
   bool fold = false;
@@ -36,35 +34,12 @@ Snap3 snap3(const mscr_rod3_plan& r3)
 {
   Snap3 out;
   const mscr_rod3_route& r = r3.routes[r3.chosen];
-  const mscr_path_track& t = *r3.plan->track;
-  const size_t n = t.n_waypoints, k = r.track.snap_leg;
+  const size_t n = r3.plan->track->n_waypoints, k = r.track.snap_leg;
   if (!r.track.snapped || r.track.reached == 0 || k == 0 || n == 0) return out;
   out.snapped = true;
   out.fold = r.track.fold != 0;
-  const double s = r.track.snap_fraction;
-  const mscr_path_waypoint& from = t.waypoints[k - 1];
-  if (k < n) {
-    const mscr_path_waypoint& to = t.waypoints[k];
-    out.time = from.time + s * (to.time - from.time);
-    for (int a = 0; a < 3; ++a) out.field[a] = from.field_vector[a] + s * (to.field_vector[a] - from.field_vector[a]);
-    return out;
-  }
-  // Past the last waypoint: towards the uniform snap's field and a tenth of its size beyond, at the rate the track
-  // went from its last waypoint to the uniform snap.
-  const double* at_snap = t.snap.field_vector;
-  double dir[3], dn = 0.0, size = 0.0, end[3];
-  for (int a = 0; a < 3; ++a) {
-    dir[a] = at_snap[a] - from.field_vector[a];
-    dn += dir[a] * dir[a];
-    size += at_snap[a] * at_snap[a];
-  }
-  dn = std::sqrt(dn);
-  size = std::sqrt(size);
-  for (int a = 0; a < 3; ++a) end[a] = at_snap[a] + (dn > 0.0 ? 0.1 * size * dir[a] / dn : 0.0);
-  const double to_snap = t.snap.time - from.time;
-  const double span = dn > 0.0 ? to_snap * (dn + 0.1 * size) / dn : to_snap;
-  out.time = from.time + s * span;
-  for (int a = 0; a < 3; ++a) out.field[a] = from.field_vector[a] + s * (end[a] - from.field_vector[a]);
+  out.time = r.snap_time;
+  for (int a = 0; a < 3; ++a) out.field[a] = r.snap_field[a];
   return out;
 }
 

@@ -22,12 +22,13 @@
 
 /* The verdict's tolerances. The rotation about the clamp's axis, m_j = R_j^T e_x - e_x per link, is taken as an exact
  * symmetry when its largest component exceeds MODE_MIN (the straight rod has none) and |H m| is within MODE_TOL of
- * the largest diagonal entry of H times |m| (the field's departure from the axis, or the solve's residual, leaves it
- * at rounding; a field off the axis by a thousandth of a degree leaves far more). A constraint whose part beyond the
+ * the largest diagonal entry of H times |m| (the neutral states of the tests measure at most 1.6e-12, the others at
+ * least 2e-4; the window it leaves past the axis, where a state about to swing round it is still called stable, is
+ * some 1e-7 rad of the field's direction). A constraint whose part beyond the
  * previous ones is below RANK_TOL of its size is dependent on them (the straight pinned rod cannot move its tip along
  * the axis to first order). */
 #define MODE_MIN 1e-8
-#define MODE_TOL 1e-8
+#define MODE_TOL 1e-10
 #define RANK_TOL 1e-12
 
 size_t mscr_rod3_links(const mscr_rod *rod, long *link)

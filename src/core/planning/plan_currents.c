@@ -49,9 +49,17 @@ static mscr_status follow(const mscr_rod *rod, const mscr_path_plan *plan, const
   r->snap_time = NAN;
   if (r->track.snapped) {
     const size_t k = r->track.snap_leg;
-    r->snap_time =
-        k == 0 ? t->waypoints[0].time
-               : t->waypoints[k - 1].time + r->track.snap_fraction * (t->waypoints[k].time - t->waypoints[k - 1].time);
+    const double f = r->track.snap_fraction;
+    if (k == 0) {
+      r->snap_time = t->waypoints[0].time;
+      for (int a = 0; a < 3; a++)
+        r->snap_field[a] = f * t->waypoints[0].field_vector[a];
+    } else {
+      const mscr_path_waypoint *a0 = &t->waypoints[k - 1], *a1 = &t->waypoints[k < n ? k : n - 1];
+      r->snap_time = a0->time + f * (a1->time - a0->time);
+      for (int a = 0; a < 3; a++)
+        r->snap_field[a] = a0->field_vector[a] + f * (a1->field_vector[a] - a0->field_vector[a]);
+    }
   }
   if (st == MSCR_OK && t->snap.kind != MSCR_SNAP_NONE && n > 0) {
     /* The uniform model's track ends before its snap: on in 3-D along the route's last direction, through the
@@ -89,6 +97,8 @@ static mscr_status follow(const mscr_rod *rod, const mscr_path_plan *plan, const
         const double to_snap = t->snap.time - t->waypoints[n - 1].time;
         r->snap_time =
             t->waypoints[n - 1].time + leg.snap_fraction * (dn > 0.0 ? to_snap * (dn + 0.1 * size) / dn : to_snap);
+        for (int a = 0; a < 3; a++)
+          r->snap_field[a] = last[a] + leg.snap_fraction * (b[a] - last[a]);
       } else if (sl == MSCR_EFIELD) {
         return mscr_why(sl, why, why_size, "the field is not defined on the rod past the uniform model's snap");
       }

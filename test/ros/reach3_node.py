@@ -159,7 +159,9 @@ class Reach3Node(unittest.TestCase):
             for service in ('reach', 'contact'):
                 rospy.wait_for_service(node + '/' + service, timeout=STARTUP_TIMEOUT)
         deadline = time.time() + STARTUP_TIMEOUT
-        for c in list(cls.commands.values()) + list(cls.currents.values()):
+        # The ideal system advertises no ~coil_currents: its subscriber has no publisher to wait for.
+        waited = list(cls.commands.values()) + [c for n, c in cls.currents.items() if n != IDEAL]
+        for c in waited:
             while c.sub.get_num_connections() < 1 and time.time() < deadline:
                 time.sleep(0.05)
         cls.known_currents, cls.known = cls.made_by(KNOWN_FIELD, CALIBRATION)
@@ -335,8 +337,11 @@ class Reach3Node(unittest.TestCase):
 
     def test_4_refusals_keep_serving(self):
         # The 3-coil example's limits fall short of the force at this clamp: CURRENT_LIMIT, nothing commanded.
+        before = self.commands[ROD3].count()
         r = self.reach(ROD3)
         self.assertTrue(r.success, r.message)
+        # The answer's own command first (it may come after the reply), then nothing more from the refusals.
+        self.assertIsNotNone(self.commands[ROD3].wait_beyond(before, 5.0), 'the reach commanded no field')
         commands = self.commands[ROD3].count()
         c = self.contact(ROD3, force=FORCE, from_last_reach=True)
         self.assertFalse(c.success)

@@ -822,8 +822,10 @@ static void test_gradient_field(void)
   for (size_t sc = 0; sc < 2; sc++) {
     mscr_params p;
     char name[128];
-    mscr_rod *optimum = rod_of(OPTIMUM, 20, schemes[sc], &p);
-    snprintf(name, sizeof name, "default design K 20, %s", mscr_scheme_name(schemes[sc]));
+    /* K = 10 throughout: the brute force's Hessian costs (3K)^2 energies, and the comparison means as much at K = 10
+     * as at 20 (the design's ten voxels, its rigid magnets and voxel jumps, are all there). */
+    mscr_rod *optimum = rod_of(OPTIMUM, 10, schemes[sc], &p);
+    snprintf(name, sizeof name, "default design K 10, %s", mscr_scheme_name(schemes[sc]));
     compare_brute(name, optimum, &fa, 1.5);
     mscr_rod *uniform = rod_of(UNIFORM, 10, schemes[sc], &p);
     snprintf(name, sizeof name, "uniform rod K 10, %s", mscr_scheme_name(schemes[sc]));

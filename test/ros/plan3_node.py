@@ -30,6 +30,7 @@ import unittest
 import roslib.packages
 import rospy
 import rostest
+from collected import Collected
 import tf2_ros
 from geometry_msgs.msg import TransformStamped
 from mscr_planner.msg import FieldCommand, FieldTrajectory
@@ -84,34 +85,6 @@ def verdicts(line):
     uniform, rod3 = rest.split(', ')
     assert uniform.startswith('uniform ') and rod3.startswith('3-D '), line
     return route, uniform == 'uniform safe', rod3 == '3-D safe'
-
-
-class Collected(object):
-    """The messages of a topic as they come."""
-
-    def __init__(self, topic, kind):
-        self.lock = threading.Lock()
-        self.messages = []
-        self.sub = rospy.Subscriber(topic, kind, self.take, queue_size=100)
-
-    def take(self, msg):
-        with self.lock:
-            self.messages.append(msg)
-
-    def count(self):
-        with self.lock:
-            return len(self.messages)
-
-    def wait_for(self, accept, timeout, start=0):
-        """The newest message after the first start ones that accept takes, or None after timeout."""
-        deadline = time.time() + timeout
-        while time.time() < deadline:
-            with self.lock:
-                for m in reversed(self.messages[start:]):
-                    if accept(m):
-                        return m
-            time.sleep(0.02)
-        return None
 
 
 class Plan3Node(unittest.TestCase):
@@ -171,7 +144,7 @@ class Plan3Node(unittest.TestCase):
         command.field.x, command.field.y, command.field.z = b
         seen = self.states[node].count()
         self.field_state[node].publish(command)
-        state = self.states[node].wait_for(lambda m: distance(xyz(m.field), b) <= 1e-12, MESSAGE_TIMEOUT, seen)
+        state = self.states[node].wait_for(seen, lambda m: distance(xyz(m.field), b) <= 1e-12, MESSAGE_TIMEOUT, newest=True)
         self.assertIsNotNone(state, node + ': ~field_state not taken')
 
     def plan(self, node, target, route='', **kwargs):
@@ -190,7 +163,7 @@ class Plan3Node(unittest.TestCase):
             return len(m.waypoints) == len(r.trajectory.waypoints) and all(
                 xyz(a.field) == xyz(b.field) and list(a.currents) == list(b.currents)
                 for a, b in zip(m.waypoints, r.trajectory.waypoints))
-        self.assertIsNotNone(self.trajectories[node].wait_for(same, MESSAGE_TIMEOUT),
+        self.assertIsNotNone(self.trajectories[node].wait_for(0, same, MESSAGE_TIMEOUT, newest=True),
                              node + ': the reply\'s trajectory was not published')
 
     def test_1_uniform_system_turn(self):

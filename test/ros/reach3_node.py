@@ -15,13 +15,13 @@ import math
 import os
 import subprocess
 import sys
-import threading
 import time
 import unittest
 
 import roslib.packages
 import rospy
 import rostest
+from collected import Collected
 import tf2_ros
 from geometry_msgs.msg import TransformStamped
 from mscr_planner.msg import CoilCurrents, FieldCommand
@@ -98,37 +98,6 @@ def distance(p, q):
 
 def xyz(point):
     return (point.x, point.y, point.z)
-
-
-class Collected(object):
-    """The messages of a topic as they come."""
-
-    def __init__(self, topic, kind):
-        self.lock = threading.Lock()
-        self.messages = []
-        self.sub = rospy.Subscriber(topic, kind, self.take, queue_size=100)
-
-    def take(self, msg):
-        with self.lock:
-            self.messages.append(msg)
-
-    def count(self):
-        with self.lock:
-            return len(self.messages)
-
-    def wait_beyond(self, start, timeout):
-        return self.wait_for(start, lambda m: True, timeout)
-
-    def wait_for(self, start, accept, timeout):
-        """The first message after the first start ones that accept takes, or None after timeout."""
-        deadline = time.time() + timeout
-        while time.time() < deadline:
-            with self.lock:
-                for m in self.messages[start:]:
-                    if accept(m):
-                        return m
-            time.sleep(0.02)
-        return None
 
 
 class Reach3Node(unittest.TestCase):

@@ -14,7 +14,6 @@ import math
 import os
 import subprocess
 import sys
-import threading
 import time
 import unittest
 
@@ -22,6 +21,7 @@ import roslib.packages
 import rosgraph
 import rospy
 import rostest
+from collected import Collected
 import tf2_ros
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from geometry_msgs.msg import TransformStamped
@@ -65,35 +65,6 @@ def quaternion(roll, pitch, yaw):
     cy, sy = math.cos(0.5 * yaw), math.sin(0.5 * yaw)
     return (sr * cp * cy - cr * sp * sy, cr * sp * cy + sr * cp * sy, cr * cp * sy - sr * sp * cy,
             cr * cp * cy + sr * sp * sy)
-
-
-class Collected(object):
-    """The messages of a topic as they come, with a filter."""
-
-    def __init__(self, topic, kind):
-        self.lock = threading.Lock()
-        self.messages = []
-        self.sub = rospy.Subscriber(topic, kind, self.take, queue_size=100)
-
-    def take(self, msg):
-        with self.lock:
-            self.messages.append(msg)
-
-    def count(self):
-        with self.lock:
-            return len(self.messages)
-
-    def wait_for(self, start, accept, timeout):
-        """The first message after the first start ones that accept takes, or None after timeout."""
-        deadline = time.time() + timeout
-        while True:
-            with self.lock:
-                for m in self.messages[start:]:
-                    if accept(m):
-                        return m
-            if time.time() >= deadline:
-                return None
-            time.sleep(0.02)
 
 
 def status_name(node):
@@ -170,7 +141,7 @@ class UniformNode(unittest.TestCase):
         """The FieldCommand after the first commands ones, and its status among the diagnostics after the first
         diagnostics ones."""
         name = status_name(node)
-        command = self.commands[node].wait_for(commands, lambda m: True, MESSAGE_TIMEOUT)
+        command = self.commands[node].wait_beyond(commands, MESSAGE_TIMEOUT)
         self.assertIsNotNone(command, node + ': no FieldCommand')
         array = self.diagnostics.wait_for(
             diagnostics, lambda a: any(s.name == name for s in a.status) and a.header.stamp == command.header.stamp,
@@ -287,7 +258,7 @@ class UniformNode(unittest.TestCase):
         diagnostics, commands = self.diagnostics.count(), self.commands[EIGHT].count()
         c = rospy.ServiceProxy(EIGHT + '/contact', Contact)(force=0.1, from_last_reach=True)
         if not c.success:
-            self.assertIsNone(self.commands[EIGHT].wait_for(commands, lambda m: True, QUIET_TIME))
+            self.assertIsNone(self.commands[EIGHT].wait_beyond(commands, QUIET_TIME))
             self.assertIsNone(self.diagnostics.wait_for(
                 diagnostics, lambda a: any(s.name == status_name(EIGHT) for s in a.status), 0.0))
             self.skipTest('~contact refused: ' + c.message)

@@ -23,6 +23,8 @@ from mscr_planner.msg import (CoilCurrents, ExecuteFieldTrajectoryAction, Execut
                               ExecuteFieldTrajectoryResult, FieldCommand, FieldTrajectory, FieldWaypoint)
 from mscr_planner.srv import Plan, PlanRequest, Reach, ReachRequest
 
+from goal_wait import wait_done
+
 PKG = 'mscr_planner'
 NODE = '/mscr_planner'
 COILS = '/coils/mscr_planner'  # the node on the 8-coil example system, its frame coil_base
@@ -156,7 +158,7 @@ class Execute(unittest.TestCase):
     def run_goal(self, goal, client=None):
         client = client or self.client
         client.send_goal(goal)
-        self.assertTrue(client.wait_for_result(rospy.Duration(RESULT_TIMEOUT)), 'no result')
+        self.assertTrue(wait_done(client, RESULT_TIMEOUT), 'no result')
         return client.get_state(), client.get_result()
 
     def refused(self, trajectory, words, **tolerances):
@@ -299,7 +301,7 @@ class Execute(unittest.TestCase):
         self.wait_feedback(start, 0.8)
         cancelled = rospy.Time.now()
         self.client.cancel_goal()
-        self.assertTrue(self.client.wait_for_result(rospy.Duration(RESULT_TIMEOUT)))
+        self.assertTrue(wait_done(self.client, RESULT_TIMEOUT))
         self.assertEqual(self.client.get_state(), GoalStatus.PREEMPTED)
         result = self.client.get_result()
         self.assertEqual(result.error_code, ExecuteFieldTrajectoryResult.SUCCESSFUL)
@@ -336,8 +338,8 @@ class Execute(unittest.TestCase):
         self.client.send_goal(self.goal(first))
         self.wait_feedback(start, end + 0.3)  # holding at the end of the first
         self.other.send_goal(self.goal(second))
-        self.assertTrue(self.other.wait_for_result(rospy.Duration(RESULT_TIMEOUT)))
-        self.assertTrue(self.client.wait_for_result(rospy.Duration(RESULT_TIMEOUT)))
+        self.assertTrue(wait_done(self.other, RESULT_TIMEOUT))
+        self.assertTrue(wait_done(self.client, RESULT_TIMEOUT))
         self.assertEqual(self.client.get_state(), GoalStatus.PREEMPTED, self.client.get_result().message)
         self.assertEqual(self.other.get_state(), GoalStatus.SUCCEEDED, self.other.get_result().message)
         time.sleep(0.2)
@@ -371,7 +373,7 @@ class Execute(unittest.TestCase):
         r.target.point.x, r.target.point.y = 0.0192, 0.0212
         reached = self.reach_srv(r)
         self.assertTrue(reached.success, reached.message)
-        self.assertTrue(self.client.wait_for_result(rospy.Duration(RESULT_TIMEOUT)))
+        self.assertTrue(wait_done(self.client, RESULT_TIMEOUT))
         self.assertEqual(self.client.get_state(), GoalStatus.PREEMPTED)
         self.assertIn('single command', self.client.get_result().message)
         time.sleep(0.3)
@@ -504,7 +506,7 @@ class Execute(unittest.TestCase):
         self.assertTrue(answer.success, answer.message)
         start = rospy.Time.now()
         client.send_goal(self.goal(answer.trajectory))
-        self.assertTrue(client.wait_for_result(rospy.Duration(RESULT_TIMEOUT)))
+        self.assertTrue(wait_done(client, RESULT_TIMEOUT))
         self.assertEqual(client.get_state(), GoalStatus.SUCCEEDED, client.get_result().message)
         time.sleep(0.3)
         streamed = commands.since(start)
@@ -531,7 +533,7 @@ class Execute(unittest.TestCase):
             math.acos(end.field.y / math.sqrt(end.field.x ** 2 + end.field.y ** 2 + end.field.z ** 2)) / (math.pi / 4)))
         ramp.waypoints = [first, last]
         client.send_goal(self.goal(ramp))
-        self.assertTrue(client.wait_for_result(rospy.Duration(RESULT_TIMEOUT)))
+        self.assertTrue(wait_done(client, RESULT_TIMEOUT))
         result = client.get_result()
         self.assertEqual(result.error_code, ExecuteFieldTrajectoryResult.INVALID_GOAL, result.message)
         self.assertIn('current limits', result.message)

@@ -20,6 +20,8 @@ from geometry_msgs.msg import PointStamped
 from mscr_planner.msg import ModelEstimate, ReachTargetAction, ReachTargetGoal, ReachTargetResult
 from mscr_planner.srv import Predict
 
+from goal_wait import wait_done
+
 PKG = 'mscr_planner'
 FRAME = 'mscr_base'
 TOLERANCE = 2e-4  # [m] the goal for the worst case
@@ -55,7 +57,7 @@ class Loop(unittest.TestCase):
     def send(self, client, g, wait=60.0):
         feedback = []
         client.send_goal(g, feedback_cb=feedback.append)
-        self.assertTrue(client.wait_for_result(rospy.Duration(wait)), 'no result')
+        self.assertTrue(wait_done(client, wait), 'no result')
         result = client.get_result()
         # The feedback and the result come on topics of their own: the last feedback may come just after the result.
         deadline = time.time() + 1.0
@@ -127,7 +129,7 @@ class Loop(unittest.TestCase):
         self.client.send_goal(goal(far.tip.x, far.tip.y, far.tip.z))
         time.sleep(0.3)
         self.client.cancel_goal()
-        self.assertTrue(self.client.wait_for_result(rospy.Duration(10.0)), 'no result after the cancel')
+        self.assertTrue(wait_done(self.client, 10.0), 'no result after the cancel')
         result = self.client.get_result()
         self.assertEqual(result.status, ReachTargetResult.PREEMPTED, result.message)
         self.assertEqual(self.client.get_state(), actionlib.GoalStatus.PREEMPTED)

@@ -151,6 +151,7 @@ def main():
         # An action client that starts now: ~execute's topics (actionlib's own) were registered again too, and the
         # field just reported, the commanded state, is executed as a trajectory of one waypoint.
         import actionlib
+        from goal_wait import wait_done
         from actionlib_msgs.msg import GoalStatus
         from mscr_planner.msg import ExecuteFieldTrajectoryAction, ExecuteFieldTrajectoryGoal, FieldWaypoint
         client = actionlib.SimpleActionClient(service('execute'), ExecuteFieldTrajectoryAction)
@@ -160,7 +161,7 @@ def main():
         goal = ExecuteFieldTrajectoryGoal()
         goal.trajectory.waypoints = [waypoint]
         client.send_goal(goal)
-        assert client.wait_for_result(rospy.Duration(BUDGET)), 'no result of ~execute after the restart'
+        assert wait_done(client, BUDGET), 'no result of ~execute after the restart'
         assert client.get_state() == GoalStatus.SUCCEEDED, client.get_result().message
         executed_s = time.time() - restarted
 

@@ -88,10 +88,11 @@ typedef struct {
 
 /* MSCR_OK when reachable (and pressable with a press force); MSCR_EUNREACHABLE with the nearest tip found (the
  * uniform model's status when it finds no answer); MSCR_ECURRENT when the currents the target needs break a limit, or
- * its field at the clamp is above space.reach.max_field (the nearest tip within them); MSCR_EUNATTAINABLE when
- * reachable but no rise within the limits presses with the force; MSCR_EFIELD when the field is undefined on the rod;
- * MSCR_EINVAL with a sentence for the ideal system, a non-finite target or clamp, or what mscr_space_reach refuses.
- * Allocates its work. */
+ * its field at the clamp is above space.reach.max_field (the nearest tip within them), but MSCR_EUNREACHABLE when the
+ * uniform model reaches the target with no field up to space.reach.max_field, as the planar reach calls a target
+ * beyond max_field; MSCR_EUNATTAINABLE when reachable but no rise within the limits presses with the force;
+ * MSCR_EFIELD when the field is undefined on the rod; MSCR_EINVAL with a sentence for the ideal system, a non-finite
+ * target or clamp, or what mscr_space_reach refuses. Allocates its work. */
 mscr_status mscr_rod3_reach(const mscr_rod *rod, const double target[3], const mscr_rod3_reach_spec *s,
                             const mscr_params *p, mscr_rod3_reach_result *result, char *why, size_t why_size);
 

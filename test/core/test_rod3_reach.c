@@ -2,7 +2,7 @@
  * for three coils the answer is unique, so the currents come back to what the target's precision allows; for eight
  * coils the answer's currents are the least-norm currents of its field at the clamp (the documented rule) and its
  * tip lands on the target in a fresh 3-D solve. A target that only currents beyond the limits reach is refused with
- * MSCR_ECURRENT and a tip within them. A press returns currents that are the answer's scaled, whose fresh contact
+ * MSCR_ECURRENT and a tip within them; one beyond max_field, or beyond the rod's length, with MSCR_EUNREACHABLE. A press returns currents that are the answer's scaled, whose fresh contact
  * solve presses with the force asked. The uniform model's tip and error are those of a planar solve of the answer's
  * field at the clamp. The ideal system and bad targets are refused. */
 #include <math.h>
@@ -153,12 +153,16 @@ static void check_round_trip(fixture *fx, const char *name, const mscr_material 
     top = fmax(top, fabs(r.press_currents[k]) / mscr_system_max_current(s, k));
   CHECK_NEAR(top, 1.0, 1e-12);
 
-  /* A max_field below the answer's field at the clamp: the planner's field limit, as beyond the coils. */
+  /* A max_field below the answer's field at the clamp: unreachable within the field limit, as the uniform model
+   * (and the planar reach) call a target beyond max_field; the nearest tip within it. */
   spec.space.press_force = 0.0;
   spec.space.reach.max_field = 0.6 * strength;
-  CHECK_STATUS(mscr_rod3_reach(fx->rod, target, &spec, &fx->p, &r, why, sizeof why), MSCR_ECURRENT);
-  CHECK(!r.reachable && sqrt(r.field_vector[0] * r.field_vector[0] + r.field_vector[1] * r.field_vector[1] +
-                             r.field_vector[2] * r.field_vector[2]) <= 0.6 * strength * (1.0 + 1e-9));
+  mscr_space_reach_result u;
+  CHECK_STATUS(mscr_space_reach(fx->rod, target, &spec.space, &fx->p, &u, NULL, 0), MSCR_EUNREACHABLE);
+  CHECK_STATUS(mscr_rod3_reach(fx->rod, target, &spec, &fx->p, &r, why, sizeof why), MSCR_EUNREACHABLE);
+  CHECK(!r.reachable && r.distance > 1e-6 && strstr(why, "no nearer") != NULL);
+  CHECK(sqrt(r.field_vector[0] * r.field_vector[0] + r.field_vector[1] * r.field_vector[1] +
+             r.field_vector[2] * r.field_vector[2]) <= 0.6 * strength * (1.0 + 1e-9));
   spec.space.reach.max_field = fx->p.max_field;
 
   /* mscr_rod3_press's refusals. */
@@ -173,6 +177,36 @@ static void check_round_trip(fixture *fx, const char *name, const mscr_material 
   mscr_field_limit_free(limit);
   mscr_state_free(planar);
   mscr_scratch_free(sc);
+  mscr_system_free(s);
+}
+
+/* Targets no field reaches, far beyond the rod's length: unreachable (not beyond the limits, which the search meets
+ * on its way), with a nearest tip at least the target's distance from the clamp less the rod's length away (the
+ * straight rod pointing at it is that near), and that distance finite for a target 1e300 m away. */
+static void check_out_of_reach(fixture *fx, const mscr_material *m)
+{
+  mscr_system *s = example("three_coils", 1);
+  mscr_rod3_reach_spec spec;
+  mscr_rod3_reach_spec_default(&spec, m);
+  spec.system = s;
+  spec.clamp[0] = -0.015;
+  spec.clamp[1] = 0.003;
+  mscr_field_limit *limit = mscr_field_limit_at_pose(s, spec.clamp, spec.rotation);
+  spec.space.reach.field_limit = limit;
+  const double targets[3][3] = {{0.5, 0.0, 0.0}, {0.02, 0.03, 0.0}, {1e300, 1e300, 0.0}};
+  for (int t = 0; t < 3; t++) {
+    mscr_rod3_reach_result r;
+    char why[512] = "";
+    const mscr_status st = mscr_rod3_reach(fx->rod, targets[t], &spec, &fx->p, &r, why, sizeof why);
+    CHECK_MSG(st == MSCR_EUNREACHABLE, "target %d: status %d (%s)", t, (int)st, why);
+    const double origin[3] = {0.0, 0.0, 0.0};
+    const double far = hypot(hypot(targets[t][0], targets[t][1]), targets[t][2]);
+    CHECK_MSG(!r.reachable && isfinite(r.distance) && r.distance >= (1.0 - 1e-12) * (far - mscr_rod_unloaded_tip(fx->rod)) &&
+                  r.distance >= (1.0 - 1e-12) * (far - dist3(r.tip, origin)),
+              "target %d: distance %.17g m, tip %.3g m from the clamp", t, r.distance, dist3(r.tip, origin));
+    CHECK_MSG(strstr(why, "inf") == NULL && strstr(why, "no nearer") != NULL, "target %d: %s", t, why);
+  }
+  mscr_field_limit_free(limit);
   mscr_system_free(s);
 }
 
@@ -227,6 +261,7 @@ int main(void)
   check_round_trip(&fx, "eight_coils", &m, 0.02, 1.5, 0.3, 0.0);
   check_round_trip(&fx, "eight_coils", &m, 0.025, 2.0, 1.0, -20.0);
   check_beyond_limits(&fx, &m);
+  check_out_of_reach(&fx, &m);
 
   /* Refusals. */
   mscr_rod3_reach_spec spec;

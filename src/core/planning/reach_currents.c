@@ -72,9 +72,10 @@ static mscr_status tip_of(search *sr, const double b[3], int warm, double tip[3]
   return MSCR_OK;
 }
 
+/* Without overflow: a target 1e300 m away is that far, not infinitely. */
 static double dist3(const double a[3], const double b[3])
 {
-  return sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
+  return hypot(hypot(a[0] - b[0], a[1] - b[1]), a[2] - b[2]);
 }
 
 /* Accept the trial as the current state. */
@@ -156,9 +157,6 @@ static mscr_status newton_b(search *sr, const double target[3], double b[3], dou
   return *d <= tol ? MSCR_OK : MSCR_EUNREACHABLE;
 }
 
-/* The search from b: the ramp from zero at b, Newton, and the answer confirmed by a fresh ramp (the answer is the
- * ramp's state, which a warm continuation across a fold of the ramp's branch would not be): when the ramp lands
- * elsewhere Newton goes on from it, three times at most. */
 /* Shorten b (clamp frame) to within the coils' limits along its direction at the clamp, when it is beyond them. */
 static void within_limits(const search *sr, double b[3])
 {
@@ -183,6 +181,9 @@ static void turn_toward(double b[3], double bn, const double target[3], double s
     b[a] *= bn / m;
 }
 
+/* The search from b: the ramp from zero at b, Newton, and the answer confirmed by a fresh ramp (the answer is the
+ * ramp's state, which a warm continuation across a fold of the ramp's branch would not be): when the ramp lands
+ * elsewhere Newton goes on from it, three times at most. */
 static mscr_status search_b(search *sr, const double target[3], double b[3], double *best)
 {
   const double tol = sr->spec->space.reach.tolerance;
@@ -193,10 +194,9 @@ static mscr_status search_b(search *sr, const double target[3], double b[3], dou
    * tenth of its size (and again, up to three times, while its ramp fails). */
   const double side = hypot(target[1], target[2]), bn = sqrt(b[0] * b[0] + b[1] * b[1] + b[2] * b[2]);
   const int on_axis = bn > 0.0 && hypot(b[1], b[2]) < 1e-3 * bn;
-  if (on_axis && side > 0.0) {
-    turn_toward(b, bn, target, side);
-    within_limits(sr, b);
-  }
+  if (on_axis && side > 0.0) turn_toward(b, bn, target, side);
+  /* The uniform answer may sit on the limit (its nearest tip beyond it): within it, that its currents be made. */
+  within_limits(sr, b);
   mscr_status st = tip_of(sr, b, 0, tip);
   for (int turn = 1; turn <= 3 && (st == MSCR_EFOLD || st == MSCR_EMAXITER) && side > 0.0 && bn > 0.0; turn++) {
     turn_toward(b, bn, target, side);
@@ -469,38 +469,27 @@ done:
   return st;
 }
 
-mscr_status mscr_rod3_reach(const mscr_rod *rod, const double target[3], const mscr_rod3_reach_spec *s,
-                            const mscr_params *p, mscr_rod3_reach_result *out, char *why, size_t why_size)
+/* The search from the uniform model's answer u (to the spec us): at its advance, and over a range its ends too. */
+static mscr_status at_range(const mscr_rod *rod, const double target[3], const mscr_rod3_reach_spec *s,
+                            const mscr_params *p, const mscr_space_reach_spec *us, const mscr_space_reach_result *u,
+                            mscr_rod3_reach_result *out, char *why, size_t why_size)
 {
-  if (!rod || !target || !s || !p || !out) return mscr_why(MSCR_EINVAL, why, why_size, "missing argument");
-  memset(out, 0, sizeof *out);
-  if (!s->system || mscr_system_is_ideal(s->system))
-    return mscr_why(MSCR_EINVAL, why, why_size, "reach with currents needs a system of coils, not the ideal one");
-  for (int a = 0; a < 3; a++)
-    if (!isfinite(target[a]) || !isfinite(s->clamp[a]))
-      return mscr_why(MSCR_EINVAL, why, why_size, "the target and the clamp must be finite");
-  /* The uniform model's answer: its field and advance start the search. */
-  mscr_space_reach_result u;
-  mscr_space_reach_spec us = s->space;
-  us.press_force = 0.0;
-  mscr_status st = mscr_space_reach(rod, target, &us, p, &u, why, why_size);
-  if (st == MSCR_EINVAL || st == MSCR_EFIELD || st == MSCR_ENOMEM) return st;
-  memcpy(out->uniform_field_vector, u.field_vector, sizeof out->uniform_field_vector);
+  memcpy(out->uniform_field_vector, u->field_vector, sizeof out->uniform_field_vector);
   const int range = s->space.advance_max > s->space.advance_min;
   /* Over a range the uniform model's advance may be one where the 3-D rod cannot reach the target: each advance tried
    * gets a first budget, the uniform model's, then the range's ends (each from the uniform answer at that advance),
    * and when none reaches, the uniform model's advance again with the whole budget. The best answer stands (reached
    * first, then the nearest). */
-  st = reach_at(rod, target, s, p, u.advance, u.field_vector,
-                range ? MSCR_ROD3_REACH_SOLVES_FIRST : MSCR_ROD3_REACH_SOLVES_MAX, out, why, why_size);
+  mscr_status st = reach_at(rod, target, s, p, u->advance, u->field_vector,
+                            range ? MSCR_ROD3_REACH_SOLVES_FIRST : MSCR_ROD3_REACH_SOLVES_MAX, out, why, why_size);
   if ((st != MSCR_EUNREACHABLE && st != MSCR_ECURRENT) || !range) return st;
-  const double ends[3] = {s->space.advance_min, s->space.advance_max, u.advance};
+  const double ends[3] = {s->space.advance_min, s->space.advance_max, u->advance};
   for (int e = 0; e < 3; e++) {
-    if (e < 2 && ends[e] == u.advance) continue;
+    if (e < 2 && ends[e] == u->advance) continue;
     double start[3];
-    memcpy(start, u.field_vector, sizeof start);
+    memcpy(start, u->field_vector, sizeof start);
     if (e < 2) {
-      mscr_space_reach_spec one = us;
+      mscr_space_reach_spec one = *us;
       one.advance_min = one.advance_max = ends[e];
       mscr_space_reach_result ue;
       const mscr_status su = mscr_space_reach(rod, target, &one, p, &ue, NULL, 0);
@@ -522,5 +511,33 @@ mscr_status mscr_rod3_reach(const mscr_rod *rod, const double target[3], const m
       out->solves = other.solves;
     }
   }
+  return st;
+}
+
+mscr_status mscr_rod3_reach(const mscr_rod *rod, const double target[3], const mscr_rod3_reach_spec *s,
+                            const mscr_params *p, mscr_rod3_reach_result *out, char *why, size_t why_size)
+{
+  if (!rod || !target || !s || !p || !out) return mscr_why(MSCR_EINVAL, why, why_size, "missing argument");
+  memset(out, 0, sizeof *out);
+  if (!s->system || mscr_system_is_ideal(s->system))
+    return mscr_why(MSCR_EINVAL, why, why_size, "reach with currents needs a system of coils, not the ideal one");
+  for (int a = 0; a < 3; a++)
+    if (!isfinite(target[a]) || !isfinite(s->clamp[a]))
+      return mscr_why(MSCR_EINVAL, why, why_size, "the target and the clamp must be finite");
+  /* The uniform model's answer: its field and advance start the search. */
+  mscr_space_reach_result u;
+  mscr_space_reach_spec us = s->space;
+  us.press_force = 0.0;
+  const mscr_status uniform = mscr_space_reach(rod, target, &us, p, &u, why, why_size);
+  if (uniform == MSCR_EINVAL || uniform == MSCR_EFIELD || uniform == MSCR_ENOMEM) return uniform;
+  mscr_status st = at_range(rod, target, s, p, &us, &u, out, why, why_size);
+  /* Beyond the limits only when the uniform model, too, reaches the target beyond them: one it reaches with no field
+   * up to max_field (too far, or beyond max_field itself) is unreachable, as the planar reach calls it, although the
+   * 3-D search met the limits on its way. */
+  if (st == MSCR_ECURRENT && uniform == MSCR_EUNREACHABLE && out->solves > 0)
+    st = mscr_why(MSCR_EUNREACHABLE, why, why_size,
+                  "the 3-D tip comes no nearer the target than %.3g mm (in the uniform model no field up to %g T "
+                  "reaches it either)",
+                  1e3 * out->distance, s->space.reach.max_field);
   return st;
 }

@@ -2,9 +2,10 @@
  * for three coils the answer is unique, so the currents come back to what the target's precision allows; for eight
  * coils the answer's currents are the least-norm currents of its field at the clamp (the documented rule) and its
  * tip lands on the target in a fresh 3-D solve. A target that only currents beyond the limits reach is refused with
- * MSCR_ECURRENT and a tip within them; one beyond max_field, or beyond the rod's length, with MSCR_EUNREACHABLE. A press returns currents that are the answer's scaled, whose fresh contact
- * solve presses with the force asked. The uniform model's tip and error are those of a planar solve of the answer's
- * field at the clamp. The ideal system and bad targets are refused. */
+ * MSCR_ECURRENT and a tip within them; one beyond max_field, or beyond the rod's length, with MSCR_EUNREACHABLE. A
+ * press returns currents that are the answer's scaled, whose fresh contact solve presses with the force asked. The
+ * uniform model's tip and error are those of a planar solve of the answer's field at the clamp. The ideal system and
+ * bad targets are refused. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -182,7 +183,8 @@ static void check_round_trip(fixture *fx, const char *name, const mscr_material 
 
 /* Targets no field reaches, far beyond the rod's length: unreachable (not beyond the limits, which the search meets
  * on its way), with a nearest tip at least the target's distance from the clamp less the rod's length away (the
- * straight rod pointing at it is that near), and that distance finite for a target 1e300 m away. */
+ * straight rod pointing at it is that near), and that distance finite for a target 1e300 m away. A clamp on a coil's
+ * source is refused. */
 static void check_out_of_reach(fixture *fx, const mscr_material *m)
 {
   mscr_system *s = example("three_coils", 1);
@@ -201,11 +203,20 @@ static void check_out_of_reach(fixture *fx, const mscr_material *m)
     CHECK_MSG(st == MSCR_EUNREACHABLE, "target %d: status %d (%s)", t, (int)st, why);
     const double origin[3] = {0.0, 0.0, 0.0};
     const double far = hypot(hypot(targets[t][0], targets[t][1]), targets[t][2]);
-    CHECK_MSG(!r.reachable && isfinite(r.distance) && r.distance >= (1.0 - 1e-12) * (far - mscr_rod_unloaded_tip(fx->rod)) &&
+    CHECK_MSG(!r.reachable && isfinite(r.distance) &&
+                  r.distance >= (1.0 - 1e-12) * (far - mscr_rod_unloaded_tip(fx->rod)) &&
                   r.distance >= (1.0 - 1e-12) * (far - dist3(r.tip, origin)),
               "target %d: distance %.17g m, tip %.3g m from the clamp", t, r.distance, dist3(r.tip, origin));
     CHECK_MSG(strstr(why, "inf") == NULL && strstr(why, "no nearer") != NULL, "target %d: %s", t, why);
   }
+  /* The clamp on a coil's source (coil_2's dipole, config/systems/three_coils.yaml): no currents make a field there,
+   * refused before any solve with the system's sentence. */
+  const double source[3] = {0.233395106624, 0.0, -0.0895919873863};
+  memcpy(spec.clamp, source, sizeof source);
+  mscr_rod3_reach_result r;
+  char why[512] = "";
+  CHECK_STATUS(mscr_rod3_reach(fx->rod, targets[0], &spec, &fx->p, &r, why, sizeof why), MSCR_EFIELD);
+  CHECK_MSG(strstr(why, "at the clamp") != NULL && strstr(why, "undefined") != NULL && r.solves == 0, "%s", why);
   mscr_field_limit_free(limit);
   mscr_system_free(s);
 }

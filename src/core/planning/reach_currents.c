@@ -524,6 +524,12 @@ mscr_status mscr_rod3_reach(const mscr_rod *rod, const double target[3], const m
   for (int a = 0; a < 3; a++)
     if (!isfinite(target[a]) || !isfinite(s->clamp[a]))
       return mscr_why(MSCR_EINVAL, why, why_size, "the target and the clamp must be finite");
+  /* Currents are made at the clamp: the coils' field must be defined there, and span every direction. */
+  const double none[3] = {0.0, 0.0, 0.0};
+  double currents[MSCR_SYSTEM_COILS_MAX];
+  char made[200] = "";
+  if (mscr_system_currents(s->system, s->clamp, none, 0, currents, NULL, made, sizeof made) == MSCR_EINVAL)
+    return mscr_why(MSCR_EFIELD, why, why_size, "no currents can be made at the clamp: %s", made);
   /* The uniform model's answer: its field and advance start the search. */
   mscr_space_reach_result u;
   mscr_space_reach_spec us = s->space;

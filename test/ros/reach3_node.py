@@ -96,6 +96,11 @@ def distance(p, q):
     return math.sqrt(sum((a - b) ** 2 for a, b in zip(p, q)))
 
 
+def same_to_rounding(a, b):
+    """a and b within a few roundings of b (the core and Python sum the squares in their own order)."""
+    return abs(a - b) <= 4 * sys.float_info.epsilon * abs(b)
+
+
 def xyz(point):
     return (point.x, point.y, point.z)
 
@@ -213,7 +218,7 @@ class Reach3Node(unittest.TestCase):
                                                                                               self.known_currents))
         self.assertLessEqual(distance(xyz(r.tip), self.target), REACH_TOLERANCE)
         self.assertAlmostEqual(r.distance, distance(xyz(r.tip), self.target), delta=1e-12)
-        self.assertEqual(r.uniform_error, distance(xyz(r.uniform_tip), xyz(r.tip)))
+        self.assertTrue(same_to_rounding(r.uniform_error, distance(xyz(r.uniform_tip), xyz(r.tip))))
         # The answer's currents in the tool: the same 3-D tip, uniform tip and error.
         tool = self.shape(r.currents)
         for k, a in enumerate('xyz'):
@@ -281,7 +286,7 @@ class Reach3Node(unittest.TestCase):
             self.assertAlmostEqual(got, scale * step1, delta=1e-9 * abs(scale * step1) + 1e-12)
         self.assertAlmostEqual(c.step1_field_strength, r.field_strength, delta=1e-12)
         self.assertAlmostEqual(distance(xyz(c.tip), xyz(r.tip)), 0.0, delta=1e-9)
-        self.assertEqual(c.uniform_error, distance(xyz(c.uniform_tip), xyz(c.tip)))
+        self.assertTrue(same_to_rounding(c.uniform_error, distance(xyz(c.uniform_tip), xyz(c.tip))))
         # As the tool presses from the same step-1 currents.
         tool = self.tool('force', '--design-file', DESIGN, '--system', CALIBRATION, '--limits', STRONG_LIMITS,
                          '--currents-A', self.joined(r.currents), '--force-N', repr(FORCE), *self.clamp_flags())
@@ -363,7 +368,7 @@ class Reach3Node(unittest.TestCase):
         for k, a in enumerate('xyz'):
             self.assertAlmostEqual(xyz(r.tip)[k], tool['tip_%s_m' % a], delta=TOOL_TOLERANCE)
             self.assertAlmostEqual(xyz(r.uniform_tip)[k], tool['uniform_tip_m'][k], delta=TOOL_TOLERANCE)
-        self.assertEqual(r.uniform_error, distance(xyz(r.uniform_tip), xyz(r.tip)))
+        self.assertTrue(same_to_rounding(r.uniform_error, distance(xyz(r.uniform_tip), xyz(r.tip))))
 
     def test_8_near_a_coil_keeps_serving(self):
         """A clamp whose rod passes a coil's source: no equilibrium, a refusal that says so, and the node serves on."""

@@ -39,7 +39,14 @@ typedef struct {
   size_t n;
   unsigned solves;
   int undefined;
+  double b_trial[3], b_state[3]; /* [T] the clamp fields of the trial and of the accepted state */
 } search;
+
+/* Without overflow: a target 1e300 m away is that far, not infinitely. */
+static double dist3(const double a[3], const double b[3])
+{
+  return hypot(hypot(a[0] - b[0], a[1] - b[1]), a[2] - b[2]);
+}
 
 /* The currents of the clamp field b (clamp frame) into fs; MSCR_ECURRENT beyond the coils' limits or the reach's
  * max_field (the planner's field limit, mscr_field_cap's rule: the smaller of the two). */
@@ -58,29 +65,28 @@ static mscr_status currents_of(const search *sr, const double b[3], mscr_field3_
 
 /* The 3-D tip for the clamp field b into the trial state: warm from the accepted state (a continuation on the
  * search's budget: a failure only refuses that b), or the ramp from zero that defines the answer. The verdict is left
- * for the answer. */
+ * for the answer. A warm trial gives up at its first refused step shorter than half its way (step_min half the change
+ * of the field, within mscr_params_check's bound step_initial): most trials that fail cross a fold of the branch, and
+ * shrinking the steps onto it costs ten times a trial that succeeds. */
 static mscr_status tip_of(search *sr, const double b[3], int warm, double tip[3])
 {
   mscr_status st = currents_of(sr, b, &sr->trial_field);
   if (st != MSCR_OK) return st;
   sr->solves++;
-  st = mscr_rod3_solve(sr->rod, &sr->tf, warm ? sr->state : NULL, warm ? &sr->f : NULL, warm ? &sr->pw : &sr->pc, sr->w,
-                       sr->trial, NULL, 0);
+  memcpy(sr->b_trial, b, sizeof sr->b_trial);
+  mscr_params pt = warm ? sr->pw : sr->pc;
+  if (warm) pt.step_min = fmin(pt.step_initial, fmax(pt.step_min, 0.5 * dist3(b, sr->b_state)));
+  st = mscr_rod3_solve(sr->rod, &sr->tf, warm ? sr->state : NULL, warm ? &sr->f : NULL, &pt, sr->w, sr->trial, NULL, 0);
   if (st == MSCR_EFIELD) sr->undefined = 1;
   if (st != MSCR_OK) return st;
   memcpy(tip, sr->trial->tip, 3 * sizeof *tip);
   return MSCR_OK;
 }
 
-/* Without overflow: a target 1e300 m away is that far, not infinitely. */
-static double dist3(const double a[3], const double b[3])
-{
-  return hypot(hypot(a[0] - b[0], a[1] - b[1]), a[2] - b[2]);
-}
-
 /* Accept the trial as the current state. */
 static void accept(search *sr)
 {
+  memcpy(sr->b_state, sr->b_trial, sizeof sr->b_state);
   mscr_state3_copy(sr->state, sr->trial);
   sr->field = sr->trial_field;
 }
@@ -233,6 +239,7 @@ static mscr_status search_b(search *sr, const double target[3], double b[3], dou
   mscr_state3_copy(sr->state, sr->best);
   sr->field = sr->best_field;
   memcpy(b, best_b, sizeof best_b);
+  memcpy(sr->b_state, best_b, sizeof best_b);
   *best = best_d;
   if (best_d <= tol) return MSCR_OK;
   return beyond ? MSCR_ECURRENT : MSCR_EUNREACHABLE;
@@ -372,7 +379,7 @@ static mscr_status reach_at(const mscr_rod *rod, const double target[3], const m
   sr.pc = *p;
   sr.pc.check_out_of_plane = 0;
   sr.pw = sr.pc;
-  /* A warm trial that cannot be followed is only refused: it need not locate its fold finely. */
+  /* A warm trial that cannot be followed is only refused: it need not locate its fold finely (tip_of). */
   sr.pw.step_min = fmax(p->step_min, 2e-5);
   sr.pw.newton_max_iter = p->newton_max_iter < 8 ? p->newton_max_iter : 8;
   sr.pw.continuation_max_steps = 60;

@@ -96,6 +96,15 @@ typedef struct {
 mscr_status mscr_rod3_reach(const mscr_rod *rod, const double target[3], const mscr_rod3_reach_spec *s,
                             const mscr_params *p, mscr_rod3_reach_result *result, char *why, size_t why_size);
 
+/* mscr_rod3_reach, and the answer's 3-D state into *state: the ramp from the straight rod, advanced to
+ * result->advance, that the answer is (its centreline and tip tangent; its verdict result->stable when
+ * p->check_out_of_plane, -1 otherwise), for MSCR_OK, MSCR_EUNREACHABLE, MSCR_ECURRENT and MSCR_EUNATTAINABLE with
+ * result->solves > 0: a new state for the caller to free (mscr_state3_free); NULL for every other status, or when
+ * out of memory. A fresh mscr_rod3_solve of the answer's currents from the straight rod gives the same state. */
+mscr_status mscr_rod3_reach_state(const mscr_rod *rod, const double target[3], const mscr_rod3_reach_spec *s,
+                                  const mscr_params *p, mscr_rod3_reach_result *result, mscr_state3 **state, char *why,
+                                  size_t why_size);
+
 /* Following a path of currents in 3-D: the state follows its equilibrium while the currents change linearly from
  * the state's to `to` (the coils' field is linear in them), in steps of at most max_step of the leg, each judged by
  * the full Hessian. Where the followed state loses stability (the verdict turns, or the branch ends: a fold) the rod

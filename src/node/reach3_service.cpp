@@ -171,7 +171,10 @@ void Reach3::reach(const geometry_msgs::Point &target, double press, double lo, 
   const double xyz[3] = {target.x, target.y, target.z};
   mscr_rod3_reach_result r = {};
   char why[512] = "";
-  const mscr_status st = mscr_rod3_reach(core_.rod.get(), xyz, &spec, &core_.params, &r, why, sizeof why);
+  mscr_state3 *raw = nullptr;
+  const mscr_status st = mscr_rod3_reach_state(core_.rod.get(), xyz, &spec, &core_.params, &r, &raw, why, sizeof why);
+  // The answer's state (the ramp from the straight rod that the answer is): its centreline and the tip's tangent.
+  const State3Ptr answer(raw);
   const std::string where =
       lo == hi ? format("at the advance %g m", lo) : format("over the advances [%g, %g] m", lo, hi);
   if (st != MSCR_OK && st != MSCR_EUNREACHABLE && st != MSCR_EUNATTAINABLE && st != MSCR_ECURRENT) {
@@ -212,21 +215,9 @@ void Reach3::reach(const geometry_msgs::Point &target, double press, double lo, 
     response.press_field_strength = fieldAtClamp(risen, b2) ? norm3(b2) : NAN;
     response.press_force = norm3(r.press_force);
   }
-  // The answer's state (the ramp from the straight rod that the search's answer is, solved again): its centreline and
-  // the tip's tangent.
-  Solves s;
   mscr_field3_system field;
   mscr_field3_system_set(&field, &sys, clamp.position, clamp.rotation, r.currents);
-  bool have_state = false;
-  std::string advance_why;
-  if (solved && s.open(*core_.rod, core_.shaft, r.advance, &advance_why)) {
-    mscr_params p = core_.params;
-    p.check_out_of_plane = 0; // the search's verdict is the answer's
-    const mscr_field3 f = {mscr_field3_system_eval, &field};
-    have_state =
-        mscr_rod3_solve(s.rod.get(), &f, nullptr, nullptr, &p, s.work.get(), s.state.get(), nullptr, 0) == MSCR_OK;
-    if (have_state) response.tip_angle = tipAngle(s.state->tip_tangent, azimuth);
-  }
+  if (answer) response.tip_angle = tipAngle(answer->tip_tangent, azimuth);
   // The clamp outside the calibration's workspace: the system's warning, from the currents of the answer's field.
   std::string warning;
   {
@@ -274,16 +265,7 @@ void Reach3::reach(const geometry_msgs::Point &target, double press, double lo, 
                norm3(r.press_force), r.press_scale, strength, angle, azimuth, r.advance, tail.c_str());
     return;
   }
-  if (!have_state) {
-    response.status = Reach::Response::SOLVER_FAILED;
-    response.message =
-        advance_why.empty()
-            ? format("the 3-D state of the answer's currents in the field of '%s' could not be had "
-                     "again; nothing was commanded",
-                     name)
-            : format("the rod at the answer's advance %g m could not be had: %s", r.advance, advance_why.c_str());
-    return;
-  }
+  if (!answer) throw std::bad_alloc(); // an answer has its state: only memory can be missing
   response.status = Reach::Response::OK;
   response.success = true;
   const std::string pressing =
@@ -303,7 +285,7 @@ void Reach3::reach(const geometry_msgs::Point &target, double press, double lo, 
     last_.have = true;
   }
   const std_msgs::Header h = core_.header();
-  core_.publishCenterline3(*s.state, h, response.centerline);
+  core_.publishCenterline3(*answer, h, response.centerline);
   core_.markers.showTarget(h, target);
   core_.publishField(h, strength, angle, azimuth, r.advance, command, &currents, &clamp);
   response.direct_safe =

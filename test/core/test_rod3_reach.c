@@ -111,6 +111,18 @@ static void check_round_trip(fixture *fx, const char *name, const mscr_material 
   CHECK_MSG(dist3(r.field_vector, b) <= 1e-8 * strength, "%s: field %.3g T from the truth", name,
             dist3(r.field_vector, b));
   if (n == 3) CHECK_MSG(worst_truth <= 1e-5, "%s: currents %.3g A from the unique ones", name, worst_truth);
+  /* The answer's state is that fresh solve, to the last digit, with the answer's verdict. */
+  mscr_rod3_reach_result rs;
+  mscr_state3 *answer = NULL;
+  CHECK_STATUS(mscr_rod3_reach_state(fx->rod, target, &spec, &fx->p, &rs, &answer, why, sizeof why), MSCR_OK);
+  CHECK(answer != NULL && memcmp(rs.currents, r.currents, sizeof r.currents) == 0);
+  if (answer) {
+    CHECK(answer->n_points == fx->state->n_points &&
+          memcmp(answer->point, fx->state->point, 3 * answer->n_points * sizeof *answer->point) == 0);
+    CHECK(memcmp(answer->tip, r.tip, sizeof r.tip) == 0 && answer->stable == r.stable &&
+          answer->stable == fx->state->stable);
+  }
+  mscr_state3_free(answer);
   /* The uniform model's tip: the planar solve of the answer's field at the clamp. */
   double strength2, psi2, alpha2, ut[3];
   mscr_space_field_of_vector(r.field_vector, &strength2, &psi2, &alpha2);
@@ -221,6 +233,42 @@ static void check_out_of_reach(fixture *fx, const mscr_material *m)
   mscr_system_free(s);
 }
 
+/* Over a range of advances the answer's state is that of the rod advanced to the answer's advance; a refusal has
+ * none. */
+static void check_state_over_range(fixture *fx, const mscr_material *m)
+{
+  mscr_system *s = example("eight_coils", 1);
+  mscr_rod3_reach_spec spec;
+  mscr_rod3_reach_spec_default(&spec, m);
+  spec.system = s;
+  spec.clamp[0] = -0.015;
+  spec.space.advance_max = 0.01;
+  mscr_field_limit *limit = mscr_field_limit_at_pose(s, spec.clamp, spec.rotation);
+  spec.space.reach.field_limit = limit;
+  double b[3], currents[MSCR_SYSTEM_COILS_MAX], target[3];
+  mscr_space_field_vector(0.02, 1.2, 0.4, b);
+  CHECK(tip_of_field(fx, s, spec.clamp, spec.rotation, b, currents, target));
+  mscr_rod3_reach_result r;
+  mscr_state3 *answer = NULL;
+  char why[512] = "";
+  CHECK_STATUS(mscr_rod3_reach_state(fx->rod, target, &spec, &fx->p, &r, &answer, why, sizeof why), MSCR_OK);
+  mscr_rod *adv = NULL;
+  CHECK_STATUS(mscr_rod_advance(fx->rod, &spec.space.shaft, r.advance, &adv, NULL, 0), MSCR_OK);
+  CHECK(answer && adv && answer->n_points == mscr_space_centerline_points(adv) &&
+        memcmp(answer->tip, r.tip, sizeof r.tip) == 0 && dist3(answer->tip, target) <= r.distance);
+  printf("over 0 to 10 mm: the answer at the advance %.3g mm, its state of %zu points\n", 1e3 * r.advance,
+         answer ? answer->n_points : 0);
+  mscr_state3_free(answer);
+  mscr_rod_free(adv);
+  const double bad[3] = {NAN, 0.0, 0.0};
+  mscr_state3 sentinel; /* set to NULL by the refusal */
+  answer = &sentinel;
+  CHECK_STATUS(mscr_rod3_reach_state(fx->rod, bad, &spec, &fx->p, &r, &answer, why, sizeof why), MSCR_EINVAL);
+  CHECK(answer == NULL);
+  mscr_field_limit_free(limit);
+  mscr_system_free(s);
+}
+
 /* A target reached only beyond the limits: made without them, asked with them. */
 static void check_beyond_limits(fixture *fx, const mscr_material *m)
 {
@@ -273,6 +321,7 @@ int main(void)
   check_round_trip(&fx, "eight_coils", &m, 0.025, 2.0, 1.0, -20.0);
   check_beyond_limits(&fx, &m);
   check_out_of_reach(&fx, &m);
+  check_state_over_range(&fx, &m);
 
   /* Refusals. */
   mscr_rod3_reach_spec spec;

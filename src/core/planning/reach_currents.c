@@ -342,11 +342,12 @@ mscr_status mscr_rod3_press(const mscr_rod *rod, const mscr_field3_system *from,
 }
 
 /* The search at one advance from the clamp field start_field; out's uniform answer (uniform_field_vector) is read for
- * its miss. */
+ * its miss. With answer, the answer's state is handed there when it has one (NULL otherwise). */
 static mscr_status reach_at(const mscr_rod *rod, const double target[3], const mscr_rod3_reach_spec *s,
                             const mscr_params *p, double advance, const double start_field[3], unsigned budget,
-                            mscr_rod3_reach_result *out, char *why, size_t why_size)
+                            mscr_rod3_reach_result *out, mscr_state3 **answer, char *why, size_t why_size)
 {
+  if (answer) *answer = NULL;
   mscr_rod *adv = NULL;
   mscr_status st = mscr_rod_advance(rod, &s->space.shaft, advance, &adv, why, why_size);
   if (st != MSCR_OK) return st;
@@ -425,6 +426,10 @@ static mscr_status reach_at(const mscr_rod *rod, const double target[3], const m
   memcpy(out->currents, sr.field.currents, sizeof out->currents);
   memcpy(out->tip, sr.state->tip, sizeof out->tip);
   out->distance = best;
+  if (answer) {
+    *answer = sr.state;
+    sr.state = NULL;
+  }
   {
     /* b of the answer in the clamp's frame: R^T B_sys(clamp) of its currents. */
     double bb[3], g[9];
@@ -454,7 +459,7 @@ static mscr_status reach_at(const mscr_rod *rod, const double target[3], const m
     goto done;
   }
   if (s->space.press_force > 0.0) {
-    mscr_state3_copy(start, sr.state);
+    mscr_state3_copy(start, answer ? *answer : sr.state);
     mscr_rod3_press_result pr;
     st = mscr_rod3_press(adv, &sr.field, start, s->space.press_force, p, sr.w, sr.trial, &pr, why, why_size);
     sr.solves += pr.solves;
@@ -479,7 +484,7 @@ done:
 /* The search from the uniform model's answer u (to the spec us): at its advance, and over a range its ends too. */
 static mscr_status at_range(const mscr_rod *rod, const double target[3], const mscr_rod3_reach_spec *s,
                             const mscr_params *p, const mscr_space_reach_spec *us, const mscr_space_reach_result *u,
-                            mscr_rod3_reach_result *out, char *why, size_t why_size)
+                            mscr_rod3_reach_result *out, mscr_state3 **answer, char *why, size_t why_size)
 {
   memcpy(out->uniform_field_vector, u->field_vector, sizeof out->uniform_field_vector);
   const int range = s->space.advance_max > s->space.advance_min;
@@ -487,8 +492,9 @@ static mscr_status at_range(const mscr_rod *rod, const double target[3], const m
    * gets a first budget, the uniform model's, then the range's ends (each from the uniform answer at that advance),
    * and when none reaches, the uniform model's advance again with the whole budget. The best answer stands (reached
    * first, then the nearest). */
-  mscr_status st = reach_at(rod, target, s, p, u->advance, u->field_vector,
-                            range ? MSCR_ROD3_REACH_SOLVES_FIRST : MSCR_ROD3_REACH_SOLVES_MAX, out, why, why_size);
+  mscr_status st =
+      reach_at(rod, target, s, p, u->advance, u->field_vector,
+               range ? MSCR_ROD3_REACH_SOLVES_FIRST : MSCR_ROD3_REACH_SOLVES_MAX, out, answer, why, why_size);
   if ((st != MSCR_EUNREACHABLE && st != MSCR_ECURRENT) || !range) return st;
   const double ends[3] = {s->space.advance_min, s->space.advance_max, u->advance};
   for (int e = 0; e < 3; e++) {
@@ -504,18 +510,24 @@ static mscr_status at_range(const mscr_rod *rod, const double target[3], const m
       memcpy(start, ue.field_vector, sizeof start);
     }
     mscr_rod3_reach_result other = *out;
+    mscr_state3 *theirs = NULL;
     char other_why[256] = "";
     const mscr_status so =
         reach_at(rod, target, s, p, ends[e], start, e < 2 ? MSCR_ROD3_REACH_SOLVES_FIRST : MSCR_ROD3_REACH_SOLVES_MAX,
-                 &other, other_why, sizeof other_why);
+                 &other, answer ? &theirs : NULL, other_why, sizeof other_why);
     other.solves += out->solves;
     if (so == MSCR_OK || (so != MSCR_EFIELD && other.distance < out->distance)) {
       *out = other;
       st = so;
+      if (answer) {
+        mscr_state3_free(*answer);
+        *answer = theirs;
+      }
       if (why && why_size > 0) snprintf(why, why_size, "%s", other_why);
       if (so == MSCR_OK) break;
     } else {
       out->solves = other.solves;
+      mscr_state3_free(theirs);
     }
   }
   return st;
@@ -524,6 +536,20 @@ static mscr_status at_range(const mscr_rod *rod, const double target[3], const m
 mscr_status mscr_rod3_reach(const mscr_rod *rod, const double target[3], const mscr_rod3_reach_spec *s,
                             const mscr_params *p, mscr_rod3_reach_result *out, char *why, size_t why_size)
 {
+  return mscr_rod3_reach_state(rod, target, s, p, out, NULL, why, why_size);
+}
+
+/* The statuses whose answer has a 3-D state. */
+static int answers_with_state(mscr_status st)
+{
+  return st == MSCR_OK || st == MSCR_EUNREACHABLE || st == MSCR_ECURRENT || st == MSCR_EUNATTAINABLE;
+}
+
+mscr_status mscr_rod3_reach_state(const mscr_rod *rod, const double target[3], const mscr_rod3_reach_spec *s,
+                                  const mscr_params *p, mscr_rod3_reach_result *out, mscr_state3 **state, char *why,
+                                  size_t why_size)
+{
+  if (state) *state = NULL;
   if (!rod || !target || !s || !p || !out) return mscr_why(MSCR_EINVAL, why, why_size, "missing argument");
   memset(out, 0, sizeof *out);
   if (!s->system || mscr_system_is_ideal(s->system))
@@ -543,7 +569,8 @@ mscr_status mscr_rod3_reach(const mscr_rod *rod, const double target[3], const m
   us.press_force = 0.0;
   const mscr_status uniform = mscr_space_reach(rod, target, &us, p, &u, why, why_size);
   if (uniform == MSCR_EINVAL || uniform == MSCR_EFIELD || uniform == MSCR_ENOMEM) return uniform;
-  mscr_status st = at_range(rod, target, s, p, &us, &u, out, why, why_size);
+  mscr_state3 *answer = NULL;
+  mscr_status st = at_range(rod, target, s, p, &us, &u, out, state ? &answer : NULL, why, why_size);
   /* Beyond the limits only when the uniform model, too, reaches the target beyond them: one it reaches with no field
    * up to max_field (too far, or beyond max_field itself) is unreachable, as the planar reach calls it, although the
    * 3-D search met the limits on its way. */
@@ -552,5 +579,10 @@ mscr_status mscr_rod3_reach(const mscr_rod *rod, const double target[3], const m
                   "the 3-D tip comes no nearer the target than %.3g mm (in the uniform model no field up to %g T "
                   "reaches it either)",
                   1e3 * out->distance, s->space.reach.max_field);
+  if (state && answers_with_state(st) && out->solves > 0) {
+    *state = answer;
+    answer = NULL;
+  }
+  mscr_state3_free(answer);
   return st;
 }

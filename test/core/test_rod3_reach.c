@@ -63,20 +63,29 @@ static int tip_of_field(fixture *fx, const mscr_system *s, const double clamp[3]
   return 1;
 }
 
+/* The reach spec in the system s with the clamp at (x, y, 0) m turned by roll_deg about x: the defaults, and the
+ * coils' field limit there, which the caller frees. */
+static mscr_field_limit *spec_in(mscr_rod3_reach_spec *spec, const mscr_material *m, const mscr_system *s, double x,
+                                 double y, double roll_deg)
+{
+  mscr_rod3_reach_spec_default(spec, m);
+  spec->system = s;
+  spec->clamp[0] = x;
+  spec->clamp[1] = y;
+  mscr_rotation_rpy(roll_deg * M_PI / 180.0, 0.0, 0.0, spec->rotation);
+  mscr_field_limit *limit = mscr_field_limit_at_pose(s, spec->clamp, spec->rotation);
+  spec->space.reach.field_limit = limit;
+  return limit;
+}
+
 static void check_round_trip(fixture *fx, const char *name, const mscr_material *m, double strength, double psi,
                              double alpha, double roll_deg)
 {
   mscr_system *s = example(name, 1);
   const size_t n = mscr_system_coil_count(s);
   mscr_rod3_reach_spec spec;
-  mscr_rod3_reach_spec_default(&spec, m);
-  spec.system = s;
-  spec.clamp[0] = -0.015;
-  spec.clamp[1] = 0.003;
-  mscr_rotation_rpy(roll_deg * M_PI / 180.0, 0.0, 0.0, spec.rotation);
+  mscr_field_limit *limit = spec_in(&spec, m, s, -0.015, 0.003, roll_deg);
   spec.space.reach.tolerance = 1e-9;
-  mscr_field_limit *limit = mscr_field_limit_at_pose(s, spec.clamp, spec.rotation);
-  spec.space.reach.field_limit = limit;
 
   double b[3], truth[MSCR_SYSTEM_COILS_MAX], target[3];
   mscr_space_field_vector(strength, psi, alpha, b);
@@ -201,12 +210,7 @@ static void check_out_of_reach(fixture *fx, const mscr_material *m)
 {
   mscr_system *s = example("three_coils", 1);
   mscr_rod3_reach_spec spec;
-  mscr_rod3_reach_spec_default(&spec, m);
-  spec.system = s;
-  spec.clamp[0] = -0.015;
-  spec.clamp[1] = 0.003;
-  mscr_field_limit *limit = mscr_field_limit_at_pose(s, spec.clamp, spec.rotation);
-  spec.space.reach.field_limit = limit;
+  mscr_field_limit *limit = spec_in(&spec, m, s, -0.015, 0.003, 0.0);
   const double targets[3][3] = {{0.5, 0.0, 0.0}, {0.02, 0.03, 0.0}, {1e300, 1e300, 0.0}};
   for (int t = 0; t < 3; t++) {
     mscr_rod3_reach_result r;
@@ -239,12 +243,8 @@ static void check_state_over_range(fixture *fx, const mscr_material *m)
 {
   mscr_system *s = example("eight_coils", 1);
   mscr_rod3_reach_spec spec;
-  mscr_rod3_reach_spec_default(&spec, m);
-  spec.system = s;
-  spec.clamp[0] = -0.015;
+  mscr_field_limit *limit = spec_in(&spec, m, s, -0.015, 0.0, 0.0);
   spec.space.advance_max = 0.01;
-  mscr_field_limit *limit = mscr_field_limit_at_pose(s, spec.clamp, spec.rotation);
-  spec.space.reach.field_limit = limit;
   double b[3], currents[MSCR_SYSTEM_COILS_MAX], target[3];
   mscr_space_field_vector(0.02, 1.2, 0.4, b);
   CHECK(tip_of_field(fx, s, spec.clamp, spec.rotation, b, currents, target));
@@ -274,11 +274,7 @@ static void check_beyond_limits(fixture *fx, const mscr_material *m)
 {
   mscr_system *free_coils = example("three_coils", 0), *s = example("three_coils", 1);
   mscr_rod3_reach_spec spec;
-  mscr_rod3_reach_spec_default(&spec, m);
-  spec.system = s;
-  spec.clamp[0] = -0.015;
-  mscr_field_limit *limit = mscr_field_limit_at_pose(s, spec.clamp, spec.rotation);
-  spec.space.reach.field_limit = limit;
+  mscr_field_limit *limit = spec_in(&spec, m, s, -0.015, 0.0, 0.0);
   double b[3], currents[MSCR_SYSTEM_COILS_MAX], target[3];
   /* 45 mT along z at the clamp: beyond the 35 A of the z coil. */
   mscr_space_field_vector(0.045, M_PI / 2, M_PI / 2, b);

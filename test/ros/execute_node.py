@@ -271,11 +271,15 @@ class Execute(unittest.TestCase):
             self.assertAlmostEqual(c.strength, math.sqrt(sum(x * x for x in b)), delta=FIELD_ROUNDING)
             self.assertEqual(c.header.frame_id, 'mscr_base')
         stamps = [c.header.stamp.to_sec() for c in received]
-        # Absolute deadlines: the k-th command k periods after the first, without drift (the 2 ms figures are the
-        # benchmark's, bench/ros_exec_bench.py; a shared test machine may delay single commands).
-        deviations = [abs(stamps[k] - stamps[0] - expected[k]) for k in range(len(stamps))]
-        self.assertLess(statistics.median(deviations), 0.002)
-        self.assertLess(max(deviations), 0.05)
+        # Absolute deadlines: the k-th command k periods after the stream's start, without drift (the 2 ms figures are
+        # the benchmark's, bench/ros_exec_bench.py; a shared test machine may delay single commands). The start is the
+        # stamps' median offset from their deadlines, not the first stamp: a first command published late, which
+        # delays none of the others, would shift every deviation by its delay.
+        offset = statistics.median(stamps[k] - expected[k] for k in range(len(stamps)))
+        deviations = [abs(stamps[k] - expected[k] - offset) for k in range(len(stamps))]
+        late = 'the first command %.3g s off the start, the worst %.3g s' % (stamps[0] - offset, max(deviations))
+        self.assertLess(statistics.median(deviations), 0.002, late)
+        self.assertLess(max(deviations), 0.05, late)
         self.assertTrue(all(b >= a for a, b in zip(stamps, stamps[1:])))
         # Feedback: the waypoints passed, in order, up to the last.
         fb = [f.feedback for f in self.feedback.since(start)]

@@ -17,13 +17,14 @@ import tempfile
 import time
 import unittest
 
-import roslib.packages
 import rosgraph
 import rosparam
 import rospy
 import rosservice
 import rostest
 from mscr_planner.srv import Predict, Workspace
+
+from rig import executable
 
 PKG = 'mscr_planner'
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -69,13 +70,6 @@ NODE_CASES = [
 ]
 # Good files: the default, and the same values written with exponents and integers.
 GOOD = [DEFAULT, os.path.join(CONFIG, 'exponent_numbers.yaml')]
-
-
-def executable(name):
-    found = roslib.packages.find_node(PKG, name)
-    if not found:
-        raise RuntimeError('%s not found: build the package first' % name)
-    return found[0]
 
 
 def load_params(path, namespace):

@@ -24,6 +24,7 @@ from mscr_planner.msg import (CoilCurrents, ExecuteFieldTrajectoryAction, Execut
 from mscr_planner.srv import Plan, PlanRequest, Reach, ReachRequest
 
 from goal_wait import wait_done
+from rig import field_vector
 
 PKG = 'mscr_planner'
 NODE = '/mscr_planner'
@@ -39,11 +40,6 @@ STARTUP_TIMEOUT = 60.0  # [s]
 RESULT_TIMEOUT = 20.0  # [s]
 # [T] The stream's fields are the waypoints interpolated in doubles, here as in the node: equal to rounding.
 FIELD_ROUNDING = 1e-12
-
-
-def field_vector(strength, angle, azimuth=0.0):
-    return (strength * math.cos(angle), strength * math.sin(angle) * math.cos(azimuth),
-            strength * math.sin(angle) * math.sin(azimuth))
 
 
 def vec(v):

@@ -19,22 +19,19 @@ routes each followed in 3-D in the coils' real field with the full Hessian's ver
   shaft), a bad route and a target that is not finite are INVALID_REQUEST, and the node keeps serving; a press force
   is left to ~contact (press_field_strength NaN).
 """
-import json
 import math
 import os
-import subprocess
 import threading
 import time
 import unittest
 
-import roslib.packages
 import rospy
 import rostest
-from collected import Collected
-import tf2_ros
-from geometry_msgs.msg import TransformStamped
 from mscr_planner.msg import FieldCommand, FieldTrajectory
 from mscr_planner.srv import Plan, PlanRequest, Predict
+
+from collected import Collected
+from rig import executable, field_vector, joined, place_clamps, tool_json
 
 PKG = 'mscr_planner'
 UNIFORM = '/mscr_planner_plan3_uniform'  # the exactly uniform system, advances up to 1 cm
@@ -73,12 +70,6 @@ def xyz(v):
     return (v.x, v.y, v.z)
 
 
-def field_vector(strength, psi, alpha):
-    """[T] B = strength (cos psi, sin psi cos alpha, sin psi sin alpha) in the clamp's frame."""
-    return (strength * math.cos(psi), strength * math.sin(psi) * math.cos(alpha),
-            strength * math.sin(psi) * math.sin(alpha))
-
-
 def verdicts(line):
     """(route, uniform safe, 3-D safe) of a routes_3d line "route: uniform safe|unsafe, 3-D safe|unsafe"."""
     route, rest = line.split(': ', 1)
@@ -92,21 +83,10 @@ class Plan3Node(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         rospy.init_node('plan3_node_test', anonymous=True)
-        found = roslib.packages.find_node(PKG, 'mscr')
-        if not found:
-            raise RuntimeError('mscr not found: build the package first')
-        cls.tool_path = found[0]
-        transforms = []
-        for node, at in ((UNIFORM, UNIFORM_CLAMP), (EIGHT, EIGHT_CLAMP), (EIGHT_UNIFORM, EIGHT_CLAMP)):
-            t = TransformStamped()
-            t.header.stamp = rospy.Time.now()
-            t.header.frame_id = 'mns'
-            t.child_frame_id = rospy.get_param(node + '/frame_id')
-            t.transform.translation.x, t.transform.translation.y, t.transform.translation.z = at
-            t.transform.rotation.w = 1.0
-            transforms.append(t)
-        cls.broadcaster = tf2_ros.StaticTransformBroadcaster()
-        cls.broadcaster.sendTransform(transforms)
+        cls.tool_path = executable('mscr')
+        unturned = (0.0, 0.0, 0.0)
+        cls.broadcaster = place_clamps([(UNIFORM, UNIFORM_CLAMP, unturned), (EIGHT, EIGHT_CLAMP, unturned),
+                                        (EIGHT_UNIFORM, EIGHT_CLAMP, unturned)])
         cls.states = {n: Collected(n + '/current_state', FieldCommand) for n in NODES}
         cls.trajectories = {n: Collected(n + '/field_trajectory', FieldTrajectory) for n in NODES}
         cls.field_state = {n: rospy.Publisher(n + '/field_state', FieldCommand, queue_size=1, latch=True)
@@ -122,21 +102,13 @@ class Plan3Node(unittest.TestCase):
         ideal = cls.tool('shape', '--design-file', DESIGN, '--field-mT', repr(1e3 * FIELD), '--angle-deg', '-170')
         cls.uniform_target = tuple(ideal['tip_%s_m' % a] for a in 'xyz')
         eight = cls.tool('shape', '--design-file', DESIGN, '--system', EIGHT_CALIBRATION, '--clamp-at-m',
-                         cls.joined(EIGHT_CLAMP), '--field-mT', repr(1e3 * FIELD), '--angle-deg', '-170',
+                         joined(EIGHT_CLAMP), '--field-mT', repr(1e3 * FIELD), '--angle-deg', '-170',
                          '--azimuth-deg', repr(math.degrees(EIGHT_ALPHA)))
         cls.eight_target = tuple(eight['tip_%s_m' % a] for a in 'xyz')
 
-    @staticmethod
-    def joined(values):
-        return ','.join(repr(float(v)) for v in values)
-
     @classmethod
     def tool(cls, *flags):
-        run = subprocess.run([cls.tool_path] + list(flags) + ['--json'], stdin=subprocess.DEVNULL, capture_output=True,
-                             text=True, timeout=120)
-        if run.returncode not in (0, 1):
-            raise AssertionError('mscr %s: exit %d: %s %s' % (' '.join(flags), run.returncode, run.stdout, run.stderr))
-        return json.loads(run.stdout)
+        return tool_json(cls.tool_path, flags, exits=(0, 1))
 
     def start_at(self, node, b):
         """Make the field b [T] at advance 0 the node's current state through ~field_state."""
@@ -182,8 +154,8 @@ class Plan3Node(unittest.TestCase):
         self.assertFalse(r.has_snap)
         # The tool plans the same route, as long, from the same start to the same target.
         tool = self.tool('path', '--design-file', DESIGN, '--system', UNIFORM_CALIBRATION, '--limits', UNIFORM_LIMITS,
-                         '--clamp-at-m', self.joined(UNIFORM_CLAMP), '--from-field-mT', repr(1e3 * FIELD),
-                         '--from-angle-deg', '170', '--to-target-m', self.joined(self.uniform_target))
+                         '--clamp-at-m', joined(UNIFORM_CLAMP), '--from-field-mT', repr(1e3 * FIELD),
+                         '--from-angle-deg', '170', '--to-target-m', joined(self.uniform_target))
         self.assertEqual((tool['route'], tool['variant']), (r.route, r.variant))
         self.assertAlmostEqual(tool['duration_s'], r.duration, delta=1e-9)
         self.assertEqual(len(tool['waypoints']), len(r.trajectory.waypoints))
@@ -241,7 +213,7 @@ class Plan3Node(unittest.TestCase):
         # model on uniform_goal_tip, millimetres away.
         last = r.trajectory.waypoints[-1].currents
         shape = self.tool('shape', '--design-file', DESIGN, '--system', EIGHT_CALIBRATION, '--clamp-at-m',
-                          self.joined(EIGHT_CLAMP), '--currents-A', self.joined(last))
+                          joined(EIGHT_CLAMP), '--currents-A', joined(last))
         tip = [shape['tip_%s_m' % a] for a in 'xyz']
         self.assertLessEqual(distance(xyz(r.goal_tip), tip), TOOL_TOLERANCE)
         self.assertLessEqual(distance(xyz(r.arrival_tip), tip), TOOL_TOLERANCE)

@@ -10,22 +10,19 @@ presses with the force (as `mscr force --system` does), and refuses a force beyo
 CURRENT_LIMIT. A clamp outside the calibration's workspace gives a warning in the reply; bad requests are refused and
 the node keeps serving. The ideal system answers as before: model "uniform", uniform_tip the tip, no error.
 """
-import json
 import math
 import os
-import subprocess
 import sys
 import time
 import unittest
 
-import roslib.packages
 import rospy
 import rostest
-from collected import Collected
-import tf2_ros
-from geometry_msgs.msg import TransformStamped
 from mscr_planner.msg import CoilCurrents, FieldCommand
 from mscr_planner.srv import Contact, Reach, ReachRequest
+
+from collected import Collected
+from rig import executable, joined, place_clamps, rotation, tool_json
 
 PKG = 'mscr_planner'
 ROD3 = '/mscr_planner_rod3'  # the 3-coil example with its limits
@@ -72,26 +69,6 @@ SAME_CURRENTS = 1e-9  # [A]
 FORCE = 0.1  # [N] the design's force_min: 35 A fall short of it at the clamp, 100 A do not
 
 
-def quaternion(roll, pitch, yaw):
-    """(x, y, z, w) of Rz(yaw) Ry(pitch) Rx(roll)."""
-    cr, sr = math.cos(0.5 * roll), math.sin(0.5 * roll)
-    cp, sp = math.cos(0.5 * pitch), math.sin(0.5 * pitch)
-    cy, sy = math.cos(0.5 * yaw), math.sin(0.5 * yaw)
-    return (sr * cp * cy - cr * sp * sy, cr * sp * cy + sr * cp * sy, cr * cp * sy - sr * sp * cy,
-            cr * cp * cy + sr * sp * sy)
-
-
-def rotation(roll, pitch, yaw):
-    """Rz(yaw) Ry(pitch) Rx(roll) as rows, written from the elementary rotations."""
-    def mul(a, b):
-        return [[sum(a[i][k] * b[k][j] for k in range(3)) for j in range(3)] for i in range(3)]
-    c, s = math.cos, math.sin
-    rx = [[1, 0, 0], [0, c(roll), -s(roll)], [0, s(roll), c(roll)]]
-    ry = [[c(pitch), 0, s(pitch)], [0, 1, 0], [-s(pitch), 0, c(pitch)]]
-    rz = [[c(yaw), -s(yaw), 0], [s(yaw), c(yaw), 0], [0, 0, 1]]
-    return mul(rz, mul(ry, rx))
-
-
 def distance(p, q):
     return math.sqrt(sum((a - b) ** 2 for a, b in zip(p, q)))
 
@@ -110,25 +87,11 @@ class Reach3Node(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         rospy.init_node('reach3_node_test', anonymous=True)
-        found = roslib.packages.find_node(PKG, 'mscr')
-        if not found:
-            raise RuntimeError('mscr not found: build the package first')
-        cls.tool_path = found[0]
+        cls.tool_path = executable('mscr')
         cls.commands = {n: Collected(n + '/field_command', FieldCommand) for n in NODES}
         cls.currents = {n: Collected(n + '/coil_currents', CoilCurrents) for n in NODES}
-        transforms = []
         turned = [(n, CLAMP_XYZ, CLAMP_RPY) for n in (ROD3, UNIFORM, STRONG, EIGHT)]
-        for node, at, rpy in turned + [(OUTSIDE, OUTSIDE_XYZ, CLAMP_RPY), (NEAR, NEAR_XYZ, (0.0, 0.0, 0.0))]:
-            t = TransformStamped()
-            t.header.stamp = rospy.Time.now()
-            t.header.frame_id = 'mns'
-            t.child_frame_id = rospy.get_param(node + '/frame_id')
-            t.transform.translation.x, t.transform.translation.y, t.transform.translation.z = at
-            (t.transform.rotation.x, t.transform.rotation.y, t.transform.rotation.z,
-             t.transform.rotation.w) = quaternion(*rpy)
-            transforms.append(t)
-        cls.broadcaster = tf2_ros.StaticTransformBroadcaster()
-        cls.broadcaster.sendTransform(transforms)
+        cls.broadcaster = place_clamps(turned + [(OUTSIDE, OUTSIDE_XYZ, CLAMP_RPY), (NEAR, NEAR_XYZ, (0.0, 0.0, 0.0))])
         for node in NODES:
             for service in ('reach', 'contact'):
                 rospy.wait_for_service(node + '/' + service, timeout=STARTUP_TIMEOUT)
@@ -153,30 +116,22 @@ class Reach3Node(unittest.TestCase):
         in their field."""
         b, psi, alpha = field
         clamp_field = (b * math.cos(psi), b * math.sin(psi) * math.cos(alpha), b * math.sin(psi) * math.sin(alpha))
-        made = cls.tool('currents', '--system', calibration, '--at-m', cls.joined(CLAMP_XYZ), '--field-mT',
-                        cls.joined(1e3 * v for v in cls.in_system(clamp_field)))
+        made = cls.tool('currents', '--system', calibration, '--at-m', joined(CLAMP_XYZ), '--field-mT',
+                        joined(1e3 * v for v in cls.in_system(clamp_field)))
         return made['currents_A'], cls.shape(made['currents_A'], calibration=calibration)
-
-    @staticmethod
-    def joined(values):
-        return ','.join(repr(float(v)) for v in values)
 
     @classmethod
     def tool(cls, *flags):
-        run = subprocess.run([cls.tool_path] + list(flags) + ['--json'], stdin=subprocess.DEVNULL, capture_output=True,
-                             text=True, timeout=120)
-        if run.returncode != 0:
-            raise AssertionError('mscr %s: exit %d: %s %s' % (' '.join(flags), run.returncode, run.stdout, run.stderr))
-        return json.loads(run.stdout)
+        return tool_json(cls.tool_path, flags)
 
     @classmethod
     def clamp_flags(cls, at=CLAMP_XYZ):
-        return ['--clamp-at-m', cls.joined(at), '--clamp-rpy-deg', cls.joined(math.degrees(a) for a in CLAMP_RPY)]
+        return ['--clamp-at-m', joined(at), '--clamp-rpy-deg', joined(math.degrees(a) for a in CLAMP_RPY)]
 
     @classmethod
     def shape(cls, currents, at=CLAMP_XYZ, calibration=CALIBRATION):
         """The tool's 3-D rod in the field of currents at the clamp, beside the uniform model of the field there."""
-        return cls.tool('shape', '--design-file', DESIGN, '--system', calibration, '--currents-A', cls.joined(currents),
+        return cls.tool('shape', '--design-file', DESIGN, '--system', calibration, '--currents-A', joined(currents),
                         *cls.clamp_flags(at))
 
     def reach(self, node, target=None):
@@ -230,7 +185,7 @@ class Reach3Node(unittest.TestCase):
         self.assertGreater(r.uniform_error, 1e-4)
         # The uniform model's own answer (the tool's --uniform reach) lands uniform_miss from the target.
         u = self.tool('reach', '--design-file', DESIGN, '--system', CALIBRATION, '--limits', LIMITS, '--uniform',
-                      '--target-m', self.joined(self.target), *self.clamp_flags())
+                      '--target-m', joined(self.target), *self.clamp_flags())
         self.assertTrue(u['reachable'], u)
         landed = self.shape(u['currents_A'])
         miss = distance([landed['tip_%s_m' % a] for a in 'xyz'], self.target)
@@ -252,7 +207,7 @@ class Reach3Node(unittest.TestCase):
         self.assertEqual(xyz(r.uniform_tip), xyz(r.tip))
         self.assertEqual((r.uniform_error, r.uniform_miss), (0.0, 0.0))
         u = self.tool('reach', '--design-file', DESIGN, '--system', CALIBRATION, '--limits', LIMITS, '--uniform',
-                      '--target-m', self.joined(self.target), *self.clamp_flags())
+                      '--target-m', joined(self.target), *self.clamp_flags())
         self.assertAlmostEqual(1e3 * r.field_strength, u['field_mT'], delta=1e-9)
         for k, a in enumerate('xyz'):
             self.assertAlmostEqual(xyz(r.tip)[k], u['tip_%s_m' % a], delta=TOOL_TOLERANCE)
@@ -289,7 +244,7 @@ class Reach3Node(unittest.TestCase):
         self.assertTrue(same_to_rounding(c.uniform_error, distance(xyz(c.uniform_tip), xyz(c.tip))))
         # As the tool presses from the same step-1 currents.
         tool = self.tool('force', '--design-file', DESIGN, '--system', CALIBRATION, '--limits', STRONG_LIMITS,
-                         '--currents-A', self.joined(r.currents), '--force-N', repr(FORCE), *self.clamp_flags())
+                         '--currents-A', joined(r.currents), '--force-N', repr(FORCE), *self.clamp_flags())
         self.assertTrue(tool['attainable'], tool)
         self.assertAlmostEqual(scale, tool['press_scale'], delta=1e-9 * scale)
         for got, want in zip(c.currents, tool['currents_A']):
@@ -361,7 +316,7 @@ class Reach3Node(unittest.TestCase):
                                                                                               known_currents))
         field_mT = [1e3 * v for v in self.in_system(xyz(r.field))]
         made = self.tool('currents', '--system', EIGHT_CALIBRATION, '--limits', EIGHT_LIMITS, '--at-m',
-                         self.joined(CLAMP_XYZ), '--field-mT', self.joined(field_mT))
+                         joined(CLAMP_XYZ), '--field-mT', joined(field_mT))
         for got, want in zip(r.currents, made['currents_A']):
             self.assertAlmostEqual(got, want, delta=SAME_CURRENTS)
         tool = self.shape(r.currents, calibration=EIGHT_CALIBRATION)
@@ -388,7 +343,7 @@ class Reach3Node(unittest.TestCase):
         self.assertEqual(xyz(r.uniform_tip), xyz(r.tip))
         self.assertEqual((r.uniform_error, r.uniform_miss), (0.0, 0.0))
         self.assertEqual(list(r.currents), [])
-        tool = self.tool('reach', '--design-file', DESIGN, '--target-m', self.joined(self.target))
+        tool = self.tool('reach', '--design-file', DESIGN, '--target-m', joined(self.target))
         self.assertAlmostEqual(1e3 * r.field_strength, tool['field_mT'], delta=1e-9)
         c = self.contact(IDEAL, force=FORCE, from_last_reach=True)
         self.assertTrue(c.success, c.message)

@@ -23,7 +23,6 @@ import threading
 import time
 import unittest
 
-import roslib.packages
 import rosgraph
 import rosparam
 import rospy
@@ -33,6 +32,8 @@ from geometry_msgs.msg import PointStamped
 from mscr_planner.msg import CoilCurrents, FieldCommand, SimSnap
 from mscr_planner.srv import Predict, Reach, ReachRequest
 from nav_msgs.msg import Path
+
+from rig import executable, field_vector, rotation
 
 PKG = 'mscr_planner'
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -57,33 +58,12 @@ CLAMP_XYZ = (0.004, -0.006, 0.005)
 CLAMP_RPY = (0.3, -0.2, 0.7)
 
 
-def executable(name):
-    found = roslib.packages.find_node(PKG, name)
-    if not found:
-        raise RuntimeError('%s not found: build the package first' % name)
-    return found[0]
-
-
-def field_vector(strength, angle, azimuth=0.0):
-    return (strength * math.cos(angle), strength * math.sin(angle) * math.cos(azimuth),
-            strength * math.sin(angle) * math.sin(azimuth))
-
-
 def distance(a, b):
     return math.sqrt(sum((x - y) ** 2 for x, y in zip(a, b)))
 
 
 def point(p):
     return (p.x, p.y, p.z)
-
-
-def rotation(roll, pitch, yaw):
-    """R = Rz(yaw) Ry(pitch) Rx(roll), rows: a vector of the rotated frame into the fixed one."""
-    cr, sr, cp, sp, cy, sy = (math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch), math.cos(yaw),
-                              math.sin(yaw))
-    return ((cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr),
-            (sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr),
-            (-sp, cp * sr, cp * cr))
 
 
 class Latest(object):

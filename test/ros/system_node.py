@@ -17,19 +17,19 @@ import os
 import subprocess
 import sys
 import tempfile
-import threading
 import time
 import unittest
 
-import roslib.packages
 import rosgraph
 import rosparam
 import rospy
 import rostest
 import tf2_ros
-from geometry_msgs.msg import TransformStamped
 from mscr_planner.msg import CoilCurrents, FieldCommand
 from mscr_planner.srv import Contact, ContactRequest, Plan, PlanRequest, Predict, Reach, ReachRequest, Workspace
+
+from collected import Collected
+from rig import executable, quaternion, rotation, transform
 
 PKG = 'mscr_planner'
 SYSTEM_NODE = '/mscr_planner_system'
@@ -53,64 +53,10 @@ FAR_XYZ = (0.0, 0.0, 2.0)
 FIELD_TOLERANCE_MT = 1e-9
 
 
-def executable(name):
-    found = roslib.packages.find_node(PKG, name)
-    if not found:
-        raise RuntimeError('%s not found: build the package first' % name)
-    return found[0]
-
-
-def quaternion(roll, pitch, yaw):
-    """(x, y, z, w) of Rz(yaw) Ry(pitch) Rx(roll)."""
-    cr, sr = math.cos(0.5 * roll), math.sin(0.5 * roll)
-    cp, sp = math.cos(0.5 * pitch), math.sin(0.5 * pitch)
-    cy, sy = math.cos(0.5 * yaw), math.sin(0.5 * yaw)
-    return (sr * cp * cy - cr * sp * sy, cr * sp * cy + sr * cp * sy, cr * cp * sy - sr * sp * cy,
-            cr * cp * cy + sr * sp * sy)
-
-
-def rotation(roll, pitch, yaw):
-    """Rz(yaw) Ry(pitch) Rx(roll) as rows, written from the elementary rotations (not from the quaternion)."""
-    def mul(a, b):
-        return [[sum(a[i][k] * b[k][j] for k in range(3)) for j in range(3)] for i in range(3)]
-    c, s = math.cos, math.sin
-    rx = [[1, 0, 0], [0, c(roll), -s(roll)], [0, s(roll), c(roll)]]
-    ry = [[c(pitch), 0, s(pitch)], [0, 1, 0], [-s(pitch), 0, c(pitch)]]
-    rz = [[c(yaw), -s(yaw), 0], [s(yaw), c(yaw), 0], [0, 0, 1]]
-    return mul(rz, mul(ry, rx))
-
-
 def request_plan_to(target):
     request = PlanRequest()
     request.target.point.x, request.target.point.y, request.target.point.z = target
     return request
-
-
-class Latest(object):
-    """The messages of a topic, as they come."""
-
-    def __init__(self, topic, kind):
-        self.lock = threading.Lock()
-        self.messages = []
-        self.sub = rospy.Subscriber(topic, kind, self.take)
-
-    def take(self, msg):
-        with self.lock:
-            self.messages.append(msg)
-
-    def count(self):
-        with self.lock:
-            return len(self.messages)
-
-    def wait_beyond(self, count, timeout):
-        """The first message after the first count ones, or None after timeout."""
-        deadline = time.time() + timeout
-        while time.time() < deadline:
-            with self.lock:
-                if len(self.messages) > count:
-                    return self.messages[count]
-            time.sleep(0.02)
-        return None
 
 
 class SystemNode(unittest.TestCase):
@@ -137,21 +83,15 @@ class SystemNode(unittest.TestCase):
         cls.contact = rospy.ServiceProxy(SYSTEM_NODE + '/contact', Contact)
         cls.predict = rospy.ServiceProxy(SYSTEM_NODE + '/predict', Predict)
         cls.plan = rospy.ServiceProxy(SYSTEM_NODE + '/plan', Plan)
-        cls.commands = Latest(SYSTEM_NODE + '/field_command', FieldCommand)
-        cls.currents = Latest(SYSTEM_NODE + '/coil_currents', CoilCurrents)
+        cls.commands = Collected(SYSTEM_NODE + '/field_command', FieldCommand)
+        cls.currents = Collected(SYSTEM_NODE + '/coil_currents', CoilCurrents)
         # A target the rod reaches: the tip of the step-1 equilibrium at 20 mT, 150 degrees.
         tip = cls.predict(field_strength=0.020, field_angle=math.radians(150.0)).tip
         cls.target = (tip.x, tip.y, tip.z)
 
     @classmethod
     def send_static(cls, parent, child, xyz, q):
-        t = TransformStamped()
-        t.header.stamp = rospy.Time.now()
-        t.header.frame_id = parent
-        t.child_frame_id = child
-        t.transform.translation.x, t.transform.translation.y, t.transform.translation.z = xyz
-        t.transform.rotation.x, t.transform.rotation.y, t.transform.rotation.z, t.transform.rotation.w = q
-        cls.static[child] = t
+        cls.static[child] = transform(parent, child, xyz, q)
         cls.broadcaster.sendTransform(list(cls.static.values()))
 
     def place_clamp(self, xyz, rpy):
@@ -254,8 +194,8 @@ class SystemNode(unittest.TestCase):
         self.check_commanded(commands, currents, '~reach after the bad requests')
 
     def test_4_ideal_publishes_no_currents(self):
-        ideal_commands = Latest(IDEAL_NODE + '/field_command', FieldCommand)
-        ideal_currents = Latest(IDEAL_NODE + '/coil_currents', CoilCurrents)
+        ideal_commands = Collected(IDEAL_NODE + '/field_command', FieldCommand)
+        ideal_currents = Collected(IDEAL_NODE + '/coil_currents', CoilCurrents)
         time.sleep(0.5)
         before = ideal_commands.count()
         request = ReachRequest()

@@ -9,24 +9,21 @@ uniform tip is the node's own uniform answer for that field (~predict of the ide
 `mscr shape --system` (the tool, another front end on the same core, given the clamp's pose as roll, pitch and yaw)
 answers for the currents published on ~coil_currents. The ideal system publishes no diagnostics.
 """
-import json
 import math
 import os
-import subprocess
 import sys
 import time
 import unittest
 
-import roslib.packages
 import rosgraph
 import rospy
 import rostest
-from collected import Collected
-import tf2_ros
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
-from geometry_msgs.msg import TransformStamped
 from mscr_planner.msg import CoilCurrents, FieldCommand
 from mscr_planner.srv import Contact, Plan, PlanRequest, Predict, Reach, ReachRequest
+
+from collected import Collected
+from rig import executable, place_clamps, tool_json
 
 PKG = 'mscr_planner'
 STRICT = '/mscr_planner_strict'  # the 3-coil example, ~uniform_tolerance 1e-6 m
@@ -58,15 +55,6 @@ TIP_TOLERANCE = 1e-9  # [m]
 TOOL_TOLERANCE = 1e-9  # [m]
 
 
-def quaternion(roll, pitch, yaw):
-    """(x, y, z, w) of Rz(yaw) Ry(pitch) Rx(roll)."""
-    cr, sr = math.cos(0.5 * roll), math.sin(0.5 * roll)
-    cp, sp = math.cos(0.5 * pitch), math.sin(0.5 * pitch)
-    cy, sy = math.cos(0.5 * yaw), math.sin(0.5 * yaw)
-    return (sr * cp * cy - cr * sp * sy, cr * sp * cy + sr * cp * sy, cr * cp * sy - sr * sp * cy,
-            cr * cp * cy + sr * sp * sy)
-
-
 def status_name(node):
     return node.lstrip('/') + ': uniform field'
 
@@ -79,24 +67,9 @@ class UniformNode(unittest.TestCase):
         cls.diagnostics = Collected('/diagnostics', DiagnosticArray)
         cls.commands = {node: Collected(node + '/field_command', FieldCommand) for node in SYSTEM_NODES + (IDEAL,)}
         cls.currents = {node: Collected(node + '/coil_currents', CoilCurrents) for node in SYSTEM_NODES}
-        found = roslib.packages.find_node(PKG, 'mscr')
-        if not found:
-            raise RuntimeError('mscr not found: build the package first')
-        cls.tool = found[0]
-        # Every clamp in one latched message: /tf_static holds only the last one sent.
-        transforms = []
-        for node, xyz, rpy in ((STRICT, CLAMP_XYZ, CLAMP_RPY), (LENIENT, CLAMP_XYZ, CLAMP_RPY),
-                               (OUTSIDE, OUTSIDE_XYZ, (0.0, 0.0, 0.0)), (EIGHT, CLAMP_XYZ, CLAMP_RPY)):
-            t = TransformStamped()
-            t.header.stamp = rospy.Time.now()
-            t.header.frame_id = rospy.get_param(node + '/system_frame', 'mns')
-            t.child_frame_id = rospy.get_param(node + '/frame_id')
-            t.transform.translation.x, t.transform.translation.y, t.transform.translation.z = xyz
-            (t.transform.rotation.x, t.transform.rotation.y, t.transform.rotation.z,
-             t.transform.rotation.w) = quaternion(*rpy)
-            transforms.append(t)
-        cls.broadcaster = tf2_ros.StaticTransformBroadcaster()
-        cls.broadcaster.sendTransform(transforms)
+        cls.tool = executable('mscr')
+        cls.broadcaster = place_clamps([(STRICT, CLAMP_XYZ, CLAMP_RPY), (LENIENT, CLAMP_XYZ, CLAMP_RPY),
+                                        (OUTSIDE, OUTSIDE_XYZ, (0.0, 0.0, 0.0)), (EIGHT, CLAMP_XYZ, CLAMP_RPY)])
         for node in SYSTEM_NODES + (IDEAL,):
             for service in ('reach', 'contact', 'predict'):
                 rospy.wait_for_service(node + '/' + service, timeout=STARTUP_TIMEOUT)
@@ -221,11 +194,8 @@ class UniformNode(unittest.TestCase):
                  '--system', rospy.get_param(node + '/system_calibration'),
                  '--clamp-at-m', ','.join(repr(v) for v in CLAMP_XYZ),
                  '--clamp-rpy-deg', ','.join(repr(math.degrees(a)) for a in rpy),
-                 '--currents-A', ','.join(repr(i) for i in currents.currents), '--json']
-        run = subprocess.run([self.tool] + flags, stdin=subprocess.DEVNULL, capture_output=True, text=True,
-                             timeout=60)
-        self.assertEqual(run.returncode, 0, run.stderr)
-        tool = json.loads(run.stdout)
+                 '--currents-A', ','.join(repr(i) for i in currents.currents)]
+        tool = tool_json(self.tool, flags, timeout=60)
         for k, axis in enumerate('xyz'):
             self.assertAlmostEqual(number['tip_%s_m' % axis], tool['tip_%s_m' % axis], delta=TOOL_TOLERANCE)
             self.assertAlmostEqual(number['uniform_tip_%s_m' % axis], tool['uniform_tip_m'][k], delta=TOOL_TOLERANCE)

@@ -44,6 +44,16 @@ bool EquilibriumServices::serveContact(Contact::Request& request, Contact::Respo
       response.message = bad_advance;
       return;
     }
+    if (own && b1 < 0.0) {
+      response.status = Contact::Response::INVALID_REQUEST;
+      response.message = format("field_strength must not be negative (got %g T): turn field_angle by pi instead", b1);
+      return;
+    }
+    if (own && b1 > design.max_field) {
+      response.status = Contact::Response::FIELD_LIMIT;
+      response.message = format("field_strength %g T is above max_field %g T", b1, design.max_field);
+      return;
+    }
     // The commanded field needs its coil currents at the clamp: placed before the solve, outside the mutex.
     ClampPlacement clamp;
     if (!core_.system->place(&clamp, &response.message)) {
@@ -75,16 +85,6 @@ bool EquilibriumServices::serveContact(Contact::Request& request, Contact::Respo
       start = core_.last_reach.state.get();
       azimuth = core_.last_reach.azimuth;
     } else {
-      if (b1 < 0.0) {
-        response.status = Contact::Response::INVALID_REQUEST;
-        response.message = format("field_strength must not be negative (got %g T): turn field_angle by pi instead", b1);
-        return;
-      }
-      if (b1 > design.max_field) {
-        response.status = Contact::Response::FIELD_LIMIT;
-        response.message = format("field_strength %g T is above max_field %g T", b1, design.max_field);
-        return;
-      }
       mscr_status st = core_.moveKit(advance);
       if (st == MSCR_OK) st = mscr_shape_solve(kit.rod, b1, psi, &core_.params, kit.scratch, kit.free_state);
       if (st != MSCR_OK) {

@@ -315,17 +315,7 @@ void Reach3::contact(const Contact::Request &request, const ClampPlacement &plac
     clamp = last_.clamp;
     advance = last_.advance;
   } else {
-    const double b1 = request.field_strength;
-    if (b1 < 0.0) {
-      response.status = Contact::Response::INVALID_REQUEST;
-      response.message = format("field_strength must not be negative (got %g T): turn field_angle by pi instead", b1);
-      return;
-    }
-    if (b1 > design.max_field) {
-      response.status = Contact::Response::FIELD_LIMIT;
-      response.message = format("field_strength %g T is above max_field %g T", b1, design.max_field);
-      return;
-    }
+    const double b1 = request.field_strength;  // checked by the caller
     // The step-1 currents: the backward model's for the field given at the clamp.
     const geometry_msgs::Vector3 v = fieldVector(b1, request.field_angle, request.field_azimuth);
     const double b[3] = {v.x, v.y, v.z};

@@ -32,8 +32,8 @@ public:
   void reach(const geometry_msgs::Point &target, double press, double lo, double hi, const ClampPlacement &clamp,
              const mscr_field_limit *limit, bool command, Reach::Response &response);
 
-  // The 3-D ~contact of request (its force and advance checked by the caller) at the clamp placed: from the last
-  // commanded 3-D reach, or from the currents of the step-1 field given at the clamp.
+  // The 3-D ~contact of request (its force, advance and field_strength checked by the caller) at the clamp placed:
+  // from the last commanded 3-D reach, or from the currents of the step-1 field given at the clamp.
   void contact(const Contact::Request &request, const ClampPlacement &clamp, Contact::Response &response);
 
 private:

@@ -227,6 +227,25 @@ static void json_system_members(json_writer *j, const plan_system *ps, int rpy)
 }
 
 /* The uniform model's answer (without a system, or with --uniform). */
+/* The track's waypoints: each one's tip, its 3-D tip from tips3 (3 per waypoint) with the uniform one beside when
+ * tips3 is not NULL, and its currents when the track has them. */
+static void json_waypoints(json_writer *j, const mscr_path_track *t, const double *tips3)
+{
+  json_open_list(j, "waypoints");
+  for (size_t k = 0; k < t->n_waypoints; k++) {
+    const mscr_path_waypoint *w = &t->waypoints[k];
+    json_open_object(j, NULL);
+    json_number(j, "t_s", w->time);
+    json_mT(j, "field_vector_mT", w->field_vector);
+    json_number(j, "advance_m", w->at.advance);
+    json_numbers(j, "tip_m", tips3 ? tips3 + 3 * k : w->tip, 3);
+    if (tips3) json_numbers(j, "uniform_tip_m", w->tip, 3);
+    if (t->currents) json_numbers(j, "currents_A", t->currents + k * t->n_coils, t->n_coils);
+    json_close(j);
+  }
+  json_close(j);
+}
+
 static void print_json(const mscr_path_plan *plan, mscr_scheme scheme, const plan_system *ps, const char *message)
 {
   const mscr_path_track *t = plan->track;
@@ -239,18 +258,7 @@ static void print_json(const mscr_path_plan *plan, mscr_scheme scheme, const pla
   json_string(&j, "variant", variant);
   json_number(&j, "duration_s", t->duration);
   json_string(&j, "scheme", mscr_scheme_name(scheme));
-  json_open_list(&j, "waypoints");
-  for (size_t k = 0; k < t->n_waypoints; k++) {
-    const mscr_path_waypoint *w = &t->waypoints[k];
-    json_open_object(&j, NULL);
-    json_number(&j, "t_s", w->time);
-    json_mT(&j, "field_vector_mT", w->field_vector);
-    json_number(&j, "advance_m", w->at.advance);
-    json_numbers(&j, "tip_m", w->tip, 3);
-    if (t->currents) json_numbers(&j, "currents_A", t->currents + k * t->n_coils, t->n_coils);
-    json_close(&j);
-  }
-  json_close(&j);
+  json_waypoints(&j, t, NULL);
   json_numbers(&j, "arrival_tip_m", plan->arrival_tip, 3);
   json_numbers(&j, "goal_tip_m", plan->goal_tip, 3);
   json_bool(&j, "arrived", plan->arrived);
@@ -279,19 +287,7 @@ static void print_json3(const follow3 *f, mscr_scheme scheme, const plan_system 
   json_string(&j, "variant", variant);
   json_number(&j, "duration_s", t->duration);
   json_string(&j, "scheme", mscr_scheme_name(scheme));
-  json_open_list(&j, "waypoints");
-  for (size_t k = 0; k < t->n_waypoints; k++) {
-    const mscr_path_waypoint *w = &t->waypoints[k];
-    json_open_object(&j, NULL);
-    json_number(&j, "t_s", w->time);
-    json_mT(&j, "field_vector_mT", w->field_vector);
-    json_number(&j, "advance_m", w->at.advance);
-    json_numbers(&j, "tip_m", r3->tips + 3 * k, 3);
-    json_numbers(&j, "uniform_tip_m", w->tip, 3);
-    json_numbers(&j, "currents_A", t->currents + k * t->n_coils, t->n_coils);
-    json_close(&j);
-  }
-  json_close(&j);
+  json_waypoints(&j, t, r3->tips);
   json_numbers(&j, "arrival_tip_m", f->arrival, 3);
   json_numbers(&j, "uniform_arrival_tip_m", plan->arrival_tip, 3);
   json_numbers(&j, "end_tip_m", r3->end_tip, 3);

@@ -5,13 +5,13 @@
 
 #include "cli.h"
 #include "commands.h"
-#include "navigation.h"
-#include "system_rod3.h"
+#include "mscr/mscr_currents.h"
 #include "mscr/mscr_goal.h"
 #include "mscr/mscr_reach.h"
-#include "mscr/mscr_currents.h"
 #include "mscr/mscr_space.h"
 #include "mscr/mscr_workspace_map.h"
+#include "navigation.h"
+#include "system_rod3.h"
 
 static const char *const reach_help[] = {
     "usage: mscr reach --design PHI,... --target-m X,Y[,Z] [flags]\n"
@@ -52,7 +52,8 @@ static const char *const reach_help[] = {
     "                         and press_force_N (the force at B2; the largest available when it falls short;\n"
     "                         null when the target is not reached); elements counts the answer's rod. With\n"
     "                         --system --uniform: the coils' members (system, coil_names, currents_A of the field\n"
-    "                         vector, clamp_at_m, clamp_rpy_deg when given) and max_feasible_field_mT, the largest field along the answer's\n"
+    "                         vector, clamp_at_m, clamp_rpy_deg when given) and max_feasible_field_mT, the largest "
+    "field along the answer's\n"
     "                         direction within the coils and the maximum field\n",
     "\n"
     "With --system (and without --uniform) the answer is the 3-D rod's in the field the coils make along it (the\n"
@@ -84,6 +85,20 @@ static void json_reach_begin(json_writer *j, int reachable, const mscr_space_rea
   json_bool(j, "reachable", reachable);
   json_number(j, "field_mT", r->field * MT_PER_T);
   json_number(j, "angle_deg", degrees(r->field_angle));
+}
+
+/* The members of an answer in space after its tip: the target, the advance range, the field limit, the answer's
+ * element count and the scheme. */
+static void json_reach_in_space(json_writer *j, const double target[3], const double range[2], const mscr_goal_spec *g,
+                                size_t elements, mscr_scheme scheme)
+{
+  json_number(j, "target_x_m", target[0]);
+  json_number(j, "target_y_m", target[1]);
+  json_number(j, "target_z_m", target[2]);
+  json_numbers(j, "advance_range_m", range, 2);
+  json_number(j, "max_field_mT", g->space.reach.max_field * MT_PER_T);
+  json_integer(j, "elements", (long long)elements);
+  json_string(j, "scheme", mscr_scheme_name(scheme));
 }
 
 /* With a system: the currents of the answer's field and the largest field along its direction. */
@@ -174,13 +189,7 @@ static void print_space(const model *m, const double target[3], const mscr_goal_
     json_number(&j, "tip_z_m", r->tip[2]);
     json_number(&j, "tip_angle_deg", degrees(r->tip_angle));
     json_number(&j, "distance_m", r->distance);
-    json_number(&j, "target_x_m", target[0]);
-    json_number(&j, "target_y_m", target[1]);
-    json_number(&j, "target_z_m", target[2]);
-    json_numbers(&j, "advance_range_m", range, 2);
-    json_number(&j, "max_field_mT", g->space.reach.max_field * MT_PER_T);
-    json_integer(&j, "elements", (long long)elements);
-    json_string(&j, "scheme", mscr_scheme_name(m->plain->scheme));
+    json_reach_in_space(&j, target, range, g, elements, m->plain->scheme);
     json_integer(&j, "reaches", (long long)r->reaches);
     if (press > 0.0) {
       json_bool(&j, "pressable", r->pressable);
@@ -295,13 +304,7 @@ static int reach_rod3(const char *cmd, const model *m, const double target[3], c
     json_number(&j, "tip_y_m", r.tip[1]);
     json_number(&j, "tip_z_m", r.tip[2]);
     json_number(&j, "distance_m", r.distance);
-    json_number(&j, "target_x_m", target[0]);
-    json_number(&j, "target_y_m", target[1]);
-    json_number(&j, "target_z_m", target[2]);
-    json_numbers(&j, "advance_range_m", range, 2);
-    json_number(&j, "max_field_mT", g->space.reach.max_field * MT_PER_T);
-    json_integer(&j, "elements", (long long)elements);
-    json_string(&j, "scheme", mscr_scheme_name(m->plain->scheme));
+    json_reach_in_space(&j, target, range, g, elements, m->plain->scheme);
     json_verdict3(&j, "stable", r.stable);
     json_integer(&j, "solves", r.solves);
     json_numbers(&j, "uniform_tip_m", r.uniform_tip, 3);

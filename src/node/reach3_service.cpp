@@ -218,14 +218,8 @@ void Reach3::reach(const geometry_msgs::Point &target, double press, double lo, 
   mscr_field3_system field;
   mscr_field3_system_set(&field, &sys, clamp.position, clamp.rotation, r.currents);
   if (answer) response.tip_angle = tipAngle(answer->tip_tangent, azimuth);
-  // The clamp outside the calibration's workspace: the system's warning, from the currents of the answer's field.
-  std::string warning;
-  {
-    CoilCurrents again;
-    uint8_t again_status = Reach::Response::OK;
-    std::string again_why;
-    core_.system->currents(clamp, b, &again, &again_status, &again_why, &warning);
-  }
+  // The clamp outside the calibration's workspace: the system's warning.
+  const std::string warning = core_.system->workspaceWarning(clamp);
   const std::string tail = warning.empty() ? std::string() : "; warning: " + warning;
   if (st == MSCR_EUNREACHABLE) {
     response.status = serviceStatus(st);
@@ -390,13 +384,7 @@ void Reach3::contact(const Contact::Request &request, const ClampPlacement &plac
   CoilCurrents currents = currentsMsg(sys, pr.currents);
   response.coil_names = currents.coil_names;
   response.currents = currents.currents;
-  std::string warning;
-  {
-    CoilCurrents again;
-    uint8_t again_status = Contact::Response::OK;
-    std::string again_why;
-    core_.system->currents(clamp, b1, &again, &again_status, &again_why, &warning);
-  }
+  const std::string warning = core_.system->workspaceWarning(clamp);
   const std::string tail = warning.empty() ? std::string() : "; warning: " + warning;
   if (st == MSCR_EUNATTAINABLE) {
     std::string stop;

@@ -126,19 +126,28 @@ bool NavigationSystem::currents(const ClampPlacement& clamp, const double b[3], 
                   mscr_system_name(s), p[0], p[1], p[2], system_frame_.c_str(), text[0] ? text : mscr_strerror(st));
     return false;
   }
-  if (!mscr_system_in_workspace(s, p)) {
-    double lo[3], hi[3];
-    mscr_system_workspace(s, lo, hi);
-    *warning = format("the clamp, (%g, %g, %g) m in '%s', is outside the workspace of '%s', [%g, %g] x [%g, %g] x "
-                      "[%g, %g] m: its calibration is extrapolated there",
-                      p[0], p[1], p[2], system_frame_.c_str(), mscr_system_name(s), lo[0], hi[0], lo[1], hi[1],
-                      lo[2], hi[2]);
-  }
+  *warning = workspaceWarning(clamp);
   out->coil_names.reserve(n);
   for (size_t k = 0; k < n; ++k)
     out->coil_names.push_back(mscr_system_coil_name(s, k));
   out->currents = currents;
   return true;
+}
+
+std::string outsideWorkspace(const mscr_system& s, const std::string& system_frame, const double p[3])
+{
+  if (mscr_system_is_ideal(&s) || mscr_system_in_workspace(&s, p)) return std::string();
+  double lo[3], hi[3];
+  mscr_system_workspace(&s, lo, hi);
+  return format("the clamp, (%g, %g, %g) m in '%s', is outside the workspace of '%s', [%g, %g] x [%g, %g] x "
+                "[%g, %g] m: its calibration is extrapolated there",
+                p[0], p[1], p[2], system_frame.c_str(), mscr_system_name(&s), lo[0], hi[0], lo[1], hi[1], lo[2],
+                hi[2]);
+}
+
+std::string NavigationSystem::workspaceWarning(const ClampPlacement& clamp) const
+{
+  return outsideWorkspace(*system_, system_frame_, clamp.position);
 }
 
 FieldLimitPtr NavigationSystem::limit(const ClampPlacement& clamp) const

@@ -23,6 +23,10 @@ namespace mscr_planner
 // (a file that cannot be read, or a key that is missing or wrong), std::bad_alloc when memory runs out.
 SystemPtr loadSystem(const NodeParameters& parameters);
 
+// The sentence that says a clamp at p [m] in system_frame lies outside the calibration's workspace of s, "" inside it
+// (and for the ideal system).
+std::string outsideWorkspace(const mscr_system& s, const std::string& system_frame, const double p[3]);
+
 // Where the clamp sits in the system's frame: the origin of frame_id and its axes.
 struct ClampPlacement {
   double position[3] = {0.0, 0.0, 0.0};                              // [m] in system_frame
@@ -57,6 +61,9 @@ public:
   // *currents empty.
   bool currents(const ClampPlacement& clamp, const double b[3], CoilCurrents* currents, uint8_t* status,
                 std::string* why, std::string* warning) const;
+
+  // outsideWorkspace of the clamp.
+  std::string workspaceWarning(const ClampPlacement& clamp) const;
 
   // The system's field limit at the clamp, its directions in frame_id (the clamp's): what the node's solves take
   // instead of |B| <= max_field. nullptr for the ideal system. Throws std::bad_alloc when memory runs out.

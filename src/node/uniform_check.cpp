@@ -17,6 +17,7 @@
 #include "mscr/mscr_shape.h"
 #include "mscr/mscr_space.h"
 #include "mscr/mscr_status.h"
+#include "system.h"
 
 namespace mscr_planner
 {
@@ -156,13 +157,8 @@ diagnostic_msgs::DiagnosticStatus UniformChecker::check(const UniformCheckComman
                          1e3 * error, 1e3 * tolerance_, out.hardware_id.c_str(), strength);
   }
   if (!inside) {
-    double lo[3], hi[3];
-    mscr_system_workspace(&system_, lo, hi);
     if (out.level == diagnostic_msgs::DiagnosticStatus::OK) out.level = diagnostic_msgs::DiagnosticStatus::WARN;
-    out.message += format("; the clamp, (%g, %g, %g) m in '%s', is outside the workspace of '%s', [%g, %g] x [%g, %g] "
-                          "x [%g, %g] m: its calibration is extrapolated there",
-                          clamp[0], clamp[1], clamp[2], system_frame_.c_str(), out.hardware_id.c_str(), lo[0], hi[0],
-                          lo[1], hi[1], lo[2], hi[2]);
+    out.message += "; " + outsideWorkspace(system_, system_frame_, clamp);
   }
 
   const double unknown[3] = {NAN, NAN, NAN};

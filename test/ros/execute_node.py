@@ -194,6 +194,16 @@ class Execute(unittest.TestCase):
             out.append((c, goal_id, fb))
         return out
 
+    def streamed_when(self, start, done, timeout=2.0):
+        """streamed(start) once done holds of it, or as it is after timeout: the last command's feedback comes on a
+        topic of its own and may come after the result."""
+        deadline = time.time() + timeout
+        while True:
+            streamed = self.streamed(start)
+            if done(streamed) or time.time() >= deadline:
+                return streamed
+            time.sleep(0.02)
+
     # --- cases ---------------------------------------------------------------------------------------------------
 
     def test_1_refusals(self):
@@ -342,8 +352,14 @@ class Execute(unittest.TestCase):
         self.assertTrue(wait_done(self.client, RESULT_TIMEOUT))
         self.assertEqual(self.client.get_state(), GoalStatus.PREEMPTED, self.client.get_result().message)
         self.assertEqual(self.other.get_state(), GoalStatus.SUCCEEDED, self.other.get_result().message)
+        expected = len(ticks(second.waypoints[-1].time_from_start.to_sec()))
+
+        def second_done(streamed):
+            ids = [g for (_, g, _) in streamed if g is not None]
+            return bool(ids) and len([1 for g in ids if g == ids[-1]]) >= expected
+
         time.sleep(0.2)
-        streamed = self.streamed(start)
+        streamed = self.streamed_when(start, second_done)
         ids = [g for (_, g, _) in streamed if g is not None]
         first_id, second_id = ids[0], ids[-1]
         self.assertNotEqual(first_id, second_id)
@@ -359,8 +375,7 @@ class Execute(unittest.TestCase):
             trajectory = first if goal_id == first_id else second
             b, _ = interpolate(trajectory, fb.time_from_start.to_sec())
             self.assertLess(dist(vec(c.field), b), FIELD_ROUNDING)
-        self.assertEqual(len([1 for (_, g, _) in streamed if g == second_id]),
-                         len(ticks(second.waypoints[-1].time_from_start.to_sec())))
+        self.assertEqual(len([1 for (_, g, _) in streamed if g == second_id]), expected)
 
     def test_5_single_command_stops_a_stream(self):
         self.reset(FIELD, 150.0 * DEG)

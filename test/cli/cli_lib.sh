@@ -102,6 +102,27 @@ bad() {
   if [ -n "${SINK:-}" ]; then rm -rf "$SINK" && mkdir "$SINK"; fi
 }
 
+# A source of a calibration in the multipole format: source_block NAME KIND(A_Coeff|B_Coeff) C PX PY PZ DX DY DZ.
+source_block() {
+  local other=B_Coeff
+  [ "$2" = B_Coeff ] && other=A_Coeff
+  printf '%s:\n  Source_List:\n    - Src_0\n  Src_0:\n    %s:\n      - %s\n    %s: ~\n' "$1" "$2" "$3" "$other"
+  printf '    Source_Direction:\n      - %s\n      - %s\n      - %s\n' "$7" "$8" "$9"
+  printf '    Source_Position:\n      - %s\n      - %s\n      - %s\n' "$4" "$5" "$6"
+}
+
+# The calibration of three interior order-1 sources Coil_x, Coil_y and Coil_z, each the uniform field -c along its
+# axis per ampere, everywhere, without a gradient: with c = -1 mT/A the currents are the field in mT. Its workspace is
+# [-5, 5] cm on each axis.
+UNIFORM_WORKSPACE='Workspace_Dimensions: [[-0.05, 0.05], [-0.05, 0.05], [-0.05, 0.05]]'
+uniform_system() {
+  printf 'System_Name: Uniform\nCoil_List:\n  - Coil_x\n  - Coil_y\n  - Coil_z\n'
+  source_block Coil_x A_Coeff -0.001 0 0 0 1 0 0
+  source_block Coil_y A_Coeff -0.001 0 0 0 0 1 0
+  source_block Coil_z A_Coeff -0.001 0 0 0 0 0 1
+  echo "$UNIFORM_WORKSPACE"
+}
+
 finish() {
   echo "$PASSED passed, $FAILED failed"
   [ "$FAILED" -eq 0 ]

@@ -30,24 +30,9 @@ TOL=1e-6 # the reach tolerance [m] (mscr_reach_spec_default)
 run shape "${D[@]}" --field-mT 0 --angle-deg 0 --json
 LENGTH=$(py "repr(j['tip_x_m'])")
 
-# A source block: source NAME KIND(A_Coeff|B_Coeff) C PX PY PZ DX DY DZ.
-source_block() {
-  local other=B_Coeff
-  [ "$2" = B_Coeff ] && other=A_Coeff
-  printf '%s:\n  Source_List:\n    - Src_0\n  Src_0:\n    %s:\n      - %s\n    %s: ~\n' "$1" "$2" "$3" "$other"
-  printf '    Source_Direction:\n      - %s\n      - %s\n      - %s\n' "$7" "$8" "$9"
-  printf '    Source_Position:\n      - %s\n      - %s\n      - %s\n' "$4" "$5" "$6"
-}
-# Each source the uniform field -c z per ampere everywhere, without a gradient: with c = -1 mT/A the currents are the
-# field in mT. 60 A each: 60 mT along each axis.
+# The uniform system (cli_lib.sh), 60 A each: 60 mT along each axis.
 UNIFORM="$WORK/uniform.yaml"
-{
-  printf 'System_Name: Uniform\nCoil_List:\n  - Coil_x\n  - Coil_y\n  - Coil_z\n'
-  source_block Coil_x A_Coeff -0.001 0 0 0 1 0 0
-  source_block Coil_y A_Coeff -0.001 0 0 0 0 1 0
-  source_block Coil_z A_Coeff -0.001 0 0 0 0 0 1
-  echo 'Workspace_Dimensions: [[-0.05, 0.05], [-0.05, 0.05], [-0.05, 0.05]]'
-} >"$UNIFORM"
+uniform_system >"$UNIFORM"
 printf 'max_currents: [60, 60, 60]\n' >"$WORK/uniform_limits.yaml"
 U=(--system "$UNIFORM" --limits "$WORK/uniform_limits.yaml")
 

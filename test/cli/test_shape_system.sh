@@ -20,26 +20,11 @@ expect_rc 0 "the straight rod"
 LENGTH=$(py "repr(j['tip_x_m'])")
 ELEMENT=$(py "repr(j['centerline'][1][0])")
 
-# A source block: source NAME KIND(A_Coeff|B_Coeff) C PX PY PZ DX DY DZ.
-source_block() {
-  local other=B_Coeff
-  [ "$2" = B_Coeff ] && other=A_Coeff
-  printf '%s:\n  Source_List:\n    - Src_0\n  Src_0:\n    %s:\n      - %s\n    %s: ~\n' "$1" "$2" "$3" "$other"
-  printf '    Source_Direction:\n      - %s\n      - %s\n      - %s\n' "$7" "$8" "$9"
-  printf '    Source_Position:\n      - %s\n      - %s\n      - %s\n' "$4" "$5" "$6"
-}
-WORKSPACE='Workspace_Dimensions: [[-0.05, 0.05], [-0.05, 0.05], [-0.05, 0.05]]'
+WORKSPACE="$UNIFORM_WORKSPACE"
 
-# Three interior order-1 sources: each the uniform field -c z per ampere, everywhere, without a gradient. With c =
-# -1 mT/A along x, y and z the currents are the field in mT.
+# The uniform system (cli_lib.sh): with c = -1 mT/A along x, y and z the currents are the field in mT.
 UNIFORM="$WORK/uniform.yaml"
-{
-  printf 'System_Name: Uniform\nCoil_List:\n  - Coil_x\n  - Coil_y\n  - Coil_z\n'
-  source_block Coil_x A_Coeff -0.001 0 0 0 1 0 0
-  source_block Coil_y A_Coeff -0.001 0 0 0 0 1 0
-  source_block Coil_z A_Coeff -0.001 0 0 0 0 0 1
-  echo "$WORKSPACE"
-} >"$UNIFORM"
+uniform_system >"$UNIFORM"
 
 # ---------------------------------------------------------------------------------------------------------------------
 # A uniform field: the 3-D rod is the planar one rotated, to 1e-9 of the length.
